@@ -1,0 +1,27 @@
+//! illum-core: the vocabulary every other illum crate speaks.
+//!
+//! Geometry is `glam` (f32); [`Color`] is linear RGB in its own type so that a colour is never
+//! mistaken for a direction. [`vectors`] holds the lecture's reflection, halfway and refraction
+//! vectors (6.4), [`normals`] the three ways to get a normal (polygon, implicit, parametric) and
+//! vertex-normal averaging (6.5), [`mesh`] the indexed triangle mesh all backends consume, and
+//! [`shapes`] the lecture's tetrahedron-subdivision sphere (6.6) and other primitives.
+//!
+//! ```
+//! use illum_core::{vectors::reflection, Vec3};
+//! let n = Vec3::Y;
+//! let l = Vec3::new(1.0, 1.0, 0.0).normalize();
+//! let r = reflection(l, n);
+//! assert!((r - Vec3::new(-1.0, 1.0, 0.0).normalize()).length() < 1e-6);
+//! ```
+
+pub mod color;
+pub mod image;
+pub mod mesh;
+pub mod normals;
+pub mod shapes;
+pub mod vectors;
+
+pub use color::Color;
+pub use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+pub use image::Image;
+pub use mesh::Mesh;
