@@ -49,11 +49,7 @@ impl Color {
     /// Each component clamped to [0, 1] (GL 2.1 §2.14.6).
     #[must_use]
     pub fn clamp01(self) -> Color {
-        Color::new(
-            self.r.clamp(0.0, 1.0),
-            self.g.clamp(0.0, 1.0),
-            self.b.clamp(0.0, 1.0),
-        )
+        Color::new(self.r.clamp(0.0, 1.0), self.g.clamp(0.0, 1.0), self.b.clamp(0.0, 1.0))
     }
 
     /// The largest component.
@@ -131,22 +127,14 @@ impl std::iter::Sum for Color {
 #[must_use]
 pub fn linear_to_srgb(x: f32) -> f32 {
     let x = x.clamp(0.0, 1.0);
-    if x <= 0.003_130_8 {
-        12.92 * x
-    } else {
-        1.055 * x.powf(1.0 / 2.4) - 0.055
-    }
+    if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 }
 }
 
 /// Inverse sRGB transfer function of one encoded component in [0, 1].
 #[must_use]
 pub fn srgb_to_linear(x: f32) -> f32 {
     let x = x.clamp(0.0, 1.0);
-    if x <= 0.040_45 {
-        x / 12.92
-    } else {
-        ((x + 0.055) / 1.055).powf(2.4)
-    }
+    if x <= 0.040_45 { x / 12.92 } else { ((x + 0.055) / 1.055).powf(2.4) }
 }
 
 /// Quantise a value in [0, 1] to 8 bits with round-to-nearest, as GL does for UNORM8

@@ -17,11 +17,7 @@ impl Image {
     /// An image filled with one colour.
     #[must_use]
     pub fn new(width: u32, height: u32, fill: Color) -> Image {
-        Image {
-            width,
-            height,
-            pixels: vec![fill; width as usize * height as usize],
-        }
+        Image { width, height, pixels: vec![fill; width as usize * height as usize] }
     }
 
     /// The pixel at column `x`, row `y` (row 0 at the top).

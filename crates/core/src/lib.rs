@@ -19,6 +19,7 @@ pub mod image;
 pub mod mesh;
 pub mod normals;
 pub mod shapes;
+pub mod transforms;
 pub mod vectors;
 
 pub use color::Color;

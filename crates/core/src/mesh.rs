@@ -35,27 +35,18 @@ pub struct Bounds {
 
 impl Bounds {
     /// The empty box (min = +∞, max = −∞), the identity of [`Bounds::union`].
-    pub const EMPTY: Bounds = Bounds {
-        min: Vec3::INFINITY,
-        max: Vec3::NEG_INFINITY,
-    };
+    pub const EMPTY: Bounds = Bounds { min: Vec3::INFINITY, max: Vec3::NEG_INFINITY };
 
     /// Grows the box to hold `p`.
     #[must_use]
     pub fn with_point(self, p: Vec3) -> Bounds {
-        Bounds {
-            min: self.min.min(p),
-            max: self.max.max(p),
-        }
+        Bounds { min: self.min.min(p), max: self.max.max(p) }
     }
 
     /// The smallest box holding both.
     #[must_use]
     pub fn union(self, o: Bounds) -> Bounds {
-        Bounds {
-            min: self.min.min(o.min),
-            max: self.max.max(o.max),
-        }
+        Bounds { min: self.min.min(o.min), max: self.max.max(o.max) }
     }
 
     /// True when the box holds no point.
@@ -88,11 +79,7 @@ impl Mesh {
     #[must_use]
     pub fn corners(&self, tri_idx: usize) -> [Vec3; 3] {
         let [a, b, c] = self.triangles[tri_idx];
-        [
-            self.positions[a as usize],
-            self.positions[b as usize],
-            self.positions[c as usize],
-        ]
+        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
     }
 
     /// Unit face normal of triangle `tri_idx` by the cross product, or zero if degenerate.
@@ -104,9 +91,7 @@ impl Mesh {
     /// Axis-aligned bounds of the positions.
     #[must_use]
     pub fn bounds(&self) -> Bounds {
-        self.positions
-            .iter()
-            .fold(Bounds::EMPTY, |b, &p| b.with_point(p))
+        self.positions.iter().fold(Bounds::EMPTY, |b, &p| b.with_point(p))
     }
 
     /// Appends `other`, re-indexing its triangles. Colours are kept only if both have them,
@@ -125,12 +110,7 @@ impl Mesh {
         }
         self.positions.extend_from_slice(&other.positions);
         self.normals.extend_from_slice(&other.normals);
-        self.triangles.extend(
-            other
-                .triangles
-                .iter()
-                .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
-        );
+        self.triangles.extend(other.triangles.iter().map(|t| [t[0] + base, t[1] + base, t[2] + base]));
     }
 
     /// Merges vertices with bit-identical positions (and colours), keeping the first. Normals of
@@ -184,15 +164,9 @@ impl Mesh {
     /// normals get their own vertices, so sharp edges stay sharp. Degenerate faces contribute
     /// nothing. A vertex with no usable face keeps the normal it had, or +z if it had none.
     pub fn compute_vertex_normals(&mut self, crease_angle: Option<f32>) {
-        let face_normals: Vec<Vec3> = (0..self.triangles.len())
-            .map(|t| self.face_normal(t))
-            .collect();
+        let face_normals: Vec<Vec3> = (0..self.triangles.len()).map(|t| self.face_normal(t)).collect();
         let fallback = |i: usize, normals: &[Vec3]| {
-            normals
-                .get(i)
-                .copied()
-                .filter(|n| n.is_finite() && *n != Vec3::ZERO)
-                .unwrap_or(Vec3::Z)
+            normals.get(i).copied().filter(|n| n.is_finite() && *n != Vec3::ZERO).unwrap_or(Vec3::Z)
         };
         let Some(crease) = crease_angle else {
             let mut sum = vec![Vec3::ZERO; self.positions.len()];
@@ -204,10 +178,7 @@ impl Mesh {
             let normals = sum
                 .iter()
                 .enumerate()
-                .map(|(i, s)| {
-                    s.try_normalize()
-                        .unwrap_or_else(|| fallback(i, &self.normals))
-                })
+                .map(|(i, s)| s.try_normalize().unwrap_or_else(|| fallback(i, &self.normals)))
                 .collect();
             self.normals = normals;
             return;
@@ -235,9 +206,7 @@ impl Mesh {
                         sum += nf;
                     }
                 }
-                let n = sum
-                    .try_normalize()
-                    .unwrap_or_else(|| fallback(v as usize, &old_normals));
+                let n = sum.try_normalize().unwrap_or_else(|| fallback(v as usize, &old_normals));
                 let key = (v, [n.x.to_bits(), n.y.to_bits(), n.z.to_bits()]);
                 let idx = *made.entry(key).or_insert_with(|| {
                     positions.push(self.positions[v as usize]);
@@ -321,14 +290,7 @@ mod tests {
     #[test]
     fn weld_merges_duplicate_positions() {
         let mut m = Mesh {
-            positions: vec![
-                Vec3::ZERO,
-                Vec3::X,
-                Vec3::Y,
-                Vec3::X,
-                Vec3::new(1.0, 1.0, 0.0),
-                Vec3::Y,
-            ],
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
             normals: vec![Vec3::Z; 6],
             colors: None,
             triangles: vec![[0, 1, 2], [3, 4, 5]],

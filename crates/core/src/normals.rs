@@ -36,11 +36,7 @@ pub fn implicit_normal(f: impl Fn(Vec3) -> f32, p: Vec3, step: f32) -> Vec3 {
     let dx = Vec3::new(step, 0.0, 0.0);
     let dy = Vec3::new(0.0, step, 0.0);
     let dz = Vec3::new(0.0, 0.0, step);
-    Vec3::new(
-        f(p + dx) - f(p - dx),
-        f(p + dy) - f(p - dy),
-        f(p + dz) - f(p - dz),
-    ) / (2.0 * step)
+    Vec3::new(f(p + dx) - f(p - dx), f(p + dy) - f(p - dy), f(p + dz) - f(p - dz)) / (2.0 * step)
 }
 
 /// Normal of the parametric surface p(u, v): ∂p/∂u × ∂p/∂v (lecture 6.4), by central differences
@@ -78,10 +74,7 @@ mod tests {
 
     #[test]
     fn degenerate_polygons_have_zero_normal() {
-        assert_eq!(
-            polygon_normal(&[Vec3::ZERO, Vec3::X, 2.0 * Vec3::X]),
-            Vec3::ZERO
-        );
+        assert_eq!(polygon_normal(&[Vec3::ZERO, Vec3::X, 2.0 * Vec3::X]), Vec3::ZERO);
         assert_eq!(polygon_normal(&[Vec3::ZERO, Vec3::X]), Vec3::ZERO);
     }
 

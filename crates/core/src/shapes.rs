@@ -88,18 +88,10 @@ pub fn uv_sphere(slices: u32, stacks: u32) -> Mesh {
         let u = -std::f32::consts::FRAC_PI_2 + std::f32::consts::PI * s;
         let v = std::f32::consts::TAU * t;
         // Snap the poles so that their collapsed triangles are exactly degenerate and dropped.
-        let pos = if s == 0.0 || s == 1.0 {
-            Vec3::new(0.0, 0.0, u.signum())
-        } else {
-            p(u, v)
-        };
+        let pos = if s == 0.0 || s == 1.0 { Vec3::new(0.0, 0.0, u.signum()) } else { p(u, v) };
         let n = parametric_normal(p, u, v, 1e-3);
         // ∂p/∂u × ∂p/∂v = cos u · p vanishes at the poles; use the limit, the position, there.
-        let n = if n.length() > 1e-4 {
-            n.normalize()
-        } else {
-            pos
-        };
+        let n = if n.length() > 1e-4 { n.normalize() } else { pos };
         (pos, n)
     })
 }
@@ -114,10 +106,7 @@ pub fn torus(major: f32, minor: f32, slices: u32, rings: u32) -> Mesh {
     };
     parametric_grid(slices.max(3), rings.max(3), |i, j| {
         let (u, v) = (std::f32::consts::TAU * i, std::f32::consts::TAU * j);
-        (
-            p(u, v),
-            parametric_normal(p, u, v, 1e-3).normalize_or_zero(),
-        )
+        (p(u, v), parametric_normal(p, u, v, 1e-3).normalize_or_zero())
     })
 }
 
@@ -161,9 +150,7 @@ pub fn cube() -> Mesh {
     for axis in 0..3 {
         for sign in [1.0f32, -1.0] {
             let n = Vec3::from_array(std::array::from_fn(|k| if k == axis { sign } else { 0.0 }));
-            let u = Vec3::from_array(std::array::from_fn(|k| {
-                if k == (axis + 1) % 3 { 1.0 } else { 0.0 }
-            }));
+            let u = Vec3::from_array(std::array::from_fn(|k| if k == (axis + 1) % 3 { 1.0 } else { 0.0 }));
             let v = n.cross(u);
             let base = mesh.positions.len() as u32;
             for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
@@ -181,9 +168,7 @@ pub fn cube() -> Mesh {
 /// give Gouraud shading more vertices to light).
 #[must_use]
 pub fn plane(n: u32) -> Mesh {
-    let mut mesh = parametric_grid(n.max(1), n.max(1), |s, t| {
-        (Vec3::new(2.0 * s - 1.0, 0.0, 1.0 - 2.0 * t), Vec3::Y)
-    });
+    let mut mesh = parametric_grid(n.max(1), n.max(1), |s, t| (Vec3::new(2.0 * s - 1.0, 0.0, 1.0 - 2.0 * t), Vec3::Y));
     // parametric_grid winds counter-clockwise in (s, t) = (x, −z), which faces +y.
     drop_degenerate(&mut mesh);
     mesh
@@ -199,12 +184,7 @@ fn bernstein3(t: f32) -> [f32; 4] {
 
 fn bernstein3_derivative(t: f32) -> [f32; 4] {
     let s = 1.0 - t;
-    [
-        -3.0 * s * s,
-        3.0 * s * s - 6.0 * t * s,
-        6.0 * t * s - 3.0 * t * t,
-        3.0 * t * t,
-    ]
+    [-3.0 * s * s, 3.0 * s * s - 6.0 * t * s, 6.0 * t * s - 3.0 * t * t, 3.0 * t * t]
 }
 
 /// Evaluates patch `p` at (u, v): the point and the partial derivatives ∂p/∂u, ∂p/∂v.
@@ -249,11 +229,7 @@ pub fn bezier_patches(patches: &[BezierPatch], resolution: u32, flip: bool) -> M
                 if normal.length_squared() < 1e-12 {
                     // Step towards the patch centre to leave the degenerate edge.
                     let e = 1e-3;
-                    let (_, pu, pv) = bezier_eval(
-                        patch,
-                        u + e * (0.5 - u).signum(),
-                        v + e * (0.5 - v).signum(),
-                    );
+                    let (_, pu, pv) = bezier_eval(patch, u + e * (0.5 - u).signum(), v + e * (0.5 - v).signum());
                     normal = pu.cross(pv);
                 }
                 let normal = if flip { -normal } else { normal };
@@ -316,11 +292,7 @@ mod tests {
             let m = tetra_sphere(k);
             assert_eq!(m.n_triangles(), 4 * 4usize.pow(k), "level {k}");
             // Euler: V − E + F = 2 with E = 3F/2 for a closed triangulated sphere.
-            assert_eq!(
-                m.positions.len(),
-                2 + m.n_triangles() / 2,
-                "shared vertices, level {k}"
-            );
+            assert_eq!(m.positions.len(), 2 + m.n_triangles() / 2, "shared vertices, level {k}");
         }
     }
 
@@ -339,10 +311,7 @@ mod tests {
         for t in 0..m.n_triangles() {
             let c = m.corners(t);
             let centroid = (c[0] + c[1] + c[2]) / 3.0;
-            assert!(
-                m.face_normal(t).dot(centroid) > 0.0,
-                "triangle {t} faces inwards"
-            );
+            assert!(m.face_normal(t).dot(centroid) > 0.0, "triangle {t} faces inwards");
         }
     }
 
@@ -385,10 +354,7 @@ mod tests {
         for (p, n) in t.positions.iter().zip(&t.normals) {
             let centre = Vec3::new(p.x, p.y, 0.0).normalize();
             assert!(n.dot(*p - centre).abs() > 0.0);
-            assert!(
-                n.dot(*p - centre) > 0.0,
-                "torus normal points out of the tube"
-            );
+            assert!(n.dot(*p - centre) > 0.0, "torus normal points out of the tube");
         }
     }
 
@@ -415,8 +381,7 @@ mod tests {
     #[test]
     fn bezier_patch_reproduces_a_flat_bilinear_square() {
         // Control points on a regular grid in z = 0 describe the plane exactly.
-        let patch: BezierPatch =
-            std::array::from_fn(|k| Vec3::new((k / 4) as f32, (k % 4) as f32, 0.0));
+        let patch: BezierPatch = std::array::from_fn(|k| Vec3::new((k / 4) as f32, (k % 4) as f32, 0.0));
         let (p, pu, pv) = bezier_eval(&patch, 0.5, 0.25);
         assert!(p.abs_diff_eq(Vec3::new(1.5, 0.75, 0.0), 1e-6));
         assert!(pu.abs_diff_eq(Vec3::new(3.0, 0.0, 0.0), 1e-5));

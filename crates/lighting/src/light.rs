@@ -16,18 +16,10 @@ pub struct Attenuation {
 
 impl Attenuation {
     /// No attenuation: a = 1, b = c = 0 (GL's default).
-    pub const NONE: Attenuation = Attenuation {
-        constant: 1.0,
-        linear: 0.0,
-        quadratic: 0.0,
-    };
+    pub const NONE: Attenuation = Attenuation { constant: 1.0, linear: 0.0, quadratic: 0.0 };
 
     /// The lecture's physical point light, 1/d² (6.2).
-    pub const INVERSE_SQUARE: Attenuation = Attenuation {
-        constant: 0.0,
-        linear: 0.0,
-        quadratic: 1.0,
-    };
+    pub const INVERSE_SQUARE: Attenuation = Attenuation { constant: 0.0, linear: 0.0, quadratic: 1.0 };
 
     /// The factor 1 / (a + b·d + c·d²) at distance `d`.
     ///
@@ -36,11 +28,7 @@ impl Attenuation {
     /// positive float so that no infinity or NaN reaches an image.
     #[must_use]
     pub fn factor(self, d: f32) -> f32 {
-        let Attenuation {
-            constant: a,
-            linear: b,
-            quadratic: c,
-        } = self;
+        let Attenuation { constant: a, linear: b, quadratic: c } = self;
         1.0 / (a + b * d + c * d * d).max(f32::MIN_POSITIVE)
     }
 }
@@ -67,12 +55,7 @@ impl Spot {
     #[must_use]
     pub fn new(direction: Vec3, cutoff: f32, exponent: f32) -> Spot {
         let direction = direction.try_normalize().unwrap_or(Vec3::NEG_Z);
-        Spot {
-            direction,
-            cutoff,
-            cos_cutoff: cutoff.cos(),
-            exponent,
-        }
+        Spot { direction, cutoff, cos_cutoff: cutoff.cos(), exponent }
     }
 
     /// Unit direction of the cone's axis, from the apex outwards.
@@ -99,11 +82,7 @@ impl Spot {
     #[must_use]
     pub fn factor(&self, from_light: Vec3) -> f32 {
         let cos_phi = from_light.dot(self.direction).max(0.0);
-        if cos_phi >= self.cos_cutoff {
-            cos_phi.powf(self.exponent)
-        } else {
-            0.0
-        }
+        if cos_phi >= self.cos_cutoff { cos_phi.powf(self.exponent) } else { 0.0 }
     }
 }
 
@@ -158,20 +137,14 @@ impl Light {
     /// A distant light shining from `towards_light` (the direction to the light).
     #[must_use]
     pub fn distant(towards_light: Vec3, color: Color) -> Light {
-        Light {
-            position: towards_light.normalize_or_zero().extend(0.0),
-            ..Light::point(Vec3::ZERO, color)
-        }
+        Light { position: towards_light.normalize_or_zero().extend(0.0), ..Light::point(Vec3::ZERO, color) }
     }
 
     /// A spotlight at `apex` pointing along `direction`, with cut-off `cutoff` (radians) and
     /// exponent `exponent`.
     #[must_use]
     pub fn spot(apex: Vec3, direction: Vec3, cutoff: f32, exponent: f32, color: Color) -> Light {
-        Light {
-            spot: Some(Spot::new(direction, cutoff, exponent)),
-            ..Light::point(apex, color)
-        }
+        Light { spot: Some(Spot::new(direction, cutoff, exponent)), ..Light::point(apex, color) }
     }
 
     /// Which of the lecture's kinds this is.

@@ -29,10 +29,7 @@ impl Viewer {
     /// A viewer at `position` looking at the origin.
     #[must_use]
     pub fn at(position: Vec3) -> Viewer {
-        Viewer {
-            position,
-            direction: position.normalize_or(Vec3::Z),
-        }
+        Viewer { position, direction: position.normalize_or(Vec3::Z) }
     }
 }
 
@@ -82,10 +79,7 @@ impl LightingModel {
     /// The lecture's model with Blinn's halfway vector (6.4) in place of r·v.
     #[must_use]
     pub fn lecture_blinn() -> LightingModel {
-        LightingModel {
-            specular: Specular::BlinnPhong,
-            ..LightingModel::lecture_phong()
-        }
+        LightingModel { specular: Specular::BlinnPhong, ..LightingModel::lecture_phong() }
     }
 
     /// The OpenGL 1.x fixed-function equation with GL's defaults (GL 2.1 §2.14.1): Blinn
@@ -140,37 +134,21 @@ pub struct Terms {
 
 /// Evaluates one light at point `p` with unit normal `n` and unit view vector `v`.
 #[inline]
-fn light_terms(
-    p: Vec3,
-    n: Vec3,
-    v: Vec3,
-    m: &Material,
-    light: &Light,
-    model: &LightingModel,
-) -> LightTerms {
+fn light_terms(p: Vec3, n: Vec3, v: Vec3, m: &Material, light: &Light, model: &LightingModel) -> LightTerms {
     let pos = light.position;
     let (l, attenuation) = if pos.w == 0.0 {
         (pos.truncate().normalize_or_zero(), 1.0)
     } else {
         let to_light = pos.truncate() / pos.w - p;
         let d = to_light.length();
-        (
-            to_light / d.max(f32::MIN_POSITIVE),
-            light.attenuation.factor(d),
-        )
+        (to_light / d.max(f32::MIN_POSITIVE), light.attenuation.factor(d))
     };
     let spot = light.spot.map_or(1.0, |s| s.factor(-l));
     let scale = attenuation * spot;
     let ambient = m.k_a * light.ambient * if model.attenuate_ambient { scale } else { 1.0 };
     let l_dot_n = l.dot(n);
     if scale == 0.0 || l_dot_n <= 0.0 && model.specular_needs_lit {
-        return LightTerms {
-            ambient,
-            attenuation,
-            spot,
-            l_dot_n,
-            ..LightTerms::default()
-        };
+        return LightTerms { ambient, attenuation, spot, l_dot_n, ..LightTerms::default() };
     }
     let diffuse = m.k_d * light.diffuse * (l_dot_n.max(0.0) * scale);
     let cos_spec = match model.specular {
@@ -179,23 +157,12 @@ fn light_terms(
     };
     // powf(0, 0) = 1: shininess 0 gives the full k_s L_s wherever specular is allowed, as GL says.
     let specular = m.k_s * light.specular * (cos_spec.max(0.0).powf(m.shininess) * scale);
-    LightTerms {
-        ambient,
-        diffuse,
-        specular,
-        attenuation,
-        spot,
-        l_dot_n,
-    }
+    LightTerms { ambient, diffuse, specular, attenuation, spot, l_dot_n }
 }
 
 #[inline]
 fn view_vector(p: Vec3, viewer: &Viewer, model: &LightingModel) -> Vec3 {
-    if model.local_viewer {
-        (viewer.position - p).normalize_or(viewer.direction)
-    } else {
-        viewer.direction
-    }
+    if model.local_viewer { (viewer.position - p).normalize_or(viewer.direction) } else { viewer.direction }
 }
 
 #[inline]
@@ -254,12 +221,7 @@ pub fn illuminate_terms(
         specular += t.specular;
         terms.push(t);
     }
-    Terms {
-        emission,
-        global_ambient,
-        lights: terms,
-        total: finish(base, specular, model),
-    }
+    Terms { emission, global_ambient, lights: terms, total: finish(base, specular, model) }
 }
 
 #[cfg(test)]
@@ -279,18 +241,12 @@ mod tests {
     }
 
     fn no_ambient(model: LightingModel) -> LightingModel {
-        LightingModel {
-            ambient: Color::BLACK,
-            ..model
-        }
+        LightingModel { ambient: Color::BLACK, ..model }
     }
 
     #[test]
     fn diffuse_with_l_equal_n_is_k_d_times_l_d() {
-        let m = Material {
-            k_s: Color::BLACK,
-            ..plain()
-        };
+        let m = Material { k_s: Color::BLACK, ..plain() };
         let light = Light::distant(Vec3::Z, Color::new(1.0, 0.5, 0.25));
         let c = illuminate(
             Vec3::ZERO,
@@ -305,10 +261,7 @@ mod tests {
 
     #[test]
     fn lambert_cosine_at_60_degrees_halves_the_diffuse() {
-        let m = Material {
-            k_s: Color::BLACK,
-            ..plain()
-        };
+        let m = Material { k_s: Color::BLACK, ..plain() };
         let a = 60f32.to_radians();
         let light = Light::distant(Vec3::new(a.sin(), 0.0, a.cos()), Color::WHITE);
         let c = illuminate(
@@ -326,110 +279,44 @@ mod tests {
     fn phong_and_blinn_specular_by_hand() {
         // Light at 30° from n in the xz-plane, viewer at −30°: r = v exactly, so (r·v)^α = 1;
         // h = n, so (n·h)^α = 1 too. Move the viewer to 0°: r·v = cos 30°, n·h = cos 15°.
-        let m = Material {
-            k_a: Color::BLACK,
-            k_d: Color::BLACK,
-            ..plain()
-        };
+        let m = Material { k_a: Color::BLACK, k_d: Color::BLACK, ..plain() };
         let a = 30f32.to_radians();
         let light = Light::distant(Vec3::new(a.sin(), 0.0, a.cos()), Color::WHITE);
-        let mirror_view = Viewer {
-            position: Vec3::ZERO,
-            direction: Vec3::new(-a.sin(), 0.0, a.cos()),
-        };
-        for model in [
-            LightingModel::lecture_phong(),
-            LightingModel::lecture_blinn(),
-        ] {
-            let c = illuminate(
-                Vec3::ZERO,
-                Vec3::Z,
-                &m,
-                &[light],
-                &no_ambient(model),
-                &mirror_view,
-            );
+        let mirror_view = Viewer { position: Vec3::ZERO, direction: Vec3::new(-a.sin(), 0.0, a.cos()) };
+        for model in [LightingModel::lecture_phong(), LightingModel::lecture_blinn()] {
+            let c = illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &no_ambient(model), &mirror_view);
             assert!((c.r - 0.4).abs() < 1e-5, "{model:?}");
         }
-        let straight = Viewer {
-            position: Vec3::ZERO,
-            direction: Vec3::Z,
-        };
-        let phong = illuminate(
-            Vec3::ZERO,
-            Vec3::Z,
-            &m,
-            &[light],
-            &no_ambient(LightingModel::lecture_phong()),
-            &straight,
-        );
-        let blinn = illuminate(
-            Vec3::ZERO,
-            Vec3::Z,
-            &m,
-            &[light],
-            &no_ambient(LightingModel::lecture_blinn()),
-            &straight,
-        );
+        let straight = Viewer { position: Vec3::ZERO, direction: Vec3::Z };
+        let phong =
+            illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &no_ambient(LightingModel::lecture_phong()), &straight);
+        let blinn =
+            illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &no_ambient(LightingModel::lecture_blinn()), &straight);
         assert!((phong.r - 0.4 * a.cos().powf(10.0)).abs() < 1e-6);
         assert!((blinn.r - 0.4 * (a / 2.0).cos().powf(10.0)).abs() < 1e-6);
     }
 
     #[test]
     fn attenuation_by_hand_and_gl_attenuates_the_lights_ambient() {
-        let m = Material {
-            k_s: Color::BLACK,
-            ..plain()
-        };
+        let m = Material { k_s: Color::BLACK, ..plain() };
         let mut light = Light::point(Vec3::new(0.0, 0.0, 2.0), Color::WHITE);
         light.ambient = Color::WHITE;
-        light.attenuation = Attenuation {
-            constant: 1.0,
-            linear: 0.5,
-            quadratic: 0.25,
-        };
+        light.attenuation = Attenuation { constant: 1.0, linear: 0.5, quadratic: 0.25 };
         // d = 2: 1 / (1 + 1 + 1) = 1/3.
         assert!((light.attenuation.factor(2.0) - 1.0 / 3.0).abs() < 1e-7);
         let viewer = Viewer::at(Vec3::Z);
-        let lecture = illuminate(
-            Vec3::ZERO,
-            Vec3::Z,
-            &m,
-            &[light],
-            &no_ambient(LightingModel::lecture_phong()),
-            &viewer,
-        );
-        assert!(
-            (lecture.r - (0.1 + 0.5 / 3.0)).abs() < 1e-6,
-            "ambient outside the attenuation"
-        );
-        let gl = illuminate(
-            Vec3::ZERO,
-            Vec3::Z,
-            &m,
-            &[light],
-            &no_ambient(LightingModel::opengl()),
-            &viewer,
-        );
-        assert!(
-            (gl.r - (0.1 + 0.5) / 3.0).abs() < 1e-6,
-            "GL attenuates the ambient term"
-        );
+        let lecture =
+            illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &no_ambient(LightingModel::lecture_phong()), &viewer);
+        assert!((lecture.r - (0.1 + 0.5 / 3.0)).abs() < 1e-6, "ambient outside the attenuation");
+        let gl = illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &no_ambient(LightingModel::opengl()), &viewer);
+        assert!((gl.r - (0.1 + 0.5) / 3.0).abs() < 1e-6, "GL attenuates the ambient term");
     }
 
     #[test]
     fn distant_lights_are_never_attenuated() {
-        let m = Material {
-            k_s: Color::BLACK,
-            k_a: Color::BLACK,
-            ..plain()
-        };
+        let m = Material { k_s: Color::BLACK, k_a: Color::BLACK, ..plain() };
         let mut light = Light::distant(Vec3::Z, Color::WHITE);
-        light.attenuation = Attenuation {
-            constant: 5.0,
-            linear: 3.0,
-            quadratic: 1.0,
-        };
+        light.attenuation = Attenuation { constant: 5.0, linear: 3.0, quadratic: 1.0 };
         let c = illuminate(
             Vec3::new(0.0, 0.0, -100.0),
             Vec3::Z,
@@ -446,13 +333,7 @@ mod tests {
         // Cone of 30° with exponent 2, light at the origin pointing down −z.
         let spot = Spot::new(-Vec3::Z, 30f32.to_radians(), 2.0);
         assert_eq!(spot.factor(-Vec3::Z), 1.0);
-        let at = |deg: f32| {
-            spot.factor(Vec3::new(
-                deg.to_radians().sin(),
-                0.0,
-                -deg.to_radians().cos(),
-            ))
-        };
+        let at = |deg: f32| spot.factor(Vec3::new(deg.to_radians().sin(), 0.0, -deg.to_radians().cos()));
         assert!((at(20.0) - 20f32.to_radians().cos().powi(2)).abs() < 1e-6);
         assert_eq!(at(31.0), 0.0);
         // Exponent 0: a hard-edged cone of factor 1.
@@ -463,141 +344,60 @@ mod tests {
     #[test]
     fn spot_cone_cuts_ambient_only_in_gl() {
         let m = plain();
-        let mut light = Light::spot(
-            Vec3::new(0.0, 0.0, 1.0),
-            Vec3::X,
-            10f32.to_radians(),
-            1.0,
-            Color::WHITE,
-        );
+        let mut light = Light::spot(Vec3::new(0.0, 0.0, 1.0), Vec3::X, 10f32.to_radians(), 1.0, Color::WHITE);
         light.ambient = Color::WHITE;
         let viewer = Viewer::at(Vec3::Z);
-        let gl = illuminate(
-            Vec3::ZERO,
-            Vec3::Z,
-            &m,
-            &[light],
-            &no_ambient(LightingModel::opengl()),
-            &viewer,
-        );
-        assert_eq!(
-            gl,
-            Color::BLACK,
-            "outside the cone GL's light gives nothing, not even ambient"
-        );
-        let lecture = illuminate(
-            Vec3::ZERO,
-            Vec3::Z,
-            &m,
-            &[light],
-            &no_ambient(LightingModel::lecture_phong()),
-            &viewer,
-        );
+        let gl = illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &no_ambient(LightingModel::opengl()), &viewer);
+        assert_eq!(gl, Color::BLACK, "outside the cone GL's light gives nothing, not even ambient");
+        let lecture =
+            illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &no_ambient(LightingModel::lecture_phong()), &viewer);
         assert_eq!(lecture, Color::splat(0.1));
     }
 
     #[test]
     fn gl_has_no_specular_where_n_dot_l_is_not_positive() {
-        let m = Material {
-            k_a: Color::BLACK,
-            k_d: Color::BLACK,
-            shininess: 0.0,
-            ..plain()
-        };
+        let m = Material { k_a: Color::BLACK, k_d: Color::BLACK, shininess: 0.0, ..plain() };
         // Light just below the horizon; shininess 0 would otherwise give the full k_s.
         let light = Light::distant(Vec3::new(1.0, 0.0, -0.01), Color::WHITE);
-        let viewer = Viewer {
-            position: Vec3::ZERO,
-            direction: Vec3::new(-1.0, 0.0, 0.05).normalize(),
-        };
-        let gl = illuminate(
-            Vec3::ZERO,
-            Vec3::Z,
-            &m,
-            &[light],
-            &LightingModel::opengl(),
-            &viewer,
-        );
+        let viewer = Viewer { position: Vec3::ZERO, direction: Vec3::new(-1.0, 0.0, 0.05).normalize() };
+        let gl = illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &LightingModel::opengl(), &viewer);
         assert_eq!(gl, Color::splat(0.0));
-        let unguarded = LightingModel {
-            specular_needs_lit: false,
-            ..no_ambient(LightingModel::opengl())
-        };
+        let unguarded = LightingModel { specular_needs_lit: false, ..no_ambient(LightingModel::opengl()) };
         let c = illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &unguarded, &viewer);
         assert_eq!(c, Color::splat(0.4), "shininess 0 makes (n·h)^0 = 1");
     }
 
     #[test]
     fn emission_and_global_ambient_without_lights() {
-        let m = Material {
-            emission: Color::new(0.0, 0.3, 0.3),
-            ..plain()
-        };
-        let c = illuminate(
-            Vec3::ZERO,
-            Vec3::Z,
-            &m,
-            &[],
-            &LightingModel::opengl(),
-            &Viewer::at(Vec3::Z),
-        );
+        let m = Material { emission: Color::new(0.0, 0.3, 0.3), ..plain() };
+        let c = illuminate(Vec3::ZERO, Vec3::Z, &m, &[], &LightingModel::opengl(), &Viewer::at(Vec3::Z));
         assert!((c.g - (0.3 + 0.1 * 0.2)).abs() < 1e-7);
         assert!((c.r - 0.1 * 0.2).abs() < 1e-7);
     }
 
     #[test]
     fn gl_clamps_and_separate_specular_clamps_each_part() {
-        let m = Material {
-            k_a: Color::BLACK,
-            k_d: Color::new(1.0, 0.0, 0.0),
-            k_s: Color::new(0.5, 0.5, 0.5),
-            ..plain()
-        };
+        let m =
+            Material { k_a: Color::BLACK, k_d: Color::new(1.0, 0.0, 0.0), k_s: Color::new(0.5, 0.5, 0.5), ..plain() };
         let mut light = Light::distant(Vec3::Z, Color::splat(2.0));
         light.specular = Color::WHITE;
         let viewer = Viewer::at(Vec3::Z);
-        let model = no_ambient(LightingModel {
-            separate_specular: false,
-            ..LightingModel::opengl()
-        });
-        assert_eq!(
-            illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &model, &viewer),
-            Color::new(1.0, 0.5, 0.5)
-        );
-        let sep = LightingModel {
-            separate_specular: true,
-            ..model
-        };
-        assert_eq!(
-            illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &sep, &viewer),
-            Color::new(1.0, 0.5, 0.5)
-        );
+        let model = no_ambient(LightingModel { separate_specular: false, ..LightingModel::opengl() });
+        assert_eq!(illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &model, &viewer), Color::new(1.0, 0.5, 0.5));
+        let sep = LightingModel { separate_specular: true, ..model };
+        assert_eq!(illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &sep, &viewer), Color::new(1.0, 0.5, 0.5));
         let lecture = no_ambient(LightingModel::lecture_phong());
-        assert_eq!(
-            illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &lecture, &viewer),
-            Color::new(2.5, 0.5, 0.5)
-        );
+        assert_eq!(illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &lecture, &viewer), Color::new(2.5, 0.5, 0.5));
     }
 
     #[test]
     fn local_viewer_moves_the_highlight() {
         // Point light and eye both at (0, 0, 1): a local viewer sees the peak at the origin; an
         // infinite viewer along +x-tilted direction does not.
-        let m = Material {
-            k_a: Color::BLACK,
-            k_d: Color::BLACK,
-            shininess: 50.0,
-            ..plain()
-        };
+        let m = Material { k_a: Color::BLACK, k_d: Color::BLACK, shininess: 50.0, ..plain() };
         let light = Light::point(Vec3::new(0.0, 0.0, 1.0), Color::WHITE);
-        let local = LightingModel {
-            local_viewer: true,
-            ..no_ambient(LightingModel::opengl())
-        };
-        let viewer = Viewer {
-            position: Vec3::new(0.0, 0.0, 1.0),
-            direction: Vec3::new(0.6, 0.0, 0.8),
-        };
+        let local = LightingModel { local_viewer: true, ..no_ambient(LightingModel::opengl()) };
+        let viewer = Viewer { position: Vec3::new(0.0, 0.0, 1.0), direction: Vec3::new(0.6, 0.0, 0.8) };
         let c_local = illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &local, &viewer);
         assert!((c_local.r - 0.4).abs() < 1e-6);
         let infinite = no_ambient(LightingModel::opengl());
@@ -610,17 +410,10 @@ mod tests {
         let m = plain();
         let lights = [
             Light::point(Vec3::new(1.0, 2.0, 3.0), Color::new(0.9, 0.8, 0.7)),
-            Light {
-                position: Vec4::new(0.0, 1.0, 1.0, 0.0),
-                ..Light::distant(Vec3::Y, Color::splat(0.3))
-            },
+            Light { position: Vec4::new(0.0, 1.0, 1.0, 0.0), ..Light::distant(Vec3::Y, Color::splat(0.3)) },
             Light::spot(Vec3::new(0.0, 0.0, 4.0), -Vec3::Z, 0.5, 3.0, Color::WHITE),
         ];
-        for model in [
-            LightingModel::lecture_phong(),
-            LightingModel::lecture_blinn(),
-            LightingModel::opengl(),
-        ] {
+        for model in [LightingModel::lecture_phong(), LightingModel::lecture_blinn(), LightingModel::opengl()] {
             let p = Vec3::new(0.1, -0.2, 0.0);
             let n = Vec3::new(0.1, 0.2, 1.0).normalize();
             let viewer = Viewer::at(Vec3::new(0.0, 1.0, 5.0));

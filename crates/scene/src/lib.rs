@@ -1,0 +1,21 @@
+//! illum-scene: the one scene model every backend renders.
+//!
+//! A [`Scene`] is validated on construction by the loaders (`load`), so backends take it as
+//! given and do not re-check it. Only this crate reads input files.
+//!
+//! ```
+//! use illum_scene::{Scene, ShadingMode};
+//! let scene = Scene::lecture_sphere(3);
+//! assert_eq!(scene.n_triangles(), 4 * 4usize.pow(3));
+//! assert_eq!(scene.render.shading, ShadingMode::Gouraud);
+//! ```
+
+mod camera;
+mod model;
+mod render;
+
+pub use camera::{Camera, Projection};
+pub use model::{
+    FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, NamedMaterial, Object, RenderSettings, Scene, ShadingMode,
+};
+pub use render::{NoProgress, Progress, Renderer};
