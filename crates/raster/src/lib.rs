@@ -1,4 +1,33 @@
-//! illum-raster: the software rasterizer (work in progress in this commit: the pipeline lands next).
+//! illum-raster: a software rasterizer that follows OpenGL's rules, and the lecture's rendering
+//! options on top of it (6.5): wireframe, ambient only, flat, Gouraud, Phong and mixed shading.
+//!
+//! Two layers. [`pipeline`] is GL's triangle pipeline without the lighting: homogeneous clipping,
+//! perspective division, viewport, fixed-point edge functions with the left/bottom fill rule,
+//! a z-buffer, perspective-correct varyings and a [`pipeline::Shader`] per visible pixel; the GL
+//! layer drives it directly. [`Rasterizer`] renders a [`Scene`]: it lights vertices, faces or
+//! pixels with `illum_lighting::illuminate` according to the shading mode and draws each object.
+//! Work is split over rayon's pool in bands of rows; the image does not depend on the number of
+//! threads.
+//!
+//! ```
+//! use illum_raster::Rasterizer;
+//! use illum_scene::{NoProgress, Renderer, Scene};
+//! let mut scene = Scene::lecture_sphere(2);
+//! scene.render.width = 32;
+//! scene.render.height = 32;
+//! let image = Rasterizer.render(&scene, &NoProgress);
+//! // The sphere covers the centre; the corner shows the black background.
+//! assert!(image.get(16, 16).r > 0.1);
+//! assert_eq!(image.get(0, 0), illum_core::Color::BLACK);
+//! ```
+
+mod clip;
+mod framebuffer;
+pub mod line;
+pub mod pipeline;
+mod render;
+
+pub use framebuffer::Framebuffer;
 
 use illum_core::Image;
 use illum_scene::{Progress, Renderer, Scene};
@@ -8,7 +37,7 @@ use illum_scene::{Progress, Renderer, Scene};
 pub struct Rasterizer;
 
 impl Renderer for Rasterizer {
-    fn render(&self, scene: &Scene, _progress: &dyn Progress) -> Image {
-        Image::new(scene.render.width, scene.render.height, scene.render.background)
+    fn render(&self, scene: &Scene, progress: &dyn Progress) -> Image {
+        render::render_scene(scene, progress).to_image()
     }
 }

@@ -115,7 +115,7 @@ pub struct RenderSettings {
     pub cull_back_faces: bool,
     /// Background colour.
     pub background: Color,
-    /// Line colour for wireframe; `None` draws each edge in its object's lit Gouraud colour.
+    /// Line colour for wireframe; `None` draws each object's edges, unlit, in its k_d.
     pub wire_color: Option<Color>,
 }
 

@@ -1,0 +1,671 @@
+//! The triangle pipeline: clip, project, set up fixed-point edge functions, bin into bands, find
+//! the visible triangle per pixel, then shade each visible pixel once.
+//!
+//! Rules follow OpenGL (GL 2.1 §3.5) and Mesa's llvmpipe where GL leaves a choice: pixel centres
+//! at (i + ½, j + ½); vertices snapped to 1/256 pixel; a pixel centre exactly on an edge belongs
+//! to the triangle if the edge is a left or a bottom edge (window y up), so triangles sharing an
+//! edge cover every pixel along it exactly once. Depth is window z, interpolated linearly in
+//! screen space; varyings are interpolated perspective-correctly.
+//!
+//! Determinism: every band of rows is processed by one thread, triangles in submission order,
+//! and the colour of a pixel depends only on the triangle that is visible there, so the image is
+//! the same for any number of threads. Shading after visibility ("deferred") is equivalent to
+//! GL's shade-then-depth-test, because without blending only the last fragment that passes the
+//! depth test is seen.
+
+use illum_core::{Color, Vec4};
+use rayon::prelude::*;
+
+use crate::clip::{ClipVertex, clip_polygon, outcode};
+use crate::framebuffer::Framebuffer;
+
+/// Bits of sub-pixel precision of snapped vertex positions (llvmpipe uses 8).
+pub const SUBPIXEL_BITS: u32 = 8;
+const ONE: i64 = 1 << SUBPIXEL_BITS;
+const HALF: i64 = ONE / 2;
+/// Rows per band: the unit of work of one thread.
+const BAND_ROWS: u32 = 16;
+/// Most varyings a vertex may carry.
+pub const MAX_VARYINGS: usize = 16;
+/// Triangles per setup task.
+const SETUP_CHUNK: usize = 4096;
+/// Vertices per projection task.
+const VERTEX_CHUNK: usize = 8192;
+
+/// A depth comparison (glDepthFunc).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DepthFunc {
+    /// Never passes.
+    Never,
+    /// Passes if the incoming depth is less than the stored one (GL's default).
+    Less,
+    /// Passes if equal.
+    Equal,
+    /// Passes if less or equal.
+    LessEqual,
+    /// Passes if greater.
+    Greater,
+    /// Passes if not equal.
+    NotEqual,
+    /// Passes if greater or equal.
+    GreaterEqual,
+    /// Always passes.
+    Always,
+}
+
+impl DepthFunc {
+    #[inline]
+    pub(crate) fn passes(self, incoming: f32, stored: f32) -> bool {
+        match self {
+            DepthFunc::Never => false,
+            DepthFunc::Less => incoming < stored,
+            DepthFunc::Equal => incoming == stored,
+            DepthFunc::LessEqual => incoming <= stored,
+            DepthFunc::Greater => incoming > stored,
+            DepthFunc::NotEqual => incoming != stored,
+            DepthFunc::GreaterEqual => incoming >= stored,
+            DepthFunc::Always => true,
+        }
+    }
+}
+
+/// Which faces to cull (glCullFace).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cull {
+    /// Draw both.
+    None,
+    /// Discard front faces.
+    Front,
+    /// Discard back faces.
+    Back,
+    /// Discard both (polygons vanish; lines and points are kept).
+    FrontAndBack,
+}
+
+/// The GL viewport: lower-left corner and size in pixels, window y up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Viewport {
+    /// Left edge.
+    pub x: i32,
+    /// Bottom edge.
+    pub y: i32,
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+}
+
+/// Fixed-function state a draw call reads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DrawState {
+    /// The viewport.
+    pub viewport: Viewport,
+    /// glDepthRange (near, far).
+    pub depth_range: (f32, f32),
+    /// The depth test, or `None` when disabled (then depth is neither tested nor written).
+    pub depth_test: Option<DepthFunc>,
+    /// glDepthMask.
+    pub depth_write: bool,
+    /// Face culling.
+    pub cull: Cull,
+    /// glFrontFace(GL_CCW) when true (GL's default), GL_CW when false.
+    pub front_ccw: bool,
+}
+
+impl DrawState {
+    /// GL's defaults for a `width × height` window, with the depth test on (GL_LESS).
+    #[must_use]
+    pub fn new(width: u32, height: u32) -> DrawState {
+        DrawState {
+            viewport: Viewport { x: 0, y: 0, width, height },
+            depth_range: (0.0, 1.0),
+            depth_test: Some(DepthFunc::Less),
+            depth_write: true,
+            cull: Cull::None,
+            front_ccw: true,
+        }
+    }
+}
+
+/// Triangles to draw: clip-space positions, `stride` varyings per vertex, and index triples.
+#[derive(Clone, Copy, Debug)]
+pub struct Batch<'a> {
+    /// Clip-space position of each vertex.
+    pub clip: &'a [Vec4],
+    /// `stride` varyings per vertex, vertex-major.
+    pub varyings: &'a [f32],
+    /// Varyings per vertex (at most [`MAX_VARYINGS`]).
+    pub stride: usize,
+    /// Triangles as vertex indices.
+    pub triangles: &'a [[u32; 3]],
+}
+
+/// Computes the colour of a visible fragment.
+pub trait Shader: Sync {
+    /// The colour of a fragment of triangle `tri_idx` (index into the batch's triangles) whose
+    /// varyings, interpolated perspective-correctly, are `varyings`; `front_facing` follows the
+    /// triangle's window-space winding and glFrontFace.
+    fn shade(&self, tri_idx: u32, front_facing: bool, varyings: &[f32]) -> Color;
+}
+
+/// The part of a set-up triangle that scan conversion reads, wound counter-clockwise.
+#[derive(Clone, Copy, Debug)]
+struct Coverage {
+    /// Edge functions e_i = a_i X + b_i Y + c_i in sub-pixel units, edge i opposite vertex i,
+    /// with the fill-rule bias (0 or −1) folded into c_i.
+    a: [i32; 3],
+    b: [i32; 3],
+    c: [i64; 3],
+    /// Inclusive pixel bounds.
+    x0: u16,
+    y0: u16,
+    x1: u16,
+    y1: u16,
+    /// Window depth as a plane z = z_x x + z_y y + z_0 over pixel centres.
+    z: [f32; 3],
+}
+
+/// The part of a set-up triangle that shading reads.
+#[derive(Clone, Copy, Debug)]
+struct Interp {
+    /// Screen-space barycentrics λ₁, λ₂ as planes (λ₀ = 1 − λ₁ − λ₂) over pixel centres.
+    l1: [f32; 3],
+    l2: [f32; 3],
+    /// 1/w per vertex.
+    inv_w: [f32; 3],
+    /// Vertex references: batch index, or (top bit set) an index into the chunk's clipped
+    /// vertices.
+    verts: [u32; 3],
+    tri_idx: u32,
+    front: bool,
+}
+
+const EXTRA: u32 = 1 << 31;
+
+/// A task's set-up triangles, binned by band, in submission order.
+struct SetupChunk {
+    coverage: Vec<Coverage>,
+    interp: Vec<Interp>,
+    /// For each band, indices into `coverage`.
+    bins: Vec<Vec<u32>>,
+    /// Varyings of vertices made by clipping.
+    extra: Vec<f32>,
+}
+
+/// A vertex in window space: snapped sub-pixel position, depth, 1/w and clip outcode.
+#[derive(Clone, Copy, Debug, Default)]
+struct Projected {
+    x: i64,
+    y: i64,
+    z: f32,
+    inv_w: f32,
+    outcode: u8,
+}
+
+fn project(clip: Vec4, vp: &Viewport, depth_range: (f32, f32)) -> Projected {
+    let outcode = outcode(clip);
+    if clip.w <= 0.0 {
+        return Projected { outcode: outcode | 0x80, ..Projected::default() };
+    }
+    let inv_w = 1.0 / clip.w;
+    let (nx, ny, nz) = (clip.x * inv_w, clip.y * inv_w, clip.z * inv_w);
+    let xw = (nx + 1.0) * 0.5 * vp.width as f32 + vp.x as f32;
+    let yw = (ny + 1.0) * 0.5 * vp.height as f32 + vp.y as f32;
+    let (n, f) = depth_range;
+    let z = (nz * (f - n) + (n + f)) * 0.5;
+    Projected { x: (xw * ONE as f32).round() as i64, y: (yw * ONE as f32).round() as i64, z, inv_w, outcode }
+}
+
+/// Sets up one triangle in window space; `None` if culled, degenerate or off-screen.
+fn setup(
+    p: [&Projected; 3],
+    verts: [u32; 3],
+    tri_idx: u32,
+    state: &DrawState,
+    bounds: (i32, i32, i32, i32),
+) -> Option<(Coverage, Interp)> {
+    let area2 = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y);
+    if area2 == 0 {
+        return None;
+    }
+    let ccw = area2 > 0;
+    let front = ccw == state.front_ccw;
+    let culled = match state.cull {
+        Cull::None => false,
+        Cull::Front => front,
+        Cull::Back => !front,
+        Cull::FrontAndBack => true,
+    };
+    if culled {
+        return None;
+    }
+    let min_x = p[0].x.min(p[1].x).min(p[2].x);
+    let max_x = p[0].x.max(p[1].x).max(p[2].x);
+    let min_y = p[0].y.min(p[1].y).min(p[2].y);
+    let max_y = p[0].y.max(p[1].y).max(p[2].y);
+    // Pixels whose centres (i·256 + 128) can lie inside [min, max].
+    let first = |m: i64| (m - HALF + ONE - 1).div_euclid(ONE) as i32;
+    let last = |m: i64| (m - HALF).div_euclid(ONE) as i32;
+    let (x0, y0) = (first(min_x).max(bounds.0), first(min_y).max(bounds.1));
+    let (x1, y1) = (last(max_x).min(bounds.2), last(max_y).min(bounds.3));
+    if x0 > x1 || y0 > y1 {
+        return None;
+    }
+    // Order the vertices counter-clockwise for scan conversion.
+    let order = if ccw { [0, 1, 2] } else { [0, 2, 1] };
+    let q = order.map(|i| p[i]);
+    let mut cov = Coverage {
+        a: [0; 3],
+        b: [0; 3],
+        c: [0; 3],
+        x0: x0 as u16,
+        y0: y0 as u16,
+        x1: x1 as u16,
+        y1: y1 as u16,
+        z: [0.0; 3],
+    };
+    for i in 0..3 {
+        let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+        let (dx, dy) = (q[k].x - q[j].x, q[k].y - q[j].y);
+        // e(X, Y) = dx (Y − y_j) − dy (X − x_j): positive to the left of j→k, i.e. inside.
+        cov.a[i] = -dy as i32;
+        cov.b[i] = dx as i32;
+        // Left edges (going down) and bottom edges (going right) own their pixel centres.
+        let owns = dy < 0 || (dy == 0 && dx > 0);
+        cov.c[i] = dy * q[j].x - dx * q[j].y - i64::from(!owns);
+    }
+    // Planes over pixel coordinates (x, y) of the pixel centre: λ_i = e_i / (2·area), evaluated
+    // in f64 once per triangle so that f32 per pixel keeps the precision shading needs.
+    let area = (cov.c.iter().sum::<i64>() + owns_bias_sum(&cov)) as f64; // e0 + e1 + e2 at the origin
+    let plane = |i: usize| {
+        let s = ONE as f64 / area;
+        let (a, b) = (cov.a[i] as f64 * s, cov.b[i] as f64 * s);
+        // e_i at pixel centre (x + ½, y + ½), unbiased.
+        let c = (cov.c[i] + bias_of(&cov, i)) as f64 / area + 0.5 * (a + b);
+        [a, b, c]
+    };
+    let (l1, l2) = (plane(1), plane(2));
+    let l0 = [-l1[0] - l2[0], -l1[1] - l2[1], 1.0 - l1[2] - l2[2]];
+    let zv = q.map(|v| v.z as f64);
+    cov.z = std::array::from_fn(|k| (l0[k] * zv[0] + l1[k] * zv[1] + l2[k] * zv[2]) as f32);
+    let interp = Interp {
+        l1: l1.map(|v| v as f32),
+        l2: l2.map(|v| v as f32),
+        inv_w: q.map(|v| v.inv_w),
+        verts: order.map(|i| verts[i]),
+        tri_idx,
+        front,
+    };
+    Some((cov, interp))
+}
+
+/// The fill-rule bias of edge `i` (0 or 1) recovered from its coefficients.
+fn bias_of(cov: &Coverage, i: usize) -> i64 {
+    let (dx, dy) = (cov.b[i], -cov.a[i]);
+    i64::from(!(dy < 0 || (dy == 0 && dx > 0)))
+}
+
+fn owns_bias_sum(cov: &Coverage) -> i64 {
+    (0..3).map(|i| bias_of(cov, i)).sum()
+}
+
+/// Bands touched by rows y0..=y1.
+fn bands(y0: u16, y1: u16) -> std::ops::RangeInclusive<usize> {
+    (y0 as u32 / BAND_ROWS) as usize..=(y1 as u32 / BAND_ROWS) as usize
+}
+
+fn setup_chunk(
+    batch: &Batch<'_>,
+    projected: &[Projected],
+    first_tri: usize,
+    state: &DrawState,
+    bounds: (i32, i32, i32, i32),
+    n_bands: usize,
+) -> SetupChunk {
+    let end = (first_tri + SETUP_CHUNK).min(batch.triangles.len());
+    let mut out = SetupChunk {
+        coverage: Vec::with_capacity(end - first_tri),
+        interp: Vec::with_capacity(end - first_tri),
+        bins: vec![Vec::new(); n_bands],
+        extra: Vec::new(),
+    };
+    let push = |out: &mut SetupChunk, s: Option<(Coverage, Interp)>| {
+        if let Some((cov, interp)) = s {
+            let idx = out.coverage.len() as u32;
+            for band in bands(cov.y0, cov.y1) {
+                out.bins[band].push(idx);
+            }
+            out.coverage.push(cov);
+            out.interp.push(interp);
+        }
+    };
+    let mut poly: Vec<ClipVertex> = Vec::new();
+    for (tri_idx, tri) in batch.triangles[first_tri..end].iter().enumerate().map(|(i, t)| (first_tri + i, t)) {
+        let p = tri.map(|v| &projected[v as usize]);
+        let codes = p.map(|v| v.outcode & 0x3f);
+        if codes[0] & codes[1] & codes[2] != 0 {
+            continue; // wholly outside one plane
+        }
+        let planes = codes[0] | codes[1] | codes[2];
+        if planes == 0 {
+            push(&mut out, setup(p, *tri, tri_idx as u32, state, bounds));
+            continue;
+        }
+        poly.clear();
+        for &v in tri {
+            let o = v as usize * batch.stride;
+            poly.push(ClipVertex {
+                clip: batch.clip[v as usize],
+                varyings: batch.varyings[o..o + batch.stride].to_vec(),
+            });
+        }
+        clip_polygon(&mut poly, planes);
+        if poly.len() < 3 || poly.iter().any(|v| v.clip.w <= 0.0) {
+            continue;
+        }
+        let base = (out.extra.len() / batch.stride.max(1)) as u32;
+        for v in &poly {
+            out.extra.extend_from_slice(&v.varyings);
+        }
+        let pp: Vec<Projected> = poly.iter().map(|v| project(v.clip, &state.viewport, state.depth_range)).collect();
+        // The clipped polygon is convex: fan it from its first vertex.
+        for k in 1..pp.len() - 1 {
+            let verts = [EXTRA | base, EXTRA | (base + k as u32), EXTRA | (base + k as u32 + 1)];
+            push(&mut out, setup([&pp[0], &pp[k], &pp[k + 1]], verts, tri_idx as u32, state, bounds));
+        }
+    }
+    out
+}
+
+/// Calls `f(x, y, e)` for every pixel of rows `ya..=yb` covered by `cov`, left to right, with the
+/// (biased) edge-function values at the pixel centre.
+#[inline(always)]
+fn for_each_covered(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32, i32)) {
+    let px0 = i64::from(cov.x0) * ONE + HALF;
+    let step: [i64; 3] = std::array::from_fn(|i| i64::from(cov.a[i]) * ONE);
+    for y in ya..=yb {
+        let py = i64::from(y) * ONE + HALF;
+        let mut e: [i64; 3] = std::array::from_fn(|i| i64::from(cov.a[i]) * px0 + i64::from(cov.b[i]) * py + cov.c[i]);
+        for x in i32::from(cov.x0)..=i32::from(cov.x1) {
+            if (e[0] | e[1] | e[2]) >= 0 {
+                f(x, y);
+            }
+            e[0] += step[0];
+            e[1] += step[1];
+            e[2] += step[2];
+        }
+    }
+}
+
+/// Draws `batch` into `fb` with `shader`, under `state`.
+pub fn draw_triangles<S: Shader>(fb: &mut Framebuffer, state: &DrawState, batch: &Batch<'_>, shader: &S) {
+    assert!(batch.stride <= MAX_VARYINGS, "at most {MAX_VARYINGS} varyings per vertex");
+    let vp = &state.viewport;
+    let bounds = (
+        vp.x.max(0),
+        vp.y.max(0),
+        (vp.x + vp.width as i32 - 1).min(fb.width as i32 - 1),
+        (vp.y + vp.height as i32 - 1).min(fb.height as i32 - 1),
+    );
+    if bounds.0 > bounds.2 || bounds.1 > bounds.3 {
+        return;
+    }
+    let n_bands = fb.height.div_ceil(BAND_ROWS) as usize;
+    let mut projected = vec![Projected::default(); batch.clip.len()];
+    projected.par_chunks_mut(VERTEX_CHUNK).enumerate().for_each(|(k, out)| {
+        for (i, p) in out.iter_mut().enumerate() {
+            *p = project(batch.clip[k * VERTEX_CHUNK + i], vp, state.depth_range);
+        }
+    });
+    let chunks: Vec<SetupChunk> = (0..batch.triangles.len())
+        .into_par_iter()
+        .step_by(SETUP_CHUNK)
+        .map(|first| setup_chunk(batch, &projected, first, state, bounds, n_bands))
+        .collect();
+    let width = fb.width as usize;
+    let band_px = BAND_ROWS as usize * width;
+    let ctx = BandContext { chunks: &chunks, batch, state, shader, width };
+    fb.color
+        .par_chunks_mut(band_px)
+        .zip(fb.depth.par_chunks_mut(band_px))
+        .enumerate()
+        .for_each(|(band, (color, depth))| ctx.band(band, color, depth));
+}
+
+struct BandContext<'a, S> {
+    chunks: &'a [SetupChunk],
+    batch: &'a Batch<'a>,
+    state: &'a DrawState,
+    shader: &'a S,
+    width: usize,
+}
+
+thread_local! {
+    /// Per-thread visibility buffer, reused across bands and draws.
+    static VISIBLE: std::cell::RefCell<Vec<u64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+const NONE: u64 = u64::MAX;
+
+impl<S: Shader> BandContext<'_, S> {
+    fn band(&self, band: usize, color: &mut [Color], depth: &mut [f32]) {
+        if self.chunks.iter().all(|c| c.bins[band].is_empty()) {
+            return;
+        }
+        let y_base = (band as u32 * BAND_ROWS) as i32;
+        let rows = color.len() / self.width;
+        let y_top = y_base + rows as i32 - 1;
+        VISIBLE.with_borrow_mut(|visible| {
+            visible.clear();
+            visible.resize(color.len(), NONE);
+            // Visibility: the last fragment passing the depth test wins, as without blending.
+            // The common tests get their own monomorphised loop.
+            let write = self.state.depth_test.is_some() && self.state.depth_write;
+            match (self.state.depth_test, write) {
+                (Some(DepthFunc::Less), true) => self.cover(band, y_base, y_top, visible, depth, true, |z, d| z < d),
+                (Some(DepthFunc::LessEqual), true) => {
+                    self.cover(band, y_base, y_top, visible, depth, true, |z, d| z <= d)
+                }
+                (None, _) => self.cover(band, y_base, y_top, visible, depth, false, |_, _| true),
+                (Some(f), write) => self.cover(band, y_base, y_top, visible, depth, write, |z, d| f.passes(z, d)),
+            }
+            self.shade(visible, y_base, color);
+        });
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn cover(
+        &self,
+        band: usize,
+        y_base: i32,
+        y_top: i32,
+        visible: &mut [u64],
+        depth: &mut [f32],
+        write: bool,
+        passes: impl Fn(f32, f32) -> bool,
+    ) {
+        for (chunk_idx, chunk) in self.chunks.iter().enumerate() {
+            for &t in &chunk.bins[band] {
+                let cov = &chunk.coverage[t as usize];
+                let id = (chunk_idx as u64) << 32 | u64::from(t);
+                let (ya, yb) = (i32::from(cov.y0).max(y_base), i32::from(cov.y1).min(y_top));
+                for_each_covered(cov, ya, yb, |x, y| {
+                    let idx = (y - y_base) as usize * self.width + x as usize;
+                    let z = (cov.z[0] * x as f32 + cov.z[1] * y as f32 + cov.z[2]).clamp(0.0, 1.0);
+                    if passes(z, depth[idx]) {
+                        if write {
+                            depth[idx] = z;
+                        }
+                        visible[idx] = id;
+                    }
+                });
+            }
+        }
+    }
+
+    fn shade(&self, visible: &[u64], y_base: i32, color: &mut [Color]) {
+        let stride = self.batch.stride;
+        let mut vary = [0f32; MAX_VARYINGS];
+        for (idx, &id) in visible.iter().enumerate() {
+            if id == NONE {
+                continue;
+            }
+            let chunk = &self.chunks[(id >> 32) as usize];
+            let s = &chunk.interp[(id & 0xffff_ffff) as usize];
+            let x = (idx % self.width) as f32;
+            let y = (y_base as usize + idx / self.width) as f32;
+            let l1 = s.l1[0] * x + s.l1[1] * y + s.l1[2];
+            let l2 = s.l2[0] * x + s.l2[1] * y + s.l2[2];
+            let l = [1.0 - l1 - l2, l1, l2];
+            // Perspective correction: weight by 1/w and renormalise.
+            let wl = [l[0] * s.inv_w[0], l[1] * s.inv_w[1], l[2] * s.inv_w[2]];
+            let inv = 1.0 / (wl[0] + wl[1] + wl[2]);
+            let b = wl.map(|v| v * inv);
+            if stride > 0 {
+                let v = s.verts.map(|r| vertex_varyings(self.batch, chunk, r));
+                for k in 0..stride {
+                    vary[k] = b[0] * v[0][k] + b[1] * v[1][k] + b[2] * v[2][k];
+                }
+            }
+            color[idx] = self.shader.shade(s.tri_idx, s.front, &vary[..stride]);
+        }
+    }
+}
+
+#[inline]
+fn vertex_varyings<'a>(batch: &'a Batch<'_>, chunk: &'a SetupChunk, r: u32) -> &'a [f32] {
+    let stride = batch.stride;
+    if r & EXTRA != 0 {
+        let o = (r & !EXTRA) as usize * stride;
+        &chunk.extra[o..o + stride]
+    } else {
+        let o = r as usize * stride;
+        &batch.varyings[o..o + stride]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Per-pixel fragment counts for triangles given in window coordinates (pixels, y up).
+    fn coverage_counts(w: u32, h: u32, tris: &[[(f64, f64); 3]]) -> Vec<u32> {
+        let state = DrawState::new(w, h);
+        let bounds = (0, 0, w as i32 - 1, h as i32 - 1);
+        let mut counts = vec![0u32; (w * h) as usize];
+        for t in tris {
+            let p = t.map(|(x, y)| Projected {
+                x: (x * ONE as f64).round() as i64,
+                y: (y * ONE as f64).round() as i64,
+                z: 0.5,
+                inv_w: 1.0,
+                outcode: 0,
+            });
+            if let Some((cov, _)) = setup([&p[0], &p[1], &p[2]], [0, 1, 2], 0, &state, bounds) {
+                for_each_covered(&cov, cov.y0.into(), cov.y1.into(), |x, y| {
+                    counts[(y as u32 * w + x as u32) as usize] += 1
+                });
+            }
+        }
+        counts
+    }
+
+    /// A tiny deterministic generator (SplitMix64) for jittered meshes.
+    fn rng(seed: &mut u64) -> f64 {
+        *seed = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = *seed;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn shared_edges_leave_no_gap_and_no_double_pixel() {
+        // A jittered 12×12 grid of quads, each split into two triangles with mixed windings,
+        // some vertices snapped exactly onto pixel centres to hit the tie-breaking rule.
+        let (w, h, n) = (64u32, 64u32, 12usize);
+        let mut seed = 7;
+        let mut grid = vec![(0.0, 0.0); (n + 1) * (n + 1)];
+        for j in 0..=n {
+            for i in 0..=n {
+                let border = i == 0 || j == 0 || i == n || j == n;
+                let (jx, jy) = if border { (0.0, 0.0) } else { (rng(&mut seed) - 0.5, rng(&mut seed) - 0.5) };
+                let mut x = 4.0 + i as f64 * 4.5 + jx * 3.0;
+                let mut y = 4.0 + j as f64 * 4.5 + jy * 3.0;
+                if (i + j) % 5 == 0 {
+                    x = x.floor() + 0.5;
+                    y = y.floor() + 0.5;
+                }
+                grid[j * (n + 1) + i] = (x, y);
+            }
+        }
+        let mut tris = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                let v = |a: usize, b: usize| grid[b * (n + 1) + a];
+                let (a, b, c, d) = (v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1));
+                if (i + j) % 2 == 0 {
+                    tris.push([a, b, c]);
+                    tris.push([a, d, c]); // clockwise: coverage must not depend on winding
+                } else {
+                    tris.push([a, b, d]);
+                    tris.push([b, c, d]);
+                }
+            }
+        }
+        let counts = coverage_counts(w, h, &tris);
+        // Every pixel centre strictly inside the outer square [4, 58] is covered exactly once.
+        for y in 0..h {
+            for x in 0..w {
+                let (cx, cy) = (x as f64 + 0.5, y as f64 + 0.5);
+                let c = counts[(y * w + x) as usize];
+                if cx > 4.0 && cx < 58.0 && cy > 4.0 && cy < 58.0 {
+                    assert_eq!(c, 1, "pixel ({x}, {y})");
+                } else if !(4.0..=58.0).contains(&cx) || !(4.0..=58.0).contains(&cy) {
+                    assert_eq!(c, 0, "pixel ({x}, {y}) outside");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_centre_on_a_left_or_bottom_edge_is_inside_and_on_top_or_right_is_not() {
+        // Axis-aligned right triangles whose edges pass exactly through pixel centres.
+        let lower_left = [(2.5, 2.5), (6.5, 2.5), (2.5, 6.5)]; // left and bottom edges through centres
+        let c = coverage_counts(8, 8, &[lower_left]);
+        assert_eq!(c[(2 * 8 + 2) as usize], 1, "corner on the left and bottom edges");
+        assert_eq!(c[(2 * 8 + 5) as usize], 1, "on the bottom edge");
+        assert_eq!(c[(5 * 8 + 2) as usize], 1, "on the left edge");
+        let upper_right = [(6.5, 6.5), (2.5, 6.5), (6.5, 2.5)]; // top and right edges through centres
+        let c = coverage_counts(8, 8, &[upper_right]);
+        assert_eq!(c[(6 * 8 + 4) as usize], 0, "on the top edge");
+        assert_eq!(c[(4 * 8 + 6) as usize], 0, "on the right edge");
+        assert_eq!(c[(5 * 8 + 5) as usize], 1, "inside");
+    }
+
+    #[test]
+    fn degenerate_and_offscreen_triangles_draw_nothing() {
+        let c = coverage_counts(8, 8, &[[(1.0, 1.0), (5.0, 5.0), (3.0, 3.0)], [(20.0, 1.0), (30.0, 1.0), (25.0, 6.0)]]);
+        assert!(c.iter().all(|&n| n == 0));
+    }
+
+    #[test]
+    fn cull_and_front_face_follow_window_winding() {
+        let p = [(1.0, 1.0), (7.0, 1.0), (1.0, 7.0)].map(|(x, y)| Projected {
+            x: (x * ONE as f64) as i64,
+            y: (y * ONE as f64) as i64,
+            z: 0.5,
+            inv_w: 1.0,
+            outcode: 0,
+        });
+        let b = (0, 0, 7, 7);
+        let ccw = [&p[0], &p[1], &p[2]];
+        let cw = [&p[0], &p[2], &p[1]];
+        let back = DrawState { cull: Cull::Back, ..DrawState::new(8, 8) };
+        assert!(setup(ccw, [0, 1, 2], 0, &back, b).is_some_and(|(_, i)| i.front));
+        assert!(setup(cw, [0, 1, 2], 0, &back, b).is_none());
+        let cw_front = DrawState { front_ccw: false, ..back };
+        assert!(setup(cw, [0, 1, 2], 0, &cw_front, b).is_some_and(|(_, i)| i.front));
+    }
+}

@@ -1,0 +1,229 @@
+//! The scene renderer: lights each object's vertices (Gouraud, ambient), faces (flat) or
+//! pixels (Phong) with `illum_lighting::illuminate`, and draws it through the pipeline.
+
+use illum_core::{Color, Mat3, Vec3, Vec4};
+use illum_lighting::{Light, LightingModel, Material, Viewer, illuminate};
+use illum_scene::{FlatNormal, Object, Progress, Scene, ShadingMode};
+use rayon::prelude::*;
+
+use crate::framebuffer::Framebuffer;
+use crate::line::draw_line;
+use crate::pipeline::{Batch, Cull, DrawState, Shader, draw_triangles};
+
+/// One object's vertices in world and clip space.
+struct WorldMesh {
+    clip: Vec<Vec4>,
+    position: Vec<Vec3>,
+    normal: Vec<Vec3>,
+    color: Option<Vec<Color>>,
+}
+
+fn to_world(object: &Object, clip_from_world: illum_core::Mat4) -> WorldMesh {
+    let m = &object.mesh;
+    let normal_matrix = Mat3::from_mat4(object.transform).inverse().transpose();
+    let position: Vec<Vec3> = m.positions.par_iter().map(|&p| object.transform.transform_point3(p)).collect();
+    let normal: Vec<Vec3> = m.normals.par_iter().map(|&n| (normal_matrix * n).normalize_or_zero()).collect();
+    let clip = position.par_iter().map(|&p| clip_from_world * p.extend(1.0)).collect();
+    WorldMesh { clip, position, normal, color: m.colors.clone() }
+}
+
+/// Everything lighting needs for one object.
+struct Lit<'a> {
+    lights: &'a [Light],
+    model: LightingModel,
+    viewer: Viewer,
+    front: Material,
+    back: Material,
+    color_material: Option<illum_lighting::ColorMaterial>,
+}
+
+impl Lit<'_> {
+    fn material(&self, back: bool, vertex_color: Option<Color>) -> Material {
+        let m = if back { &self.back } else { &self.front };
+        match (self.color_material, vertex_color) {
+            (Some(cm), Some(c)) => cm.apply(m, c),
+            _ => *m,
+        }
+    }
+
+    /// The colour at `p` with normal `n` on the front (or, flipped, the back).
+    fn shade(&self, p: Vec3, n: Vec3, back: bool, vertex_color: Option<Color>) -> Color {
+        let n = if back { -n } else { n };
+        illuminate(p, n, &self.material(back, vertex_color), self.lights, &self.model, &self.viewer)
+    }
+}
+
+/// Gouraud (and ambient-only): colours lit at the vertices, front then back, interpolated.
+struct VertexColorShader {
+    two_sided: bool,
+}
+
+impl Shader for VertexColorShader {
+    fn shade(&self, _tri: u32, front: bool, v: &[f32]) -> Color {
+        let o = if self.two_sided && !front { 3 } else { 0 };
+        Color::new(v[o], v[o + 1], v[o + 2])
+    }
+}
+
+/// Flat: one colour per triangle, front and back.
+struct FlatShader {
+    colors: Vec<[Color; 2]>,
+    two_sided: bool,
+}
+
+impl Shader for FlatShader {
+    fn shade(&self, tri: u32, front: bool, _v: &[f32]) -> Color {
+        self.colors[tri as usize][usize::from(self.two_sided && !front)]
+    }
+}
+
+/// Phong shading: position, normal (and colour) interpolated, lit per pixel.
+struct PhongShader<'a> {
+    lit: Lit<'a>,
+    with_color: bool,
+}
+
+impl Shader for PhongShader<'_> {
+    fn shade(&self, _tri: u32, front: bool, v: &[f32]) -> Color {
+        let p = Vec3::new(v[0], v[1], v[2]);
+        let n = Vec3::new(v[3], v[4], v[5]).normalize_or_zero();
+        let c = self.with_color.then(|| Color::new(v[6], v[7], v[8]));
+        self.lit.shade(p, n, self.lit.model.two_sided && !front, c)
+    }
+}
+
+/// Renders `scene` into a new framebuffer.
+pub fn render_scene(scene: &Scene, progress: &dyn Progress) -> Framebuffer {
+    let (w, h) = (scene.render.width, scene.render.height);
+    let mut fb = Framebuffer::new(w, h, scene.render.background);
+    let aspect = w as f32 / h as f32;
+    let clip_from_world = scene.camera.clip_from_view(aspect) * scene.camera.view_from_world();
+    let state =
+        DrawState { cull: if scene.render.cull_back_faces { Cull::Back } else { Cull::None }, ..DrawState::new(w, h) };
+    let viewer = Viewer { position: scene.camera.eye, direction: scene.camera.towards_eye() };
+    let ambient_lights: Vec<Light> =
+        scene.lights.iter().map(|l| Light { diffuse: Color::BLACK, specular: Color::BLACK, ..*l }).collect();
+    progress.start(scene.n_triangles() as u64, "triangles");
+    for (object_idx, object) in scene.objects.iter().enumerate() {
+        let mode = scene.shading_of(object_idx);
+        let world = to_world(object, clip_from_world);
+        let front = *scene.material_of(object_idx);
+        let back = object.back_material.map_or(front, |i| scene.materials[i].material);
+        let lit = Lit {
+            lights: if mode == ShadingMode::Ambient { &ambient_lights } else { &scene.lights },
+            model: scene.lighting,
+            viewer,
+            front,
+            back,
+            color_material: object.color_material,
+        };
+        draw_object(&mut fb, &state, scene, object, &world, lit, mode);
+        progress.advance(object.mesh.n_triangles() as u64);
+    }
+    fb
+}
+
+/// Per-vertex colours, front and (when two-sided) back, as varyings of stride 3 or 6.
+fn vertex_colors(world: &WorldMesh, lit: &Lit<'_>) -> (Vec<f32>, usize) {
+    let two = lit.model.two_sided;
+    let stride = if two { 6 } else { 3 };
+    let varyings = (0..world.position.len())
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            let c = world.color.as_ref().map(|c| c[i]);
+            let f = lit.shade(world.position[i], world.normal[i], false, c);
+            let b = if two { lit.shade(world.position[i], world.normal[i], true, c) } else { f };
+            let mut out = vec![f.r, f.g, f.b];
+            if two {
+                out.extend([b.r, b.g, b.b]);
+            }
+            out
+        })
+        .collect();
+    (varyings, stride)
+}
+
+fn draw_object(
+    fb: &mut Framebuffer,
+    state: &DrawState,
+    scene: &Scene,
+    object: &Object,
+    world: &WorldMesh,
+    lit: Lit<'_>,
+    mode: ShadingMode,
+) {
+    let triangles = &object.mesh.triangles;
+    match mode {
+        ShadingMode::Gouraud | ShadingMode::Ambient | ShadingMode::Mixed => {
+            let (varyings, stride) = vertex_colors(world, &lit);
+            let batch = Batch { clip: &world.clip, varyings: &varyings, stride, triangles };
+            draw_triangles(fb, state, &batch, &VertexColorShader { two_sided: lit.model.two_sided });
+        }
+        ShadingMode::Flat => {
+            let colors: Vec<[Color; 2]> = match scene.render.flat_normal {
+                FlatNormal::Face => triangles
+                    .par_iter()
+                    .map(|t| {
+                        let [a, b, c] = t.map(|i| world.position[i as usize]);
+                        let n = (b - a).cross(c - a).normalize_or_zero();
+                        let centroid = (a + b + c) / 3.0;
+                        let vc = world
+                            .color
+                            .as_ref()
+                            .map(|cs| (cs[t[0] as usize] + cs[t[1] as usize] + cs[t[2] as usize]) * (1.0 / 3.0));
+                        [lit.shade(centroid, n, false, vc), lit.shade(centroid, n, true, vc)]
+                    })
+                    .collect(),
+                FlatNormal::ProvokingVertex => triangles
+                    .par_iter()
+                    .map(|t| {
+                        // GL's provoking vertex of a triangle is its last (GL 2.1 Table 2.12).
+                        let v = t[2] as usize;
+                        let vc = world.color.as_ref().map(|cs| cs[v]);
+                        let (p, n) = (world.position[v], world.normal[v]);
+                        [lit.shade(p, n, false, vc), lit.shade(p, n, true, vc)]
+                    })
+                    .collect(),
+            };
+            let batch = Batch { clip: &world.clip, varyings: &[], stride: 0, triangles };
+            draw_triangles(fb, state, &batch, &FlatShader { colors, two_sided: lit.model.two_sided });
+        }
+        ShadingMode::Phong => {
+            let with_color = lit.color_material.is_some() && world.color.is_some();
+            let stride = if with_color { 9 } else { 6 };
+            let mut varyings = Vec::with_capacity(world.position.len() * stride);
+            for i in 0..world.position.len() {
+                let (p, n) = (world.position[i], world.normal[i]);
+                varyings.extend([p.x, p.y, p.z, n.x, n.y, n.z]);
+                if let (true, Some(c)) = (with_color, &world.color) {
+                    varyings.extend(c[i].to_array());
+                }
+            }
+            let batch = Batch { clip: &world.clip, varyings: &varyings, stride, triangles };
+            draw_triangles(fb, state, &batch, &PhongShader { lit, with_color });
+        }
+        ShadingMode::Wireframe => {
+            // Unlit lines in the wire colour, or the object's k_d (colour material applied).
+            let base = lit.front.k_d.clamp01();
+            let colors: Vec<f32> = (0..world.position.len())
+                .flat_map(|i| {
+                    let c = scene.render.wire_color.unwrap_or_else(|| match (lit.color_material, &world.color) {
+                        (Some(_), Some(cs)) => cs[i],
+                        _ => base,
+                    });
+                    c.to_array()
+                })
+                .collect();
+            let line_state = DrawState { depth_test: Some(crate::pipeline::DepthFunc::LessEqual), ..*state };
+            for t in triangles {
+                for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                    let (a, b) = (a as usize, b as usize);
+                    let (va, vb) = (&colors[a * 3..a * 3 + 3], &colors[b * 3..b * 3 + 3]);
+                    draw_line(fb, &line_state, (world.clip[a], va), (world.clip[b], vb), &|v| {
+                        Color::new(v[0], v[1], v[2])
+                    });
+                }
+            }
+        }
+    }
+}
