@@ -11,10 +11,21 @@
 //! ```
 
 mod camera;
+mod error;
+mod file;
+mod load;
 mod model;
+pub mod mtl;
+pub mod obj;
+pub mod patches;
 mod render;
 
 pub use camera::{Camera, Projection};
+pub use error::{Location, SceneError, Warning};
+pub use load::{
+    DEFAULT_VIEW_FROM, FileSource, Fs, MAX_SHININESS, MAX_SPOT_EXPONENT, MAX_TRIANGLES, MemoryFiles, load, load_from,
+    load_str, load_with_warnings,
+};
 pub use model::{
     FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, NamedMaterial, Object, RenderSettings, Scene, ShadingMode,
 };

@@ -1,0 +1,959 @@
+//! The loaders' entry points ([`load`], [`load_with_warnings`], [`load_str`], [`load_from`]) and
+//! the validation that turns a parsed scene file into a [`Scene`].
+//!
+//! Loading has two steps (STYLE.md): [`crate::file`] mirrors the TOML with serde, then this
+//! module checks every value (ranges, references, limits) and builds the scene, so that nothing
+//! downstream re-checks it. An OBJ file given directly becomes a scene with the framing camera
+//! and default light rig of [`Scene::framing_camera`] and [`Scene::default_lights`].
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use illum_core::mesh::Bounds;
+use illum_core::shapes::{self, MAX_SPHERE_LEVEL};
+use illum_core::{Color, Mat4, Mesh, Vec3};
+use illum_lighting::{Attenuation, ColorMaterial, Light, LightingModel, Material, Specular, Spot};
+
+use crate::error::{LineIndex, Location, SceneError, Warning};
+use crate::file::{
+    CameraFile, ColorFile, ColorMaterialName, FlatNormalName, LightFile, LightType, LightingFile, MaterialFile,
+    ModelName, ObjectFile, RenderFile, RotateFile, S, ScaleFile, SceneFile, ShadingName, ShapeName, SpecularName,
+};
+use crate::obj::{self, NormalSource, ObjOptions};
+use crate::{
+    Camera, FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, NamedMaterial, Object, Projection, RenderSettings, Scene,
+    ShadingMode, patches,
+};
+
+/// The most triangles a scene may hold, over all objects (about 2.4 GB of indices and
+/// vertices in the worst case). Checked before a shape or mesh is built.
+pub const MAX_TRIANGLES: u64 = 50_000_000;
+/// The largest shininess (specular exponent) accepted; (cos θ)^10⁴ is already a point.
+pub const MAX_SHININESS: f32 = 1e4;
+/// The largest spot exponent accepted, GL's limit (GL 2.1 §2.14.1: GL_SPOT_EXPONENT in [0, 128]).
+pub const MAX_SPOT_EXPONENT: f32 = 128.0;
+/// Direction from which a model loaded without a scene file is seen (towards the eye): in front,
+/// a little to the right and above.
+pub const DEFAULT_VIEW_FROM: Vec3 = Vec3::new(0.4, 0.3, 1.0);
+
+/// Where the loaders read files from: the file system ([`Fs`]), or memory ([`MemoryFiles`], for
+/// tests and a browser front end).
+pub trait FileSource {
+    /// The bytes of the file at `path`.
+    ///
+    /// # Errors
+    /// The reason the file cannot be read.
+    fn read(&self, path: &Path) -> std::io::Result<Vec<u8>>;
+}
+
+/// The file system.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Fs;
+
+impl FileSource for Fs {
+    fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+        std::fs::read(path)
+    }
+}
+
+/// Files held in memory, by path.
+#[derive(Clone, Debug, Default)]
+pub struct MemoryFiles {
+    files: HashMap<PathBuf, Vec<u8>>,
+}
+
+impl MemoryFiles {
+    /// No files.
+    #[must_use]
+    pub fn new() -> MemoryFiles {
+        MemoryFiles::default()
+    }
+
+    /// Adds (or replaces) the file `path`.
+    pub fn insert(&mut self, path: impl Into<PathBuf>, bytes: impl Into<Vec<u8>>) {
+        self.files.insert(path.into(), bytes.into());
+    }
+}
+
+impl FileSource for MemoryFiles {
+    fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+        self.files.get(path).cloned().ok_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound))
+    }
+}
+
+/// Loads a scene file (`.toml`) or a Wavefront OBJ model (`.obj`, with its MTL files), choosing by
+/// extension. Warnings are dropped; see [`load_with_warnings`].
+///
+/// # Errors
+/// A [`SceneError`] naming the file and line of the first problem.
+pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    load_with_warnings(path).map(|(scene, _)| scene)
+}
+
+/// As [`load`], also returning what was accepted but changed or ignored (a missing MTL file,
+/// unsupported statements, dropped zero-area triangles), each naming its file and line.
+///
+/// # Errors
+/// A [`SceneError`] naming the file and line of the first problem.
+pub fn load_with_warnings(path: &Path) -> Result<(Scene, Vec<Warning>), SceneError> {
+    load_from(path, &Fs)
+}
+
+/// As [`load_with_warnings`], reading `path` and every file it references from `files`.
+///
+/// # Errors
+/// A [`SceneError`] naming the file and line of the first problem.
+pub fn load_from(path: &Path, files: &dyn FileSource) -> Result<(Scene, Vec<Warning>), SceneError> {
+    let format = Format::of(path)?;
+    let bytes = files.read(path).map_err(|source| SceneError::Io { at: None, path: path.to_owned(), source })?;
+    let name = path.display().to_string();
+    let base_dir = path.parent().unwrap_or(Path::new(""));
+    let mut warnings = Vec::new();
+    let text = decode_text(&bytes, &name, format == Format::Obj, &mut warnings)?;
+    let scene = match format {
+        Format::Toml => toml_scene(&text, &name, Some(base_dir), files, &mut warnings)?,
+        Format::Obj => obj_scene(&text, &name, Some(base_dir), files, &mut warnings)?,
+    };
+    Ok((scene, warnings))
+}
+
+/// Loads a scene from text: `name` is used in messages and its extension (`.toml` or `.obj`)
+/// chooses the format; files the text references (meshes, MTL libraries) are read from the
+/// file system relative to `base_dir`. With `base_dir` `None` no file is read: a scene of
+/// built-in shapes loads, a `mesh` object is an error and an `mtllib` a warning.
+///
+/// # Errors
+/// A [`SceneError`] naming `name` and the line of the first problem.
+pub fn load_str(text: &str, name: &str, base_dir: Option<&Path>) -> Result<(Scene, Vec<Warning>), SceneError> {
+    let format = Format::of(Path::new(name))?;
+    let mut warnings = Vec::new();
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let scene = match format {
+        Format::Toml => toml_scene(text, name, base_dir, &Fs, &mut warnings)?,
+        Format::Obj => obj_scene(text, name, base_dir, &Fs, &mut warnings)?,
+    };
+    Ok((scene, warnings))
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    Toml,
+    Obj,
+}
+
+impl Format {
+    fn of(path: &Path) -> Result<Format, SceneError> {
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("toml") => Ok(Format::Toml),
+            Some("obj") => Ok(Format::Obj),
+            _ => Err(SceneError::UnknownFormat { path: path.to_owned() }),
+        }
+    }
+}
+
+/// Decodes a file's bytes: UTF-8 (a BOM is skipped), or UTF-16 with a BOM (as some Windows
+/// exporters write). Invalid UTF-8 is an error, or with `lossy` (OBJ and MTL, whose comments and
+/// names old exporters write in Latin-1) replaced by U+FFFD with a warning.
+pub(crate) fn decode_text(
+    bytes: &[u8],
+    file: &str,
+    lossy: bool,
+    warnings: &mut Vec<Warning>,
+) -> Result<String, SceneError> {
+    let utf16 = match bytes {
+        [0xFE, 0xFF, rest @ ..] => Some((rest, u16::from_be_bytes as fn([u8; 2]) -> u16)),
+        [0xFF, 0xFE, rest @ ..] => Some((rest, u16::from_le_bytes as fn([u8; 2]) -> u16)),
+        _ => None,
+    };
+    if let Some((rest, unit)) = utf16 {
+        if rest.len() % 2 != 0 {
+            return Err(SceneError::Encoding {
+                at: Location::line(file, 1),
+                message: "UTF-16 (by its byte-order mark) but of odd length".into(),
+            });
+        }
+        let units = rest.chunks_exact(2).map(|c| unit([c[0], c[1]]));
+        let mut text = String::with_capacity(rest.len() / 2);
+        let mut line = 1;
+        for c in char::decode_utf16(units) {
+            match c {
+                Ok(c) => {
+                    line += u32::from(c == '\n');
+                    text.push(c);
+                }
+                Err(_) => {
+                    return Err(SceneError::Encoding {
+                        at: Location::line(file, line),
+                        message: "invalid UTF-16 (unpaired surrogate)".into(),
+                    });
+                }
+            }
+        }
+        return Ok(text);
+    }
+    let bytes = bytes.strip_prefix(&[0xEF, 0xBB, 0xBF]).unwrap_or(bytes);
+    match std::str::from_utf8(bytes) {
+        Ok(s) => Ok(s.to_owned()),
+        Err(e) => {
+            let line = 1 + bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() as u32;
+            let at = Location::line(file, line);
+            if lossy {
+                warnings.push(Warning { at, message: "not valid UTF-8; bad bytes replaced by U+FFFD".into() });
+                Ok(String::from_utf8_lossy(bytes).into_owned())
+            } else {
+                Err(SceneError::Encoding {
+                    at,
+                    message: "not valid UTF-8 (save the file as UTF-8, or UTF-16 with a byte-order mark)".into(),
+                })
+            }
+        }
+    }
+}
+
+/// Reads the file `reference` names, relative to `base_dir`; `at` is the reference.
+pub(crate) fn read_referenced(
+    files: &dyn FileSource,
+    base_dir: Option<&Path>,
+    reference: &str,
+    at: &Location,
+) -> Result<(PathBuf, Vec<u8>), SceneError> {
+    let Some(base) = base_dir else {
+        return Err(SceneError::Io {
+            at: Some(at.clone()),
+            path: PathBuf::from(reference),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no base directory to resolve it against"),
+        });
+    };
+    let path = base.join(reference);
+    match files.read(&path) {
+        Ok(bytes) => Ok((path, bytes)),
+        Err(source) => Err(SceneError::Io { at: Some(at.clone()), path, source }),
+    }
+}
+
+/// An OBJ model as a scene: every part an object, the default camera and lights.
+fn obj_scene(
+    text: &str,
+    name: &str,
+    base_dir: Option<&Path>,
+    files: &dyn FileSource,
+    warnings: &mut Vec<Warning>,
+) -> Result<Scene, SceneError> {
+    let model = obj::read_obj(text, name, base_dir, files, &ObjOptions::default(), MAX_TRIANGLES, warnings)?;
+    if model.parts.is_empty() {
+        return Err(SceneError::Empty { at: Location::line(name, 1), message: "no faces to draw".into() });
+    }
+    let objects = model
+        .parts
+        .into_iter()
+        .map(|part| {
+            let color_material = part.mesh.colors.as_ref().map(|_| ColorMaterial::AmbientAndDiffuse);
+            Object {
+                name: part.name,
+                mesh: Arc::new(part.mesh),
+                transform: Mat4::IDENTITY,
+                material: part.material,
+                back_material: None,
+                shading: None,
+                color_material,
+            }
+        })
+        .collect();
+    let render = RenderSettings::default();
+    let mut scene = Scene {
+        camera: Camera {
+            eye: Vec3::Z,
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            projection: Projection::Perspective { fov_y: 1.0 },
+            near: 1.0,
+            far: 2.0,
+        },
+        lights: Vec::new(),
+        // MTL's illum 2 highlight is Blinn's (n·h)^Ns (mtl-illum.md).
+        lighting: LightingModel::lecture_blinn(),
+        materials: model.materials,
+        objects,
+        render,
+    };
+    scene.camera = Scene::framing_camera(scene.bounds(), DEFAULT_VIEW_FROM, aspect(&render));
+    scene.lights = Scene::default_lights(&scene.camera);
+    Ok(scene)
+}
+
+fn aspect(render: &RenderSettings) -> f32 {
+    render.width as f32 / render.height as f32
+}
+
+/// Parses and validates a TOML scene.
+fn toml_scene(
+    text: &str,
+    name: &str,
+    base_dir: Option<&Path>,
+    files: &dyn FileSource,
+    warnings: &mut Vec<Warning>,
+) -> Result<Scene, SceneError> {
+    let lines = LineIndex::new(text);
+    let file: SceneFile = toml::from_str(text).map_err(|e| {
+        let at = lines.locate(name, text, e.span().map_or(0, |s| s.start));
+        SceneError::Toml { at, message: e.message().trim().to_owned() }
+    })?;
+    let mut v = Validator { name, text, lines, base_dir, files, warnings, n_triangles: 0 };
+    v.scene(file)
+}
+
+struct Validator<'a> {
+    name: &'a str,
+    text: &'a str,
+    lines: LineIndex,
+    base_dir: Option<&'a Path>,
+    files: &'a dyn FileSource,
+    warnings: &'a mut Vec<Warning>,
+    n_triangles: u64,
+}
+
+type Result<T, E = SceneError> = std::result::Result<T, E>;
+
+impl Validator<'_> {
+    fn at<T>(&self, s: &S<T>) -> Location {
+        self.lines.locate(self.name, self.text, s.span().start)
+    }
+
+    fn invalid<T>(&self, s: &S<T>, message: impl Into<String>) -> SceneError {
+        SceneError::Invalid { at: self.at(s), message: message.into() }
+    }
+
+    fn warn<T>(&mut self, s: &S<T>, message: impl Into<String>) {
+        let at = self.at(s);
+        self.warnings.push(Warning { at, message: message.into() });
+    }
+
+    fn finite(&self, s: &S<f32>, what: &str) -> Result<f32> {
+        let x = *s.get_ref();
+        if x.is_finite() { Ok(x) } else { Err(self.invalid(s, format!("{what} must be a finite number, not {x}"))) }
+    }
+
+    fn vec3(&self, s: &S<[f32; 3]>, what: &str) -> Result<Vec3> {
+        let v = Vec3::from_array(*s.get_ref());
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.invalid(s, format!("{what} must be finite, not {:?}", s.get_ref())))
+        }
+    }
+
+    fn direction(&self, s: &S<[f32; 3]>, what: &str) -> Result<Vec3> {
+        let v = self.vec3(s, what)?;
+        v.try_normalize().ok_or_else(|| self.invalid(s, format!("{what} must not be the zero vector")))
+    }
+
+    /// A colour with every component finite and in `[0, max]` (`max` infinite: no upper bound).
+    fn color(&self, s: &S<ColorFile>, what: &str, max: f32) -> Result<Color> {
+        let c = s.get_ref().rgb();
+        if c.iter().any(|x| !x.is_finite()) {
+            return Err(self.invalid(s, format!("{what} must be finite, not {c:?}")));
+        }
+        if c.iter().any(|&x| x < 0.0) {
+            return Err(self.invalid(s, format!("{what} must not be negative, got {c:?}")));
+        }
+        if c.iter().any(|&x| x > max) {
+            return Err(self.invalid(s, format!("{what} must be in [0, {max}], got {c:?}")));
+        }
+        Ok(Color::from_array(c))
+    }
+
+    fn in_range(&self, s: &S<f32>, what: &str, lo: f32, hi: f32) -> Result<f32> {
+        let x = self.finite(s, what)?;
+        if (lo..=hi).contains(&x) {
+            Ok(x)
+        } else {
+            Err(self.invalid(s, format!("{what} must be in [{lo}, {hi}], got {x}")))
+        }
+    }
+
+    fn scene(&mut self, file: SceneFile) -> Result<Scene> {
+        let render = self.render(file.render)?;
+        let lighting = self.lighting(file.lighting)?;
+        let mut materials = Vec::new();
+        let mut by_name = HashMap::new();
+        let mut declared: Vec<_> = file.material.into_iter().collect();
+        declared.sort_by_key(|(name, _)| name.span().start);
+        for (name, m) in declared {
+            let material = self.material(&m)?;
+            by_name.insert(name.get_ref().clone(), materials.len());
+            materials.push(NamedMaterial { name: name.into_inner(), material });
+        }
+        let mut objects = Vec::new();
+        for (idx, object) in file.object.iter().enumerate() {
+            self.object(idx, object, &mut materials, &by_name, &mut objects)?;
+        }
+        let lights = file.light.iter().map(|l| self.light(l)).collect::<Result<Vec<_>>>()?;
+        let bounds = objects.iter().fold(Bounds::EMPTY, |b, o: &Object| {
+            o.mesh.positions.iter().fold(b, |b, &p| b.with_point(o.transform.transform_point3(p)))
+        });
+        let bounds = if bounds.is_empty() { Bounds { min: Vec3::splat(-1.0), max: Vec3::ONE } } else { bounds };
+        let camera = match &file.camera {
+            Some(c) => self.camera(c, bounds)?,
+            None => Scene::framing_camera(bounds, DEFAULT_VIEW_FROM, aspect(&render)),
+        };
+        Ok(Scene { camera, lights, lighting, materials, objects, render })
+    }
+
+    fn camera(&self, s: &S<CameraFile>, bounds: Bounds) -> Result<Camera> {
+        let c = s.get_ref();
+        let eye = self.vec3(&c.eye, "camera eye")?;
+        let target = self.vec3(&c.target, "camera target")?;
+        let up = match &c.up {
+            Some(u) => self.direction(u, "camera up")?,
+            None => Vec3::Y,
+        };
+        let forward = target - eye;
+        if forward == Vec3::ZERO {
+            return Err(self.invalid(&c.target, "camera eye and target are the same point"));
+        }
+        if forward.normalize().cross(up).length() < 1e-6 {
+            let at = c.up.as_ref().map_or_else(|| self.at(s), |u| self.at(u));
+            return Err(SceneError::Invalid {
+                at,
+                message: "camera up is parallel to the view direction (target − eye)".into(),
+            });
+        }
+        let given = [c.fov.is_some(), c.frustum.is_some(), c.ortho_height.is_some()].iter().filter(|&&g| g).count();
+        if given > 1 {
+            return Err(self.invalid(s, "give only one of fov, frustum and ortho_height"));
+        }
+        let projection = if let Some(f) = &c.frustum {
+            let [left, right, bottom, top] = *f.get_ref();
+            if f.get_ref().iter().any(|x| !x.is_finite()) || left >= right || bottom >= top {
+                return Err(
+                    self.invalid(f, "frustum = [left, right, bottom, top] needs finite left < right, bottom < top")
+                );
+            }
+            Projection::Frustum { left, right, bottom, top }
+        } else if let Some(h) = &c.ortho_height {
+            let height = self.finite(h, "ortho_height")?;
+            if height <= 0.0 {
+                return Err(self.invalid(h, format!("ortho_height must be positive, got {height}")));
+            }
+            Projection::Orthographic { height }
+        } else {
+            let fov = match &c.fov {
+                Some(f) => {
+                    let fov = self.finite(f, "fov")?;
+                    if !(fov > 0.0 && fov < 180.0) {
+                        return Err(self.invalid(f, format!("fov must be between 0° and 180° (exclusive), got {fov}")));
+                    }
+                    fov
+                }
+                None => 45.0,
+            };
+            Projection::Perspective { fov_y: fov.to_radians() }
+        };
+        // Default clipping planes just enclose the scene's bounding sphere.
+        let distance = (bounds.center() - eye).length();
+        let radius = bounds.radius().max(1e-3);
+        let auto_far = (distance + radius) * 1.01;
+        let auto_near = (distance - radius).max(auto_far * 1e-4);
+        let near = match &c.near {
+            Some(n) => {
+                let near = self.finite(n, "near")?;
+                if near <= 0.0 {
+                    return Err(self.invalid(n, format!("near must be positive, got {near}")));
+                }
+                near
+            }
+            None => auto_near,
+        };
+        let far = match &c.far {
+            Some(f) => {
+                let far = self.finite(f, "far")?;
+                if far <= near {
+                    return Err(self.invalid(f, format!("far must be greater than near ({near}), got {far}")));
+                }
+                far
+            }
+            None => auto_far.max(near * 2.0),
+        };
+        Ok(Camera { eye, target, up, projection, near, far })
+    }
+
+    fn lighting(&self, file: Option<LightingFile>) -> Result<LightingModel> {
+        let Some(f) = file else { return Ok(LightingModel::lecture_phong()) };
+        let mut m = match f.model.unwrap_or(ModelName::Phong) {
+            ModelName::Phong => LightingModel::lecture_phong(),
+            ModelName::Blinn => LightingModel::lecture_blinn(),
+            ModelName::Opengl => LightingModel::opengl(),
+        };
+        if let Some(s) = f.specular {
+            m.specular = match s {
+                SpecularName::Phong => Specular::Phong,
+                SpecularName::Blinn => Specular::BlinnPhong,
+            };
+        }
+        if let Some(a) = &f.ambient {
+            m.ambient = self.color(a, "lighting ambient", f32::INFINITY)?;
+        }
+        let flags = [
+            (f.local_viewer, &mut m.local_viewer),
+            (f.two_sided, &mut m.two_sided),
+            (f.attenuate_ambient, &mut m.attenuate_ambient),
+            (f.specular_needs_lit, &mut m.specular_needs_lit),
+            (f.clamp, &mut m.clamp),
+            (f.separate_specular, &mut m.separate_specular),
+        ];
+        for (given, field) in flags {
+            if let Some(v) = given {
+                *field = v;
+            }
+        }
+        Ok(m)
+    }
+
+    fn light(&mut self, s: &S<LightFile>) -> Result<Light> {
+        let l = s.get_ref();
+        let kind = *l.kind.get_ref();
+        let kind_name = match kind {
+            LightType::Point => "point",
+            LightType::Spot => "spot",
+            LightType::Distant => "distant",
+        };
+        let forbid = |present: bool, key: &str| -> Result<()> {
+            if present {
+                Err(self.invalid(s, format!("`{key}` does not apply to a {kind_name} light")))
+            } else {
+                Ok(())
+            }
+        };
+        let require = |present: bool, key: &str| -> Result<()> {
+            if present { Ok(()) } else { Err(self.invalid(s, format!("a {kind_name} light needs `{key}`"))) }
+        };
+        let position = match kind {
+            LightType::Point | LightType::Spot => {
+                require(l.position.is_some(), "position")?;
+                forbid(l.spot_direction.is_some(), "spot_direction (use direction)")?;
+                l.position.as_ref().map(|p| self.vec3(p, "light position")).transpose()?.map(|p| p.extend(1.0))
+            }
+            LightType::Distant => {
+                forbid(l.position.is_some(), "position")?;
+                require(l.direction.is_some(), "direction")?;
+                None
+            }
+        };
+        if kind == LightType::Point {
+            forbid(l.direction.is_some(), "direction (make it a spot light)")?;
+            forbid(l.cutoff.is_some(), "cutoff (make it a spot light)")?;
+            forbid(l.exponent.is_some(), "exponent (make it a spot light)")?;
+        }
+        if kind == LightType::Spot {
+            require(l.direction.is_some(), "direction")?;
+            require(l.cutoff.is_some(), "cutoff")?;
+        }
+        if kind == LightType::Distant && l.cutoff.is_some() != l.spot_direction.is_some() {
+            return Err(self.invalid(s, "a distant light's cone needs both `spot_direction` and `cutoff`"));
+        }
+        if l.exponent.is_some() && l.cutoff.is_none() {
+            return Err(self.invalid(s, "`exponent` needs a cone (`cutoff`)"));
+        }
+        let direction = l.direction.as_ref().map(|d| self.direction(d, "light direction")).transpose()?;
+        let position = match position {
+            Some(p) => p,
+            // A distant light's homogeneous position points towards the light, against its travel.
+            None => (-direction.unwrap_or(Vec3::NEG_Z)).extend(0.0),
+        };
+        let spot = match &l.cutoff {
+            None => None,
+            Some(c) => {
+                let cutoff = self.finite(c, "cutoff")?;
+                if !((0.0..=90.0).contains(&cutoff) || cutoff == 180.0) {
+                    return Err(
+                        self.invalid(c, format!("cutoff must be in [0°, 90°] or exactly 180° (no cone), got {cutoff}"))
+                    );
+                }
+                let exponent = match &l.exponent {
+                    Some(e) => self.in_range(e, "spot exponent", 0.0, MAX_SPOT_EXPONENT)?,
+                    None => 0.0,
+                };
+                let axis = match (&l.spot_direction, direction) {
+                    (Some(d), _) => self.direction(d, "spot_direction")?,
+                    (None, Some(d)) => d,
+                    (None, None) => Vec3::NEG_Z,
+                };
+                // GL: a cut-off of 180° is no cone at all (GL 2.1 §2.14.1).
+                (cutoff != 180.0).then(|| Spot::new(axis, cutoff.to_radians(), exponent))
+            }
+        };
+        let intensity =
+            |c: &Option<S<ColorFile>>, what: &str| c.as_ref().map(|c| self.color(c, what, f32::INFINITY)).transpose();
+        let color = intensity(&l.color, "light color")?;
+        let ambient = intensity(&l.ambient, "light ambient")?.unwrap_or(Color::BLACK);
+        let diffuse = intensity(&l.diffuse, "light diffuse")?.or(color).unwrap_or(Color::WHITE);
+        let specular = intensity(&l.specular, "light specular")?.or(color).unwrap_or(Color::WHITE);
+        let attenuation = match &l.attenuation {
+            None => Attenuation::NONE,
+            Some(a) => {
+                let [constant, linear, quadratic] = *a.get_ref();
+                if a.get_ref().iter().any(|x| !x.is_finite() || *x < 0.0) {
+                    return Err(self.invalid(
+                        a,
+                        format!("attenuation [a, b, c] must be finite and non-negative, got {:?}", a.get_ref()),
+                    ));
+                }
+                if constant == 0.0 && linear == 0.0 && quadratic == 0.0 {
+                    return Err(self.invalid(
+                        a,
+                        "attenuation [0, 0, 0] divides by zero: 1 / (a + b·d + c·d²) needs one of a, b, c positive",
+                    ));
+                }
+                if kind == LightType::Distant {
+                    self.warn(a, "attenuation is ignored for a distant light (it is at infinity)");
+                }
+                Attenuation { constant, linear, quadratic }
+            }
+        };
+        Ok(Light { position, ambient, diffuse, specular, attenuation, spot })
+    }
+
+    fn material(&self, s: &S<MaterialFile>) -> Result<Material> {
+        let m = s.get_ref();
+        let d = Material::default();
+        let unit = |c: &Option<S<ColorFile>>, what: &str, default: Color| {
+            c.as_ref().map_or(Ok(default), |c| self.color(c, what, 1.0))
+        };
+        Ok(Material {
+            k_a: unit(&m.k_a, "k_a", d.k_a)?,
+            k_d: unit(&m.k_d, "k_d", d.k_d)?,
+            k_s: unit(&m.k_s, "k_s", d.k_s)?,
+            shininess: m
+                .shininess
+                .as_ref()
+                .map_or(Ok(d.shininess), |x| self.in_range(x, "shininess", 0.0, MAX_SHININESS))?,
+            emission: m.emission.as_ref().map_or(Ok(d.emission), |c| self.color(c, "emission", f32::INFINITY))?,
+            alpha: m.alpha.as_ref().map_or(Ok(d.alpha), |x| self.in_range(x, "alpha", 0.0, 1.0))?,
+            mirror: unit(&m.mirror, "mirror", d.mirror)?,
+            transmittance: unit(&m.transmittance, "transmittance", d.transmittance)?,
+            ior: m.ior.as_ref().map_or(Ok(d.ior), |x| self.in_range(x, "ior", 1e-3, 10.0))?,
+            fresnel: m.fresnel.unwrap_or(d.fresnel),
+        })
+    }
+
+    fn material_ref(
+        &self,
+        s: &S<String>,
+        by_name: &HashMap<String, usize>,
+        materials: &[NamedMaterial],
+    ) -> Result<usize> {
+        by_name.get(s.get_ref()).copied().ok_or_else(|| SceneError::UnknownMaterial {
+            at: self.at(s),
+            name: s.get_ref().clone(),
+            known: materials.iter().map(|m| m.name.clone()).collect(),
+        })
+    }
+
+    /// The index of the material objects without one use: `[material.default]` if declared,
+    /// else GL's default material (added once).
+    fn default_material(materials: &mut Vec<NamedMaterial>, by_name: &HashMap<String, usize>) -> usize {
+        if let Some(&i) = by_name.get("default") {
+            return i;
+        }
+        if let Some(i) = materials.iter().position(|m| m.name == "default") {
+            return i;
+        }
+        materials.push(NamedMaterial { name: "default".into(), material: Material::default() });
+        materials.len() - 1
+    }
+
+    fn add_triangles<T>(&mut self, s: &S<T>, n: u64) -> Result<()> {
+        self.n_triangles += n;
+        if self.n_triangles > MAX_TRIANGLES {
+            return Err(self.invalid(
+                s,
+                format!("the scene would have {} triangles, over the limit of {MAX_TRIANGLES}", self.n_triangles),
+            ));
+        }
+        Ok(())
+    }
+
+    fn object(
+        &mut self,
+        idx: usize,
+        s: &S<ObjectFile>,
+        materials: &mut Vec<NamedMaterial>,
+        by_name: &HashMap<String, usize>,
+        objects: &mut Vec<Object>,
+    ) -> Result<()> {
+        let o = s.get_ref();
+        let shape = *o.shape.get_ref();
+        let keys: [(&str, bool, &[ShapeName]); 10] = [
+            ("level", o.level.is_some(), &[ShapeName::Sphere]),
+            ("slices", o.slices.is_some(), &[ShapeName::UvSphere, ShapeName::Torus]),
+            ("stacks", o.stacks.is_some(), &[ShapeName::UvSphere]),
+            ("cells", o.cells.is_some(), &[ShapeName::Plane]),
+            ("major", o.major.is_some(), &[ShapeName::Torus]),
+            ("minor", o.minor.is_some(), &[ShapeName::Torus]),
+            ("rings", o.rings.is_some(), &[ShapeName::Torus]),
+            ("resolution", o.resolution.is_some(), &[ShapeName::Teapot]),
+            ("file", o.file.is_some(), &[ShapeName::Mesh]),
+            ("smooth", o.smooth.is_some() || o.crease_angle.is_some(), &[ShapeName::Mesh]),
+        ];
+        for (key, present, shapes) in keys {
+            if present && !shapes.contains(&shape) {
+                let key = if key == "smooth" && o.smooth.is_none() { "crease_angle" } else { key };
+                return Err(self.invalid(s, format!("`{key}` does not apply to shape `{}`", shape.name())));
+            }
+        }
+        let name = o.name.clone().unwrap_or_else(|| format!("{} {idx}", shape.name()));
+        let transform = self.transform(o)?;
+        let material = match &o.material {
+            Some(m) => Some(self.material_ref(m, by_name, materials)?),
+            None => None,
+        };
+        let back_material = o.back_material.as_ref().map(|m| self.material_ref(m, by_name, materials)).transpose()?;
+        let shading = o.shading.map(shading_mode);
+        let color_material = o.color_material.and_then(|c| match c {
+            ColorMaterialName::None => None,
+            ColorMaterialName::Ambient => Some(ColorMaterial::Ambient),
+            ColorMaterialName::Diffuse => Some(ColorMaterial::Diffuse),
+            ColorMaterialName::AmbientAndDiffuse => Some(ColorMaterial::AmbientAndDiffuse),
+            ColorMaterialName::Specular => Some(ColorMaterial::Specular),
+            ColorMaterialName::Emission => Some(ColorMaterial::Emission),
+        });
+        let mut parts: Vec<(String, Mesh, Option<usize>)> = Vec::new();
+        match shape {
+            ShapeName::Mesh => {
+                let Some(file) = &o.file else { return Err(self.invalid(s, "shape `mesh` needs `file`")) };
+                let at = self.at(file);
+                let (path, bytes) = read_referenced(self.files, self.base_dir, file.get_ref(), &at)?;
+                let mesh_name = path.display().to_string();
+                let text = decode_text(&bytes, &mesh_name, true, self.warnings)?;
+                let normals = match o.smooth.as_ref().map(|b| *b.get_ref()) {
+                    None => NormalSource::File,
+                    Some(false) => NormalSource::Flat,
+                    Some(true) => NormalSource::Smooth,
+                };
+                let crease_angle = match &o.crease_angle {
+                    Some(c) => Some(self.in_range(c, "crease_angle", 0.0, 180.0)?.to_radians()),
+                    None => ObjOptions::default().crease_angle,
+                };
+                let options = ObjOptions { normals, crease_angle };
+                let base = path.parent().map(Path::to_owned);
+                let budget = MAX_TRIANGLES - self.n_triangles;
+                let model =
+                    obj::read_obj(&text, &mesh_name, base.as_deref(), self.files, &options, budget, self.warnings)?;
+                if model.parts.is_empty() {
+                    return Err(SceneError::Empty { at, message: format!("{mesh_name} has no faces to draw") });
+                }
+                let base_idx = materials.len();
+                let used_mtl = material.is_none();
+                if used_mtl {
+                    materials.extend(model.materials);
+                }
+                let n_parts = model.parts.len();
+                for part in model.parts {
+                    let part_name = if n_parts == 1 { name.clone() } else { format!("{name}/{}", part.name) };
+                    let m = material.or(Some(base_idx + part.material).filter(|_| used_mtl));
+                    self.add_triangles(s, part.mesh.n_triangles() as u64)?;
+                    parts.push((part_name, part.mesh, m));
+                }
+            }
+            _ => {
+                let mesh = self.builtin(s, shape)?;
+                parts.push((name, mesh, material));
+            }
+        }
+        if color_material.is_some() && parts.iter().all(|(_, m, _)| m.colors.is_none()) {
+            self.warn(s, "color_material has no effect: the mesh has no vertex colours");
+        }
+        for (name, mesh, m) in parts {
+            let auto_color = mesh.colors.as_ref().map(|_| ColorMaterial::AmbientAndDiffuse);
+            let color_material = match o.color_material {
+                Some(_) => color_material,
+                None => auto_color,
+            };
+            let material = match m {
+                Some(m) => m,
+                None => Self::default_material(materials, by_name),
+            };
+            objects.push(Object {
+                name,
+                mesh: Arc::new(mesh),
+                transform,
+                material,
+                back_material,
+                shading,
+                color_material,
+            });
+        }
+        Ok(())
+    }
+
+    fn count<T: Copy>(&self, s: &Option<S<T>>, default: T) -> T {
+        s.as_ref().map_or(default, |v| *v.get_ref())
+    }
+
+    fn at_least(&self, s: &Option<S<u32>>, what: &str, default: u32, min: u32) -> Result<u32> {
+        let v = self.count(s, default);
+        match s {
+            Some(sv) if v < min => Err(self.invalid(sv, format!("{what} must be at least {min}, got {v}"))),
+            _ => Ok(v),
+        }
+    }
+
+    fn builtin(&mut self, s: &S<ObjectFile>, shape: ShapeName) -> Result<Mesh> {
+        let o = s.get_ref();
+        let mesh = match shape {
+            ShapeName::Sphere => {
+                let level = self.count(&o.level, 4);
+                if level > MAX_SPHERE_LEVEL {
+                    let at = o.level.as_ref().map_or_else(|| self.at(s), |l| self.at(l));
+                    return Err(SceneError::Invalid {
+                        at,
+                        message: format!(
+                            "sphere level {level} is over the limit {MAX_SPHERE_LEVEL} (each level multiplies the \
+                             triangles by 4: level {MAX_SPHERE_LEVEL} has {})",
+                            4u64 << (2 * MAX_SPHERE_LEVEL)
+                        ),
+                    });
+                }
+                self.add_triangles(s, 4u64 << (2 * level))?;
+                shapes::tetra_sphere(level)
+            }
+            ShapeName::UvSphere => {
+                let slices = self.at_least(&o.slices, "slices", 32, 3)?;
+                let stacks = self.at_least(&o.stacks, "stacks", 16, 2)?;
+                self.add_triangles(s, 2 * u64::from(slices) * u64::from(stacks))?;
+                shapes::uv_sphere(slices, stacks)
+            }
+            ShapeName::Cube => {
+                self.add_triangles(s, 12)?;
+                shapes::cube()
+            }
+            ShapeName::Plane => {
+                let cells = self.at_least(&o.cells, "cells", 8, 1)?;
+                self.add_triangles(s, 2 * u64::from(cells) * u64::from(cells))?;
+                shapes::plane(cells)
+            }
+            ShapeName::Torus => {
+                let major = o.major.as_ref().map_or(Ok(1.0), |m| self.finite(m, "major"))?;
+                let minor = o.minor.as_ref().map_or(Ok(0.25), |m| self.finite(m, "minor"))?;
+                if major <= 0.0 || minor <= 0.0 {
+                    return Err(
+                        self.invalid(s, format!("torus radii must be positive, got major {major}, minor {minor}"))
+                    );
+                }
+                let slices = self.at_least(&o.slices, "slices", 48, 3)?;
+                let rings = self.at_least(&o.rings, "rings", 24, 3)?;
+                self.add_triangles(s, 2 * u64::from(slices) * u64::from(rings))?;
+                shapes::torus(major, minor, slices, rings)
+            }
+            ShapeName::Teapot => {
+                let n = self.at_least(&o.resolution, "resolution", 8, 1)?;
+                let n64 = u64::from(n);
+                self.add_triangles(s, 2 * patches::TEAPOT_PATCHES as u64 * n64 * n64)?;
+                patches::teapot(n)
+            }
+            ShapeName::Mesh => unreachable!("meshes are read by `object`"),
+        };
+        Ok(mesh)
+    }
+
+    /// world_from_object = T · R · S: scale first, then rotate, then translate.
+    fn transform(&self, o: &ObjectFile) -> Result<Mat4> {
+        let translate = o.translate.as_ref().map(|t| self.vec3(t, "translate")).transpose()?.unwrap_or(Vec3::ZERO);
+        let rotate = match &o.rotate {
+            None => Mat4::IDENTITY,
+            Some(r) => match *r.get_ref() {
+                RotateFile::AxisAngle(aa) => {
+                    let axis = Vec3::from_array(aa.axis);
+                    if !axis.is_finite() || !aa.angle.is_finite() {
+                        return Err(self.invalid(r, "rotate axis and angle must be finite"));
+                    }
+                    let Some(axis) = axis.try_normalize() else {
+                        return Err(self.invalid(r, "rotate axis must not be the zero vector"));
+                    };
+                    Mat4::from_axis_angle(axis, aa.angle.to_radians())
+                }
+                RotateFile::Euler([x, y, z]) => {
+                    if ![x, y, z].iter().all(|a| a.is_finite()) {
+                        return Err(self.invalid(r, "rotate angles must be finite"));
+                    }
+                    // About x first, then y, then z (each about the fixed world axes).
+                    Mat4::from_rotation_z(z.to_radians())
+                        * Mat4::from_rotation_y(y.to_radians())
+                        * Mat4::from_rotation_x(x.to_radians())
+                }
+            },
+        };
+        let scale = match &o.scale {
+            None => Vec3::ONE,
+            Some(sc) => {
+                let v = match *sc.get_ref() {
+                    ScaleFile::Uniform(k) => Vec3::splat(k),
+                    ScaleFile::Axes(a) => Vec3::from_array(a),
+                };
+                if !v.is_finite() || v.x == 0.0 || v.y == 0.0 || v.z == 0.0 {
+                    return Err(self.invalid(sc, format!("scale must be finite and non-zero, got {v}")));
+                }
+                v
+            }
+        };
+        Ok(Mat4::from_translation(translate) * rotate * Mat4::from_scale(scale))
+    }
+
+    fn render(&self, file: Option<RenderFile>) -> Result<RenderSettings> {
+        let d = RenderSettings::default();
+        let Some(r) = file else { return Ok(d) };
+        let side = |s: &Option<S<u32>>, what: &str, default: u32| -> Result<u32> {
+            let Some(v) = s else { return Ok(default) };
+            let x = *v.get_ref();
+            if x == 0 || x > MAX_IMAGE_SIDE {
+                return Err(self.invalid(v, format!("{what} must be between 1 and {MAX_IMAGE_SIDE} pixels, got {x}")));
+            }
+            Ok(x)
+        };
+        let width = side(&r.width, "width", d.width)?;
+        let height = side(&r.height, "height", d.height)?;
+        if u64::from(width) * u64::from(height) > MAX_IMAGE_PIXELS {
+            let at = r.height.as_ref().or(r.width.as_ref()).map(|h| self.at(h)).unwrap_or(Location::line(self.name, 1));
+            return Err(SceneError::Invalid {
+                at,
+                message: format!(
+                    "image of {width} × {height} = {} pixels is over the limit of {MAX_IMAGE_PIXELS} pixels",
+                    u64::from(width) * u64::from(height)
+                ),
+            });
+        }
+        let background = r
+            .background
+            .as_ref()
+            .map(|c| self.color(c, "background", f32::INFINITY))
+            .transpose()?
+            .unwrap_or(d.background);
+        let wire_color = r.wire_color.as_ref().map(|c| self.color(c, "wire_color", f32::INFINITY)).transpose()?;
+        Ok(RenderSettings {
+            width,
+            height,
+            shading: r.shading.map_or(d.shading, shading_mode),
+            flat_normal: match r.flat_normal {
+                None => d.flat_normal,
+                Some(FlatNormalName::Face) => FlatNormal::Face,
+                Some(FlatNormalName::Provoking) => FlatNormal::ProvokingVertex,
+            },
+            cull_back_faces: r.cull.unwrap_or(d.cull_back_faces),
+            background,
+            wire_color,
+        })
+    }
+}
+
+fn shading_mode(s: ShadingName) -> ShadingMode {
+    match s {
+        ShadingName::Wireframe => ShadingMode::Wireframe,
+        ShadingName::Ambient => ShadingMode::Ambient,
+        ShadingName::Flat => ShadingMode::Flat,
+        ShadingName::Gouraud => ShadingMode::Gouraud,
+        ShadingName::Phong => ShadingMode::Phong,
+        ShadingName::Mixed => ShadingMode::Mixed,
+    }
+}

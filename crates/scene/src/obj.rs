@@ -1,0 +1,980 @@
+//! A Wavefront OBJ reader: vertices, faces (n-gons by ear clipping), objects, groups, materials
+//! and smoothing groups, with every error naming its file and line (docs/obj-mtl.md).
+//!
+//! Our own parser rather than the `tobj` crate: tobj reports no line numbers, and it
+//! triangulates n-gons as fans, which is wrong for concave polygons.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use illum_core::normals::polygon_normal;
+use illum_core::{Color, Mesh, Vec3};
+use illum_lighting::Material;
+
+use crate::error::{Location, SceneError, Warning};
+use crate::load::{FileSource, decode_text, read_referenced};
+use crate::{NamedMaterial, mtl};
+
+/// Where vertex normals come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NormalSource {
+    /// As the file says: its `vn` normals where every corner of a face has one, else averaged
+    /// over the face's smoothing group (`s`), or the face normal for `s off`.
+    File,
+    /// Face normals everywhere (the file's normals and smoothing groups are ignored).
+    Flat,
+    /// Normals averaged over the whole mesh (the file's normals and smoothing groups are ignored).
+    Smooth,
+}
+
+/// How an OBJ file becomes meshes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjOptions {
+    /// Where vertex normals come from.
+    pub normals: NormalSource,
+    /// When normals are averaged, a face takes part in a corner's average only if its normal is
+    /// within this angle (radians) of the corner's face; `None` averages all of them.
+    pub crease_angle: Option<f32>,
+}
+
+impl Default for ObjOptions {
+    /// The file's normals, averaging within a 60° crease angle, so that a box whose faces are
+    /// listed without normals or smoothing groups (the Cornell box) keeps its edges.
+    fn default() -> ObjOptions {
+        ObjOptions { normals: NormalSource::File, crease_angle: Some(60f32.to_radians()) }
+    }
+}
+
+/// An OBJ file's meshes and the materials they use.
+#[derive(Clone, Debug)]
+pub struct ObjModel {
+    /// One part per object, group and material, in order of first appearance. Parts without
+    /// faces are left out.
+    pub parts: Vec<ObjPart>,
+    /// The materials the parts use, in order of first use (`default` for faces with no
+    /// material or an undefined one).
+    pub materials: Vec<NamedMaterial>,
+}
+
+/// The faces of one object, group and material.
+#[derive(Clone, Debug)]
+pub struct ObjPart {
+    /// `object/group`, with ` [material]` where that object and group use several materials.
+    pub name: String,
+    /// The triangles, with normals (and colours where the file has `v x y z r g b`).
+    pub mesh: Mesh,
+    /// Index into [`ObjModel::materials`].
+    pub material: usize,
+}
+
+/// The name of the material for faces with no `usemtl`, or one no MTL file defines.
+pub const DEFAULT_MATERIAL: &str = "default";
+
+/// Reads OBJ `text` (named `file` in messages); `mtllib` files are read from `files` relative to
+/// `base_dir` (none: not read, with a warning). More than `max_triangles` triangles is an error.
+///
+/// # Errors
+/// A [`SceneError`] naming the file and line of the first malformed statement.
+pub fn read_obj(
+    text: &str,
+    file: &str,
+    base_dir: Option<&Path>,
+    files: &dyn FileSource,
+    options: &ObjOptions,
+    max_triangles: u64,
+    warnings: &mut Vec<Warning>,
+) -> Result<ObjModel, SceneError> {
+    let parsed = Parser::new(file, max_triangles).parse(text, warnings)?;
+    let library = load_libraries(&parsed, file, base_dir, files, warnings)?;
+    Ok(build(&parsed, file, &library, options, warnings))
+}
+
+/// One corner of a face: indices (0-based, resolved) into the file's v, vt and vn lists.
+#[derive(Clone, Copy, Debug)]
+struct Corner {
+    v: u32,
+    vn: Option<u32>,
+}
+
+#[derive(Clone, Debug)]
+struct Face {
+    /// Range into `Parsed::corners`.
+    first: u32,
+    len: u32,
+    line: u32,
+    part: u32,
+    /// `None` before any `s`, `Some(0)` for `s off`, `Some(n)` for group n.
+    smoothing: Option<u32>,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+struct PartKey {
+    object: String,
+    group: String,
+    material: Option<String>,
+}
+
+#[derive(Default)]
+struct Parsed {
+    positions: Vec<Vec3>,
+    colors: Vec<Color>,
+    has_colors: bool,
+    normals: Vec<Vec3>,
+    corners: Vec<Corner>,
+    faces: Vec<Face>,
+    parts: Vec<PartKey>,
+    /// (material name, line of its first `usemtl`)
+    usemtl: Vec<(String, u32)>,
+    /// (file name, line)
+    mtllibs: Vec<(String, u32)>,
+}
+
+struct Parser<'a> {
+    file: &'a str,
+    max_triangles: u64,
+    n_triangles: u64,
+    out: Parsed,
+    part_index: HashMap<PartKey, u32>,
+    object: String,
+    group: String,
+    material: Option<String>,
+    smoothing: Option<u32>,
+    n_texcoords: u32,
+    /// Unsupported statements: keyword → (first line, count).
+    ignored: HashMap<String, (u32, u32)>,
+    /// Corners whose positive indices are checked once the whole file is read (OBJ allows a face
+    /// to name a vertex defined later): (index kind, index, line).
+    forward: Vec<(&'static str, u32, u32)>,
+    clamped_colors: Option<u32>,
+}
+
+/// Splits an OBJ/MTL line into its keyword and the rest, dropping a `#` comment (a `#` at the
+/// start of a token; `#` inside a name is kept).
+pub(crate) fn split_statement(line: &str) -> Option<(&str, &str)> {
+    let mut body = line;
+    let bytes = line.as_bytes();
+    for (i, &b) in bytes.iter().enumerate() {
+        if b == b'#' && (i == 0 || bytes[i - 1].is_ascii_whitespace()) {
+            body = &line[..i];
+            break;
+        }
+    }
+    let body = body.trim();
+    if body.is_empty() {
+        return None;
+    }
+    match body.find(|c: char| c.is_whitespace()) {
+        Some(i) => Some((&body[..i], body[i..].trim())),
+        None => Some((body, "")),
+    }
+}
+
+/// Joins lines ending in a backslash with the next (the OBJ line continuation), yielding each
+/// logical line with the number of its first physical line. CRLF line ends are accepted.
+pub(crate) fn logical_lines(text: &str) -> impl Iterator<Item = (u32, String)> + '_ {
+    let mut physical = text.split('\n').enumerate().peekable();
+    std::iter::from_fn(move || {
+        let (i, first) = physical.next()?;
+        let mut line = first.strip_suffix('\r').unwrap_or(first).to_owned();
+        while line.ends_with('\\') {
+            line.pop();
+            match physical.next() {
+                Some((_, next)) => {
+                    line.push(' ');
+                    line.push_str(next.strip_suffix('\r').unwrap_or(next));
+                }
+                None => break,
+            }
+        }
+        Some((i as u32 + 1, line))
+    })
+}
+
+/// Parses one number of an OBJ or MTL statement: Rust's float syntax (`.8e-1`, `2.`, `+1`,
+/// `1E2` are all accepted), finite and within f32's range.
+pub(crate) fn number(token: &str, at: impl FnOnce() -> Location) -> Result<f32, SceneError> {
+    match token.parse::<f32>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(_) => Err(SceneError::Syntax {
+            at: at(),
+            message: format!("`{token}` is not a finite number (or is beyond the f32 range)"),
+        }),
+        Err(_) => Err(SceneError::Syntax { at: at(), message: format!("bad number `{token}`") }),
+    }
+}
+
+impl<'a> Parser<'a> {
+    fn new(file: &'a str, max_triangles: u64) -> Parser<'a> {
+        Parser {
+            file,
+            max_triangles,
+            n_triangles: 0,
+            out: Parsed::default(),
+            part_index: HashMap::new(),
+            object: String::new(),
+            group: String::new(),
+            material: None,
+            smoothing: None,
+            n_texcoords: 0,
+            ignored: HashMap::new(),
+            forward: Vec::new(),
+            clamped_colors: None,
+        }
+    }
+
+    fn at(&self, line: u32) -> Location {
+        Location::line(self.file, line)
+    }
+
+    fn syntax(&self, line: u32, message: impl Into<String>) -> SceneError {
+        SceneError::Syntax { at: self.at(line), message: message.into() }
+    }
+
+    fn numbers(&self, rest: &str, line: u32) -> Result<Vec<f32>, SceneError> {
+        rest.split_whitespace().map(|t| number(t, || self.at(line))).collect()
+    }
+
+    fn ignore(&mut self, keyword: &str, line: u32) {
+        self.ignored.entry(keyword.to_owned()).or_insert((line, 0)).1 += 1;
+    }
+
+    fn parse(mut self, text: &str, warnings: &mut Vec<Warning>) -> Result<Parsed, SceneError> {
+        for (line, content) in logical_lines(text) {
+            let Some((keyword, rest)) = split_statement(&content) else { continue };
+            self.statement(keyword, rest, line)?;
+        }
+        for &(kind, idx, line) in &self.forward {
+            let count = match kind {
+                "vertex" => self.out.positions.len(),
+                "normal" => self.out.normals.len(),
+                _ => self.n_texcoords as usize,
+            };
+            if idx as usize >= count {
+                return Err(self
+                    .syntax(line, format!("{kind} index {} is out of range: the file has {count} {kind}s", idx + 1)));
+            }
+        }
+        if let Some(line) = self.clamped_colors {
+            warnings.push(Warning { at: self.at(line), message: "vertex colours outside [0, 1] were clamped".into() });
+        }
+        let mut ignored: Vec<_> = self.ignored.into_iter().collect();
+        ignored.sort_by_key(|(_, (line, _))| *line);
+        for (keyword, (line, count)) in ignored {
+            let what = match keyword.as_str() {
+                "l" => "lines (`l`) are not drawn".to_owned(),
+                "p" => "points (`p`) are not drawn".to_owned(),
+                k => format!("unsupported statement `{k}` ignored"),
+            };
+            let times = if count > 1 { format!(" ({count} statements)") } else { String::new() };
+            warnings.push(Warning { at: Location::line(self.file, line), message: format!("{what}{times}") });
+        }
+        Ok(self.out)
+    }
+
+    fn statement(&mut self, keyword: &str, rest: &str, line: u32) -> Result<(), SceneError> {
+        match keyword {
+            "v" => {
+                let n = self.numbers(rest, line)?;
+                let (p, c) = match n.len() {
+                    3 | 4 => (Vec3::new(n[0], n[1], n[2]), None),
+                    6 => (Vec3::new(n[0], n[1], n[2]), Some(Color::new(n[3], n[4], n[5]))),
+                    k => {
+                        return Err(
+                            self.syntax(line, format!("`v` needs x y z, optionally w or r g b; found {k} numbers"))
+                        );
+                    }
+                };
+                if self.out.positions.len() >= u32::MAX as usize {
+                    return Err(self.syntax(line, "too many vertices"));
+                }
+                self.out.positions.push(p);
+                let c = c.map(|c| {
+                    let clamped = c.clamp01();
+                    if clamped != c && self.clamped_colors.is_none() {
+                        self.clamped_colors = Some(line);
+                    }
+                    self.out.has_colors = true;
+                    clamped
+                });
+                self.out.colors.push(c.unwrap_or(Color::WHITE));
+            }
+            "vn" => {
+                let n = self.numbers(rest, line)?;
+                if n.len() != 3 {
+                    return Err(self.syntax(line, format!("`vn` needs 3 numbers, found {}", n.len())));
+                }
+                self.out.normals.push(Vec3::new(n[0], n[1], n[2]));
+            }
+            "vt" => {
+                let n = self.numbers(rest, line)?;
+                if n.is_empty() || n.len() > 3 {
+                    return Err(self.syntax(line, format!("`vt` needs 1 to 3 numbers, found {}", n.len())));
+                }
+                self.n_texcoords += 1;
+            }
+            "f" | "fo" => self.face(rest, line)?,
+            "o" => {
+                self.object = rest.to_owned();
+                self.group.clear();
+            }
+            "g" => self.group = rest.split_whitespace().collect::<Vec<_>>().join(" "),
+            "s" => {
+                self.smoothing = match rest {
+                    "off" | "0" => Some(0),
+                    r => match r.parse::<u32>() {
+                        Ok(n) => Some(n),
+                        Err(_) => {
+                            return Err(
+                                self.syntax(line, format!("bad smoothing group `{r}` (expected a number or `off`)"))
+                            );
+                        }
+                    },
+                };
+            }
+            "usemtl" => {
+                if !self.out.usemtl.iter().any(|(n, _)| n == rest) {
+                    self.out.usemtl.push((rest.to_owned(), line));
+                }
+                self.material = Some(rest.to_owned());
+            }
+            "mtllib" => {
+                let names = split_escaped(rest);
+                if names.is_empty() {
+                    return Err(self.syntax(line, "`mtllib` names no file"));
+                }
+                self.out.mtllibs.extend(names.into_iter().map(|n| (n, line)));
+            }
+            k => self.ignore(k, line),
+        }
+        Ok(())
+    }
+
+    fn face(&mut self, rest: &str, line: u32) -> Result<(), SceneError> {
+        let first = self.out.corners.len() as u32;
+        for token in rest.split_whitespace() {
+            let corner = self.corner(token, line)?;
+            self.out.corners.push(corner);
+        }
+        let len = self.out.corners.len() as u32 - first;
+        if len < 3 {
+            return Err(self.syntax(line, format!("a face needs at least 3 vertices, found {len}")));
+        }
+        self.n_triangles += u64::from(len - 2);
+        if self.n_triangles > self.max_triangles {
+            return Err(self.syntax(line, format!("more than {} triangles (the limit)", self.max_triangles)));
+        }
+        let key = PartKey { object: self.object.clone(), group: self.group.clone(), material: self.material.clone() };
+        let n_parts = self.part_index.len() as u32;
+        let part = *self.part_index.entry(key.clone()).or_insert(n_parts);
+        if part == n_parts {
+            self.out.parts.push(key);
+        }
+        self.out.faces.push(Face { first, len, line, part, smoothing: self.smoothing });
+        Ok(())
+    }
+
+    fn corner(&mut self, token: &str, line: u32) -> Result<Corner, SceneError> {
+        let mut fields = token.split('/');
+        let v = fields.next().unwrap_or("");
+        let vt = fields.next().filter(|s| !s.is_empty());
+        let vn = fields.next().filter(|s| !s.is_empty());
+        if fields.next().is_some() || v.is_empty() {
+            return Err(self.syntax(line, format!("bad face vertex `{token}` (expected v, v/vt, v//vn or v/vt/vn)")));
+        }
+        let v = self.index(v, "vertex", self.out.positions.len(), line)?;
+        if let Some(vt) = vt {
+            self.index(vt, "texture coordinate", self.n_texcoords as usize, line)?;
+        }
+        let vn = vn.map(|vn| self.index(vn, "normal", self.out.normals.len(), line)).transpose()?;
+        Ok(Corner { v, vn })
+    }
+
+    /// Resolves a 1-based index, or a negative one relative to the `count` items read so far.
+    fn index(&mut self, token: &str, kind: &'static str, count: usize, line: u32) -> Result<u32, SceneError> {
+        let raw: i64 = token.parse().map_err(|_| self.syntax(line, format!("bad {kind} index `{token}`")))?;
+        if raw == 0 {
+            return Err(self.syntax(line, format!("{kind} index 0 is invalid (OBJ indices start at 1)")));
+        }
+        if raw < 0 {
+            let idx = count as i64 + raw;
+            if idx < 0 {
+                return Err(self.syntax(
+                    line,
+                    format!("relative {kind} index {raw} is out of range: only {count} {kind}s so far"),
+                ));
+            }
+            return Ok(idx as u32);
+        }
+        let idx =
+            u32::try_from(raw - 1).map_err(|_| self.syntax(line, format!("{kind} index {raw} is out of range")))?;
+        if idx as usize >= count {
+            self.forward.push((kind, idx, line));
+        }
+        Ok(idx)
+    }
+}
+
+/// Splits an `mtllib` argument into file names: separated by white space, with `\ ` an escaped
+/// space inside a name.
+fn split_escaped(rest: &str) -> Vec<String> {
+    let mut names = Vec::new();
+    let mut current = String::new();
+    let mut chars = rest.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '\\' && chars.peek().is_some_and(|n| n.is_whitespace()) {
+            current.push(chars.next().unwrap_or(' '));
+        } else if c.is_whitespace() {
+            if !current.is_empty() {
+                names.push(std::mem::take(&mut current));
+            }
+        } else {
+            current.push(c);
+        }
+    }
+    if !current.is_empty() {
+        names.push(current);
+    }
+    names
+}
+
+/// Materials by name from the `mtllib` files; the first definition of a name wins.
+fn load_libraries(
+    parsed: &Parsed,
+    file: &str,
+    base_dir: Option<&Path>,
+    files: &dyn FileSource,
+    warnings: &mut Vec<Warning>,
+) -> Result<HashMap<String, Material>, SceneError> {
+    let mut library: HashMap<String, (Material, Location)> = HashMap::new();
+    for (name, line) in &parsed.mtllibs {
+        let at = Location::line(file, *line);
+        let Some(base) = base_dir else {
+            warnings.push(Warning { at, message: format!("MTL file `{name}` not read (no base directory given)") });
+            continue;
+        };
+        let read = read_referenced(files, Some(base), name, &at).or_else(|first| {
+            // Exporters often write the path where the file was made (`C:\models\x.mtl`); look for
+            // the bare file name next to the OBJ too.
+            let bare = name.rsplit(['/', '\\']).next().unwrap_or(name);
+            if bare != name { read_referenced(files, Some(base), bare, &at).map_err(|_| first) } else { Err(first) }
+        });
+        let (path, bytes) = match read {
+            Ok(r) => r,
+            Err(e) => {
+                let reason = match &e {
+                    SceneError::Io { source, .. } => source.to_string(),
+                    other => other.to_string(),
+                };
+                warnings.push(Warning {
+                    at,
+                    message: format!(
+                        "cannot read MTL file `{name}` ({reason}); its materials are replaced by the default"
+                    ),
+                });
+                continue;
+            }
+        };
+        let mtl_name = path.display().to_string();
+        let text = decode_text(&bytes, &mtl_name, true, warnings)?;
+        for m in mtl::parse_mtl(&text, &mtl_name, warnings)? {
+            let here = Location::line(&mtl_name, m.line);
+            match library.get(&m.name) {
+                Some((_, first)) => warnings.push(Warning {
+                    at: here,
+                    message: format!("material `{}` is already defined at {first}; this definition is ignored", m.name),
+                }),
+                None => {
+                    library.insert(m.name, (m.material, here));
+                }
+            }
+        }
+    }
+    Ok(library.into_iter().map(|(k, (m, _))| (k, m)).collect())
+}
+
+/// Indices into `polygon` of the n − 2 triangles of a simple polygon (convex or concave,
+/// possibly with a hole joined to the outside by a bridge of repeated vertices), by ear clipping
+/// in the polygon's plane; counter-clockwise polygons give counter-clockwise triangles.
+///
+/// Fans (0, i, i+1) are only right for convex polygons. Here each step cuts off an "ear": three
+/// consecutive corners turning the polygon's way with no other corner inside them (Meisters
+/// 1975: every simple polygon with more than three corners has two). Collinear corners give
+/// zero-area ears, which callers drop. The plane is the one of the Newell normal, and the
+/// projection drops its largest component.
+#[must_use]
+pub fn triangulate(polygon: &[Vec3]) -> Vec<[usize; 3]> {
+    let n = polygon.len();
+    if n < 3 {
+        return Vec::new();
+    }
+    if n == 3 {
+        return vec![[0, 1, 2]];
+    }
+    let normal = polygon_normal(polygon);
+    let axis = normal.abs().max_position();
+    let (u_axis, v_axis) = match axis {
+        0 => (1, 2),
+        1 => (2, 0),
+        _ => (0, 1),
+    };
+    // Projected so that the polygon winds counter-clockwise in (u, v).
+    let flip = normal[axis] < 0.0;
+    let pts: Vec<[f64; 2]> = polygon
+        .iter()
+        .map(|p| {
+            let (u, v) = (f64::from(p[u_axis]), f64::from(p[v_axis]));
+            if flip { [v, u] } else { [u, v] }
+        })
+        .collect();
+    let scale = pts.iter().fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs())).max(f64::MIN_POSITIVE);
+    let eps = 1e-12 * scale * scale;
+    let orient = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    let mut ring: Vec<usize> = (0..n).collect();
+    let mut triangles = Vec::with_capacity(n - 2);
+    let mut start = 0;
+    while ring.len() > 3 {
+        let m = ring.len();
+        let corner = |k: usize| (ring[(k + m - 1) % m], ring[k % m], ring[(k + 1) % m]);
+        let is_ear = |k: usize| {
+            let (a, b, c) = corner(k);
+            let (pa, pb, pc) = (pts[a], pts[b], pts[c]);
+            if orient(pa, pb, pc) <= eps {
+                return false;
+            }
+            ring.iter().all(|&q| {
+                let pq = pts[q];
+                // Repeated corners (a bridge to a hole) coincide with the ear's own corners.
+                if q == a || q == b || q == c || pq == pa || pq == pb || pq == pc {
+                    return true;
+                }
+                !(orient(pa, pb, pq) >= 0.0 && orient(pb, pc, pq) >= 0.0 && orient(pc, pa, pq) >= 0.0)
+            })
+        };
+        let found = (0..m).map(|i| (start + i) % m).find(|&k| is_ear(k));
+        // Without a proper ear (collinear corners, or a polygon that is not simple) cut off a
+        // flat corner, or failing that the most convex one, so that the loop always ends.
+        let k = found.unwrap_or_else(|| {
+            let turn = |k: usize| {
+                let (a, b, c) = corner(k);
+                orient(pts[a], pts[b], pts[c])
+            };
+            (0..m)
+                .find(|&k| turn(k).abs() <= eps)
+                .unwrap_or_else(|| (0..m).max_by(|&x, &y| turn(x).total_cmp(&turn(y))).unwrap_or(0))
+        });
+        let (a, b, c) = corner(k);
+        triangles.push([a, b, c]);
+        ring.remove(k % m);
+        start = k % ring.len();
+    }
+    triangles.push([ring[0], ring[1], ring[2]]);
+    triangles
+}
+
+/// True for a triangle of (almost) no area: twice its area is below 10⁻⁶ of its longest edge
+/// squared, in f64, so that collinear points read from text count as collinear.
+pub(crate) fn is_degenerate(p: [Vec3; 3]) -> bool {
+    let d = |a: Vec3, b: Vec3| [f64::from(b.x - a.x), f64::from(b.y - a.y), f64::from(b.z - a.z)];
+    let (e1, e2, e3) = (d(p[0], p[1]), d(p[0], p[2]), d(p[1], p[2]));
+    let cross = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]];
+    let len2 = |v: [f64; 3]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    let longest = len2(e1).max(len2(e2)).max(len2(e3));
+    longest == 0.0 || len2(cross) <= 1e-12 * longest * longest
+}
+
+/// Collects triangles with shared vertices keyed by `K`.
+struct Builder<K> {
+    mesh: Mesh,
+    index: HashMap<K, u32>,
+}
+
+impl<K: std::hash::Hash + Eq> Builder<K> {
+    fn new(colors: bool) -> Builder<K> {
+        Builder { mesh: Mesh { colors: colors.then(Vec::new), ..Mesh::default() }, index: HashMap::new() }
+    }
+
+    fn vertex(&mut self, key: K, p: Vec3, n: Vec3, c: Color) -> u32 {
+        let mesh = &mut self.mesh;
+        *self.index.entry(key).or_insert_with(|| {
+            mesh.positions.push(p);
+            mesh.normals.push(n);
+            if let Some(colors) = &mut mesh.colors {
+                colors.push(c);
+            }
+            (mesh.positions.len() - 1) as u32
+        })
+    }
+}
+
+/// How one face gets its normals.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+enum Normals {
+    Explicit,
+    Flat,
+    /// Averaged within a smoothing group (`None`: faces before any `s` statement).
+    Group(Option<u32>),
+}
+
+fn build(
+    parsed: &Parsed,
+    file: &str,
+    library: &HashMap<String, Material>,
+    options: &ObjOptions,
+    warnings: &mut Vec<Warning>,
+) -> ObjModel {
+    // Materials in order of first use; undefined names fall back to the default.
+    let mut materials: Vec<NamedMaterial> = Vec::new();
+    let mut material_of: HashMap<Option<&str>, usize> = HashMap::new();
+    let mut default_idx = None;
+    let mut default_material = |materials: &mut Vec<NamedMaterial>| {
+        *default_idx.get_or_insert_with(|| {
+            materials.push(NamedMaterial { name: DEFAULT_MATERIAL.into(), material: Material::default() });
+            materials.len() - 1
+        })
+    };
+    let mut part_material = Vec::with_capacity(parsed.parts.len());
+    let has_faces: Vec<bool> = {
+        let mut v = vec![false; parsed.parts.len()];
+        for f in &parsed.faces {
+            v[f.part as usize] = true;
+        }
+        v
+    };
+    for (key, _) in parsed.parts.iter().zip(&has_faces).filter(|(_, h)| **h) {
+        let name = key.material.as_deref();
+        let idx = match material_of.get(&name) {
+            Some(&i) => i,
+            None => {
+                let i = match name.and_then(|n| library.get(n).map(|m| (n, m))) {
+                    Some((n, m)) => {
+                        materials.push(NamedMaterial { name: n.to_owned(), material: *m });
+                        materials.len() - 1
+                    }
+                    None => {
+                        if let Some(n) = name {
+                            let line = parsed.usemtl.iter().find(|(u, _)| u == n).map_or(1, |(_, l)| *l);
+                            let why = if parsed.mtllibs.is_empty() { " (the file has no mtllib)" } else { "" };
+                            warnings.push(Warning {
+                                at: Location::line(file, line),
+                                message: format!("material `{n}` is not defined{why}; using the default material"),
+                            });
+                        }
+                        default_material(&mut materials)
+                    }
+                };
+                material_of.insert(name, i);
+                i
+            }
+        };
+        part_material.push(idx);
+    }
+
+    let colors = parsed.has_colors;
+    let mut part_faces: Vec<Vec<&Face>> = vec![Vec::new(); parsed.parts.len()];
+    for f in &parsed.faces {
+        part_faces[f.part as usize].push(f);
+    }
+    let mut dropped = 0u32;
+    let mut first_dropped = None;
+    let mut zero_normals = 0u32;
+    let mut first_zero_normal = None;
+    let mut parts = Vec::new();
+    for ((key, faces), material) in
+        parsed.parts.iter().zip(&part_faces).filter(|(_, f)| !f.is_empty()).zip(part_material)
+    {
+        let mut explicit: Builder<(u32, u32)> = Builder::new(colors);
+        let mut flat: Builder<(usize, u32)> = Builder::new(colors);
+        let mut groups: std::collections::BTreeMap<Option<u32>, Builder<u32>> = std::collections::BTreeMap::new();
+        for (face_idx, face) in faces.iter().enumerate() {
+            let corners = &parsed.corners[face.first as usize..(face.first + face.len) as usize];
+            let points: Vec<Vec3> = corners.iter().map(|c| parsed.positions[c.v as usize]).collect();
+            let triangles: Vec<[usize; 3]> =
+                triangulate(&points).into_iter().filter(|t| !is_degenerate(t.map(|i| points[i]))).collect();
+            let n_dropped = face.len - 2 - triangles.len() as u32;
+            if n_dropped > 0 {
+                dropped += n_dropped;
+                first_dropped.get_or_insert(face.line);
+            }
+            if triangles.is_empty() {
+                continue;
+            }
+            let file_normals: Option<Vec<Vec3>> =
+                corners.iter().map(|c| c.vn.map(|i| parsed.normals[i as usize])).collect();
+            let usable = file_normals.as_ref().filter(|ns| ns.iter().all(|n| n.length_squared() > 0.0));
+            if file_normals.is_some() && usable.is_none() && options.normals == NormalSource::File {
+                zero_normals += 1;
+                first_zero_normal.get_or_insert(face.line);
+            }
+            let how = match options.normals {
+                NormalSource::Flat => Normals::Flat,
+                NormalSource::Smooth => Normals::Group(None),
+                NormalSource::File if usable.is_some() => Normals::Explicit,
+                NormalSource::File if face.smoothing == Some(0) => Normals::Flat,
+                NormalSource::File => Normals::Group(face.smoothing),
+            };
+            let face_normal = polygon_normal(&points).normalize_or_zero();
+            let color = |c: &Corner| parsed.colors[c.v as usize];
+            let mut local = Vec::with_capacity(corners.len());
+            for (k, c) in corners.iter().enumerate() {
+                let p = points[k];
+                let idx = match how {
+                    Normals::Explicit => {
+                        let vn = c.vn.unwrap_or(0);
+                        let n = usable.map_or(face_normal, |ns| ns[k].normalize());
+                        explicit.vertex((c.v, vn), p, n, color(c))
+                    }
+                    Normals::Flat => flat.vertex((face_idx, c.v), p, face_normal, color(c)),
+                    Normals::Group(g) => {
+                        groups.entry(g).or_insert_with(|| Builder::new(colors)).vertex(c.v, p, Vec3::ZERO, color(c))
+                    }
+                };
+                local.push(idx);
+            }
+            let target = match how {
+                Normals::Explicit => &mut explicit.mesh,
+                Normals::Flat => &mut flat.mesh,
+                Normals::Group(g) => &mut groups.get_mut(&g).map(|b| &mut b.mesh).expect("the group was made above"),
+            };
+            target.triangles.extend(triangles.iter().map(|t| t.map(|i| local[i])));
+        }
+        let mut mesh = Mesh { colors: colors.then(Vec::new), ..Mesh::default() };
+        mesh.append(&explicit.mesh);
+        mesh.append(&flat.mesh);
+        for (_, mut group) in groups {
+            // Unwelded files (the npm teapot: each patch its own vertices) share no indices
+            // across seams; weld by position so that the average spans them.
+            group.mesh.weld();
+            group.mesh.compute_vertex_normals(options.crease_angle);
+            mesh.append(&group.mesh);
+        }
+        if mesh.triangles.is_empty() {
+            continue;
+        }
+        parts.push((key, mesh, material));
+    }
+    if dropped > 0 {
+        warnings.push(Warning {
+            at: Location::line(file, first_dropped.unwrap_or(1)),
+            message: format!("dropped {dropped} zero-area triangle(s) (the first from this face)"),
+        });
+    }
+    if zero_normals > 0 {
+        warnings.push(Warning {
+            at: Location::line(file, first_zero_normal.unwrap_or(1)),
+            message: format!("{zero_normals} face(s) have a zero-length `vn` normal; their normals were recomputed"),
+        });
+    }
+    let stem = Path::new(file).file_stem().and_then(|s| s.to_str()).unwrap_or("model").to_owned();
+    let base_name = |k: &PartKey| {
+        let names: Vec<&str> = [k.object.as_str(), k.group.as_str()].into_iter().filter(|s| !s.is_empty()).collect();
+        if names.is_empty() { stem.clone() } else { names.join("/") }
+    };
+    let mut n_materials: HashMap<String, usize> = HashMap::new();
+    for (k, _, _) in &parts {
+        *n_materials.entry(base_name(k)).or_default() += 1;
+    }
+    let parts = parts
+        .into_iter()
+        .map(|(k, mesh, material)| {
+            let base = base_name(k);
+            let name = if n_materials[&base] > 1 { format!("{base} [{}]", materials[material].name) } else { base };
+            ObjPart { name, mesh, material }
+        })
+        .collect();
+    ObjModel { parts, materials }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::load::MemoryFiles;
+
+    fn read(text: &str) -> Result<(ObjModel, Vec<Warning>), SceneError> {
+        let mut warnings = Vec::new();
+        let m = read_obj(text, "t.obj", None, &MemoryFiles::new(), &ObjOptions::default(), 1000, &mut warnings)?;
+        Ok((m, warnings))
+    }
+
+    fn area(points: &[Vec3], tris: &[[usize; 3]]) -> f32 {
+        tris.iter().map(|t| polygon_normal(&t.map(|i| points[i])).length() / 2.0).sum()
+    }
+
+    #[test]
+    fn statements_drop_comments_but_keep_hashes_inside_names() {
+        assert_eq!(split_statement("  v 1 2 3 # c"), Some(("v", "1 2 3")));
+        assert_eq!(split_statement("usemtl mat#1"), Some(("usemtl", "mat#1")));
+        assert_eq!(split_statement("\t# only a comment"), None);
+        assert_eq!(split_statement("   "), None);
+        assert_eq!(split_statement("o"), Some(("o", "")));
+    }
+
+    #[test]
+    fn continuation_lines_join_and_keep_the_first_line_number() {
+        let lines: Vec<_> = logical_lines("v 1 \\\n 2 3\r\nf 1 2 3").collect();
+        assert_eq!(lines, vec![(1, "v 1   2 3".to_owned()), (3, "f 1 2 3".to_owned())]);
+    }
+
+    #[test]
+    fn escaped_spaces_stay_inside_mtllib_names() {
+        assert_eq!(split_escaped(r"a.mtl my\ file.mtl  b.mtl"), vec!["a.mtl", "my file.mtl", "b.mtl"]);
+    }
+
+    #[test]
+    fn numbers_accept_obj_forms_and_reject_the_rest() {
+        let at = || Location::line("t", 1);
+        for (s, v) in [(".8e-1", 0.08), ("2.", 2.0), ("+1", 1.0), ("1E2", 100.0), ("-.7e+2", -70.0)] {
+            assert_eq!(number(s, at).unwrap(), v, "{s}");
+        }
+        for s in ["3.1+e2", "1.#IND", "nan", "inf", "1e39", "x"] {
+            assert!(number(s, at).is_err(), "{s}");
+        }
+    }
+
+    #[test]
+    fn fan_of_a_convex_quad_and_ears_of_a_concave_pentagon() {
+        let quad = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
+        let t = triangulate(&quad);
+        assert_eq!(t.len(), 2);
+        assert!((area(&quad, &t) - 1.0).abs() < 1e-6);
+        // The concave pentagon of normals.rs, area 2.5; a fan from corner 0 would be right here,
+        // so start the polygon at the reflex corner (1, 1), where a fan leaves the polygon.
+        let pent = [
+            Vec3::new(1.0, 1.0, 2.0),
+            Vec3::new(0.0, 2.0, 2.0),
+            Vec3::new(0.0, 0.0, 2.0),
+            Vec3::new(2.0, 0.0, 2.0),
+            Vec3::new(2.0, 1.0, 2.0),
+        ];
+        let t = triangulate(&pent);
+        assert_eq!(t.len(), 3);
+        assert!((area(&pent, &t) - 2.5).abs() < 1e-5, "{}", area(&pent, &t));
+        for tri in &t {
+            let n = polygon_normal(&tri.map(|i| pent[i]));
+            assert!(n.z > 0.0, "counter-clockwise like the polygon");
+        }
+    }
+
+    #[test]
+    fn clockwise_polygons_in_any_plane_keep_their_winding() {
+        // An L shape in the plane x = 1, wound so that its normal is −x.
+        let l = [
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(1.0, 2.0, 0.0),
+            Vec3::new(1.0, 2.0, 1.0),
+            Vec3::new(1.0, 1.0, 1.0),
+            Vec3::new(1.0, 1.0, 2.0),
+            Vec3::new(1.0, 0.0, 2.0),
+        ];
+        let normal = polygon_normal(&l);
+        let t = triangulate(&l);
+        assert_eq!(t.len(), 4);
+        assert!((area(&l, &t) - normal.length() / 2.0).abs() < 1e-5);
+        for tri in &t {
+            assert!(polygon_normal(&tri.map(|i| l[i])).dot(normal) > 0.0);
+        }
+    }
+
+    #[test]
+    fn collinear_corners_give_zero_area_ears_that_are_degenerate() {
+        // A square with a midpoint on each side: 8 corners, 6 triangles, total area 4.
+        let sq: Vec<Vec3> = [(0, 0), (1, 0), (2, 0), (2, 1), (2, 2), (1, 2), (0, 2), (0, 1)]
+            .iter()
+            .map(|&(x, y)| Vec3::new(x as f32, y as f32, 0.0))
+            .collect();
+        let t = triangulate(&sq);
+        assert_eq!(t.len(), 6);
+        assert!((area(&sq, &t) - 4.0).abs() < 1e-5);
+        assert!(is_degenerate([Vec3::ZERO, Vec3::X, 2.0 * Vec3::X]));
+        assert!(!is_degenerate([Vec3::ZERO, Vec3::X, Vec3::Y]));
+    }
+
+    #[test]
+    fn negative_indices_are_relative_to_the_vertices_so_far() {
+        let (m, _) = read("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 5 5 5\nv 6 5 5\nv 5 6 5\nf -3 -2 -1\n").unwrap();
+        let mesh = &m.parts[0].mesh;
+        assert_eq!(mesh.n_triangles(), 2);
+        assert_eq!(mesh.corners(1), [Vec3::splat(5.0), Vec3::new(6.0, 5.0, 5.0), Vec3::new(5.0, 6.0, 5.0)]);
+    }
+
+    #[test]
+    fn bad_lines_name_their_line() {
+        let cases = [
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "t.obj:4: vertex index 4 is out of range"),
+            ("v 0 0 0\nf 0 1 1\n", "t.obj:2: vertex index 0 is invalid"),
+            ("v 0 0 0\nv 1 0 0\nf 1 2\n", "t.obj:3: a face needs at least 3 vertices, found 2"),
+            ("v 0 0\n", "t.obj:1: `v` needs x y z"),
+            ("\nv 0 0 1.#IND\n", "t.obj:2: bad number `1.#IND`"),
+            ("f -1 -2 -3\n", "t.obj:1: relative vertex index -1 is out of range: only 0 vertexs so far"),
+            ("v 0 0 0\nf 1/1 1/1 1/1\n", "t.obj:2: texture coordinate index 1 is out of range"),
+            ("v 0 0 0\ns maybe\n", "t.obj:2: bad smoothing group `maybe`"),
+            ("v 0 0 0\nf 1/2/3/4 1 1\n", "t.obj:2: bad face vertex `1/2/3/4`"),
+        ];
+        for (text, want) in cases {
+            let err = read(text).unwrap_err().to_string();
+            assert!(err.starts_with(want), "{err:?} should start with {want:?}");
+        }
+    }
+
+    #[test]
+    fn triangle_limit_is_an_error_at_the_face() {
+        let mut text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n".to_owned();
+        for _ in 0..1001 {
+            text.push_str("f 1 2 3\n");
+        }
+        let err = read(&text).unwrap_err().to_string();
+        assert_eq!(err, "t.obj:1004: more than 1000 triangles (the limit)");
+    }
+
+    #[test]
+    fn smoothing_groups_average_within_and_off_stays_flat() {
+        // Two triangles folded at a right angle along the x axis, sharing v1 and v2.
+        let fold = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
+        let smooth = format!("{fold}s 1\nf 1 2 3\nf 2 1 4\n");
+        let (m, _) = read(&smooth).unwrap();
+        let mut opts = ObjOptions::default();
+        assert_eq!(m.parts[0].mesh.positions.len(), 6, "the default 60° crease keeps a right angle sharp");
+        opts.crease_angle = None;
+        let mut w = Vec::new();
+        let m = read_obj(&smooth, "t.obj", None, &MemoryFiles::new(), &opts, 100, &mut w).unwrap();
+        let mesh = &m.parts[0].mesh;
+        assert_eq!(mesh.positions.len(), 4);
+        let shared = mesh.positions.iter().position(|p| *p == Vec3::ZERO).unwrap();
+        assert!(mesh.normals[shared].abs_diff_eq((Vec3::Z + Vec3::Y).normalize(), 1e-6));
+        // Different groups share nothing; `s off` gives each face its own normal.
+        for text in [format!("{fold}s 1\nf 1 2 3\ns 2\nf 2 1 4\n"), format!("{fold}s off\nf 1 2 3\nf 2 1 4\n")] {
+            let m = read_obj(&text, "t.obj", None, &MemoryFiles::new(), &opts, 100, &mut w).unwrap();
+            let mesh = &m.parts[0].mesh;
+            assert_eq!(mesh.positions.len(), 6, "{text}");
+            for t in 0..2 {
+                let n = mesh.face_normal(t);
+                assert!(mesh.triangles[t].iter().all(|&v| mesh.normals[v as usize].abs_diff_eq(n, 1e-6)));
+            }
+        }
+    }
+
+    #[test]
+    fn explicit_normals_win_and_zero_ones_are_recomputed() {
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 2\nvn 0 0 0\nf 1//1 2//1 3//1\nf 1//2 3//2 2//2\n";
+        let (m, w) = read(text).unwrap();
+        let mesh = &m.parts[0].mesh;
+        assert_eq!(mesh.n_triangles(), 2);
+        assert!(mesh.normals[..3].iter().all(|n| *n == Vec3::Z), "normalised file normals");
+        assert!(mesh.normals[3..].iter().all(|n| n.abs_diff_eq(-Vec3::Z, 1e-6)), "recomputed from the face");
+        assert!(w.iter().any(|w| w.to_string().starts_with("t.obj:7: 1 face(s) have a zero-length `vn`")), "{w:?}");
+    }
+
+    #[test]
+    fn parts_split_by_object_group_and_material_and_colours_are_kept() {
+        let text = "mtllib m.mtl\nv 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\no a\nusemtl x\nf 1 2 3\nusemtl y\nf 1 2 3\n\
+                    o b\nf 1 2 3\nl 1 2\nl 2 3\n";
+        let (m, w) = read(text).unwrap();
+        let names: Vec<_> = m.parts.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(names, ["a [default]", "a [default]", "b"]);
+        assert_eq!(m.materials.len(), 1, "x and y are undefined and share the default");
+        assert_eq!(m.parts[0].mesh.colors.as_ref().unwrap()[0], Color::new(1.0, 0.0, 0.0));
+        let w: Vec<String> = w.iter().map(ToString::to_string).collect();
+        assert!(w.contains(&"t.obj:1: MTL file `m.mtl` not read (no base directory given)".to_owned()), "{w:?}");
+        assert!(w.contains(&"t.obj:6: material `x` is not defined; using the default material".to_owned()), "{w:?}");
+        assert!(w.contains(&"t.obj:12: lines (`l`) are not drawn (2 statements)".to_owned()), "{w:?}");
+    }
+}
