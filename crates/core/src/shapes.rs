@@ -47,7 +47,39 @@ pub fn tetra_sphere(level: u32) -> Mesh {
 #[derive(Default)]
 struct SphereBuilder {
     mesh: Mesh,
-    index: HashMap<[u32; 3], u32>,
+    index: HashMap<[u32; 3], u32, BuildBitsHasher>,
+}
+
+/// A hasher for keys that are already well-mixed float bit patterns: std's SipHash costs more
+/// than the whole subdivision at level 8, and these keys come from our own geometry, not from
+/// an adversary.
+#[derive(Clone, Copy, Default)]
+struct BuildBitsHasher;
+
+impl std::hash::BuildHasher for BuildBitsHasher {
+    type Hasher = BitsHasher;
+    fn build_hasher(&self) -> BitsHasher {
+        BitsHasher(0)
+    }
+}
+
+/// Multiply-rotate mixing of 32-bit words (the constant is 2^64 / φ).
+struct BitsHasher(u64);
+
+impl std::hash::Hasher for BitsHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(4) {
+            let mut w = [0u8; 4];
+            w[..chunk.len()].copy_from_slice(chunk);
+            self.write_u32(u32::from_le_bytes(w));
+        }
+    }
+    fn write_u32(&mut self, v: u32) {
+        self.0 = (self.0.rotate_left(23) ^ u64::from(v)).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+    fn finish(&self) -> u64 {
+        self.0 ^ (self.0 >> 29)
+    }
 }
 
 impl SphereBuilder {

@@ -28,6 +28,7 @@ pub mod pipeline;
 mod render;
 
 pub use framebuffer::Framebuffer;
+pub use render::render_into;
 
 use illum_core::Image;
 use illum_scene::{Progress, Renderer, Scene};
@@ -38,6 +39,8 @@ pub struct Rasterizer;
 
 impl Renderer for Rasterizer {
     fn render(&self, scene: &Scene, progress: &dyn Progress) -> Image {
-        render::render_scene(scene, progress).to_image()
+        let mut fb = Framebuffer::new(scene.render.width, scene.render.height, scene.render.background);
+        render_into(scene, &mut fb, progress);
+        fb.to_image()
     }
 }

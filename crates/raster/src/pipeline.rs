@@ -161,16 +161,19 @@ struct Coverage {
     y0: u16,
     x1: u16,
     y1: u16,
-    /// Window depth as a plane z = z_x x + z_y y + z_0 over pixel centres.
+    /// Window depth as a plane z = z_x (x − x0) + z_y (y − y0) + z_0 over pixel centres.
     z: [f32; 3],
 }
 
 /// The part of a set-up triangle that shading reads.
 #[derive(Clone, Copy, Debug)]
 struct Interp {
-    /// Screen-space barycentrics λ₁, λ₂ as planes (λ₀ = 1 − λ₁ − λ₂) over pixel centres.
+    /// Screen-space barycentrics λ₁, λ₂ as planes (λ₀ = 1 − λ₁ − λ₂) over pixel offsets from
+    /// the bounding box's lower-left pixel (x0, y0), which keeps the constants small and exact.
     l1: [f32; 3],
     l2: [f32; 3],
+    x0: u16,
+    y0: u16,
     /// 1/w per vertex.
     inv_w: [f32; 3],
     /// Vertex references: batch index, or (top bit set) an index into the chunk's clipped
@@ -264,49 +267,41 @@ fn setup(
         y1: y1 as u16,
         z: [0.0; 3],
     };
+    let mut unbiased = [0i64; 3];
     for i in 0..3 {
         let (j, k) = ((i + 1) % 3, (i + 2) % 3);
         let (dx, dy) = (q[k].x - q[j].x, q[k].y - q[j].y);
         // e(X, Y) = dx (Y − y_j) − dy (X − x_j): positive to the left of j→k, i.e. inside.
         cov.a[i] = -dy as i32;
         cov.b[i] = dx as i32;
+        unbiased[i] = dy * q[j].x - dx * q[j].y;
         // Left edges (going down) and bottom edges (going right) own their pixel centres.
         let owns = dy < 0 || (dy == 0 && dx > 0);
-        cov.c[i] = dy * q[j].x - dx * q[j].y - i64::from(!owns);
+        cov.c[i] = unbiased[i] - i64::from(!owns);
     }
-    // Planes over pixel coordinates (x, y) of the pixel centre: λ_i = e_i / (2·area), evaluated
-    // in f64 once per triangle so that f32 per pixel keeps the precision shading needs.
-    let area = (cov.c.iter().sum::<i64>() + owns_bias_sum(&cov)) as f64; // e0 + e1 + e2 at the origin
+    // Barycentrics λ_i = e_i / (e₀ + e₁ + e₂) as planes over pixel offsets from (x0, y0); the
+    // constant term is exact (integer edge functions at that pixel's centre).
+    let (xc, yc) = (i64::from(x0) * ONE + HALF, i64::from(y0) * ONE + HALF);
+    let inv_area = 1.0 / area2.abs() as f32;
     let plane = |i: usize| {
-        let s = ONE as f64 / area;
-        let (a, b) = (cov.a[i] as f64 * s, cov.b[i] as f64 * s);
-        // e_i at pixel centre (x + ½, y + ½), unbiased.
-        let c = (cov.c[i] + bias_of(&cov, i)) as f64 / area + 0.5 * (a + b);
-        [a, b, c]
+        let e0 = i64::from(cov.a[i]) * xc + i64::from(cov.b[i]) * yc + unbiased[i];
+        [cov.a[i] as f32 * ONE as f32 * inv_area, cov.b[i] as f32 * ONE as f32 * inv_area, e0 as f32 * inv_area]
     };
     let (l1, l2) = (plane(1), plane(2));
     let l0 = [-l1[0] - l2[0], -l1[1] - l2[1], 1.0 - l1[2] - l2[2]];
-    let zv = q.map(|v| v.z as f64);
-    cov.z = std::array::from_fn(|k| (l0[k] * zv[0] + l1[k] * zv[1] + l2[k] * zv[2]) as f32);
+    let zv = q.map(|v| v.z);
+    cov.z = std::array::from_fn(|k| l0[k] * zv[0] + l1[k] * zv[1] + l2[k] * zv[2]);
     let interp = Interp {
-        l1: l1.map(|v| v as f32),
-        l2: l2.map(|v| v as f32),
+        l1,
+        l2,
+        x0: x0 as u16,
+        y0: y0 as u16,
         inv_w: q.map(|v| v.inv_w),
         verts: order.map(|i| verts[i]),
         tri_idx,
         front,
     };
     Some((cov, interp))
-}
-
-/// The fill-rule bias of edge `i` (0 or 1) recovered from its coefficients.
-fn bias_of(cov: &Coverage, i: usize) -> i64 {
-    let (dx, dy) = (cov.b[i], -cov.a[i]);
-    i64::from(!(dy < 0 || (dy == 0 && dx > 0)))
-}
-
-fn owns_bias_sum(cov: &Coverage) -> i64 {
-    (0..3).map(|i| bias_of(cov, i)).sum()
 }
 
 /// Bands touched by rows y0..=y1.
@@ -382,18 +377,23 @@ fn setup_chunk(
 #[inline(always)]
 fn for_each_covered(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32, i32)) {
     let px0 = i64::from(cov.x0) * ONE + HALF;
-    let step: [i64; 3] = std::array::from_fn(|i| i64::from(cov.a[i]) * ONE);
+    let py0 = i64::from(ya) * ONE + HALF;
+    let step_x: [i64; 3] = std::array::from_fn(|i| i64::from(cov.a[i]) * ONE);
+    let step_y: [i64; 3] = std::array::from_fn(|i| i64::from(cov.b[i]) * ONE);
+    let mut row: [i64; 3] = std::array::from_fn(|i| i64::from(cov.a[i]) * px0 + i64::from(cov.b[i]) * py0 + cov.c[i]);
     for y in ya..=yb {
-        let py = i64::from(y) * ONE + HALF;
-        let mut e: [i64; 3] = std::array::from_fn(|i| i64::from(cov.a[i]) * px0 + i64::from(cov.b[i]) * py + cov.c[i]);
+        let mut e = row;
         for x in i32::from(cov.x0)..=i32::from(cov.x1) {
             if (e[0] | e[1] | e[2]) >= 0 {
                 f(x, y);
             }
-            e[0] += step[0];
-            e[1] += step[1];
-            e[2] += step[2];
+            e[0] += step_x[0];
+            e[1] += step_x[1];
+            e[2] += step_x[2];
         }
+        row[0] += step_y[0];
+        row[1] += step_y[1];
+        row[2] += step_y[2];
     }
 }
 
@@ -492,7 +492,10 @@ impl<S: Shader> BandContext<'_, S> {
                 let (ya, yb) = (i32::from(cov.y0).max(y_base), i32::from(cov.y1).min(y_top));
                 for_each_covered(cov, ya, yb, |x, y| {
                     let idx = (y - y_base) as usize * self.width + x as usize;
-                    let z = (cov.z[0] * x as f32 + cov.z[1] * y as f32 + cov.z[2]).clamp(0.0, 1.0);
+                    let z = (cov.z[0] * (x - i32::from(cov.x0)) as f32
+                        + cov.z[1] * (y - i32::from(cov.y0)) as f32
+                        + cov.z[2])
+                        .clamp(0.0, 1.0);
                     if passes(z, depth[idx]) {
                         if write {
                             depth[idx] = z;
@@ -505,30 +508,54 @@ impl<S: Shader> BandContext<'_, S> {
     }
 
     fn shade(&self, visible: &[u64], y_base: i32, color: &mut [Color]) {
-        let stride = self.batch.stride;
+        // The interpolation loop is specialised for the strides the renderers use.
+        match self.batch.stride {
+            0 => self.shade_n::<0>(visible, y_base, color),
+            3 => self.shade_n::<3>(visible, y_base, color),
+            6 => self.shade_n::<6>(visible, y_base, color),
+            9 => self.shade_n::<9>(visible, y_base, color),
+            _ => self.shade_n::<MAX_VARYINGS>(visible, y_base, color),
+        }
+    }
+
+    /// Shades the visible pixels with `N` varyings (or the batch's stride when `N` is
+    /// [`MAX_VARYINGS`]).
+    #[inline(always)]
+    fn shade_n<const N: usize>(&self, visible: &[u64], y_base: i32, color: &mut [Color]) {
+        let stride = if N == MAX_VARYINGS { self.batch.stride } else { N };
         let mut vary = [0f32; MAX_VARYINGS];
-        for (idx, &id) in visible.iter().enumerate() {
-            if id == NONE {
-                continue;
-            }
-            let chunk = &self.chunks[(id >> 32) as usize];
-            let s = &chunk.interp[(id & 0xffff_ffff) as usize];
-            let x = (idx % self.width) as f32;
-            let y = (y_base as usize + idx / self.width) as f32;
-            let l1 = s.l1[0] * x + s.l1[1] * y + s.l1[2];
-            let l2 = s.l2[0] * x + s.l2[1] * y + s.l2[2];
-            let l = [1.0 - l1 - l2, l1, l2];
-            // Perspective correction: weight by 1/w and renormalise.
-            let wl = [l[0] * s.inv_w[0], l[1] * s.inv_w[1], l[2] * s.inv_w[2]];
-            let inv = 1.0 / (wl[0] + wl[1] + wl[2]);
-            let b = wl.map(|v| v * inv);
-            if stride > 0 {
-                let v = s.verts.map(|r| vertex_varyings(self.batch, chunk, r));
+        let mut last = NONE;
+        let mut s = &self.chunks[0].interp[0..0];
+        let mut v: [&[f32]; 3] = [&[], &[], &[]];
+        for (row, (vis_row, color_row)) in visible.chunks(self.width).zip(color.chunks_mut(self.width)).enumerate() {
+            let y = y_base as usize + row;
+            for (x, (&id, out)) in vis_row.iter().zip(color_row.iter_mut()).enumerate() {
+                if id == NONE {
+                    continue;
+                }
+                if id != last {
+                    // Neighbouring pixels mostly show the same triangle: look it up once.
+                    last = id;
+                    let chunk = &self.chunks[(id >> 32) as usize];
+                    let t = (id & 0xffff_ffff) as usize;
+                    s = &chunk.interp[t..t + 1];
+                    if stride > 0 {
+                        v = s[0].verts.map(|r| vertex_varyings(self.batch, chunk, r));
+                    }
+                }
+                let s = &s[0];
+                let (dx, dy) = ((x - usize::from(s.x0)) as f32, (y - usize::from(s.y0)) as f32);
+                let l1 = s.l1[0] * dx + s.l1[1] * dy + s.l1[2];
+                let l2 = s.l2[0] * dx + s.l2[1] * dy + s.l2[2];
+                // Perspective correction: weight by 1/w and renormalise.
+                let wl = [(1.0 - l1 - l2) * s.inv_w[0], l1 * s.inv_w[1], l2 * s.inv_w[2]];
+                let inv = 1.0 / (wl[0] + wl[1] + wl[2]);
+                let b = [wl[0] * inv, wl[1] * inv, wl[2] * inv];
                 for k in 0..stride {
                     vary[k] = b[0] * v[0][k] + b[1] * v[1][k] + b[2] * v[2][k];
                 }
+                *out = self.shader.shade(s.tri_idx, s.front, &vary[..stride]);
             }
-            color[idx] = self.shader.shade(s.tri_idx, s.front, &vary[..stride]);
         }
     }
 }

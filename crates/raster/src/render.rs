@@ -92,10 +92,13 @@ impl Shader for PhongShader<'_> {
     }
 }
 
-/// Renders `scene` into a new framebuffer.
-pub fn render_scene(scene: &Scene, progress: &dyn Progress) -> Framebuffer {
+/// Renders `scene` into `fb` (which must be of the scene's size), clearing it first, as a GL
+/// frame does with glClear.
+pub fn render_into(scene: &Scene, fb: &mut Framebuffer, progress: &dyn Progress) {
     let (w, h) = (scene.render.width, scene.render.height);
-    let mut fb = Framebuffer::new(w, h, scene.render.background);
+    assert!(fb.width == w && fb.height == h, "framebuffer {}x{} for a {w}x{h} scene", fb.width, fb.height);
+    fb.clear_color(scene.render.background);
+    fb.clear_depth(1.0);
     let aspect = w as f32 / h as f32;
     let clip_from_world = scene.camera.clip_from_view(aspect) * scene.camera.view_from_world();
     let state =
@@ -117,10 +120,9 @@ pub fn render_scene(scene: &Scene, progress: &dyn Progress) -> Framebuffer {
             back,
             color_material: object.color_material,
         };
-        draw_object(&mut fb, &state, scene, object, &world, lit, mode);
+        draw_object(fb, &state, scene, object, &world, lit, mode);
         progress.advance(object.mesh.n_triangles() as u64);
     }
-    fb
 }
 
 /// Per-vertex colours, front and (when two-sided) back, as varyings of stride 3 or 6.
