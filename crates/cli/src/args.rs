@@ -1,0 +1,237 @@
+//! The command line, as clap derive types, and the parsers for its values.
+
+use std::path::PathBuf;
+
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use illum_lighting::LightingModel;
+use illum_scene::{FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, ShadingMode};
+
+/// The most worker threads `--threads` accepts: far above any core count this program will see,
+/// low enough that a typo (`--threads 20000`) is an error instead of an exhausted process table.
+pub const MAX_THREADS: u16 = 1024;
+
+/// illum renders the shading lecture's scenes: the Phong model under point, spot and distant
+/// lights, with wireframe, ambient, flat, Gouraud, Phong or mixed shading.
+#[derive(Debug, Parser)]
+#[command(name = "illum", version, propagate_version = true, max_term_width = 100)]
+pub struct Cli {
+    /// Print no progress bar and no summary line (warnings and errors still go to stderr).
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Render a scene file or OBJ model to a PNG or EXR image.
+    Render(RenderArgs),
+    /// Render the lecture's "Rendering Options" slide: wireframe, ambient, flat, Gouraud and
+    /// Phong shading side by side, labelled, under a title line.
+    Sheet(SheetArgs),
+    /// Print what a scene holds: triangles, objects, lights, materials, bounds, camera.
+    Info(InfoArgs),
+}
+
+/// `illum render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// Scene file (.toml) or Wavefront model (.obj).
+    pub scene: PathBuf,
+    /// Output image: .png (8-bit) or .exr (linear float). An existing file is replaced only once
+    /// the new one is complete.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: PathBuf,
+    /// Shading mode, overriding the scene's and every object's own.
+    #[arg(long, value_name = "MODE", value_parser = shading_parser())]
+    pub shading: Option<ShadingMode>,
+    /// Image size in pixels, overriding the scene's.
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub size: Option<Size>,
+    /// Options shared with `illum sheet`.
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// `illum sheet`.
+#[derive(Debug, Args)]
+pub struct SheetArgs {
+    /// Scene file (.toml) or Wavefront model (.obj).
+    pub scene: PathBuf,
+    /// Output image: .png or .exr.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: PathBuf,
+    /// Size of each of the five panels in pixels.
+    #[arg(long, value_name = "WxH", value_parser = parse_size, default_value = "256x256")]
+    pub size: Size,
+    /// Options shared with `illum render`.
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// `illum info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    /// Scene file (.toml) or Wavefront model (.obj).
+    pub scene: PathBuf,
+}
+
+/// Options of both `render` and `sheet`.
+#[derive(Debug, Args)]
+pub struct CommonArgs {
+    /// Worker threads [default: all cores].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=i64::from(MAX_THREADS)))]
+    pub threads: Option<u16>,
+    /// Which normal flat shading uses: the face's (lit at its centroid) or GL's provoking vertex's.
+    #[arg(long, value_name = "NORMAL")]
+    pub flat_normal: Option<FlatNormalArg>,
+    /// Reflection model: the lecture's Phong (r·v)^α, with Blinn's halfway vector, or OpenGL's
+    /// fixed-function equation (Blinn, clamped, light ambient attenuated). The scene's global
+    /// ambient, viewer and two-sidedness are kept.
+    #[arg(long, value_name = "MODEL")]
+    pub model: Option<ModelArg>,
+    /// Encode PNG with the sRGB transfer function instead of writing the values as they are
+    /// (as a GL framebuffer stores them).
+    #[arg(long)]
+    pub srgb: bool,
+}
+
+/// `--flat-normal`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FlatNormalArg {
+    /// The face normal by cross product (the lecture's flat shading).
+    Face,
+    /// The last vertex's normal and position, as glShadeModel(GL_FLAT) shows.
+    Provoking,
+}
+
+impl From<FlatNormalArg> for FlatNormal {
+    fn from(a: FlatNormalArg) -> FlatNormal {
+        match a {
+            FlatNormalArg::Face => FlatNormal::Face,
+            FlatNormalArg::Provoking => FlatNormal::ProvokingVertex,
+        }
+    }
+}
+
+/// `--model`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// The lecture's Phong model (6.3).
+    Phong,
+    /// The lecture's model with Blinn's halfway vector (6.4).
+    Blinn,
+    /// OpenGL 1.x fixed-function lighting (GL 2.1 §2.14.1).
+    Opengl,
+}
+
+impl ModelArg {
+    /// `scene`'s lighting with this model's equation: specular term, ambient attenuation,
+    /// specular cut-off and clamping come from the preset; global ambient, local viewer,
+    /// two-sided lighting and separate specular stay as the scene set them.
+    #[must_use]
+    pub fn apply(self, scene: &LightingModel) -> LightingModel {
+        let preset = match self {
+            ModelArg::Phong => LightingModel::lecture_phong(),
+            ModelArg::Blinn => LightingModel::lecture_blinn(),
+            ModelArg::Opengl => LightingModel::opengl(),
+        };
+        LightingModel {
+            ambient: scene.ambient,
+            local_viewer: scene.local_viewer,
+            two_sided: scene.two_sided,
+            separate_specular: scene.separate_specular,
+            ..preset
+        }
+    }
+}
+
+/// An image size.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Size {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+}
+
+impl Size {
+    /// Checks the size against illum's limits, [`MAX_IMAGE_SIDE`] and [`MAX_IMAGE_PIXELS`].
+    ///
+    /// # Errors
+    /// A message stating the limit that is exceeded.
+    pub fn check(self) -> Result<Size, String> {
+        let Size { width: w, height: h } = self;
+        if w == 0 || h == 0 {
+            return Err(format!("{w}x{h}: width and height must be at least 1"));
+        }
+        if w > MAX_IMAGE_SIDE || h > MAX_IMAGE_SIDE {
+            return Err(format!("{w}x{h}: a side is over the limit of {MAX_IMAGE_SIDE} pixels"));
+        }
+        let n = u64::from(w) * u64::from(h);
+        if n > MAX_IMAGE_PIXELS {
+            return Err(format!("{w}x{h} is {n} pixels, over the limit of {MAX_IMAGE_PIXELS}"));
+        }
+        Ok(self)
+    }
+}
+
+/// Parses `WxH` (also `WXH`), e.g. `512x512`, and checks it against the limits.
+///
+/// # Errors
+/// A message naming what is wrong and, for a size too large, the limit.
+pub fn parse_size(s: &str) -> Result<Size, String> {
+    let bad = || format!("`{s}` is not a size; expected WIDTHxHEIGHT, e.g. 512x512");
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let side = |t: &str| {
+        // u64 first, so that a huge number reports the limit rather than "not a number".
+        if t.is_empty() || !t.bytes().all(|b| b.is_ascii_digit()) {
+            return Err(bad());
+        }
+        Ok(t.parse::<u64>().unwrap_or(u64::MAX).min(u64::from(u32::MAX)) as u32)
+    };
+    Size { width: side(w)?, height: side(h)? }.check()
+}
+
+/// The `--shading` parser: the names of [`ShadingMode::ALL`].
+fn shading_parser() -> impl TypedValueParser<Value = ShadingMode> {
+    PossibleValuesParser::new(ShadingMode::ALL.map(ShadingMode::name)).map(|name| {
+        ShadingMode::from_name(&name).expect("PossibleValuesParser admits only the names of ShadingMode::ALL")
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_and_limits_are_stated() {
+        assert_eq!(parse_size("64x48"), Ok(Size { width: 64, height: 48 }));
+        assert_eq!(parse_size("1X1"), Ok(Size { width: 1, height: 1 }));
+        for bad in ["", "64", "64x", "x64", "-1x5", "6 4x4", "axb", "64x48x2", "+5x5"] {
+            assert!(parse_size(bad).unwrap_err().contains("expected WIDTHxHEIGHT"), "{bad}");
+        }
+        assert!(parse_size("0x5").unwrap_err().contains("at least 1"));
+        assert!(parse_size("16385x1").unwrap_err().contains("limit of 16384 pixels"));
+        assert!(parse_size("99999999999999999999x1").unwrap_err().contains("limit of 16384"));
+        assert!(parse_size("16384x16384").unwrap_err().contains("over the limit of 67108864"));
+        assert_eq!(parse_size("16384x4096"), Ok(Size { width: 16384, height: 4096 }));
+    }
+
+    #[test]
+    fn model_keeps_the_scenes_ambient_and_viewer() {
+        let scene = LightingModel { ambient: illum_core::Color::splat(0.5), local_viewer: true, ..Default::default() };
+        let gl = ModelArg::Opengl.apply(&scene);
+        assert_eq!(gl, LightingModel { ambient: scene.ambient, local_viewer: true, ..LightingModel::opengl() });
+        assert_eq!(ModelArg::Phong.apply(&LightingModel::opengl()), LightingModel::lecture_phong());
+    }
+
+    #[test]
+    fn the_command_line_is_well_formed() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+    }
+}

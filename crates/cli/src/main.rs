@@ -1,0 +1,188 @@
+//! `illum`, the command line: `render` a scene to PNG or EXR, make the lecture's shading
+//! `sheet`, print a scene's `info`.
+//!
+//! `run` follows the data flow of STYLE.md: check the arguments that need no file (size,
+//! output format, thread count) so that a typo fails at once, load and validate the scene
+//! (`illum_scene::load`), apply the command-line overrides, render in a rayon pool of the
+//! requested size, encode and write the image atomically (`illum_imageio::save`), and print a
+//! one-line summary on stderr. `main` prints any error as `error: ` and its chain of causes and
+//! exits with status 2; clap's own usage errors exit with 2 as well.
+
+mod args;
+mod info;
+mod progress;
+mod sheet;
+
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use clap::Parser;
+use illum_imageio::{Format, Transfer};
+use illum_raster::Rasterizer;
+use illum_scene::{DEFAULT_VIEW_FROM, Renderer, Scene};
+
+use crate::args::{Cli, Command, CommonArgs, RenderArgs, SheetArgs, Size};
+use crate::info::plural;
+use crate::progress::Bar;
+use crate::sheet::{Layout, PANELS};
+
+fn main() -> ExitCode {
+    let cli = Cli::try_parse().unwrap_or_else(|e| e.exit());
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Runs one command.
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Render(args) => render(&args, cli.quiet),
+        Command::Sheet(args) => render_sheet(&args, cli.quiet),
+        Command::Info(args) => {
+            let scene = load(&args.scene)?;
+            print!("{}", info::describe(&scene, &args.scene.display().to_string()));
+            Ok(())
+        }
+    }
+}
+
+/// Checks that `output` can be written as far as it can be known before rendering: a known
+/// extension and an existing directory.
+fn check_output(output: &Path) -> Result<Format> {
+    let format = Format::from_path(output)?;
+    let dir = output.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        bail!("{}: the directory {} does not exist", output.display(), dir.display());
+    }
+    Ok(format)
+}
+
+/// The rayon pool the renderer runs in: `threads` workers, or one per core.
+fn thread_pool(threads: Option<u16>) -> Result<rayon::ThreadPool> {
+    let n = threads.map_or_else(|| std::thread::available_parallelism().map_or(1, usize::from), usize::from);
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .thread_name(|i| format!("illum-worker-{i}"))
+        .build()
+        .with_context(|| format!("cannot start {n} worker threads"))
+}
+
+/// Loads a scene, printing the loader's warnings to stderr.
+fn load(path: &Path) -> Result<Scene> {
+    let (scene, warnings) = illum_scene::load_with_warnings(path)?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(scene)
+}
+
+/// Is `path` an OBJ model (whose camera the loader framed for the default image size)?
+fn is_model(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj"))
+}
+
+/// Applies the options shared by `render` and `sheet`, and the image size, to `scene`.
+fn apply(scene: &mut Scene, common: &CommonArgs, size: Option<Size>, model: bool) {
+    if let Some(Size { width, height }) = size {
+        scene.render.width = width;
+        scene.render.height = height;
+        if model {
+            // The loader framed the model for its default size; frame it again for this one.
+            scene.camera = Scene::framing_camera(scene.bounds(), DEFAULT_VIEW_FROM, width as f32 / height as f32);
+        }
+    }
+    if let Some(n) = common.flat_normal {
+        scene.render.flat_normal = n.into();
+    }
+    if let Some(m) = common.model {
+        scene.lighting = m.apply(&scene.lighting);
+    }
+}
+
+/// `illum render`.
+fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
+    check_output(&args.output)?;
+    let pool = thread_pool(args.common.threads)?;
+    let mut scene = load(&args.scene)?;
+    apply(&mut scene, &args.common, args.size, is_model(&args.scene));
+    if let Some(mode) = args.shading {
+        scene.render.shading = mode;
+        for o in &mut scene.objects {
+            o.shading = None;
+        }
+    }
+    let bar = Bar::new(quiet);
+    let start = Instant::now();
+    let image = pool.install(|| Rasterizer.render(&scene, &bar));
+    let seconds = start.elapsed().as_secs_f64();
+    bar.finish();
+    let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
+    illum_imageio::save(&image, &args.output, transfer)?;
+    if !quiet {
+        eprintln!(
+            "rendered {}x{} {}, {}, {} in {seconds:.2} s ({}) -> {}",
+            image.width,
+            image.height,
+            scene.render.shading.name(),
+            plural(scene.objects.len(), "object"),
+            plural(scene.n_triangles(), "triangle"),
+            plural(pool.current_num_threads(), "thread"),
+            args.output.display()
+        );
+    }
+    Ok(())
+}
+
+/// `illum sheet`.
+fn render_sheet(args: &SheetArgs, quiet: bool) -> Result<()> {
+    check_output(&args.output)?;
+    let Size { width, height } = args.size;
+    let layout = Layout::new(width, height, PANELS.len() as u32);
+    let (w, h) = layout.size();
+    Size { width: w.try_into().unwrap_or(u32::MAX), height: h.try_into().unwrap_or(u32::MAX) }
+        .check()
+        .map_err(|e| anyhow::anyhow!("--size {width}x{height}: the sheet of {} panels would be {e}", PANELS.len()))?;
+    let pool = thread_pool(args.common.threads)?;
+    let mut scene = load(&args.scene)?;
+    apply(&mut scene, &args.common, Some(args.size), is_model(&args.scene));
+    for o in &mut scene.objects {
+        o.shading = None;
+    }
+    let bar = Bar::new(quiet);
+    let start = Instant::now();
+    let panels: Vec<_> = PANELS
+        .iter()
+        .map(|&(mode, label)| {
+            bar.set_prefix(format!("{label} "));
+            let mut s = scene.clone();
+            s.render.shading = mode;
+            (pool.install(|| Rasterizer.render(&s, &bar)), label)
+        })
+        .collect();
+    let seconds = start.elapsed().as_secs_f64();
+    bar.finish();
+    let name = args.scene.file_stem().map_or_else(|| args.scene.display().to_string(), |s| s.to_string_lossy().into());
+    let title = format!("{name}: {}", plural(scene.n_triangles(), "triangle"));
+    let image = layout.compose(&title, &panels);
+    let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
+    illum_imageio::save(&image, &args.output, transfer)?;
+    if !quiet {
+        eprintln!(
+            "rendered sheet {}x{} of {} panels {width}x{height}, {}, {} in {seconds:.2} s ({}) -> {}",
+            image.width,
+            image.height,
+            PANELS.len(),
+            plural(scene.objects.len(), "object"),
+            plural(scene.n_triangles(), "triangle"),
+            plural(pool.current_num_threads(), "thread"),
+            args.output.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,71 @@
+//! A progress bar on stderr for the backends' [`Progress`] reports, hidden when stderr is not a
+//! terminal (tests, pipes, logs) or with `--quiet`.
+
+use std::io::IsTerminal;
+use std::time::Duration;
+
+use illum_scene::Progress;
+use indicatif::{ProgressBar, ProgressStyle};
+
+/// An indicatif bar behind the [`Progress`] trait (a newtype: both are foreign to this crate).
+pub struct Bar {
+    bar: ProgressBar,
+}
+
+impl Bar {
+    /// A bar on stderr, or a hidden one when `quiet` or when stderr is not a terminal.
+    #[must_use]
+    pub fn new(quiet: bool) -> Bar {
+        if quiet || !std::io::stderr().is_terminal() {
+            return Bar { bar: ProgressBar::hidden() };
+        }
+        let bar = ProgressBar::new(0);
+        let style = ProgressStyle::with_template("{prefix}{bar:40} {pos}/{len} {msg} ({elapsed})")
+            .expect("the template is a constant that parses");
+        bar.set_style(style);
+        // Redraw on a timer (a thread, so only for a visible bar), so that a long stretch without
+        // reports still shows time passing.
+        bar.enable_steady_tick(Duration::from_millis(200));
+        Bar { bar }
+    }
+
+    /// Sets the text before the bar for the work that starts next (e.g. `"flat "`).
+    pub fn set_prefix(&self, prefix: impl Into<String>) {
+        self.bar.set_prefix(prefix.into());
+    }
+
+    /// Removes the bar from the terminal.
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl Progress for Bar {
+    fn start(&self, total: u64, unit: &str) {
+        self.bar.reset();
+        self.bar.set_length(total);
+        self.bar.set_message(unit.to_owned());
+    }
+
+    fn advance(&self, n: u64) {
+        self.bar.inc(n);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_quiet_bar_counts_but_draws_nothing() {
+        let bar = Bar::new(true);
+        assert!(bar.bar.is_hidden());
+        bar.start(10, "rows");
+        bar.advance(3);
+        bar.advance(4);
+        assert_eq!((bar.bar.position(), bar.bar.length()), (7, Some(10)));
+        bar.start(5, "rows");
+        assert_eq!(bar.bar.position(), 0);
+        bar.finish();
+    }
+}
