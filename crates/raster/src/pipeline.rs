@@ -268,16 +268,16 @@ fn setup(
         z: [0.0; 3],
     };
     let mut unbiased = [0i64; 3];
-    for i in 0..3 {
+    for (i, u) in unbiased.iter_mut().enumerate() {
         let (j, k) = ((i + 1) % 3, (i + 2) % 3);
         let (dx, dy) = (q[k].x - q[j].x, q[k].y - q[j].y);
         // e(X, Y) = dx (Y − y_j) − dy (X − x_j): positive to the left of j→k, i.e. inside.
         cov.a[i] = -dy as i32;
         cov.b[i] = dx as i32;
-        unbiased[i] = dy * q[j].x - dx * q[j].y;
+        *u = dy * q[j].x - dx * q[j].y;
         // Left edges (going down) and bottom edges (going right) own their pixel centres.
         let owns = dy < 0 || (dy == 0 && dx > 0);
-        cov.c[i] = unbiased[i] - i64::from(!owns);
+        cov.c[i] = *u - i64::from(!owns);
     }
     // Barycentrics λ_i = e_i / (e₀ + e₁ + e₂) as planes over pixel offsets from (x0, y0); the
     // constant term is exact (integer edge functions at that pixel's centre).
