@@ -230,3 +230,12 @@ fn an_existing_output_survives_a_failed_render() {
     names.sort();
     assert_eq!(names, ["keep.png", "taken.png"], "no temporary file is left behind");
 }
+
+/// procfs refuses new files even to root, for whom permission bits would not make a directory
+/// read-only: the render runs, the write fails, and the message names the output.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_read_only_directory_is_named() {
+    let o = illum(&["render", SPHERE, "-o", "/proc/illum-test.png"]);
+    assert_fails(&o, &["/proc/illum-test.png", "cannot create"]);
+}
