@@ -102,6 +102,18 @@ pub fn load_with_warnings(path: &Path) -> Result<(Scene, Vec<Warning>), SceneErr
 
 /// As [`load_with_warnings`], reading `path` and every file it references from `files`.
 ///
+/// ```
+/// use std::path::Path;
+/// use illum_scene::{load_from, MemoryFiles};
+/// let mut files = MemoryFiles::new();
+/// files.insert("m/tri.obj", "mtllib tri.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+/// files.insert("m/tri.mtl", "newmtl red\nKd 1 0 0\n");
+/// let (scene, warnings) = load_from(Path::new("m/tri.obj"), &files).unwrap();
+/// assert_eq!(scene.n_triangles(), 1);
+/// assert_eq!(scene.materials[0].name, "red");
+/// assert!(warnings.is_empty());
+/// ```
+///
 /// # Errors
 /// A [`SceneError`] naming the file and line of the first problem.
 pub fn load_from(path: &Path, files: &dyn FileSource) -> Result<(Scene, Vec<Warning>), SceneError> {
@@ -122,6 +134,16 @@ pub fn load_from(path: &Path, files: &dyn FileSource) -> Result<(Scene, Vec<Warn
 /// chooses the format; files the text references (meshes, MTL libraries) are read from the
 /// file system relative to `base_dir`. With `base_dir` `None` no file is read: a scene of
 /// built-in shapes loads, a `mesh` object is an error and an `mtllib` a warning.
+///
+/// ```
+/// use illum_scene::load_str;
+/// let text = "[[object]]\nshape = \"teapot\"\nresolution = 4\n";
+/// let (scene, warnings) = load_str(text, "inline.toml", None).unwrap();
+/// assert_eq!(scene.n_triangles(), 2 * 32 * 4 * 4 - 8 * 4);
+/// assert!(warnings.is_empty());
+/// let err = load_str("[render]\nwidth = 0\n", "bad.toml", None).unwrap_err();
+/// assert_eq!(err.to_string(), "bad.toml:2:9: width must be between 1 and 16384 pixels, got 0");
+/// ```
 ///
 /// # Errors
 /// A [`SceneError`] naming `name` and the line of the first problem.
@@ -474,7 +496,14 @@ impl Validator<'_> {
                 }
                 far
             }
-            None => auto_far.max(near * 2.0),
+            // A given near beyond the scene still needs a far plane behind it.
+            None => {
+                if auto_far > near {
+                    auto_far
+                } else {
+                    2.0 * near
+                }
+            }
         };
         Ok(Camera { eye, target, up, projection, near, far })
     }
@@ -734,6 +763,8 @@ impl Validator<'_> {
                 };
                 let crease_angle = match &o.crease_angle {
                     Some(c) => Some(self.in_range(c, "crease_angle", 0.0, 180.0)?.to_radians()),
+                    // `smooth = true` asks for smooth normals everywhere.
+                    None if normals == NormalSource::Smooth => None,
                     None => ObjOptions::default().crease_angle,
                 };
                 let options = ObjOptions { normals, crease_angle };

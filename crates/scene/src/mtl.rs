@@ -19,6 +19,9 @@ pub struct MtlMaterial {
     pub material: Material,
     /// The line of its `newmtl`.
     pub line: u32,
+    /// What the mapping changed (clamped values, `Ka` read as emission), for the caller to report
+    /// if it uses the material: an MTL library often holds many materials a model never uses.
+    pub notes: Vec<Warning>,
 }
 
 /// The statements of one `newmtl` block as written.
@@ -155,8 +158,9 @@ pub fn parse_mtl(text: &str, file: &str, warnings: &mut Vec<Warning>) -> Result<
     Ok(out
         .into_iter()
         .map(|(name, line, raw)| {
-            let material = to_material(&raw, &name, file, line, warnings);
-            MtlMaterial { name, material, line }
+            let mut notes = Vec::new();
+            let material = to_material(&raw, &name, file, line, &mut notes);
+            MtlMaterial { name, material, line, notes }
         })
         .collect())
 }
@@ -256,6 +260,7 @@ mod tests {
     fn parse(text: &str) -> (Vec<MtlMaterial>, Vec<String>) {
         let mut w = Vec::new();
         let m = parse_mtl(text, "m.mtl", &mut w).unwrap();
+        w.extend(m.iter().flat_map(|m| m.notes.clone()));
         (m, w.iter().map(ToString::to_string).collect())
     }
 

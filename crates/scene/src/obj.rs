@@ -4,6 +4,7 @@
 //! Our own parser rather than the `tobj` crate: tobj reports no line numbers, and it
 //! triangulates n-gons as fans, which is wrong for concave polygons.
 
+use std::borrow::Cow;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -32,14 +33,18 @@ pub enum NormalSource {
 pub struct ObjOptions {
     /// Where vertex normals come from.
     pub normals: NormalSource,
-    /// When normals are averaged, a face takes part in a corner's average only if its normal is
-    /// within this angle (radians) of the corner's face; `None` averages all of them.
+    /// For normals the file leaves to the loader (faces before any `s` statement, and every face
+    /// with [`NormalSource::Smooth`]): a face takes part in a corner's average only if its normal
+    /// is within this angle (radians) of the corner's face; `None` averages all of them. Faces in
+    /// a numbered smoothing group (`s 1`) are always averaged over the whole group, as the file
+    /// asks.
     pub crease_angle: Option<f32>,
 }
 
 impl Default for ObjOptions {
-    /// The file's normals, averaging within a 60° crease angle, so that a box whose faces are
-    /// listed without normals or smoothing groups (the Cornell box) keeps its edges.
+    /// The file's normals, averaging within a 60° crease angle where the file says nothing, so
+    /// that a box listed without normals or smoothing groups (the Cornell box) keeps its edges
+    /// while a scanned surface (the bunny) is smooth.
     fn default() -> ObjOptions {
         ObjOptions { normals: NormalSource::File, crease_angle: Some(60f32.to_radians()) }
     }
@@ -171,11 +176,15 @@ pub(crate) fn split_statement(line: &str) -> Option<(&str, &str)> {
 
 /// Joins lines ending in a backslash with the next (the OBJ line continuation), yielding each
 /// logical line with the number of its first physical line. CRLF line ends are accepted.
-pub(crate) fn logical_lines(text: &str) -> impl Iterator<Item = (u32, String)> + '_ {
-    let mut physical = text.split('\n').enumerate().peekable();
+pub(crate) fn logical_lines(text: &str) -> impl Iterator<Item = (u32, Cow<'_, str>)> + '_ {
+    let mut physical = text.split('\n').enumerate();
     std::iter::from_fn(move || {
         let (i, first) = physical.next()?;
-        let mut line = first.strip_suffix('\r').unwrap_or(first).to_owned();
+        let first = first.strip_suffix('\r').unwrap_or(first);
+        if !first.ends_with('\\') {
+            return Some((i as u32 + 1, Cow::Borrowed(first)));
+        }
+        let mut line = first.to_owned();
         while line.ends_with('\\') {
             line.pop();
             match physical.next() {
@@ -186,7 +195,7 @@ pub(crate) fn logical_lines(text: &str) -> impl Iterator<Item = (u32, String)> +
                 None => break,
             }
         }
-        Some((i as u32 + 1, line))
+        Some((i as u32 + 1, Cow::Owned(line)))
     })
 }
 
@@ -250,8 +259,10 @@ impl<'a> Parser<'a> {
                 _ => self.n_texcoords as usize,
             };
             if idx as usize >= count {
-                return Err(self
-                    .syntax(line, format!("{kind} index {} is out of range: the file has {count} {kind}s", idx + 1)));
+                return Err(self.syntax(
+                    line,
+                    format!("{kind} index {} is out of range: the file has {count} {}", idx + 1, plural(kind)),
+                ));
             }
         }
         if let Some(line) = self.clamped_colors {
@@ -400,7 +411,7 @@ impl<'a> Parser<'a> {
             if idx < 0 {
                 return Err(self.syntax(
                     line,
-                    format!("relative {kind} index {raw} is out of range: only {count} {kind}s so far"),
+                    format!("relative {kind} index {raw} is out of range: only {count} {} so far", plural(kind)),
                 ));
             }
             return Ok(idx as u32);
@@ -411,6 +422,14 @@ impl<'a> Parser<'a> {
             self.forward.push((kind, idx, line));
         }
         Ok(idx)
+    }
+}
+
+fn plural(kind: &str) -> &'static str {
+    match kind {
+        "vertex" => "vertices",
+        "normal" => "normals",
+        _ => "texture coordinates",
     }
 }
 
@@ -444,8 +463,8 @@ fn load_libraries(
     base_dir: Option<&Path>,
     files: &dyn FileSource,
     warnings: &mut Vec<Warning>,
-) -> Result<HashMap<String, Material>, SceneError> {
-    let mut library: HashMap<String, (Material, Location)> = HashMap::new();
+) -> Result<HashMap<String, (Material, Vec<Warning>)>, SceneError> {
+    let mut library: HashMap<String, (Material, Location, Vec<Warning>)> = HashMap::new();
     for (name, line) in &parsed.mtllibs {
         let at = Location::line(file, *line);
         let Some(base) = base_dir else {
@@ -479,17 +498,17 @@ fn load_libraries(
         for m in mtl::parse_mtl(&text, &mtl_name, warnings)? {
             let here = Location::line(&mtl_name, m.line);
             match library.get(&m.name) {
-                Some((_, first)) => warnings.push(Warning {
+                Some((_, first, _)) => warnings.push(Warning {
                     at: here,
                     message: format!("material `{}` is already defined at {first}; this definition is ignored", m.name),
                 }),
                 None => {
-                    library.insert(m.name, (m.material, here));
+                    library.insert(m.name, (m.material, here, m.notes));
                 }
             }
         }
     }
-    Ok(library.into_iter().map(|(k, (m, _))| (k, m)).collect())
+    Ok(library.into_iter().map(|(k, (m, _, notes))| (k, (m, notes))).collect())
 }
 
 /// Indices into `polygon` of the n − 2 triangles of a simple polygon (convex or concave,
@@ -606,8 +625,90 @@ impl<K: std::hash::Hash + Eq> Builder<K> {
     }
 }
 
+/// The faces of one smoothing group, whose normals are averaged once all are read.
+#[derive(Default)]
+struct Group {
+    /// Per corner: the file's vertex index and the face it belongs to.
+    corner_v: Vec<u32>,
+    corner_face: Vec<u32>,
+    /// Per face: its unit normal (Newell's, so the whole polygon's, not one triangle's).
+    face_normal: Vec<Vec3>,
+    /// Triangles as indices into the corner lists.
+    triangles: Vec<[u32; 3]>,
+}
+
+impl Group {
+    fn add(&mut self, corners: &[Corner], triangles: &[[usize; 3]], normal: Vec3) {
+        let base = self.corner_v.len() as u32;
+        let face = self.face_normal.len() as u32;
+        self.corner_v.extend(corners.iter().map(|c| c.v));
+        self.corner_face.extend(std::iter::repeat_n(face, corners.len()));
+        self.face_normal.push(normal);
+        self.triangles.extend(triangles.iter().map(|t| t.map(|i| base + i as u32)));
+    }
+
+    /// The group's mesh with vertex normals n = (n₁ + … + n_k)/|n₁ + … + n_k| over the k polygons
+    /// around each vertex (lecture 6.5), counting each polygon once however it was triangulated
+    /// (a quad split in two would otherwise weigh double at two of its corners).
+    ///
+    /// Vertices are welded by position (and colour) first, so that files which repeat a vertex
+    /// per face or per patch (the npm teapot) are smooth across those seams; this is what
+    /// `Mesh::weld` does, at the level of the file's indices. With `crease`, a polygon joins a
+    /// corner's average only if its normal is within that angle of the corner's own polygon,
+    /// and corners that end up with different normals get their own vertices.
+    fn smooth(&self, parsed: &Parsed, crease: Option<f32>) -> Mesh {
+        let colors = parsed.has_colors;
+        let mut weld: HashMap<([u32; 3], [u32; 3]), u32> = HashMap::new();
+        let mut faces_at: Vec<Vec<u32>> = Vec::new();
+        let canon: Vec<u32> = self
+            .corner_v
+            .iter()
+            .zip(&self.corner_face)
+            .map(|(&v, &face)| {
+                let p = parsed.positions[v as usize];
+                // −0.0 and 0.0 are the same place.
+                let bits = p.to_array().map(|x| if x == 0.0 { 0 } else { x.to_bits() });
+                let color = if colors { parsed.colors[v as usize].to_array().map(f32::to_bits) } else { [0; 3] };
+                let next = faces_at.len() as u32;
+                let id = *weld.entry((bits, color)).or_insert(next);
+                if id == next {
+                    faces_at.push(Vec::new());
+                }
+                let around = &mut faces_at[id as usize];
+                if around.last() != Some(&face) {
+                    around.push(face);
+                }
+                id
+            })
+            .collect();
+        for around in &mut faces_at {
+            around.sort_unstable();
+            around.dedup();
+        }
+        let cos_crease = crease.map(f32::cos);
+        let mut out: Builder<(u32, [u32; 3])> = Builder::new(colors);
+        let index: Vec<u32> = (0..self.corner_v.len())
+            .map(|i| {
+                let (id, own) = (canon[i], self.face_normal[self.corner_face[i] as usize]);
+                let sum: Vec3 = faces_at[id as usize]
+                    .iter()
+                    .map(|&f| self.face_normal[f as usize])
+                    .filter(|nf| cos_crease.is_none_or(|c| own == Vec3::ZERO || nf.dot(own) >= c))
+                    .sum();
+                let n = sum.try_normalize().or(own.try_normalize()).unwrap_or(Vec3::Z);
+                // Without a crease every corner at a position shares one vertex.
+                let key = if crease.is_some() { n.to_array().map(f32::to_bits) } else { [0; 3] };
+                let v = self.corner_v[i] as usize;
+                out.vertex((id, key), parsed.positions[v], n, parsed.colors[v])
+            })
+            .collect();
+        out.mesh.triangles = self.triangles.iter().map(|t| t.map(|c| index[c as usize])).collect();
+        out.mesh
+    }
+}
+
 /// How one face gets its normals.
-#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Copy, PartialEq, Eq)]
 enum Normals {
     Explicit,
     Flat,
@@ -618,7 +719,7 @@ enum Normals {
 fn build(
     parsed: &Parsed,
     file: &str,
-    library: &HashMap<String, Material>,
+    library: &HashMap<String, (Material, Vec<Warning>)>,
     options: &ObjOptions,
     warnings: &mut Vec<Warning>,
 ) -> ObjModel {
@@ -646,7 +747,8 @@ fn build(
             Some(&i) => i,
             None => {
                 let i = match name.and_then(|n| library.get(n).map(|m| (n, m))) {
-                    Some((n, m)) => {
+                    Some((n, (m, notes))) => {
+                        warnings.extend(notes.iter().cloned());
                         materials.push(NamedMaterial { name: n.to_owned(), material: *m });
                         materials.len() - 1
                     }
@@ -684,12 +786,21 @@ fn build(
     {
         let mut explicit: Builder<(u32, u32)> = Builder::new(colors);
         let mut flat: Builder<(usize, u32)> = Builder::new(colors);
-        let mut groups: std::collections::BTreeMap<Option<u32>, Builder<u32>> = std::collections::BTreeMap::new();
+        let mut groups: std::collections::BTreeMap<Option<u32>, Group> = std::collections::BTreeMap::new();
+        let mut points = Vec::new();
+        let mut triangles = Vec::new();
+        let mut local = Vec::new();
         for (face_idx, face) in faces.iter().enumerate() {
             let corners = &parsed.corners[face.first as usize..(face.first + face.len) as usize];
-            let points: Vec<Vec3> = corners.iter().map(|c| parsed.positions[c.v as usize]).collect();
-            let triangles: Vec<[usize; 3]> =
-                triangulate(&points).into_iter().filter(|t| !is_degenerate(t.map(|i| points[i]))).collect();
+            points.clear();
+            points.extend(corners.iter().map(|c| parsed.positions[c.v as usize]));
+            triangles.clear();
+            if points.len() == 3 {
+                triangles.push([0, 1, 2]);
+            } else {
+                triangles.extend(triangulate(&points));
+            }
+            triangles.retain(|t: &[usize; 3]| !is_degenerate(t.map(|i| points[i])));
             let n_dropped = face.len - 2 - triangles.len() as u32;
             if n_dropped > 0 {
                 dropped += n_dropped;
@@ -713,8 +824,12 @@ fn build(
                 NormalSource::File => Normals::Group(face.smoothing),
             };
             let face_normal = polygon_normal(&points).normalize_or_zero();
+            if let Normals::Group(g) = how {
+                groups.entry(g).or_default().add(corners, &triangles, face_normal);
+                continue;
+            }
             let color = |c: &Corner| parsed.colors[c.v as usize];
-            let mut local = Vec::with_capacity(corners.len());
+            local.clear();
             for (k, c) in corners.iter().enumerate() {
                 let p = points[k];
                 let idx = match how {
@@ -723,29 +838,19 @@ fn build(
                         let n = usable.map_or(face_normal, |ns| ns[k].normalize());
                         explicit.vertex((c.v, vn), p, n, color(c))
                     }
-                    Normals::Flat => flat.vertex((face_idx, c.v), p, face_normal, color(c)),
-                    Normals::Group(g) => {
-                        groups.entry(g).or_insert_with(|| Builder::new(colors)).vertex(c.v, p, Vec3::ZERO, color(c))
-                    }
+                    _ => flat.vertex((face_idx, c.v), p, face_normal, color(c)),
                 };
                 local.push(idx);
             }
-            let target = match how {
-                Normals::Explicit => &mut explicit.mesh,
-                Normals::Flat => &mut flat.mesh,
-                Normals::Group(g) => &mut groups.get_mut(&g).map(|b| &mut b.mesh).expect("the group was made above"),
-            };
+            let target = if how == Normals::Explicit { &mut explicit.mesh } else { &mut flat.mesh };
             target.triangles.extend(triangles.iter().map(|t| t.map(|i| local[i])));
         }
         let mut mesh = Mesh { colors: colors.then(Vec::new), ..Mesh::default() };
         mesh.append(&explicit.mesh);
         mesh.append(&flat.mesh);
-        for (_, mut group) in groups {
-            // Unwelded files (the npm teapot: each patch its own vertices) share no indices
-            // across seams; weld by position so that the average spans them.
-            group.mesh.weld();
-            group.mesh.compute_vertex_normals(options.crease_angle);
-            mesh.append(&group.mesh);
+        for (id, group) in groups {
+            let crease = if id.is_some() { None } else { options.crease_angle };
+            mesh.append(&group.smooth(parsed, crease));
         }
         if mesh.triangles.is_empty() {
             continue;
@@ -811,7 +916,7 @@ mod tests {
     #[test]
     fn continuation_lines_join_and_keep_the_first_line_number() {
         let lines: Vec<_> = logical_lines("v 1 \\\n 2 3\r\nf 1 2 3").collect();
-        assert_eq!(lines, vec![(1, "v 1   2 3".to_owned()), (3, "f 1 2 3".to_owned())]);
+        assert_eq!(lines, vec![(1, Cow::from("v 1   2 3")), (3, Cow::from("f 1 2 3"))]);
     }
 
     #[test]
@@ -904,7 +1009,7 @@ mod tests {
             ("v 0 0 0\nv 1 0 0\nf 1 2\n", "t.obj:3: a face needs at least 3 vertices, found 2"),
             ("v 0 0\n", "t.obj:1: `v` needs x y z"),
             ("\nv 0 0 1.#IND\n", "t.obj:2: bad number `1.#IND`"),
-            ("f -1 -2 -3\n", "t.obj:1: relative vertex index -1 is out of range: only 0 vertexs so far"),
+            ("f -1 -2 -3\n", "t.obj:1: relative vertex index -1 is out of range: only 0 vertices so far"),
             ("v 0 0 0\nf 1/1 1/1 1/1\n", "t.obj:2: texture coordinate index 1 is out of range"),
             ("v 0 0 0\ns maybe\n", "t.obj:2: bad smoothing group `maybe`"),
             ("v 0 0 0\nf 1/2/3/4 1 1\n", "t.obj:2: bad face vertex `1/2/3/4`"),
@@ -929,20 +1034,16 @@ mod tests {
     fn smoothing_groups_average_within_and_off_stays_flat() {
         // Two triangles folded at a right angle along the x axis, sharing v1 and v2.
         let fold = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
-        let smooth = format!("{fold}s 1\nf 1 2 3\nf 2 1 4\n");
-        let (m, _) = read(&smooth).unwrap();
-        let mut opts = ObjOptions::default();
-        assert_eq!(m.parts[0].mesh.positions.len(), 6, "the default 60° crease keeps a right angle sharp");
-        opts.crease_angle = None;
-        let mut w = Vec::new();
-        let m = read_obj(&smooth, "t.obj", None, &MemoryFiles::new(), &opts, 100, &mut w).unwrap();
+        let (m, _) = read(&format!("{fold}f 1 2 3\nf 2 1 4\n")).unwrap();
+        assert_eq!(m.parts[0].mesh.positions.len(), 6, "without `s`, the 60° crease keeps a right angle sharp");
+        let (m, _) = read(&format!("{fold}s 1\nf 1 2 3\nf 2 1 4\n")).unwrap();
         let mesh = &m.parts[0].mesh;
-        assert_eq!(mesh.positions.len(), 4);
+        assert_eq!(mesh.positions.len(), 4, "a numbered group is averaged whatever the angle");
         let shared = mesh.positions.iter().position(|p| *p == Vec3::ZERO).unwrap();
         assert!(mesh.normals[shared].abs_diff_eq((Vec3::Z + Vec3::Y).normalize(), 1e-6));
         // Different groups share nothing; `s off` gives each face its own normal.
         for text in [format!("{fold}s 1\nf 1 2 3\ns 2\nf 2 1 4\n"), format!("{fold}s off\nf 1 2 3\nf 2 1 4\n")] {
-            let m = read_obj(&text, "t.obj", None, &MemoryFiles::new(), &opts, 100, &mut w).unwrap();
+            let (m, _) = read(&text).unwrap();
             let mesh = &m.parts[0].mesh;
             assert_eq!(mesh.positions.len(), 6, "{text}");
             for t in 0..2 {
