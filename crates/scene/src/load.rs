@@ -33,9 +33,39 @@ pub const MAX_TRIANGLES: u64 = 50_000_000;
 pub const MAX_SHININESS: f32 = 1e4;
 /// The largest spot exponent accepted, GL's limit (GL 2.1 §2.14.1: GL_SPOT_EXPONENT in [0, 128]).
 pub const MAX_SPOT_EXPONENT: f32 = 128.0;
-/// Direction from which a model loaded without a scene file is seen (towards the eye): in front,
-/// a little to the right and above.
+/// Direction from which a closed model loaded without a scene file is seen (towards the eye): in
+/// front, a little to the right and above. See [`default_view_from`] for open models.
 pub const DEFAULT_VIEW_FROM: Vec3 = Vec3::new(0.4, 0.3, 1.0);
+
+/// The direction (towards the eye) from which to frame `objects` when no camera is given.
+///
+/// A closed model's area-weighted face normals sum to zero, and it is seen from
+/// [`DEFAULT_VIEW_FROM`]. A model that is open on one side, such as the Cornell box (walls facing
+/// inwards, open at −z), has a clear sum S = Σ area · n: if |S| is over 5 % of the total area it
+/// is seen from S's side, so that the camera looks at its front faces: a little to the right,
+/// and level, so that it sees into the open side (the floor and the ceiling of a room).
+#[must_use]
+pub fn default_view_from(objects: &[Object]) -> Vec3 {
+    let (mut sum, mut area) = (Vec3::ZERO, 0.0);
+    for o in objects {
+        for t in 0..o.mesh.n_triangles() {
+            let c = o.mesh.corners(t).map(|p| o.transform.transform_point3(p));
+            let n = (c[1] - c[0]).cross(c[2] - c[0]);
+            if n.is_finite() {
+                sum += n;
+                area += n.length();
+            }
+        }
+    }
+    if sum.length() <= 0.05 * area || area == 0.0 {
+        return DEFAULT_VIEW_FROM;
+    }
+    let front = sum.normalize();
+    let right = Vec3::Y.cross(front).try_normalize().unwrap_or(Vec3::X);
+    // Level, unless the open side faces up or down (a floor plane): then from above or below.
+    let level = if front.y.abs() > 0.9 { front } else { Vec3::new(front.x, 0.0, front.z).normalize() };
+    level + 0.3 * right
+}
 
 /// Where the loaders read files from: the file system ([`Fs`]), or memory ([`MemoryFiles`], for
 /// tests and a browser front end).
@@ -300,7 +330,8 @@ fn obj_scene(
         objects,
         render,
     };
-    scene.camera = Scene::framing_camera(scene.bounds(), DEFAULT_VIEW_FROM, aspect(&render));
+    let from = default_view_from(&scene.objects);
+    scene.camera = Scene::framing_camera(scene.bounds(), from, aspect(&render));
     scene.lights = Scene::default_lights(&scene.camera);
     Ok(scene)
 }
@@ -418,7 +449,7 @@ impl Validator<'_> {
         let bounds = if bounds.is_empty() { Bounds { min: Vec3::splat(-1.0), max: Vec3::ONE } } else { bounds };
         let camera = match &file.camera {
             Some(c) => self.camera(c, bounds)?,
-            None => Scene::framing_camera(bounds, DEFAULT_VIEW_FROM, aspect(&render)),
+            None => Scene::framing_camera(bounds, default_view_from(&objects), aspect(&render)),
         };
         Ok(Scene { camera, lights, lighting, materials, objects, render })
     }

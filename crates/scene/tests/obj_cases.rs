@@ -156,7 +156,8 @@ fn bunny_has_3674_smooth_triangles() {
         let n = mesh.face_normal(t);
         assert!(mesh.triangles[t].iter().all(|&v| mesh.normals[v as usize].dot(n) > 0.0), "triangle {t}");
     }
-    // The default view frames it and lights it with the two-light rig.
+    // The default view frames it from the front, and lights it with the two-light rig.
+    assert_eq!(illum_scene::default_view_from(&scene.objects), illum_scene::DEFAULT_VIEW_FROM);
     assert_eq!(scene.lights.len(), 2);
     assert!(scene.camera.eye.z > b.max.z && scene.camera.near > 0.0 && scene.camera.far > scene.camera.near);
 }
@@ -197,6 +198,9 @@ fn cornell_box_resolves_negative_indices_and_reads_its_lamp_as_emission() {
         let n = block.face_normal(t);
         assert!(block.triangles[t].iter().all(|&v| block.normals[v as usize].abs_diff_eq(n, 1e-5)));
     }
+    // The box is open at −z, its walls facing inwards: the default view looks in from there.
+    assert!(scene.camera.eye.z < 0.0, "{:?}", scene.camera);
+    assert_eq!(scene.camera.target, scene.bounds().center());
     assert_eq!(warnings.len(), 1, "{warnings:?}");
     assert!(warnings[0].contains("cornell_box.mtl:22: material `light`: Ka [20.0, 20.0, 20.0] is over 1"));
 }
