@@ -134,9 +134,12 @@ pub struct Terms {
 
 /// Evaluates one light at point `p` with unit normal `n` and unit view vector `v`.
 #[inline]
-fn light_terms(p: Vec3, n: Vec3, v: Vec3, m: &Material, light: &Light, model: &LightingModel) -> LightTerms {
+fn light_terms(p: Vec3, n: Vec3, v: Vec3, m: &Material, light: &PreparedLight, model: &LightingModel) -> LightTerms {
+    let PreparedLight { light, distant_l, halfway: pre_h } = light;
     let pos = light.position;
-    let (l, attenuation) = if pos.w == 0.0 {
+    let (l, attenuation) = if let Some(l) = distant_l {
+        (*l, 1.0)
+    } else if pos.w == 0.0 {
         (pos.truncate().normalize_or_zero(), 1.0)
     } else {
         let to_light = pos.truncate() / pos.w - p;
@@ -151,13 +154,74 @@ fn light_terms(p: Vec3, n: Vec3, v: Vec3, m: &Material, light: &Light, model: &L
         return LightTerms { ambient, attenuation, spot, l_dot_n, ..LightTerms::default() };
     }
     let diffuse = m.k_d * light.diffuse * (l_dot_n.max(0.0) * scale);
+    let k_s_l_s = m.k_s * light.specular;
+    if k_s_l_s == Color::BLACK {
+        // Nothing to scale: skip the power (the product would be exactly zero).
+        return LightTerms { ambient, diffuse, attenuation, spot, l_dot_n, ..LightTerms::default() };
+    }
     let cos_spec = match model.specular {
         Specular::Phong => reflection(l, n).dot(v),
-        Specular::BlinnPhong => n.dot(halfway(l, v, n)),
+        Specular::BlinnPhong => n.dot(pre_h.unwrap_or_else(|| halfway(l, v, n))),
     };
     // powf(0, 0) = 1: shininess 0 gives the full k_s L_s wherever specular is allowed, as GL says.
-    let specular = m.k_s * light.specular * (cos_spec.max(0.0).powf(m.shininess) * scale);
+    let specular = k_s_l_s * (cos_spec.max(0.0).powf(m.shininess) * scale);
     LightTerms { ambient, diffuse, specular, attenuation, spot, l_dot_n }
+}
+
+/// A light with what does not depend on the surface point worked out once: the unit direction
+/// of a distant light, and, for an infinite viewer, its halfway vector (GL's `_HalfVector` in
+/// Mesa). [`illuminate_prepared`] with these gives bit for bit what [`illuminate`] gives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PreparedLight {
+    /// The light.
+    pub light: Light,
+    distant_l: Option<Vec3>,
+    halfway: Option<Vec3>,
+}
+
+/// Prepares `lights` for many evaluations under `model` seen by `viewer`.
+#[must_use]
+pub fn prepare_lights(lights: &[Light], model: &LightingModel, viewer: &Viewer) -> Vec<PreparedLight> {
+    lights
+        .iter()
+        .map(|light| {
+            let distant_l = (light.position.w == 0.0).then(|| light.position.truncate().normalize_or_zero());
+            // Same expression as halfway(l, v, n), kept only where it does not fall back to n.
+            let halfway = match (distant_l, model.local_viewer, model.specular) {
+                (Some(l), false, Specular::BlinnPhong) => (l + viewer.direction).try_normalize(),
+                _ => None,
+            };
+            PreparedLight { light: *light, distant_l, halfway }
+        })
+        .collect()
+}
+
+/// [`illuminate`] over prepared lights (see [`prepare_lights`]); the same colour, faster when
+/// evaluated at many points.
+#[must_use]
+pub fn illuminate_prepared(
+    p: Vec3,
+    n: Vec3,
+    material: &Material,
+    lights: &[PreparedLight],
+    model: &LightingModel,
+    viewer: &Viewer,
+) -> Color {
+    let v = view_vector(p, viewer, model);
+    let mut base = material.emission + material.k_a * model.ambient;
+    let mut specular = Color::BLACK;
+    for light in lights {
+        let t = light_terms(p, n, v, material, light, model);
+        base += t.ambient + t.diffuse;
+        specular += t.specular;
+    }
+    finish(base, specular, model)
+}
+
+/// A light evaluated with nothing precomputed.
+#[inline]
+fn unprepared(light: &Light) -> PreparedLight {
+    PreparedLight { light: *light, distant_l: None, halfway: None }
 }
 
 #[inline]
@@ -188,15 +252,37 @@ pub fn illuminate(
     model: &LightingModel,
     viewer: &Viewer,
 ) -> Color {
+    let (base, specular) = illuminate_parts(p, n, material, lights, model, viewer);
+    finish(base, specular, model)
+}
+
+/// The two sums of [`illuminate`] before they are added and clamped: the primary colour
+/// c_pri = e_cm + a_cm·a_cs + Σ_i att_i·spot_i·(a_cm·a_cli + (n⊙l) d_cm·d_cli) and the specular
+/// sum c_sec = Σ_i att_i·spot_i·f_i·(n⊙h)^s s_cm·s_cli (GL 2.1 §2.14.1, equations of
+/// GL_SEPARATE_SPECULAR_COLOR).
+///
+/// GL interpolates the clamped primary and secondary colours across a primitive separately and
+/// adds them per fragment (§3.9, colour sum); a per-vertex lighting caller that wants that needs
+/// both parts. [`illuminate`] is `finish` of exactly these two values, so the two functions agree
+/// bit for bit. `model.clamp` and `model.separate_specular` are not applied here.
+#[must_use]
+pub fn illuminate_parts(
+    p: Vec3,
+    n: Vec3,
+    material: &Material,
+    lights: &[Light],
+    model: &LightingModel,
+    viewer: &Viewer,
+) -> (Color, Color) {
     let v = view_vector(p, viewer, model);
     let mut base = material.emission + material.k_a * model.ambient;
     let mut specular = Color::BLACK;
     for light in lights {
-        let t = light_terms(p, n, v, material, light, model);
+        let t = light_terms(p, n, v, material, &unprepared(light), model);
         base += t.ambient + t.diffuse;
         specular += t.specular;
     }
-    finish(base, specular, model)
+    (base, specular)
 }
 
 /// [`illuminate`] term by term; `total` is bit-identical to what [`illuminate`] returns.
@@ -216,7 +302,7 @@ pub fn illuminate_terms(
     let mut specular = Color::BLACK;
     let mut terms = Vec::with_capacity(lights.len());
     for light in lights {
-        let t = light_terms(p, n, v, material, light, model);
+        let t = light_terms(p, n, v, material, &unprepared(light), model);
         base += t.ambient + t.diffuse;
         specular += t.specular;
         terms.push(t);
@@ -403,6 +489,46 @@ mod tests {
         let infinite = no_ambient(LightingModel::opengl());
         let c_inf = illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &infinite, &viewer);
         assert!(c_inf.r < 0.1);
+    }
+
+    #[test]
+    fn parts_are_the_primary_and_specular_sums() {
+        // One distant light along n, viewer along n: n·l = 1, h = n, (n·h)^10 = 1.
+        let m = plain();
+        let light = Light::distant(Vec3::Z, Color::WHITE);
+        let model = no_ambient(LightingModel { separate_specular: true, ..LightingModel::opengl() });
+        let (base, spec) = illuminate_parts(Vec3::ZERO, Vec3::Z, &m, &[light], &model, &Viewer::at(Vec3::Z));
+        assert_eq!(base, Color::splat(0.5));
+        assert!((spec.r - 0.4).abs() < 1e-6);
+        let c = illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &model, &Viewer::at(Vec3::Z));
+        assert_eq!(c, (base.clamp01() + spec.clamp01()).clamp01());
+    }
+
+    #[test]
+    fn prepared_lights_give_the_same_colour_bit_for_bit() {
+        let m = plain();
+        let lights = [
+            Light::distant(Vec3::new(0.3, 0.9, 0.4), Color::new(0.9, 0.8, 0.7)),
+            Light { position: Vec4::new(1.0, 2.0, 3.0, 0.0), ..Light::distant(Vec3::Y, Color::splat(0.3)) },
+            Light::point(Vec3::new(1.0, 2.0, 3.0), Color::WHITE),
+            Light { spot: Some(Spot::new(-Vec3::Y, 0.8, 2.0)), ..Light::distant(Vec3::Y, Color::WHITE) },
+        ];
+        for model in [LightingModel::lecture_phong(), LightingModel::lecture_blinn(), LightingModel::opengl()] {
+            for local_viewer in [false, true] {
+                let model = LightingModel { local_viewer, ..model };
+                let viewer = Viewer::at(Vec3::new(0.5, 1.0, 5.0));
+                let prepared = prepare_lights(&lights, &model, &viewer);
+                for k in 0..50 {
+                    let a = k as f32 * 0.37;
+                    let p = Vec3::new(a.sin(), a.cos(), 0.1 * a);
+                    let n = Vec3::new(a.cos(), 0.5, a.sin()).normalize();
+                    assert_eq!(
+                        illuminate_prepared(p, n, &m, &prepared, &model, &viewer),
+                        illuminate(p, n, &m, &lights, &model, &viewer)
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -1,0 +1,210 @@
+//! Vertex arrays and buffer objects (GL 2.1 §2.8, §2.9): where glDrawArrays and glDrawElements
+//! read positions, normals and colours from, and how components of each type become floats.
+//!
+//! An array's `pointer` is an offset into the buffer object bound when the pointer was set, or,
+//! with no buffer bound, an address in the application's memory. The safe Rust API reads only
+//! buffer objects; the C ABI passes a [`ClientMemory`] that reads application memory.
+
+use std::collections::HashMap;
+
+use crate::enums::DataType;
+use crate::error::{GlError, GlResult};
+
+/// Read access to the application's memory for client-side arrays and indices.
+pub trait ClientMemory {
+    /// The `len` bytes at `address`, or `None` if they cannot be read.
+    fn bytes(&self, address: usize, len: usize) -> Option<&[u8]>;
+}
+
+/// No client memory: client-side arrays cannot be used (the safe Rust API's default, which
+/// reads vertex data from buffer objects only).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoClientMemory;
+
+impl ClientMemory for NoClientMemory {
+    fn bytes(&self, _address: usize, _len: usize) -> Option<&[u8]> {
+        None
+    }
+}
+
+/// One vertex array's description (gl*Pointer) and whether it is enabled (glEnableClientState).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct ArraySpec {
+    pub(crate) enabled: bool,
+    pub(crate) size: usize,
+    pub(crate) ty: DataType,
+    /// Bytes between consecutive elements as given (0 = tightly packed).
+    pub(crate) stride: usize,
+    /// Offset into `buffer`, or an address when `buffer` is 0.
+    pub(crate) pointer: usize,
+    pub(crate) buffer: u32,
+}
+
+impl ArraySpec {
+    pub(crate) fn new(size: usize) -> ArraySpec {
+        ArraySpec { enabled: false, size, ty: DataType::Float, stride: 0, pointer: 0, buffer: 0 }
+    }
+
+    fn element_bytes(&self) -> usize {
+        self.size * self.ty.size()
+    }
+
+    fn effective_stride(&self) -> usize {
+        if self.stride == 0 { self.element_bytes() } else { self.stride }
+    }
+
+    /// Elements `first .. first + count` as up to four floats each (missing components 0),
+    /// converted as GL does: integer colours and normals normalised (GL 2.1 Table 2.9), integer
+    /// positions as they are.
+    ///
+    /// # Errors
+    /// GL_INVALID_OPERATION when the data lie outside the bound buffer object or in client
+    /// memory that cannot be read.
+    pub(crate) fn gather(
+        &self,
+        first: usize,
+        count: usize,
+        normalized: bool,
+        buffers: &Buffers,
+        mem: &dyn ClientMemory,
+    ) -> GlResult<Vec<[f32; 4]>> {
+        if count == 0 {
+            return Ok(Vec::new());
+        }
+        let stride = self.effective_stride();
+        let start = first.checked_mul(stride).ok_or(GlError::InvalidOperation)?;
+        let len = (count - 1)
+            .checked_mul(stride)
+            .and_then(|v| v.checked_add(self.element_bytes()))
+            .ok_or(GlError::InvalidOperation)?;
+        let bytes = if self.buffer != 0 {
+            let data = buffers.data(self.buffer).ok_or(GlError::InvalidOperation)?;
+            let from = self.pointer.checked_add(start).ok_or(GlError::InvalidOperation)?;
+            data.get(from..from.checked_add(len).ok_or(GlError::InvalidOperation)?).ok_or(GlError::InvalidOperation)?
+        } else {
+            let address = self.pointer.checked_add(start).ok_or(GlError::InvalidOperation)?;
+            mem.bytes(address, len).ok_or(GlError::InvalidOperation)?
+        };
+        let mut out = Vec::with_capacity(count);
+        let size = self.ty.size();
+        for i in 0..count {
+            let e = &bytes[i * stride..i * stride + self.element_bytes()];
+            let mut v = [0.0f32; 4];
+            for (c, slot) in v.iter_mut().enumerate().take(self.size) {
+                *slot = decode(self.ty, &e[c * size..(c + 1) * size], normalized);
+            }
+            out.push(v);
+        }
+        Ok(out)
+    }
+}
+
+/// One component of type `ty` from its native-endian bytes.
+fn decode(ty: DataType, b: &[u8], normalized: bool) -> f32 {
+    let arr = |n: usize| -> [u8; 8] {
+        let mut a = [0u8; 8];
+        a[..n].copy_from_slice(&b[..n]);
+        a
+    };
+    match ty {
+        DataType::Float => f32::from_ne_bytes([b[0], b[1], b[2], b[3]]),
+        DataType::Double => f64::from_ne_bytes(arr(8)) as f32,
+        DataType::UnsignedByte => norm_unsigned(f64::from(b[0]), 8, normalized),
+        DataType::Byte => norm_signed(f64::from(b[0] as i8), 8, normalized),
+        DataType::UnsignedShort => norm_unsigned(f64::from(u16::from_ne_bytes([b[0], b[1]])), 16, normalized),
+        DataType::Short => norm_signed(f64::from(i16::from_ne_bytes([b[0], b[1]])), 16, normalized),
+        DataType::UnsignedInt => norm_unsigned(f64::from(u32::from_ne_bytes([b[0], b[1], b[2], b[3]])), 32, normalized),
+        DataType::Int => norm_signed(f64::from(i32::from_ne_bytes([b[0], b[1], b[2], b[3]])), 32, normalized),
+    }
+}
+
+/// c / (2^b − 1) (GL 2.1 Table 2.9), or c itself.
+pub(crate) fn norm_unsigned(c: f64, bits: u32, normalized: bool) -> f32 {
+    if normalized { (c / (2f64.powi(bits as i32) - 1.0)) as f32 } else { c as f32 }
+}
+
+/// (2c + 1) / (2^b − 1) (GL 2.1 Table 2.9), or c itself.
+pub(crate) fn norm_signed(c: f64, bits: u32, normalized: bool) -> f32 {
+    if normalized { ((2.0 * c + 1.0) / (2f64.powi(bits as i32) - 1.0)) as f32 } else { c as f32 }
+}
+
+/// Buffer objects by name (glGenBuffers, glBufferData).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Buffers {
+    data: HashMap<u32, Vec<u8>>,
+    next: u32,
+}
+
+impl Buffers {
+    pub(crate) fn generate(&mut self) -> u32 {
+        loop {
+            self.next = self.next.wrapping_add(1).max(1);
+            if !self.data.contains_key(&self.next) {
+                self.data.insert(self.next, Vec::new());
+                return self.next;
+            }
+        }
+    }
+
+    /// Makes `name` exist (glBindBuffer creates a buffer object on first bind).
+    pub(crate) fn touch(&mut self, name: u32) {
+        self.data.entry(name).or_default();
+    }
+
+    pub(crate) fn exists(&self, name: u32) -> bool {
+        self.data.contains_key(&name)
+    }
+
+    pub(crate) fn data(&self, name: u32) -> Option<&[u8]> {
+        self.data.get(&name).map(Vec::as_slice)
+    }
+
+    pub(crate) fn data_mut(&mut self, name: u32) -> Option<&mut Vec<u8>> {
+        self.data.get_mut(&name)
+    }
+
+    pub(crate) fn delete(&mut self, name: u32) {
+        self.data.remove(&name);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Slice<'a>(usize, &'a [u8]);
+
+    impl ClientMemory for Slice<'_> {
+        fn bytes(&self, address: usize, len: usize) -> Option<&[u8]> {
+            self.1.get(address.checked_sub(self.0)?..address - self.0 + len)
+        }
+    }
+
+    #[test]
+    fn integer_components_normalise_by_table_2_9() {
+        assert_eq!(norm_unsigned(255.0, 8, true), 1.0);
+        assert_eq!(norm_signed(-128.0, 8, true), -1.0);
+        assert_eq!(norm_signed(127.0, 8, true), 1.0);
+        assert_eq!(norm_signed(3.0, 16, false), 3.0);
+    }
+
+    #[test]
+    fn strided_floats_and_bytes_from_client_memory_and_buffers() {
+        // Two elements of 3 floats with a stride of 16 bytes.
+        let mut raw = Vec::new();
+        for v in [1.0f32, 2.0, 3.0, 9.0, 4.0, 5.0, 6.0, 9.0] {
+            raw.extend_from_slice(&v.to_ne_bytes());
+        }
+        let spec = ArraySpec { enabled: true, size: 3, ty: DataType::Float, stride: 16, pointer: 1000, buffer: 0 };
+        let got = spec.gather(0, 2, false, &Buffers::default(), &Slice(1000, &raw)).expect("readable");
+        assert_eq!(got, [[1.0, 2.0, 3.0, 0.0], [4.0, 5.0, 6.0, 0.0]]);
+        assert_eq!(spec.gather(0, 2, false, &Buffers::default(), &NoClientMemory), Err(GlError::InvalidOperation));
+        let mut buffers = Buffers::default();
+        let name = buffers.generate();
+        *buffers.data_mut(name).expect("generated") = vec![0, 255, 51, 0];
+        let spec = ArraySpec { enabled: true, size: 4, ty: DataType::UnsignedByte, stride: 0, pointer: 0, buffer: name };
+        let got = spec.gather(0, 1, true, &buffers, &NoClientMemory).expect("in the buffer");
+        assert_eq!(got, [[0.0, 1.0, 0.2, 0.0]]);
+        assert_eq!(spec.gather(0, 2, true, &buffers, &NoClientMemory), Err(GlError::InvalidOperation));
+    }
+}

@@ -1,0 +1,1648 @@
+//! The GL state machine: [`Context`] holds OpenGL 1.x fixed-function state and turns commands
+//! into vertices, lit colours and triangles for `illum_raster`.
+//!
+//! Every method behaves as its GL command does (OpenGL 2.1 specification): a bad argument
+//! records a [`GlError`] for [`Context::get_error`] and changes nothing; nothing panics. While
+//! a display list is being compiled, the commands that GL compiles are recorded (and executed
+//! too in GL_COMPILE_AND_EXECUTE mode).
+
+use std::collections::{BTreeMap, HashSet};
+use std::sync::Arc;
+
+use illum_core::color::to_unorm8;
+use illum_core::{Color, Image, Mat4, Vec3, Vec4, transforms};
+use illum_lighting::{LightingModel, Material, Viewer};
+use illum_raster::Framebuffer;
+use illum_raster::pipeline::{Cull, DepthFunc, DrawState, Viewport};
+
+use crate::arrays::{ArraySpec, Buffers, ClientMemory, NoClientMemory};
+use crate::assembly::{self, Kind};
+use crate::consts::*;
+use crate::enums::*;
+use crate::error::{GlError, GlResult};
+use crate::lighting::{LightId, LightState, MAX_LIGHTS, MaterialState};
+use crate::lists::Command;
+use crate::matrix::{self, MatrixStack};
+use crate::render::{self, Layout, Lighting, Pending, VertexIn, VertexStage};
+
+/// GL_MAX_MODELVIEW_STACK_DEPTH and GL_MAX_PROJECTION_STACK_DEPTH (Mesa's values).
+pub const MAX_MATRIX_STACK_DEPTH: usize = 32;
+/// GL_MAX_TEXTURE_STACK_DEPTH.
+pub const MAX_TEXTURE_STACK_DEPTH: usize = 10;
+/// GL_MAX_LIST_NESTING: deeper glCallList calls are ignored.
+pub const MAX_LIST_NESTING: usize = 64;
+/// GL_MAX_VIEWPORT_DIMS, also the largest window.
+pub const MAX_VIEWPORT_DIM: u32 = 16384;
+
+/// Which buffers glClear clears.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ClearBuffers {
+    /// GL_COLOR_BUFFER_BIT.
+    pub color: bool,
+    /// GL_DEPTH_BUFFER_BIT.
+    pub depth: bool,
+}
+
+impl ClearBuffers {
+    /// The buffers of a glClear mask; GL_STENCIL_BUFFER_BIT and GL_ACCUM_BUFFER_BIT are accepted
+    /// (there are no such buffers). `None` for other bits (GL_INVALID_VALUE).
+    #[must_use]
+    pub fn from_gl(mask: u32) -> Option<ClearBuffers> {
+        let known = GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT | GL_ACCUM_BUFFER_BIT;
+        (mask & !known == 0)
+            .then_some(ClearBuffers { color: mask & GL_COLOR_BUFFER_BIT != 0, depth: mask & GL_DEPTH_BUFFER_BIT != 0 })
+    }
+}
+
+/// How glGet converts a state value to the type asked for (GL 2.1 §6.1.2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ValueKind {
+    /// A flag: 0 or 1.
+    Boolean,
+    /// An integer or a count.
+    Integer,
+    /// An enumerant.
+    Enum,
+    /// A plain float: converted to integers by rounding.
+    Float,
+    /// A colour or depth in [0, 1]: converted to integers by mapping 1 to the largest integer.
+    Normalized,
+}
+
+/// A state value as glGet returns it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateValue {
+    /// How it converts.
+    pub kind: ValueKind,
+    /// The values.
+    pub values: Vec<f64>,
+}
+
+impl StateValue {
+    fn new(kind: ValueKind, values: impl IntoIterator<Item = f64>) -> StateValue {
+        StateValue { kind, values: values.into_iter().collect() }
+    }
+
+    /// As glGetIntegerv returns it.
+    #[must_use]
+    pub fn to_i32(&self) -> Vec<i32> {
+        self.values
+            .iter()
+            .map(|&v| match self.kind {
+                ValueKind::Normalized => ((4_294_967_295.0 * v.clamp(-1.0, 1.0) - 1.0) / 2.0) as i32,
+                ValueKind::Float => v.round() as i32,
+                _ => v as i32,
+            })
+            .collect()
+    }
+
+    /// As glGetBooleanv returns it.
+    #[must_use]
+    pub fn to_bool(&self) -> Vec<bool> {
+        self.values.iter().map(|&v| v != 0.0).collect()
+    }
+}
+
+/// A display list being compiled.
+#[derive(Debug)]
+struct Compiling {
+    name: u32,
+    mode: ListMode,
+    commands: Vec<Command>,
+}
+
+/// The vertex arrays.
+#[derive(Clone, Copy, Debug)]
+struct ClientArrays {
+    vertex: ArraySpec,
+    normal: ArraySpec,
+    color: ArraySpec,
+    /// Enable flags of the arrays that are remembered only.
+    texcoord: bool,
+    index: bool,
+    edge_flag: bool,
+}
+
+/// An OpenGL 1.x fixed-function rendering context with its own framebuffer.
+///
+/// ```
+/// use illum_gl::{Capability, ClearBuffers, Context, LightId, LightParam, Primitive};
+/// let mut gl = Context::new(16, 16);
+/// gl.enable(Capability::Lighting);
+/// gl.enable(Capability::Light0);
+/// gl.light(LightId::LIGHT0, LightParam::Position, &[0.0, 0.0, 1.0, 0.0]);
+/// gl.clear(ClearBuffers { color: true, depth: true });
+/// gl.begin(Primitive::Quads);
+/// gl.normal(0.0, 0.0, 1.0);
+/// for (x, y) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+///     gl.vertex(x, y, 0.0, 1.0);
+/// }
+/// gl.end();
+/// // GL's defaults: 0.2·0.2 ambient + 0.8·1 diffuse = 0.84 → 214 in 8 bits.
+/// let image = gl.image();
+/// assert!((image.get(8, 8).r - 0.84).abs() < 1e-6);
+/// assert_eq!(gl.get_error(), None);
+/// ```
+#[derive(Debug)]
+pub struct Context {
+    fb: Framebuffer,
+    error: Option<GlError>,
+    double_buffered: bool,
+
+    matrix_mode: MatrixMode,
+    modelview: MatrixStack,
+    projection: MatrixStack,
+    texture: MatrixStack,
+    viewport: Viewport,
+    depth_range: (f64, f64),
+
+    enabled: HashSet<Capability>,
+    lights: [LightState; MAX_LIGHTS],
+    model_ambient: [f32; 4],
+    local_viewer: bool,
+    two_side: bool,
+    separate_specular: bool,
+    materials: [MaterialState; 2],
+    color_material_face: Face,
+    color_material_mode: ColorMaterialMode,
+
+    shade_model: ShadeModel,
+    front_face: FrontFace,
+    cull_face: Face,
+    polygon_mode: [PolygonMode; 2],
+    depth_func: DepthFunc,
+    depth_mask: bool,
+    clear_color: [f32; 4],
+    clear_depth: f64,
+    line_width: f32,
+    point_size: f32,
+
+    current_color: [f32; 4],
+    current_normal: Vec3,
+
+    /// The primitive between glBegin and glEnd, its vertices and their material snapshots.
+    begin: Option<Primitive>,
+    vertices: Vec<VertexIn>,
+    snapshots: Vec<[MaterialState; 2]>,
+
+    lists: BTreeMap<u32, Arc<[Command]>>,
+    compiling: Option<Compiling>,
+    list_base: u32,
+    list_depth: usize,
+
+    arrays: ClientArrays,
+    buffers: Buffers,
+    array_buffer: u32,
+    element_buffer: u32,
+    pack_alignment: usize,
+    unpack_alignment: usize,
+
+    pending: Pending,
+}
+
+impl Context {
+    /// A context with GL's initial state and a `width × height` framebuffer (black, depth 1),
+    /// the viewport covering it, as when a context is first made current on a window.
+    #[must_use]
+    pub fn new(width: u32, height: u32) -> Context {
+        let (width, height) = (width.clamp(1, MAX_VIEWPORT_DIM), height.clamp(1, MAX_VIEWPORT_DIM));
+        let mut enabled = HashSet::new();
+        enabled.insert(Capability::Dither);
+        enabled.insert(Capability::Multisample);
+        Context {
+            fb: Framebuffer::new(width, height, Color::BLACK),
+            error: None,
+            double_buffered: false,
+            matrix_mode: MatrixMode::Modelview,
+            modelview: MatrixStack::new(MAX_MATRIX_STACK_DEPTH),
+            projection: MatrixStack::new(MAX_MATRIX_STACK_DEPTH),
+            texture: MatrixStack::new(MAX_TEXTURE_STACK_DEPTH),
+            viewport: Viewport { x: 0, y: 0, width, height },
+            depth_range: (0.0, 1.0),
+            enabled,
+            lights: std::array::from_fn(LightState::default_for),
+            model_ambient: [0.2, 0.2, 0.2, 1.0],
+            local_viewer: false,
+            two_side: false,
+            separate_specular: false,
+            materials: [MaterialState::default(); 2],
+            color_material_face: Face::FrontAndBack,
+            color_material_mode: ColorMaterialMode::AmbientAndDiffuse,
+            shade_model: ShadeModel::Smooth,
+            front_face: FrontFace::Ccw,
+            cull_face: Face::Back,
+            polygon_mode: [PolygonMode::Fill; 2],
+            depth_func: DepthFunc::Less,
+            depth_mask: true,
+            clear_color: [0.0; 4],
+            clear_depth: 1.0,
+            line_width: 1.0,
+            point_size: 1.0,
+            current_color: [1.0; 4],
+            current_normal: Vec3::Z,
+            begin: None,
+            vertices: Vec::new(),
+            snapshots: Vec::new(),
+            lists: BTreeMap::new(),
+            compiling: None,
+            list_base: 0,
+            list_depth: 0,
+            arrays: ClientArrays {
+                vertex: ArraySpec::new(4),
+                normal: ArraySpec::new(3),
+                color: ArraySpec::new(4),
+                texcoord: false,
+                index: false,
+                edge_flag: false,
+            },
+            buffers: Buffers::default(),
+            array_buffer: 0,
+            element_buffer: 0,
+            pack_alignment: 4,
+            unpack_alignment: 4,
+            pending: Pending::default(),
+        }
+    }
+
+    /// The framebuffer's width in pixels.
+    #[must_use]
+    pub fn width(&self) -> u32 {
+        self.fb.width
+    }
+
+    /// The framebuffer's height in pixels.
+    #[must_use]
+    pub fn height(&self) -> u32 {
+        self.fb.height
+    }
+
+    /// Gives the framebuffer a new size (a window resize): its contents are cleared to black and
+    /// depth 1; the viewport is left as it is, as GL leaves it to the reshape callback.
+    pub fn resize(&mut self, width: u32, height: u32) {
+        self.pending.flush(&mut self.fb);
+        let (width, height) = (width.clamp(1, MAX_VIEWPORT_DIM), height.clamp(1, MAX_VIEWPORT_DIM));
+        self.fb = Framebuffer::new(width, height, Color::BLACK);
+    }
+
+    /// Marks the framebuffer as double-buffered (what GL_DOUBLEBUFFER reports).
+    pub fn set_double_buffered(&mut self, double: bool) {
+        self.double_buffered = double;
+    }
+
+    // ------------------------------------------------------------------ errors
+
+    /// glGetError: the first error recorded since the last call, and clears it.
+    pub fn get_error(&mut self) -> Option<GlError> {
+        self.error.take()
+    }
+
+    /// Records `e` for glGetError unless an earlier error is still unread (GL 2.1 §2.5).
+    pub fn record_error(&mut self, e: GlError) {
+        if self.error.is_none() {
+            self.error = Some(e);
+        }
+    }
+
+    fn check<T>(&mut self, r: GlResult<T>) -> Option<T> {
+        r.map_err(|e| self.record_error(e)).ok()
+    }
+
+    /// Records `make()` into the list being compiled; true if the command must not run now
+    /// (GL_COMPILE). Commands replayed from a list are never recorded again.
+    #[inline]
+    fn capture(&mut self, make: impl FnOnce() -> Command) -> bool {
+        if self.list_depth > 0 {
+            return false;
+        }
+        match &mut self.compiling {
+            Some(c) => {
+                c.commands.push(make());
+                c.mode == ListMode::Compile
+            }
+            None => false,
+        }
+    }
+
+    /// True (and GL_INVALID_OPERATION recorded) between glBegin and glEnd, where most commands
+    /// are not allowed.
+    fn inside_begin(&mut self) -> bool {
+        if self.begin.is_some() {
+            self.record_error(GlError::InvalidOperation);
+            return true;
+        }
+        false
+    }
+
+    /// Records `cmd` or, when it must run now, checks that no glBegin is open.
+    fn state_command(&mut self, make: impl FnOnce() -> Command) -> bool {
+        if self.capture(make) {
+            return false;
+        }
+        !self.inside_begin()
+    }
+
+    // ------------------------------------------------------------------ matrices
+
+    fn stack(&mut self) -> &mut MatrixStack {
+        match self.matrix_mode {
+            MatrixMode::Modelview => &mut self.modelview,
+            MatrixMode::Projection => &mut self.projection,
+            MatrixMode::Texture => &mut self.texture,
+        }
+    }
+
+    fn multiply(&mut self, m: Mat4) {
+        let s = self.stack();
+        let top = s.top();
+        s.set_top(top * m);
+    }
+
+    /// glMatrixMode.
+    pub fn matrix_mode(&mut self, mode: MatrixMode) {
+        if self.state_command(|| Command::MatrixMode(mode)) {
+            self.matrix_mode = mode;
+        }
+    }
+
+    /// glLoadIdentity.
+    pub fn load_identity(&mut self) {
+        if self.state_command(|| Command::LoadIdentity) {
+            self.stack().set_top(Mat4::IDENTITY);
+        }
+    }
+
+    /// glLoadMatrixf: 16 values in column-major order.
+    pub fn load_matrix(&mut self, m: &[f32; 16]) {
+        let m = Mat4::from_cols_array(m);
+        if self.state_command(|| Command::LoadMatrix(m)) {
+            self.stack().set_top(m);
+        }
+    }
+
+    /// glMultMatrixf: the current matrix times `m` (column-major).
+    pub fn mult_matrix(&mut self, m: &[f32; 16]) {
+        let m = Mat4::from_cols_array(m);
+        if self.state_command(|| Command::MultMatrix(m)) {
+            self.multiply(m);
+        }
+    }
+
+    /// glPushMatrix.
+    pub fn push_matrix(&mut self) {
+        if self.state_command(|| Command::PushMatrix) {
+            let r = self.stack().push();
+            self.check(r);
+        }
+    }
+
+    /// glPopMatrix.
+    pub fn pop_matrix(&mut self) {
+        if self.state_command(|| Command::PopMatrix) {
+            let r = self.stack().pop();
+            self.check(r);
+        }
+    }
+
+    /// glTranslatef.
+    pub fn translate(&mut self, x: f32, y: f32, z: f32) {
+        if self.state_command(|| Command::Translate(x, y, z)) {
+            self.multiply(matrix::translation(x, y, z));
+        }
+    }
+
+    /// glRotatef: `angle_deg` degrees about (x, y, z).
+    pub fn rotate(&mut self, angle_deg: f32, x: f32, y: f32, z: f32) {
+        if self.state_command(|| Command::Rotate(angle_deg, x, y, z)) {
+            self.multiply(matrix::rotation(angle_deg, x, y, z));
+        }
+    }
+
+    /// glScalef.
+    pub fn scale(&mut self, x: f32, y: f32, z: f32) {
+        if self.state_command(|| Command::Scale(x, y, z)) {
+            self.multiply(matrix::scaling(x, y, z));
+        }
+    }
+
+    /// glOrtho; GL_INVALID_VALUE when left = right, bottom = top or near = far.
+    pub fn ortho(&mut self, l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) {
+        if !self.state_command(|| Command::Ortho([l, r, b, t, n, f])) {
+            return;
+        }
+        if l == r || b == t || n == f {
+            return self.record_error(GlError::InvalidValue);
+        }
+        self.multiply(transforms::ortho(l as f32, r as f32, b as f32, t as f32, n as f32, f as f32));
+    }
+
+    /// glFrustum; GL_INVALID_VALUE when near or far is not positive, or left = right,
+    /// bottom = top, near = far.
+    pub fn frustum(&mut self, l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) {
+        if !self.state_command(|| Command::Frustum([l, r, b, t, n, f])) {
+            return;
+        }
+        if n <= 0.0 || f <= 0.0 || l == r || b == t || n == f {
+            return self.record_error(GlError::InvalidValue);
+        }
+        self.multiply(transforms::frustum(l as f32, r as f32, b as f32, t as f32, n as f32, f as f32));
+    }
+
+    /// gluPerspective (GLU 1.3 §4.2): `fovy_deg` is the vertical field of view in degrees.
+    pub fn glu_perspective(&mut self, fovy_deg: f64, aspect: f64, z_near: f64, z_far: f64) {
+        if let Some(m) = matrix::glu_perspective(fovy_deg, aspect, z_near, z_far) {
+            self.mult_matrix(&m.to_cols_array());
+        }
+    }
+
+    /// gluLookAt: the rotation to the eye frame, then glTranslated(−eye).
+    pub fn glu_look_at(&mut self, eye: [f64; 3], center: [f64; 3], up: [f64; 3]) {
+        if let Some(m) = matrix::glu_look_at_rotation(eye, center, up) {
+            self.mult_matrix(&m.to_cols_array());
+            self.translate(-eye[0] as f32, -eye[1] as f32, -eye[2] as f32);
+        }
+    }
+
+    /// gluOrtho2D: glOrtho with near −1 and far 1.
+    pub fn glu_ortho_2d(&mut self, l: f64, r: f64, b: f64, t: f64) {
+        self.ortho(l, r, b, t, -1.0, 1.0);
+    }
+
+    /// glViewport; GL_INVALID_VALUE for a negative size. Sizes are clamped to
+    /// GL_MAX_VIEWPORT_DIMS.
+    pub fn viewport(&mut self, x: i32, y: i32, width: i32, height: i32) {
+        if !self.state_command(|| Command::Viewport(x, y, width, height)) {
+            return;
+        }
+        if width < 0 || height < 0 {
+            return self.record_error(GlError::InvalidValue);
+        }
+        let clamp = |v: i32| (v as u32).min(MAX_VIEWPORT_DIM);
+        self.viewport = Viewport { x, y, width: clamp(width), height: clamp(height) };
+    }
+
+    /// glDepthRange; both values clamped to [0, 1].
+    pub fn depth_range(&mut self, near: f64, far: f64) {
+        if self.state_command(|| Command::DepthRange(near, far)) {
+            self.depth_range = (near.clamp(0.0, 1.0), far.clamp(0.0, 1.0));
+        }
+    }
+
+    // ------------------------------------------------------------------ vertices
+
+    /// glBegin; GL_INVALID_OPERATION inside another glBegin.
+    pub fn begin(&mut self, mode: Primitive) {
+        if self.capture(|| Command::Begin(mode)) {
+            return;
+        }
+        if self.inside_begin() {
+            return;
+        }
+        self.begin = Some(mode);
+        self.vertices.clear();
+        self.snapshots.clear();
+        self.snapshots.push(self.materials);
+    }
+
+    /// glEnd: draws the primitive; GL_INVALID_OPERATION without glBegin.
+    pub fn end(&mut self) {
+        if self.capture(|| Command::End) {
+            return;
+        }
+        let Some(mode) = self.begin.take() else {
+            return self.record_error(GlError::InvalidOperation);
+        };
+        let vertices = std::mem::take(&mut self.vertices);
+        let snapshots = std::mem::take(&mut self.snapshots);
+        self.draw_vertices(mode, &vertices, &snapshots);
+        // Keep the allocations for the next primitive.
+        self.vertices = vertices;
+        self.snapshots = snapshots;
+    }
+
+    /// glVertex4f: a vertex with the current normal, colour and material. Outside glBegin/glEnd
+    /// it does nothing (GL leaves that undefined).
+    #[inline]
+    pub fn vertex(&mut self, x: f32, y: f32, z: f32, w: f32) {
+        let obj = Vec4::new(x, y, z, w);
+        if self.capture(|| Command::Vertex(obj)) || self.begin.is_none() {
+            return;
+        }
+        let material = (self.snapshots.len() - 1) as u32;
+        self.vertices.push(VertexIn { obj, normal: self.current_normal, color: self.current_color, material });
+    }
+
+    /// glNormal3f: the current normal.
+    #[inline]
+    pub fn normal(&mut self, x: f32, y: f32, z: f32) {
+        let n = Vec3::new(x, y, z);
+        if !self.capture(|| Command::Normal(n)) {
+            self.current_normal = n;
+        }
+    }
+
+    /// glColor4f: the current colour; with GL_COLOR_MATERIAL on, the tracked material
+    /// parameters take it too (GL 2.1 §2.14.3).
+    #[inline]
+    pub fn color(&mut self, r: f32, g: f32, b: f32, a: f32) {
+        let c = [r, g, b, a];
+        if self.capture(|| Command::Color(c)) {
+            return;
+        }
+        self.current_color = c;
+        if self.enabled.contains(&Capability::ColorMaterial) {
+            self.track_color();
+        }
+    }
+
+    /// Copies the current colour into the material parameters GL_COLOR_MATERIAL tracks.
+    fn track_color(&mut self) {
+        let param = match self.color_material_mode {
+            ColorMaterialMode::Emission => MaterialParam::Emission,
+            ColorMaterialMode::Ambient => MaterialParam::Ambient,
+            ColorMaterialMode::Diffuse => MaterialParam::Diffuse,
+            ColorMaterialMode::Specular => MaterialParam::Specular,
+            ColorMaterialMode::AmbientAndDiffuse => MaterialParam::AmbientAndDiffuse,
+        };
+        let c = self.current_color;
+        for (side, on) in self.color_material_face.sides().into_iter().enumerate() {
+            if on {
+                self.materials[side].set(param, &c);
+            }
+        }
+    }
+
+    // ------------------------------------------------------------------ lighting
+
+    /// glLightfv: `values` holds [`LightParam::n_values`] numbers. A position is transformed by
+    /// the current modelview matrix and a spot direction by its upper 3×3, now (GL 2.1
+    /// §2.14.2). GL_INVALID_VALUE for out-of-range values (spot exponent outside [0, 128],
+    /// cut-off outside [0, 90] and not 180, negative attenuation) or too few values.
+    pub fn light(&mut self, light: LightId, param: LightParam, values: &[f32]) {
+        if values.len() < param.n_values() {
+            return self.record_error(GlError::InvalidValue);
+        }
+        let mut v = [0.0f32; 4];
+        v[..param.n_values()].copy_from_slice(&values[..param.n_values()]);
+        if !self.state_command(|| Command::Light(light, param, v)) {
+            return;
+        }
+        let mv = self.modelview.top();
+        let v = match param {
+            LightParam::Position => (mv * Vec4::from_array(v)).to_array(),
+            LightParam::SpotDirection => {
+                let d = mv.transform_vector3(Vec3::new(v[0], v[1], v[2]));
+                [d.x, d.y, d.z, 0.0]
+            }
+            _ => v,
+        };
+        let r = self.lights[light.index()].set(param, &v);
+        self.check(r);
+    }
+
+    /// glGetLightfv: a light parameter, positions and directions in eye coordinates.
+    #[must_use]
+    pub fn get_light(&self, light: LightId, param: LightParam) -> Vec<f32> {
+        self.lights[light.index()].get(param)
+    }
+
+    /// glLightModelfv. GL_LIGHT_MODEL_COLOR_CONTROL takes GL_SINGLE_COLOR or
+    /// GL_SEPARATE_SPECULAR_COLOR as a number (GL_INVALID_ENUM otherwise).
+    pub fn light_model(&mut self, param: LightModelParam, values: &[f32]) {
+        let needed = if param == LightModelParam::Ambient { 4 } else { 1 };
+        if values.len() < needed {
+            return self.record_error(GlError::InvalidValue);
+        }
+        let mut v = [0.0f32; 4];
+        v[..needed].copy_from_slice(&values[..needed]);
+        if !self.state_command(|| Command::LightModel(param, v)) {
+            return;
+        }
+        match param {
+            LightModelParam::Ambient => self.model_ambient = v,
+            LightModelParam::LocalViewer => self.local_viewer = v[0] != 0.0,
+            LightModelParam::TwoSide => self.two_side = v[0] != 0.0,
+            LightModelParam::ColorControl => match v[0] as u32 {
+                GL_SINGLE_COLOR => self.separate_specular = false,
+                GL_SEPARATE_SPECULAR_COLOR => self.separate_specular = true,
+                _ => self.record_error(GlError::InvalidEnum),
+            },
+        }
+    }
+
+    /// glMaterialfv; allowed between glBegin and glEnd, where it applies to the vertices that
+    /// follow. Parameters that GL_COLOR_MATERIAL tracks are left to the colour. GL_INVALID_VALUE
+    /// for a shininess outside [0, 128].
+    pub fn material(&mut self, face: Face, param: MaterialParam, values: &[f32]) {
+        if values.len() < param.n_values() {
+            return self.record_error(GlError::InvalidValue);
+        }
+        let mut v = [0.0f32; 4];
+        v[..param.n_values()].copy_from_slice(&values[..param.n_values()]);
+        if self.capture(|| Command::Material(face, param, v)) {
+            return;
+        }
+        if let Err(e) = MaterialState::check(param, &v) {
+            return self.record_error(e);
+        }
+        for (side, on) in face.sides().into_iter().enumerate() {
+            if !on {
+                continue;
+            }
+            let before = self.materials[side];
+            self.materials[side].set(param, &v);
+            if self.enabled.contains(&Capability::ColorMaterial) && self.color_material_face.sides()[side] {
+                self.keep_tracked(side, before);
+            }
+        }
+        if self.begin.is_some() {
+            self.snapshots.push(self.materials);
+        }
+    }
+
+    /// Restores the parameters of `side` that colour material tracks to their values `before`.
+    fn keep_tracked(&mut self, side: usize, before: MaterialState) {
+        let m = &mut self.materials[side];
+        match self.color_material_mode {
+            ColorMaterialMode::Emission => m.emission = before.emission,
+            ColorMaterialMode::Ambient => m.ambient = before.ambient,
+            ColorMaterialMode::Diffuse => m.diffuse = before.diffuse,
+            ColorMaterialMode::Specular => m.specular = before.specular,
+            ColorMaterialMode::AmbientAndDiffuse => {
+                m.ambient = before.ambient;
+                m.diffuse = before.diffuse;
+            }
+        }
+    }
+
+    /// glGetMaterialfv for the front or the back (GL_INVALID_ENUM for GL_FRONT_AND_BACK).
+    pub fn get_material(&mut self, face: Face, param: MaterialParam) -> Vec<f32> {
+        match face {
+            Face::Front => self.materials[0].get(param),
+            Face::Back => self.materials[1].get(param),
+            Face::FrontAndBack => {
+                self.record_error(GlError::InvalidEnum);
+                Vec::new()
+            }
+        }
+    }
+
+    /// glColorMaterial. While GL_COLOR_MATERIAL is on, the newly tracked parameters take the
+    /// current colour at once.
+    pub fn color_material(&mut self, face: Face, mode: ColorMaterialMode) {
+        if self.state_command(|| Command::ColorMaterial(face, mode)) {
+            self.color_material_face = face;
+            self.color_material_mode = mode;
+            if self.enabled.contains(&Capability::ColorMaterial) {
+                self.track_color();
+            }
+        }
+    }
+
+    /// glShadeModel.
+    pub fn shade_model(&mut self, mode: ShadeModel) {
+        if self.state_command(|| Command::ShadeModel(mode)) {
+            self.shade_model = mode;
+        }
+    }
+
+    // ------------------------------------------------------------------ capabilities
+
+    /// glEnable. Enabling GL_COLOR_MATERIAL makes the tracked material parameters take the
+    /// current colour at once (GL 2.1 §2.14.3: they "always track the current color").
+    pub fn enable(&mut self, cap: Capability) {
+        if self.state_command(|| Command::Enable(cap)) {
+            let newly = self.enabled.insert(cap);
+            if newly && cap == Capability::ColorMaterial {
+                self.track_color();
+            }
+        }
+    }
+
+    /// glDisable.
+    pub fn disable(&mut self, cap: Capability) {
+        if self.state_command(|| Command::Disable(cap)) {
+            self.enabled.remove(&cap);
+        }
+    }
+
+    /// glIsEnabled.
+    pub fn is_enabled(&mut self, cap: Capability) -> bool {
+        if self.inside_begin() {
+            return false;
+        }
+        self.enabled.contains(&cap)
+    }
+
+    // ------------------------------------------------------------------ raster state
+
+    /// glClear: sets the chosen buffers of the whole window (the viewport does not limit it).
+    pub fn clear(&mut self, buffers: ClearBuffers) {
+        if !self.state_command(|| Command::Clear(buffers)) {
+            return;
+        }
+        self.pending.flush(&mut self.fb);
+        if buffers.color {
+            let [r, g, b, _] = self.clear_color;
+            self.fb.clear_color(Color::new(r, g, b));
+        }
+        if buffers.depth {
+            self.fb.clear_depth(self.clear_depth as f32);
+        }
+    }
+
+    /// glClearColor; components clamped to [0, 1].
+    pub fn clear_color(&mut self, r: f32, g: f32, b: f32, a: f32) {
+        if self.state_command(|| Command::ClearColor([r, g, b, a])) {
+            self.clear_color = [r, g, b, a].map(|c| c.clamp(0.0, 1.0));
+        }
+    }
+
+    /// glClearDepth; clamped to [0, 1].
+    pub fn clear_depth(&mut self, depth: f64) {
+        if self.state_command(|| Command::ClearDepth(depth)) {
+            self.clear_depth = depth.clamp(0.0, 1.0);
+        }
+    }
+
+    /// glDepthFunc.
+    pub fn depth_func(&mut self, func: DepthFunc) {
+        if self.state_command(|| Command::DepthFunc(func)) {
+            self.depth_func = func;
+        }
+    }
+
+    /// glDepthMask.
+    pub fn depth_mask(&mut self, write: bool) {
+        if self.state_command(|| Command::DepthMask(write)) {
+            self.depth_mask = write;
+        }
+    }
+
+    /// glCullFace.
+    pub fn cull_face(&mut self, face: Face) {
+        if self.state_command(|| Command::CullFace(face)) {
+            self.cull_face = face;
+        }
+    }
+
+    /// glFrontFace.
+    pub fn front_face(&mut self, winding: FrontFace) {
+        if self.state_command(|| Command::FrontFace(winding)) {
+            self.front_face = winding;
+        }
+    }
+
+    /// glPolygonMode.
+    pub fn polygon_mode(&mut self, face: Face, mode: PolygonMode) {
+        if self.state_command(|| Command::PolygonMode(face, mode)) {
+            for (side, on) in face.sides().into_iter().enumerate() {
+                if on {
+                    self.polygon_mode[side] = mode;
+                }
+            }
+        }
+    }
+
+    /// glLineWidth; GL_INVALID_VALUE unless positive. Lines are drawn 1 pixel wide whatever
+    /// the width.
+    pub fn line_width(&mut self, width: f32) {
+        if !self.state_command(|| Command::LineWidth(width)) {
+            return;
+        }
+        if !(width > 0.0) {
+            return self.record_error(GlError::InvalidValue);
+        }
+        self.line_width = width;
+    }
+
+    /// glPointSize; GL_INVALID_VALUE unless positive. Points are drawn 1 pixel large whatever
+    /// the size.
+    pub fn point_size(&mut self, size: f32) {
+        if !self.state_command(|| Command::PointSize(size)) {
+            return;
+        }
+        if !(size > 0.0) {
+            return self.record_error(GlError::InvalidValue);
+        }
+        self.point_size = size;
+    }
+
+    // ------------------------------------------------------------------ display lists
+
+    /// glGenLists: the first of `range` consecutive unused list names, 0 if there are none or
+    /// `range` is 0; GL_INVALID_VALUE for a negative range.
+    pub fn gen_lists(&mut self, range: i32) -> u32 {
+        if self.inside_begin() {
+            return 0;
+        }
+        if range < 0 {
+            self.record_error(GlError::InvalidValue);
+            return 0;
+        }
+        if range == 0 {
+            return 0;
+        }
+        let range = range as u32;
+        let mut first = 1u32;
+        loop {
+            let Some(last) = first.checked_add(range - 1) else { return 0 };
+            match self.lists.range(first..=last).next_back() {
+                Some((&used, _)) => first = used + 1,
+                None => {
+                    for name in first..=last {
+                        self.lists.insert(name, Arc::from(Vec::new()));
+                    }
+                    return first;
+                }
+            }
+        }
+    }
+
+    /// glNewList; GL_INVALID_VALUE for name 0, GL_INVALID_OPERATION while compiling.
+    pub fn new_list(&mut self, name: u32, mode: ListMode) {
+        if self.inside_begin() {
+            return;
+        }
+        if name == 0 {
+            return self.record_error(GlError::InvalidValue);
+        }
+        if self.compiling.is_some() || self.list_depth > 0 {
+            return self.record_error(GlError::InvalidOperation);
+        }
+        self.compiling = Some(Compiling { name, mode, commands: Vec::new() });
+    }
+
+    /// glEndList; GL_INVALID_OPERATION without glNewList.
+    pub fn end_list(&mut self) {
+        if self.inside_begin() {
+            return;
+        }
+        match self.compiling.take() {
+            Some(c) => {
+                self.lists.insert(c.name, Arc::from(c.commands));
+            }
+            None => self.record_error(GlError::InvalidOperation),
+        }
+    }
+
+    /// glCallList: runs the list's commands; an undefined list does nothing, and nesting deeper
+    /// than GL_MAX_LIST_NESTING is ignored.
+    pub fn call_list(&mut self, name: u32) {
+        if self.capture(|| Command::CallList(name)) {
+            return;
+        }
+        if self.list_depth >= MAX_LIST_NESTING {
+            return;
+        }
+        let Some(commands) = self.lists.get(&name).cloned() else { return };
+        self.list_depth += 1;
+        for c in commands.iter() {
+            c.execute(self);
+        }
+        self.list_depth -= 1;
+    }
+
+    /// glCallLists with the names already read: each offset by glListBase.
+    pub fn call_lists(&mut self, names: &[u32]) {
+        for &n in names {
+            self.call_list(self.list_base.wrapping_add(n));
+        }
+    }
+
+    /// glListBase.
+    pub fn list_base(&mut self, base: u32) {
+        if self.state_command(|| Command::ListBase(base)) {
+            self.list_base = base;
+        }
+    }
+
+    /// glDeleteLists; GL_INVALID_VALUE for a negative range.
+    pub fn delete_lists(&mut self, first: u32, range: i32) {
+        if self.inside_begin() {
+            return;
+        }
+        if range < 0 {
+            return self.record_error(GlError::InvalidValue);
+        }
+        for name in first..first.saturating_add(range as u32) {
+            self.lists.remove(&name);
+        }
+    }
+
+    /// glIsList.
+    pub fn is_list(&mut self, name: u32) -> bool {
+        !self.inside_begin() && self.lists.contains_key(&name)
+    }
+
+    // ------------------------------------------------------------------ vertex arrays
+
+    /// glEnableClientState / glDisableClientState.
+    pub fn client_state(&mut self, array: ClientArray, enabled: bool) {
+        if self.inside_begin() {
+            return;
+        }
+        match array {
+            ClientArray::Vertex => self.arrays.vertex.enabled = enabled,
+            ClientArray::Normal => self.arrays.normal.enabled = enabled,
+            ClientArray::Color => self.arrays.color.enabled = enabled,
+            ClientArray::TextureCoord => self.arrays.texcoord = enabled,
+            ClientArray::Index => self.arrays.index = enabled,
+            ClientArray::EdgeFlag => self.arrays.edge_flag = enabled,
+        }
+    }
+
+    fn set_pointer(&mut self, which: ClientArray, size: usize, ty: DataType, stride: i32, pointer: usize) -> GlResult {
+        if stride < 0 {
+            return Err(GlError::InvalidValue);
+        }
+        let spec = ArraySpec { size, ty, stride: stride as usize, pointer, buffer: self.array_buffer, enabled: false };
+        let target = match which {
+            ClientArray::Vertex => &mut self.arrays.vertex,
+            ClientArray::Normal => &mut self.arrays.normal,
+            _ => &mut self.arrays.color,
+        };
+        *target = ArraySpec { enabled: target.enabled, ..spec };
+        Ok(())
+    }
+
+    /// glVertexPointer: `pointer` is an offset into the bound GL_ARRAY_BUFFER, or a client
+    /// address when none is bound. Size 2, 3 or 4; types short, int, float, double.
+    pub fn vertex_pointer(&mut self, size: i32, ty: DataType, stride: i32, pointer: usize) {
+        if self.inside_begin() {
+            return;
+        }
+        let r = if !(2..=4).contains(&size) {
+            Err(GlError::InvalidValue)
+        } else if matches!(ty, DataType::Byte | DataType::UnsignedByte | DataType::UnsignedShort | DataType::UnsignedInt)
+        {
+            Err(GlError::InvalidEnum)
+        } else {
+            self.set_pointer(ClientArray::Vertex, size as usize, ty, stride, pointer)
+        };
+        self.check(r);
+    }
+
+    /// glNormalPointer: types byte, short, int, float, double.
+    pub fn normal_pointer(&mut self, ty: DataType, stride: i32, pointer: usize) {
+        if self.inside_begin() {
+            return;
+        }
+        let r = if matches!(ty, DataType::UnsignedByte | DataType::UnsignedShort | DataType::UnsignedInt) {
+            Err(GlError::InvalidEnum)
+        } else {
+            self.set_pointer(ClientArray::Normal, 3, ty, stride, pointer)
+        };
+        self.check(r);
+    }
+
+    /// glColorPointer: size 3 or 4, any component type.
+    pub fn color_pointer(&mut self, size: i32, ty: DataType, stride: i32, pointer: usize) {
+        if self.inside_begin() {
+            return;
+        }
+        let r = if !(3..=4).contains(&size) {
+            Err(GlError::InvalidValue)
+        } else {
+            self.set_pointer(ClientArray::Color, size as usize, ty, stride, pointer)
+        };
+        self.check(r);
+    }
+
+    /// The enabled arrays' values of elements `first .. first + count`.
+    #[allow(clippy::type_complexity)]
+    fn gather(
+        &self,
+        first: usize,
+        count: usize,
+        mem: &dyn ClientMemory,
+    ) -> GlResult<(Vec<[f32; 4]>, Option<Vec<[f32; 4]>>, Option<Vec<[f32; 4]>>)> {
+        let a = &self.arrays;
+        let positions = a.vertex.gather(first, count, false, &self.buffers, mem)?;
+        let normals = a.normal.enabled.then(|| a.normal.gather(first, count, true, &self.buffers, mem)).transpose()?;
+        let colors = a.color.enabled.then(|| a.color.gather(first, count, true, &self.buffers, mem)).transpose()?;
+        Ok((positions, normals, colors))
+    }
+
+    /// glArrayElement reading client memory through `mem`.
+    pub fn array_element_from(&mut self, i: i32, mem: &dyn ClientMemory) {
+        if i < 0 {
+            return self.record_error(GlError::InvalidValue);
+        }
+        let gathered = if self.arrays.vertex.enabled {
+            self.gather(i as usize, 1, mem)
+        } else {
+            let a = &self.arrays;
+            (|| {
+                let normals = a.normal.enabled.then(|| a.normal.gather(i as usize, 1, true, &self.buffers, mem));
+                let colors = a.color.enabled.then(|| a.color.gather(i as usize, 1, true, &self.buffers, mem));
+                Ok((Vec::new(), normals.transpose()?, colors.transpose()?))
+            })()
+        };
+        let Some((p, n, c)) = self.check(gathered) else { return };
+        if let Some(c) = c {
+            let c = c[0];
+            let a = if self.arrays.color.size == 4 { c[3] } else { 1.0 };
+            self.color(c[0], c[1], c[2], a);
+        }
+        if let Some(n) = n {
+            self.normal(n[0][0], n[0][1], n[0][2]);
+        }
+        if let Some(p) = p.first() {
+            let w = if self.arrays.vertex.size == 4 { p[3] } else { 1.0 };
+            let z = if self.arrays.vertex.size >= 3 { p[2] } else { 0.0 };
+            self.vertex(p[0], p[1], z, w);
+        }
+    }
+
+    /// glDrawArrays reading buffer objects only.
+    pub fn draw_arrays(&mut self, mode: Primitive, first: i32, count: i32) {
+        self.draw_arrays_from(mode, first, count, &NoClientMemory);
+    }
+
+    /// glDrawArrays reading client-side arrays through `mem`. GL_INVALID_VALUE for a negative
+    /// `first` or `count`; GL_INVALID_OPERATION between glBegin and glEnd.
+    pub fn draw_arrays_from(&mut self, mode: Primitive, first: i32, count: i32, mem: &dyn ClientMemory) {
+        if first < 0 || count < 0 {
+            return self.record_error(GlError::InvalidValue);
+        }
+        self.draw_elements_of(mode, first as usize, count as usize, None, mem);
+    }
+
+    /// glDrawElements reading buffer objects only.
+    pub fn draw_elements(&mut self, mode: Primitive, count: i32, ty: DataType, indices: usize) {
+        self.draw_elements_from(mode, count, ty, indices, &NoClientMemory);
+    }
+
+    /// glDrawElements: `indices` is an offset into the bound GL_ELEMENT_ARRAY_BUFFER or a client
+    /// address. Index types unsigned byte, short or int (GL_INVALID_ENUM otherwise).
+    pub fn draw_elements_from(&mut self, mode: Primitive, count: i32, ty: DataType, indices: usize, mem: &dyn ClientMemory) {
+        if count < 0 {
+            return self.record_error(GlError::InvalidValue);
+        }
+        if !matches!(ty, DataType::UnsignedByte | DataType::UnsignedShort | DataType::UnsignedInt) {
+            return self.record_error(GlError::InvalidEnum);
+        }
+        let spec = ArraySpec { enabled: true, size: 1, ty, stride: 0, pointer: indices, buffer: self.element_buffer };
+        let read = spec.gather(0, count as usize, false, &self.buffers, mem);
+        let Some(raw) = self.check(read) else { return };
+        let idx: Vec<u32> = raw.iter().map(|v| v[0] as u32).collect();
+        let max = idx.iter().copied().max().map_or(0, |m| m as usize + 1);
+        self.draw_elements_of(mode, 0, max, Some(&idx), mem);
+    }
+
+    /// Draws the array elements `indices` (all in `first .. first + span`), or with `None` the
+    /// elements `first .. first + span` in order.
+    fn draw_elements_of(
+        &mut self,
+        mode: Primitive,
+        first: usize,
+        span: usize,
+        indices: Option<&[u32]>,
+        mem: &dyn ClientMemory,
+    ) {
+        if self.inside_begin() {
+            return;
+        }
+        if !self.arrays.vertex.enabled || span == 0 || indices.is_some_and(<[u32]>::is_empty) {
+            return;
+        }
+        if self.compiling.is_some() && self.list_depth == 0 {
+            // Compiled as the commands it stands for, reading the arrays now (GL 2.1 §5.4).
+            self.begin(mode);
+            match indices {
+                Some(idx) => idx.iter().for_each(|&i| self.array_element_from(i as i32, mem)),
+                None => (first..first + span).for_each(|i| self.array_element_from(i as i32, mem)),
+            }
+            self.end();
+            return;
+        }
+        let gathered = self.gather(first, span, mem);
+        let Some((p, n, c)) = self.check(gathered) else { return };
+        let size = self.arrays.vertex.size;
+        let color_size = self.arrays.color.size;
+        let vertex_of = |k: usize| {
+            let q = p[k];
+            let obj = Vec4::new(q[0], q[1], if size >= 3 { q[2] } else { 0.0 }, if size == 4 { q[3] } else { 1.0 });
+            let normal = n.as_ref().map_or(self.current_normal, |n| Vec3::new(n[k][0], n[k][1], n[k][2]));
+            let color = c.as_ref().map_or(self.current_color, |c| {
+                let v = c[k];
+                [v[0], v[1], v[2], if color_size == 4 { v[3] } else { 1.0 }]
+            });
+            VertexIn { obj, normal, color, material: 0 }
+        };
+        let vertices: Vec<VertexIn> = match indices {
+            None => (0..span).map(vertex_of).collect(),
+            Some(idx) => idx.iter().map(|&i| vertex_of(i as usize - first)).collect(),
+        };
+        let snapshots = [self.materials];
+        self.draw_vertices(mode, &vertices, &snapshots);
+    }
+
+    // ------------------------------------------------------------------ buffer objects
+
+    /// glGenBuffers: `n` new buffer object names.
+    pub fn gen_buffers(&mut self, n: i32) -> Vec<u32> {
+        if n < 0 {
+            self.record_error(GlError::InvalidValue);
+            return Vec::new();
+        }
+        (0..n).map(|_| self.buffers.generate()).collect()
+    }
+
+    /// glBindBuffer; name 0 unbinds.
+    pub fn bind_buffer(&mut self, target: BufferTarget, name: u32) {
+        if self.inside_begin() {
+            return;
+        }
+        if name != 0 {
+            self.buffers.touch(name);
+        }
+        match target {
+            BufferTarget::Array => self.array_buffer = name,
+            BufferTarget::ElementArray => self.element_buffer = name,
+        }
+    }
+
+    fn bound(&self, target: BufferTarget) -> u32 {
+        match target {
+            BufferTarget::Array => self.array_buffer,
+            BufferTarget::ElementArray => self.element_buffer,
+        }
+    }
+
+    /// glBufferData: replaces the bound buffer's contents (`None`: `size` zero bytes).
+    /// GL_INVALID_OPERATION with no buffer bound, GL_INVALID_VALUE for a negative size.
+    pub fn buffer_data(&mut self, target: BufferTarget, size: isize, data: Option<&[u8]>) {
+        if self.inside_begin() {
+            return;
+        }
+        if size < 0 {
+            return self.record_error(GlError::InvalidValue);
+        }
+        let name = self.bound(target);
+        let Some(buf) = self.buffers.data_mut(name).filter(|_| name != 0) else {
+            return self.record_error(GlError::InvalidOperation);
+        };
+        let size = size as usize;
+        let mut bytes = Vec::new();
+        if bytes.try_reserve_exact(size).is_err() {
+            return self.record_error(GlError::OutOfMemory);
+        }
+        match data {
+            Some(d) => bytes.extend_from_slice(&d[..size.min(d.len())]),
+            None => {}
+        }
+        bytes.resize(size, 0);
+        *buf = bytes;
+    }
+
+    /// glBufferSubData; GL_INVALID_VALUE when the range lies outside the buffer.
+    pub fn buffer_sub_data(&mut self, target: BufferTarget, offset: isize, data: &[u8]) {
+        if self.inside_begin() {
+            return;
+        }
+        let name = self.bound(target);
+        let Some(buf) = self.buffers.data_mut(name).filter(|_| name != 0) else {
+            return self.record_error(GlError::InvalidOperation);
+        };
+        let Some(range) = usize::try_from(offset).ok().and_then(|o| Some(o..o.checked_add(data.len())?)) else {
+            return self.record_error(GlError::InvalidValue);
+        };
+        match buf.get_mut(range) {
+            Some(dst) => dst.copy_from_slice(data),
+            None => self.record_error(GlError::InvalidValue),
+        }
+    }
+
+    /// glDeleteBuffers; bindings of deleted buffers revert to 0.
+    pub fn delete_buffers(&mut self, names: &[u32]) {
+        for &name in names.iter().filter(|&&n| n != 0) {
+            self.buffers.delete(name);
+            for b in [&mut self.array_buffer, &mut self.element_buffer] {
+                if *b == name {
+                    *b = 0;
+                }
+            }
+        }
+    }
+
+    /// glIsBuffer.
+    #[must_use]
+    pub fn is_buffer(&self, name: u32) -> bool {
+        name != 0 && self.buffers.exists(name)
+    }
+
+    // ------------------------------------------------------------------ drawing
+
+    fn draw_state(&self) -> DrawState {
+        let cull = if self.enabled.contains(&Capability::CullFace) {
+            match self.cull_face {
+                Face::Front => Cull::Front,
+                Face::Back => Cull::Back,
+                Face::FrontAndBack => Cull::FrontAndBack,
+            }
+        } else {
+            Cull::None
+        };
+        DrawState {
+            viewport: self.viewport,
+            depth_range: (self.depth_range.0 as f32, self.depth_range.1 as f32),
+            depth_test: self.enabled.contains(&Capability::DepthTest).then_some(self.depth_func),
+            depth_write: self.depth_mask,
+            cull,
+            front_ccw: self.front_face == FrontFace::Ccw,
+        }
+    }
+
+    /// Transforms, lights and rasterizes one primitive's vertices.
+    fn draw_vertices(&mut self, mode: Primitive, verts: &[VertexIn], snapshots: &[[MaterialState; 2]]) {
+        if verts.is_empty() {
+            return;
+        }
+        let lit = self.enabled.contains(&Capability::Lighting);
+        let layout = Layout { separate: lit && self.separate_specular, two_sided: lit && self.two_side };
+        let lights: Vec<illum_lighting::Light> = (0..MAX_LIGHTS)
+            .filter(|&i| self.enabled.contains(&LIGHTS[i]))
+            .map(|i| self.lights[i].to_light())
+            .collect();
+        let materials: Vec<[Material; 2]> = snapshots.iter().map(|s| s.map(|m| m.to_material())).collect();
+        let modelview = self.modelview.top();
+        let (normal_matrix, rescale) = matrix::normal_matrix(&modelview);
+        let model = LightingModel {
+            ambient: crate::lighting::rgb(self.model_ambient),
+            local_viewer: self.local_viewer,
+            two_sided: self.two_side,
+            separate_specular: self.separate_specular,
+            ..LightingModel::opengl()
+        };
+        let color_material = self
+            .enabled
+            .contains(&Capability::ColorMaterial)
+            .then(|| (self.color_material_face.sides(), self.color_material_mode.tracking()));
+        let stage = VertexStage {
+            modelview,
+            mvp: self.projection.top() * modelview,
+            normal_matrix,
+            rescale: self.enabled.contains(&Capability::RescaleNormal).then_some(rescale),
+            normalize: self.enabled.contains(&Capability::Normalize),
+            lighting: lit.then_some(Lighting {
+                lights: &lights,
+                model,
+                // Eye space: the eye at the origin, the infinite viewer along +z (§2.14.1).
+                viewer: Viewer { position: Vec3::ZERO, direction: Vec3::Z },
+                materials: &materials,
+                color_material,
+            }),
+            layout,
+        };
+        let k = layout.floats();
+        let mut clip = vec![Vec4::ZERO; verts.len()];
+        let mut colors = vec![0.0f32; verts.len() * k];
+        stage.run(verts, &mut clip, &mut colors);
+        self.rasterize(mode, layout, &clip, &colors);
+    }
+
+    /// Assembles processed vertices into primitives and draws them.
+    fn rasterize(&mut self, mode: Primitive, layout: Layout, clip: &[Vec4], colors: &[f32]) {
+        let n = clip.len();
+        let k = layout.floats();
+        let flat = self.shade_model == ShadeModel::Flat;
+        let state = self.draw_state();
+        let of = |i: usize| &colors[i * k..(i + 1) * k];
+        match assembly::kind(mode) {
+            Kind::Points => {
+                self.pending.flush(&mut self.fb);
+                for i in 0..n {
+                    render::point(&mut self.fb, &state, clip[i], layout.color(true, of(i)));
+                }
+            }
+            Kind::Lines => {
+                self.pending.flush(&mut self.fb);
+                let fb = &mut self.fb;
+                assembly::for_each_segment(mode, n, |[a, b], provoking| {
+                    let flat_color = flat.then(|| layout.color(true, of(provoking)));
+                    render::line(fb, &state, layout, (clip[a], of(a)), (clip[b], of(b)), flat_color);
+                });
+            }
+            Kind::Polygons if self.polygon_mode == [PolygonMode::Fill; 2] => {
+                self.pending.prepare(&mut self.fb, state, layout, flat);
+                let base = self.pending.add_vertices(clip, colors);
+                let pending = &mut self.pending;
+                assembly::for_each_polygon(mode, n, |polygon, provoking| {
+                    assembly::for_each_triangle_of(polygon, |t| {
+                        pending.add_triangle(t.map(|i| base + i as u32), of(provoking));
+                    });
+                });
+            }
+            Kind::Polygons => self.rasterize_polygon_modes(mode, layout, flat, state, clip, colors),
+        }
+    }
+
+    /// Polygons under glPolygonMode other than GL_FILL on both faces: each polygon's facing picks
+    /// its mode; culled polygons are dropped; lines and points take the side's colours.
+    fn rasterize_polygon_modes(
+        &mut self,
+        mode: Primitive,
+        layout: Layout,
+        flat: bool,
+        state: DrawState,
+        clip: &[Vec4],
+        colors: &[f32],
+    ) {
+        let k = layout.floats();
+        let of = |i: usize| &colors[i * k..(i + 1) * k];
+        let mut polygons: Vec<(Vec<usize>, usize)> = Vec::new();
+        assembly::for_each_polygon(mode, clip.len(), |p, v| polygons.push((p.to_vec(), v)));
+        let line_state = DrawState { cull: Cull::None, ..state };
+        // Where the vertices start in the pending batch, once they are there.
+        let mut base: Option<u32> = None;
+        for (polygon, provoking) in polygons {
+            let corners: Vec<Vec4> = polygon.iter().map(|&i| clip[i]).collect();
+            let front = (render::window_area(&state, &corners) > 0.0) == state.front_ccw;
+            let culled = match state.cull {
+                Cull::None => false,
+                Cull::Front => front,
+                Cull::Back => !front,
+                Cull::FrontAndBack => true,
+            };
+            if culled {
+                continue;
+            }
+            let side_color = |i: usize| layout.color(front, of(i));
+            match self.polygon_mode[usize::from(!front)] {
+                PolygonMode::Fill => {
+                    self.pending.prepare(&mut self.fb, state, layout, flat);
+                    let b = *base.get_or_insert_with(|| self.pending.add_vertices(clip, colors));
+                    assembly::for_each_triangle_of(&polygon, |t| {
+                        self.pending.add_triangle(t.map(|i| b + i as u32), of(provoking));
+                    });
+                }
+                PolygonMode::Line => {
+                    self.pending.flush(&mut self.fb);
+                    base = None;
+                    // The varyings of a back face's side, moved to the front slot for the line.
+                    let side = |i: usize| -> Vec<f32> {
+                        let v = of(i);
+                        if layout.two_sided && !front { v[layout.side_floats()..].to_vec() } else { v.to_vec() }
+                    };
+                    let one_side = Layout { two_sided: false, ..layout };
+                    for e in 0..polygon.len() {
+                        let (a, b) = (polygon[e], polygon[(e + 1) % polygon.len()]);
+                        let flat_color = flat.then(|| side_color(provoking));
+                        let (va, vb) = (side(a), side(b));
+                        render::line(&mut self.fb, &line_state, one_side, (clip[a], &va), (clip[b], &vb), flat_color);
+                    }
+                }
+                PolygonMode::Point => {
+                    self.pending.flush(&mut self.fb);
+                    base = None;
+                    for &i in &polygon {
+                        let c = if flat { side_color(provoking) } else { side_color(i) };
+                        render::point(&mut self.fb, &line_state, clip[i], c);
+                    }
+                }
+            }
+        }
+    }
+
+    // ------------------------------------------------------------------ frames and pixels
+
+    /// glFlush: draws everything pending.
+    pub fn flush(&mut self) {
+        if !self.inside_begin() {
+            self.pending.flush(&mut self.fb);
+        }
+    }
+
+    /// glFinish: draws everything pending and returns when it is done.
+    pub fn finish(&mut self) {
+        self.flush();
+    }
+
+    /// The colour buffer as an image (top row first), after drawing everything pending.
+    pub fn image(&mut self) -> Image {
+        self.pending.flush(&mut self.fb);
+        self.fb.to_image()
+    }
+
+    /// glPixelStorei for GL_PACK_ALIGNMENT and GL_UNPACK_ALIGNMENT (1, 2, 4 or 8; other values
+    /// GL_INVALID_VALUE, other names GL_INVALID_ENUM).
+    pub fn pixel_store(&mut self, pname: u32, value: i32) {
+        if self.inside_begin() {
+            return;
+        }
+        if ![1, 2, 4, 8].contains(&value) {
+            return self.record_error(GlError::InvalidValue);
+        }
+        match pname {
+            GL_PACK_ALIGNMENT => self.pack_alignment = value as usize,
+            GL_UNPACK_ALIGNMENT => self.unpack_alignment = value as usize,
+            _ => self.record_error(GlError::InvalidEnum),
+        }
+    }
+
+    /// The bytes glReadPixels writes for a `width × height` rectangle, rows padded to
+    /// GL_PACK_ALIGNMENT; `None` for a negative size or a type that does not go with the format.
+    #[must_use]
+    pub fn read_pixels_len(&self, width: i32, height: i32, format: PixelFormat, ty: DataType) -> Option<usize> {
+        if width < 0 || height < 0 || ty == DataType::Double {
+            return None;
+        }
+        let row = width as usize * components(format) * ty.size();
+        let a = self.pack_alignment;
+        Some(row.div_ceil(a) * a * height as usize)
+    }
+
+    /// glReadPixels: the framebuffer's values (as an 8-bit-per-channel buffer stores them) in
+    /// the rectangle with lower-left corner (x, y), bottom row first. Pixels outside the window
+    /// read as 0. There is no alpha buffer, so alpha reads as 1.
+    pub fn read_pixels(&mut self, x: i32, y: i32, width: i32, height: i32, format: PixelFormat, ty: DataType) -> Vec<u8> {
+        if self.inside_begin() {
+            return Vec::new();
+        }
+        let Some(len) = self.read_pixels_len(width, height, format, ty) else {
+            self.record_error(if width < 0 || height < 0 { GlError::InvalidValue } else { GlError::InvalidEnum });
+            return Vec::new();
+        };
+        self.pending.flush(&mut self.fb);
+        let mut out = vec![0u8; len];
+        let n_comp = components(format);
+        let row_bytes = if height > 0 { len / height as usize } else { 0 };
+        for j in 0..height.max(0) {
+            for i in 0..width.max(0) {
+                let (px, py) = (x + i, y + j);
+                if px < 0 || py < 0 || px >= self.fb.width as i32 || py >= self.fb.height as i32 {
+                    continue;
+                }
+                let idx = py as usize * self.fb.width as usize + px as usize;
+                let c = self.fb.color[idx];
+                let q = |v: f32| f32::from(to_unorm8(v)) / 255.0;
+                let (r, g, b) = (q(c.r), q(c.g), q(c.b));
+                let values: [f32; 4] = match format {
+                    PixelFormat::Red => [r, 0.0, 0.0, 0.0],
+                    PixelFormat::Green => [g, 0.0, 0.0, 0.0],
+                    PixelFormat::Blue => [b, 0.0, 0.0, 0.0],
+                    PixelFormat::Alpha => [1.0, 0.0, 0.0, 0.0],
+                    PixelFormat::Rgb => [r, g, b, 0.0],
+                    PixelFormat::Rgba => [r, g, b, 1.0],
+                    PixelFormat::Bgr => [b, g, r, 0.0],
+                    PixelFormat::Bgra => [b, g, r, 1.0],
+                    PixelFormat::Luminance => [(r + g + b).min(1.0), 0.0, 0.0, 0.0],
+                    PixelFormat::LuminanceAlpha => [(r + g + b).min(1.0), 1.0, 0.0, 0.0],
+                    PixelFormat::DepthComponent => [self.fb.depth[idx], 0.0, 0.0, 0.0],
+                };
+                let at = j as usize * row_bytes + i as usize * n_comp * ty.size();
+                for (c, v) in values.iter().take(n_comp).enumerate() {
+                    encode(ty, *v, &mut out[at + c * ty.size()..at + (c + 1) * ty.size()]);
+                }
+            }
+        }
+        out
+    }
+
+    // ------------------------------------------------------------------ queries
+
+    /// glGetString's text.
+    #[must_use]
+    pub fn get_string(name: StringName) -> &'static str {
+        match name {
+            StringName::Vendor => "illum",
+            StringName::Renderer => "illum-gl (software, fixed function)",
+            StringName::Version => concat!("1.5 illum-gl ", env!("CARGO_PKG_VERSION")),
+            StringName::Extensions => {
+                "GL_EXT_separate_specular_color GL_EXT_rescale_normal GL_ARB_vertex_buffer_object"
+            }
+        }
+    }
+
+    /// glGet*v: the state named `pname`; GL_INVALID_ENUM for a name not listed here.
+    ///
+    /// Covers the matrices and stack depths, viewport and depth range, current colour and
+    /// normal, the lighting-model, colour-material, shading, culling, depth, clear, polygon-mode,
+    /// line and point state, display-list and buffer bindings, vertex-array descriptions, the
+    /// framebuffer's bit depths and limits, and every capability of [`Capability`] and
+    /// [`ClientArray`] as a flag.
+    pub fn get(&mut self, pname: u32) -> Result<StateValue, GlError> {
+        use ValueKind as K;
+        if self.begin.is_some() {
+            self.record_error(GlError::InvalidOperation);
+            return Err(GlError::InvalidOperation);
+        }
+        if let Some(cap) = Capability::from_gl(pname) {
+            return Ok(StateValue::new(K::Boolean, [f64::from(u8::from(self.enabled.contains(&cap)))]));
+        }
+        let b = |v: bool| f64::from(u8::from(v));
+        let ints = |v: &[i64]| StateValue::new(K::Integer, v.iter().map(|&x| x as f64));
+        let enums = |v: &[u32]| StateValue::new(K::Enum, v.iter().map(|&x| f64::from(x)));
+        let floats = |v: &[f32]| StateValue::new(K::Float, v.iter().map(|&x| f64::from(x)));
+        let norm = |v: &[f32]| StateValue::new(K::Normalized, v.iter().map(|&x| f64::from(x)));
+        let a = &self.arrays;
+        let v = match pname {
+            GL_VIEWPORT => {
+                let vp = self.viewport;
+                ints(&[vp.x.into(), vp.y.into(), vp.width.into(), vp.height.into()])
+            }
+            GL_DEPTH_RANGE => StateValue::new(K::Normalized, [self.depth_range.0, self.depth_range.1]),
+            GL_MODELVIEW_MATRIX => floats(&self.modelview.top().to_cols_array()),
+            GL_PROJECTION_MATRIX => floats(&self.projection.top().to_cols_array()),
+            GL_TEXTURE_MATRIX => floats(&self.texture.top().to_cols_array()),
+            GL_MATRIX_MODE => enums(&[self.matrix_mode.to_gl()]),
+            GL_MODELVIEW_STACK_DEPTH => ints(&[self.modelview.depth() as i64]),
+            GL_PROJECTION_STACK_DEPTH => ints(&[self.projection.depth() as i64]),
+            GL_TEXTURE_STACK_DEPTH => ints(&[self.texture.depth() as i64]),
+            GL_MAX_MODELVIEW_STACK_DEPTH => ints(&[self.modelview.max_depth() as i64]),
+            GL_MAX_PROJECTION_STACK_DEPTH => ints(&[self.projection.max_depth() as i64]),
+            GL_MAX_TEXTURE_STACK_DEPTH => ints(&[self.texture.max_depth() as i64]),
+            GL_MAX_LIGHTS => ints(&[MAX_LIGHTS as i64]),
+            GL_MAX_LIST_NESTING => ints(&[MAX_LIST_NESTING as i64]),
+            GL_MAX_VIEWPORT_DIMS => ints(&[MAX_VIEWPORT_DIM.into(), MAX_VIEWPORT_DIM.into()]),
+            GL_CURRENT_COLOR => norm(&self.current_color),
+            GL_CURRENT_NORMAL => floats(&self.current_normal.to_array()),
+            GL_SHADE_MODEL => enums(&[self.shade_model.to_gl()]),
+            GL_FRONT_FACE => enums(&[self.front_face.to_gl()]),
+            GL_CULL_FACE_MODE => enums(&[self.cull_face.to_gl()]),
+            GL_DEPTH_FUNC => enums(&[depth_func_to_gl(self.depth_func)]),
+            GL_DEPTH_WRITEMASK => StateValue::new(K::Boolean, [b(self.depth_mask)]),
+            GL_DEPTH_CLEAR_VALUE => StateValue::new(K::Normalized, [self.clear_depth]),
+            GL_COLOR_CLEAR_VALUE => norm(&self.clear_color),
+            GL_LIGHT_MODEL_AMBIENT => norm(&self.model_ambient),
+            GL_LIGHT_MODEL_LOCAL_VIEWER => StateValue::new(K::Boolean, [b(self.local_viewer)]),
+            GL_LIGHT_MODEL_TWO_SIDE => StateValue::new(K::Boolean, [b(self.two_side)]),
+            GL_LIGHT_MODEL_COLOR_CONTROL => {
+                enums(&[if self.separate_specular { GL_SEPARATE_SPECULAR_COLOR } else { GL_SINGLE_COLOR }])
+            }
+            GL_COLOR_MATERIAL_FACE => enums(&[self.color_material_face.to_gl()]),
+            GL_COLOR_MATERIAL_PARAMETER => enums(&[self.color_material_mode.to_gl()]),
+            GL_POLYGON_MODE => enums(&[self.polygon_mode[0].to_gl(), self.polygon_mode[1].to_gl()]),
+            GL_LINE_WIDTH => floats(&[self.line_width]),
+            GL_POINT_SIZE => floats(&[self.point_size]),
+            GL_LIST_INDEX => ints(&[self.compiling.as_ref().map_or(0, |c| i64::from(c.name))]),
+            GL_LIST_MODE => enums(&[self.compiling.as_ref().map_or(0, |c| c.mode.to_gl())]),
+            GL_LIST_BASE => ints(&[self.list_base.into()]),
+            GL_RED_BITS | GL_GREEN_BITS | GL_BLUE_BITS => ints(&[8]),
+            GL_ALPHA_BITS | GL_STENCIL_BITS => ints(&[0]),
+            GL_DEPTH_BITS => ints(&[24]),
+            GL_DOUBLEBUFFER => StateValue::new(K::Boolean, [b(self.double_buffered)]),
+            GL_PACK_ALIGNMENT => ints(&[self.pack_alignment as i64]),
+            GL_UNPACK_ALIGNMENT => ints(&[self.unpack_alignment as i64]),
+            GL_ARRAY_BUFFER_BINDING => ints(&[self.array_buffer.into()]),
+            GL_ELEMENT_ARRAY_BUFFER_BINDING => ints(&[self.element_buffer.into()]),
+            GL_VERTEX_ARRAY => StateValue::new(K::Boolean, [b(a.vertex.enabled)]),
+            GL_NORMAL_ARRAY => StateValue::new(K::Boolean, [b(a.normal.enabled)]),
+            GL_COLOR_ARRAY => StateValue::new(K::Boolean, [b(a.color.enabled)]),
+            GL_TEXTURE_COORD_ARRAY => StateValue::new(K::Boolean, [b(a.texcoord)]),
+            GL_INDEX_ARRAY => StateValue::new(K::Boolean, [b(a.index)]),
+            GL_EDGE_FLAG_ARRAY => StateValue::new(K::Boolean, [b(a.edge_flag)]),
+            GL_VERTEX_ARRAY_SIZE => ints(&[a.vertex.size as i64]),
+            GL_VERTEX_ARRAY_TYPE => enums(&[a.vertex.ty.to_gl()]),
+            GL_VERTEX_ARRAY_STRIDE => ints(&[a.vertex.stride as i64]),
+            GL_NORMAL_ARRAY_TYPE => enums(&[a.normal.ty.to_gl()]),
+            GL_NORMAL_ARRAY_STRIDE => ints(&[a.normal.stride as i64]),
+            GL_COLOR_ARRAY_SIZE => ints(&[a.color.size as i64]),
+            GL_COLOR_ARRAY_TYPE => enums(&[a.color.ty.to_gl()]),
+            GL_COLOR_ARRAY_STRIDE => ints(&[a.color.stride as i64]),
+            _ => {
+                self.record_error(GlError::InvalidEnum);
+                return Err(GlError::InvalidEnum);
+            }
+        };
+        Ok(v)
+    }
+}
+
+/// The capabilities GL_LIGHT0 … GL_LIGHT7 in order.
+const LIGHTS: [Capability; MAX_LIGHTS] = [
+    Capability::Light0,
+    Capability::Light1,
+    Capability::Light2,
+    Capability::Light3,
+    Capability::Light4,
+    Capability::Light5,
+    Capability::Light6,
+    Capability::Light7,
+];
+
+/// Components per pixel of a format.
+fn components(format: PixelFormat) -> usize {
+    match format {
+        PixelFormat::Rgb | PixelFormat::Bgr => 3,
+        PixelFormat::Rgba | PixelFormat::Bgra => 4,
+        PixelFormat::LuminanceAlpha => 2,
+        _ => 1,
+    }
+}
+
+/// Writes `v` in [0, 1] as one component of type `ty` (GL 2.1 §4.3.2 conversions).
+fn encode(ty: DataType, v: f32, out: &mut [u8]) {
+    let v = f64::from(v.clamp(0.0, 1.0));
+    match ty {
+        DataType::UnsignedByte => out[0] = (v * 255.0).round() as u8,
+        DataType::Byte => out[0] = ((v * 255.0 - 1.0) / 2.0).round() as i8 as u8,
+        DataType::UnsignedShort => out.copy_from_slice(&((v * 65535.0).round() as u16).to_ne_bytes()),
+        DataType::Short => out.copy_from_slice(&(((v * 65535.0 - 1.0) / 2.0).round() as i16).to_ne_bytes()),
+        DataType::UnsignedInt => out.copy_from_slice(&((v * 4_294_967_295.0).round() as u32).to_ne_bytes()),
+        DataType::Int => out.copy_from_slice(&(((v * 4_294_967_295.0 - 1.0) / 2.0).round() as i32).to_ne_bytes()),
+        DataType::Float => out.copy_from_slice(&(v as f32).to_ne_bytes()),
+        DataType::Double => out.copy_from_slice(&v.to_ne_bytes()),
+    }
+}

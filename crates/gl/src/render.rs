@@ -1,0 +1,415 @@
+//! The vertex stage and the hand-over to `illum_raster`: transform each vertex to clip space,
+//! light it in eye space with `illum_lighting::illuminate_parts` (GL's per-vertex lighting), and
+//! collect triangles into batches that the rasterizer draws with GL's fill rules.
+//!
+//! Colours travel as varyings: the primary colour, then (with GL_SEPARATE_SPECULAR_COLOR) the
+//! secondary colour, for the front and (with two-sided lighting) the back, each clamped to
+//! [0, 1] per vertex (GL 2.1 §2.14.6). The fragment shader picks the side by the triangle's
+//! facing and adds the two colours (the colour sum of §3.9). In flat shading every triangle gets
+//! the colours of its primitive's provoking vertex through a per-triangle table.
+//!
+//! Batches: consecutive primitives that share the raster state and colour layout are drawn in
+//! one `draw_triangles` call. Within a call triangles are rasterized in submission order and the
+//! last fragment that passes the depth test wins, so one call equals the sequence of calls.
+
+use illum_core::{Color, Mat3, Mat4, Vec3, Vec4};
+use illum_lighting::{ColorMaterial, Light, LightingModel, Material, Viewer, illuminate_parts};
+use illum_raster::Framebuffer;
+use illum_raster::line::draw_line;
+use illum_raster::pipeline::{Batch, DrawState, Shader, draw_triangles};
+use rayon::prelude::*;
+
+/// Vertices processed per parallel task.
+const VERTEX_CHUNK: usize = 4096;
+
+/// One vertex as glVertex (or an array element) specified it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct VertexIn {
+    /// Object coordinates.
+    pub(crate) obj: Vec4,
+    /// The current normal at the call.
+    pub(crate) normal: Vec3,
+    /// The current colour at the call.
+    pub(crate) color: [f32; 4],
+    /// Index of the material snapshot current at the call.
+    pub(crate) material: u32,
+}
+
+/// What a vertex's colour varyings hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Layout {
+    /// Primary and secondary colour (GL_SEPARATE_SPECULAR_COLOR with lighting on).
+    pub(crate) separate: bool,
+    /// Front and back colours (two-sided lighting on).
+    pub(crate) two_sided: bool,
+}
+
+impl Layout {
+    /// Floats per side.
+    pub(crate) fn side_floats(self) -> usize {
+        if self.separate { 6 } else { 3 }
+    }
+
+    /// Floats per vertex.
+    pub(crate) fn floats(self) -> usize {
+        self.side_floats() * if self.two_sided { 2 } else { 1 }
+    }
+
+    /// The fragment colour from a vertex's (or an interpolated) varyings: the chosen side's
+    /// primary colour plus its secondary colour, clamped (the colour sum, GL 2.1 §3.9).
+    #[inline]
+    pub(crate) fn color(self, front: bool, v: &[f32]) -> Color {
+        let o = if self.two_sided && !front { self.side_floats() } else { 0 };
+        let c = Color::new(v[o], v[o + 1], v[o + 2]);
+        if self.separate { (c + Color::new(v[o + 3], v[o + 4], v[o + 5])).clamp01() } else { c }
+    }
+}
+
+/// Everything lighting needs for one draw, in eye space.
+pub(crate) struct Lighting<'a> {
+    pub(crate) lights: &'a [Light],
+    pub(crate) model: LightingModel,
+    pub(crate) viewer: Viewer,
+    /// Material snapshots (front, back) that vertices refer to.
+    pub(crate) materials: &'a [[Material; 2]],
+    /// GL_COLOR_MATERIAL: the faces and parameters that follow the vertex colour.
+    pub(crate) color_material: Option<([bool; 2], ColorMaterial)>,
+}
+
+/// The vertex stage of one draw.
+pub(crate) struct VertexStage<'a> {
+    pub(crate) modelview: Mat4,
+    pub(crate) mvp: Mat4,
+    pub(crate) normal_matrix: Mat3,
+    /// GL_RESCALE_NORMAL's factor when enabled.
+    pub(crate) rescale: Option<f32>,
+    pub(crate) normalize: bool,
+    pub(crate) lighting: Option<Lighting<'a>>,
+    pub(crate) layout: Layout,
+}
+
+impl VertexStage<'_> {
+    /// Transforms and lights `verts`, writing clip positions and colour varyings.
+    pub(crate) fn run(&self, verts: &[VertexIn], clip: &mut [Vec4], colors: &mut [f32]) {
+        let k = self.layout.floats();
+        debug_assert!(clip.len() == verts.len() && colors.len() == verts.len() * k);
+        if verts.len() <= VERTEX_CHUNK {
+            self.run_serial(verts, clip, colors);
+            return;
+        }
+        verts
+            .par_chunks(VERTEX_CHUNK)
+            .zip(clip.par_chunks_mut(VERTEX_CHUNK))
+            .zip(colors.par_chunks_mut(VERTEX_CHUNK * k))
+            .for_each(|((v, c), col)| self.run_serial(v, c, col));
+    }
+
+    fn run_serial(&self, verts: &[VertexIn], clip: &mut [Vec4], colors: &mut [f32]) {
+        let k = self.layout.floats();
+        for ((v, c), out) in verts.iter().zip(clip.iter_mut()).zip(colors.chunks_exact_mut(k)) {
+            *c = self.mvp * v.obj;
+            match &self.lighting {
+                None => {
+                    let col = Color::new(v.color[0], v.color[1], v.color[2]).clamp01();
+                    out[..3].copy_from_slice(&col.to_array());
+                }
+                Some(lit) => self.light(lit, v, out),
+            }
+        }
+    }
+
+    /// GL's per-vertex lighting (GL 2.1 §2.14.1) of one vertex into `out`.
+    #[inline]
+    fn light(&self, lit: &Lighting<'_>, v: &VertexIn, out: &mut [f32]) {
+        let eye = self.modelview * v.obj;
+        // VP_pli uses V/V.w (§2.14.1); w = 0 is undefined in GL and left unscaled here.
+        let p = if eye.w != 0.0 && eye.w != 1.0 { eye.truncate() / eye.w } else { eye.truncate() };
+        let mut n = self.normal_matrix * v.normal;
+        if let Some(f) = self.rescale {
+            n *= f;
+        }
+        if self.normalize {
+            n = n.normalize_or_zero();
+        }
+        let color = Color::new(v.color[0], v.color[1], v.color[2]);
+        let materials = &lit.materials[v.material as usize];
+        let sides = if self.layout.two_sided { 2 } else { 1 };
+        for side in 0..sides {
+            let mut m = materials[side];
+            if let Some((faces, tracking)) = lit.color_material
+                && faces[side]
+            {
+                m = tracking.apply(&m, color);
+                if matches!(tracking, ColorMaterial::Diffuse | ColorMaterial::AmbientAndDiffuse) {
+                    m.alpha = v.color[3];
+                }
+            }
+            // The back of a two-sided surface is lit with the flipped normal (§2.14.1).
+            let n = if side == 0 { n } else { -n };
+            let (base, spec) = illuminate_parts(p, n, &m, lit.lights, &lit.model, &lit.viewer);
+            let o = side * self.layout.side_floats();
+            if self.layout.separate {
+                out[o..o + 3].copy_from_slice(&base.clamp01().to_array());
+                out[o + 3..o + 6].copy_from_slice(&spec.clamp01().to_array());
+            } else {
+                out[o..o + 3].copy_from_slice(&(base + spec).clamp01().to_array());
+            }
+        }
+    }
+}
+
+/// What must be equal for two primitives to share a batch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct BatchKey {
+    state: DrawState,
+    layout: Layout,
+    flat: bool,
+}
+
+/// Triangles waiting to be drawn.
+#[derive(Debug, Default)]
+pub(crate) struct Pending {
+    key: Option<BatchKey>,
+    clip: Vec<Vec4>,
+    colors: Vec<f32>,
+    triangles: Vec<[u32; 3]>,
+    /// Flat shading: the colour varyings of each triangle's provoking vertex.
+    flat_colors: Vec<f32>,
+}
+
+struct SmoothShader {
+    layout: Layout,
+}
+
+impl Shader for SmoothShader {
+    #[inline]
+    fn shade(&self, _tri_idx: u32, front_facing: bool, varyings: &[f32]) -> Color {
+        self.layout.color(front_facing, varyings)
+    }
+}
+
+struct FlatShader<'a> {
+    layout: Layout,
+    table: &'a [f32],
+}
+
+impl Shader for FlatShader<'_> {
+    #[inline]
+    fn shade(&self, tri_idx: u32, front_facing: bool, _varyings: &[f32]) -> Color {
+        let k = self.layout.floats();
+        let o = tri_idx as usize * k;
+        self.layout.color(front_facing, &self.table[o..o + k])
+    }
+}
+
+impl Pending {
+    /// Makes room for a primitive drawn under `state`; draws what is pending first if it was
+    /// collected under other state.
+    pub(crate) fn prepare(&mut self, fb: &mut Framebuffer, state: DrawState, layout: Layout, flat: bool) {
+        let key = BatchKey { state, layout, flat };
+        if self.key != Some(key) {
+            self.flush(fb);
+            self.key = Some(key);
+        }
+    }
+
+    /// Appends processed vertices; returns the index of the first.
+    pub(crate) fn add_vertices(&mut self, clip: &[Vec4], colors: &[f32]) -> u32 {
+        let base = self.clip.len() as u32;
+        self.clip.extend_from_slice(clip);
+        self.colors.extend_from_slice(colors);
+        base
+    }
+
+    /// Appends a triangle of vertices returned by [`Pending::add_vertices`]; in flat shading
+    /// `provoking` holds the colour varyings it takes.
+    pub(crate) fn add_triangle(&mut self, tri: [u32; 3], provoking: &[f32]) {
+        self.triangles.push(tri);
+        if self.key.is_some_and(|k| k.flat) {
+            self.flat_colors.extend_from_slice(provoking);
+        }
+    }
+
+    /// Draws everything pending.
+    pub(crate) fn flush(&mut self, fb: &mut Framebuffer) {
+        if let Some(key) = self.key
+            && !self.triangles.is_empty()
+        {
+            let stride = if key.flat { 0 } else { key.layout.floats() };
+            let batch = Batch {
+                clip: &self.clip,
+                varyings: if key.flat { &[] } else { &self.colors },
+                stride,
+                triangles: &self.triangles,
+            };
+            if key.flat {
+                draw_triangles(fb, &key.state, &batch, &FlatShader { layout: key.layout, table: &self.flat_colors });
+            } else {
+                draw_triangles(fb, &key.state, &batch, &SmoothShader { layout: key.layout });
+            }
+        }
+        self.clip.clear();
+        self.colors.clear();
+        self.triangles.clear();
+        self.flat_colors.clear();
+    }
+}
+
+/// Draws one segment with colours `ca` and `cb` (varyings of `layout`, front side), or the
+/// constant `flat` colour.
+pub(crate) fn line(
+    fb: &mut Framebuffer,
+    state: &DrawState,
+    layout: Layout,
+    (a, ca): (Vec4, &[f32]),
+    (b, cb): (Vec4, &[f32]),
+    flat: Option<Color>,
+) {
+    match flat {
+        Some(c) => draw_line(fb, state, (a, &[]), (b, &[]), &|_| c),
+        None => draw_line(fb, state, (a, ca), (b, cb), &|v| layout.color(true, v)),
+    }
+}
+
+/// Rasterizes a point of size 1: the fragment whose square contains the window position
+/// (GL 2.1 §3.3), if the point lies in the view volume; depth-tested like any fragment.
+pub(crate) fn point(fb: &mut Framebuffer, state: &DrawState, clip: Vec4, color: Color) {
+    if !(clip.w > 0.0) || clip.x.abs() > clip.w || clip.y.abs() > clip.w || clip.z.abs() > clip.w {
+        return;
+    }
+    let vp = &state.viewport;
+    let inv_w = 1.0 / clip.w;
+    let x = ((clip.x * inv_w + 1.0) * 0.5 * vp.width as f32 + vp.x as f32).floor();
+    let y = ((clip.y * inv_w + 1.0) * 0.5 * vp.height as f32 + vp.y as f32).floor();
+    let (n, f) = state.depth_range;
+    let z = ((clip.z * inv_w * (f - n) + (n + f)) * 0.5).clamp(0.0, 1.0);
+    let inside_x = x >= vp.x.max(0) as f32 && x < ((vp.x + vp.width as i32).min(fb.width as i32)) as f32;
+    let inside_y = y >= vp.y.max(0) as f32 && y < ((vp.y + vp.height as i32).min(fb.height as i32)) as f32;
+    if !inside_x || !inside_y {
+        return;
+    }
+    let idx = y as usize * fb.width as usize + x as usize;
+    if let Some(func) = state.depth_test {
+        if !depth_passes(func, z, fb.depth[idx]) {
+            return;
+        }
+        if state.depth_write {
+            fb.depth[idx] = z;
+        }
+    }
+    fb.color[idx] = color;
+}
+
+fn depth_passes(func: illum_raster::pipeline::DepthFunc, z: f32, stored: f32) -> bool {
+    use illum_raster::pipeline::DepthFunc as F;
+    match func {
+        F::Never => false,
+        F::Less => z < stored,
+        F::Equal => z == stored,
+        F::LessEqual => z <= stored,
+        F::Greater => z > stored,
+        F::NotEqual => z != stored,
+        F::GreaterEqual => z >= stored,
+        F::Always => true,
+    }
+}
+
+/// The signed area of a polygon in window coordinates (GL 2.1 §2.14.1, the facing test), from
+/// clip positions; positive when counter-clockwise.
+pub(crate) fn window_area(state: &DrawState, clip: &[Vec4]) -> f32 {
+    let vp = &state.viewport;
+    let win = |c: &Vec4| {
+        let w = if c.w != 0.0 { c.w } else { f32::MIN_POSITIVE };
+        ((c.x / w + 1.0) * 0.5 * vp.width as f32, (c.y / w + 1.0) * 0.5 * vp.height as f32)
+    };
+    let n = clip.len();
+    let mut a = 0.0;
+    for i in 0..n {
+        let (x0, y0) = win(&clip[i]);
+        let (x1, y1) = win(&clip[(i + 1) % n]);
+        a += x0 * y1 - x1 * y0;
+    }
+    0.5 * a
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use illum_lighting::LightingModel;
+
+    fn stage(layout: Layout, lighting: Option<Lighting<'_>>) -> VertexStage<'_> {
+        VertexStage {
+            modelview: Mat4::IDENTITY,
+            mvp: Mat4::IDENTITY,
+            normal_matrix: Mat3::IDENTITY,
+            rescale: None,
+            normalize: false,
+            lighting,
+            layout,
+        }
+    }
+
+    fn vertex(color: [f32; 4]) -> VertexIn {
+        VertexIn { obj: Vec4::new(0.0, 0.0, 0.0, 1.0), normal: Vec3::Z, color, material: 0 }
+    }
+
+    #[test]
+    fn unlit_colours_are_clamped_per_vertex() {
+        let s = stage(Layout { separate: false, two_sided: false }, None);
+        let (mut clip, mut col) = (vec![Vec4::ZERO; 1], vec![0.0; 3]);
+        s.run(&[vertex([1.5, -0.5, 0.25, 1.0])], &mut clip, &mut col);
+        assert_eq!(col, [1.0, 0.0, 0.25]);
+        assert_eq!(clip[0], Vec4::new(0.0, 0.0, 0.0, 1.0));
+    }
+
+    #[test]
+    fn default_light_and_material_by_hand() {
+        // GL's defaults: light 0 white from +z, material 0.2/0.8, global ambient 0.2:
+        // c = 0.2·0.2 + 0.8·1·(n·l = 1) = 0.84 everywhere the normal faces the viewer.
+        let lights = [Light::distant(Vec3::Z, Color::WHITE)];
+        let materials = [[Material::default(); 2]];
+        let lit = Lighting {
+            lights: &lights,
+            model: LightingModel::opengl(),
+            viewer: Viewer { position: Vec3::ZERO, direction: Vec3::Z },
+            materials: &materials,
+            color_material: None,
+        };
+        let layout = Layout { separate: false, two_sided: true };
+        let s = stage(layout, Some(lit));
+        let (mut clip, mut col) = (vec![Vec4::ZERO; 1], vec![0.0; 6]);
+        s.run(&[vertex([1.0; 4])], &mut clip, &mut col);
+        assert!((col[0] - 0.84).abs() < 1e-6);
+        // The back is lit with −n: only the ambient term 0.04 survives.
+        assert!((col[3] - 0.04).abs() < 1e-6);
+        assert!((layout.color(false, &col).r - 0.04).abs() < 1e-6);
+    }
+
+    #[test]
+    fn separate_specular_sums_after_clamping_each_part() {
+        let layout = Layout { separate: true, two_sided: false };
+        let v = [0.9, 0.5, 0.0, 0.4, 0.2, 0.1];
+        assert_eq!(layout.color(true, &v), Color::new(1.0, 0.7, 0.1));
+    }
+
+    #[test]
+    fn facing_follows_the_winding_in_window_space() {
+        let state = DrawState::new(10, 10);
+        let ccw = [Vec4::new(-1.0, -1.0, 0.0, 1.0), Vec4::new(1.0, -1.0, 0.0, 1.0), Vec4::new(0.0, 1.0, 0.0, 1.0)];
+        assert!((window_area(&state, &ccw) - 50.0).abs() < 1e-4);
+        let cw = [ccw[0], ccw[2], ccw[1]];
+        assert!(window_area(&state, &cw) < 0.0);
+    }
+
+    #[test]
+    fn a_point_lands_in_the_pixel_containing_it() {
+        let mut fb = Framebuffer::new(4, 4, Color::BLACK);
+        let state = DrawState { depth_test: None, ..DrawState::new(4, 4) };
+        // Window (2.5, 1.25) → pixel (2, 1).
+        point(&mut fb, &state, Vec4::new(0.25, -0.375, 0.0, 1.0), Color::WHITE);
+        assert_eq!(fb.pixel(2, 1), Color::WHITE);
+        assert_eq!(fb.color.iter().filter(|c| **c == Color::WHITE).count(), 1);
+        point(&mut fb, &state, Vec4::new(2.0, 0.0, 0.0, 1.0), Color::WHITE);
+        assert_eq!(fb.color.iter().filter(|c| **c == Color::WHITE).count(), 1, "outside the view volume");
+    }
+}
