@@ -94,7 +94,8 @@ start_xvfb() {
     xvfb_pid=$!
     for _ in $(seq 100); do
         if [ -s "$tmp/display" ]; then
-            export DISPLAY=":$(tr -d '[:space:]' <"$tmp/display")"
+            DISPLAY=":$(tr -d '[:space:]' <"$tmp/display")"
+            export DISPLAY
             log "Xvfb pid $xvfb_pid on $DISPLAY"
             return 0
         fi
@@ -207,6 +208,7 @@ raw)
 json)
     # One object; the numbers stay numbers. Keys are those of the program's result lines and of
     # the summary lines above.
+    # shellcheck disable=SC2016 # an awk program: its $i are awk's fields
     to_json='
         {
             printf "%s{", (NR > 1 ? "," : "")
