@@ -2,7 +2,7 @@
 //! pixels (Phong) with `illum_lighting::illuminate`, and draws it through the pipeline.
 
 use illum_core::{Color, Mat3, Vec3, Vec4};
-use illum_lighting::{Light, LightingModel, Material, Viewer, illuminate};
+use illum_lighting::{Light, LightingModel, Material, PreparedLight, Viewer, illuminate_prepared, prepare_lights};
 use illum_scene::{FlatNormal, Object, Progress, Scene, ShadingMode};
 use rayon::prelude::*;
 
@@ -29,7 +29,7 @@ fn to_world(object: &Object, clip_from_world: illum_core::Mat4) -> WorldMesh {
 
 /// Everything lighting needs for one object.
 struct Lit<'a> {
-    lights: &'a [Light],
+    lights: &'a [PreparedLight],
     model: LightingModel,
     viewer: Viewer,
     front: Material,
@@ -49,7 +49,7 @@ impl Lit<'_> {
     /// The colour at `p` with normal `n` on the front (or, flipped, the back).
     fn shade(&self, p: Vec3, n: Vec3, back: bool, vertex_color: Option<Color>) -> Color {
         let n = if back { -n } else { n };
-        illuminate(p, n, &self.material(back, vertex_color), self.lights, &self.model, &self.viewer)
+        illuminate_prepared(p, n, &self.material(back, vertex_color), self.lights, &self.model, &self.viewer)
     }
 }
 
@@ -106,6 +106,8 @@ pub fn render_into(scene: &Scene, fb: &mut Framebuffer, progress: &dyn Progress)
     let viewer = Viewer { position: scene.camera.eye, direction: scene.camera.towards_eye() };
     let ambient_lights: Vec<Light> =
         scene.lights.iter().map(|l| Light { diffuse: Color::BLACK, specular: Color::BLACK, ..*l }).collect();
+    let lights = prepare_lights(&scene.lights, &scene.lighting, &viewer);
+    let ambient_lights = prepare_lights(&ambient_lights, &scene.lighting, &viewer);
     progress.start(scene.n_triangles() as u64, "triangles");
     for (object_idx, object) in scene.objects.iter().enumerate() {
         let mode = scene.shading_of(object_idx);
@@ -113,7 +115,7 @@ pub fn render_into(scene: &Scene, fb: &mut Framebuffer, progress: &dyn Progress)
         let front = *scene.material_of(object_idx);
         let back = object.back_material.map_or(front, |i| scene.materials[i].material);
         let lit = Lit {
-            lights: if mode == ShadingMode::Ambient { &ambient_lights } else { &scene.lights },
+            lights: if mode == ShadingMode::Ambient { &ambient_lights } else { &lights },
             model: scene.lighting,
             viewer,
             front,
@@ -129,19 +131,20 @@ pub fn render_into(scene: &Scene, fb: &mut Framebuffer, progress: &dyn Progress)
 fn vertex_colors(world: &WorldMesh, lit: &Lit<'_>) -> (Vec<f32>, usize) {
     let two = lit.model.two_sided;
     let stride = if two { 6 } else { 3 };
-    let varyings = (0..world.position.len())
-        .into_par_iter()
-        .flat_map_iter(|i| {
+    let mut varyings = vec![0f32; world.position.len() * stride];
+    const CHUNK: usize = 1024;
+    varyings.par_chunks_mut(CHUNK * stride).enumerate().for_each(|(k, out)| {
+        for (j, v) in out.chunks_exact_mut(stride).enumerate() {
+            let i = k * CHUNK + j;
             let c = world.color.as_ref().map(|c| c[i]);
             let f = lit.shade(world.position[i], world.normal[i], false, c);
-            let b = if two { lit.shade(world.position[i], world.normal[i], true, c) } else { f };
-            let mut out = vec![f.r, f.g, f.b];
+            v[..3].copy_from_slice(&f.to_array());
             if two {
-                out.extend([b.r, b.g, b.b]);
+                let b = lit.shade(world.position[i], world.normal[i], true, c);
+                v[3..].copy_from_slice(&b.to_array());
             }
-            out
-        })
-        .collect();
+        }
+    });
     (varyings, stride)
 }
 
