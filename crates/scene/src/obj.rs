@@ -140,6 +140,8 @@ struct Parser<'a> {
     n_triangles: u64,
     out: Parsed,
     part_index: HashMap<PartKey, u32>,
+    /// The part faces go to, until the next `o`, `g` or `usemtl`.
+    current_part: Option<u32>,
     object: String,
     group: String,
     material: Option<String>,
@@ -220,6 +222,7 @@ impl<'a> Parser<'a> {
             n_triangles: 0,
             out: Parsed::default(),
             part_index: HashMap::new(),
+            current_part: None,
             object: String::new(),
             group: String::new(),
             material: None,
@@ -327,8 +330,12 @@ impl<'a> Parser<'a> {
             "o" => {
                 self.object = rest.to_owned();
                 self.group.clear();
+                self.current_part = None;
             }
-            "g" => self.group = rest.split_whitespace().collect::<Vec<_>>().join(" "),
+            "g" => {
+                self.group = rest.split_whitespace().collect::<Vec<_>>().join(" ");
+                self.current_part = None;
+            }
             "s" => {
                 self.smoothing = match rest {
                     "off" | "0" => Some(0),
@@ -347,6 +354,7 @@ impl<'a> Parser<'a> {
                     self.out.usemtl.push((rest.to_owned(), line));
                 }
                 self.material = Some(rest.to_owned());
+                self.current_part = None;
             }
             "mtllib" => {
                 let names = split_escaped(rest);
@@ -374,12 +382,20 @@ impl<'a> Parser<'a> {
         if self.n_triangles > self.max_triangles {
             return Err(self.syntax(line, format!("more than {} triangles (the limit)", self.max_triangles)));
         }
-        let key = PartKey { object: self.object.clone(), group: self.group.clone(), material: self.material.clone() };
-        let n_parts = self.part_index.len() as u32;
-        let part = *self.part_index.entry(key.clone()).or_insert(n_parts);
-        if part == n_parts {
-            self.out.parts.push(key);
-        }
+        let part = match self.current_part {
+            Some(p) => p,
+            None => {
+                let key =
+                    PartKey { object: self.object.clone(), group: self.group.clone(), material: self.material.clone() };
+                let n_parts = self.part_index.len() as u32;
+                let part = *self.part_index.entry(key.clone()).or_insert(n_parts);
+                if part == n_parts {
+                    self.out.parts.push(key);
+                }
+                self.current_part = Some(part);
+                part
+            }
+        };
         self.out.faces.push(Face { first, len, line, part, smoothing: self.smoothing });
         Ok(())
     }
