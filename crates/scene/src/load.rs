@@ -33,6 +33,9 @@ pub const MAX_TRIANGLES: u64 = 50_000_000;
 pub const MAX_SHININESS: f32 = 1e4;
 /// The largest spot exponent accepted, GL's limit (GL 2.1 §2.14.1: GL_SPOT_EXPONENT in [0, 128]).
 pub const MAX_SPOT_EXPONENT: f32 = 128.0;
+/// The largest coordinate accepted in a position (OBJ `v`, camera, light and translation), so that
+/// squared distances stay finite in f32 (10³⁰ < 3.4·10³⁸).
+pub const MAX_COORDINATE: f32 = 1e15;
 /// Direction from which a closed model loaded without a scene file is seen (towards the eye): in
 /// front, a little to the right and above. See [`default_view_from`] for open models.
 pub const DEFAULT_VIEW_FROM: Vec3 = Vec3::new(0.4, 0.3, 1.0);
@@ -390,10 +393,12 @@ impl Validator<'_> {
 
     fn vec3(&self, s: &S<[f32; 3]>, what: &str) -> Result<Vec3> {
         let v = Vec3::from_array(*s.get_ref());
-        if v.is_finite() {
-            Ok(v)
-        } else {
+        if !v.is_finite() {
             Err(self.invalid(s, format!("{what} must be finite, not {:?}", s.get_ref())))
+        } else if v.abs().max_element() > MAX_COORDINATE {
+            Err(self.invalid(s, format!("{what} must be within ±{MAX_COORDINATE:e}, got {:?}", s.get_ref())))
+        } else {
+            Ok(v)
         }
     }
 
@@ -899,9 +904,9 @@ impl Validator<'_> {
             ShapeName::Torus => {
                 let major = o.major.as_ref().map_or(Ok(1.0), |m| self.finite(m, "major"))?;
                 let minor = o.minor.as_ref().map_or(Ok(0.25), |m| self.finite(m, "minor"))?;
-                if major <= 0.0 || minor <= 0.0 {
+                if major <= 0.0 || minor <= 0.0 || major.max(minor) > MAX_COORDINATE {
                     return Err(
-                        self.invalid(s, format!("torus radii must be positive, got major {major}, minor {minor}"))
+                        self.invalid(s, format!("torus radii must be positive and at most {MAX_COORDINATE:e}, got major {major}, minor {minor}"))
                     );
                 }
                 let slices = self.at_least(&o.slices, "slices", 48, 3)?;
@@ -954,8 +959,10 @@ impl Validator<'_> {
                     ScaleFile::Uniform(k) => Vec3::splat(k),
                     ScaleFile::Axes(a) => Vec3::from_array(a),
                 };
-                if !v.is_finite() || v.x == 0.0 || v.y == 0.0 || v.z == 0.0 {
-                    return Err(self.invalid(sc, format!("scale must be finite and non-zero, got {v}")));
+                if !v.is_finite() || v.abs().min_element() == 0.0 || v.abs().max_element() > MAX_COORDINATE {
+                    return Err(
+                        self.invalid(sc, format!("scale must be non-zero and within ±{MAX_COORDINATE:e}, got {v}"))
+                    );
                 }
                 v
             }

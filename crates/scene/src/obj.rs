@@ -13,7 +13,7 @@ use illum_core::{Color, Mesh, Vec3};
 use illum_lighting::Material;
 
 use crate::error::{Location, SceneError, Warning};
-use crate::load::{FileSource, decode_text, read_referenced};
+use crate::load::{FileSource, MAX_COORDINATE, MAX_TRIANGLES, decode_text, read_referenced};
 use crate::{NamedMaterial, mtl};
 
 /// Where vertex normals come from.
@@ -298,6 +298,9 @@ impl<'a> Parser<'a> {
                         );
                     }
                 };
+                if p.abs().max_element() > MAX_COORDINATE {
+                    return Err(self.syntax(line, format!("coordinate beyond ±{MAX_COORDINATE:e}")));
+                }
                 if self.out.positions.len() >= u32::MAX as usize {
                     return Err(self.syntax(line, "too many vertices"));
                 }
@@ -380,7 +383,13 @@ impl<'a> Parser<'a> {
         }
         self.n_triangles += u64::from(len - 2);
         if self.n_triangles > self.max_triangles {
-            return Err(self.syntax(line, format!("more than {} triangles (the limit)", self.max_triangles)));
+            return Err(self.syntax(
+                line,
+                format!(
+                    "more than {} triangles: over the limit of {MAX_TRIANGLES} a scene may hold",
+                    self.max_triangles
+                ),
+            ));
         }
         let part = match self.current_part {
             Some(p) => p,
@@ -1025,6 +1034,7 @@ mod tests {
             ("v 0 0 0\nv 1 0 0\nf 1 2\n", "t.obj:3: a face needs at least 3 vertices, found 2"),
             ("v 0 0\n", "t.obj:1: `v` needs x y z"),
             ("\nv 0 0 1.#IND\n", "t.obj:2: bad number `1.#IND`"),
+            ("v 0 2e15 0\n", "t.obj:1: coordinate beyond ±1e15"),
             ("f -1 -2 -3\n", "t.obj:1: relative vertex index -1 is out of range: only 0 vertices so far"),
             ("v 0 0 0\nf 1/1 1/1 1/1\n", "t.obj:2: texture coordinate index 1 is out of range"),
             ("v 0 0 0\ns maybe\n", "t.obj:2: bad smoothing group `maybe`"),
@@ -1043,7 +1053,7 @@ mod tests {
             text.push_str("f 1 2 3\n");
         }
         let err = read(&text).unwrap_err().to_string();
-        assert_eq!(err, "t.obj:1004: more than 1000 triangles (the limit)");
+        assert_eq!(err, "t.obj:1004: more than 1000 triangles: over the limit of 50000000 a scene may hold");
     }
 
     #[test]

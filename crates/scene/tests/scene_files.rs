@@ -310,8 +310,11 @@ const BAD: &[(&str, &str)] = &[
         "[[object]]\nshape = \"cube\"\nrotate = { axis = [0, 0, 0], angle = 30 }\n",
         "3:10: rotate axis must not be the zero vector",
     ),
-    ("[[object]]\nshape = \"cube\"\nscale = [1, 0, 1]\n", "3:9: scale must be finite and non-zero"),
+    ("[[object]]\nshape = \"cube\"\nscale = [1, 0, 1]\n", "3:9: scale must be non-zero and within ±1e15"),
+    ("[[object]]\nshape = \"cube\"\nscale = [-1, 0, 1]\n", "3:9: scale must be non-zero"),
+    ("[[object]]\nshape = \"cube\"\nscale = 1e16\n", "3:9: scale must be non-zero and within ±1e15"),
     ("[[object]]\nshape = \"cube\"\ntranslate = [0, inf, 0]\n", "3:13: translate must be finite"),
+    ("[camera]\neye = [0, 0, 1e20]\ntarget = [0, 0, 0]\n", "2:7: camera eye must be within ±1e15"),
 ];
 
 #[test]
