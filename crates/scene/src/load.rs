@@ -584,9 +584,9 @@ impl Validator<'_> {
             LightType::Spot => "spot",
             LightType::Distant => "distant",
         };
-        let forbid = |present: bool, key: &str| -> Result<()> {
+        let forbid = |present: bool, key: &str, hint: &str| -> Result<()> {
             if present {
-                Err(self.invalid(s, format!("`{key}` does not apply to a {kind_name} light")))
+                Err(self.invalid(s, format!("`{key}` does not apply to a {kind_name} light{hint}")))
             } else {
                 Ok(())
             }
@@ -597,19 +597,20 @@ impl Validator<'_> {
         let position = match kind {
             LightType::Point | LightType::Spot => {
                 require(l.position.is_some(), "position")?;
-                forbid(l.spot_direction.is_some(), "spot_direction (use direction)")?;
+                forbid(l.spot_direction.is_some(), "spot_direction", " (a spot light's axis is `direction`)")?;
                 l.position.as_ref().map(|p| self.vec3(p, "light position")).transpose()?.map(|p| p.extend(1.0))
             }
             LightType::Distant => {
-                forbid(l.position.is_some(), "position")?;
+                forbid(l.position.is_some(), "position", " (it is at infinity; give `direction`)")?;
                 require(l.direction.is_some(), "direction")?;
                 None
             }
         };
         if kind == LightType::Point {
-            forbid(l.direction.is_some(), "direction (make it a spot light)")?;
-            forbid(l.cutoff.is_some(), "cutoff (make it a spot light)")?;
-            forbid(l.exponent.is_some(), "exponent (make it a spot light)")?;
+            let hint = " (make it type = \"spot\")";
+            forbid(l.direction.is_some(), "direction", hint)?;
+            forbid(l.cutoff.is_some(), "cutoff", hint)?;
+            forbid(l.exponent.is_some(), "exponent", hint)?;
         }
         if kind == LightType::Spot {
             require(l.direction.is_some(), "direction")?;

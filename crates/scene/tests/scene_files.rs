@@ -243,9 +243,12 @@ const BAD: &[(&str, &str)] = &[
     ("[[light]]\ntype = \"point\"\n", "1:1: a point light needs `position`"),
     (
         "[[light]]\ntype = \"point\"\nposition = [0, 0, 1]\ncutoff = 30\n",
-        "1:1: `cutoff (make it a spot light)` does not apply to a point light",
+        "1:1: `cutoff` does not apply to a point light (make it type = \"spot\")",
     ),
-    ("[[light]]\ntype = \"distant\"\nposition = [0, 0, 1]\n", "1:1: `position` does not apply to a distant light"),
+    (
+        "[[light]]\ntype = \"distant\"\nposition = [0, 0, 1]\n",
+        "1:1: `position` does not apply to a distant light (it is at infinity; give `direction`)",
+    ),
     (
         "[[light]]\ntype = \"distant\"\ndirection = [0, 0, -1]\ncutoff = 30\n",
         "1:1: a distant light's cone needs both `spot_direction` and `cutoff`",
