@@ -461,15 +461,17 @@ impl<S: Shader> BandContext<'_, S> {
             // Visibility: the last fragment passing the depth test wins, as without blending.
             // The common tests get their own monomorphised loop.
             let write = self.state.depth_test.is_some() && self.state.depth_write;
-            match (self.state.depth_test, write) {
+            let span = match (self.state.depth_test, write) {
                 (Some(DepthFunc::Less), true) => self.cover(band, y_base, y_top, visible, depth, true, |z, d| z < d),
                 (Some(DepthFunc::LessEqual), true) => {
                     self.cover(band, y_base, y_top, visible, depth, true, |z, d| z <= d)
                 }
                 (None, _) => self.cover(band, y_base, y_top, visible, depth, false, |_, _| true),
                 (Some(f), write) => self.cover(band, y_base, y_top, visible, depth, write, |z, d| f.passes(z, d)),
+            };
+            if span.0 <= span.1 {
+                self.shade(visible, y_base, color, span);
             }
-            self.shade(visible, y_base, color);
         });
     }
 
@@ -484,10 +486,12 @@ impl<S: Shader> BandContext<'_, S> {
         depth: &mut [f32],
         write: bool,
         passes: impl Fn(f32, f32) -> bool,
-    ) {
+    ) -> (usize, usize) {
+        let mut span = (usize::MAX, 0);
         for (chunk_idx, chunk) in self.chunks.iter().enumerate() {
             for &t in &chunk.bins[band] {
                 let cov = &chunk.coverage[t as usize];
+                span = (span.0.min(usize::from(cov.x0)), span.1.max(usize::from(cov.x1)));
                 let id = (chunk_idx as u64) << 32 | u64::from(t);
                 let (ya, yb) = (i32::from(cov.y0).max(y_base), i32::from(cov.y1).min(y_top));
                 for_each_covered(cov, ya, yb, |x, y| {
@@ -505,23 +509,25 @@ impl<S: Shader> BandContext<'_, S> {
                 });
             }
         }
+        span
     }
 
-    fn shade(&self, visible: &[u64], y_base: i32, color: &mut [Color]) {
+    /// Shades the visible pixels of columns `span.0..=span.1` (the band's covered extent).
+    fn shade(&self, visible: &[u64], y_base: i32, color: &mut [Color], span: (usize, usize)) {
         // The interpolation loop is specialised for the strides the renderers use.
         match self.batch.stride {
-            0 => self.shade_n::<0>(visible, y_base, color),
-            3 => self.shade_n::<3>(visible, y_base, color),
-            6 => self.shade_n::<6>(visible, y_base, color),
-            9 => self.shade_n::<9>(visible, y_base, color),
-            _ => self.shade_n::<MAX_VARYINGS>(visible, y_base, color),
+            0 => self.shade_n::<0>(visible, y_base, color, span),
+            3 => self.shade_n::<3>(visible, y_base, color, span),
+            6 => self.shade_n::<6>(visible, y_base, color, span),
+            9 => self.shade_n::<9>(visible, y_base, color, span),
+            _ => self.shade_n::<MAX_VARYINGS>(visible, y_base, color, span),
         }
     }
 
     /// Shades the visible pixels with `N` varyings (or the batch's stride when `N` is
     /// [`MAX_VARYINGS`]).
     #[inline(always)]
-    fn shade_n<const N: usize>(&self, visible: &[u64], y_base: i32, color: &mut [Color]) {
+    fn shade_n<const N: usize>(&self, visible: &[u64], y_base: i32, color: &mut [Color], span: (usize, usize)) {
         let stride = if N == MAX_VARYINGS { self.batch.stride } else { N };
         let mut vary = [0f32; MAX_VARYINGS];
         let mut last = NONE;
@@ -529,7 +535,9 @@ impl<S: Shader> BandContext<'_, S> {
         let mut v: [&[f32]; 3] = [&[], &[], &[]];
         for (row, (vis_row, color_row)) in visible.chunks(self.width).zip(color.chunks_mut(self.width)).enumerate() {
             let y = y_base as usize + row;
-            for (x, (&id, out)) in vis_row.iter().zip(color_row.iter_mut()).enumerate() {
+            let cols = span.0..span.1 + 1;
+            for (x, (&id, out)) in vis_row[cols.clone()].iter().zip(color_row[cols].iter_mut()).enumerate() {
+                let x = x + span.0;
                 if id == NONE {
                     continue;
                 }
