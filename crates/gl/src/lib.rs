@@ -51,14 +51,19 @@
 
 pub mod arrays;
 mod assembly;
+#[cfg(feature = "capi")]
+mod capi;
 pub mod consts;
 mod context;
 pub mod enums;
 mod error;
+pub mod glut;
 mod lighting;
 mod lists;
 pub mod matrix;
 mod render;
+pub mod shapes;
+pub mod tools;
 
 pub use arrays::{ClientMemory, NoClientMemory};
 pub use context::{
