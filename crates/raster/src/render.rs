@@ -165,6 +165,7 @@ fn draw_object(
             draw_triangles(fb, state, &batch, &VertexColorShader { two_sided: lit.model.two_sided });
         }
         ShadingMode::Flat => {
+            let two = lit.model.two_sided;
             let colors: Vec<[Color; 2]> = match scene.render.flat_normal {
                 FlatNormal::Face => triangles
                     .par_iter()
@@ -176,19 +177,25 @@ fn draw_object(
                             .color
                             .as_ref()
                             .map(|cs| (cs[t[0] as usize] + cs[t[1] as usize] + cs[t[2] as usize]) * (1.0 / 3.0));
-                        [lit.shade(centroid, n, false, vc), lit.shade(centroid, n, true, vc)]
+                        let front = lit.shade(centroid, n, false, vc);
+                        [front, if two { lit.shade(centroid, n, true, vc) } else { front }]
                     })
                     .collect(),
-                FlatNormal::ProvokingVertex => triangles
-                    .par_iter()
-                    .map(|t| {
-                        // GL's provoking vertex of a triangle is its last (GL 2.1 Table 2.12).
-                        let v = t[2] as usize;
-                        let vc = world.color.as_ref().map(|cs| cs[v]);
-                        let (p, n) = (world.position[v], world.normal[v]);
-                        [lit.shade(p, n, false, vc), lit.shade(p, n, true, vc)]
-                    })
-                    .collect(),
+                FlatNormal::ProvokingVertex => {
+                    // GL lights each vertex once and a flat triangle takes the colour of its
+                    // provoking vertex, the last (GL 2.1 Table 2.12).
+                    let (vc, stride) = vertex_colors(world, &lit);
+                    let at = |v: usize, o: usize| {
+                        Color::new(vc[v * stride + o], vc[v * stride + o + 1], vc[v * stride + o + 2])
+                    };
+                    triangles
+                        .iter()
+                        .map(|t| {
+                            let v = t[2] as usize;
+                            [at(v, 0), if two { at(v, 3) } else { at(v, 0) }]
+                        })
+                        .collect()
+                }
             };
             let batch = Batch { clip: &world.clip, varyings: &[], stride: 0, triangles };
             draw_triangles(fb, state, &batch, &FlatShader { colors, two_sided: lit.model.two_sided });
