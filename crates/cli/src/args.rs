@@ -34,6 +34,32 @@ pub enum Command {
     Sheet(SheetArgs),
     /// Print what a scene holds: triangles, objects, lights, materials, bounds, camera.
     Info(InfoArgs),
+    /// Compile an OpenGL 1.x / GLUT program (or take a built one), run it against illum's
+    /// libGL, libGLU and libglut, and write the frame it draws.
+    GlRun(GlRunArgs),
+    /// Print the folder holding illum's libGL.so.1, libGLU.so.1 and libglut.so.3, for
+    /// LD_LIBRARY_PATH (a program run so writes its frame to $ILLUM_OUTPUT and exits).
+    GlLibdir,
+}
+
+/// `illum gl-run`.
+#[derive(Debug, Args)]
+pub struct GlRunArgs {
+    /// A C source file (.c), compiled with the system C compiler against illum's libraries, or
+    /// a program already built (linked against Mesa or illum).
+    pub program: PathBuf,
+    /// The PNG to write.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: PathBuf,
+    /// Force the window size instead of the program's own.
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub size: Option<Size>,
+    /// Write the N-th frame (1-based) instead of the first.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub frame: Option<u32>,
+    /// Arguments after `--` go to the C compiler (e.g. `-- -DLEVEL=4`).
+    #[arg(last = true, value_name = "CC_ARGS")]
+    pub cc_args: Vec<String>,
 }
 
 /// `illum render`.

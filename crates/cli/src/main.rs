@@ -23,7 +23,7 @@ use illum_imageio::{Format, Transfer};
 use illum_raster::Rasterizer;
 use illum_scene::{DEFAULT_VIEW_FROM, Renderer, Scene};
 
-use crate::args::{Cli, Command, CommonArgs, RenderArgs, SheetArgs, Size};
+use crate::args::{Cli, Command, CommonArgs, GlRunArgs, RenderArgs, SheetArgs, Size};
 use crate::info::plural;
 use crate::progress::Bar;
 use crate::sheet::{Layout, PANELS};
@@ -49,7 +49,42 @@ fn run(cli: Cli) -> Result<()> {
             print!("{}", info::describe(&scene, &args.scene.display().to_string()));
             Ok(())
         }
+        Command::GlRun(args) => gl_run(&args, cli.quiet),
+        Command::GlLibdir => {
+            println!("{}", illum_gl::tools::lib_dir()?.display());
+            Ok(())
+        }
     }
+}
+
+/// `illum gl-run`.
+fn gl_run(args: &GlRunArgs, quiet: bool) -> Result<()> {
+    let format = check_output(&args.output)?;
+    if format != Format::Png {
+        bail!("{}: gl-run writes PNG frames only", args.output.display());
+    }
+    let start = Instant::now();
+    let outcome = illum_gl::tools::gl_run(&illum_gl::tools::GlRun {
+        program: args.program.clone(),
+        output: args.output.clone(),
+        size: args.size.map(|s| (s.width, s.height)),
+        frame: args.frame,
+        cc_args: args.cc_args.clone(),
+        program_args: Vec::new(),
+        inherit_stdio: false,
+    })?;
+    print!("{}", outcome.stdout);
+    eprint!("{}", outcome.stderr);
+    if !quiet {
+        eprintln!(
+            "ran {}{} in {:.2} s -> {}",
+            args.program.display(),
+            if outcome.compiled { " (compiled)" } else { "" },
+            start.elapsed().as_secs_f64(),
+            outcome.output.display()
+        );
+    }
+    Ok(())
 }
 
 /// Checks that `output` can be written as far as it can be known before rendering: a known
@@ -93,8 +128,10 @@ fn apply(scene: &mut Scene, common: &CommonArgs, size: Option<Size>, model: bool
         scene.render.width = width;
         scene.render.height = height;
         if model {
-            // The loader framed the model for its default size; frame it again for this one.
-            scene.camera = Scene::framing_camera(scene.bounds(), DEFAULT_VIEW_FROM, width as f32 / height as f32);
+            // The loader framed the model for its default size; frame it again for this one,
+            // from the direction it chose (an open model is seen from its open side).
+            let from = (scene.camera.eye - scene.camera.target).try_normalize().unwrap_or(DEFAULT_VIEW_FROM);
+            scene.camera = Scene::framing_camera(scene.bounds(), from, width as f32 / height as f32);
         }
     }
     if let Some(n) = common.flat_normal {

@@ -239,3 +239,24 @@ fn a_read_only_directory_is_named() {
     let o = illum(&["render", SPHERE, "-o", "/proc/illum-test.png"]);
     assert_fails(&o, &["/proc/illum-test.png", "cannot create"]);
 }
+
+#[test]
+fn gl_run_names_a_missing_program_and_refuses_non_png_output() {
+    let dir = scratch("gl-run-bad");
+    let out = dir.join("frame.png");
+    let o = illum(&["gl-run", s(&dir.join("missing.c")), "-o", s(&out)]);
+    assert_fails(&o, &["missing.c"]);
+    let o = illum(&["gl-run", s(&dir.join("missing.c")), "-o", s(&dir.join("frame.exr"))]);
+    assert_fails(&o, &["frame.exr", "PNG"]);
+    assert!(!out.exists());
+}
+
+#[test]
+fn gl_run_reports_a_program_that_does_not_compile_with_the_compilers_message() {
+    let dir = scratch("gl-run-cc");
+    let src = dir.join("broken.c");
+    fs::write(&src, "#include <GL/glut.h>\nint main(void) { return undefined_thing; }\n").expect("scratch is writable");
+    let o = illum(&["gl-run", s(&src), "-o", s(&dir.join("frame.png"))]);
+    assert_fails(&o, &["broken.c"]);
+    assert!(!dir.join("frame.png").exists());
+}
