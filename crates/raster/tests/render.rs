@@ -206,3 +206,41 @@ fn two_sided_lighting_lights_the_inside_with_the_back_material() {
     let img = Rasterizer.render(&scene, &NoProgress);
     assert!(img.pixels.iter().all(|&c| near(c, Color::new(1.0, 0.0, 0.0))), "one-sided: front material everywhere");
 }
+
+#[test]
+fn colour_material_makes_k_a_and_k_d_follow_the_vertex_colours() {
+    // A square of two triangles whose four vertices are all pure green, lit head-on by a white
+    // distant light with no specular: with colour material (ambient and diffuse) every pixel is
+    // green · (L_a + (n·l) L_d) = green · 1.2, clamped by the GL model to green; without it the
+    // material's grey.
+    let mut mesh = shapes::plane(1);
+    mesh.colors = Some(vec![Color::new(0.0, 1.0, 0.0); mesh.positions.len()]);
+    mesh.transform(Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2)); // face +z
+    let mut obj = object(mesh, 0);
+    obj.color_material = Some(illum_lighting::ColorMaterial::AmbientAndDiffuse);
+    let mut scene = Scene {
+        camera: Camera {
+            eye: Vec3::new(0.0, 0.0, 5.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            projection: Projection::Orthographic { height: 1.5 },
+            near: 1.0,
+            far: 10.0,
+        },
+        lights: vec![Light::distant(Vec3::Z, Color::WHITE)],
+        lighting: LightingModel { ambient: Color::splat(0.2), ..LightingModel::opengl() },
+        materials: vec![NamedMaterial { name: "grey".into(), material: Material::default() }],
+        objects: vec![obj],
+        render: RenderSettings { width: 8, height: 8, shading: ShadingMode::Gouraud, ..RenderSettings::default() },
+    };
+    let near = |c: Color, e: Color| (c.r - e.r).abs() < 1e-5 && (c.g - e.g).abs() < 1e-5 && (c.b - e.b).abs() < 1e-5;
+    for mode in [ShadingMode::Gouraud, ShadingMode::Phong, ShadingMode::Flat] {
+        scene.render.shading = mode;
+        let img = Rasterizer.render(&scene, &NoProgress);
+        assert!(img.pixels.iter().all(|&c| near(c, Color::new(0.0, 1.0, 0.0))), "{mode:?}: {:?}", img.get(4, 4));
+    }
+    scene.objects[0].color_material = None;
+    let img = Rasterizer.render(&scene, &NoProgress);
+    // Grey: 0.2 · 0.2 + 0.8 · 1 = 0.84.
+    assert!(img.pixels.iter().all(|&c| near(c, Color::splat(0.84))));
+}
