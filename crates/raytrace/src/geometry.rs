@@ -1,0 +1,360 @@
+//! The scene as ray-based backends see it: one BVH over every object's triangles in world space,
+//! and what shading needs at a hit (normals, material, emission); plus the emissive triangles as
+//! area lights, for sampling.
+
+use std::sync::Arc;
+
+use illum_accel::{BuildOptions, BuildStats, Bvh, BvhBuilder, MemoryUsage, Ray};
+use illum_core::{Color, Mat3, Mesh, Vec3};
+use illum_lighting::{ColorMaterial, Material};
+use illum_scene::{Scene, ShadingMode};
+
+/// One object's shading data in world space.
+#[derive(Clone, Debug)]
+struct Surface {
+    mesh: Arc<Mesh>,
+    /// World-space unit vertex normals; empty when the mesh has none for every vertex.
+    normals: Vec<Vec3>,
+    front: Material,
+    back: Material,
+    color_material: Option<ColorMaterial>,
+    /// Lit with the face normal (the object's shading mode is flat).
+    flat: bool,
+    /// Index of this object's first triangle in [`Emitters::list`], if it emits.
+    emitter_base: Option<u32>,
+}
+
+/// An emissive triangle: an area light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Emitter {
+    /// World-space corners.
+    pub corners: [Vec3; 3],
+    /// Unit front normal (counter-clockwise), or zero for a degenerate triangle.
+    pub normal: Vec3,
+    /// Area.
+    pub area: f32,
+    /// Radiance leaving the front side.
+    pub front: Color,
+    /// Radiance leaving the back side (zero unless the lighting is two-sided).
+    pub back: Color,
+}
+
+impl Emitter {
+    /// The radiance this emitter sends along `to_receiver` (any length, from the emitter).
+    #[must_use]
+    pub fn radiance_towards(&self, to_receiver: Vec3) -> Color {
+        if to_receiver.dot(self.normal) > 0.0 { self.front } else { self.back }
+    }
+}
+
+/// A point chosen on the area lights.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EmitterSample {
+    /// The point.
+    pub point: Vec3,
+    /// The emitter it lies on.
+    pub emitter: Emitter,
+    /// Probability density of having chosen it, per unit area: P(emitter) / area.
+    pub pdf_area: f32,
+}
+
+/// The emissive triangles, chosen with probability proportional to area × mean emission.
+#[derive(Clone, Debug, Default)]
+struct Emitters {
+    list: Vec<Emitter>,
+    /// cdf[i] = Σ_{j ≤ i} weight_j in f64, so that long lists keep their small entries.
+    cdf: Vec<f64>,
+    total: f64,
+}
+
+impl Emitters {
+    fn weight(e: &Emitter) -> f64 {
+        let w = f64::from(e.area) * f64::from((e.front + e.back).mean());
+        if w.is_finite() && w > 0.0 { w } else { 0.0 }
+    }
+
+    fn push(&mut self, e: Emitter) {
+        self.total += Emitters::weight(&e);
+        self.cdf.push(self.total);
+        self.list.push(e);
+    }
+
+    fn probability(&self, idx: usize) -> f32 {
+        if self.total > 0.0 { (Emitters::weight(&self.list[idx]) / self.total) as f32 } else { 0.0 }
+    }
+}
+
+/// What shading needs to know about the closest surface along a ray.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceHit {
+    /// Ray parameter of the hit.
+    pub t: f32,
+    /// The hit point (from the barycentrics, accurate to a few ulps).
+    pub point: Vec3,
+    /// Unit geometric normal on the side the ray came from.
+    pub geometric_normal: Vec3,
+    /// Unit shading normal on the side the ray came from: the interpolated vertex normal (the
+    /// face normal for flat objects or meshes without normals).
+    pub shading_normal: Vec3,
+    /// The normal the local illumination model takes, exactly as the rasterizer lights the
+    /// pixel: the interpolated normal, flipped on back faces only with two-sided lighting.
+    pub lit_normal: Vec3,
+    /// The ray hit the front (counter-clockwise) face.
+    pub front: bool,
+    /// The material of the side that was hit (the back material for back faces under
+    /// two-sided lighting), with colour material applied.
+    pub material: Material,
+    /// Radiance emitted back along the ray: the material's emission on the front side, or on
+    /// the back side too under two-sided lighting.
+    pub emission: Color,
+    /// Object index in the scene.
+    pub object: u32,
+    /// Triangle index in the object's mesh.
+    pub triangle: u32,
+}
+
+/// The scene's triangles in one BVH with their shading data.
+#[derive(Clone, Debug)]
+pub struct Geometry {
+    bvh: Bvh,
+    surfaces: Vec<Surface>,
+    emitters: Emitters,
+    two_sided: bool,
+}
+
+impl Geometry {
+    /// Builds the BVH over every object of `scene` (each mesh placed by its transform) on the
+    /// current rayon pool, and collects the emissive triangles.
+    ///
+    /// Object `i`'s triangles are BVH object `i`, so a hit names its scene object directly.
+    #[must_use]
+    pub fn new(scene: &Scene) -> Geometry {
+        let two_sided = scene.lighting.two_sided;
+        let mut builder = BvhBuilder::new();
+        let mut surfaces = Vec::with_capacity(scene.objects.len());
+        let mut emitters = Emitters::default();
+        for (object_idx, object) in scene.objects.iter().enumerate() {
+            let mesh = &object.mesh;
+            builder.add_mesh(&mesh.positions, &mesh.triangles, object.transform);
+            let normal_matrix = Mat3::from_mat4(object.transform).inverse().transpose();
+            let normals = if mesh.normals.len() == mesh.positions.len() {
+                mesh.normals.iter().map(|&n| (normal_matrix * n).normalize_or_zero()).collect()
+            } else {
+                Vec::new()
+            };
+            let front = *scene.material_of(object_idx);
+            let back = object.back_material.map_or(front, |i| scene.materials[i].material);
+            let back_emission = if two_sided { back.emission } else { Color::BLACK };
+            let emits = front.emission.max_component() > 0.0 || back_emission.max_component() > 0.0;
+            let emitter_base = emits.then_some(emitters.list.len() as u32);
+            if emits {
+                for t in 0..mesh.n_triangles() {
+                    let corners = mesh.corners(t).map(|p| object.transform.transform_point3(p));
+                    let cross = (corners[1] - corners[0]).cross(corners[2] - corners[0]);
+                    let area = 0.5 * cross.length();
+                    let ok = area.is_finite() && area > 0.0 && corners.iter().all(|c| c.is_finite());
+                    emitters.push(Emitter {
+                        corners,
+                        normal: if ok { cross.normalize_or_zero() } else { Vec3::ZERO },
+                        area: if ok { area } else { 0.0 },
+                        front: front.emission,
+                        back: back_emission,
+                    });
+                }
+            }
+            surfaces.push(Surface {
+                mesh: Arc::clone(mesh),
+                normals,
+                front,
+                back,
+                color_material: object.color_material,
+                flat: scene.shading_of(object_idx) == ShadingMode::Flat,
+                emitter_base,
+            });
+        }
+        let bvh = builder.build(&BuildOptions::default());
+        Geometry { bvh, surfaces, emitters, two_sided }
+    }
+
+    /// The BVH's build counts (excluded degenerate and non-finite triangles among them).
+    #[must_use]
+    pub fn build_stats(&self) -> &BuildStats {
+        self.bvh.stats()
+    }
+
+    /// Memory held by the BVH.
+    #[must_use]
+    pub fn memory(&self) -> MemoryUsage {
+        self.bvh.memory()
+    }
+
+    /// Whether anything lies on `ray` within its interval (a shadow ray).
+    #[must_use]
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        self.bvh.occluded(ray)
+    }
+
+    /// The closest surface along `ray`, with its shading data.
+    #[must_use]
+    pub fn intersect(&self, ray: &Ray) -> Option<SurfaceHit> {
+        let hit = self.bvh.intersect(ray)?;
+        let origin = self.bvh.origin(hit.prim_idx)?;
+        let surface = &self.surfaces[origin.object as usize];
+        let tri = surface.mesh.triangles[origin.index as usize];
+        let (w0, w1, w2) = (1.0 - hit.u - hit.v, hit.u, hit.v);
+        let face = hit.normal;
+        let interpolated = if surface.flat || surface.normals.is_empty() {
+            face
+        } else {
+            let [a, b, c] = tri.map(|i| surface.normals[i as usize]);
+            (w0 * a + w1 * b + w2 * c).try_normalize().unwrap_or(face)
+        };
+        let front = ray.direction.dot(face) < 0.0;
+        let facing = if front { 1.0 } else { -1.0 };
+        let back_side = self.two_sided && !front;
+        let mut material = if back_side { surface.back } else { surface.front };
+        if let (Some(cm), Some(colors)) = (surface.color_material, &surface.mesh.colors) {
+            let [a, b, c] = tri.map(|i| colors[i as usize]);
+            material = cm.apply(&material, a * w0 + b * w1 + c * w2);
+        }
+        let emission = if front || self.two_sided { material.emission } else { Color::BLACK };
+        Some(SurfaceHit {
+            t: hit.t,
+            point: hit.point,
+            geometric_normal: facing * face,
+            shading_normal: facing * interpolated,
+            lit_normal: if back_side { -interpolated } else { interpolated },
+            front,
+            material,
+            emission,
+            object: origin.object,
+            triangle: origin.index,
+        })
+    }
+
+    /// True when the scene has area lights (emissive triangles of positive area).
+    #[must_use]
+    pub fn has_emitters(&self) -> bool {
+        self.emitters.total > 0.0
+    }
+
+    /// A point on the area lights from three uniforms in [0, 1): `u_pick` chooses an emitter with
+    /// probability proportional to its area × mean emission (inverting the cumulative sums),
+    /// `(u, v)` a point uniformly on it by the square-root map
+    /// p = (1 − √u)·a + √u(1 − v)·b + √u·v·c (Shirley and Chiu 1997; PBRT 4, §A.5.5).
+    #[must_use]
+    pub fn sample_emitter(&self, u_pick: f32, u: f32, v: f32) -> Option<EmitterSample> {
+        if self.emitters.total <= 0.0 {
+            return None;
+        }
+        let target = f64::from(u_pick) * self.emitters.total;
+        let idx = self.emitters.cdf.partition_point(|&c| c <= target).min(self.emitters.list.len() - 1);
+        let emitter = self.emitters.list[idx];
+        let p = self.emitters.probability(idx);
+        if p.is_nan() || p <= 0.0 {
+            return None;
+        }
+        let su = u.sqrt();
+        let [a, b, c] = emitter.corners;
+        let point = (1.0 - su) * a + (su * (1.0 - v)) * b + (su * v) * c;
+        Some(EmitterSample { point, emitter, pdf_area: p / emitter.area })
+    }
+
+    /// The density per unit area with which [`Geometry::sample_emitter`] picks a point on
+    /// triangle `triangle` of object `object` (0 for a surface that does not emit).
+    #[must_use]
+    pub fn emitter_pdf_area(&self, object: u32, triangle: u32) -> f32 {
+        let Some(base) = self.surfaces.get(object as usize).and_then(|s| s.emitter_base) else {
+            return 0.0;
+        };
+        let idx = (base + triangle) as usize;
+        let area = self.emitters.list[idx].area;
+        if area > 0.0 { self.emitters.probability(idx) / area } else { 0.0 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use illum_core::{Mat4, shapes};
+    use illum_scene::{NamedMaterial, Object};
+
+    /// A unit square in z = 0 facing +z, scaled by 2 and lifted to z = 1, emitting 3 on its front.
+    fn lamp_scene(two_sided: bool) -> Scene {
+        let mut scene = Scene::lecture_sphere(1);
+        scene.lighting.two_sided = two_sided;
+        let quad = Mesh {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
+            normals: vec![Vec3::Z; 4],
+            colors: None,
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+        };
+        scene.materials.push(NamedMaterial {
+            name: "lamp".into(),
+            material: Material { emission: Color::splat(3.0), ..Material::default() },
+        });
+        scene.objects = vec![Object {
+            name: "lamp".into(),
+            mesh: Arc::new(quad),
+            transform: Mat4::from_translation(Vec3::Z) * Mat4::from_scale(Vec3::splat(2.0)),
+            material: 1,
+            back_material: None,
+            shading: None,
+            color_material: None,
+        }];
+        scene
+    }
+
+    #[test]
+    fn a_hit_reports_its_side_normals_material_and_emission() {
+        let geo = Geometry::new(&lamp_scene(false));
+        let down = geo.intersect(&Ray::new(Vec3::new(0.5, 0.5, 5.0), -Vec3::Z)).expect("hits the lamp");
+        assert!((down.t - 4.0).abs() < 1e-6 && down.front);
+        assert_eq!((down.geometric_normal, down.shading_normal, down.lit_normal), (Vec3::Z, Vec3::Z, Vec3::Z));
+        assert_eq!(down.emission, Color::splat(3.0));
+        // From behind, one-sided: the normals face the ray, the lit normal stays the front's,
+        // and nothing is emitted.
+        let up = geo.intersect(&Ray::new(Vec3::new(0.5, 0.5, -5.0), Vec3::Z)).expect("hits the lamp");
+        assert!(!up.front);
+        assert_eq!((up.geometric_normal, up.shading_normal, up.lit_normal), (-Vec3::Z, -Vec3::Z, Vec3::Z));
+        assert_eq!(up.emission, Color::BLACK);
+        let two = Geometry::new(&lamp_scene(true));
+        let up = two.intersect(&Ray::new(Vec3::new(0.5, 0.5, -5.0), Vec3::Z)).expect("hits the lamp");
+        assert_eq!((up.lit_normal, up.emission), (-Vec3::Z, Color::splat(3.0)));
+    }
+
+    #[test]
+    fn emitter_samples_lie_on_the_lamp_with_density_one_over_its_area() {
+        let geo = Geometry::new(&lamp_scene(false));
+        assert!(geo.has_emitters());
+        let mut area_sum = 0.0;
+        for i in 0..64 {
+            let s = geo.sample_emitter((i as f32 + 0.5) / 64.0, 0.3, 0.7).expect("an emitter");
+            assert!((s.point.z - 1.0).abs() < 1e-6 && (0.0..=2.0).contains(&s.point.x));
+            assert!((s.pdf_area - 0.25).abs() < 1e-6, "{}", s.pdf_area);
+            area_sum += s.emitter.area;
+        }
+        assert!((area_sum / 64.0 - 2.0).abs() < 1e-5);
+        assert_eq!(geo.emitter_pdf_area(0, 1), 0.25);
+        assert_eq!(geo.emitter_pdf_area(7, 0), 0.0);
+    }
+
+    #[test]
+    fn a_scene_without_emission_has_no_emitters() {
+        let geo = Geometry::new(&Scene::lecture_sphere(2));
+        assert!(!geo.has_emitters());
+        assert_eq!(geo.sample_emitter(0.5, 0.5, 0.5), None);
+        assert_eq!(geo.emitter_pdf_area(0, 3), 0.0);
+        assert_eq!(geo.build_stats().n_triangles, shapes::tetra_sphere(2).n_triangles());
+    }
+
+    #[test]
+    fn interpolated_normals_follow_the_barycentrics() {
+        let geo = Geometry::new(&Scene::lecture_sphere(4));
+        let hit = geo.intersect(&Ray::new(Vec3::new(0.3, 0.2, 5.0), -Vec3::Z)).expect("hits the sphere");
+        // A sphere's vertex normals are its positions: the interpolated normal is close to the
+        // radial direction, closer than the face normal need be.
+        assert!(hit.shading_normal.dot(hit.point.normalize()) > 0.9995);
+        assert!((hit.shading_normal.length() - 1.0).abs() < 1e-5);
+    }
+}

@@ -1,0 +1,377 @@
+//! The Whitted ray tracer (Whitted 1980, "An Improved Illumination Model for Shaded Display";
+//! lecture 6.10): backward rays from the eye, the local model with shadow rays at each hit, and
+//! the binary tree of reflected and transmitted rays.
+
+use std::f32::consts::PI;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use illum_accel::{Ray, offset_ray_origin};
+use illum_core::{Color, Image};
+use illum_lighting::{Attenuation, Light, Viewer, illuminate};
+use illum_scene::{Progress, Renderer, Scene};
+use rayon::prelude::*;
+
+use crate::camera::CameraRays;
+use crate::geometry::{Geometry, SurfaceHit};
+use crate::optics::{Fresnel, split};
+use crate::rng::SampleRng;
+
+/// The deepest ray tree [`Whitted::max_depth`] may ask for.
+pub const MAX_DEPTH: u32 = 64;
+/// The most strata per pixel side [`Whitted::samples_per_side`] may ask for (4096 rays a pixel).
+pub const MAX_SAMPLES_PER_SIDE: u32 = 64;
+/// The most area-light samples per shading point [`Whitted::area_light_samples`] may ask for.
+pub const MAX_AREA_LIGHT_SAMPLES: u32 = 4096;
+
+/// An option of [`Whitted`] out of its range.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum OptionsError {
+    /// The depth limit is over [`MAX_DEPTH`].
+    #[error("ray depth {value} is out of range 0 ..= {max}")]
+    Depth {
+        /// The value asked for.
+        value: u32,
+        /// The limit.
+        max: u32,
+    },
+    /// Samples per pixel side not in 1 ..= [`MAX_SAMPLES_PER_SIDE`].
+    #[error("{value} samples per pixel side is out of range 1 ..= {max} (n gives n×n samples per pixel)")]
+    SamplesPerSide {
+        /// The value asked for.
+        value: u32,
+        /// The limit.
+        max: u32,
+    },
+    /// Area-light samples over [`MAX_AREA_LIGHT_SAMPLES`].
+    #[error("{value} area-light samples is out of range 0 ..= {max}")]
+    AreaLightSamples {
+        /// The value asked for.
+        value: u32,
+        /// The limit.
+        max: u32,
+    },
+    /// The contribution cut-off is not in [0, 1].
+    #[error("minimum contribution {value} is out of range 0 ..= 1")]
+    MinContribution {
+        /// The value asked for.
+        value: f32,
+    },
+}
+
+/// The Whitted ray tracer and its options.
+///
+/// Each pixel is sampled on an n×n grid of strata (n = `samples_per_side`), jittered within each
+/// stratum by counter-based random numbers (the centre itself when n = 1), and the samples are
+/// averaged (a box filter). At each hit the colour is the local model, [`illuminate`], with the
+/// scene's own lighting model, evaluated with every light whose shadow ray reaches it; a light
+/// whose shadow ray is blocked keeps only its ambient term, k_a L_a,i, which like the global
+/// ambient is not shadowed. Then, while the tree is shallower than `max_depth` and a child's
+/// weight (the product of the k's along its path) is at least `min_contribution`, the reflected
+/// ray adds k_r times what it sees and the transmitted ray k_t times what it sees (see
+/// [`crate::optics::split`] for the weights and directions). Rays that leave the scene see the
+/// background colour.
+///
+/// Shadow rays treat every surface as opaque, transparent ones too (Whitted's original rule).
+/// Emissive triangles (area lights) are sampled `area_light_samples` times per shading point,
+/// each sample acting as a point light; see [`Whitted::render_with`] for how it is weighted.
+///
+/// Primary rays use the camera's viewer (its eye position, or the constant direction towards
+/// the eye for an infinite viewer), exactly as the rasterizer does, so that at depth 0 without
+/// shadows or area lights the image is the rasterizer's Phong shading of the same scene.
+/// Secondary rays are seen from where they start.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Whitted {
+    /// Depth limit of the ray tree: 0 is the local model with shadows only.
+    pub max_depth: u32,
+    /// Rays whose weight (largest component) falls below this are not traced (Hall and
+    /// Greenberg 1983's adaptive tree depth).
+    pub min_contribution: f32,
+    /// n: each pixel is sampled n×n times, stratified.
+    pub samples_per_side: u32,
+    /// Trace shadow rays (false: every light reaches every point).
+    pub shadows: bool,
+    /// Which materials are weighted by Fresnel.
+    pub fresnel: Fresnel,
+    /// Samples of the area lights per shading point (0 ignores them as light sources; they
+    /// still show their emission).
+    pub area_light_samples: u32,
+}
+
+impl Default for Whitted {
+    /// Depth 5, cut-off 1/256 (below half an 8-bit step), one sample per pixel, shadows,
+    /// Fresnel per material, 16 area-light samples.
+    fn default() -> Whitted {
+        Whitted {
+            max_depth: 5,
+            min_contribution: 1.0 / 256.0,
+            samples_per_side: 1,
+            shadows: true,
+            fresnel: Fresnel::PerMaterial,
+            area_light_samples: 16,
+        }
+    }
+}
+
+/// Ray counts of one render.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TraceStats {
+    /// Eye rays.
+    pub primary_rays: u64,
+    /// Reflected and transmitted rays.
+    pub secondary_rays: u64,
+    /// Shadow rays, to point lights and to area-light samples.
+    pub shadow_rays: u64,
+}
+
+impl TraceStats {
+    /// All rays cast.
+    #[must_use]
+    pub fn total(&self) -> u64 {
+        self.primary_rays + self.secondary_rays + self.shadow_rays
+    }
+}
+
+impl Whitted {
+    /// Checks every option against its range, for a front end that wants an error rather than
+    /// the clamping [`Renderer::render`] applies.
+    ///
+    /// # Errors
+    ///
+    /// The first option out of range.
+    pub fn check(&self) -> Result<(), OptionsError> {
+        if self.max_depth > MAX_DEPTH {
+            return Err(OptionsError::Depth { value: self.max_depth, max: MAX_DEPTH });
+        }
+        if !(1..=MAX_SAMPLES_PER_SIDE).contains(&self.samples_per_side) {
+            return Err(OptionsError::SamplesPerSide { value: self.samples_per_side, max: MAX_SAMPLES_PER_SIDE });
+        }
+        if self.area_light_samples > MAX_AREA_LIGHT_SAMPLES {
+            return Err(OptionsError::AreaLightSamples { value: self.area_light_samples, max: MAX_AREA_LIGHT_SAMPLES });
+        }
+        if !(0.0..=1.0).contains(&self.min_contribution) {
+            return Err(OptionsError::MinContribution { value: self.min_contribution });
+        }
+        Ok(())
+    }
+
+    /// The options clamped into their ranges (a NaN cut-off becomes 0: trace everything).
+    #[must_use]
+    pub fn clamped(&self) -> Whitted {
+        Whitted {
+            max_depth: self.max_depth.min(MAX_DEPTH),
+            min_contribution: if self.min_contribution.is_nan() { 0.0 } else { self.min_contribution.clamp(0.0, 1.0) },
+            samples_per_side: self.samples_per_side.clamp(1, MAX_SAMPLES_PER_SIDE),
+            area_light_samples: self.area_light_samples.min(MAX_AREA_LIGHT_SAMPLES),
+            ..*self
+        }
+    }
+
+    /// Renders `scene` with a prebuilt [`Geometry`] (which must be of this scene), and counts
+    /// the rays. Options out of range are clamped ([`Whitted::clamped`]).
+    ///
+    /// Rows are traced in parallel on the current rayon pool; every pixel depends only on the
+    /// scene and its own coordinates, so the image is the same for any number of threads.
+    /// A sample that comes out NaN or infinite (which valid scenes do not produce) is dropped
+    /// from its pixel's average; a pixel with no finite sample shows the background.
+    ///
+    /// An area-light sample at point y of emitter e, chosen with density p(y) per unit area
+    /// ([`Geometry::sample_emitter`]), is a point light at y with L_d = L_s = L_e cos θ_e /
+    /// (π N p(y)) and 1/d² attenuation, N being the number of samples: then the local model's
+    /// diffuse sum k_d Σ L_d (l·n)/d² is a Monte Carlo estimate of k_d/π ∫ L_e cos θ_e cos θ / d²
+    /// dA, the radiance a Lambertian surface of reflectance k_d reflects (the rendering
+    /// equation's direct term), and the same intensity lights the specular term.
+    pub fn render_with(&self, scene: &Scene, geometry: &Geometry, progress: &dyn Progress) -> (Image, TraceStats) {
+        let opts = self.clamped();
+        let (w, h) = (scene.render.width, scene.render.height);
+        let tracer = Tracer {
+            scene,
+            geometry,
+            opts,
+            rays: CameraRays::new(&scene.camera, w, h),
+            eye: Viewer { position: scene.camera.eye, direction: scene.camera.towards_eye() },
+            area_lights: opts.area_light_samples > 0 && geometry.has_emitters(),
+        };
+        let counters = [AtomicU64::new(0), AtomicU64::new(0), AtomicU64::new(0)];
+        progress.start(u64::from(h), "rows");
+        let rows: Vec<Vec<Color>> = (0..h)
+            .into_par_iter()
+            .map(|y| {
+                let mut work = Work { lights: Vec::with_capacity(scene.lights.len()), stats: TraceStats::default() };
+                let row = (0..w).map(|x| tracer.pixel(x, y, &mut work)).collect();
+                counters[0].fetch_add(work.stats.primary_rays, Ordering::Relaxed);
+                counters[1].fetch_add(work.stats.secondary_rays, Ordering::Relaxed);
+                counters[2].fetch_add(work.stats.shadow_rays, Ordering::Relaxed);
+                progress.advance(1);
+                row
+            })
+            .collect();
+        let image = Image { width: w, height: h, pixels: rows.into_iter().flatten().collect() };
+        let [primary_rays, secondary_rays, shadow_rays] = counters.map(AtomicU64::into_inner);
+        (image, TraceStats { primary_rays, secondary_rays, shadow_rays })
+    }
+}
+
+impl Renderer for Whitted {
+    fn render(&self, scene: &Scene, progress: &dyn Progress) -> Image {
+        let geometry = Geometry::new(scene);
+        self.render_with(scene, &geometry, progress).0
+    }
+}
+
+/// Per-row scratch space and counts.
+struct Work {
+    lights: Vec<Light>,
+    stats: TraceStats,
+}
+
+/// Everything a ray needs, shared by all rows.
+struct Tracer<'a> {
+    scene: &'a Scene,
+    geometry: &'a Geometry,
+    opts: Whitted,
+    rays: CameraRays,
+    eye: Viewer,
+    area_lights: bool,
+}
+
+impl Tracer<'_> {
+    fn pixel(&self, x: u32, y: u32, work: &mut Work) -> Color {
+        let n = self.opts.samples_per_side;
+        let pixel = u64::from(y) * u64::from(self.scene.render.width) + u64::from(x);
+        let inv = 1.0 / n as f32;
+        let (mut sum, mut count) = (Color::BLACK, 0u32);
+        for sy in 0..n {
+            for sx in 0..n {
+                let mut rng = SampleRng::new(0, pixel, u64::from(sy * n + sx));
+                let (jx, jy) = if n == 1 { (0.5, 0.5) } else { rng.next_2d() };
+                let ray = self.rays.ray(x as f32 + (sx as f32 + jx) * inv, y as f32 + (sy as f32 + jy) * inv);
+                work.stats.primary_rays += 1;
+                let c = self.trace(&ray, 0, Color::WHITE, None, &mut rng, work);
+                if c.is_finite() {
+                    sum += c;
+                    count += 1;
+                }
+            }
+        }
+        if count == 0 { self.scene.render.background } else { sum * (1.0 / count as f32) }
+    }
+
+    /// The colour seen along `ray` at tree depth `depth`, whose contribution to the pixel is
+    /// `weight`. `viewer` is `None` for eye rays (the camera's viewer is used).
+    fn trace(
+        &self,
+        ray: &Ray,
+        depth: u32,
+        weight: Color,
+        viewer: Option<Viewer>,
+        rng: &mut SampleRng,
+        work: &mut Work,
+    ) -> Color {
+        let Some(hit) = self.geometry.intersect(ray) else {
+            return self.scene.render.background;
+        };
+        let viewer = viewer.unwrap_or(self.eye);
+        let mut color = self.local(&hit, &viewer, rng, work);
+        let m = &hit.material;
+        if depth >= self.opts.max_depth || (m.mirror.max_component() <= 0.0 && m.transmittance.max_component() <= 0.0) {
+            return color;
+        }
+        let v = -ray.direction;
+        let s = split(m, v, hit.shading_normal, hit.geometric_normal, hit.front, self.opts.fresnel.applies_to(m));
+        let children = [(s.reflect, Some(s.reflected)), (s.transmit, s.transmitted)];
+        for (k, direction) in children {
+            let Some(direction) = direction else { continue };
+            let w = weight * k;
+            let strength = w.max_component();
+            if !(strength > 0.0 && strength >= self.opts.min_contribution) {
+                continue;
+            }
+            let child = Ray::spawn(hit.point, hit.geometric_normal, direction);
+            work.stats.secondary_rays += 1;
+            let from = Viewer { position: child.origin, direction: -child.direction };
+            color += k * self.trace(&child, depth + 1, w, Some(from), rng, work);
+        }
+        color
+    }
+
+    /// The local model at `hit` with the lights the shadow rays reach.
+    fn local(&self, hit: &SurfaceHit, viewer: &Viewer, rng: &mut SampleRng, work: &mut Work) -> Color {
+        let scene = self.scene;
+        if !self.opts.shadows && !self.area_lights {
+            return illuminate(hit.point, hit.lit_normal, &hit.material, &scene.lights, &scene.lighting, viewer);
+        }
+        work.lights.clear();
+        for light in &scene.lights {
+            let blocked = self.opts.shadows && self.matters(hit, light) && self.blocked(hit, light, work);
+            work.lights.push(if blocked {
+                Light { diffuse: Color::BLACK, specular: Color::BLACK, ..*light }
+            } else {
+                *light
+            });
+        }
+        if self.area_lights {
+            self.sample_area_lights(hit, rng, work);
+        }
+        illuminate(hit.point, hit.lit_normal, &hit.material, &work.lights, &scene.lighting, viewer)
+    }
+
+    /// Whether `light` can add diffuse or specular light at `hit` at all: outside a spot cone,
+    /// or behind the surface where the model allows no highlight, its terms are zero and no
+    /// shadow ray is needed.
+    fn matters(&self, hit: &SurfaceHit, light: &Light) -> bool {
+        let p = light.position;
+        let l = if p.w == 0.0 { p.truncate() } else { p.truncate() / p.w - hit.point }.normalize_or_zero();
+        let spot = light.spot.map_or(1.0, |s| s.factor(-l));
+        spot > 0.0 && (l.dot(hit.lit_normal) > 0.0 || !self.scene.lighting.specular_needs_lit)
+    }
+
+    /// Whether the shadow ray from `hit` to `light` is blocked.
+    fn blocked(&self, hit: &SurfaceHit, light: &Light, work: &mut Work) -> bool {
+        let p = light.position;
+        let ray = if p.w == 0.0 {
+            Ray::spawn(hit.point, hit.geometric_normal, p.truncate().normalize_or_zero())
+        } else {
+            Ray::spawn_to(hit.point, hit.geometric_normal, p.truncate() / p.w)
+        };
+        work.stats.shadow_rays += 1;
+        self.geometry.occluded(&ray)
+    }
+
+    /// Appends one point light per area-light sample that reaches `hit` (see
+    /// [`Whitted::render_with`]); the choice of emitter is stratified over the samples.
+    fn sample_area_lights(&self, hit: &SurfaceHit, rng: &mut SampleRng, work: &mut Work) {
+        let n = self.opts.area_light_samples;
+        for i in 0..n {
+            let u_pick = (i as f32 + rng.next_f32()) / n as f32;
+            let (u, v) = rng.next_2d();
+            let Some(s) = self.geometry.sample_emitter(u_pick.min(1.0 - f32::EPSILON), u, v) else { continue };
+            let to_hit = hit.point - s.point;
+            let d = to_hit.length();
+            if d.is_nan() || d <= 0.0 {
+                continue;
+            }
+            let cos_e = (to_hit / d).dot(s.emitter.normal).abs();
+            let radiance = s.emitter.radiance_towards(to_hit);
+            if cos_e.is_nan() || cos_e <= 0.0 || radiance.max_component() <= 0.0 {
+                continue;
+            }
+            if self.opts.shadows {
+                let side = if to_hit.dot(s.emitter.normal) > 0.0 { s.emitter.normal } else { -s.emitter.normal };
+                let target = offset_ray_origin(s.point, side);
+                work.stats.shadow_rays += 1;
+                if self.geometry.occluded(&Ray::spawn_to(hit.point, hit.geometric_normal, target)) {
+                    continue;
+                }
+            }
+            let intensity = radiance * (cos_e / (PI * n as f32 * s.pdf_area));
+            work.lights.push(Light {
+                position: s.point.extend(1.0),
+                ambient: Color::BLACK,
+                diffuse: intensity,
+                specular: intensity,
+                attenuation: Attenuation::INVERSE_SQUARE,
+                spot: None,
+            });
+        }
+    }
+}

@@ -1,0 +1,174 @@
+//! Analytic tests of the Whitted ray tracer: each image is predicted by geometry alone. A mirror
+//! shows the reflected object where the law of reflection puts it; a slab shifts what is seen
+//! through it by the closed-form amount; total internal reflection sets in at the critical
+//! angle; a distant light's shadow is the occluder's silhouette, pixel for pixel.
+
+mod common;
+
+use common::{add, clear, emitter, ortho_scene, quad};
+use illum_core::{Color, Mat4, Vec3, shapes};
+use illum_lighting::{Light, Material};
+use illum_raytrace::{CameraRays, Fresnel, Whitted};
+use illum_scene::{NoProgress, Renderer};
+
+fn tracer(max_depth: u32) -> Whitted {
+    Whitted { max_depth, fresnel: Fresnel::Never, ..Whitted::default() }
+}
+
+#[test]
+fn a_45_degree_mirror_shows_the_object_above_it_where_reflection_puts_it() {
+    // Eye rays go down −z and meet the mirror plane y + z = 0, whose normal (0, 1, 1)/√2 sends
+    // them straight up (+y). A ray at image height y hits the mirror at z = −y and then the lamp
+    // plane y = 3 at (x, 3, −y): the lamp x ∈ [−0.45, 0.35], z ∈ [−0.9, 0.2] appears at
+    // x ∈ [−0.45, 0.35], y ∈ [−0.2, 0.9]. Seen directly, the lamp is edge-on and out of view.
+    let mut scene = ortho_scene(Vec3::new(0.0, 0.0, 10.0), Vec3::ZERO, Vec3::Y, 2.0, 64, 64);
+    let s = 4.0;
+    let mirror = quad(Vec3::new(-s, -s, s), Vec3::new(s, -s, s), Vec3::new(s, s, -s), Vec3::new(-s, s, -s));
+    add(&mut scene, "mirror", mirror, Mat4::IDENTITY, clear(1.0, 0.0, 1.0));
+    let (x0, x1, z0, z1) = (-0.45, 0.35, -0.9, 0.2);
+    let lamp = quad(Vec3::new(x0, 3.0, z0), Vec3::new(x1, 3.0, z0), Vec3::new(x1, 3.0, z1), Vec3::new(x0, 3.0, z1));
+    let e = Color::new(0.9, 0.5, 0.25);
+    add(&mut scene, "lamp", lamp, Mat4::IDENTITY, emitter(e));
+    let image = tracer(1).render(&scene, &NoProgress);
+    let rays = CameraRays::new(&scene.camera, 64, 64);
+    let mut lit = 0;
+    for j in 0..64 {
+        for i in 0..64 {
+            let o = rays.origin(i as f32 + 0.5, j as f32 + 0.5);
+            let inside = (x0..x1).contains(&o.x) && (-z1..-z0).contains(&o.y);
+            let expect = if inside { e } else { Color::BLACK };
+            assert_eq!(image.get(i, j), expect, "pixel ({i}, {j}) at {o}");
+            lit += usize::from(inside);
+        }
+    }
+    assert!(lit > 500, "the reflection covers {lit} pixels");
+    // At depth 0 the mirror reflects nothing.
+    let flat = tracer(0).render(&scene, &NoProgress);
+    assert!(flat.pixels.iter().all(|&c| c == Color::BLACK));
+}
+
+#[test]
+fn a_tilted_glass_slab_shifts_the_view_by_d_sin_of_theta_minus_theta_t_over_cos_theta_t() {
+    // One row of 400 pixels, 0.01 units each, looking down −z at a lamp edge x = 0.3 behind a
+    // slab of thickness d = 1 and η = 1.5 turned by θ = 45° about y. A ray is displaced
+    // sideways by s = d sin(θ − θ_t)/cos θ_t, with sin θ_t = sin θ / η, and leaves parallel to
+    // itself; the edge seen through the slab moves by s along x.
+    let (theta, eta, d, edge) = (45f32.to_radians(), 1.5f32, 1.0f32, 0.3f32);
+    let mut scene = ortho_scene(Vec3::new(0.0, 0.0, 10.0), Vec3::ZERO, Vec3::Y, 0.01, 400, 1);
+    let e = Color::splat(0.75);
+    let lamp = quad(
+        Vec3::new(edge, -5.0, -8.0),
+        Vec3::new(20.0, -5.0, -8.0),
+        Vec3::new(20.0, 5.0, -8.0),
+        Vec3::new(edge, 5.0, -8.0),
+    );
+    add(&mut scene, "lamp", lamp, Mat4::IDENTITY, emitter(e));
+    let edge_column =
+        |image: &illum_core::Image| (0..400).find(|&i| image.get(i, 0) != Color::BLACK).expect("the lamp shows");
+    let plain = tracer(4).render(&scene, &NoProgress);
+    // Pixel i's centre is at x = −2 + (i + ½)·0.01: the first lit one lies just past the edge.
+    assert_eq!(edge_column(&plain), 230);
+    let slab = Mat4::from_rotation_y(theta) * Mat4::from_scale(Vec3::new(6.0, 6.0, d / 2.0));
+    add(&mut scene, "slab", shapes::cube(), slab, clear(0.0, 1.0, eta));
+    let image = tracer(4).render(&scene, &NoProgress);
+    let theta_t = (theta.sin() / eta).asin();
+    let s = d * (theta - theta_t).sin() / theta_t.cos();
+    // Turned by +45° about y, the slab's normal is (sin θ, 0, cos θ): a ray going down −z is bent
+    // towards −x inside and comes out shifted by s towards −x, so the lamp edge appears at +s.
+    let expect = edge + s;
+    let column = edge_column(&image);
+    let x = -2.0 + (column as f32 + 0.5) * 0.01;
+    assert!(x >= expect && x - expect < 0.01, "edge seen at {x}, closed form {expect} (s = {s})");
+    assert!(image.pixels[column as usize..].iter().all(|&c| (c.r - 0.75).abs() < 1e-6), "k_t = 1 twice");
+}
+
+#[test]
+fn total_internal_reflection_sets_in_at_the_critical_angle() {
+    // A ray inside glass (η = 1.5) meets the glass–air interface at angle α. Transmitted, it goes
+    // on to a red lamp behind; totally reflected, to a green lamp at the side. The critical
+    // angle is asin(1/1.5) = 41.81°.
+    let critical = (1.0f32 / 1.5).asin().to_degrees();
+    assert!((critical - 41.81).abs() < 0.01);
+    let seen = |alpha_deg: f32| {
+        let a = alpha_deg.to_radians();
+        let mut scene = ortho_scene(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, 0.01, 1, 1);
+        // The interface's front faces the air, away from the eye: the eye ray hits its back and
+        // so starts inside the glass.
+        let n = Vec3::new(a.sin(), 0.0, -a.cos());
+        let t = n.cross(Vec3::Y).normalize();
+        let (u, v) = (3.0 * t, 3.0 * Vec3::Y);
+        add(&mut scene, "interface", quad(-u - v, -u + v, u + v, u - v), Mat4::IDENTITY, clear(0.0, 1.0, 1.5));
+        let red = quad(
+            Vec3::new(-60.0, -60.0, -20.0),
+            Vec3::new(60.0, -60.0, -20.0),
+            Vec3::new(60.0, 60.0, -20.0),
+            Vec3::new(-60.0, 60.0, -20.0),
+        );
+        add(&mut scene, "behind", red, Mat4::IDENTITY, emitter(Color::new(1.0, 0.0, 0.0)));
+        let green = quad(
+            Vec3::new(-20.0, -60.0, -15.0),
+            Vec3::new(-20.0, 60.0, -15.0),
+            Vec3::new(-20.0, 60.0, 30.0),
+            Vec3::new(-20.0, -60.0, 30.0),
+        );
+        add(&mut scene, "side", green, Mat4::IDENTITY, emitter(Color::new(0.0, 1.0, 0.0)));
+        assert!(scene.objects[0].mesh.face_normal(0).abs_diff_eq(n, 1e-5));
+        tracer(2).render(&scene, &NoProgress).get(0, 0)
+    };
+    for alpha in [10.0, 30.0, 40.0, 41.5, 41.7] {
+        assert_eq!(seen(alpha), Color::new(1.0, 0.0, 0.0), "transmitted at {alpha}°");
+    }
+    for alpha in [41.9, 42.2, 45.0, 60.0] {
+        assert_eq!(seen(alpha), Color::new(0.0, 1.0, 0.0), "totally reflected at {alpha}°");
+    }
+}
+
+#[test]
+fn a_distant_lights_shadow_is_exactly_the_occluders_silhouette() {
+    // Seen from straight above: a floor y = 0 (k_d 1) lit by a distant light from
+    // l = (1, 2, 0)/√5, and a square lamp (emission only) at height 1 over x ∈ [0.1, 0.6],
+    // z ∈ [−0.35, 0.4]. Its shadow is the square moved by −0.5 in x (height 1 · l_x / l_y); the
+    // lit floor shows k_d (l·n) = 2/√5; nothing else is lit (no ambient light).
+    let mut scene = ortho_scene(Vec3::new(0.0, 5.0, 0.0), Vec3::ZERO, Vec3::NEG_Z, 2.0, 64, 64);
+    let floor = quad(
+        Vec3::new(-3.0, 0.0, 3.0),
+        Vec3::new(3.0, 0.0, 3.0),
+        Vec3::new(3.0, 0.0, -3.0),
+        Vec3::new(-3.0, 0.0, -3.0),
+    );
+    let white = Material { k_a: Color::BLACK, k_d: Color::WHITE, ..Material::default() };
+    add(&mut scene, "floor", floor, Mat4::IDENTITY, white);
+    let (x0, x1, z0, z1) = (0.1, 0.6, -0.35, 0.4);
+    let square = quad(Vec3::new(x0, 1.0, z1), Vec3::new(x1, 1.0, z1), Vec3::new(x1, 1.0, z0), Vec3::new(x0, 1.0, z0));
+    let e = Color::new(0.2, 0.3, 0.9);
+    add(&mut scene, "occluder", square, Mat4::IDENTITY, emitter(e));
+    scene.lights.push(Light::distant(Vec3::new(1.0, 2.0, 0.0), Color::WHITE));
+    let w = Whitted { area_light_samples: 0, ..tracer(0) };
+    let image = w.render(&scene, &NoProgress);
+    let rays = CameraRays::new(&scene.camera, 64, 64);
+    let lit = 2.0 / 5f32.sqrt();
+    let (mut shadowed, mut occluder) = (0, 0);
+    for j in 0..64 {
+        for i in 0..64 {
+            let o = rays.origin(i as f32 + 0.5, j as f32 + 0.5);
+            let over = |dx: f32| (x0 + dx..x1 + dx).contains(&o.x) && (z0..z1).contains(&o.z);
+            let expect = if over(0.0) {
+                occluder += 1;
+                e
+            } else if over(-0.5) {
+                shadowed += 1;
+                Color::BLACK
+            } else {
+                Color::splat(lit)
+            };
+            let got = image.get(i, j);
+            assert!((got.r - expect.r).abs() < 1e-6 && (got.b - expect.b).abs() < 1e-6, "({i}, {j}) at {o}: {got:?}");
+        }
+    }
+    // Both regions are 0.5 × 0.75 units: 16 × 24 pixels of 1/32.
+    assert_eq!((occluder, shadowed), (16 * 24, 16 * 24));
+    // Without shadow rays the floor is lit everywhere but under the occluder.
+    let unshadowed = Whitted { shadows: false, ..w }.render(&scene, &NoProgress);
+    let n_lit = unshadowed.pixels.iter().filter(|c| (c.r - lit).abs() < 1e-6).count();
+    assert_eq!(n_lit, 64 * 64 - 16 * 24);
+}
