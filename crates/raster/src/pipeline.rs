@@ -532,7 +532,9 @@ impl<S: Shader> BandContext<'_, S> {
         let mut vary = [0f32; MAX_VARYINGS];
         let mut last = NONE;
         let mut s = &self.chunks[0].interp[0..0];
-        let mut v: [&[f32]; 3] = [&[], &[], &[]];
+        // The current triangle's vertex varyings, copied into fixed-size arrays so that the
+        // interpolation below is unrolled and free of bounds checks.
+        let mut v = [[0f32; MAX_VARYINGS]; 3];
         for (row, (vis_row, color_row)) in visible.chunks(self.width).zip(color.chunks_mut(self.width)).enumerate() {
             let y = y_base as usize + row;
             let cols = span.0..span.1 + 1;
@@ -547,8 +549,8 @@ impl<S: Shader> BandContext<'_, S> {
                     let chunk = &self.chunks[(id >> 32) as usize];
                     let t = (id & 0xffff_ffff) as usize;
                     s = &chunk.interp[t..t + 1];
-                    if stride > 0 {
-                        v = s[0].verts.map(|r| vertex_varyings(self.batch, chunk, r));
+                    for (dst, &r) in v.iter_mut().zip(&s[0].verts) {
+                        dst[..stride].copy_from_slice(vertex_varyings(self.batch, chunk, r));
                     }
                 }
                 let s = &s[0];
@@ -559,8 +561,14 @@ impl<S: Shader> BandContext<'_, S> {
                 let wl = [(1.0 - l1 - l2) * s.inv_w[0], l1 * s.inv_w[1], l2 * s.inv_w[2]];
                 let inv = 1.0 / (wl[0] + wl[1] + wl[2]);
                 let b = [wl[0] * inv, wl[1] * inv, wl[2] * inv];
-                for k in 0..stride {
-                    vary[k] = b[0] * v[0][k] + b[1] * v[1][k] + b[2] * v[2][k];
+                if N == MAX_VARYINGS {
+                    for k in 0..stride {
+                        vary[k] = b[0] * v[0][k] + b[1] * v[1][k] + b[2] * v[2][k];
+                    }
+                } else {
+                    for k in 0..N {
+                        vary[k] = b[0] * v[0][k] + b[1] * v[1][k] + b[2] * v[2][k];
+                    }
                 }
                 *out = self.shader.shade(s.tri_idx, s.front, &vary[..stride]);
             }
