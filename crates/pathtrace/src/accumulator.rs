@@ -1,0 +1,245 @@
+//! The float accumulator of a path-traced image: per-pixel sums of samples in fixed point, so
+//! that accumulators of tiles and of sample ranges merge into exactly the image one run gives.
+
+use illum_core::{Color, Image};
+
+/// One unit of the fixed-point sums is 2⁻²⁴ of radiance.
+const SCALE: f64 = (1u64 << 24) as f64;
+/// Samples are clamped to [0, 2²⁰] before they are summed: 2⁴⁴ units each, so that a pixel
+/// holds 2²⁰ samples at the clamp (and any number of ordinary ones) before its sum saturates.
+pub const MAX_SAMPLE_VALUE: f32 = (1u32 << 20) as f32;
+
+/// A rectangle of pixels, x0 ≤ x < x1, y0 ≤ y < y1 (row 0 at the top).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Region {
+    /// First column.
+    pub x0: u32,
+    /// First row.
+    pub y0: u32,
+    /// One past the last column.
+    pub x1: u32,
+    /// One past the last row.
+    pub y1: u32,
+}
+
+impl Region {
+    /// The whole `width × height` image.
+    #[must_use]
+    pub fn full(width: u32, height: u32) -> Region {
+        Region { x0: 0, y0: 0, x1: width, y1: height }
+    }
+
+    /// Tile `i` of `n` (0-based): the band of rows ⌊i·h/n⌋ ≤ y < ⌊(i + 1)·h/n⌋, so that the n
+    /// tiles cover the image exactly once. `None` unless i < n.
+    #[must_use]
+    pub fn tile(width: u32, height: u32, i: u32, n: u32) -> Option<Region> {
+        if i >= n {
+            return None;
+        }
+        let row = |k: u32| (u64::from(k) * u64::from(height) / u64::from(n)) as u32;
+        Some(Region { x0: 0, y0: row(i), x1: width, y1: row(i + 1) })
+    }
+
+    /// The region clipped to a `width × height` image.
+    #[must_use]
+    pub fn clipped(self, width: u32, height: u32) -> Region {
+        let x1 = self.x1.min(width);
+        let y1 = self.y1.min(height);
+        Region { x0: self.x0.min(x1), y0: self.y0.min(y1), x1, y1 }
+    }
+
+    /// Number of pixels.
+    #[must_use]
+    pub fn n_pixels(&self) -> u64 {
+        u64::from(self.x1.saturating_sub(self.x0)) * u64::from(self.y1.saturating_sub(self.y0))
+    }
+}
+
+/// Two accumulators of different sizes cannot be merged.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("cannot merge a {}x{} accumulator into a {}x{} one", .other.0, .other.1, .this.0, .this.1)]
+pub struct MergeError {
+    /// Size of the accumulator merged into.
+    pub this: (u32, u32),
+    /// Size of the one merged.
+    pub other: (u32, u32),
+}
+
+/// Per-pixel sums of radiance samples and their counts, for a whole image.
+///
+/// Each sample is clamped to [0, [`MAX_SAMPLE_VALUE`]] (a NaN or negative value counts as 0)
+/// and rounded to a multiple of 2⁻²⁴ before it is added to a u64 sum. Integer addition is
+/// associative, so summing the samples of a pixel in any grouping (tiles rendered apart,
+/// sample ranges rendered on different machines, then [`Accumulator::merge`]d) gives the same
+/// bits as one run. The rounding error, 2⁻²⁵ a sample at most, is far below the noise of any
+/// practical sample count; the clamp cuts only fireflies a million times brighter than white.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Accumulator {
+    width: u32,
+    height: u32,
+    sums: Vec<[u64; 3]>,
+    counts: Vec<u32>,
+}
+
+impl Accumulator {
+    /// An empty accumulator for a `width × height` image.
+    #[must_use]
+    pub fn new(width: u32, height: u32) -> Accumulator {
+        let n = width as usize * height as usize;
+        Accumulator { width, height, sums: vec![[0; 3]; n], counts: vec![0; n] }
+    }
+
+    /// Width in pixels.
+    #[must_use]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    #[must_use]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The fixed-point value of one sample component.
+    #[must_use]
+    pub fn quantize(x: f32) -> u64 {
+        let x = if x > 0.0 { x.min(MAX_SAMPLE_VALUE) } else { 0.0 };
+        (f64::from(x) * SCALE).round() as u64
+    }
+
+    /// Adds one sample to pixel (`x`, `y`).
+    pub fn add(&mut self, x: u32, y: u32, sample: Color) {
+        let i = self.index(x, y);
+        self.add_fixed(
+            i,
+            [Accumulator::quantize(sample.r), Accumulator::quantize(sample.g), Accumulator::quantize(sample.b)],
+            1,
+        );
+    }
+
+    /// Adds pre-quantised sums of `count` samples to pixel index `i` (row-major).
+    pub(crate) fn add_fixed(&mut self, i: usize, sum: [u64; 3], count: u32) {
+        for (s, v) in self.sums[i].iter_mut().zip(sum) {
+            *s = s.saturating_add(v);
+        }
+        self.counts[i] = self.counts[i].saturating_add(count);
+    }
+
+    fn index(&self, x: u32, y: u32) -> usize {
+        y as usize * self.width as usize + x as usize
+    }
+
+    /// Samples accumulated at pixel (`x`, `y`).
+    #[must_use]
+    pub fn samples(&self, x: u32, y: u32) -> u32 {
+        self.counts[self.index(x, y)]
+    }
+
+    /// The raw sums of pixel (`x`, `y`) in units of 2⁻²⁴, for writing an accumulator to a file.
+    #[must_use]
+    pub fn sums(&self, x: u32, y: u32) -> [u64; 3] {
+        self.sums[self.index(x, y)]
+    }
+
+    /// Sets pixel (`x`, `y`)'s raw sums and count (reading an accumulator back from a file).
+    pub fn set(&mut self, x: u32, y: u32, sums: [u64; 3], count: u32) {
+        let i = self.index(x, y);
+        self.sums[i] = sums;
+        self.counts[i] = count;
+    }
+
+    /// Adds `other`'s sums and counts to this one's, pixel by pixel.
+    ///
+    /// # Errors
+    ///
+    /// [`MergeError`] when the two are not of one size.
+    pub fn merge(&mut self, other: &Accumulator) -> Result<(), MergeError> {
+        if (self.width, self.height) != (other.width, other.height) {
+            return Err(MergeError { this: (self.width, self.height), other: (other.width, other.height) });
+        }
+        for i in 0..self.sums.len() {
+            self.add_fixed(i, other.sums[i], other.counts[i]);
+        }
+        Ok(())
+    }
+
+    /// The mean of each pixel's samples: the image. Pixels without samples are `empty`.
+    #[must_use]
+    pub fn to_image(&self, empty: Color) -> Image {
+        let pixels = self
+            .sums
+            .iter()
+            .zip(&self.counts)
+            .map(|(s, &n)| {
+                if n == 0 {
+                    return empty;
+                }
+                let k = 1.0 / (SCALE * f64::from(n));
+                Color::new((s[0] as f64 * k) as f32, (s[1] as f64 * k) as f32, (s[2] as f64 * k) as f32)
+            })
+            .collect();
+        Image { width: self.width, height: self.height, pixels }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_mean_of_the_samples_is_the_pixel() {
+        let mut a = Accumulator::new(2, 1);
+        a.add(0, 0, Color::new(1.0, 0.5, 0.25));
+        a.add(0, 0, Color::new(0.0, 0.5, 0.75));
+        assert_eq!(a.samples(0, 0), 2);
+        let img = a.to_image(Color::splat(9.0));
+        assert_eq!(img.get(0, 0), Color::new(0.5, 0.5, 0.5));
+        assert_eq!(img.get(1, 0), Color::splat(9.0), "no samples");
+    }
+
+    #[test]
+    fn merging_in_any_grouping_gives_the_same_bits() {
+        let samples: Vec<Color> =
+            (0..50).map(|i| Color::new(0.1 * i as f32, 1.0 / (i + 1) as f32, 1e-7 * i as f32)).collect();
+        let mut whole = Accumulator::new(1, 1);
+        samples.iter().for_each(|&s| whole.add(0, 0, s));
+        let mut parts = Accumulator::new(1, 1);
+        for chunk in samples.chunks(7).rev() {
+            let mut part = Accumulator::new(1, 1);
+            chunk.iter().for_each(|&s| part.add(0, 0, s));
+            parts.merge(&part).expect("one size");
+        }
+        assert_eq!(parts, whole);
+        assert_eq!(parts.to_image(Color::BLACK), whole.to_image(Color::BLACK));
+    }
+
+    #[test]
+    fn bad_samples_count_as_zero_and_huge_ones_are_clamped() {
+        let mut a = Accumulator::new(1, 1);
+        a.add(0, 0, Color::new(f32::NAN, -3.0, f32::INFINITY));
+        let c = a.to_image(Color::BLACK).get(0, 0);
+        assert_eq!((c.r, c.g, c.b), (0.0, 0.0, MAX_SAMPLE_VALUE));
+        let mut b = Accumulator::new(2, 2);
+        assert_eq!(b.merge(&a), Err(MergeError { this: (2, 2), other: (1, 1) }));
+        assert_eq!(
+            MergeError { this: (2, 2), other: (1, 1) }.to_string(),
+            "cannot merge a 1x1 accumulator into a 2x2 one"
+        );
+    }
+
+    #[test]
+    fn tiles_cover_the_image_once() {
+        let mut covered = vec![0u32; 7];
+        for i in 0..3 {
+            let t = Region::tile(5, 7, i, 3).expect("i < n");
+            (t.y0..t.y1).for_each(|y| covered[y as usize] += 1);
+            assert_eq!((t.x0, t.x1), (0, 5));
+        }
+        assert!(covered.iter().all(|&c| c == 1), "{covered:?}");
+        assert_eq!(Region::tile(5, 7, 3, 3), None);
+        assert_eq!(Region { x0: 2, y0: 9, x1: 50, y1: 12 }.clipped(10, 10), Region { x0: 2, y0: 9, x1: 10, y1: 10 });
+        assert_eq!(Region { x0: 20, y0: 0, x1: 50, y1: 3 }.clipped(10, 10).n_pixels(), 0);
+        assert_eq!(Region::full(4, 3).n_pixels(), 12);
+    }
+}
