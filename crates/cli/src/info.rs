@@ -110,7 +110,7 @@ pub fn describe(scene: &Scene, source: &str) -> String {
         "shading: {}, flat normal {flat_normal}, back faces {}, wire colour {}",
         r.shading.name(),
         if r.cull_back_faces { "culled" } else { "drawn" },
-        r.wire_color.map_or_else(|| "lit".to_owned(), color)
+        r.wire_color.map_or_else(|| "k_d".to_owned(), color)
     );
     let _ = writeln!(
         out,
@@ -186,7 +186,7 @@ mod tests {
 scene: builtin
 triangles: 16
 image: 512x512, background (0, 0, 0)
-shading: gouraud, flat normal face, back faces drawn, wire colour lit
+shading: gouraud, flat normal face, back faces drawn, wire colour k_d
 camera: eye (0, 0, 3), target (0, 0, 0), up (0, 1, 0), perspective, fov_y 45 deg, near 1, far 10
 lighting: specular phong (r.v), global ambient (0.2, 0.2, 0.2), infinite viewer, one-sided, unclamped
 bounds: ";
