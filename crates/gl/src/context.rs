@@ -138,9 +138,9 @@ struct ClientArrays {
 ///     gl.vertex(x, y, 0.0, 1.0);
 /// }
 /// gl.end();
-/// // GL's defaults: 0.2·0.2 ambient + 0.8·1 diffuse = 0.84 → 214 in 8 bits.
+/// // GL's defaults: 0.2·0.2 ambient + 0.8·1 diffuse = 0.84 → 214 in the 8-bit colour buffer.
 /// let image = gl.image();
-/// assert!((image.get(8, 8).r - 0.84).abs() < 1e-6);
+/// assert_eq!(illum_core::color::to_unorm8(image.get(8, 8).r), 214);
 /// assert_eq!(gl.get_error(), None);
 /// ```
 #[derive(Debug)]
@@ -198,6 +198,30 @@ pub struct Context {
     unpack_alignment: usize,
 
     pending: Pending,
+    render_mode: RenderMode,
+    feedback: Option<Feedback>,
+}
+
+/// The feedback buffer (glFeedbackBuffer) and what feedback mode has written to it.
+#[derive(Debug)]
+struct Feedback {
+    ty: FeedbackType,
+    capacity: usize,
+    address: usize,
+    values: Vec<f32>,
+    overflow: bool,
+}
+
+impl Feedback {
+    fn push(&mut self, v: &[f32]) {
+        if self.values.len() + v.len() > self.capacity {
+            self.overflow = true;
+            let room = self.capacity - self.values.len();
+            self.values.extend_from_slice(&v[..room]);
+        } else {
+            self.values.extend_from_slice(v);
+        }
+    }
 }
 
 impl Context {
@@ -261,6 +285,8 @@ impl Context {
             pack_alignment: 4,
             unpack_alignment: 4,
             pending: Pending::default(),
+            render_mode: RenderMode::Render,
+            feedback: None,
         }
     }
 
@@ -742,7 +768,7 @@ impl Context {
         }
         self.pending.flush(&mut self.fb);
         if buffers.color {
-            let [r, g, b, _] = self.clear_color;
+            let [r, g, b, _] = self.clear_color.map(render::unorm8);
             self.fb.clear_color(Color::new(r, g, b));
         }
         if buffers.depth {
@@ -1299,7 +1325,152 @@ impl Context {
         let mut clip = vec![Vec4::ZERO; verts.len()];
         let mut colors = vec![0.0f32; verts.len() * k];
         stage.run(verts, &mut clip, &mut colors);
-        self.rasterize(mode, layout, &clip, &colors);
+        match self.render_mode {
+            RenderMode::Render => self.rasterize(mode, layout, &clip, &colors),
+            RenderMode::Feedback => {
+                let alphas: Vec<f32> = verts.iter().map(|v| stage.alpha(v)).collect();
+                self.emit_feedback(mode, layout, &clip, &colors, &alphas);
+            }
+            RenderMode::Select => {}
+        }
+    }
+
+    /// Reports primitives to the feedback buffer instead of drawing them (GL 2.1 §5.3): window
+    /// coordinates and the lit (or current) colour of each vertex, after culling. Polygons are
+    /// reported as the triangles they are drawn as; a primitive with a vertex outside the view
+    /// volume is left out rather than clipped.
+    fn emit_feedback(&mut self, mode: Primitive, layout: Layout, clip: &[Vec4], colors: &[f32], alphas: &[f32]) {
+        let state = self.draw_state();
+        let Some(fb) = self.feedback.as_mut() else { return };
+        let k = layout.floats();
+        let vp = state.viewport;
+        let (near, far) = state.depth_range;
+        let inside = |c: &Vec4| c.w > 0.0 && c.x.abs() <= c.w && c.y.abs() <= c.w && c.z.abs() <= c.w;
+        let vertex = |fb: &mut Feedback, i: usize, front: bool| {
+            let c = clip[i];
+            let x = (c.x / c.w + 1.0) * 0.5 * vp.width as f32 + vp.x as f32;
+            let y = (c.y / c.w + 1.0) * 0.5 * vp.height as f32 + vp.y as f32;
+            let z = (c.z / c.w * (far - near) + (near + far)) * 0.5;
+            let col = layout.color(front, &colors[i * k..(i + 1) * k]);
+            let rgba = [col.r, col.g, col.b, alphas[i]];
+            match fb.ty {
+                FeedbackType::TwoD => fb.push(&[x, y]),
+                FeedbackType::ThreeD => fb.push(&[x, y, z]),
+                FeedbackType::ThreeDColor => fb.push(&[x, y, z, rgba[0], rgba[1], rgba[2], rgba[3]]),
+                FeedbackType::ThreeDColorTexture => {
+                    fb.push(&[x, y, z, rgba[0], rgba[1], rgba[2], rgba[3], 0.0, 0.0, 0.0, 1.0]);
+                }
+                FeedbackType::FourDColorTexture => {
+                    fb.push(&[x, y, z, c.w, rgba[0], rgba[1], rgba[2], rgba[3], 0.0, 0.0, 0.0, 1.0]);
+                }
+            }
+        };
+        let token = |t: u32| t as f32;
+        match assembly::kind(mode) {
+            Kind::Points => {
+                for i in (0..clip.len()).filter(|&i| inside(&clip[i])) {
+                    fb.push(&[token(GL_POINT_TOKEN)]);
+                    vertex(fb, i, true);
+                }
+            }
+            Kind::Lines => {
+                let mut first = true;
+                assembly::for_each_segment(mode, clip.len(), |[a, b], _| {
+                    if inside(&clip[a]) && inside(&clip[b]) {
+                        let reset = first || mode == Primitive::Lines;
+                        fb.push(&[token(if reset { GL_LINE_RESET_TOKEN } else { GL_LINE_TOKEN })]);
+                        vertex(fb, a, true);
+                        vertex(fb, b, true);
+                    }
+                    first = false;
+                });
+            }
+            Kind::Polygons => {
+                assembly::for_each_polygon(mode, clip.len(), |polygon, _| {
+                    assembly::for_each_triangle_of(polygon, |t| {
+                        if !t.iter().all(|&i| inside(&clip[i])) {
+                            return;
+                        }
+                        let corners = t.map(|i| clip[i]);
+                        let front = (render::window_area(&state, &corners) > 0.0) == state.front_ccw;
+                        let culled = match state.cull {
+                            Cull::None => false,
+                            Cull::Front => front,
+                            Cull::Back => !front,
+                            Cull::FrontAndBack => true,
+                        };
+                        if !culled {
+                            fb.push(&[token(GL_POLYGON_TOKEN), 3.0]);
+                            t.iter().for_each(|&i| vertex(fb, i, front));
+                        }
+                    });
+                });
+            }
+        }
+    }
+
+    /// glFeedbackBuffer: where feedback mode writes (`address` is the caller's, handed back by
+    /// [`Context::feedback_output`]) and how much. GL_INVALID_VALUE for a negative size,
+    /// GL_INVALID_OPERATION in feedback mode.
+    pub fn feedback_buffer(&mut self, size: i32, ty: FeedbackType, address: usize) {
+        if self.inside_begin() {
+            return;
+        }
+        if size < 0 {
+            return self.record_error(GlError::InvalidValue);
+        }
+        if self.render_mode == RenderMode::Feedback {
+            return self.record_error(GlError::InvalidOperation);
+        }
+        self.feedback = Some(Feedback { ty, capacity: size as usize, address, values: Vec::new(), overflow: false });
+    }
+
+    /// The feedback buffer's address and the values written to it in the current feedback
+    /// session (`None` outside feedback mode).
+    #[must_use]
+    pub fn feedback_output(&self) -> Option<(usize, &[f32])> {
+        match (&self.feedback, self.render_mode) {
+            (Some(f), RenderMode::Feedback) => Some((f.address, &f.values)),
+            _ => None,
+        }
+    }
+
+    /// glPassThrough: a marker in the feedback buffer.
+    pub fn pass_through(&mut self, token: f32) {
+        if self.inside_begin() {
+            return;
+        }
+        if let (Some(f), RenderMode::Feedback) = (self.feedback.as_mut(), self.render_mode) {
+            f.push(&[GL_PASS_THROUGH_TOKEN as f32, token]);
+        }
+    }
+
+    /// glRenderMode: switches mode and returns, for the mode left, the number of feedback values
+    /// written (−1 if the buffer overflowed), 0 for GL_RENDER and GL_SELECT (no hits are
+    /// recorded). GL_INVALID_OPERATION for feedback mode without a buffer.
+    pub fn render_mode(&mut self, mode: RenderMode) -> i32 {
+        if self.inside_begin() {
+            return 0;
+        }
+        if mode == RenderMode::Feedback && self.feedback.is_none() {
+            self.record_error(GlError::InvalidOperation);
+            return 0;
+        }
+        self.pending.flush(&mut self.fb);
+        let result = match (self.render_mode, self.feedback.as_ref()) {
+            (RenderMode::Feedback, Some(f)) => {
+                if f.overflow { -1 } else { f.values.len() as i32 }
+            }
+            _ => 0,
+        };
+        if mode == RenderMode::Feedback
+            && let Some(f) = self.feedback.as_mut()
+        {
+            f.values.clear();
+            f.overflow = false;
+        }
+        self.render_mode = mode;
+        result
     }
 
     /// Assembles processed vertices into primitives and draws them.
@@ -1579,6 +1750,8 @@ impl Context {
             GL_LIST_INDEX => ints(&[self.compiling.as_ref().map_or(0, |c| i64::from(c.name))]),
             GL_LIST_MODE => enums(&[self.compiling.as_ref().map_or(0, |c| c.mode.to_gl())]),
             GL_LIST_BASE => ints(&[self.list_base.into()]),
+            GL_RENDER_MODE => enums(&[self.render_mode.to_gl()]),
+            GL_FEEDBACK_BUFFER_SIZE => ints(&[self.feedback.as_ref().map_or(0, |f| f.capacity as i64)]),
             GL_RED_BITS | GL_GREEN_BITS | GL_BLUE_BITS => ints(&[8]),
             GL_ALPHA_BITS | GL_STENCIL_BITS => ints(&[0]),
             GL_DEPTH_BITS => ints(&[24]),

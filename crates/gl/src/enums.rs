@@ -448,6 +448,34 @@ gl_enum! {
     }
 }
 
+gl_enum! {
+    /// glRenderMode.
+    pub enum RenderMode {
+        /// GL_RENDER: primitives are rasterized (the default).
+        Render = GL_RENDER,
+        /// GL_FEEDBACK: primitives are reported to the feedback buffer instead.
+        Feedback = GL_FEEDBACK,
+        /// GL_SELECT: accepted; nothing is drawn and no hits are recorded.
+        Select = GL_SELECT,
+    }
+}
+
+gl_enum! {
+    /// What feedback mode reports per vertex (glFeedbackBuffer).
+    pub enum FeedbackType {
+        /// GL_2D: window x, y.
+        TwoD = GL_2D,
+        /// GL_3D: window x, y, z.
+        ThreeD = GL_3D,
+        /// GL_3D_COLOR: window x, y, z and RGBA.
+        ThreeDColor = GL_3D_COLOR,
+        /// GL_3D_COLOR_TEXTURE: and texture coordinates (0, 0, 0, 1 here).
+        ThreeDColorTexture = GL_3D_COLOR_TEXTURE,
+        /// GL_4D_COLOR_TEXTURE: window x, y, z, w, RGBA and texture coordinates.
+        FourDColorTexture = GL_4D_COLOR_TEXTURE,
+    }
+}
+
 /// glDepthFunc's comparison for a GL enumerant.
 #[must_use]
 pub fn depth_func_from_gl(value: u32) -> Option<DepthFunc> {

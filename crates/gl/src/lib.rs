@@ -41,9 +41,10 @@
 //! gl.vertex(0.0, 1.0, 0.0, 1.0);
 //! gl.end();
 //! let image = gl.image();
-//! // Red diffuse under the white default light 0, plus 0.2 · 0.2 ambient.
+//! // Red diffuse under the white default light 0, plus 0.2 · 0.2 ambient: (1.04, 0.04, 0.04)
+//! // clamped, stored in 8 bits as (255, 10, 10).
 //! let c = image.get(16, 20);
-//! assert!((c.r - 1.0).abs() < 1e-6 && (c.g - 0.04).abs() < 1e-6);
+//! assert_eq!([c.r, c.g, c.b].map(illum_core::color::to_unorm8), [255, 10, 10]);
 //! // A shininess outside [0, 128] is refused, GL-style.
 //! gl.material(Face::Front, MaterialParam::Shininess, &[129.0]);
 //! assert_eq!(gl.get_error(), Some(illum_gl::GlError::InvalidValue));

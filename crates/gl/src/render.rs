@@ -56,13 +56,25 @@ impl Layout {
     }
 
     /// The fragment colour from a vertex's (or an interpolated) varyings: the chosen side's
-    /// primary colour plus its secondary colour, clamped (the colour sum, GL 2.1 §3.9).
+    /// primary colour plus its secondary colour, clamped (the colour sum, GL 2.1 §3.9), as an
+    /// 8-bit colour buffer stores it ([`unorm8`]).
     #[inline]
     pub(crate) fn color(self, front: bool, v: &[f32]) -> Color {
         let o = if self.two_sided && !front { self.side_floats() } else { 0 };
         let c = Color::new(v[o], v[o + 1], v[o + 2]);
-        if self.separate { (c + Color::new(v[o + 3], v[o + 4], v[o + 5])).clamp01() } else { c }
+        let c = if self.separate { (c + Color::new(v[o + 3], v[o + 4], v[o + 5])).clamp01() } else { c };
+        Color::new(unorm8(c.r), unorm8(c.g), unorm8(c.b))
     }
+}
+
+/// A colour component as an 8-bit UNORM colour buffer holds it: c·255 in single precision,
+/// rounded to the nearest integer with ties to even, divided by 255 again. GL says only
+/// "rounded to nearest" (GL 2.1 §2.14.9); ties to even in single precision is what llvmpipe does
+/// (its clear colour 0.3 is stored as 76, not 77), so images agree with Mesa's at ties.
+/// `illum_core::color::to_unorm8` turns the result back into exactly that integer.
+#[inline]
+pub(crate) fn unorm8(c: f32) -> f32 {
+    (c.clamp(0.0, 1.0) * 255.0).round_ties_even() / 255.0
 }
 
 /// Everything lighting needs for one draw, in eye space.
@@ -116,6 +128,19 @@ impl VertexStage<'_> {
                 Some(lit) => self.light(lit, v, out),
             }
         }
+    }
+
+    /// The alpha of a vertex's colour: the material's diffuse alpha when lit (the colour's when
+    /// colour material tracks the diffuse colour), the current colour's when unlit; clamped.
+    pub(crate) fn alpha(&self, v: &VertexIn) -> f32 {
+        let a = match &self.lighting {
+            None => v.color[3],
+            Some(lit) => match lit.color_material {
+                Some((faces, ColorMaterial::Diffuse | ColorMaterial::AmbientAndDiffuse)) if faces[0] => v.color[3],
+                _ => lit.materials[v.material as usize][0].alpha,
+            },
+        };
+        a.clamp(0.0, 1.0)
     }
 
     /// GL's per-vertex lighting (GL 2.1 §2.14.1) of one vertex into `out`.
@@ -389,7 +414,21 @@ mod tests {
     fn separate_specular_sums_after_clamping_each_part() {
         let layout = Layout { separate: true, two_sided: false };
         let v = [0.9, 0.5, 0.0, 0.4, 0.2, 0.1];
-        assert_eq!(layout.color(true, &v), Color::new(1.0, 0.7, 0.1));
+        assert_eq!(layout.color(true, &v), Color::new(1.0, unorm8(0.7), unorm8(0.1)));
+    }
+
+    #[test]
+    fn the_colour_buffer_rounds_ties_to_even_like_llvmpipe() {
+        use illum_core::color::to_unorm8;
+        // 0.3·255 = 76.5 in single precision: llvmpipe stores 76.
+        assert_eq!(to_unorm8(unorm8(0.3)), 76);
+        assert_eq!(to_unorm8(unorm8(1.5 / 255.0)), 2);
+        assert_eq!(to_unorm8(unorm8(0.25 / 255.0 + 0.5)), 128);
+        for i in 0..=255u8 {
+            assert_eq!(to_unorm8(unorm8(f32::from(i) / 255.0)), i);
+        }
+        assert_eq!(unorm8(-1.0), 0.0);
+        assert_eq!(unorm8(7.0), 1.0);
     }
 
     #[test]

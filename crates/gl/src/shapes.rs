@@ -302,28 +302,67 @@ const TEAPOT_SOLID_SUBDIV: usize = 8;
 const TEAPOT_WIRE_SUBDIV: usize = 10;
 
 /// freeglut's teapot geometry for `size`: each of the 32 patches sampled on an `n × n` grid of
-/// (u, v) = (r, c)/(n − 1), vertices p·size/2 after the teapot is stood up and lowered by 1.575
-/// (freeglut's centring), normals ∂p/∂v × ∂p/∂u normalised, and (0, ±1, 0) where that vanishes
-/// (the lid's knob and the bottom's centre, freeglut's "normal fix").
+/// (u, v) = (r, c)/(n − 1), with freeglut's arithmetic: the control points stood up, lowered by
+/// 1.575 (freeglut's centring) and scaled by size/2 first; the Bernstein weights
+/// (1−x)³, 3x(1−x)², 3x²(1−x), x³ and their derivatives; the sums over the patch's columns,
+/// then its rows, in single precision. Normals are ∂p/∂v × ∂p/∂u normalised, and (0, ±1, 0) along
+/// a row that collapses to a point (the lid's knob, the bottom's centre: freeglut's "normal
+/// fix").
 ///
 /// freeglut keeps 10 of Newell's patches and rotates or mirrors them into the other 22; this uses
-/// Newell's 32 patches directly (illum-scene's data), which describe the same surface, so the
-/// vertex order within a patch, and with it the triangle diagonals, can differ from freeglut's.
+/// Newell's 32 patches directly (illum-scene's data), which describe the same surface with the
+/// same parameter directions, so the vertices come out the same.
 fn teapot_geometry(size: f32, n: usize) -> Geometry {
+    let bern: Vec<([f32; 4], [f32; 4])> = (0..n)
+        .map(|s| {
+            let x = s as f32 / (n as f32 - 1.0);
+            let inv = 1.0 - x;
+            let (ii, xx) = (inv * inv, x * x);
+            let weights = [inv * ii, 3.0 * x * ii, 3.0 * xx * inv, x * xx];
+            let derivatives = [-3.0 * ii, 3.0 * ii - 6.0 * x * inv, 6.0 * x * inv - 3.0 * xx, 3.0 * xx];
+            (weights, derivatives)
+        })
+        .collect();
+    let half = size / 2.0;
     let mut g = Geometry { vertices: Vec::new(), normals: Vec::new() };
     for patch in illum_scene::patches::teapot_patches() {
-        let cp = patch.map(|v| illum_core::Vec3::new(v.x, v.y - 1.575, v.z) * (size / 2.0));
+        let cp: [[f32; 3]; 16] = patch.map(|v| [v.x * half, (v.y - 1.575) * half, v.z * half]);
         for r in 0..n {
             for c in 0..n {
-                let (u, v) = (r as f32 / (n as f32 - 1.0), c as f32 / (n as f32 - 1.0));
-                let (p, du, dv) = illum_core::shapes::bezier_eval(&cp, u, v);
-                let normal = dv.cross(du).try_normalize().unwrap_or(illum_core::Vec3::new(0.0, p.y.signum(), 0.0));
-                g.vertices.push(p.to_array());
-                g.normals.push(normal.to_array());
+                let (mut p, mut tan_v, mut tan_u) = ([0.0f32; 3], [0.0f32; 3], [0.0f32; 3]);
+                for i in 0..4 {
+                    let (mut row, mut row_dv) = ([0.0f32; 3], [0.0f32; 3]);
+                    for j in 0..4 {
+                        for k in 0..3 {
+                            row[k] += bern[c].0[j] * cp[4 * i + j][k];
+                            row_dv[k] += bern[c].1[j] * cp[4 * i + j][k];
+                        }
+                    }
+                    for k in 0..3 {
+                        p[k] += bern[r].0[i] * row[k];
+                        tan_v[k] += bern[r].0[i] * row_dv[k];
+                        tan_u[k] += bern[r].1[i] * row[k];
+                    }
+                }
+                let cross = [
+                    tan_v[1] * tan_u[2] - tan_v[2] * tan_u[1],
+                    tan_v[2] * tan_u[0] - tan_v[0] * tan_u[2],
+                    tan_v[0] * tan_u[1] - tan_v[1] * tan_u[0],
+                ];
+                let len = f64::from(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]).sqrt() as f32;
+                let pole = (r == 0 && collapsed(&cp, 0)) || (r == n - 1 && collapsed(&cp, 3));
+                let normal = if pole || len == 0.0 { [0.0, p[1].signum(), 0.0] } else { cross.map(|x| x / len) };
+                g.vertices.push(p);
+                g.normals.push(normal);
             }
         }
     }
     g
+}
+
+/// Whether row `i` of a patch's control points is one point (a pole of the surface).
+fn collapsed(cp: &[[f32; 3]; 16], i: usize) -> bool {
+    (1..4).all(|j| cp[4 * i + j] == cp[4 * i])
 }
 
 /// glutSolidTeapot: Newell's teapot `size` across (about), 8 × 8 samples per patch, each grid

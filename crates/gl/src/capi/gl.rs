@@ -793,6 +793,12 @@ entry_ptr! {
     fn glDrawPixels(_w: i32, _h: i32, _f: u32, _ty: u32, _p: *const c_void) {}
     /// glEdgeFlagv (no-op: every edge is drawn).
     fn glEdgeFlagv(_flag: *const u8) {}
+    /// glFeedbackBuffer: the values are copied to `buffer` when feedback mode ends.
+    fn glFeedbackBuffer(size: i32, ty: u32, buffer: *mut f32) {
+        if let Some(t) = typed(ty, FeedbackType::from_gl) {
+            with_current(|c| c.feedback_buffer(size, t, buffer as usize));
+        }
+    }
 }
 
 entry! {
@@ -874,6 +880,21 @@ entry! {
     fn glIndexi(_c: i32) {}
     /// glIsTexture.
     fn glIsTexture(_texture: u32) -> u8 { 0 }
-    /// glGetPointerv is not provided; glRenderMode answers GL_RENDER's 0.
-    fn glRenderMode(_mode: u32) -> i32 { 0 }
+    /// glPassThrough.
+    fn glPassThrough(token: f32) { with_current(|c| c.pass_through(token)) }
+    /// glRenderMode: leaving feedback mode copies the values into the feedback buffer.
+    fn glRenderMode(mode: u32) -> i32 {
+        let Some(m) = typed(mode, RenderMode::from_gl) else { return 0 };
+        let (n, out) = with_current(|c| {
+            let out = c.feedback_output().map(|(a, v)| (a, v.to_vec()));
+            (c.render_mode(m), out)
+        });
+        if let Some((address, values)) = out {
+            // SAFETY: `address` is the buffer glFeedbackBuffer was given, which GL's contract
+            // keeps valid until feedback mode ends, with room for its `size` values; `values`
+            // holds at most that many.
+            unsafe { write(address as *mut f32, &values) };
+        }
+        n
+    }
 }
