@@ -407,7 +407,7 @@ mod tests {
         assert!((col[0] - 0.84).abs() < 1e-6);
         // The back is lit with −n: only the ambient term 0.04 survives.
         assert!((col[3] - 0.04).abs() < 1e-6);
-        assert!((layout.color(false, &col).r - 0.04).abs() < 1e-6);
+        assert_eq!(layout.color(false, &col).r, unorm8(0.04));
     }
 
     #[test]
