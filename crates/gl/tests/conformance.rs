@@ -1,0 +1,397 @@
+//! Conformance against Mesa: every program in tests/programs is compiled twice from the same
+//! source, against Mesa (run headless under Xvfb with llvmpipe; tests/mesa_capture.c makes it
+//! write its frame as illum-gl's GLUT does) and against illum-gl's libraries, and the two frames
+//! are compared pixel by pixel with illum-testkit's statistics.
+//!
+//! The gate (docs/conformance.md, from measuring llvmpipe against softpipe on these programs):
+//! RMSE ≤ 1.5 (8-bit steps), at least 99.9 % of pixels within 2 and 99.95 % within 4; for
+//! programs that draw lines or points each pixel may match a neighbour within one pixel,
+//! since line rasterizers differ by a pixel where a line passes exactly between two rows.
+//!
+//! The test needs a C compiler, GL/GLU/GLUT headers, Mesa's software drivers and Xvfb, and fails
+//! with the list of Debian packages if any is missing. `ILLUM_GL_CONFORMANCE_REPORT=FILE` also
+//! runs softpipe and writes the markdown table of docs/conformance.md to FILE.
+
+use std::io::{BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use illum_core::{Color, Image};
+use illum_gl::tools;
+use illum_testkit::DiffStats;
+
+/// One conformance program: its source in tests/programs, compiler arguments, the frame to
+/// take, and whether it draws lines or points (compared allowing a one-pixel shift).
+struct Program {
+    name: &'static str,
+    source: &'static str,
+    cc_args: &'static [&'static str],
+    frame: u32,
+    lines: bool,
+}
+
+const fn program(name: &'static str) -> Program {
+    Program { name, source: name, cc_args: &[], frame: 1, lines: false }
+}
+
+const fn lines(name: &'static str) -> Program {
+    Program { lines: true, ..program(name) }
+}
+
+const PROGRAMS: &[Program] = &[
+    program("c01_defaults"),
+    program("c02_lights_black"),
+    program("c03_directional_attenuation"),
+    program("c04_spot_cutoff"),
+    program("c05_spot_directional"),
+    program("c06_local_viewer"),
+    program("c07_no_specular_backlit"),
+    program("c08_shininess_zero"),
+    program("c09_two_sided"),
+    program("c10_separate_specular"),
+    program("c11_color_material"),
+    program("c12_emission_only"),
+    program("c13_vertex_clamping"),
+    program("c14_diffuse_alpha"),
+    program("c15_normalize_rescale"),
+    program("c16_light_captured"),
+    program("c17_provoking_polygons"),
+    lines("c17_provoking_lines"),
+    program("c18_range_errors"),
+    Program { name: "sphere_flat", source: "sphere", cc_args: &["-DSHADE=GL_FLAT"], ..program("") },
+    Program { name: "sphere_smooth", source: "sphere", cc_args: &["-DSHADE=GL_SMOOTH"], ..program("") },
+    program("lit_sphere"),
+    program("material_grid"),
+    Program { frame: 4, ..program("moving_light") },
+    program("colormat"),
+    program("teapots"),
+    program("solid_shapes"),
+    lines("wire_shapes"),
+    program("primitives_lit"),
+    lines("vertex_arrays"),
+    program("display_lists"),
+    lines("polygon_modes"),
+    program("depth_and_clear"),
+    program("matrices"),
+];
+
+/// The gate.
+const MAX_RMSE: f64 = 1.5;
+const MIN_WITHIN_2: f64 = 0.999;
+const MIN_WITHIN_4: f64 = 0.9995;
+
+/// Seconds a program may run before it counts as hung.
+const RUN_TIMEOUT: Duration = Duration::from_secs(60);
+
+fn programs_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/programs")
+}
+
+/// Fails loudly, naming the Debian packages, when something the test needs is missing.
+fn check_prerequisites() {
+    let mut missing = Vec::new();
+    let have = |cmd: &str| Command::new("sh").arg("-c").arg(format!("command -v {cmd}")).output().is_ok_and(|o| o.status.success());
+    if !have("cc") {
+        missing.push("gcc");
+    }
+    if !have("Xvfb") {
+        missing.push("xvfb");
+    }
+    for (header, package) in
+        [("GL/gl.h", "libgl1-mesa-dev"), ("GL/glu.h", "libglu1-mesa-dev"), ("GL/glut.h", "freeglut3-dev")]
+    {
+        if !Path::new("/usr/include").join(header).exists() {
+            missing.push(package);
+        }
+    }
+    let dri = ["/usr/lib/x86_64-linux-gnu/dri/swrast_dri.so", "/usr/lib/aarch64-linux-gnu/dri/swrast_dri.so"];
+    if !dri.iter().any(|p| Path::new(p).exists()) {
+        missing.push("libgl1-mesa-dri");
+    }
+    assert!(
+        missing.is_empty(),
+        "the GL conformance test needs Mesa, Xvfb and a C compiler; install the Debian packages: {} \
+         (all of them: gcc xvfb libgl1-mesa-dri libgl1-mesa-dev libglu1-mesa-dev freeglut3-dev)",
+        missing.join(" ")
+    );
+}
+
+/// An Xvfb server for the test, stopped when dropped.
+struct Xvfb {
+    child: Child,
+    display: String,
+}
+
+impl Xvfb {
+    fn start() -> Xvfb {
+        // -displayfd 1: Xvfb picks a free display and writes its number to stdout when ready.
+        let mut child = Command::new("Xvfb")
+            .args(["-displayfd", "1", "-screen", "0", "320x240x24", "-nolisten", "tcp"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("Xvfb starts (the xvfb package is installed)");
+        let mut line = String::new();
+        let stdout = child.stdout.take().expect("stdout is piped");
+        BufReader::new(stdout).read_line(&mut line).expect("Xvfb reports its display");
+        let n = line.trim();
+        assert!(!n.is_empty() && n.chars().all(|c| c.is_ascii_digit()), "Xvfb reported display {line:?}");
+        Xvfb { child, display: format!(":{n}") }
+    }
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        // Best effort: the server is ours and of no use once the test is over.
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn scratch_dir() -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("gl-conformance");
+    std::fs::create_dir_all(&dir).expect("the target folder is writable");
+    dir
+}
+
+/// Runs `cmd`, killing it after [`RUN_TIMEOUT`]; panics with its stderr when it fails.
+fn run(mut cmd: Command, what: &str) {
+    let mut child = cmd.stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap_or_else(|e| panic!("{what}: {e}"));
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().expect("waitable") {
+            if !status.success() {
+                let mut err = String::new();
+                if let Some(mut s) = child.stderr.take() {
+                    // Best effort: the message is only for the panic below.
+                    let _ = s.read_to_string(&mut err);
+                }
+                panic!("{what} failed ({status}):\n{err}");
+            }
+            return;
+        }
+        if start.elapsed() > RUN_TIMEOUT {
+            // Best effort: a hung program is killed and reported.
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("{what} did not finish in {RUN_TIMEOUT:?}");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+fn compile(source: &Path, binary: &Path, cc_args: &[&str], link: &[&str]) {
+    let mut cmd = Command::new("cc");
+    cmd.args(["-O1", "-ffp-contract=off"]).args(cc_args).arg(source).arg("-o").arg(binary).args(link);
+    run(cmd, &format!("compiling {}", source.display()));
+}
+
+/// Reads a binary PPM (P6, 8 bits) as mesa_capture.c writes it.
+fn load_ppm(path: &Path) -> Image {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut fields = Vec::new();
+    let mut at = 0;
+    while fields.len() < 4 {
+        while bytes[at].is_ascii_whitespace() {
+            at += 1;
+        }
+        let start = at;
+        while !bytes[at].is_ascii_whitespace() {
+            at += 1;
+        }
+        fields.push(String::from_utf8_lossy(&bytes[start..at]).into_owned());
+    }
+    assert_eq!(fields[0], "P6", "{}", path.display());
+    let (w, h): (u32, u32) = (fields[1].parse().expect("a width"), fields[2].parse().expect("a height"));
+    let data = &bytes[at + 1..];
+    let pixels = data.chunks_exact(3).map(|c| Color::new(c[0] as f32 / 255.0, c[1] as f32 / 255.0, c[2] as f32 / 255.0)).collect();
+    Image { width: w, height: h, pixels }
+}
+
+/// For each pixel of `a`, the pixel of `b` in its 3 × 3 neighbourhood closest to it.
+fn nearest_neighbour(a: &Image, b: &Image) -> Image {
+    let q = |c: Color| c.to_array().map(illum_core::color::to_unorm8);
+    let mut pixels = Vec::with_capacity(a.pixels.len());
+    for y in 0..a.height as i64 {
+        for x in 0..a.width as i64 {
+            let pa = q(a.get(x as u32, y as u32));
+            let mut best = (u8::MAX, Color::BLACK);
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let (nx, ny) = (x + dx, y + dy);
+                    if nx < 0 || ny < 0 || nx >= a.width as i64 || ny >= a.height as i64 {
+                        continue;
+                    }
+                    let c = b.get(nx as u32, ny as u32);
+                    let d = pa.iter().zip(q(c)).map(|(u, v)| u.abs_diff(v)).max().unwrap_or(0);
+                    if d < best.0 {
+                        best = (d, c);
+                    }
+                }
+            }
+            pixels.push(best.1);
+        }
+    }
+    Image { width: a.width, height: a.height, pixels }
+}
+
+/// The statistics a program is gated on: plain, or for lines the worse of the two directions
+/// of the one-pixel-shift comparison.
+fn gated_stats(p: &Program, illum: &Image, mesa: &Image) -> DiffStats {
+    let plain = DiffStats::between(illum, mesa).expect("same size");
+    if !p.lines {
+        return plain;
+    }
+    let ab = DiffStats::between(illum, &nearest_neighbour(illum, mesa)).expect("same size");
+    let ba = DiffStats::between(mesa, &nearest_neighbour(mesa, illum)).expect("same size");
+    if ab.rmse() >= ba.rmse() { ab } else { ba }
+}
+
+fn passes(s: &DiffStats) -> bool {
+    s.rmse() <= MAX_RMSE && s.share_within(2) >= MIN_WITHIN_2 && s.share_within(4) >= MIN_WITHIN_4
+}
+
+/// Frames of one program.
+struct Frames {
+    illum: Image,
+    llvmpipe: Image,
+    softpipe: Option<Image>,
+}
+
+fn render(p: &Program, dir: &Path, shim: &Path, libs: &Path, display: &str, softpipe: bool) -> Frames {
+    let source = programs_dir().join(format!("{}.c", p.source));
+    let include = format!("-I{}", programs_dir().display());
+    let mut cc_args = vec![include.as_str()];
+    cc_args.extend(p.cc_args);
+    let illum_bin = dir.join(format!("{}.illum", p.name));
+    let mesa_bin = dir.join(format!("{}.mesa", p.name));
+    let lib_arg = format!("-L{}", libs.display());
+    let rpath = format!("-Wl,-rpath,{}", libs.display());
+    compile(&source, &illum_bin, &cc_args, &[&lib_arg, &rpath, "-lglut", "-lGLU", "-lGL", "-lm"]);
+    compile(&source, &mesa_bin, &cc_args, &["-lglut", "-lGLU", "-lGL", "-lm"]);
+    let illum_png = dir.join(format!("{}.illum.png", p.name));
+    let mut cmd = Command::new(&illum_bin);
+    cmd.env("ILLUM_OUTPUT", &illum_png).env("ILLUM_FRAME", p.frame.to_string()).env_remove("ILLUM_SIZE");
+    run(cmd, &format!("{} on illum", p.name));
+    let mesa = |driver: &str| {
+        let ppm = dir.join(format!("{}.{driver}.ppm", p.name));
+        let mut cmd = Command::new(&mesa_bin);
+        cmd.env("DISPLAY", display)
+            .env("LIBGL_ALWAYS_SOFTWARE", "1")
+            .env("GALLIUM_DRIVER", driver)
+            .env("LP_NUM_THREADS", "1")
+            .env("LD_PRELOAD", shim)
+            .env("ILLUM_OUTPUT", &ppm)
+            .env("ILLUM_FRAME", p.frame.to_string());
+        run(cmd, &format!("{} on Mesa {driver}", p.name));
+        load_ppm(&ppm)
+    };
+    let illum = illum_imageio::load_png(&illum_png, illum_imageio::Transfer::Identity).expect("illum wrote a PNG");
+    let llvmpipe = mesa("llvmpipe");
+    // softpipe hangs in feedback mode (c14); it is left out there.
+    let softpipe = (softpipe && p.name != "c14_diffuse_alpha").then(|| mesa("softpipe"));
+    Frames { illum, llvmpipe, softpipe }
+}
+
+fn row(s: &DiffStats) -> String {
+    format!("{:.3} | {} | {:.4} % | {:.4} %", s.rmse(), s.max_diff(), 100.0 * s.share_within(1), 100.0 * s.share_within(2))
+}
+
+#[test]
+fn programs_match_mesa_llvmpipe() {
+    check_prerequisites();
+    let report = std::env::var_os("ILLUM_GL_CONFORMANCE_REPORT");
+    let dir = scratch_dir();
+    let shim = dir.join("libmesa_capture.so");
+    let shim_src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mesa_capture.c");
+    let mut cmd = Command::new("cc");
+    cmd.args(["-shared", "-fPIC", "-O2", "-o"]).arg(&shim).arg(&shim_src).arg("-ldl");
+    run(cmd, "compiling mesa_capture.c");
+    let libs = tools::lib_dir().expect("illum-gl's shared library is built with the tests");
+    let xvfb = Xvfb::start();
+
+    let next = Mutex::new(0usize);
+    let results: Mutex<Vec<(usize, Frames)>> = Mutex::new(Vec::new());
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get()).min(4);
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| {
+                loop {
+                    let i = {
+                        let mut n = next.lock().expect("not poisoned");
+                        let i = *n;
+                        *n += 1;
+                        i
+                    };
+                    let Some(p) = PROGRAMS.get(i) else { return };
+                    let frames = render(p, &dir, &shim, &libs, &xvfb.display, report.is_some());
+                    results.lock().expect("not poisoned").push((i, frames));
+                }
+            });
+        }
+    });
+    let mut results = results.into_inner().expect("not poisoned");
+    results.sort_by_key(|(i, _)| *i);
+
+    let mut failures = Vec::new();
+    let mut table = String::from(
+        "| program | illum vs llvmpipe: RMSE | max | ≤ 1 | ≤ 2 | gated (lines: ±1 px) RMSE | ≤ 4 | llvmpipe vs softpipe: RMSE | max | ≤ 1 | ≤ 2 |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (i, f) in &results {
+        let p = &PROGRAMS[*i];
+        let plain = DiffStats::between(&f.illum, &f.llvmpipe).expect("same size");
+        let gated = gated_stats(p, &f.illum, &f.llvmpipe);
+        let soft = f.softpipe.as_ref().map(|s| DiffStats::between(s, &f.llvmpipe).expect("same size"));
+        println!(
+            "{:<28} rmse {:.3} max {:3} within1 {:.5} within2 {:.5} | gated rmse {:.3} within4 {:.5}",
+            p.name,
+            plain.rmse(),
+            plain.max_diff(),
+            plain.share_within(1),
+            plain.share_within(2),
+            gated.rmse(),
+            gated.share_within(4)
+        );
+        table.push_str(&format!(
+            "| {} | {} | {:.3} | {:.4} % | {} |\n",
+            p.name,
+            row(&plain),
+            gated.rmse(),
+            100.0 * gated.share_within(4),
+            soft.as_ref().map_or_else(|| "(hangs) | | |".to_owned(), row)
+        ));
+        if !passes(&gated) {
+            let diff = dir.join(format!("{}.diff.png", p.name));
+            let diff_image = Image {
+                width: f.illum.width,
+                height: f.illum.height,
+                pixels: f
+                    .illum
+                    .pixels
+                    .iter()
+                    .zip(&f.llvmpipe.pixels)
+                    .map(|(a, b)| {
+                        let d = (a.r - b.r).abs().max((a.g - b.g).abs()).max((a.b - b.b).abs());
+                        Color::splat((d * 16.0).min(1.0))
+                    })
+                    .collect(),
+            };
+            // Best effort: the picture only helps to read the failure.
+            let _ = illum_imageio::save(&diff_image, &diff, illum_imageio::Transfer::Identity);
+            failures.push(format!(
+                "{}: RMSE {:.3}, within 2 {:.4} %, within 4 {:.4} % (frames and diff in {})",
+                p.name,
+                gated.rmse(),
+                100.0 * gated.share_within(2),
+                100.0 * gated.share_within(4),
+                dir.display()
+            ));
+        }
+    }
+    if let Some(path) = report {
+        std::fs::write(&path, &table).expect("the report file is writable");
+    }
+    assert!(failures.is_empty(), "illum-gl differs from Mesa llvmpipe beyond the gate:\n{}", failures.join("\n"));
+}
