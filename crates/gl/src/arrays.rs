@@ -202,7 +202,8 @@ mod tests {
         let mut buffers = Buffers::default();
         let name = buffers.generate();
         *buffers.data_mut(name).expect("generated") = vec![0, 255, 51, 0];
-        let spec = ArraySpec { enabled: true, size: 4, ty: DataType::UnsignedByte, stride: 0, pointer: 0, buffer: name };
+        let spec =
+            ArraySpec { enabled: true, size: 4, ty: DataType::UnsignedByte, stride: 0, pointer: 0, buffer: name };
         let got = spec.gather(0, 1, true, &buffers, &NoClientMemory).expect("in the buffer");
         assert_eq!(got, [[0.0, 1.0, 0.2, 0.0]]);
         assert_eq!(spec.gather(0, 2, true, &buffers, &NoClientMemory), Err(GlError::InvalidOperation));

@@ -835,7 +835,7 @@ impl Context {
         if !self.state_command(|| Command::LineWidth(width)) {
             return;
         }
-        if !(width > 0.0) {
+        if width.is_nan() || width <= 0.0 {
             return self.record_error(GlError::InvalidValue);
         }
         self.line_width = width;
@@ -847,7 +847,7 @@ impl Context {
         if !self.state_command(|| Command::PointSize(size)) {
             return;
         }
-        if !(size > 0.0) {
+        if size.is_nan() || size <= 0.0 {
             return self.record_error(GlError::InvalidValue);
         }
         self.point_size = size;
@@ -999,8 +999,10 @@ impl Context {
         }
         let r = if !(2..=4).contains(&size) {
             Err(GlError::InvalidValue)
-        } else if matches!(ty, DataType::Byte | DataType::UnsignedByte | DataType::UnsignedShort | DataType::UnsignedInt)
-        {
+        } else if matches!(
+            ty,
+            DataType::Byte | DataType::UnsignedByte | DataType::UnsignedShort | DataType::UnsignedInt
+        ) {
             Err(GlError::InvalidEnum)
         } else {
             self.set_pointer(ClientArray::Vertex, size as usize, ty, stride, pointer)
@@ -1101,7 +1103,14 @@ impl Context {
 
     /// glDrawElements: `indices` is an offset into the bound GL_ELEMENT_ARRAY_BUFFER or a client
     /// address. Index types unsigned byte, short or int (GL_INVALID_ENUM otherwise).
-    pub fn draw_elements_from(&mut self, mode: Primitive, count: i32, ty: DataType, indices: usize, mem: &dyn ClientMemory) {
+    pub fn draw_elements_from(
+        &mut self,
+        mode: Primitive,
+        count: i32,
+        ty: DataType,
+        indices: usize,
+        mem: &dyn ClientMemory,
+    ) {
         if count < 0 {
             return self.record_error(GlError::InvalidValue);
         }
@@ -1214,9 +1223,8 @@ impl Context {
         if bytes.try_reserve_exact(size).is_err() {
             return self.record_error(GlError::OutOfMemory);
         }
-        match data {
-            Some(d) => bytes.extend_from_slice(&d[..size.min(d.len())]),
-            None => {}
+        if let Some(d) = data {
+            bytes.extend_from_slice(&d[..size.min(d.len())]);
         }
         bytes.resize(size, 0);
         *buf = bytes;
@@ -1287,11 +1295,9 @@ impl Context {
         }
         let lit = self.enabled.contains(&Capability::Lighting);
         let layout = Layout { separate: lit && self.separate_specular, two_sided: lit && self.two_side };
-        let lights: Vec<illum_lighting::Light> = (0..MAX_LIGHTS)
-            .filter(|&i| self.enabled.contains(&LIGHTS[i]))
-            .map(|i| self.lights[i].to_light())
-            .collect();
-        let materials: Vec<[Material; 2]> = snapshots.iter().map(|s| s.map(|m| m.to_material())).collect();
+        let lights: Vec<illum_lighting::Light> =
+            (0..MAX_LIGHTS).filter(|&i| self.enabled.contains(&LIGHTS[i])).map(|i| self.lights[i].light()).collect();
+        let materials: Vec<[Material; 2]> = snapshots.iter().map(|s| s.map(|m| m.material())).collect();
         let modelview = self.modelview.top();
         let (normal_matrix, rescale) = matrix::normal_matrix(&modelview);
         let model = LightingModel {
@@ -1459,7 +1465,11 @@ impl Context {
         self.pending.flush(&mut self.fb);
         let result = match (self.render_mode, self.feedback.as_ref()) {
             (RenderMode::Feedback, Some(f)) => {
-                if f.overflow { -1 } else { f.values.len() as i32 }
+                if f.overflow {
+                    -1
+                } else {
+                    f.values.len() as i32
+                }
             }
             _ => 0,
         };
@@ -1483,8 +1493,8 @@ impl Context {
         match assembly::kind(mode) {
             Kind::Points => {
                 self.pending.flush(&mut self.fb);
-                for i in 0..n {
-                    render::point(&mut self.fb, &state, clip[i], layout.color(true, of(i)));
+                for (i, &c) in clip.iter().enumerate() {
+                    render::point(&mut self.fb, &state, c, layout.color(true, of(i)));
                 }
             }
             Kind::Lines => {
@@ -1627,7 +1637,15 @@ impl Context {
     /// glReadPixels: the framebuffer's values (as an 8-bit-per-channel buffer stores them) in
     /// the rectangle with lower-left corner (x, y), bottom row first. Pixels outside the window
     /// read as 0. There is no alpha buffer, so alpha reads as 1.
-    pub fn read_pixels(&mut self, x: i32, y: i32, width: i32, height: i32, format: PixelFormat, ty: DataType) -> Vec<u8> {
+    pub fn read_pixels(
+        &mut self,
+        x: i32,
+        y: i32,
+        width: i32,
+        height: i32,
+        format: PixelFormat,
+        ty: DataType,
+    ) -> Vec<u8> {
         if self.inside_begin() {
             return Vec::new();
         }

@@ -145,8 +145,10 @@ fn target_frame() -> u32 {
 /// `_`, `.png` appended; "illum.png" for an empty title.
 #[must_use]
 pub fn output_name(title: &str) -> String {
-    let stem: String =
-        title.chars().map(|c| if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-') { c } else { '_' }).collect();
+    let stem: String = title
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-') { c } else { '_' })
+        .collect();
     if stem.is_empty() { "illum.png".to_owned() } else { format!("{stem}.png") }
 }
 
@@ -279,18 +281,18 @@ pub fn get(what: u32) -> Option<i32> {
             GLUT_WINDOW_WIDTH => win.map_or(0, |w| w.width),
             GLUT_WINDOW_HEIGHT => win.map_or(0, |w| w.height),
             GLUT_ELAPSED_TIME => g.clock_ms as i32,
-            0x0064 | 0x0065 => 0,                             // GLUT_WINDOW_X, _Y
-            0x01F4 => g.init_pos.0,                           // GLUT_INIT_WINDOW_X
-            0x01F5 => g.init_pos.1,                           // GLUT_INIT_WINDOW_Y
-            0x01F6 => g.init_size.0,                          // GLUT_INIT_WINDOW_WIDTH
-            0x01F7 => g.init_size.1,                          // GLUT_INIT_WINDOW_HEIGHT
-            0x01F8 => g.display_mode as i32,                  // GLUT_INIT_DISPLAY_MODE
+            0x0064 | 0x0065 => 0,                                   // GLUT_WINDOW_X, _Y
+            0x01F4 => g.init_pos.0,                                 // GLUT_INIT_WINDOW_X
+            0x01F5 => g.init_pos.1,                                 // GLUT_INIT_WINDOW_Y
+            0x01F6 => g.init_size.0,                                // GLUT_INIT_WINDOW_WIDTH
+            0x01F7 => g.init_size.1,                                // GLUT_INIT_WINDOW_HEIGHT
+            0x01F8 => g.display_mode as i32,                        // GLUT_INIT_DISPLAY_MODE
             0x0073 => i32::from(g.display_mode & GLUT_DOUBLE != 0), // GLUT_WINDOW_DOUBLEBUFFER
-            0x0074 => 1,                                      // GLUT_WINDOW_RGBA
-            0x006A => 24,                                     // GLUT_WINDOW_DEPTH_SIZE
-            0x0068 => 24,                                     // GLUT_WINDOW_BUFFER_SIZE
-            0x0190 => 1,                                      // GLUT_DISPLAY_MODE_POSSIBLE
-            0x00C8 | 0x00C9 => crate::MAX_VIEWPORT_DIM as i32, // GLUT_SCREEN_WIDTH, _HEIGHT
+            0x0074 => 1,                                            // GLUT_WINDOW_RGBA
+            0x006A => 24,                                           // GLUT_WINDOW_DEPTH_SIZE
+            0x0068 => 24,                                           // GLUT_WINDOW_BUFFER_SIZE
+            0x0190 => 1,                                            // GLUT_DISPLAY_MODE_POSSIBLE
+            0x00C8 | 0x00C9 => crate::MAX_VIEWPORT_DIM as i32,      // GLUT_SCREEN_WIDTH, _HEIGHT
             _ => return None,
         })
     })
@@ -401,9 +403,9 @@ fn fire_due_timers() -> bool {
     let mut fired = false;
     loop {
         let next = with_glut(|g| {
-            let i = (0..g.timers.len())
-                .filter(|&i| g.timers[i].due_ms <= g.clock_ms)
-                .min_by(|&a, &b| g.timers[a].due_ms.total_cmp(&g.timers[b].due_ms).then(g.timers[a].seq.cmp(&g.timers[b].seq)))?;
+            let i = (0..g.timers.len()).filter(|&i| g.timers[i].due_ms <= g.clock_ms).min_by(|&a, &b| {
+                g.timers[a].due_ms.total_cmp(&g.timers[b].due_ms).then(g.timers[a].seq.cmp(&g.timers[b].seq))
+            })?;
             let t = g.timers.remove(i);
             Some((t.func, t.value))
         });

@@ -127,7 +127,7 @@ impl LightState {
             LightParam::ConstantAttenuation | LightParam::LinearAttenuation | LightParam::QuadraticAttenuation => {
                 let k = at(0)?;
                 // NaN fails this test too.
-                if !(k >= 0.0) {
+                if k.is_nan() || k < 0.0 {
                     return Err(GlError::InvalidValue);
                 }
                 let i = match param {
@@ -159,11 +159,10 @@ impl LightState {
 
     /// The light in `illum_lighting`'s terms. A cut-off of 180° is no cone; any other cut-off is
     /// a cone on point and directional lights alike (GL cone-tests w = 0 lights too).
-    pub(crate) fn to_light(&self) -> Light {
+    pub(crate) fn light(&self) -> Light {
         let [constant, linear, quadratic] = self.attenuation;
-        let spot = (self.spot_cutoff_deg != 180.0).then(|| {
-            Spot::new(self.spot_direction, self.spot_cutoff_deg.to_radians(), self.spot_exponent)
-        });
+        let spot = (self.spot_cutoff_deg != 180.0)
+            .then(|| Spot::new(self.spot_direction, self.spot_cutoff_deg.to_radians(), self.spot_exponent));
         Light {
             position: self.position,
             ambient: rgb(self.ambient),
@@ -243,7 +242,7 @@ impl MaterialState {
 
     /// The material in `illum_lighting`'s terms; its alpha is the diffuse alpha, which is the
     /// alpha of the lit colour (GL 2.1 §2.14.1).
-    pub(crate) fn to_material(&self) -> Material {
+    pub(crate) fn material(&self) -> Material {
         Material {
             k_a: rgb(self.ambient),
             k_d: rgb(self.diffuse),
@@ -265,12 +264,15 @@ mod tests {
         assert_eq!(LightState::default_for(0).diffuse, [1.0; 4]);
         assert_eq!(LightState::default_for(3).diffuse, [0.0, 0.0, 0.0, 1.0]);
         assert_eq!(LightState::default_for(3).specular, [0.0, 0.0, 0.0, 1.0]);
-        let l = LightState::default_for(0).to_light();
+        let l = LightState::default_for(0).light();
         assert_eq!(l.position, Vec4::new(0.0, 0.0, 1.0, 0.0));
         assert_eq!(l.spot, None);
         assert_eq!(l.attenuation, Attenuation::NONE);
-        let m = MaterialState::default().to_material();
-        assert_eq!((m.k_a, m.k_d, m.k_s, m.shininess, m.alpha), (Color::splat(0.2), Color::splat(0.8), Color::BLACK, 0.0, 1.0));
+        let m = MaterialState::default().material();
+        assert_eq!(
+            (m.k_a, m.k_d, m.k_s, m.shininess, m.alpha),
+            (Color::splat(0.2), Color::splat(0.8), Color::BLACK, 0.0, 1.0)
+        );
     }
 
     #[test]
@@ -294,7 +296,7 @@ mod tests {
     fn a_cutoff_other_than_180_makes_a_cone_even_on_a_directional_light() {
         let mut l = LightState::default_for(0);
         l.set(LightParam::SpotCutoff, &[30.0]).expect("in range");
-        let light = l.to_light();
+        let light = l.light();
         let spot = light.spot.expect("a cone");
         assert!((spot.cutoff() - 30f32.to_radians()).abs() < 1e-7);
         assert_eq!(light.position.w, 0.0);

@@ -299,7 +299,7 @@ pub(crate) fn line(
 /// Rasterizes a point of size 1: the fragment whose square contains the window position
 /// (GL 2.1 §3.3), if the point lies in the view volume; depth-tested like any fragment.
 pub(crate) fn point(fb: &mut Framebuffer, state: &DrawState, clip: Vec4, color: Color) {
-    if !(clip.w > 0.0) || clip.x.abs() > clip.w || clip.y.abs() > clip.w || clip.z.abs() > clip.w {
+    if clip.w.is_nan() || clip.w <= 0.0 || clip.x.abs() > clip.w || clip.y.abs() > clip.w || clip.z.abs() > clip.w {
         return;
     }
     let vp = &state.viewport;

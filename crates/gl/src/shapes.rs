@@ -152,7 +152,8 @@ const CUBE_CORNERS: [[f32; 3]; 8] = [
 ];
 const CUBE_NORMALS: [[f32; 3]; 6] =
     [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]];
-const CUBE_FACES: [[usize; 4]; 6] = [[0, 1, 2, 3], [0, 3, 4, 5], [0, 5, 6, 1], [1, 6, 7, 2], [7, 4, 3, 2], [4, 7, 6, 5]];
+const CUBE_FACES: [[usize; 4]; 6] =
+    [[0, 1, 2, 3], [0, 3, 4, 5], [0, 5, 6, 1], [1, 6, 7, 2], [7, 4, 3, 2], [4, 7, 6, 5]];
 
 fn cube_geometry(size: f32) -> Geometry {
     let mut g = Geometry { vertices: Vec::new(), normals: Vec::new() };
@@ -193,7 +194,11 @@ fn torus_geometry(inner: f32, outer: f32, sides: i32, rings: i32) -> Option<Geom
     let mut g = Geometry { vertices: Vec::new(), normals: Vec::new() };
     for j in 0..rings as usize {
         for i in 0..sides as usize {
-            g.vertices.push([cpsi[j] * (outer + cphi[i] * inner), spsi[j] * (outer + cphi[i] * inner), sphi[i] * inner]);
+            g.vertices.push([
+                cpsi[j] * (outer + cphi[i] * inner),
+                spsi[j] * (outer + cphi[i] * inner),
+                sphi[i] * inner,
+            ]);
             g.normals.push([cpsi[j] * cphi[i], spsi[j] * cphi[i], sphi[i]]);
         }
     }

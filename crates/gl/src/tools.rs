@@ -324,16 +324,19 @@ fn run_in(opts: &GlRun, libs: &Path, scratch: &Path) -> Result<GlRunOutcome, Too
         let status = cmd.status().map_err(|source| ToolError::Run { path: binary.clone(), source })?;
         (status, String::new(), String::new())
     } else {
-        let out = cmd
-            .stdin(Stdio::null())
-            .output()
-            .map_err(|source| ToolError::Run { path: binary.clone(), source })?;
-        (out.status, String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+        let out =
+            cmd.stdin(Stdio::null()).output().map_err(|source| ToolError::Run { path: binary.clone(), source })?;
+        (
+            out.status,
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
     };
     if !status.success() {
         // Best effort: a failed run may have left its temporary frame.
         let _ = fs::remove_file(&temp);
-        let tail: String = stderr.lines().rev().take(20).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join("\n");
+        let tail: String =
+            stderr.lines().rev().take(20).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join("\n");
         return Err(ToolError::ProgramFailed { path: opts.program.clone(), status, stderr: tail });
     }
     if !temp.exists() {
@@ -364,7 +367,8 @@ mod tests {
 
     #[test]
     fn a_missing_program_is_named() {
-        let opts = GlRun { program: PathBuf::from("/nonexistent/x.c"), output: PathBuf::from("o.png"), ..GlRun::default() };
+        let opts =
+            GlRun { program: PathBuf::from("/nonexistent/x.c"), output: PathBuf::from("o.png"), ..GlRun::default() };
         let err = gl_run(&opts).expect_err("no such file");
         assert!(err.to_string().contains("/nonexistent/x.c"), "{err}");
     }

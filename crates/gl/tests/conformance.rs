@@ -92,7 +92,9 @@ fn programs_dir() -> PathBuf {
 /// Fails loudly, naming the Debian packages, when something the test needs is missing.
 fn check_prerequisites() {
     let mut missing = Vec::new();
-    let have = |cmd: &str| Command::new("sh").arg("-c").arg(format!("command -v {cmd}")).output().is_ok_and(|o| o.status.success());
+    let have = |cmd: &str| {
+        Command::new("sh").arg("-c").arg(format!("command -v {cmd}")).output().is_ok_and(|o| o.status.success())
+    };
     if !have("cc") {
         missing.push("gcc");
     }
@@ -206,7 +208,10 @@ fn load_ppm(path: &Path) -> Image {
     assert_eq!(fields[0], "P6", "{}", path.display());
     let (w, h): (u32, u32) = (fields[1].parse().expect("a width"), fields[2].parse().expect("a height"));
     let data = &bytes[at + 1..];
-    let pixels = data.chunks_exact(3).map(|c| Color::new(c[0] as f32 / 255.0, c[1] as f32 / 255.0, c[2] as f32 / 255.0)).collect();
+    let pixels = data
+        .chunks_exact(3)
+        .map(|c| Color::new(c[0] as f32 / 255.0, c[1] as f32 / 255.0, c[2] as f32 / 255.0))
+        .collect();
     Image { width: w, height: h, pixels }
 }
 
@@ -296,7 +301,13 @@ fn render(p: &Program, dir: &Path, shim: &Path, libs: &Path, display: &str, soft
 }
 
 fn row(s: &DiffStats) -> String {
-    format!("{:.3} | {} | {:.4} % | {:.4} %", s.rmse(), s.max_diff(), 100.0 * s.share_within(1), 100.0 * s.share_within(2))
+    format!(
+        "{:.3} | {} | {:.4} % | {:.4} %",
+        s.rmse(),
+        s.max_diff(),
+        100.0 * s.share_within(1),
+        100.0 * s.share_within(2)
+    )
 }
 
 #[test]

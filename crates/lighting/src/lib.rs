@@ -32,6 +32,6 @@ mod model;
 pub use light::{Attenuation, Light, LightKind, Spot};
 pub use material::{ColorMaterial, Material};
 pub use model::{
-    LightTerms, LightingModel, PreparedLight, Specular, Terms, Viewer, illuminate, illuminate_parts, illuminate_prepared,
-    illuminate_terms, prepare_lights,
+    LightTerms, LightingModel, PreparedLight, Specular, Terms, Viewer, illuminate, illuminate_parts,
+    illuminate_prepared, illuminate_terms, prepare_lights,
 };
