@@ -71,15 +71,51 @@ pub struct RenderArgs {
     /// the new one is complete.
     #[arg(short, long, value_name = "FILE")]
     pub output: PathBuf,
-    /// Shading mode, overriding the scene's and every object's own.
-    #[arg(long, value_name = "MODE", value_parser = shading_parser())]
-    pub shading: Option<ShadingMode>,
+    /// Shading mode, overriding the scene's and every object's own: a rasterizer mode, or
+    /// `raytrace` (Whitted) or `path` (path tracing, the rendering equation).
+    #[arg(long, value_name = "MODE", value_parser = method_parser())]
+    pub shading: Option<Method>,
     /// Image size in pixels, overriding the scene's.
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<Size>,
+    /// Ray tracing: depth limit of the ray tree; path tracing: most bounces.
+    #[arg(long, value_name = "N")]
+    pub depth: Option<u32>,
+    /// Path tracing: samples per pixel [default: 64]; ray tracing: n×n stratified samples per
+    /// pixel with n = √N rounded down [default: 1].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub spp: Option<u32>,
+    /// Path tracing: the seed of the random numbers [default: 0].
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Ray tracing: no shadow rays (every light reaches every point).
+    #[arg(long)]
+    pub no_shadows: bool,
     /// Options shared with `illum sheet`.
     #[command(flatten)]
     pub common: CommonArgs,
+}
+
+/// What renders: the rasterizer in one of its shading modes, or a global method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// The rasterizer (lecture 6.5).
+    Raster(ShadingMode),
+    /// Whitted ray tracing (lecture 6.10).
+    Raytrace,
+    /// Path tracing of the rendering equation (Kajiya 1986).
+    Path,
+}
+
+impl Method {
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Raster(m) => m.name(),
+            Method::Raytrace => "raytrace",
+            Method::Path => "path",
+        }
+    }
 }
 
 /// `illum sheet`.
@@ -222,10 +258,16 @@ pub fn parse_size(s: &str) -> Result<Size, String> {
     Size { width: side(w)?, height: side(h)? }.check()
 }
 
-/// The `--shading` parser: the names of [`ShadingMode::ALL`].
-fn shading_parser() -> impl TypedValueParser<Value = ShadingMode> {
-    PossibleValuesParser::new(ShadingMode::ALL.map(ShadingMode::name)).map(|name| {
-        ShadingMode::from_name(&name).expect("PossibleValuesParser admits only the names of ShadingMode::ALL")
+/// The `--shading` parser: the names of [`ShadingMode::ALL`], `raytrace` and `path`.
+fn method_parser() -> impl TypedValueParser<Value = Method> {
+    let mut names: Vec<&'static str> = ShadingMode::ALL.map(ShadingMode::name).to_vec();
+    names.extend(["raytrace", "path"]);
+    PossibleValuesParser::new(names).map(|name| match name.as_str() {
+        "raytrace" => Method::Raytrace,
+        "path" => Method::Path,
+        other => {
+            Method::Raster(ShadingMode::from_name(other).expect("PossibleValuesParser admits only the names listed"))
+        }
     })
 }
 

@@ -20,10 +20,12 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 use illum_imageio::{Format, Transfer};
+use illum_pathtrace::PathTracer;
 use illum_raster::Rasterizer;
+use illum_raytrace::Whitted;
 use illum_scene::{DEFAULT_VIEW_FROM, Renderer, Scene};
 
-use crate::args::{Cli, Command, CommonArgs, GlRunArgs, RenderArgs, SheetArgs, Size};
+use crate::args::{Cli, Command, CommonArgs, GlRunArgs, Method, RenderArgs, SheetArgs, Size};
 use crate::info::plural;
 use crate::progress::Bar;
 use crate::sheet::{Layout, PANELS};
@@ -148,15 +150,19 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let pool = thread_pool(args.common.threads)?;
     let mut scene = load(&args.scene)?;
     apply(&mut scene, &args.common, args.size, is_model(&args.scene));
-    if let Some(mode) = args.shading {
-        scene.render.shading = mode;
-        for o in &mut scene.objects {
-            o.shading = None;
+    let method = args.shading.unwrap_or(Method::Raster(scene.render.shading));
+    if let Method::Raster(mode) = method {
+        if args.shading.is_some() {
+            scene.render.shading = mode;
+            for o in &mut scene.objects {
+                o.shading = None;
+            }
         }
     }
+    let renderer = renderer(method, args)?;
     let bar = Bar::new(quiet);
     let start = Instant::now();
-    let image = pool.install(|| Rasterizer.render(&scene, &bar));
+    let image = pool.install(|| renderer.render(&scene, &bar));
     let seconds = start.elapsed().as_secs_f64();
     bar.finish();
     let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
@@ -166,7 +172,7 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
             "rendered {}x{} {}, {}, {} in {seconds:.2} s ({}) -> {}",
             image.width,
             image.height,
-            scene.render.shading.name(),
+            method.name(),
             plural(scene.objects.len(), "object"),
             plural(scene.n_triangles(), "triangle"),
             plural(pool.current_num_threads(), "thread"),
@@ -174,6 +180,47 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The backend for `method`, with the command line's options checked against their ranges.
+fn renderer(method: Method, args: &RenderArgs) -> Result<Box<dyn Renderer + Sync>> {
+    let only = |flag: &str, methods: &str, ok: bool| {
+        if ok { Ok(()) } else { Err(anyhow::anyhow!("{flag} applies to --shading {methods}, not {}", method.name())) }
+    };
+    let global = matches!(method, Method::Raytrace | Method::Path);
+    only("--depth", "raytrace or path", args.depth.is_none() || global)?;
+    only("--spp", "raytrace or path", args.spp.is_none() || global)?;
+    only("--seed", "path", args.seed.is_none() || method == Method::Path)?;
+    only("--no-shadows", "raytrace", !args.no_shadows || method == Method::Raytrace)?;
+    Ok(match method {
+        Method::Raster(_) => Box::new(Rasterizer),
+        Method::Raytrace => {
+            let mut w = Whitted::default();
+            if let Some(d) = args.depth {
+                w.max_depth = d;
+            }
+            if let Some(n) = args.spp {
+                w.samples_per_side = n.isqrt().max(1);
+            }
+            w.shadows = !args.no_shadows;
+            w.check().map_err(|e| anyhow::anyhow!("{e}"))?;
+            Box::new(w)
+        }
+        Method::Path => {
+            let mut p = PathTracer::default();
+            if let Some(d) = args.depth {
+                p.max_depth = d;
+            }
+            if let Some(n) = args.spp {
+                p.spp = n;
+            }
+            if let Some(s) = args.seed {
+                p.seed = s;
+            }
+            p.check().map_err(|e| anyhow::anyhow!("{e}"))?;
+            Box::new(p)
+        }
+    })
 }
 
 /// `illum sheet`.

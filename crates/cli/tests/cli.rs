@@ -260,3 +260,23 @@ fn gl_run_reports_a_program_that_does_not_compile_with_the_compilers_message() {
     assert_fails(&o, &["broken.c"]);
     assert!(!dir.join("frame.png").exists());
 }
+
+#[test]
+fn ray_and_path_tracing_render_the_sphere_and_check_their_options() {
+    let dir = scratch("global");
+    let rt = dir.join("rt.png");
+    let o = illum(&["render", SPHERE, "--shading", "raytrace", "--depth", "2", "-o", s(&rt), "--size", "32x32"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let image = load_png(&rt, Transfer::Identity).expect("the ray-traced PNG");
+    assert!(image.get(16, 16).r > 0.05, "the sphere is at the centre");
+    let pt = dir.join("pt.png");
+    let o =
+        illum(&["render", SPHERE, "--shading", "path", "--spp", "4", "--seed", "7", "-o", s(&pt), "--size", "16x16"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_fails(&illum(&["render", SPHERE, "--seed", "3", "-o", s(&pt)]), &["--seed", "path", "gouraud"]);
+    assert_fails(
+        &illum(&["render", SPHERE, "--shading", "path", "--no-shadows", "-o", s(&pt)]),
+        &["--no-shadows", "raytrace"],
+    );
+    assert_fails(&illum(&["render", SPHERE, "--shading", "path", "--spp", "0", "-o", s(&pt)]), &["--spp", "0"]);
+}
