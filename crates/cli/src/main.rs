@@ -151,12 +151,10 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let mut scene = load(&args.scene)?;
     apply(&mut scene, &args.common, args.size, is_model(&args.scene));
     let method = args.shading.unwrap_or(Method::Raster(scene.render.shading));
-    if let Method::Raster(mode) = method {
-        if args.shading.is_some() {
-            scene.render.shading = mode;
-            for o in &mut scene.objects {
-                o.shading = None;
-            }
+    if let (Method::Raster(mode), Some(_)) = (method, args.shading) {
+        scene.render.shading = mode;
+        for o in &mut scene.objects {
+            o.shading = None;
         }
     }
     let renderer = renderer(method, args)?;
