@@ -164,8 +164,17 @@ fn light_terms(p: Vec3, n: Vec3, v: Vec3, m: &Material, light: &PreparedLight, m
         Specular::BlinnPhong => n.dot(pre_h.unwrap_or_else(|| halfway(l, v, n))),
     };
     // powf(0, 0) = 1: shininess 0 gives the full k_s L_s wherever specular is allowed, as GL says.
-    let specular = k_s_l_s * (cos_spec.max(0.0).powf(m.shininess) * scale);
+    let specular = k_s_l_s * (power(cos_spec.max(0.0), m.shininess) * scale);
     LightTerms { ambient, diffuse, specular, attenuation, spot, l_dot_n }
+}
+
+/// x^e for the specular and spot exponents: by repeated multiplication when e is a whole number
+/// (as shininess almost always is: GL's range is 0..128), which is several times cheaper than
+/// `powf` and within 10⁻⁵ of it relatively (a few tens of ulps at e = 128, far below an 8-bit
+/// step); `powf` otherwise. 0⁰ = 1, as GL says.
+#[inline]
+fn power(x: f32, e: f32) -> f32 {
+    if e == e.trunc() && (0.0..=1024.0).contains(&e) { x.powi(e as i32) } else { x.powf(e) }
 }
 
 /// A light with what does not depend on the surface point worked out once: the unit direction
@@ -502,6 +511,19 @@ mod tests {
         assert!((spec.r - 0.4).abs() < 1e-6);
         let c = illuminate(Vec3::ZERO, Vec3::Z, &m, &[light], &model, &Viewer::at(Vec3::Z));
         assert_eq!(c, (base.clamp01() + spec.clamp01()).clamp01());
+    }
+
+    #[test]
+    fn power_agrees_with_powf_and_keeps_zero_to_the_zero() {
+        for &e in &[0.0f32, 1.0, 2.0, 10.0, 40.0, 128.0, 0.5, 12.7] {
+            for k in 0..=100 {
+                let x = k as f32 / 100.0;
+                let (a, b) = (power(x, e), x.powf(e));
+                assert!((a - b).abs() <= 1e-5 * b + 1e-7, "{x}^{e}: {a} vs {b}");
+            }
+        }
+        assert_eq!(power(0.0, 0.0), 1.0);
+        assert_eq!(power(0.0, 5.0), 0.0);
     }
 
     #[test]
