@@ -29,6 +29,9 @@ use crate::{
 /// The most triangles a scene may hold, over all objects (about 2.4 GB of indices and
 /// vertices in the worst case). Checked before a shape or mesh is built.
 pub const MAX_TRIANGLES: u64 = 50_000_000;
+/// The largest input file (scene, OBJ or MTL) the loaders read from the file system: 1 GiB,
+/// checked before the file is read. The largest real models are a few hundred MB of OBJ text.
+pub const MAX_INPUT_BYTES: u64 = 1 << 30;
 /// The largest shininess (specular exponent) accepted; (cos θ)^10⁴ is already a point.
 pub const MAX_SHININESS: f32 = 1e4;
 /// The largest spot exponent accepted, GL's limit (GL 2.1 §2.14.1: GL_SPOT_EXPONENT in [0, 128]).
@@ -85,8 +88,30 @@ pub trait FileSource {
 pub struct Fs;
 
 impl FileSource for Fs {
+    /// Reads the file, refusing one over [`MAX_INPUT_BYTES`] before taking any memory for it (by
+    /// its length, then by reading at most one byte more, for files of no stated length such as
+    /// pipes and devices).
     fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
-        std::fs::read(path)
+        use std::io::Read;
+        let too_large = |what: String| {
+            std::io::Error::new(
+                std::io::ErrorKind::FileTooLarge,
+                format!(
+                    "{what}, over the limit of {MAX_INPUT_BYTES} bytes (1 GiB, illum_scene::MAX_INPUT_BYTES) for an input file"
+                ),
+            )
+        };
+        let file = std::fs::File::open(path)?;
+        let len = file.metadata()?.len();
+        if len > MAX_INPUT_BYTES {
+            return Err(too_large(format!("{len} bytes")));
+        }
+        let mut bytes = Vec::with_capacity(len as usize);
+        file.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes)?;
+        if bytes.len() as u64 > MAX_INPUT_BYTES {
+            return Err(too_large("more than that".into()));
+        }
+        Ok(bytes)
     }
 }
 
@@ -730,14 +755,16 @@ impl Validator<'_> {
         materials.len() - 1
     }
 
-    fn add_triangles<T>(&mut self, s: &S<T>, n: u64) -> Result<()> {
-        self.n_triangles += n;
-        if self.n_triangles > MAX_TRIANGLES {
-            return Err(self.invalid(
-                s,
-                format!("the scene would have {} triangles, over the limit of {MAX_TRIANGLES}", self.n_triangles),
-            ));
+    /// Counts `n` more triangles, an error if the total passes [`MAX_TRIANGLES`]. In u128, so
+    /// that the products of counts up to u32::MAX (2 · 32 · n² for the teapot) cannot overflow.
+    fn add_triangles<T>(&mut self, s: &S<T>, n: u128) -> Result<()> {
+        let total = u128::from(self.n_triangles) + n;
+        if total > u128::from(MAX_TRIANGLES) {
+            return Err(
+                self.invalid(s, format!("the scene would have {total} triangles, over the limit of {MAX_TRIANGLES}"))
+            );
         }
+        self.n_triangles = total as u64;
         Ok(())
     }
 
@@ -821,7 +848,7 @@ impl Validator<'_> {
                 for part in model.parts {
                     let part_name = if n_parts == 1 { name.clone() } else { format!("{name}/{}", part.name) };
                     let m = material.or(Some(base_idx + part.material).filter(|_| used_mtl));
-                    self.add_triangles(s, part.mesh.n_triangles() as u64)?;
+                    self.add_triangles(s, part.mesh.n_triangles() as u128)?;
                     parts.push((part_name, part.mesh, m));
                 }
             }
@@ -884,13 +911,13 @@ impl Validator<'_> {
                         ),
                     });
                 }
-                self.add_triangles(s, 4u64 << (2 * level))?;
+                self.add_triangles(s, 4u128 << (2 * level))?;
                 shapes::tetra_sphere(level)
             }
             ShapeName::UvSphere => {
                 let slices = self.at_least(&o.slices, "slices", 32, 3)?;
                 let stacks = self.at_least(&o.stacks, "stacks", 16, 2)?;
-                self.add_triangles(s, 2 * u64::from(slices) * u64::from(stacks))?;
+                self.add_triangles(s, 2 * u128::from(slices) * u128::from(stacks))?;
                 shapes::uv_sphere(slices, stacks)
             }
             ShapeName::Cube => {
@@ -899,7 +926,7 @@ impl Validator<'_> {
             }
             ShapeName::Plane => {
                 let cells = self.at_least(&o.cells, "cells", 8, 1)?;
-                self.add_triangles(s, 2 * u64::from(cells) * u64::from(cells))?;
+                self.add_triangles(s, 2 * u128::from(cells) * u128::from(cells))?;
                 shapes::plane(cells)
             }
             ShapeName::Torus => {
@@ -912,13 +939,13 @@ impl Validator<'_> {
                 }
                 let slices = self.at_least(&o.slices, "slices", 48, 3)?;
                 let rings = self.at_least(&o.rings, "rings", 24, 3)?;
-                self.add_triangles(s, 2 * u64::from(slices) * u64::from(rings))?;
+                self.add_triangles(s, 2 * u128::from(slices) * u128::from(rings))?;
                 shapes::torus(major, minor, slices, rings)
             }
             ShapeName::Teapot => {
                 let n = self.at_least(&o.resolution, "resolution", 8, 1)?;
-                let n64 = u64::from(n);
-                self.add_triangles(s, 2 * patches::TEAPOT_PATCHES as u64 * n64 * n64)?;
+                let n128 = u128::from(n);
+                self.add_triangles(s, 2 * patches::TEAPOT_PATCHES as u128 * n128 * n128)?;
                 patches::teapot(n)
             }
             ShapeName::Mesh => unreachable!("meshes are read by `object`"),

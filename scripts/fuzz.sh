@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Runs every cargo-fuzz target of fuzz/ for SECONDS each (default 60), one after another, and
+# prints a table of targets, seconds, executions and findings (docs/reliability.md reports runs).
+#
+#   scripts/fuzz.sh [SECONDS] [TARGET...]
+#
+# Needs the nightly toolchain and cargo-fuzz (`cargo install cargo-fuzz`). Each target starts from
+# its committed seeds in fuzz/corpus/TARGET (read only) and a working corpus in
+# $FUZZ_WORK/corpus/TARGET (default fuzz/target/work, kept between runs, not committed); what the
+# fuzzer finds goes to fuzz/artifacts/TARGET. A finding is fixed where the bug is, with a
+# regression test named for it, and the input is copied into fuzz/corpus/TARGET so that the
+# stable test suite replays it (crates/scene/tests/regressions.rs, crates/cli/tests/fuzz_corpus.rs).
+# The exit status is 1 if any target found a crash, a leak, a timeout or an out-of-memory input.
+#
+# Environment: CARGO_TARGET_DIR (where to build), FUZZ_WORK, FUZZ_RSS_MB (memory limit per input,
+# default 2048), FUZZ_TIMEOUT (seconds per input, default 10), FUZZ_JOBS (parallel fuzzing
+# processes per target, default 1).
+set -euo pipefail
+
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+shift || true
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then
+    mapfile -t targets < <(sed -n 's/^name = "\(.*\)"$/\1/p' fuzz/Cargo.toml | grep -v '^illum-fuzz$')
+fi
+work=${FUZZ_WORK:-fuzz/target/work}
+rss=${FUZZ_RSS_MB:-2048}
+timeout=${FUZZ_TIMEOUT:-10}
+jobs=${FUZZ_JOBS:-1}
+parallel=()
+if [ "$jobs" -gt 1 ]; then
+    # libFuzzer's fork mode: each job logs to fuzz-JOB.log in the working directory.
+    parallel=(-jobs="$jobs" -workers="$jobs")
+fi
+dir_args=()
+if [ -n "${CARGO_TARGET_DIR:-}" ]; then
+    dir_args=(--target-dir "$CARGO_TARGET_DIR/fuzz")
+fi
+
+cargo +nightly fuzz build "${dir_args[@]}" "${targets[@]}" >&2 || {
+    # `cargo fuzz build` takes one target or all of them.
+    for t in "${targets[@]}"; do cargo +nightly fuzz build "${dir_args[@]}" "$t" >&2; done
+}
+
+status=0
+printf '%-12s %8s %12s %10s  %s\n' target seconds executions exec/s findings
+for t in "${targets[@]}"; do
+    mkdir -p "$work/corpus/$t" "fuzz/artifacts/$t" "fuzz/corpus/$t"
+    log="$work/$t.log"
+    before=$(find "fuzz/artifacts/$t" -type f | wc -l)
+    set +e
+    cargo +nightly fuzz run "${dir_args[@]}" "$t" "$work/corpus/$t" "fuzz/corpus/$t" -- \
+        -max_total_time="$seconds" -rss_limit_mb="$rss" -timeout="$timeout" "${parallel[@]}" \
+        -print_final_stats=1 >"$log" 2>&1
+    rc=$?
+    set -e
+    if [ "$jobs" -gt 1 ]; then
+        cat fuzz-*.log >>"$log" 2>/dev/null || true
+        rm -f fuzz-*.log
+    fi
+    runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | awk '{s += $1} END {print s + 0}')
+    after=$(find "fuzz/artifacts/$t" -type f | wc -l)
+    found=$((after - before))
+    if [ $rc -ne 0 ] || [ $found -ne 0 ]; then
+        status=1
+        what="$found new in fuzz/artifacts/$t (log: $log)"
+    else
+        what=none
+    fi
+    printf '%-12s %8s %12s %10s  %s\n' "$t" "$seconds" "$runs" "$((runs / (seconds > 0 ? seconds : 1)))" "$what"
+done
+exit $status
