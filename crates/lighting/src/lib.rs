@@ -33,5 +33,5 @@ pub use light::{Attenuation, Light, LightKind, Spot};
 pub use material::{ColorMaterial, Material};
 pub use model::{
     LightTerms, LightingModel, PreparedLight, Specular, Terms, Viewer, illuminate, illuminate_parts,
-    illuminate_prepared, illuminate_terms, prepare_lights,
+    illuminate_parts_prepared, illuminate_prepared, illuminate_terms, prepare_lights,
 };

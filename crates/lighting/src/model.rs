@@ -216,6 +216,21 @@ pub fn illuminate_prepared(
     model: &LightingModel,
     viewer: &Viewer,
 ) -> Color {
+    let (base, specular) = illuminate_parts_prepared(p, n, material, lights, model, viewer);
+    finish(base, specular, model)
+}
+
+/// [`illuminate_parts`] over prepared lights: the primary and specular sums, bit for bit those of
+/// [`illuminate_parts`] (the GL layer interpolates the two apart for separate specular).
+#[must_use]
+pub fn illuminate_parts_prepared(
+    p: Vec3,
+    n: Vec3,
+    material: &Material,
+    lights: &[PreparedLight],
+    model: &LightingModel,
+    viewer: &Viewer,
+) -> (Color, Color) {
     let v = view_vector(p, viewer, model);
     let mut base = material.emission + material.k_a * model.ambient;
     let mut specular = Color::BLACK;
@@ -224,7 +239,7 @@ pub fn illuminate_prepared(
         base += t.ambient + t.diffuse;
         specular += t.specular;
     }
-    finish(base, specular, model)
+    (base, specular)
 }
 
 /// A light evaluated with nothing precomputed.
@@ -547,6 +562,10 @@ mod tests {
                     assert_eq!(
                         illuminate_prepared(p, n, &m, &prepared, &model, &viewer),
                         illuminate(p, n, &m, &lights, &model, &viewer)
+                    );
+                    assert_eq!(
+                        illuminate_parts_prepared(p, n, &m, &prepared, &model, &viewer),
+                        illuminate_parts(p, n, &m, &lights, &model, &viewer)
                     );
                 }
             }
