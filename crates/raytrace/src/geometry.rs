@@ -4,10 +4,26 @@
 
 use std::sync::Arc;
 
-use illum_accel::{BuildOptions, BuildStats, Bvh, BvhBuilder, MemoryUsage, Ray};
+use illum_accel::{BuildOptions, BuildStats, Bvh, BvhBuilder, MemoryUsage, Ray, offset_ray_origin};
 use illum_core::{Color, Mat3, Mesh, Vec3};
 use illum_lighting::{ColorMaterial, Material};
 use illum_scene::{Scene, ShadingMode};
+
+/// Moves surface point `p` off its surface along the unit normal `n` (on the side the new ray
+/// goes into): `illum_accel::offset_ray_origin`, plus 2⁻¹⁶ · max_i |p_i| along `n`.
+///
+/// `offset_ray_origin` moves each coordinate by a few hundred ulps of itself, and a coordinate
+/// within 1/32 of zero by a fixed 2⁻¹⁶ (Wächter and Binder 2019). That assumes the error of a
+/// hit near a coordinate plane is small; but the error with which a ray meets a triangle grows
+/// with all its coordinates. A large triangle lying in a coordinate plane (the Cornell box's
+/// green wall is in x = 0, with y and z up to 559) is then re-hit by rays leaving it: its shadow
+/// rays found the wall itself and its direct light came out 19 % dark, against Mitsuba 3 and
+/// the closed form. The extra term, relative to the point's largest coordinate, covers that
+/// error and is too small to matter elsewhere (a relative 1.5 · 10⁻⁵).
+#[must_use]
+pub fn offset_origin(p: Vec3, n: Vec3) -> Vec3 {
+    offset_ray_origin(p, n) + n * (p.abs().max_element() * (1.0 / 65536.0))
+}
 
 /// One object's shading data in world space.
 #[derive(Clone, Debug)]
@@ -111,6 +127,27 @@ pub struct SurfaceHit {
     pub object: u32,
     /// Triangle index in the object's mesh.
     pub triangle: u32,
+}
+
+impl SurfaceHit {
+    /// A ray leaving the hit along `direction` (reflected, transmitted, or towards a distant
+    /// light), from [`offset_origin`] on the side it goes into.
+    #[must_use]
+    pub fn spawn(&self, direction: Vec3) -> Ray {
+        let n = self.geometric_normal;
+        let n = if n.dot(direction) < 0.0 { -n } else { n };
+        Ray::new(offset_origin(self.point, n), direction)
+    }
+
+    /// A shadow ray from the hit to `target`, `t ∈ [0, 1)` covering the segment. A target on a
+    /// surface (a point sampled on an area light) must be offset first, with [`offset_origin`].
+    #[must_use]
+    pub fn spawn_to(&self, target: Vec3) -> Ray {
+        let n = self.geometric_normal;
+        let n = if n.dot(target - self.point) < 0.0 { -n } else { n };
+        let origin = offset_origin(self.point, n);
+        Ray { origin, direction: target - origin, t_min: 0.0, t_max: 1.0 }
+    }
 }
 
 /// The scene's triangles in one BVH with their shading data.
@@ -346,6 +383,19 @@ mod tests {
         assert_eq!(geo.sample_emitter(0.5, 0.5, 0.5), None);
         assert_eq!(geo.emitter_pdf_area(0, 3), 0.0);
         assert_eq!(geo.build_stats().n_triangles, shapes::tetra_sphere(2).n_triangles());
+    }
+
+    #[test]
+    fn the_offset_grows_with_the_points_largest_coordinate() {
+        // A point of a wall in x = 0 with y, z in the hundreds moves off it by 2⁻¹⁶ · 221 in x,
+        // not by offset_ray_origin's fixed 2⁻¹⁶ near zero; far from zero both agree closely.
+        let p = Vec3::new(0.0, 221.5, 122.5);
+        let q = offset_origin(p, Vec3::X);
+        assert_eq!(q.x, 1.0 / 65536.0 + 221.5 / 65536.0);
+        assert_eq!((q.y, q.z), (p.y, p.z));
+        let far = Vec3::splat(300.0);
+        let d = offset_origin(far, Vec3::Z) - offset_ray_origin(far, Vec3::Z);
+        assert!(d.z > 0.0 && d.z < 300.0 * 2e-5);
     }
 
     #[test]

@@ -33,6 +33,6 @@ pub mod rng;
 mod whitted;
 
 pub use camera::CameraRays;
-pub use geometry::{Emitter, EmitterSample, Geometry, SurfaceHit};
+pub use geometry::{Emitter, EmitterSample, Geometry, SurfaceHit, offset_origin};
 pub use optics::Fresnel;
 pub use whitted::{MAX_AREA_LIGHT_SAMPLES, MAX_DEPTH, MAX_SAMPLES_PER_SIDE, OptionsError, TraceStats, Whitted};

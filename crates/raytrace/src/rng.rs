@@ -57,6 +57,34 @@ impl SampleRng {
     }
 }
 
+/// Point `index` of the two-dimensional Sobol (0, 2)-sequence, each coordinate XOR-scrambled
+/// by a word of `scramble`, in [0, 1)² (Kollig and Keller 2002, "Efficient Multidimensional
+/// Sampling": the van der Corput radical inverse and Sobol's second dimension).
+///
+/// Every prefix of 2^k points puts exactly one point in each of the 2^k elementary intervals of
+/// every shape (2^a × 2^b, a + b = k): the first samples of a pixel are stratified, whatever k;
+/// the scramble, a hash of (seed, pixel), keeps pixels uncorrelated and preserves the property.
+#[must_use]
+pub fn sobol_2d(index: u32, scramble: u64) -> (f32, f32) {
+    let x = index.reverse_bits() ^ (scramble as u32);
+    let (mut y, mut v, mut i) = ((scramble >> 32) as u32, 1u32 << 31, index);
+    while i != 0 {
+        if i & 1 != 0 {
+            y ^= v;
+        }
+        i >>= 1;
+        v ^= v >> 1;
+    }
+    let unit = |b: u32| (b >> 8) as f32 * (1.0 / (1u32 << 24) as f32);
+    (unit(x), unit(y))
+}
+
+/// The scramble of pixel `pixel` under `seed` for [`sobol_2d`].
+#[must_use]
+pub fn pixel_scramble(seed: u64, pixel: u64) -> u64 {
+    mix64(mix64(seed ^ 0x5851_f42d_4c95_7f2d) ^ pixel)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -77,6 +105,29 @@ mod tests {
         assert_ne!(draw(1, 2, 3), draw(1, 3, 2));
         assert_ne!(draw(1, 2, 3), draw(2, 2, 3));
         assert_ne!(draw(0, 0, 1)[0], draw(0, 1, 0)[0]);
+    }
+
+    #[test]
+    fn sobol_prefixes_are_stratified_in_every_elementary_interval() {
+        for scramble in [0, 0x1234_5678_9abc_def0] {
+            for k in [2u32, 4, 6] {
+                let n = 1u32 << k;
+                for a in 0..=k {
+                    // 2^a columns by 2^(k−a) rows: each cell holds exactly one point.
+                    let mut cells = vec![0u32; n as usize];
+                    for i in 0..n {
+                        let (x, y) = sobol_2d(i, scramble);
+                        let cx = (x * (1u32 << a) as f32) as u32;
+                        let cy = (y * (1u32 << (k - a)) as f32) as u32;
+                        cells[(cy * (1 << a) + cx) as usize] += 1;
+                    }
+                    assert!(cells.iter().all(|&c| c == 1), "k = {k}, a = {a}: {cells:?}");
+                }
+            }
+        }
+        assert_eq!(sobol_2d(0, 0), (0.0, 0.0));
+        assert_eq!(sobol_2d(1, 0), (0.5, 0.5));
+        assert_ne!(pixel_scramble(0, 1), pixel_scramble(0, 2));
     }
 
     #[test]

@@ -5,14 +5,14 @@
 use std::f32::consts::PI;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use illum_accel::{Ray, offset_ray_origin};
+use illum_accel::Ray;
 use illum_core::{Color, Image};
 use illum_lighting::{Attenuation, Light, Viewer, illuminate};
 use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
 
 use crate::camera::CameraRays;
-use crate::geometry::{Geometry, SurfaceHit};
+use crate::geometry::{Geometry, SurfaceHit, offset_origin};
 use crate::optics::{Fresnel, split};
 use crate::rng::SampleRng;
 
@@ -286,7 +286,7 @@ impl Tracer<'_> {
             if !(strength > 0.0 && strength >= self.opts.min_contribution) {
                 continue;
             }
-            let child = Ray::spawn(hit.point, hit.geometric_normal, direction);
+            let child = hit.spawn(direction);
             work.stats.secondary_rays += 1;
             let from = Viewer { position: child.origin, direction: -child.direction };
             color += k * self.trace(&child, depth + 1, w, Some(from), rng, work);
@@ -328,11 +328,8 @@ impl Tracer<'_> {
     /// Whether the shadow ray from `hit` to `light` is blocked.
     fn blocked(&self, hit: &SurfaceHit, light: &Light, work: &mut Work) -> bool {
         let p = light.position;
-        let ray = if p.w == 0.0 {
-            Ray::spawn(hit.point, hit.geometric_normal, p.truncate().normalize_or_zero())
-        } else {
-            Ray::spawn_to(hit.point, hit.geometric_normal, p.truncate() / p.w)
-        };
+        let ray =
+            if p.w == 0.0 { hit.spawn(p.truncate().normalize_or_zero()) } else { hit.spawn_to(p.truncate() / p.w) };
         work.stats.shadow_rays += 1;
         self.geometry.occluded(&ray)
     }
@@ -357,9 +354,9 @@ impl Tracer<'_> {
             }
             if self.opts.shadows {
                 let side = if to_hit.dot(s.emitter.normal) > 0.0 { s.emitter.normal } else { -s.emitter.normal };
-                let target = offset_ray_origin(s.point, side);
+                let target = offset_origin(s.point, side);
                 work.stats.shadow_rays += 1;
-                if self.geometry.occluded(&Ray::spawn_to(hit.point, hit.geometric_normal, target)) {
+                if self.geometry.occluded(&hit.spawn_to(target)) {
                     continue;
                 }
             }
