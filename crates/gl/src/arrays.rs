@@ -53,13 +53,42 @@ impl ArraySpec {
         if self.stride == 0 { self.element_bytes() } else { self.stride }
     }
 
-    /// Elements `first .. first + count` as up to four floats each (missing components 0),
-    /// converted as GL does: integer colours and normals normalised (GL 2.1 Table 2.9), integer
-    /// positions as they are.
+    /// The bytes of elements `first .. first + count`, checked to be there.
     ///
     /// # Errors
     /// GL_INVALID_OPERATION when the data lie outside the bound buffer object or in client
     /// memory that cannot be read.
+    pub(crate) fn view<'a>(
+        &self,
+        first: usize,
+        count: usize,
+        normalized: bool,
+        buffers: &'a Buffers,
+        mem: &'a dyn ClientMemory,
+    ) -> GlResult<View<'a>> {
+        let stride = self.effective_stride();
+        let view = |bytes| View { bytes, stride, size: self.size, ty: self.ty, normalized };
+        if count == 0 {
+            return Ok(view(&[]));
+        }
+        let bad = GlError::InvalidOperation;
+        let start = first.checked_mul(stride).ok_or(bad)?;
+        let len = (count - 1).checked_mul(stride).and_then(|v| v.checked_add(self.element_bytes())).ok_or(bad)?;
+        let bytes = if self.buffer != 0 {
+            let data = buffers.data(self.buffer).ok_or(bad)?;
+            let from = self.pointer.checked_add(start).ok_or(bad)?;
+            data.get(from..from.checked_add(len).ok_or(bad)?).ok_or(bad)?
+        } else {
+            let address = self.pointer.checked_add(start).ok_or(bad)?;
+            mem.bytes(address, len).ok_or(bad)?
+        };
+        Ok(view(bytes))
+    }
+
+    /// Elements `first .. first + count` as up to four floats each (see [`View::get`]).
+    ///
+    /// # Errors
+    /// As [`ArraySpec::view`].
     pub(crate) fn gather(
         &self,
         first: usize,
@@ -68,34 +97,40 @@ impl ArraySpec {
         buffers: &Buffers,
         mem: &dyn ClientMemory,
     ) -> GlResult<Vec<[f32; 4]>> {
-        if count == 0 {
-            return Ok(Vec::new());
-        }
-        let stride = self.effective_stride();
-        let start = first.checked_mul(stride).ok_or(GlError::InvalidOperation)?;
-        let len = (count - 1)
-            .checked_mul(stride)
-            .and_then(|v| v.checked_add(self.element_bytes()))
-            .ok_or(GlError::InvalidOperation)?;
-        let bytes = if self.buffer != 0 {
-            let data = buffers.data(self.buffer).ok_or(GlError::InvalidOperation)?;
-            let from = self.pointer.checked_add(start).ok_or(GlError::InvalidOperation)?;
-            data.get(from..from.checked_add(len).ok_or(GlError::InvalidOperation)?).ok_or(GlError::InvalidOperation)?
-        } else {
-            let address = self.pointer.checked_add(start).ok_or(GlError::InvalidOperation)?;
-            mem.bytes(address, len).ok_or(GlError::InvalidOperation)?
-        };
-        let mut out = Vec::with_capacity(count);
-        let size = self.ty.size();
-        for i in 0..count {
-            let e = &bytes[i * stride..i * stride + self.element_bytes()];
-            let mut v = [0.0f32; 4];
+        let view = self.view(first, count, normalized, buffers, mem)?;
+        Ok((0..count).map(|i| view.get(i)).collect())
+    }
+}
+
+/// Checked bytes of consecutive array elements, read one element at a time.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct View<'a> {
+    bytes: &'a [u8],
+    stride: usize,
+    size: usize,
+    ty: DataType,
+    normalized: bool,
+}
+
+impl View<'_> {
+    /// Element `i` (counted from the view's first) as up to four floats, missing components 0,
+    /// converted as GL does: integer colours and normals normalised (GL 2.1 Table 2.9), integer
+    /// positions as they are.
+    #[inline]
+    pub(crate) fn get(&self, i: usize) -> [f32; 4] {
+        let e = &self.bytes[i * self.stride..];
+        let mut v = [0.0f32; 4];
+        if self.ty == DataType::Float {
             for (c, slot) in v.iter_mut().enumerate().take(self.size) {
-                *slot = decode(self.ty, &e[c * size..(c + 1) * size], normalized);
+                *slot = f32::from_ne_bytes([e[4 * c], e[4 * c + 1], e[4 * c + 2], e[4 * c + 3]]);
             }
-            out.push(v);
+        } else {
+            let size = self.ty.size();
+            for (c, slot) in v.iter_mut().enumerate().take(self.size) {
+                *slot = decode(self.ty, &e[c * size..(c + 1) * size], self.normalized);
+            }
         }
-        Ok(out)
+        v
     }
 }
 
@@ -126,6 +161,52 @@ pub(crate) fn norm_unsigned(c: f64, bits: u32, normalized: bool) -> f32 {
 /// (2c + 1) / (2^b − 1) (GL 2.1 Table 2.9), or c itself.
 pub(crate) fn norm_signed(c: f64, bits: u32, normalized: bool) -> f32 {
     if normalized { ((2.0 * c + 1.0) / (2f64.powi(bits as i32) - 1.0)) as f32 } else { c as f32 }
+}
+
+/// Array elements as a draw's vertex source: positions from the vertex array, normals and
+/// colours from theirs or the current values, one element per index (or `first ..` in order).
+pub(crate) struct ArraysSource<'a> {
+    pub(crate) positions: View<'a>,
+    pub(crate) position_size: usize,
+    pub(crate) normals: Option<View<'a>>,
+    pub(crate) colors: Option<View<'a>>,
+    pub(crate) color_size: usize,
+    /// Element indices relative to the views' first element; `None`: all `count`, in order.
+    pub(crate) indices: Option<&'a [u32]>,
+    pub(crate) count: usize,
+    pub(crate) normal: illum_core::Vec3,
+    pub(crate) color: [f32; 4],
+}
+
+impl crate::render::VertexSource for ArraysSource<'_> {
+    fn len(&self) -> usize {
+        self.indices.map_or(self.count, <[u32]>::len)
+    }
+
+    fn chunk<'s>(
+        &'s self,
+        range: std::ops::Range<usize>,
+        scratch: &'s mut Vec<crate::render::VertexIn>,
+    ) -> &'s [crate::render::VertexIn] {
+        scratch.clear();
+        for k in range {
+            let e = self.indices.map_or(k, |ix| ix[k] as usize);
+            let q = self.positions.get(e);
+            let s = self.position_size;
+            let obj =
+                illum_core::Vec4::new(q[0], q[1], if s >= 3 { q[2] } else { 0.0 }, if s == 4 { q[3] } else { 1.0 });
+            let normal = self.normals.map_or(self.normal, |v| {
+                let n = v.get(e);
+                illum_core::Vec3::new(n[0], n[1], n[2])
+            });
+            let color = self.colors.map_or(self.color, |v| {
+                let c = v.get(e);
+                [c[0], c[1], c[2], if self.color_size == 4 { c[3] } else { 1.0 }]
+            });
+            scratch.push(crate::render::VertexIn { obj, normal, color, material: 0 });
+        }
+        scratch
+    }
 }
 
 /// Buffer objects by name (glGenBuffers, glBufferData).

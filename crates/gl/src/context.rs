@@ -11,11 +11,11 @@ use std::sync::Arc;
 
 use illum_core::color::to_unorm8;
 use illum_core::{Color, Image, Mat4, Vec3, Vec4, transforms};
-use illum_lighting::{LightingModel, Material, Viewer};
+use illum_lighting::{LightingModel, Material, Viewer, prepare_lights};
 use illum_raster::Framebuffer;
 use illum_raster::pipeline::{Cull, DepthFunc, DrawState, Viewport};
 
-use crate::arrays::{ArraySpec, Buffers, ClientMemory, NoClientMemory};
+use crate::arrays::{ArraySpec, ArraysSource, Buffers, ClientMemory, NoClientMemory};
 use crate::assembly::{self, Kind};
 use crate::consts::*;
 use crate::enums::*;
@@ -23,7 +23,7 @@ use crate::error::{GlError, GlResult};
 use crate::lighting::{LightId, LightState, MAX_LIGHTS, MaterialState};
 use crate::lists::Command;
 use crate::matrix::{self, MatrixStack};
-use crate::render::{self, Layout, Lighting, Pending, VertexIn, VertexStage};
+use crate::render::{self, Layout, Lighting, Pending, VertexIn, VertexSource, VertexStage};
 
 /// GL_MAX_MODELVIEW_STACK_DEPTH and GL_MAX_PROJECTION_STACK_DEPTH (Mesa's values).
 pub const MAX_MATRIX_STACK_DEPTH: usize = 32;
@@ -539,7 +539,7 @@ impl Context {
         };
         let vertices = std::mem::take(&mut self.vertices);
         let snapshots = std::mem::take(&mut self.snapshots);
-        self.draw_vertices(mode, &vertices, &snapshots);
+        self.draw_source(mode, &vertices[..], &snapshots);
         // Keep the allocations for the next primitive.
         self.vertices = vertices;
         self.snapshots = snapshots;
@@ -1151,26 +1151,33 @@ impl Context {
             self.end();
             return;
         }
-        let gathered = self.gather(first, span, mem);
-        let Some((p, n, c)) = self.check(gathered) else { return };
-        let size = self.arrays.vertex.size;
-        let color_size = self.arrays.color.size;
-        let vertex_of = |k: usize| {
-            let q = p[k];
-            let obj = Vec4::new(q[0], q[1], if size >= 3 { q[2] } else { 0.0 }, if size == 4 { q[3] } else { 1.0 });
-            let normal = n.as_ref().map_or(self.current_normal, |n| Vec3::new(n[k][0], n[k][1], n[k][2]));
-            let color = c.as_ref().map_or(self.current_color, |c| {
-                let v = c[k];
-                [v[0], v[1], v[2], if color_size == 4 { v[3] } else { 1.0 }]
-            });
-            VertexIn { obj, normal, color, material: 0 }
-        };
-        let vertices: Vec<VertexIn> = match indices {
-            None => (0..span).map(vertex_of).collect(),
-            Some(idx) => idx.iter().map(|&i| vertex_of(i as usize - first)).collect(),
-        };
-        let snapshots = [self.materials];
-        self.draw_vertices(mode, &vertices, &snapshots);
+        // The views below borrow the buffer objects while the draw needs the rest of `self`;
+        // the buffers are set aside for the draw (nothing in it touches them).
+        let buffers = std::mem::take(&mut self.buffers);
+        let a = self.arrays;
+        let views = (|| {
+            let positions = a.vertex.view(first, span, false, &buffers, mem)?;
+            let normals = a.normal.enabled.then(|| a.normal.view(first, span, true, &buffers, mem)).transpose()?;
+            let colors = a.color.enabled.then(|| a.color.view(first, span, true, &buffers, mem)).transpose()?;
+            Ok((positions, normals, colors))
+        })();
+        if let Some((positions, normals, colors)) = self.check(views) {
+            let relative: Option<Vec<u32>> = indices.map(|idx| idx.iter().map(|&i| i - first as u32).collect());
+            let source = ArraysSource {
+                positions,
+                position_size: a.vertex.size,
+                normals,
+                colors,
+                color_size: a.color.size,
+                indices: relative.as_deref(),
+                count: span,
+                normal: self.current_normal,
+                color: self.current_color,
+            };
+            let snapshots = [self.materials];
+            self.draw_source(mode, &source, &snapshots);
+        }
+        self.buffers = buffers;
     }
 
     // ------------------------------------------------------------------ buffer objects
@@ -1289,17 +1296,13 @@ impl Context {
     }
 
     /// Transforms, lights and rasterizes one primitive's vertices.
-    fn draw_vertices(&mut self, mode: Primitive, verts: &[VertexIn], snapshots: &[[MaterialState; 2]]) {
-        if verts.is_empty() {
+    fn draw_source<S: VertexSource + ?Sized>(&mut self, mode: Primitive, source: &S, snapshots: &[[MaterialState; 2]]) {
+        let n = source.len();
+        if n == 0 {
             return;
         }
         let lit = self.enabled.contains(&Capability::Lighting);
         let layout = Layout { separate: lit && self.separate_specular, two_sided: lit && self.two_side };
-        let lights: Vec<illum_lighting::Light> =
-            (0..MAX_LIGHTS).filter(|&i| self.enabled.contains(&LIGHTS[i])).map(|i| self.lights[i].light()).collect();
-        let materials: Vec<[Material; 2]> = snapshots.iter().map(|s| s.map(|m| m.material())).collect();
-        let modelview = self.modelview.top();
-        let (normal_matrix, rescale) = matrix::normal_matrix(&modelview);
         let model = LightingModel {
             ambient: crate::lighting::rgb(self.model_ambient),
             local_viewer: self.local_viewer,
@@ -1307,6 +1310,14 @@ impl Context {
             separate_specular: self.separate_specular,
             ..LightingModel::opengl()
         };
+        // Eye space: the eye at the origin, the infinite viewer along +z (§2.14.1).
+        let viewer = Viewer { position: Vec3::ZERO, direction: Vec3::Z };
+        let lights: Vec<illum_lighting::Light> =
+            (0..MAX_LIGHTS).filter(|&i| self.enabled.contains(&LIGHTS[i])).map(|i| self.lights[i].light()).collect();
+        let lights = prepare_lights(&lights, &model, &viewer);
+        let materials: Vec<[Material; 2]> = snapshots.iter().map(|s| s.map(|m| m.material())).collect();
+        let modelview = self.modelview.top();
+        let (normal_matrix, rescale) = matrix::normal_matrix(&modelview);
         let color_material = self
             .enabled
             .contains(&Capability::ColorMaterial)
@@ -1317,24 +1328,34 @@ impl Context {
             normal_matrix,
             rescale: self.enabled.contains(&Capability::RescaleNormal).then_some(rescale),
             normalize: self.enabled.contains(&Capability::Normalize),
-            lighting: lit.then_some(Lighting {
-                lights: &lights,
-                model,
-                // Eye space: the eye at the origin, the infinite viewer along +z (§2.14.1).
-                viewer: Viewer { position: Vec3::ZERO, direction: Vec3::Z },
-                materials: &materials,
-                color_material,
-            }),
+            lighting: lit.then_some(Lighting { lights: &lights, model, viewer, materials: &materials, color_material }),
             layout,
         };
         let k = layout.floats();
-        let mut clip = vec![Vec4::ZERO; verts.len()];
-        let mut colors = vec![0.0f32; verts.len() * k];
-        stage.run(verts, &mut clip, &mut colors);
+        let fill = assembly::kind(mode) == Kind::Polygons && self.polygon_mode == [PolygonMode::Fill; 2];
+        if self.render_mode == RenderMode::Render && fill {
+            // The common case: lit vertices go straight into the pending batch.
+            let flat = self.shade_model == ShadeModel::Flat;
+            let state = self.draw_state();
+            self.pending.prepare(&mut self.fb, state, layout, flat);
+            let (base, clip, colors) = self.pending.grow(n, k);
+            stage.run(source, clip, colors);
+            let pending = &mut self.pending;
+            assembly::for_each_polygon(mode, n, |polygon, provoking| {
+                assembly::for_each_triangle_of(polygon, |t| {
+                    pending.add_triangle_provoked(t.map(|i| base + i as u32), base + provoking as u32);
+                });
+            });
+            return;
+        }
+        let mut clip = vec![Vec4::ZERO; n];
+        let mut colors = vec![0.0f32; n * k];
+        stage.run(source, &mut clip, &mut colors);
         match self.render_mode {
             RenderMode::Render => self.rasterize(mode, layout, &clip, &colors),
             RenderMode::Feedback => {
-                let alphas: Vec<f32> = verts.iter().map(|v| stage.alpha(v)).collect();
+                let mut scratch = Vec::new();
+                let alphas: Vec<f32> = source.chunk(0..n, &mut scratch).iter().map(|v| stage.alpha(v)).collect();
                 self.emit_feedback(mode, layout, &clip, &colors, &alphas);
             }
             RenderMode::Select => {}
@@ -1483,7 +1504,9 @@ impl Context {
         result
     }
 
-    /// Assembles processed vertices into primitives and draws them.
+    /// Assembles processed vertices into points, lines, or polygons under a polygon mode other
+    /// than GL_FILL, and draws them (filled polygons go straight into the batch, see
+    /// `draw_source`).
     fn rasterize(&mut self, mode: Primitive, layout: Layout, clip: &[Vec4], colors: &[f32]) {
         let n = clip.len();
         let k = layout.floats();
@@ -1503,16 +1526,6 @@ impl Context {
                 assembly::for_each_segment(mode, n, |[a, b], provoking| {
                     let flat_color = flat.then(|| layout.color(true, of(provoking)));
                     render::line(fb, &state, layout, (clip[a], of(a)), (clip[b], of(b)), flat_color);
-                });
-            }
-            Kind::Polygons if self.polygon_mode == [PolygonMode::Fill; 2] => {
-                self.pending.prepare(&mut self.fb, state, layout, flat);
-                let base = self.pending.add_vertices(clip, colors);
-                let pending = &mut self.pending;
-                assembly::for_each_polygon(mode, n, |polygon, provoking| {
-                    assembly::for_each_triangle_of(polygon, |t| {
-                        pending.add_triangle(t.map(|i| base + i as u32), of(provoking));
-                    });
                 });
             }
             Kind::Polygons => self.rasterize_polygon_modes(mode, layout, flat, state, clip, colors),

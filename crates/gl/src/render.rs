@@ -13,7 +13,7 @@
 //! last fragment that passes the depth test wins, so one call equals the sequence of calls.
 
 use illum_core::{Color, Mat3, Mat4, Vec3, Vec4};
-use illum_lighting::{ColorMaterial, Light, LightingModel, Material, Viewer, illuminate_parts};
+use illum_lighting::{ColorMaterial, LightingModel, Material, PreparedLight, Viewer, illuminate_parts_prepared};
 use illum_raster::Framebuffer;
 use illum_raster::line::draw_line;
 use illum_raster::pipeline::{Batch, DrawState, Shader, draw_triangles};
@@ -33,6 +33,25 @@ pub(crate) struct VertexIn {
     pub(crate) color: [f32; 4],
     /// Index of the material snapshot current at the call.
     pub(crate) material: u32,
+}
+
+/// Where a draw's vertices come from: the vertices of a glBegin/glEnd, or array elements
+/// decoded a chunk at a time (in parallel, without a copy of the whole draw).
+pub(crate) trait VertexSource: Sync {
+    /// The number of vertices.
+    fn len(&self) -> usize;
+    /// Vertices `range`, decoded into `scratch` if they are not stored as [`VertexIn`].
+    fn chunk<'s>(&'s self, range: std::ops::Range<usize>, scratch: &'s mut Vec<VertexIn>) -> &'s [VertexIn];
+}
+
+impl VertexSource for [VertexIn] {
+    fn len(&self) -> usize {
+        <[VertexIn]>::len(self)
+    }
+
+    fn chunk<'s>(&'s self, range: std::ops::Range<usize>, _scratch: &'s mut Vec<VertexIn>) -> &'s [VertexIn] {
+        &self[range]
+    }
 }
 
 /// What a vertex's colour varyings hold.
@@ -79,7 +98,7 @@ pub(crate) fn unorm8(c: f32) -> f32 {
 
 /// Everything lighting needs for one draw, in eye space.
 pub(crate) struct Lighting<'a> {
-    pub(crate) lights: &'a [Light],
+    pub(crate) lights: &'a [PreparedLight],
     pub(crate) model: LightingModel,
     pub(crate) viewer: Viewer,
     /// Material snapshots (front, back) that vertices refer to.
@@ -101,19 +120,23 @@ pub(crate) struct VertexStage<'a> {
 }
 
 impl VertexStage<'_> {
-    /// Transforms and lights `verts`, writing clip positions and colour varyings.
-    pub(crate) fn run(&self, verts: &[VertexIn], clip: &mut [Vec4], colors: &mut [f32]) {
+    /// Transforms and lights the vertices of `source`, writing clip positions and colour
+    /// varyings; large draws are split into chunks processed in parallel.
+    pub(crate) fn run<S: VertexSource + ?Sized>(&self, source: &S, clip: &mut [Vec4], colors: &mut [f32]) {
         let k = self.layout.floats();
-        debug_assert!(clip.len() == verts.len() && colors.len() == verts.len() * k);
-        if verts.len() <= VERTEX_CHUNK {
-            self.run_serial(verts, clip, colors);
+        debug_assert!(clip.len() == source.len() && colors.len() == source.len() * k);
+        if source.len() <= VERTEX_CHUNK {
+            let mut scratch = Vec::new();
+            self.run_serial(source.chunk(0..source.len(), &mut scratch), clip, colors);
             return;
         }
-        verts
-            .par_chunks(VERTEX_CHUNK)
-            .zip(clip.par_chunks_mut(VERTEX_CHUNK))
-            .zip(colors.par_chunks_mut(VERTEX_CHUNK * k))
-            .for_each(|((v, c), col)| self.run_serial(v, c, col));
+        clip.par_chunks_mut(VERTEX_CHUNK).zip(colors.par_chunks_mut(VERTEX_CHUNK * k)).enumerate().for_each_init(
+            Vec::new,
+            |scratch, (i, (c, col))| {
+                let start = i * VERTEX_CHUNK;
+                self.run_serial(source.chunk(start..start + c.len(), scratch), c, col);
+            },
+        );
     }
 
     fn run_serial(&self, verts: &[VertexIn], clip: &mut [Vec4], colors: &mut [f32]) {
@@ -171,7 +194,7 @@ impl VertexStage<'_> {
             }
             // The back of a two-sided surface is lit with the flipped normal (§2.14.1).
             let n = if side == 0 { n } else { -n };
-            let (base, spec) = illuminate_parts(p, n, &m, lit.lights, &lit.model, &lit.viewer);
+            let (base, spec) = illuminate_parts_prepared(p, n, &m, lit.lights, &lit.model, &lit.viewer);
             let o = side * self.layout.side_floats();
             if self.layout.separate {
                 out[o..o + 3].copy_from_slice(&base.clamp01().to_array());
@@ -246,12 +269,31 @@ impl Pending {
         base
     }
 
+    /// Makes room for `n` vertices of `k` colour floats each, for the vertex stage to write in
+    /// place; returns the index of the first and the room.
+    pub(crate) fn grow(&mut self, n: usize, k: usize) -> (u32, &mut [Vec4], &mut [f32]) {
+        let (base, cbase) = (self.clip.len(), self.colors.len());
+        self.clip.resize(base + n, Vec4::ZERO);
+        self.colors.resize(cbase + n * k, 0.0);
+        (base as u32, &mut self.clip[base..], &mut self.colors[cbase..])
+    }
+
     /// Appends a triangle of vertices returned by [`Pending::add_vertices`]; in flat shading
     /// `provoking` holds the colour varyings it takes.
     pub(crate) fn add_triangle(&mut self, tri: [u32; 3], provoking: &[f32]) {
         self.triangles.push(tri);
         if self.key.is_some_and(|k| k.flat) {
             self.flat_colors.extend_from_slice(provoking);
+        }
+    }
+
+    /// Appends a triangle whose flat colour is that of pending vertex `provoking`.
+    pub(crate) fn add_triangle_provoked(&mut self, tri: [u32; 3], provoking: u32) {
+        self.triangles.push(tri);
+        if let Some(key) = self.key.filter(|k| k.flat) {
+            let k = key.layout.floats();
+            let o = provoking as usize * k;
+            self.flat_colors.extend_from_slice(&self.colors[o..o + k]);
         }
     }
 
@@ -382,7 +424,7 @@ mod tests {
     fn unlit_colours_are_clamped_per_vertex() {
         let s = stage(Layout { separate: false, two_sided: false }, None);
         let (mut clip, mut col) = (vec![Vec4::ZERO; 1], vec![0.0; 3]);
-        s.run(&[vertex([1.5, -0.5, 0.25, 1.0])], &mut clip, &mut col);
+        s.run(&[vertex([1.5, -0.5, 0.25, 1.0])][..], &mut clip, &mut col);
         assert_eq!(col, [1.0, 0.0, 0.25]);
         assert_eq!(clip[0], Vec4::new(0.0, 0.0, 0.0, 1.0));
     }
@@ -391,19 +433,24 @@ mod tests {
     fn default_light_and_material_by_hand() {
         // GL's defaults: light 0 white from +z, material 0.2/0.8, global ambient 0.2:
         // c = 0.2·0.2 + 0.8·1·(n·l = 1) = 0.84 everywhere the normal faces the viewer.
-        let lights = [Light::distant(Vec3::Z, Color::WHITE)];
+        let viewer = Viewer { position: Vec3::ZERO, direction: Vec3::Z };
+        let lights = illum_lighting::prepare_lights(
+            &[illum_lighting::Light::distant(Vec3::Z, Color::WHITE)],
+            &LightingModel::opengl(),
+            &viewer,
+        );
         let materials = [[Material::default(); 2]];
         let lit = Lighting {
             lights: &lights,
             model: LightingModel::opengl(),
-            viewer: Viewer { position: Vec3::ZERO, direction: Vec3::Z },
+            viewer,
             materials: &materials,
             color_material: None,
         };
         let layout = Layout { separate: false, two_sided: true };
         let s = stage(layout, Some(lit));
         let (mut clip, mut col) = (vec![Vec4::ZERO; 1], vec![0.0; 6]);
-        s.run(&[vertex([1.0; 4])], &mut clip, &mut col);
+        s.run(&[vertex([1.0; 4])][..], &mut clip, &mut col);
         assert!((col[0] - 0.84).abs() < 1e-6);
         // The back is lit with −n: only the ambient term 0.04 survives.
         assert!((col[3] - 0.04).abs() < 1e-6);

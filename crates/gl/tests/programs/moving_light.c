@@ -1,17 +1,16 @@
 /* A moving light in the Programming Guide's manner: the light turns about the object, 30
- * degrees a frame, driven by a timer; its position is set under a rotation that does not move
- * the object. The test takes frame 4 (ILLUM_FRAME=4). */
+ * degrees a frame; its position is set under a rotation that does not move the object. The
+ * idle callback asks for the next frame; the angle advances once per displayed frame (not per
+ * timer tick, which real time would make depend on the machine's load). The test takes frame 4
+ * (ILLUM_FRAME=4). */
 #define NAME "moving_light"
 #include "common.h"
 
 static int spin;
 
-static void tick(int value)
+static void idle(void)
 {
-    (void)value;
-    spin = (spin + 30) % 360;
     glutPostRedisplay();
-    glutTimerFunc(100, tick, 0);
 }
 
 static void setup(void)
@@ -21,7 +20,7 @@ static void setup(void)
     glEnable(GL_DEPTH_TEST);
     material4(GL_FRONT, GL_SPECULAR, 0.7f, 0.7f, 0.7f, 1.0f);
     glMaterialf(GL_FRONT, GL_SHININESS, 40.0f);
-    glutTimerFunc(100, tick, 0);
+    glutIdleFunc(idle);
 }
 
 static void draw(void)
@@ -38,4 +37,5 @@ static void draw(void)
     light4(GL_LIGHT0, GL_POSITION, 0.0f, 0.0f, 1.5f, 1.0f);
     glPopMatrix();
     glutSolidTorus(0.275, 0.85, 16, 32);
+    spin = (spin + 30) % 360;
 }
