@@ -5,10 +5,10 @@ use std::f32::consts::PI;
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use illum_accel::{Ray, offset_ray_origin};
+use illum_accel::Ray;
 use illum_core::{Color, Image};
-use illum_raytrace::rng::SampleRng;
-use illum_raytrace::{CameraRays, Fresnel, Geometry, SurfaceHit, TraceStats};
+use illum_raytrace::rng::{SampleRng, pixel_scramble, sobol_2d};
+use illum_raytrace::{CameraRays, Fresnel, Geometry, SurfaceHit, TraceStats, offset_origin};
 use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
 
@@ -45,8 +45,9 @@ pub enum OptionsError {
 /// A unidirectional path tracer for the rendering equation
 /// L_o(x, ω_o) = L_e(x, ω_o) + ∫ f(x, ω_i, ω_o) L_i(x, ω_i) cos θ_i dω_i (Kajiya 1986).
 ///
-/// Each sample of a pixel starts at a uniformly jittered point of the pixel (a box filter) and
-/// walks: at every hit it adds the emission it sees, samples the light at smooth surfaces
+/// Each sample of a pixel starts at a point of the pixel (a box filter) drawn from the pixel's
+/// scrambled Sobol (0, 2)-sequence ([`sobol_2d`]), so that any 2^k first samples are stratified
+/// (edges against bright lamps converge far faster than with independent jitter), and walks: at every hit it adds the emission it sees, samples the light at smooth surfaces
 /// (next-event estimation), and continues in a direction drawn from the surface's
 /// [`Bsdf`](crate::Bsdf). Area lights (emissive triangles, chosen by power and sampled
 /// uniformly by area) are sampled with multiple importance sampling against the BSDF, by the
@@ -140,10 +141,11 @@ impl PathTracer {
                 let row = (region.x0..region.x1)
                     .map(|x| {
                         let pixel = u64::from(y) * u64::from(w) + u64::from(x);
+                        let scramble = pixel_scramble(opts.seed, pixel);
                         let mut sum = [0u64; 3];
                         for s in samples.clone() {
                             let mut rng = SampleRng::new(opts.seed, pixel, u64::from(s));
-                            let (jx, jy) = rng.next_2d();
+                            let (jx, jy) = sobol_2d(s, scramble);
                             let ray = rays.ray(x as f32 + jx, y as f32 + jy);
                             stats.primary_rays += 1;
                             let c = walker.radiance(ray, &mut rng, &mut stats);
@@ -229,7 +231,7 @@ impl Walker<'_> {
             let Some(s) = bsdf.sample(u, u1, u2) else { break };
             beta = beta * s.weight;
             last_pdf = s.pdf;
-            ray = Ray::spawn(hit.point, hit.geometric_normal, s.wi);
+            ray = hit.spawn(s.wi);
             stats.secondary_rays += 1;
             depth += 1;
             if depth >= self.opts.rr_depth {
@@ -261,7 +263,7 @@ impl Walker<'_> {
             let f = bsdf.eval(wi);
             if radiance.max_component() > 0.0 && cos_e > 0.0 && f.max_component() > 0.0 && d2 > 0.0 {
                 let side = if to_light.dot(s.emitter.normal) < 0.0 { s.emitter.normal } else { -s.emitter.normal };
-                let shadow = Ray::spawn_to(hit.point, hit.geometric_normal, offset_ray_origin(s.point, side));
+                let shadow = hit.spawn_to(offset_origin(s.point, side));
                 stats.shadow_rays += 1;
                 if !self.geometry.occluded(&shadow) {
                     let p_light = s.pdf_area * d2 / cos_e;
@@ -286,8 +288,8 @@ impl Walker<'_> {
                 continue;
             }
             let shadow = match target {
-                Some(q) => Ray::spawn_to(hit.point, hit.geometric_normal, q),
-                None => Ray::spawn(hit.point, hit.geometric_normal, wi),
+                Some(q) => hit.spawn_to(q),
+                None => hit.spawn(wi),
             };
             stats.shadow_rays += 1;
             if !self.geometry.occluded(&shadow) {

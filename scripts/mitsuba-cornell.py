@@ -1,0 +1,151 @@
+#!/usr/bin/env python3
+"""Renders illum's Cornell box scene with Mitsuba 3, as the path tracer's reference.
+
+The scene is the one illum renders, read from the same files: the camera from
+crates/pathtrace/tests/data/cornell/cornell.toml, the triangles and materials from cornell.obj
+and cornell.mtl beside it (written by scripts/cornell-box.py). Mitsuba gets one shape per
+material (its OBJ loader takes one BSDF per file, so the triangles are regrouped into temporary
+OBJ files), `diffuse` BSDFs with the MTL's Kd, an `area` emitter with the lamp's Ke, face
+normals, a `perspective` sensor with the same vertical field of view, near and far planes, a
+box reconstruction filter (each sample lands in its own pixel, as in illum) and the `path`
+integrator with max_depth 65 (illum's 64 bounces plus the camera segment; --max-depth sets the
+bounces) and Mitsuba's default Russian roulette.
+
+Usage:
+  pip install mitsuba          # 3.9; the llvm variants also need Debian's libllvm19
+  scripts/mitsuba-cornell.py --size 32 --spp 65536 --out crates/pathtrace/tests/data/cornell/mitsuba-32.exr
+  scripts/mitsuba-cornell.py --variant llvm_ad_rgb --size 256 --spp 64 --time --repeat 3
+
+--time prints one line per round, `variant=... size=... spp=... seconds=... samples_per_second=...`
+(the time of mi.render alone, after a warm-up render of 1 spp that also compiles the llvm
+kernels), for docs/performance.md.
+"""
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+import tomllib
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+SCENE_DIR = os.path.join(ROOT, "crates", "pathtrace", "tests", "data", "cornell")
+
+
+def read_obj(path):
+    """Vertices and, per material, the triangles (1-based indices) of a triangle-only OBJ."""
+    vertices, groups, material = [], {}, None
+    for line in open(path, encoding="utf-8"):
+        words = line.split()
+        if not words or words[0].startswith("#"):
+            continue
+        if words[0] == "v":
+            vertices.append(tuple(float(x) for x in words[1:4]))
+        elif words[0] == "usemtl":
+            material = words[1]
+        elif words[0] == "f":
+            assert len(words) == 4, "cornell.obj holds triangles only"
+            groups.setdefault(material, []).append(tuple(int(w.split("/")[0]) for w in words[1:]))
+    return vertices, groups
+
+
+def read_mtl(path):
+    materials, name = {}, None
+    for line in open(path, encoding="utf-8"):
+        words = line.split()
+        if not words or words[0].startswith("#"):
+            continue
+        if words[0] == "newmtl":
+            name = words[1]
+            materials[name] = {"Kd": (0.0, 0.0, 0.0), "Ke": (0.0, 0.0, 0.0)}
+        elif words[0] in ("Kd", "Ke"):
+            materials[name][words[0]] = tuple(float(x) for x in words[1:4])
+    return materials
+
+
+def scene_dict(mi, size, spp, seed, max_depth):
+    toml = tomllib.load(open(os.path.join(SCENE_DIR, "cornell.toml"), "rb"))
+    cam = toml["camera"]
+    vertices, groups = read_obj(os.path.join(SCENE_DIR, "cornell.obj"))
+    materials = read_mtl(os.path.join(SCENE_DIR, "cornell.mtl"))
+    tmp = tempfile.mkdtemp(prefix="mitsuba-cornell-")
+    scene = {
+        "type": "scene",
+        "integrator": {"type": "path", "max_depth": max_depth + 1},
+        "sensor": {
+            "type": "perspective",
+            "fov": float(cam["fov"]),
+            "fov_axis": "y",
+            "near_clip": float(cam["near"]),
+            "far_clip": float(cam["far"]),
+            "to_world": mi.ScalarTransform4f().look_at(origin=cam["eye"], target=cam["target"], up=cam["up"]),
+            "sampler": {"type": "independent", "sample_count": spp, "seed": seed},
+            "film": {
+                "type": "hdrfilm",
+                "width": size,
+                "height": size,
+                "rfilter": {"type": "box"},
+                "pixel_format": "rgb",
+                "component_format": "float32",
+            },
+        },
+    }
+    for name, triangles in groups.items():
+        path = os.path.join(tmp, f"{name}.obj")
+        with open(path, "w", encoding="utf-8") as f:
+            for v in vertices:
+                f.write("v %r %r %r\n" % v)
+            for t in triangles:
+                f.write("f %d %d %d\n" % t)
+        m = materials[name]
+        shape = {
+            "type": "obj",
+            "filename": path,
+            "face_normals": True,
+            "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": list(m["Kd"])}},
+        }
+        if max(m["Ke"]) > 0:
+            shape["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": list(m["Ke"])}}
+        scene[f"shape_{name}"] = shape
+    return scene
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--variant", default="scalar_rgb")
+    ap.add_argument("--size", type=int, default=32)
+    ap.add_argument("--spp", type=int, default=1024)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--max-depth", type=int, default=64, help="bounces, as illum counts them (Mitsuba's max_depth - 1)")
+    ap.add_argument("--out", help="EXR to write")
+    ap.add_argument("--time", action="store_true", help="print the render time")
+    ap.add_argument("--repeat", type=int, default=1)
+    args = ap.parse_args()
+    import mitsuba as mi
+
+    mi.set_variant(args.variant)
+    scene = mi.load_dict(scene_dict(mi, args.size, args.spp, args.seed, args.max_depth))
+    if args.time:
+        mi.render(scene, spp=1, seed=args.seed)  # warm-up (and JIT compilation for llvm)
+    for _ in range(args.repeat):
+        start = time.perf_counter()
+        image = mi.render(scene, spp=args.spp, seed=args.seed)
+        if hasattr(image, "numpy"):
+            import drjit as dr
+
+            dr.eval(image)
+        seconds = time.perf_counter() - start
+        if args.time:
+            samples = args.size * args.size * args.spp
+            print(
+                f"variant={args.variant} size={args.size} spp={args.spp} seconds={seconds:.3f} "
+                f"samples_per_second={samples / seconds:.0f}",
+                flush=True,
+            )
+    if args.out:
+        mi.Bitmap(image).write(args.out)
+        print(f"mitsuba-cornell.py: wrote {args.out} ({args.size}x{args.size}, {args.spp} spp, {args.variant})", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
