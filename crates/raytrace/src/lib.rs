@@ -35,4 +35,6 @@ mod whitted;
 pub use camera::CameraRays;
 pub use geometry::{Emitter, EmitterSample, Geometry, SurfaceHit, offset_origin};
 pub use optics::Fresnel;
-pub use whitted::{MAX_AREA_LIGHT_SAMPLES, MAX_DEPTH, MAX_SAMPLES_PER_SIDE, OptionsError, TraceStats, Whitted};
+pub use whitted::{
+    MAX_AREA_LIGHT_SAMPLES, MAX_DEPTH, MAX_SAMPLES_PER_SIDE, MAX_SHADOW_SURFACES, OptionsError, TraceStats, Whitted,
+};

@@ -22,6 +22,8 @@ pub const MAX_DEPTH: u32 = 64;
 pub const MAX_SAMPLES_PER_SIDE: u32 = 64;
 /// The most area-light samples per shading point [`Whitted::area_light_samples`] may ask for.
 pub const MAX_AREA_LIGHT_SAMPLES: u32 = 4096;
+/// The most transparent surfaces a shadow ray crosses before it counts as blocked.
+pub const MAX_SHADOW_SURFACES: u32 = 16;
 
 /// An option of [`Whitted`] out of its range.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -71,7 +73,8 @@ pub enum OptionsError {
 /// [`crate::optics::split`] for the weights and directions). Rays that leave the scene see the
 /// background colour.
 ///
-/// Shadow rays treat every surface as opaque, transparent ones too (Whitted's original rule).
+/// Shadow rays are stopped by opaque surfaces and, with `transparent_shadows`, dimmed by the
+/// transmittance of transparent ones (Whitted's original rule, every surface opaque, without).
 /// Emissive triangles (area lights) are sampled `area_light_samples` times per shading point,
 /// each sample acting as a point light; see [`Whitted::render_with`] for how it is weighted.
 ///
@@ -90,6 +93,9 @@ pub struct Whitted {
     pub samples_per_side: u32,
     /// Trace shadow rays (false: every light reaches every point).
     pub shadows: bool,
+    /// Let shadow rays through transparent surfaces, weighted by their k_t (false: every
+    /// surface casts a full shadow, Whitted's rule).
+    pub transparent_shadows: bool,
     /// Which materials are weighted by Fresnel.
     pub fresnel: Fresnel,
     /// Samples of the area lights per shading point (0 ignores them as light sources; they
@@ -98,14 +104,15 @@ pub struct Whitted {
 }
 
 impl Default for Whitted {
-    /// Depth 5, cut-off 1/256 (below half an 8-bit step), one sample per pixel, shadows,
-    /// Fresnel per material, 16 area-light samples.
+    /// Depth 5, cut-off 1/256 (below half an 8-bit step), one sample per pixel, shadows
+    /// (transparent ones through clear surfaces), Fresnel per material, 16 area-light samples.
     fn default() -> Whitted {
         Whitted {
             max_depth: 5,
             min_contribution: 1.0 / 256.0,
             samples_per_side: 1,
             shadows: true,
+            transparent_shadows: true,
             fresnel: Fresnel::PerMaterial,
             area_light_samples: 16,
         }
@@ -190,6 +197,8 @@ impl Whitted {
             rays: CameraRays::new(&scene.camera, w, h),
             eye: Viewer { position: scene.camera.eye, direction: scene.camera.towards_eye() },
             area_lights: opts.area_light_samples > 0 && geometry.has_emitters(),
+            transparent_shadows: opts.transparent_shadows
+                && scene.materials.iter().any(|m| m.material.transmittance.max_component() > 0.0),
         };
         let counters = [AtomicU64::new(0), AtomicU64::new(0), AtomicU64::new(0)];
         progress.start(u64::from(h), "rows");
@@ -232,6 +241,7 @@ struct Tracer<'a> {
     rays: CameraRays,
     eye: Viewer,
     area_lights: bool,
+    transparent_shadows: bool,
 }
 
 impl Tracer<'_> {
@@ -302,11 +312,15 @@ impl Tracer<'_> {
         }
         work.lights.clear();
         for light in &scene.lights {
-            let blocked = self.opts.shadows && self.matters(hit, light) && self.blocked(hit, light, work);
-            work.lights.push(if blocked {
-                Light { diffuse: Color::BLACK, specular: Color::BLACK, ..*light }
+            let reach = if self.opts.shadows && self.matters(hit, light) {
+                self.transmission(self.shadow_ray(hit, light), work)
             } else {
+                Color::WHITE
+            };
+            work.lights.push(if reach == Color::WHITE {
                 *light
+            } else {
+                Light { diffuse: light.diffuse * reach, specular: light.specular * reach, ..*light }
             });
         }
         if self.area_lights {
@@ -325,13 +339,42 @@ impl Tracer<'_> {
         spot > 0.0 && (l.dot(hit.lit_normal) > 0.0 || !self.scene.lighting.specular_needs_lit)
     }
 
-    /// Whether the shadow ray from `hit` to `light` is blocked.
-    fn blocked(&self, hit: &SurfaceHit, light: &Light, work: &mut Work) -> bool {
+    /// The shadow ray from `hit` to `light`.
+    fn shadow_ray(&self, hit: &SurfaceHit, light: &Light) -> Ray {
         let p = light.position;
-        let ray =
-            if p.w == 0.0 { hit.spawn(p.truncate().normalize_or_zero()) } else { hit.spawn_to(p.truncate() / p.w) };
+        if p.w == 0.0 { hit.spawn(p.truncate().normalize_or_zero()) } else { hit.spawn_to(p.truncate() / p.w) }
+    }
+
+    /// The fraction of light that gets through along the shadow ray `ray`: white when nothing is
+    /// in the way, black behind an opaque surface, and, with transparent shadows, the product of
+    /// the transmittances k_t of the transparent surfaces it crosses (straight through, without
+    /// refraction: the light that a glass ball lets through lands elsewhere, but this keeps its
+    /// shadow as light as the glass is clear, as POV-Ray's filtered shadows do). At most
+    /// [`MAX_SHADOW_SURFACES`] surfaces are crossed, and a fraction below the contribution
+    /// cut-off counts as black.
+    fn transmission(&self, mut ray: Ray, work: &mut Work) -> Color {
         work.stats.shadow_rays += 1;
-        self.geometry.occluded(&ray)
+        if !self.transparent_shadows {
+            return if self.geometry.occluded(&ray) { Color::BLACK } else { Color::WHITE };
+        }
+        let target = ray.t_max.is_finite().then(|| ray.at(ray.t_max));
+        let mut through = Color::WHITE;
+        for _ in 0..MAX_SHADOW_SURFACES {
+            let Some(h) = self.geometry.intersect(&ray) else { return through };
+            through = through * h.material.transmittance;
+            let strength = through.max_component();
+            if strength <= 0.0 || strength < self.opts.min_contribution {
+                return Color::BLACK;
+            }
+            // Continue from just past the surface, on its far side.
+            let origin = offset_origin(h.point, -h.geometric_normal);
+            ray = match target {
+                Some(q) => Ray { origin, direction: q - origin, t_min: 0.0, t_max: 1.0 },
+                None => Ray::new(origin, ray.direction),
+            };
+            work.stats.shadow_rays += 1;
+        }
+        Color::BLACK
     }
 
     /// Appends one point light per area-light sample that reaches `hit` (see
@@ -348,17 +391,18 @@ impl Tracer<'_> {
                 continue;
             }
             let cos_e = (to_hit / d).dot(s.emitter.normal).abs();
-            let radiance = s.emitter.radiance_towards(to_hit);
+            let mut radiance = s.emitter.radiance_towards(to_hit);
             if cos_e.is_nan() || cos_e <= 0.0 || radiance.max_component() <= 0.0 {
                 continue;
             }
             if self.opts.shadows {
                 let side = if to_hit.dot(s.emitter.normal) > 0.0 { s.emitter.normal } else { -s.emitter.normal };
                 let target = offset_origin(s.point, side);
-                work.stats.shadow_rays += 1;
-                if self.geometry.occluded(&hit.spawn_to(target)) {
+                let reach = self.transmission(hit.spawn_to(target), work);
+                if reach.max_component() <= 0.0 {
                     continue;
                 }
+                radiance = radiance * reach;
             }
             let intensity = radiance * (cos_e / (PI * n as f32 * s.pdf_area));
             work.lights.push(Light {

@@ -172,3 +172,44 @@ fn a_distant_lights_shadow_is_exactly_the_occluders_silhouette() {
     let n_lit = unshadowed.pixels.iter().filter(|c| (c.r - lit).abs() < 1e-6).count();
     assert_eq!(n_lit, 64 * 64 - 16 * 24);
 }
+
+#[test]
+fn transparent_panes_pass_the_product_of_their_transmittances_into_the_shadow() {
+    // A floor under a distant light from straight above, seen from above at an angle, with two
+    // clear panes (k_t = 0.5 and 0.6) stacked over x ∈ [−0.5, 0.5]: their shadow gets 0.3 of the
+    // light; with opaque shadows none.
+    let mut scene = ortho_scene(Vec3::new(0.0, 5.0, 0.5), Vec3::ZERO, Vec3::NEG_Z, 2.4, 48, 48);
+    let floor = quad(
+        Vec3::new(-3.0, 0.0, 3.0),
+        Vec3::new(3.0, 0.0, 3.0),
+        Vec3::new(3.0, 0.0, -3.0),
+        Vec3::new(-3.0, 0.0, -3.0),
+    );
+    let white = Material { k_a: Color::BLACK, k_d: Color::WHITE, ..Material::default() };
+    add(&mut scene, "floor", floor, Mat4::IDENTITY, white);
+    for (y, k_t) in [(0.5, 0.5), (0.8, 0.6)] {
+        let pane =
+            quad(Vec3::new(-0.5, y, 3.0), Vec3::new(0.5, y, 3.0), Vec3::new(0.5, y, -3.0), Vec3::new(-0.5, y, -3.0));
+        add(&mut scene, "pane", pane, Mat4::IDENTITY, clear(0.0, k_t, 1.0));
+    }
+    scene.lights.push(Light::distant(Vec3::Y, Color::WHITE));
+    // Depth 0: the panes show nothing themselves (no local terms), only the shadow differs.
+    let w = Whitted { area_light_samples: 0, ..tracer(0) };
+    let rays = CameraRays::new(&scene.camera, 48, 48);
+    // Seen through both panes (0.3 of the floor's light comes back up) the shadow shows 0.3².
+    for (transparent, inside) in [(true, 0.09), (false, 0.0)] {
+        let image = Whitted { transparent_shadows: transparent, ..w }.render(&scene, &NoProgress);
+        for j in 0..48 {
+            for i in 0..48 {
+                let x = rays.origin(i as f32 + 0.5, j as f32 + 0.5).x;
+                // Depth 0: a pixel over the panes shows the top pane (black); the floor around.
+                if x.abs() > 0.5 {
+                    assert!((image.get(i, j).r - 1.0).abs() < 1e-6, "({i}, {j})");
+                }
+            }
+        }
+        let deeper = Whitted { transparent_shadows: transparent, ..tracer(4) }.render(&scene, &NoProgress);
+        let centre = deeper.get(24, 24).r;
+        assert!((centre - inside).abs() < 1e-5, "transparent shadows {transparent}: {centre}");
+    }
+}
