@@ -188,7 +188,7 @@ static result trace(RTCScene scene, const rays *r, int shadow, int coherent) {
     return res;
 }
 
-static RTCScene build_scene(RTCDevice device, const soup *s, double *seconds) {
+static RTCScene build_scene(RTCDevice device, const soup *s, double *seconds, double *cpu_seconds) {
     RTCScene scene = rtcNewScene(device);
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     size_t n = s->n_triangles;
@@ -196,7 +196,7 @@ static RTCScene build_scene(RTCDevice device, const soup *s, double *seconds) {
     unsigned *ib = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), n);
     memcpy(vb, s->xyz, 9 * sizeof(float) * n);
     for (size_t i = 0; i < 3 * n; i++) ib[i] = (unsigned)i;
-    double t1 = now(CLOCK_MONOTONIC);
+    double t1 = now(CLOCK_MONOTONIC), c1 = now(CLOCK_PROCESS_CPUTIME_ID);
     rtcCommitGeometry(geom);
     rtcAttachGeometry(scene, geom);
     rtcReleaseGeometry(geom);
@@ -204,6 +204,7 @@ static RTCScene build_scene(RTCDevice device, const soup *s, double *seconds) {
     // Time the build only, not the copy into Embree's buffers (illum's timing likewise starts
     // once the mesh has been handed over).
     *seconds = now(CLOCK_MONOTONIC) - t1;
+    *cpu_seconds = now(CLOCK_PROCESS_CPUTIME_ID) - c1;
     return scene;
 }
 
@@ -253,11 +254,11 @@ int main(int argc, char **argv) {
         RTCDevice device = rtcNewDevice(config);
         if (!device) { fprintf(stderr, "rtcNewDevice failed: %d\n", rtcGetDeviceError(NULL)); return 1; }
         omp_set_num_threads(nt);
-        double *builds = malloc(sizeof(double) * (size_t)repeat);
+        double *builds = malloc(sizeof(double) * (size_t)repeat), *build_cpu = malloc(sizeof(double) * (size_t)repeat);
         RTCScene scene = NULL;
         for (int r = 0; r < repeat; r++) {
             if (scene) rtcReleaseScene(scene);
-            scene = build_scene(device, &s, &builds[r]);
+            scene = build_scene(device, &s, &builds[r], &build_cpu[r]);
         }
         double w[3][16], c[3][16];
         result res[3];
@@ -274,18 +275,19 @@ int main(int argc, char **argv) {
             mw[kind] = n[kind] / median(w[kind], reps) / 1e6;
             mc[kind] = n[kind] / median(c[kind], reps) / 1e6;
         }
-        printf("embree version=%d.%d.%d level=%d triangles=%zu mesh_hash=%016llx threads=%d build_s=%.4f "
+        printf("embree version=%d.%d.%d level=%d triangles=%zu mesh_hash=%016llx threads=%d build_s=%.4f build_cpu_s=%.4f "
                "primary_mrays=%.3f random_mrays=%.3f shadow_mrays=%.3f "
                "primary_cpu_mrays=%.3f random_cpu_mrays=%.3f shadow_cpu_mrays=%.3f "
                "primary_rays=%zu primary_hits=%ld primary_tsum=%.3f "
                "random_rays=%zu random_hits=%ld random_tsum=%.3f shadow_hits=%ld\n",
                RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH, level, s.n_triangles,
-               (unsigned long long)hash, nt, median(builds, repeat), mw[0], mw[1], mw[2], mc[0], mc[1], mc[2],
+               (unsigned long long)hash, nt, median(builds, repeat), median(build_cpu, repeat), mw[0], mw[1], mw[2], mc[0], mc[1], mc[2],
                primary.n, res[0].hits, res[0].tsum, random.n, res[1].hits, res[1].tsum, res[2].hits);
         fflush(stdout);
         rtcReleaseScene(scene);
         rtcReleaseDevice(device);
         free(builds);
+        free(build_cpu);
     }
     return 0;
 }

@@ -153,15 +153,17 @@ fn occluded(bvh: &Bvh, rays: &[Ray]) -> u64 {
     rays.par_chunks(4096).map(|c| c.iter().filter(|r| bvh.occluded(r)).count() as u64).sum()
 }
 
-/// CPU seconds used by this process so far (user + system, from /proc/self/stat; 0 where that
-/// cannot be read). On a shared machine, wall time counts time lost to other processes and CPU
-/// time does not; both are reported.
+/// CPU seconds used so far by this process's live threads: the sum over /proc/self/task of
+/// each thread's run time in nanoseconds (`schedstat`); 0 where that cannot be read. On a shared
+/// machine, wall time counts time lost to other processes and CPU time does not; both are
+/// reported.
 fn cpu_seconds() -> f64 {
-    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return 0.0 };
-    // Fields after the parenthesised command name; utime and stime are the 12th and 13th.
-    let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
-    let f: Vec<f64> = rest.split_whitespace().skip(11).take(2).filter_map(|x| x.parse().ok()).collect();
-    f.iter().sum::<f64>() / 100.0
+    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else { return 0.0 };
+    let ns: u64 = tasks
+        .filter_map(|t| std::fs::read_to_string(t.ok()?.path().join("schedstat")).ok())
+        .filter_map(|s| s.split_whitespace().next()?.parse::<u64>().ok())
+        .sum();
+    ns as f64 * 1e-9
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -181,15 +183,16 @@ fn main() {
         let options = BuildOptions { branching, ..BuildOptions::default() };
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
         pool.install(|| {
-            let mut builds = Vec::new();
+            let (mut builds, mut build_cpu) = (Vec::new(), Vec::new());
             let mut bvh = None;
             for _ in 0..args.repeat {
                 drop(bvh.take());
                 let mut b = BvhBuilder::new();
                 b.add_mesh(&mesh.positions, &mesh.triangles, Mat4::IDENTITY);
-                let start = Instant::now();
+                let (start, cpu_start) = (Instant::now(), cpu_seconds());
                 let built = b.build(&options);
                 builds.push(start.elapsed().as_secs_f64());
+                build_cpu.push(cpu_seconds() - cpu_start);
                 bvh = Some(built);
             }
             let bvh = bvh.expect("repeat is at least 1");
@@ -212,7 +215,7 @@ fn main() {
             let mem = bvh.memory();
             let s = bvh.stats();
             println!(
-                "illum level={} triangles={} mesh_hash={hash:016x} threads={threads} branching={branching:?} build_s={:.4} \
+                "illum level={} triangles={} mesh_hash={hash:016x} threads={threads} branching={branching:?} build_s={:.4} build_cpu_s={:.4} \
                  primary_mrays={:.3} random_mrays={:.3} shadow_mrays={:.3} \
                  primary_cpu_mrays={:.3} random_cpu_mrays={:.3} shadow_cpu_mrays={:.3} \
                  primary_rays={} primary_hits={primary_hits} primary_tsum={primary_tsum:.3} \
@@ -221,6 +224,7 @@ fn main() {
                 args.level,
                 s.n_triangles,
                 median(builds),
+                median(build_cpu),
                 mrays(primary.len(), t_primary),
                 mrays(random.len(), t_random),
                 mrays(random.len(), t_shadow),

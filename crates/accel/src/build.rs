@@ -3,8 +3,8 @@
 //!
 //! Each node bins its primitives' centroids into `bins` equal slabs of the centroids' bounds, on
 //! all three axes in one pass, then sweeps the bins to price every slab boundary with the surface
-//! area heuristic: cost = C_trav + (A_L·N_L + A_R·N_R) / A, against the leaf cost N (one
-//! primitive test is the unit; MacDonald and Booth 1990). The cheapest boundary partitions the
+//! area heuristic: cost = C_trav + (A_L·N_L + A_R·N_R) / A, against the leaf cost N (MacDonald
+//! and Booth 1990), N counting packets of four triangles, the unit of a leaf test. The cheapest boundary partitions the
 //! primitives in place; a node becomes a leaf when that is cheaper and it holds at most
 //! `max_leaf_size` primitives. Nodes of at most 16 primitives skip the bins and price every
 //! position of the sorted centroids on each axis instead (the exact SAH, and cheaper there).
@@ -48,7 +48,8 @@ pub struct BuildOptions {
     pub bins: usize,
     /// Largest leaf, 1 to [`MAX_LEAF_SIZE`].
     pub max_leaf_size: usize,
-    /// Cost of visiting a node relative to testing one primitive (the SAH's C_trav / C_isect).
+    /// Cost of visiting a node relative to testing one packet of up to four triangles (the
+    /// SAH's C_trav / C_isect).
     pub traversal_cost: f32,
     /// Nodes with at least this many primitives build their two subtrees in parallel; at 16
     /// times this they also bin in parallel chunks. Changing it never changes the tree.
@@ -271,7 +272,9 @@ fn binned_split(prims: &[BuildPrim], bounds: &Aabb, binning: &Binning, opts: &Bu
                 continue;
             }
             let cost = opts.traversal_cost
-                + (left.bounds.half_area() * left.count as f32 + r.bounds.half_area() * r.count as f32) / area;
+                + (left.bounds.half_area() * blocks(left.count as usize)
+                    + r.bounds.half_area() * blocks(r.count as usize))
+                    / area;
             // Strictly cheaper wins, so ties keep the lowest axis and bin: deterministic.
             if best.is_none_or(|b| cost < b.cost) {
                 best = Some(Split { axis, at: i, cost, left: left.bounds, right: r.bounds });
@@ -317,7 +320,7 @@ fn sweep_split(prims: &[BuildPrim], bounds: &Aabb, opts: &BuildOptions) -> Optio
         let mut left = Aabb::EMPTY;
         for (i, r) in right.iter().enumerate().take(n).skip(1) {
             left = left.grow(at(i - 1).lo(), at(i - 1).hi());
-            let cost = opts.traversal_cost + (left.half_area() * i as f32 + r.half_area() * (n - i) as f32) / area;
+            let cost = opts.traversal_cost + (left.half_area() * blocks(i) + r.half_area() * blocks(n - i)) / area;
             if best.is_none_or(|b| cost < b.cost) {
                 best = Some(Split { axis, at: i, cost, left, right: *r });
             }
@@ -338,6 +341,12 @@ fn sort_by_centroid(prims: &mut [BuildPrim], axis: usize) {
     prims.sort_by_key(|p| monotonic_bits(p.centroid2()[axis]));
 }
 
+/// Cost of testing `n` primitives: leaves store triangles in packets of four, tested at once,
+/// so the SAH counts packets (Embree's "block size"), which favours full packets.
+fn blocks(n: usize) -> f32 {
+    n.div_ceil(4) as f32
+}
+
 /// How a node's primitives are divided: the first `mid` (moved to the front) go left.
 struct Division {
     mid: usize,
@@ -349,7 +358,7 @@ struct Division {
 fn divide(prims: &mut [BuildPrim], bounds: &Aabb, depth: usize, opts: &BuildOptions) -> Option<Division> {
     let n = prims.len();
     let must_split = n > opts.max_leaf_size;
-    let worth = |s: &Split| must_split || s.cost < n as f32;
+    let worth = |s: &Split| must_split || s.cost < blocks(n);
     let mut centroids = None;
     if depth < MAX_SAH_DEPTH {
         if n <= SWEEP_MAX {

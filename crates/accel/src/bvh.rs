@@ -9,10 +9,11 @@ use rayon::prelude::*;
 use crate::build::{
     Aabb, Branching, BuildNode, BuildOptions, BuildPrim, MAX_BINS, MAX_LEAF_SIZE, bounds_of_par, build_node,
 };
+use crate::node::{LEAF_BIT, Link};
 use crate::node::{NodeOct, NodePair, NodeQuad, flatten_binary, flatten_wide};
 use crate::ray::{Hit, Ray};
 use crate::sphere::{Sphere, sphere_surface};
-use crate::traverse::{Closest, Prim, SPHERE_BIT, traverse};
+use crate::traverse::{Closest, Packet, SPHERE_BIT, traverse};
 
 /// What kind of primitive an input index names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,6 +54,8 @@ pub struct BuildStats {
     pub n_nodes: usize,
     /// Leaves.
     pub n_leaves: usize,
+    /// Packets of up to four triangles (or one sphere) that the leaves hold.
+    pub n_packets: usize,
     /// Depth of the deepest leaf (the root has depth 0).
     pub max_depth: usize,
     /// Wall time of [`BvhBuilder::build`]: classification, tree, flattening, primitive copy.
@@ -72,7 +75,7 @@ impl BuildStats {
 pub struct MemoryUsage {
     /// Nodes, 32 bytes each (with the empty leaf beside the root).
     pub node_bytes: usize,
-    /// Primitive records, 40 bytes each.
+    /// Primitive packets, 160 bytes each (four triangles, or one sphere).
     pub primitive_bytes: usize,
     /// Object table and the struct itself.
     pub other_bytes: usize,
@@ -184,35 +187,54 @@ impl BvhBuilder {
         }
         let mut nodes = Nodes::Binary(Vec::new());
         let mut bounds = None;
+        let mut packets = Vec::new();
         if !prims.is_empty() {
             let (root_bounds, _) = bounds_of_par(&prims, 4 * opts.parallel_threshold);
             let tree = build_node(&mut prims, 0, root_bounds, 0, &opts);
             tree_stats(&tree, 0, &mut stats);
+            let leaf = &mut |start: u32, count: u32| {
+                let first = packets.len() as u32;
+                self.pack(&prims[start as usize..(start + count) as usize], &mut packets);
+                Link { offset: first, meta: LEAF_BIT | (packets.len() as u32 - first) }
+            };
             nodes = match opts.branching {
-                Branching::Binary => Nodes::Binary(flatten_binary(&tree)),
-                Branching::Quad => Nodes::Quad(flatten_wide(&tree)),
-                Branching::Oct => Nodes::Oct(flatten_wide(&tree)),
+                Branching::Binary => Nodes::Binary(flatten_binary(&tree, leaf)),
+                Branching::Quad => Nodes::Quad(flatten_wide(&tree, leaf)),
+                Branching::Oct => Nodes::Oct(flatten_wide(&tree, leaf)),
             };
             bounds = Some(root_bounds);
         }
-        let prims: Vec<Prim> = prims
-            .par_iter()
-            .map(|p| {
-                let idx = p.prim_idx();
-                match self.sources[idx as usize] {
-                    Source::Triangle(t) => Prim { v: t.map(|p| p.to_array()), idx },
-                    Source::Sphere(s) => {
-                        Prim { v: [s.center.to_array(), [s.radius, 0.0, 0.0], [0.0; 3]], idx: idx | SPHERE_BIT }
-                    }
-                    Source::BadIndex => unreachable!("classify excludes placeholders"),
-                }
-            })
-            .collect();
-        stats.n_spheres = prims.iter().filter(|p| p.idx & SPHERE_BIT != 0).count();
+        stats.n_spheres =
+            prims.iter().filter(|p| matches!(self.sources[p.prim_idx() as usize], Source::Sphere(_))).count();
         stats.n_triangles = prims.len() - stats.n_spheres;
+        stats.n_packets = packets.len();
         stats.build_time = start.elapsed();
         let n_inputs = self.sources.len();
-        Bvh { nodes, prims, bounds, objects: self.objects.clone(), n_inputs, stats }
+        Bvh { nodes, packets, bounds, objects: self.objects.clone(), n_inputs, stats }
+    }
+}
+
+impl BvhBuilder {
+    /// Appends the packets of one leaf: its triangles four at a time, each sphere alone.
+    fn pack(&self, leaf: &[BuildPrim], packets: &mut Vec<Packet>) {
+        let mut tris: Vec<([Vec3; 3], u32)> = Vec::with_capacity(4);
+        for p in leaf {
+            let idx = p.prim_idx();
+            match self.sources[idx as usize] {
+                Source::Triangle(t) => {
+                    tris.push((t, idx));
+                    if tris.len() == 4 {
+                        packets.push(Packet::triangles(&tris));
+                        tris.clear();
+                    }
+                }
+                Source::Sphere(s) => packets.push(Packet::sphere(s.center, s.radius, idx)),
+                Source::BadIndex => unreachable!("classify excludes placeholders"),
+            }
+        }
+        if !tris.is_empty() {
+            packets.push(Packet::triangles(&tris));
+        }
     }
 }
 
@@ -276,7 +298,7 @@ enum Nodes {
 #[derive(Clone, Debug)]
 pub struct Bvh {
     nodes: Nodes,
-    prims: Vec<Prim>,
+    packets: Vec<Packet>,
     bounds: Option<Aabb>,
     objects: Vec<Object>,
     n_inputs: usize,
@@ -309,7 +331,7 @@ impl Bvh {
     /// Number of primitives in the tree (excluded ones do not count).
     #[must_use]
     pub fn n_primitives(&self) -> usize {
-        self.prims.len()
+        self.stats.n_triangles + self.stats.n_spheres
     }
 
     /// Bytes held by nodes and primitive records.
@@ -322,7 +344,7 @@ impl Bvh {
         };
         MemoryUsage {
             node_bytes,
-            primitive_bytes: self.prims.len() * size_of::<Prim>(),
+            primitive_bytes: self.packets.len() * size_of::<Packet>(),
             other_bytes: self.objects.len() * size_of::<Object>() + size_of::<Bvh>(),
         }
     }
@@ -351,16 +373,17 @@ impl Bvh {
     #[must_use]
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
         let c = self.traverse::<false>(ray)?;
-        let p = &self.prims[c.slot as usize];
-        let prim_idx = p.idx & !SPHERE_BIT;
-        if p.idx & SPHERE_BIT == 0 {
-            let [a, b, d] = p.v.map(Vec3::from_array);
+        let p = &self.packets[c.packet as usize];
+        let lane = c.lane as usize;
+        if p.is_sphere() {
+            let (center, radius) = p.sphere_data();
+            let (normal, point, u, v) = sphere_surface(center, radius, ray.at(c.t));
+            Some(Hit { t: c.t, prim_idx: p.idx[0] & !SPHERE_BIT, u, v, normal, point })
+        } else {
+            let [a, b, d] = [0, 1, 2].map(|corner| p.corner(corner, lane));
             let normal = (b - a).cross(d - a).normalize_or_zero();
             let point = (1.0 - c.u - c.v) * a + c.u * b + c.v * d;
-            Some(Hit { t: c.t, prim_idx, u: c.u, v: c.v, normal, point })
-        } else {
-            let (normal, point, u, v) = sphere_surface(Vec3::from_array(p.v[0]), p.v[1][0], ray.at(c.t));
-            Some(Hit { t: c.t, prim_idx, u, v, normal, point })
+            Some(Hit { t: c.t, prim_idx: p.idx[lane], u: c.u, v: c.v, normal, point })
         }
     }
 
@@ -373,9 +396,9 @@ impl Bvh {
     #[inline(always)]
     fn traverse<const ANY: bool>(&self, ray: &Ray) -> Option<Closest> {
         match &self.nodes {
-            Nodes::Binary(n) => traverse::<ANY, NodePair>(n, &self.prims, ray),
-            Nodes::Quad(n) => traverse::<ANY, NodeQuad>(n, &self.prims, ray),
-            Nodes::Oct(n) => traverse::<ANY, NodeOct>(n, &self.prims, ray),
+            Nodes::Binary(n) => traverse::<ANY, NodePair>(n, &self.packets, ray),
+            Nodes::Quad(n) => traverse::<ANY, NodeQuad>(n, &self.packets, ray),
+            Nodes::Oct(n) => traverse::<ANY, NodeOct>(n, &self.packets, ray),
         }
     }
 
@@ -387,7 +410,7 @@ impl Bvh {
             Nodes::Quad(n) => n.iter().map(NodeQuad::bits).collect(),
             Nodes::Oct(n) => n.iter().map(NodeOct::bits).collect(),
         };
-        (nodes, self.prims.iter().map(|p| p.idx).collect())
+        (nodes, self.packets.iter().flat_map(|p| p.idx).collect())
     }
 }
 
@@ -425,7 +448,7 @@ mod tests {
         for (i, s) in sources.iter().enumerate() {
             let t_max = best.map_or(ray.t_max, |b| b.0);
             let t = match *s {
-                Source::Triangle(t) => w.intersect_any_perm(&t.map(|p| p.to_array()), ray.t_min, t_max).map(|h| h.t),
+                Source::Triangle(t) => w.intersect_one(&t.map(|p| p.to_array()), ray.t_min, t_max).map(|h| h.t),
                 Source::Sphere(s) => intersect_sphere(s.center, s.radius, ray.origin, ray.direction, ray.t_min, t_max),
                 Source::BadIndex => None,
             };
@@ -536,26 +559,29 @@ mod tests {
         assert_eq!((size_of::<NodePair>(), align_of::<NodePair>()), (64, 64), "two nodes of 32 bytes");
         assert_eq!((size_of::<NodeQuad>(), align_of::<NodeQuad>()), (128, 64), "four nodes of 32 bytes");
         assert_eq!((size_of::<NodeOct>(), align_of::<NodeOct>()), (256, 64), "eight nodes of 32 bytes");
-        assert_eq!(size_of::<Prim>(), 40);
+        assert_eq!(size_of::<Packet>(), 160);
         let m = tetra_sphere(4);
         let mut b = BvhBuilder::new();
         b.add_mesh(&m.positions, &m.triangles, Mat4::IDENTITY);
         for branching in [Branching::Binary, Branching::Quad, Branching::Oct] {
             let bvh = b.build(&BuildOptions { branching, ..BuildOptions::default() });
-            let mem = bvh.memory();
-            assert_eq!(mem.primitive_bytes, 40 * 1024);
-            let n_nodes = bvh.stats().n_nodes;
+            let (mem, s) = (bvh.memory(), bvh.stats());
+            // Leaves of at most four triangles: one packet each, mostly full.
+            assert_eq!(s.n_packets, s.n_leaves);
+            assert!(s.n_packets < 1024 / 2, "{s:?}");
+            assert_eq!(mem.primitive_bytes, 160 * s.n_packets);
             match branching {
                 // Every node but the root sits in its parent's pair.
-                Branching::Binary => assert_eq!(mem.node_bytes, 32 * (n_nodes - 1)),
-                // Collapsing leaves some lanes empty.
+                Branching::Binary => assert_eq!(mem.node_bytes, 32 * (s.n_nodes - 1)),
+                // Collapsing drops the inner binary nodes and leaves some lanes empty; every
+                // leaf still has a slot of 32 bytes.
                 Branching::Quad | Branching::Oct => {
-                    assert!(mem.node_bytes >= 32 * (n_nodes - 1) && mem.node_bytes < 80 * n_nodes, "{mem:?}")
+                    assert!(mem.node_bytes >= 32 * s.n_leaves && mem.node_bytes < 64 * s.n_nodes, "{mem:?}")
                 }
             }
             let per = mem.bytes_per_primitive(bvh.n_primitives());
             assert!(per > 40.0 && per < 110.0, "{per}");
-            assert!(bvh.stats().max_depth <= crate::build::MAX_DEPTH);
+            assert!(s.max_depth <= crate::build::MAX_DEPTH);
         }
     }
 

@@ -6,20 +6,22 @@
 //! for nodes of at most 16 primitives, leaves of at most 4), in parallel with rayon and
 //! deterministically: the same input gives the same tree, bit for bit, on any number of
 //! threads. The tree is then flattened depth first into nodes of 32 bytes per child (a box and a
-//! 32-bit child or primitive offset with a count), grouped so that siblings are tested together:
+//! 32-bit child or packet offset with a count), grouped so that siblings are tested together:
 //! [`Branching::Binary`] keeps both children of a node in one 64-byte cache line;
-//! [`Branching::Quad`] (the default, fastest here) collapses the binary tree into 4-wide nodes,
-//! each child's box one lane of six 4-lane planes; [`Branching::Oct`] into 8-wide ones.
-//! Primitives are copied in leaf order into 40-byte records (three corners, or centre and
-//! radius, and the input index).
+//! [`Branching::Quad`] (the default) collapses the binary tree into 4-wide nodes, each child's
+//! box one lane of six 4-lane planes; [`Branching::Oct`] into 8-wide ones. A leaf's triangles
+//! are copied into packets of four, stored by coordinate (160 bytes with their input indices)
+//! and tested together; a sphere takes a packet of its own. The SAH counts packets, not
+//! triangles, which favours full ones.
 //!
 //! Traversal keeps an explicit stack. A node's child boxes are slab-tested in one SIMD pass
 //! against the precomputed reciprocal direction, each axis entering by the plane its sign
 //! selects; the nearest child hit is entered and the others are pushed farthest first with
 //! their entry distances, which lets a pop skip boxes beyond the closest hit. Box exits are
 //! widened by 1 + 2γ (Ize 2013) so that rounding never culls a box that a ray grazes. Triangles
-//! use the watertight test of Woop, Benthin and Wald (2013): a ray through an edge or vertex
-//! shared by two triangles hits at least one of them. [`Bvh::intersect`] returns the closest
+//! use the watertight test of Woop, Benthin and Wald (2013), four lanes at a time with the
+//! paper's operations in the paper's order: a ray through an edge or vertex shared by two
+//! triangles hits at least one of them. [`Bvh::intersect`] returns the closest
 //! [`Hit`] (distance, input primitive index, barycentrics, unit geometric normal, position);
 //! [`Bvh::occluded`] answers shadow rays at the first hit.
 //!

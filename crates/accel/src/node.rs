@@ -23,9 +23,9 @@ const fn gamma(n: u32) -> f32 {
     e / (1.0 - e)
 }
 
-/// What a child slot points to: for a leaf, `offset` is its first primitive and `meta` is
-/// `LEAF_BIT | count`; for an interior node, `offset` is the index of the wide node holding its
-/// children and `meta` is 0.
+/// What a child slot points to: for a leaf, `offset` is its first packet of primitives and
+/// `meta` is `LEAF_BIT | number of packets`; for an interior node, `offset` is the index of the
+/// wide node holding its children and `meta` is 0.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(C)]
 pub(crate) struct Link {
@@ -41,7 +41,7 @@ impl Link {
         self.meta & LEAF_BIT != 0
     }
 
-    pub(crate) fn prims(self) -> std::ops::Range<usize> {
+    pub(crate) fn packets(self) -> std::ops::Range<usize> {
         self.offset as usize..(self.offset + (self.meta & !LEAF_BIT)) as usize
     }
 }
@@ -180,58 +180,82 @@ impl<const H: usize> WideNode for NodeWide<H> {
     }
 }
 
-fn leaf_link(node: &BuildNode) -> Option<Link> {
+/// The link to a leaf, made by `leaf(start, count)` from its primitive range (which writes its
+/// packets), or `None` for an interior node.
+fn leaf_link(node: &BuildNode, leaf: &mut impl FnMut(u32, u32) -> Link) -> Option<Link> {
     match node {
-        BuildNode::Leaf { start, count, .. } => Some(Link { offset: *start, meta: LEAF_BIT | count }),
+        BuildNode::Leaf { start, count, .. } => Some(leaf(*start, *count)),
         BuildNode::Interior { .. } => None,
     }
 }
 
 /// The binary tree as [`NodePair`]s, depth first; node 0 holds the root's children (or the root
-/// leaf beside an empty one).
-pub(crate) fn flatten_binary(root: &BuildNode) -> Vec<NodePair> {
-    fn go(node: &BuildNode, out: &mut Vec<NodePair>) -> Link {
-        if let Some(link) = leaf_link(node) {
+/// leaf beside an empty one). `leaf` turns a leaf's primitive range into a link.
+pub(crate) fn flatten_binary(root: &BuildNode, leaf: &mut impl FnMut(u32, u32) -> Link) -> Vec<NodePair> {
+    fn go(node: &BuildNode, out: &mut Vec<NodePair>, leaf: &mut impl FnMut(u32, u32) -> Link) -> Link {
+        if let Some(link) = leaf_link(node, leaf) {
             return link;
         }
         let BuildNode::Interior { children, .. } = node else { unreachable!("not a leaf") };
         let slot = out.len();
         out.push(NodePair::new([children[0].bounds(), children[1].bounds()], [Link::EMPTY; 2]));
-        let links = [go(&children[0], out), go(&children[1], out)];
+        let links = [go(&children[0], out, leaf), go(&children[1], out, leaf)];
         out[slot].link = links;
         Link { offset: slot as u32, meta: 0 }
     }
     let mut out = Vec::new();
-    if let Some(link) = leaf_link(root) {
+    if let Some(link) = leaf_link(root, leaf) {
         let empty = Aabb { lo: root.bounds().lo, hi: root.bounds().lo };
         out.push(NodePair::new([root.bounds(), &empty], [link, Link::EMPTY]));
     } else {
-        go(root, &mut out);
+        go(root, &mut out, leaf);
     }
     out
 }
 
 /// The binary tree collapsed into [`NodeWide`]s of up to `4·H` children: each takes the two
 /// children of a binary node and keeps opening the child with the largest surface area (the
-/// likeliest to be entered) until it has enough; depth first, node 0 holding the root's.
-pub(crate) fn flatten_wide<const H: usize>(root: &BuildNode) -> Vec<NodeWide<H>> {
-    fn go<const H: usize>(node: &BuildNode, out: &mut Vec<NodeWide<H>>) -> Link {
-        if let Some(link) = leaf_link(node) {
-            return link;
-        }
-        let slot = out.len();
-        out.push(NodeWide::new(&[]));
+/// likeliest to be entered) until it has enough. Node 0 holds the root's; the interior
+/// children of a node are adjacent, laid out depth first.
+pub(crate) fn flatten_wide<const H: usize>(
+    root: &BuildNode,
+    leaf: &mut impl FnMut(u32, u32) -> Link,
+) -> Vec<NodeWide<H>> {
+    /// Fills slot `slot` with interior `node`: its interior children get adjacent slots, then
+    /// each is filled in turn, so that siblings share cache lines and DRAM pages.
+    fn go<const H: usize>(
+        node: &BuildNode,
+        slot: usize,
+        out: &mut Vec<NodeWide<H>>,
+        leaf: &mut impl FnMut(u32, u32) -> Link,
+    ) {
         let kids = open(node, 4 * H);
-        let links: Vec<Link> = kids.iter().map(|k| go(k, out)).collect();
-        let children: Vec<(&Aabb, Link)> = kids.iter().map(|k| k.bounds()).zip(links).collect();
+        let n_interior = kids.iter().filter(|k| matches!(k, BuildNode::Interior { .. })).count();
+        let mut next = out.len();
+        out.extend(std::iter::repeat_n(NodeWide::new(&[]), n_interior));
+        let links: Vec<Link> = kids
+            .iter()
+            .map(|k| {
+                leaf_link(k, leaf).unwrap_or_else(|| {
+                    next += 1;
+                    Link { offset: (next - 1) as u32, meta: 0 }
+                })
+            })
+            .collect();
+        let children: Vec<(&Aabb, Link)> = kids.iter().map(|k| k.bounds()).zip(links.iter().copied()).collect();
         out[slot] = NodeWide::new(&children);
-        Link { offset: slot as u32, meta: 0 }
+        for (k, link) in kids.iter().zip(&links) {
+            if !link.is_leaf() {
+                go(k, link.offset as usize, out, leaf);
+            }
+        }
     }
     let mut out = Vec::new();
-    if let Some(link) = leaf_link(root) {
+    if let Some(link) = leaf_link(root, leaf) {
         out.push(NodeWide::new(&[(root.bounds(), link)]));
     } else {
-        go(root, &mut out);
+        out.push(NodeWide::new(&[]));
+        go(root, 0, &mut out, leaf);
     }
     out
 }
@@ -294,7 +318,8 @@ mod tests {
             })
             .collect();
         assert_eq!(kids, vec![0, 1, 100, 4]);
-        let quads = flatten_wide::<1>(&t);
+        let leaf = &mut |start, count| Link { offset: start, meta: LEAF_BIT | count };
+        let quads = flatten_wide::<1>(&t, leaf);
         assert_eq!(quads.len(), 2);
         assert_eq!(quads[0].link[0][2], Link { offset: 1, meta: 0 });
         assert_eq!(
@@ -303,11 +328,11 @@ mod tests {
         );
         assert_eq!(quads[1].link[0][2..], [Link::EMPTY; 2]);
         // Eight wide, the whole tree fits one node.
-        let octs = flatten_wide::<2>(&t);
+        let octs = flatten_wide::<2>(&t, leaf);
         assert_eq!(octs.len(), 1);
         assert_eq!(octs[0].link[0].map(|l| l.offset), [0, 1, 2, 3]);
         assert_eq!(octs[0].link[1], [Link { offset: 4, meta: LEAF_BIT | 1 }, Link::EMPTY, Link::EMPTY, Link::EMPTY]);
-        let pairs = flatten_binary(&t);
+        let pairs = flatten_binary(&t, leaf);
         assert_eq!(pairs.len(), 4, "one pair per interior node");
     }
 }

@@ -7,8 +7,10 @@ use crate::ray::Ray;
 use crate::sphere::intersect_sphere;
 use crate::triangle::WatertightRay;
 
-/// Marks a sphere in [`Prim::idx`].
+/// Marks a sphere packet in lane 0 of [`Packet::idx`].
 pub(crate) const SPHERE_BIT: u32 = 1 << 31;
+/// [`Packet::idx`] of an unused lane.
+pub(crate) const NO_PRIM: u32 = u32::MAX;
 
 /// Stack entries kept on the machine stack. A traversal pushes at most seven entries per level
 /// of an 8-wide tree, and in practice far fewer; more (up to `7 · MAX_DEPTH`) spill into a heap
@@ -63,13 +65,62 @@ impl Stack {
     }
 }
 
-/// A primitive as traversal reads it: a triangle's corners, or a sphere's centre in `v[0]` and
-/// radius in `v[1][0]`; `idx` is the input index, with [`SPHERE_BIT`] set for spheres.
+/// Up to four triangles as traversal reads them, tested at once: lane `i` of `v[corner][axis]`
+/// is a coordinate of triangle `i`; or one sphere, centre in lane 0 of `v[0]` and radius in
+/// lane 0 of `v[1][0]`. `idx` holds the input index of each lane ([`NO_PRIM`] when unused),
+/// with [`SPHERE_BIT`] set in lane 0 for a sphere. 160 bytes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
-pub(crate) struct Prim {
-    pub(crate) v: [[f32; 3]; 3],
-    pub(crate) idx: u32,
+pub(crate) struct Packet {
+    pub(crate) v: [[Vec4; 3]; 3],
+    pub(crate) idx: [u32; 4],
+}
+
+impl Packet {
+    /// Up to four triangles with their input indices.
+    pub(crate) fn triangles(tris: &[([Vec3; 3], u32)]) -> Packet {
+        debug_assert!((1..=4).contains(&tris.len()));
+        let mut p = Packet { v: [[Vec4::ZERO; 3]; 3], idx: [NO_PRIM; 4] };
+        for (lane, (corners, idx)) in tris.iter().enumerate() {
+            for (c, corner) in corners.iter().enumerate() {
+                for axis in 0..3 {
+                    p.v[c][axis][lane] = corner[axis];
+                }
+            }
+            p.idx[lane] = *idx;
+        }
+        p
+    }
+
+    /// One sphere with its input index.
+    pub(crate) fn sphere(center: Vec3, radius: f32, idx: u32) -> Packet {
+        let mut p = Packet { v: [[Vec4::ZERO; 3]; 3], idx: [NO_PRIM; 4] };
+        for axis in 0..3 {
+            p.v[0][axis].x = center[axis];
+        }
+        p.v[1][0].x = radius;
+        p.idx[0] = idx | SPHERE_BIT;
+        p
+    }
+
+    pub(crate) fn is_sphere(&self) -> bool {
+        self.idx[0] != NO_PRIM && self.idx[0] & SPHERE_BIT != 0
+    }
+
+    /// Lanes that hold a primitive.
+    fn valid(&self) -> u32 {
+        self.idx.iter().enumerate().map(|(lane, &i)| u32::from(i != NO_PRIM) << lane).sum()
+    }
+
+    /// A sphere packet's centre and radius.
+    pub(crate) fn sphere_data(&self) -> (Vec3, f32) {
+        (Vec3::new(self.v[0][0].x, self.v[0][1].x, self.v[0][2].x), self.v[1][0].x)
+    }
+
+    /// Corner `corner` of the triangle in `lane`.
+    pub(crate) fn corner(&self, corner: usize, lane: usize) -> Vec3 {
+        Vec3::new(self.v[corner][0][lane], self.v[corner][1][lane], self.v[corner][2][lane])
+    }
 }
 
 /// Per-ray constants of traversal, splatted for the SIMD box tests.
@@ -108,13 +159,14 @@ impl RayData {
     }
 }
 
-/// The nearest hit so far: ray parameter, barycentrics, and the primitive's slot.
+/// The nearest hit so far: ray parameter, barycentrics, and the packet and lane hit.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Closest {
     pub(crate) t: f32,
     pub(crate) u: f32,
     pub(crate) v: f32,
-    pub(crate) slot: u32,
+    pub(crate) packet: u32,
+    pub(crate) lane: u32,
 }
 
 /// Traverses `nodes` (node 0 first). Each step tests the boxes of a node's children at once;
@@ -122,7 +174,7 @@ pub(crate) struct Closest {
 /// entry distances, to be skipped on pop if a closer hit has been found since. A leaf's
 /// primitives are tested when it is taken. With `ANY`, the first hit ends it.
 #[inline(always)]
-pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], prims: &[Prim], ray: &Ray) -> Option<Closest> {
+pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], packets: &[Packet], ray: &Ray) -> Option<Closest> {
     let valid = ray.origin.is_finite()
         && ray.direction.is_finite()
         && ray.direction != Vec3::ZERO
@@ -190,7 +242,7 @@ pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], prims: &[Prim]
         };
         // Test leaves (and pop) until an interior node comes up.
         while link.is_leaf() {
-            if leaf::<ANY>(prims, link.prims(), &r, ray, &mut t_far, &mut closest) {
+            if leaf::<ANY>(packets, link.packets(), &r, ray, &mut t_far, &mut closest) {
                 return closest;
             }
             link = pop!();
@@ -199,30 +251,10 @@ pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], prims: &[Prim]
     }
 }
 
-/// Tests the primitives of a leaf; true when an any-hit query is answered. The axis
-/// permutation of the watertight test is fixed per leaf, so that the triangle loop indexes
-/// vertices with constants.
+/// Tests the packets of a leaf; true when an any-hit query is answered.
 #[inline(always)]
 fn leaf<const ANY: bool>(
-    prims: &[Prim],
-    range: std::ops::Range<usize>,
-    r: &RayData,
-    ray: &Ray,
-    t_far: &mut f32,
-    closest: &mut Option<Closest>,
-) -> bool {
-    match r.watertight.perm {
-        0 => leaf_perm::<ANY, 1, 2, 0>(prims, range, r, ray, t_far, closest),
-        1 => leaf_perm::<ANY, 2, 0, 1>(prims, range, r, ray, t_far, closest),
-        2 => leaf_perm::<ANY, 0, 1, 2>(prims, range, r, ray, t_far, closest),
-        3 => leaf_perm::<ANY, 2, 1, 0>(prims, range, r, ray, t_far, closest),
-        4 => leaf_perm::<ANY, 0, 2, 1>(prims, range, r, ray, t_far, closest),
-        _ => leaf_perm::<ANY, 1, 0, 2>(prims, range, r, ray, t_far, closest),
-    }
-}
-
-fn leaf_perm<const ANY: bool, const X: usize, const Y: usize, const Z: usize>(
-    prims: &[Prim],
+    packets: &[Packet],
     range: std::ops::Range<usize>,
     r: &RayData,
     ray: &Ray,
@@ -230,19 +262,40 @@ fn leaf_perm<const ANY: bool, const X: usize, const Y: usize, const Z: usize>(
     closest: &mut Option<Closest>,
 ) -> bool {
     let start = range.start;
-    for (k, p) in prims[range].iter().enumerate() {
-        let found = if p.idx & SPHERE_BIT == 0 {
-            r.watertight.intersect::<X, Y, Z>(&p.v, ray.t_min, *t_far).map(|h| (h.t, h.u, h.v))
-        } else {
-            intersect_sphere(Vec3::from_array(p.v[0]), p.v[1][0], ray.origin, ray.direction, ray.t_min, *t_far)
-                .map(|t| (t, 0.0, 0.0))
-        };
-        if let Some((t, u, v)) = found {
-            *t_far = t;
-            *closest = Some(Closest { t, u, v, slot: (start + k) as u32 });
-            if ANY {
-                return true;
+    for (k, p) in packets[range].iter().enumerate() {
+        let packet = (start + k) as u32;
+        if p.is_sphere() {
+            let (center, radius) = p.sphere_data();
+            if let Some(t) = intersect_sphere(center, radius, ray.origin, ray.direction, ray.t_min, *t_far) {
+                *t_far = t;
+                *closest = Some(Closest { t, u: 0.0, v: 0.0, packet, lane: 0 });
+                if ANY {
+                    return true;
+                }
             }
+            continue;
+        }
+        let h = r.watertight.intersect4(&p.v, p.valid(), ray.t_min, *t_far);
+        if h.mask == 0 {
+            continue;
+        }
+        // The nearest lane; the lowest on ties, as testing the triangles in turn would pick.
+        let t = h.t.to_array();
+        let mut lane = h.mask.trailing_zeros() as usize;
+        let mut bits = h.mask & (h.mask - 1);
+        while bits != 0 {
+            let l = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            if t[l % 4] < t[lane % 4] {
+                lane = l;
+            }
+        }
+        let lane = lane % 4;
+        *t_far = t[lane];
+        *closest =
+            Some(Closest { t: t[lane], u: h.u.to_array()[lane], v: h.v.to_array()[lane], packet, lane: lane as u32 });
+        if ANY {
+            return true;
         }
     }
     false

@@ -10,23 +10,39 @@
 //! opposite value (`a·b − c·d` versus `c·d − a·b`), so a ray through that edge sees zero, or
 //! opposite signs, from both: it is inside one triangle or both, never neither. Exact zeros are
 //! recomputed in double precision, where the products of two floats are exact.
+//!
+//! The BVH tests four triangles at once ([`WatertightRay::intersect4`], one per SIMD lane) with
+//! the same operations in the same order as the one-triangle test, so each lane's result is bit
+//! for bit the scalar one and the argument above holds lane by lane.
 
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 
 /// The per-ray constants of the watertight test: the permutation, the origin and the shear.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct WatertightRay {
-    /// The axis permutation as an index 0..6 into [`PERMUTATIONS`].
-    pub(crate) perm: u8,
-    origin: [f32; 3],
-    /// (S_x, S_y, S_z) = (d_kx / d_kz, d_ky / d_kz, 1 / d_kz).
-    shear: [f32; 3],
+    /// The axis permutation (kx, ky, kz).
+    k: [usize; 3],
+    /// The origin's coordinates in permuted order, splatted.
+    origin: [Vec4; 3],
+    /// (S_x, S_y, S_z) = (d_kx / d_kz, d_ky / d_kz, 1 / d_kz), splatted.
+    shear: [Vec4; 3],
 }
 
 /// (kx, ky, kz) for kz = x, y, z, without and with the swap of kx and ky.
-pub(crate) const PERMUTATIONS: [[usize; 3]; 6] = [[1, 2, 0], [2, 0, 1], [0, 1, 2], [2, 1, 0], [0, 2, 1], [1, 0, 2]];
+const PERMUTATIONS: [[usize; 3]; 6] = [[1, 2, 0], [2, 0, 1], [0, 1, 2], [2, 1, 0], [0, 2, 1], [1, 0, 2]];
+
+/// Hits of a four-triangle test: which lanes hit (bits 0 to 3), with their ray parameters and
+/// the weights of their second and third vertices.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Hits4 {
+    pub(crate) mask: u32,
+    pub(crate) t: Vec4,
+    pub(crate) u: Vec4,
+    pub(crate) v: Vec4,
+}
 
 /// A hit on a triangle: `t`, and the weights of its second and third vertex.
+#[cfg(test)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct TriangleHit {
     pub(crate) t: f32,
@@ -46,34 +62,78 @@ impl WatertightRay {
             2
         };
         let perm = if direction[kz] < 0.0 { kz + 3 } else { kz };
-        let [kx, ky, kz] = PERMUTATIONS[perm];
-        let dz = direction[kz];
+        let k = PERMUTATIONS[perm];
+        let dz = direction[k[2]];
         WatertightRay {
-            perm: perm as u8,
-            origin: origin.to_array(),
-            shear: [direction[kx] / dz, direction[ky] / dz, 1.0 / dz],
+            k,
+            origin: k.map(|axis| Vec4::splat(origin[axis])),
+            shear: [direction[k[0]] / dz, direction[k[1]] / dz, 1.0 / dz].map(Vec4::splat),
         }
     }
 
-    /// Intersects triangle `(p0, p1, p2)` with the ray for `t_min ≤ t < t_max`, with the axis
-    /// permutation `(X, Y, Z) = PERMUTATIONS[self.perm]` fixed at compile time.
+    /// Intersects four triangles, lane `i` of `v[corner][axis]` being corner `corner` of
+    /// triangle `i`, for `t_min ≤ t < t_max`; only the lanes set in `valid` count.
     #[inline(always)]
-    pub(crate) fn intersect<const X: usize, const Y: usize, const Z: usize>(
-        &self,
-        tri: &[[f32; 3]; 3],
-        t_min: f32,
-        t_max: f32,
-    ) -> Option<TriangleHit> {
+    pub(crate) fn intersect4(&self, v: &[[Vec4; 3]; 3], valid: u32, t_min: f32, t_max: f32) -> Hits4 {
+        let [kx, ky, kz] = self.k;
+        let [ox, oy, oz] = self.origin;
         let [sx, sy, sz] = self.shear;
-        let o = self.origin;
-        // Vertices relative to the origin, in the permuted frame.
-        let rel = |p: &[f32; 3]| [p[X] - o[X], p[Y] - o[Y], p[Z] - o[Z]];
-        let (a, b, c) = (rel(&tri[0]), rel(&tri[1]), rel(&tri[2]));
-        // Shear x and y (paper §3, equations 4 and 5).
+        let zero = Vec4::ZERO;
+        // Vertices relative to the origin, in the permuted frame, then sheared (equations 4, 5).
+        let rel = |p: &[Vec4; 3]| [p[kx] - ox, p[ky] - oy, p[kz] - oz];
+        let (a, b, c) = (rel(&v[0]), rel(&v[1]), rel(&v[2]));
         let (ax, ay) = (a[0] - sx * a[2], a[1] - sy * a[2]);
         let (bx, by) = (b[0] - sx * b[2], b[1] - sy * b[2]);
         let (cx, cy) = (c[0] - sx * c[2], c[1] - sy * c[2]);
-        // Scaled barycentrics: 2D edge functions of the edges opposite each vertex.
+        let mut u = cx * by - cy * bx;
+        let mut w_v = ax * cy - ay * cx;
+        let mut w = bx * ay - by * ax;
+        let zeros = (u.cmpeq(zero) | w_v.cmpeq(zero) | w.cmpeq(zero)).bitmask() & valid;
+        if zeros != 0 {
+            // Rare: exactly on an edge (or a degenerate projection); redo those lanes in f64.
+            let f = |p: Vec4, q: Vec4, r: Vec4, s: Vec4, lane: usize| {
+                (f64::from(p[lane]) * f64::from(q[lane]) - f64::from(r[lane]) * f64::from(s[lane])) as f32
+            };
+            let (mut ua, mut va, mut wa) = (u.to_array(), w_v.to_array(), w.to_array());
+            for lane in (0..4).filter(|l| zeros & (1 << l) != 0) {
+                ua[lane] = f(cx, by, cy, bx, lane);
+                va[lane] = f(ax, cy, ay, cx, lane);
+                wa[lane] = f(bx, ay, by, ax, lane);
+            }
+            (u, w_v, w) = (Vec4::from_array(ua), Vec4::from_array(va), Vec4::from_array(wa));
+        }
+        let negative = u.cmplt(zero) | w_v.cmplt(zero) | w.cmplt(zero);
+        let positive = u.cmpgt(zero) | w_v.cmpgt(zero) | w.cmpgt(zero);
+        let det = u + w_v + w;
+        let t_scaled = u * (sz * a[2]) + w_v * (sz * b[2]) + w * (sz * c[2]);
+        let (lo, hi) = (Vec4::splat(t_min) * det, Vec4::splat(t_max) * det);
+        let det_positive = det.cmpgt(zero);
+        let in_up = t_scaled.cmpge(lo) & t_scaled.cmplt(hi);
+        let in_down = t_scaled.cmple(lo) & t_scaled.cmpgt(hi);
+        let in_range = (det_positive & in_up) | (!det_positive & in_down);
+        let candidates = (!(negative & positive) & det.cmpne(zero) & in_range).bitmask() & valid;
+        if candidates == 0 {
+            return Hits4 { mask: 0, t: zero, u: zero, v: zero };
+        }
+        let rcp = Vec4::ONE / det;
+        let t = t_scaled * rcp;
+        // The division may round t just outside the range.
+        let exact = t.cmpge(Vec4::splat(t_min)) & t.cmplt(Vec4::splat(t_max));
+        Hits4 { mask: candidates & exact.bitmask(), t, u: w_v * rcp, v: w * rcp }
+    }
+
+    /// The one-triangle test of the paper, written out plainly: the reference that
+    /// [`WatertightRay::intersect4`] must agree with lane by lane.
+    #[cfg(test)]
+    pub(crate) fn intersect_one(&self, tri: &[[f32; 3]; 3], t_min: f32, t_max: f32) -> Option<TriangleHit> {
+        let [kx, ky, kz] = self.k;
+        let [sx, sy, sz] = self.shear.map(|s| s.x);
+        let o = self.origin.map(|o| o.x);
+        let rel = |p: &[f32; 3]| [p[kx] - o[0], p[ky] - o[1], p[kz] - o[2]];
+        let (a, b, c) = (rel(&tri[0]), rel(&tri[1]), rel(&tri[2]));
+        let (ax, ay) = (a[0] - sx * a[2], a[1] - sy * a[2]);
+        let (bx, by) = (b[0] - sx * b[2], b[1] - sy * b[2]);
+        let (cx, cy) = (c[0] - sx * c[2], c[1] - sy * c[2]);
         let mut u = cx * by - cy * bx;
         let mut v = ax * cy - ay * cx;
         let mut w = bx * ay - by * ax;
@@ -83,7 +143,6 @@ impl WatertightRay {
             v = f(ax, cy, ay, cx);
             w = f(bx, ay, by, ax);
         }
-        // Inside when all three have one sign (either winding: no back-face culling).
         if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
             return None;
         }
@@ -92,7 +151,6 @@ impl WatertightRay {
             return None;
         }
         let t_scaled = u * (sz * a[2]) + v * (sz * b[2]) + w * (sz * c[2]);
-        // Range test on t·det before dividing; written so that NaN fails.
         let in_range = if det > 0.0 {
             t_scaled >= t_min * det && t_scaled < t_max * det
         } else {
@@ -103,25 +161,10 @@ impl WatertightRay {
         }
         let rcp = 1.0 / det;
         let t = t_scaled * rcp;
-        // The division may round t just outside the range.
         if !(t >= t_min && t < t_max) {
             return None;
         }
         Some(TriangleHit { t, u: v * rcp, v: w * rcp })
-    }
-
-    /// [`WatertightRay::intersect`] with the permutation chosen at run time (the BVH's leaf loop
-    /// makes this choice once per leaf instead).
-    #[cfg(test)]
-    pub(crate) fn intersect_any_perm(&self, tri: &[[f32; 3]; 3], t_min: f32, t_max: f32) -> Option<TriangleHit> {
-        match self.perm {
-            0 => self.intersect::<1, 2, 0>(tri, t_min, t_max),
-            1 => self.intersect::<2, 0, 1>(tri, t_min, t_max),
-            2 => self.intersect::<0, 1, 2>(tri, t_min, t_max),
-            3 => self.intersect::<2, 1, 0>(tri, t_min, t_max),
-            4 => self.intersect::<0, 2, 1>(tri, t_min, t_max),
-            _ => self.intersect::<1, 0, 2>(tri, t_min, t_max),
-        }
     }
 }
 
@@ -135,7 +178,7 @@ mod tests {
     }
 
     fn hit(o: Vec3, d: Vec3, t: &[[f32; 3]; 3]) -> Option<TriangleHit> {
-        WatertightRay::new(o, d).intersect_any_perm(t, 0.0, f32::INFINITY)
+        WatertightRay::new(o, d).intersect_one(t, 0.0, f32::INFINITY)
     }
 
     #[test]
@@ -164,10 +207,10 @@ mod tests {
         assert!(hit(Vec3::new(0.75, 0.75, 0.0), Vec3::Z, &t).is_none(), "outside the hypotenuse");
         assert!(hit(Vec3::new(0.25, 0.25, 0.0), -Vec3::Z, &t).is_none(), "behind the origin");
         let r = WatertightRay::new(Vec3::new(0.25, 0.25, 0.0), Vec3::Z);
-        assert!(r.intersect_any_perm(&t, 0.0, 2.0).is_none(), "t_max is exclusive");
-        assert!(r.intersect_any_perm(&t, 0.0, 2.0001).is_some());
-        assert!(r.intersect_any_perm(&t, 2.0, 3.0).is_some(), "t_min is inclusive");
-        assert!(r.intersect_any_perm(&t, 2.0001, 3.0).is_none());
+        assert!(r.intersect_one(&t, 0.0, 2.0).is_none(), "t_max is exclusive");
+        assert!(r.intersect_one(&t, 0.0, 2.0001).is_some());
+        assert!(r.intersect_one(&t, 2.0, 3.0).is_some(), "t_min is inclusive");
+        assert!(r.intersect_one(&t, 2.0001, 3.0).is_none());
         // A ray in the triangle's plane has det = 0.
         assert!(hit(Vec3::new(-1.0, 0.25, 2.0), Vec3::X, &t).is_none());
     }
@@ -194,6 +237,35 @@ mod tests {
     }
 
     proptest! {
+        #[test]
+        fn four_lanes_agree_with_the_one_triangle_test_bit_for_bit(
+            corners in proptest::collection::vec(-2.0f32..2.0, 36),
+            o in proptest::array::uniform3(-3.0f32..3.0),
+            d in proptest::array::uniform3(-1.0f32..1.0),
+            snap in 0u32..16,
+        ) {
+            // Snapping some coordinates to a grid makes exact zeros (the f64 path) common.
+            let c: Vec<f32> = corners.iter().map(|&x| if snap & 1 == 0 { (x * 4.0).round() / 4.0 } else { x }).collect();
+            let tris: Vec<[[f32; 3]; 3]> = c.chunks(9).map(|t| [[t[0], t[1], t[2]], [t[3], t[4], t[5]], [t[6], t[7], t[8]]]).collect();
+            let origin = Vec3::from_array(o).round() * if snap & 2 == 0 { 1.0 } else { 0.37 };
+            let dir = Vec3::from_array(d);
+            prop_assume!(dir.length() > 1e-3);
+            let r = WatertightRay::new(origin, dir);
+            let v: [[Vec4; 3]; 3] = std::array::from_fn(|corner| std::array::from_fn(|axis| {
+                Vec4::from_array(std::array::from_fn(|lane| tris[lane][corner][axis]))
+            }));
+            let valid = snap >> 2 | 1;
+            let h = r.intersect4(&v, valid, 0.0, 100.0);
+            for (lane, tri) in tris.iter().enumerate() {
+                let one = if valid & (1 << lane) != 0 { r.intersect_one(tri, 0.0, 100.0) } else { None };
+                prop_assert_eq!(h.mask & (1 << lane) != 0, one.is_some(), "lane {}", lane);
+                if let Some(one) = one {
+                    prop_assert_eq!((h.t[lane].to_bits(), h.u[lane].to_bits(), h.v[lane].to_bits()),
+                        (one.t.to_bits(), one.u.to_bits(), one.v.to_bits()));
+                }
+            }
+        }
+
         #[test]
         fn rays_through_a_shared_edge_hit_one_or_both(s in 0.0f32..1.0, ox in -3.0f32..3.0, oy in -3.0f32..3.0) {
             // Two triangles sharing the edge p–q in a plane tilted against every axis.
