@@ -17,8 +17,9 @@ Usage:
   scripts/mitsuba-cornell.py --variant llvm_ad_rgb --size 256 --spp 64 --time --repeat 3
 
 --time prints one line per round, `variant=... size=... spp=... seconds=... samples_per_second=...`
-(the time of mi.render alone, after a warm-up render of 1 spp that also compiles the llvm
-kernels), for docs/performance.md.
+(the time of mi.render alone, after a warm-up render that also compiles the llvm kernels), for
+docs/performance.md. For llvm_ad_rgb, DRJIT_LIBLLVM_PATH must name libLLVM 19 (Debian's
+libllvm19: /usr/lib/x86_64-linux-gnu/libLLVM.so.19.1); Dr.Jit crashes on Debian 12's LLVM 15.
 """
 
 import argparse
@@ -126,7 +127,10 @@ def main():
     mi.set_variant(args.variant)
     scene = mi.load_dict(scene_dict(mi, args.size, args.spp, args.seed, args.max_depth))
     if args.time:
-        mi.render(scene, spp=1, seed=args.seed)  # warm-up (and JIT compilation for llvm)
+        # Warm-up: for the llvm variants with the same sample count, so that the timed rounds
+        # reuse the compiled kernels (Dr.Jit caches them by their code, which holds the count).
+        warm_spp = args.spp if args.variant.startswith("llvm") else 1
+        mi.render(scene, spp=warm_spp, seed=args.seed)
     for _ in range(args.repeat):
         start = time.perf_counter()
         image = mi.render(scene, spp=args.spp, seed=args.seed)

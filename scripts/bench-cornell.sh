@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The Cornell box benchmark: illum's path tracer against Mitsuba 3 (scalar_rgb, and llvm_ad_rgb
+# when Debian's libllvm19 is installed) on the same scene (crates/pathtrace/tests/data/cornell),
+# the same size and the same samples per pixel, interleaved round by round. Prints one line per
+# run and the medians of samples (camera paths) per second.
+#
+#   scripts/bench-cornell.sh [--rounds 3] [--size 256] [--spp 16] [--threads 2]
+#
+# Needs `pip install mitsuba` (3.9). Mitsuba uses every core; illum is given --threads (the
+# machine's core count by default), so both use the same number.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+rounds=3 size=256 spp=16 threads=$(nproc)
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --rounds) rounds=$2; shift 2 ;;
+        --size) size=$2; shift 2 ;;
+        --spp) spp=$2; shift 2 ;;
+        --threads) threads=$2; shift 2 ;;
+        *) echo "bench-cornell.sh: unknown option $1" >&2; exit 2 ;;
+    esac
+done
+python3 -c 'import mitsuba' 2>/dev/null || { echo "bench-cornell.sh: pip install mitsuba" >&2; exit 2; }
+variants=(scalar_rgb)
+llvm=$(ls /usr/lib/x86_64-linux-gnu/libLLVM.so.19* 2>/dev/null | head -1 || true)
+if [ -n "$llvm" ]; then
+    export DRJIT_LIBLLVM_PATH=$llvm
+    variants+=(llvm_ad_rgb)
+else
+    echo "bench-cornell.sh: no libLLVM 19 (apt-get install libllvm19): skipping llvm_ad_rgb" >&2
+fi
+cargo bench -p illum-pathtrace --bench cornell --no-run >&2
+bin=$(cargo bench -p illum-pathtrace --bench cornell --no-run --message-format=json 2>/dev/null \
+    | sed -n 's/.*"executable":"\([^"]*cornell[^"]*\)".*/\1/p' | tail -1)
+python3 -c 'import mitsuba; print("mitsuba", mitsuba.__version__)' >&2
+declare -A rates
+for r in $(seq 1 "$rounds"); do
+    for v in "${variants[@]}"; do
+        line=$(python3 scripts/mitsuba-cornell.py --variant "$v" --size "$size" --spp "$spp" --time | tail -1)
+        echo "round=$r peer=mitsuba $line"
+        rates[$v]+="$(echo "$line" | sed -n 's/.*samples_per_second=\([0-9]*\).*/\1/p') "
+    done
+    line=$("$bin" --size "$size" --spp "$spp" --threads "$threads" --repeat 1 | tail -1)
+    echo "round=$r peer=illum ${line#round=0 }"
+    rates[illum]+="$(echo "$line" | sed -n 's/.*samples_per_second=\([0-9]*\).*/\1/p') "
+done
+median() { printf '%s\n' "$@" | sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
+mi=$(median ${rates[illum]})
+for v in "${variants[@]}"; do
+    mv=$(median ${rates[$v]})
+    printf 'median mitsuba_%s_samples_per_second=%.0f illum_samples_per_second=%.0f ratio_illum_over_mitsuba=%.2f\n' "$v" "$mv" "$mi" "$(echo "$mi / $mv" | bc -l)"
+done
