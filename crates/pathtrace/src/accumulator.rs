@@ -55,6 +55,28 @@ impl Region {
     }
 }
 
+/// The first eight bytes of an encoded [`Accumulator`] (format version 1).
+pub const MAGIC: [u8; 8] = *b"illumac1";
+
+/// An encoded accumulator that cannot be read back.
+#[derive(Debug, thiserror::Error)]
+pub enum DecodeError {
+    /// Reading failed.
+    #[error("cannot read the accumulator")]
+    Io(#[from] std::io::Error),
+    /// The data does not start with [`MAGIC`].
+    #[error("not an illum accumulator (no `illumac1` header)")]
+    NotAnAccumulator,
+    /// The size in the header is zero or over illum's image limits.
+    #[error("accumulator size {width}x{height} is out of range")]
+    Size {
+        /// Width in the header.
+        width: u32,
+        /// Height in the header.
+        height: u32,
+    },
+}
+
 /// Two accumulators of different sizes cannot be merged.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("cannot merge a {}x{} accumulator into a {}x{} one", .other.0, .other.1, .this.0, .this.1)]
@@ -136,17 +158,10 @@ impl Accumulator {
         self.counts[self.index(x, y)]
     }
 
-    /// The raw sums of pixel (`x`, `y`) in units of 2⁻²⁴, for writing an accumulator to a file.
+    /// The raw sums of pixel (`x`, `y`) in units of 2⁻²⁴.
     #[must_use]
     pub fn sums(&self, x: u32, y: u32) -> [u64; 3] {
         self.sums[self.index(x, y)]
-    }
-
-    /// Sets pixel (`x`, `y`)'s raw sums and count (reading an accumulator back from a file).
-    pub fn set(&mut self, x: u32, y: u32, sums: [u64; 3], count: u32) {
-        let i = self.index(x, y);
-        self.sums[i] = sums;
-        self.counts[i] = count;
     }
 
     /// Adds `other`'s sums and counts to this one's, pixel by pixel.
@@ -162,6 +177,59 @@ impl Accumulator {
             self.add_fixed(i, other.sums[i], other.counts[i]);
         }
         Ok(())
+    }
+
+    /// Writes the accumulator exactly: [`MAGIC`], width and height (u32), then per pixel, row
+    /// by row, the three sums (u64) and the count (u32), all little-endian. 28 bytes a pixel;
+    /// a front end writes it to a file (atomically) to merge later.
+    ///
+    /// # Errors
+    ///
+    /// What `w` returns.
+    pub fn encode(&self, mut w: impl std::io::Write) -> std::io::Result<()> {
+        let mut buf = Vec::with_capacity(16 + self.counts.len() * 28);
+        buf.extend_from_slice(&MAGIC);
+        buf.extend_from_slice(&self.width.to_le_bytes());
+        buf.extend_from_slice(&self.height.to_le_bytes());
+        for (s, n) in self.sums.iter().zip(&self.counts) {
+            for v in s {
+                buf.extend_from_slice(&v.to_le_bytes());
+            }
+            buf.extend_from_slice(&n.to_le_bytes());
+        }
+        w.write_all(&buf)
+    }
+
+    /// Reads what [`Accumulator::encode`] wrote.
+    ///
+    /// # Errors
+    ///
+    /// [`DecodeError`] for a read error, a missing header, a size out of range
+    /// (`illum_scene::MAX_IMAGE_SIDE`, `MAX_IMAGE_PIXELS`) or data that ends early.
+    pub fn decode(mut r: impl std::io::Read) -> Result<Accumulator, DecodeError> {
+        let mut head = [0u8; 16];
+        r.read_exact(&mut head)?;
+        if head[..8] != MAGIC {
+            return Err(DecodeError::NotAnAccumulator);
+        }
+        let word = |i: usize| u32::from_le_bytes([head[i], head[i + 1], head[i + 2], head[i + 3]]);
+        let (width, height) = (word(8), word(12));
+        let side = 1..=illum_scene::MAX_IMAGE_SIDE;
+        if !side.contains(&width)
+            || !side.contains(&height)
+            || u64::from(width) * u64::from(height) > illum_scene::MAX_IMAGE_PIXELS
+        {
+            return Err(DecodeError::Size { width, height });
+        }
+        let mut acc = Accumulator::new(width, height);
+        let mut pixel = [0u8; 28];
+        for i in 0..acc.counts.len() {
+            r.read_exact(&mut pixel)?;
+            let u64_at = |k: usize| u64::from_le_bytes(pixel[k..k + 8].try_into().expect("8 bytes"));
+            acc.sums[i] = [u64_at(0), u64_at(8), u64_at(16)];
+            acc.counts[i] = u32::from_le_bytes(pixel[24..28].try_into().expect("4 bytes"));
+        }
+        Ok(acc)
     }
 
     /// The mean of each pixel's samples: the image. Pixels without samples are `empty`.
@@ -226,6 +294,24 @@ mod tests {
             MergeError { this: (2, 2), other: (1, 1) }.to_string(),
             "cannot merge a 1x1 accumulator into a 2x2 one"
         );
+    }
+
+    #[test]
+    fn an_encoded_accumulator_reads_back_bit_for_bit() {
+        let mut a = Accumulator::new(3, 2);
+        a.add(0, 0, Color::new(1.5, 0.25, 1e-6));
+        a.add(2, 1, Color::new(1e5, 3.0, 0.0));
+        a.add(2, 1, Color::splat(0.1));
+        let mut bytes = Vec::new();
+        a.encode(&mut bytes).expect("into memory");
+        assert_eq!(bytes.len(), 16 + 6 * 28);
+        let b = Accumulator::decode(bytes.as_slice()).expect("reads back");
+        assert_eq!(a, b);
+        assert!(matches!(Accumulator::decode(&bytes[..40]), Err(DecodeError::Io(_))));
+        assert!(matches!(Accumulator::decode(&b"illumac2........"[..]), Err(DecodeError::NotAnAccumulator)));
+        let mut huge = bytes.clone();
+        huge[8..12].copy_from_slice(&100_000u32.to_le_bytes());
+        assert!(matches!(Accumulator::decode(huge.as_slice()), Err(DecodeError::Size { width: 100_000, height: 2 })));
     }
 
     #[test]

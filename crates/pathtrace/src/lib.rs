@@ -27,6 +27,6 @@ mod bsdf;
 mod integrator;
 pub mod sampling;
 
-pub use accumulator::{Accumulator, MAX_SAMPLE_VALUE, MergeError, Region};
+pub use accumulator::{Accumulator, DecodeError, MAGIC, MAX_SAMPLE_VALUE, MergeError, Region};
 pub use bsdf::{Bsdf, BsdfSample};
 pub use integrator::{MAX_DEPTH, MAX_SPP, OptionsError, PathTracer};
