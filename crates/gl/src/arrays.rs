@@ -118,19 +118,28 @@ impl View<'_> {
     /// positions as they are.
     #[inline]
     pub(crate) fn get(&self, i: usize) -> [f32; 4] {
-        let e = &self.bytes[i * self.stride..];
-        let mut v = [0.0f32; 4];
-        if self.ty == DataType::Float {
-            for (c, slot) in v.iter_mut().enumerate().take(self.size) {
-                *slot = f32::from_ne_bytes([e[4 * c], e[4 * c + 1], e[4 * c + 2], e[4 * c + 3]]);
+        let at = i * self.stride;
+        let f = |e: &[u8], c: usize| f32::from_ne_bytes([e[4 * c], e[4 * c + 1], e[4 * c + 2], e[4 * c + 3]]);
+        match (self.ty, self.size) {
+            // The common cases, with one bounds check per element.
+            (DataType::Float, 3) => {
+                let e = &self.bytes[at..at + 12];
+                [f(e, 0), f(e, 1), f(e, 2), 0.0]
             }
-        } else {
-            let size = self.ty.size();
-            for (c, slot) in v.iter_mut().enumerate().take(self.size) {
-                *slot = decode(self.ty, &e[c * size..(c + 1) * size], self.normalized);
+            (DataType::Float, 4) => {
+                let e = &self.bytes[at..at + 16];
+                [f(e, 0), f(e, 1), f(e, 2), f(e, 3)]
+            }
+            _ => {
+                let size = self.ty.size();
+                let e = &self.bytes[at..at + self.size * size];
+                let mut v = [0.0f32; 4];
+                for (c, slot) in v.iter_mut().enumerate().take(self.size) {
+                    *slot = decode(self.ty, &e[c * size..(c + 1) * size], self.normalized);
+                }
+                v
             }
         }
-        v
     }
 }
 

@@ -54,6 +54,56 @@ impl VertexSource for [VertexIn] {
     }
 }
 
+/// Per-task buffers of the vertex stage.
+#[derive(Default)]
+struct Scratch {
+    verts: Vec<VertexIn>,
+    cache: VertexCache,
+}
+
+/// A direct-mapped cache of processed vertices, keyed by the bits of a vertex's inputs.
+#[derive(Default)]
+struct VertexCache {
+    filled: Vec<bool>,
+    keys: Vec<[u32; 12]>,
+    clip: Vec<Vec4>,
+    colors: Vec<f32>,
+}
+
+/// Slots of [`VertexCache`] (a power of two).
+const CACHE_SLOTS: usize = 1024;
+
+impl VertexCache {
+    fn reset(&mut self, k: usize) {
+        self.filled.clear();
+        self.filled.resize(CACHE_SLOTS, false);
+        self.keys.resize(CACHE_SLOTS, [0; 12]);
+        self.clip.resize(CACHE_SLOTS, Vec4::ZERO);
+        self.colors.resize(CACHE_SLOTS * k, 0.0);
+    }
+
+    #[inline]
+    fn key(v: &VertexIn) -> [u32; 12] {
+        let o = v.obj.to_array().map(f32::to_bits);
+        let n = v.normal.to_array().map(f32::to_bits);
+        let c = v.color.map(f32::to_bits);
+        [o[0], o[1], o[2], o[3], n[0], n[1], n[2], c[0], c[1], c[2], c[3], v.material]
+    }
+
+    /// The slot of a key: a hash of the position alone (the whole key is compared on a hit).
+    #[inline]
+    fn slot(key: &[u32; 12]) -> usize {
+        let h = key[..3].iter().fold(0x811c_9dc5u32, |h, &w| (h ^ w).wrapping_mul(0x9e37_79b1));
+        (h >> (32 - CACHE_SLOTS.trailing_zeros())) as usize
+    }
+
+    /// Key equality without a call to memcmp.
+    #[inline]
+    fn same(a: &[u32; 12], b: &[u32; 12]) -> bool {
+        a.iter().zip(b).fold(0, |acc, (x, y)| acc | (x ^ y)) == 0
+    }
+}
+
 /// What a vertex's colour varyings hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Layout {
@@ -93,7 +143,12 @@ impl Layout {
 /// `illum_core::color::to_unorm8` turns the result back into exactly that integer.
 #[inline]
 pub(crate) fn unorm8(c: f32) -> f32 {
-    (c.clamp(0.0, 1.0) * 255.0).round_ties_even() / 255.0
+    // Adding and subtracting 2^23 rounds a value in [0, 2^23) to an integer, ties to even
+    // (IEEE 754's default rounding), without a call to rintf on CPUs lacking SSE4.1's roundss.
+    // Multiplying by 1/255 instead of dividing may move the result by an ulp, which
+    // to_unorm8's x·255 + 0.5 does not notice.
+    const SHIFT: f32 = 8_388_608.0;
+    ((c.clamp(0.0, 1.0) * 255.0 + SHIFT) - SHIFT) * (1.0 / 255.0)
 }
 
 /// Everything lighting needs for one draw, in eye space.
@@ -126,22 +181,36 @@ impl VertexStage<'_> {
         let k = self.layout.floats();
         debug_assert!(clip.len() == source.len() && colors.len() == source.len() * k);
         if source.len() <= VERTEX_CHUNK {
-            let mut scratch = Vec::new();
-            self.run_serial(source.chunk(0..source.len(), &mut scratch), clip, colors);
+            let mut scratch = Scratch::default();
+            let verts = source.chunk(0..source.len(), &mut scratch.verts);
+            self.run_serial(verts, &mut scratch.cache, clip, colors);
             return;
         }
         clip.par_chunks_mut(VERTEX_CHUNK).zip(colors.par_chunks_mut(VERTEX_CHUNK * k)).enumerate().for_each_init(
-            Vec::new,
+            Scratch::default,
             |scratch, (i, (c, col))| {
                 let start = i * VERTEX_CHUNK;
-                self.run_serial(source.chunk(start..start + c.len(), scratch), c, col);
+                let verts = source.chunk(start..start + c.len(), &mut scratch.verts);
+                self.run_serial(verts, &mut scratch.cache, c, col);
             },
         );
     }
 
-    fn run_serial(&self, verts: &[VertexIn], clip: &mut [Vec4], colors: &mut [f32]) {
+    /// One chunk of [`VertexStage::run`]. A vertex that repeats one already processed in the
+    /// chunk (same position, normal, colour and material, bit for bit: a shared corner of
+    /// non-indexed triangles) takes that vertex's results from `cache` instead of being lit
+    /// again; the results are the same, since they depend on nothing else.
+    fn run_serial(&self, verts: &[VertexIn], cache: &mut VertexCache, clip: &mut [Vec4], colors: &mut [f32]) {
         let k = self.layout.floats();
+        cache.reset(k);
         for ((v, c), out) in verts.iter().zip(clip.iter_mut()).zip(colors.chunks_exact_mut(k)) {
+            let key = VertexCache::key(v);
+            let slot = VertexCache::slot(&key);
+            if cache.filled[slot] && VertexCache::same(&cache.keys[slot], &key) {
+                *c = cache.clip[slot];
+                out.copy_from_slice(&cache.colors[slot * k..(slot + 1) * k]);
+                continue;
+            }
             *c = self.mvp * v.obj;
             match &self.lighting {
                 None => {
@@ -150,6 +219,10 @@ impl VertexStage<'_> {
                 }
                 Some(lit) => self.light(lit, v, out),
             }
+            cache.filled[slot] = true;
+            cache.keys[slot] = key;
+            cache.clip[slot] = *c;
+            cache.colors[slot * k..(slot + 1) * k].copy_from_slice(out);
         }
     }
 
