@@ -213,3 +213,40 @@ fn transparent_panes_pass_the_product_of_their_transmittances_into_the_shadow() 
         assert!((centre - inside).abs() < 1e-5, "transparent shadows {transparent}: {centre}");
     }
 }
+
+#[test]
+fn an_obj_with_mtl_mirror_and_glass_materials_ray_traces_with_no_other_input() {
+    // MTL illum 3 (mirror: k_r = Ks) and illum 7 (glass: k_t = (1 − Ks)·Tf, η = Ni, Fresnel)
+    // are read by illum-scene; the 45° mirror of the first test, built from an OBJ, shows the
+    // lamp above it at k_r times its emission.
+    let mut files = illum_scene::MemoryFiles::new();
+    files.insert(
+        "m/scene.toml",
+        "[camera]\neye = [0, 0, 10]\ntarget = [0, 0, 0]\northo_height = 2\nnear = 0.1\nfar = 100\n\
+         [lighting]\nambient = 0\n[[object]]\nshape = \"mesh\"\nfile = \"parts.obj\"\n\
+         [render]\nwidth = 32\nheight = 32\n",
+    );
+    files.insert(
+        "m/parts.obj",
+        "mtllib parts.mtl\no mirror\nusemtl chrome\nv -4 -4 4\nv 4 -4 4\nv 4 4 -4\nv -4 4 -4\nf 1 2 3\nf 1 3 4\n\
+         o lamp\nusemtl lamp\nv -0.45 3 -0.9\nv 0.35 3 -0.9\nv 0.35 3 0.2\nv -0.45 3 0.2\nf 5 6 7\nf 5 7 8\n\
+         o ball\nusemtl glass\nv 5 5 5\nv 6 5 5\nv 5 6 5\nf 9 10 11\n",
+    );
+    files.insert(
+        "m/parts.mtl",
+        "newmtl chrome\nKa 0 0 0\nKd 0 0 0\nKs 0.9 0.9 0.9\nillum 3\n\
+         newmtl lamp\nKa 0 0 0\nKd 0 0 0\nKs 0 0 0\nKe 0.8 0.6 0.4\nillum 1\n\
+         newmtl glass\nKa 0 0 0\nKd 0 0 0\nKs 0.1 0.1 0.1\nTf 1 1 1\nNi 1.5\nillum 7\n",
+    );
+    let (scene, _) = illum_scene::load_from(std::path::Path::new("m/scene.toml"), &files).expect("loads");
+    let by_name = |n: &str| scene.materials.iter().find(|m| m.name == n).expect(n).material;
+    let (chrome, glass) = (by_name("chrome"), by_name("glass"));
+    assert_eq!(chrome.mirror, Color::splat(0.9));
+    assert_eq!((glass.transmittance, glass.ior, glass.fresnel), (Color::splat(0.9), 1.5, true));
+    // Without area-light sampling the lamp lights nothing (the mirror's k_s would catch it).
+    let image = Whitted { area_light_samples: 0, ..tracer(2) }.render(&scene, &NoProgress);
+    // Pixel (15, 10): x = −0.03, y = 0.34, inside the reflection (x ∈ [−0.45, 0.35], y ∈ [−0.2, 0.9]).
+    let c = image.get(15, 10);
+    assert!((c.r - 0.72).abs() < 1e-5 && (c.g - 0.54).abs() < 1e-5 && (c.b - 0.36).abs() < 1e-5, "{c:?}");
+    assert_eq!(image.get(2, 2), Color::BLACK, "outside the reflection");
+}
