@@ -40,6 +40,25 @@ pub enum Command {
     /// Print the folder holding illum's libGL.so.1, libGLU.so.1 and libglut.so.3, for
     /// LD_LIBRARY_PATH (a program run so writes its frame to $ILLUM_OUTPUT and exits).
     GlLibdir,
+    /// Solve a scene's diffuse interreflection by radiosity once and save the view-independent
+    /// solution, for `illum render --radiosity-solution`.
+    Radiosity(RadiosityArgs),
+}
+
+/// `illum radiosity`.
+#[derive(Debug, Args)]
+pub struct RadiosityArgs {
+    /// Scene file (.toml) or Wavefront model (.obj) with emissive materials.
+    pub scene: PathBuf,
+    /// The solution file to write.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: PathBuf,
+    /// About how many elements to cut the surfaces into before refinement [default: 2000].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub elements: Option<u32>,
+    /// Worker threads [default: all cores].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=i64::from(MAX_THREADS)))]
+    pub threads: Option<u16>,
 }
 
 /// `illum gl-run`.
@@ -72,7 +91,7 @@ pub struct RenderArgs {
     #[arg(short, long, value_name = "FILE")]
     pub output: PathBuf,
     /// Shading mode, overriding the scene's and every object's own: a rasterizer mode, or
-    /// `raytrace` (Whitted) or `path` (path tracing, the rendering equation).
+    /// `raytrace` (Whitted), `path` (path tracing, the rendering equation) or `radiosity`.
     #[arg(long, value_name = "MODE", value_parser = method_parser())]
     pub shading: Option<Method>,
     /// Image size in pixels, overriding the scene's.
@@ -91,6 +110,13 @@ pub struct RenderArgs {
     /// Ray tracing: no shadow rays (every light reaches every point).
     #[arg(long)]
     pub no_shadows: bool,
+    /// Radiosity: about how many elements to cut the surfaces into [default: 2000].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub elements: Option<u32>,
+    /// Render this solution of `illum radiosity` instead of solving (implies --shading
+    /// radiosity).
+    #[arg(long, value_name = "FILE")]
+    pub radiosity_solution: Option<PathBuf>,
     /// Options shared with `illum sheet`.
     #[command(flatten)]
     pub common: CommonArgs,
@@ -105,6 +131,8 @@ pub enum Method {
     Raytrace,
     /// Path tracing of the rendering equation (Kajiya 1986).
     Path,
+    /// Radiosity: diffuse interreflection solved once, displayed by Gouraud interpolation.
+    Radiosity,
 }
 
 impl Method {
@@ -114,6 +142,7 @@ impl Method {
             Method::Raster(m) => m.name(),
             Method::Raytrace => "raytrace",
             Method::Path => "path",
+            Method::Radiosity => "radiosity",
         }
     }
 }
@@ -261,10 +290,11 @@ pub fn parse_size(s: &str) -> Result<Size, String> {
 /// The `--shading` parser: the names of [`ShadingMode::ALL`], `raytrace` and `path`.
 fn method_parser() -> impl TypedValueParser<Value = Method> {
     let mut names: Vec<&'static str> = ShadingMode::ALL.map(ShadingMode::name).to_vec();
-    names.extend(["raytrace", "path"]);
+    names.extend(["raytrace", "path", "radiosity"]);
     PossibleValuesParser::new(names).map(|name| match name.as_str() {
         "raytrace" => Method::Raytrace,
         "path" => Method::Path,
+        "radiosity" => Method::Radiosity,
         other => {
             Method::Raster(ShadingMode::from_name(other).expect("PossibleValuesParser admits only the names listed"))
         }

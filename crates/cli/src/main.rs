@@ -11,6 +11,7 @@
 mod args;
 mod info;
 mod progress;
+mod radiosity;
 mod sheet;
 
 use std::path::Path;
@@ -25,7 +26,7 @@ use illum_raster::Rasterizer;
 use illum_raytrace::Whitted;
 use illum_scene::{DEFAULT_VIEW_FROM, Renderer, Scene};
 
-use crate::args::{Cli, Command, CommonArgs, GlRunArgs, Method, RenderArgs, SheetArgs, Size};
+use crate::args::{Cli, Command, CommonArgs, GlRunArgs, Method, RadiosityArgs, RenderArgs, SheetArgs, Size};
 use crate::info::plural;
 use crate::progress::Bar;
 use crate::sheet::{Layout, PANELS};
@@ -56,6 +57,7 @@ fn run(cli: Cli) -> Result<()> {
             println!("{}", illum_gl::tools::lib_dir()?.display());
             Ok(())
         }
+        Command::Radiosity(args) => solve_radiosity(&args, cli.quiet),
     }
 }
 
@@ -150,7 +152,11 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let pool = thread_pool(args.common.threads)?;
     let mut scene = load(&args.scene)?;
     apply(&mut scene, &args.common, args.size, is_model(&args.scene));
-    let method = args.shading.unwrap_or(Method::Raster(scene.render.shading));
+    let method = match (args.shading, &args.radiosity_solution) {
+        (None | Some(Method::Radiosity), Some(_)) => Method::Radiosity,
+        (Some(m), Some(_)) => bail!("--radiosity-solution renders radiosity, not --shading {}", m.name()),
+        (m, None) => m.unwrap_or(Method::Raster(scene.render.shading)),
+    };
     if let (Method::Raster(mode), Some(_)) = (method, args.shading) {
         scene.render.shading = mode;
         for o in &mut scene.objects {
@@ -160,7 +166,18 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let renderer = renderer(method, args)?;
     let bar = Bar::new(quiet);
     let start = Instant::now();
-    let image = pool.install(|| renderer.render(&scene, &bar));
+    let image = if method == Method::Radiosity {
+        let solution = match &args.radiosity_solution {
+            Some(path) => radiosity::load(path)?,
+            None => pool.install(|| radiosity::solve(&scene, args.elements.map(|n| n as usize), &bar))?,
+        };
+        if !quiet {
+            eprintln!("radiosity: {}", radiosity::describe(&solution));
+        }
+        pool.install(|| illum_radiosity::SolutionRenderer::new(&solution).render(&scene, &bar))
+    } else {
+        pool.install(|| renderer.render(&scene, &bar))
+    };
     let seconds = start.elapsed().as_secs_f64();
     bar.finish();
     let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
@@ -190,8 +207,10 @@ fn renderer(method: Method, args: &RenderArgs) -> Result<Box<dyn Renderer + Sync
     only("--spp", "raytrace or path", args.spp.is_none() || global)?;
     only("--seed", "path", args.seed.is_none() || method == Method::Path)?;
     only("--no-shadows", "raytrace", !args.no_shadows || method == Method::Raytrace)?;
+    only("--elements", "radiosity", args.elements.is_none() || method == Method::Radiosity)?;
     Ok(match method {
-        Method::Raster(_) => Box::new(Rasterizer),
+        // Radiosity renders its solution with a renderer that borrows it (see `render`).
+        Method::Raster(_) | Method::Radiosity => Box::new(Rasterizer),
         Method::Raytrace => {
             let mut w = Whitted::default();
             if let Some(d) = args.depth {
@@ -219,6 +238,27 @@ fn renderer(method: Method, args: &RenderArgs) -> Result<Box<dyn Renderer + Sync
             Box::new(p)
         }
     })
+}
+
+/// `illum radiosity`.
+fn solve_radiosity(args: &RadiosityArgs, quiet: bool) -> Result<()> {
+    let pool = thread_pool(args.threads)?;
+    let scene = load(&args.scene)?;
+    let bar = Bar::new(quiet);
+    let start = Instant::now();
+    let solution = pool.install(|| radiosity::solve(&scene, args.elements.map(|n| n as usize), &bar))?;
+    bar.finish();
+    solution.save(&args.output)?;
+    if !quiet {
+        eprintln!(
+            "solved {} in {:.2} s ({}) -> {}",
+            radiosity::describe(&solution),
+            start.elapsed().as_secs_f64(),
+            plural(pool.current_num_threads(), "thread"),
+            args.output.display()
+        );
+    }
+    Ok(())
 }
 
 /// `illum sheet`.

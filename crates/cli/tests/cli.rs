@@ -280,3 +280,32 @@ fn ray_and_path_tracing_render_the_sphere_and_check_their_options() {
     );
     assert_fails(&illum(&["render", SPHERE, "--shading", "path", "--spp", "0", "-o", s(&pt)]), &["--spp", "0"]);
 }
+
+#[test]
+fn radiosity_solves_once_and_renders_the_saved_solution() {
+    let dir = scratch("radiosity");
+    // A floor under an emitting square: the smallest scene with an emitter.
+    let scene = dir.join("lamp.toml");
+    fs::write(
+        &scene,
+        "[camera]\neye = [0, 3, 3]\ntarget = [0, 0, 0]\n[material.floor]\nk_d = 0.5\n[material.lamp]\nk_d = 0\nemission = 1\n\
+         [[object]]\nshape = \"plane\"\nmaterial = \"floor\"\n[[object]]\nshape = \"plane\"\nmaterial = \"lamp\"\n\
+         translate = [0, 1, 0]\nrotate = { axis = [1, 0, 0], angle = 180 }\n",
+    )
+    .expect("scratch is writable");
+    let solution = dir.join("lamp.rad");
+    let o = illum(&["radiosity", s(&scene), "-o", s(&solution), "--elements", "64"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.join("lamp.png");
+    let o = illum(&["render", s(&scene), "--radiosity-solution", s(&solution), "-o", s(&out), "--size", "32x32"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(load_png(&out, Transfer::Identity).expect("the PNG").pixels.iter().any(|c| c.r > 0.05));
+    assert_fails(
+        &illum(&["render", s(&scene), "--radiosity-solution", s(&solution), "--shading", "phong", "-o", s(&out)]),
+        &["--radiosity-solution", "phong"],
+    );
+    assert_fails(&illum(&["render", s(&scene), "--radiosity-solution", s(&scene), "-o", s(&out)]), &["lamp.toml"]);
+    // A scene without an emitter is an error naming the problem.
+    let o = illum(&["render", SPHERE, "--shading", "radiosity", "-o", s(&out)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
