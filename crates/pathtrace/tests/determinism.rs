@@ -181,3 +181,25 @@ fn options_out_of_range_are_errors_to_check_and_clamped_by_render() {
     scene.render.height = 4;
     assert!(none.render(&scene, &NoProgress).is_finite());
 }
+
+#[test]
+fn every_example_scene_renders_finite_with_both_ray_tracers() {
+    // A smoke test over scenes/: tiny images, few samples; nothing may panic or come out NaN.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .expect("scenes/")
+        .map(|e| e.expect("an entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 10, "{names:?}");
+    for path in names {
+        let mut scene = illum_scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        scene.render.width = 12;
+        scene.render.height = 9;
+        let whitted = Whitted { area_light_samples: 2, ..Whitted::default() }.render(&scene, &NoProgress);
+        assert!(whitted.is_finite(), "{}: Whitted", path.display());
+        let path_traced = PathTracer { spp: 2, ..PathTracer::default() }.render(&scene, &NoProgress);
+        assert!(path_traced.is_finite(), "{}: path tracer", path.display());
+    }
+}
