@@ -1338,12 +1338,13 @@ impl Context {
             let flat = self.shade_model == ShadeModel::Flat;
             let state = self.draw_state();
             self.pending.prepare(&mut self.fb, state, layout, flat);
-            let (base, clip, colors) = self.pending.grow(n, k);
-            stage.run(source, clip, colors);
+            let unique = stage.run_unique(source);
+            let base = self.pending.add_vertices(&unique.clip, &unique.colors);
+            let remap = |i: usize| base + unique.remap[i];
             let pending = &mut self.pending;
             assembly::for_each_polygon(mode, n, |polygon, provoking| {
                 assembly::for_each_triangle_of(polygon, |t| {
-                    pending.add_triangle_provoked(t.map(|i| base + i as u32), base + provoking as u32);
+                    pending.add_triangle_provoked(t.map(remap), remap(provoking))
                 });
             });
             return;

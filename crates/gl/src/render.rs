@@ -68,6 +68,16 @@ struct VertexCache {
     keys: Vec<[u32; 12]>,
     clip: Vec<Vec4>,
     colors: Vec<f32>,
+    /// For [`VertexStage::run_unique`]: the vertex's index among the distinct ones.
+    index: Vec<u32>,
+}
+
+/// What [`VertexStage::run_unique`] gives.
+#[derive(Debug, Default)]
+pub(crate) struct Unique {
+    pub(crate) clip: Vec<Vec4>,
+    pub(crate) colors: Vec<f32>,
+    pub(crate) remap: Vec<u32>,
 }
 
 /// Slots of [`VertexCache`] (a power of two).
@@ -80,6 +90,7 @@ impl VertexCache {
         self.keys.resize(CACHE_SLOTS, [0; 12]);
         self.clip.resize(CACHE_SLOTS, Vec4::ZERO);
         self.colors.resize(CACHE_SLOTS * k, 0.0);
+        self.index.resize(CACHE_SLOTS, 0);
     }
 
     #[inline]
@@ -194,6 +205,69 @@ impl VertexStage<'_> {
                 self.run_serial(verts, &mut scratch.cache, c, col);
             },
         );
+    }
+
+    /// [`VertexStage::run`] that keeps each distinct vertex once: the distinct vertices' clip
+    /// positions and colours, and for every vertex of `source` the index of its copy among them.
+    /// Repeats are found within chunks (the vertex cache), which is where the shared corners of
+    /// a mesh's consecutive triangles are; the rasterizer then projects each of them once.
+    pub(crate) fn run_unique<S: VertexSource + ?Sized>(&self, source: &S) -> Unique {
+        let n = source.len();
+        let k = self.layout.floats();
+        let chunk = |scratch: &mut Scratch, start: usize| {
+            let end = (start + VERTEX_CHUNK).min(n);
+            let verts = source.chunk(start..end, &mut scratch.verts);
+            let mut out = Unique::default();
+            self.run_unique_serial(verts, &mut scratch.cache, &mut out);
+            out
+        };
+        let parts: Vec<Unique> = if n <= VERTEX_CHUNK {
+            vec![chunk(&mut Scratch::default(), 0)]
+        } else {
+            (0..n).into_par_iter().step_by(VERTEX_CHUNK).map_init(Scratch::default, chunk).collect()
+        };
+        let mut all = Unique {
+            clip: Vec::with_capacity(parts.iter().map(|p| p.clip.len()).sum()),
+            colors: Vec::with_capacity(parts.iter().map(|p| p.colors.len()).sum()),
+            remap: Vec::with_capacity(n),
+        };
+        for part in parts {
+            let base = all.clip.len() as u32;
+            all.clip.extend_from_slice(&part.clip);
+            all.colors.extend_from_slice(&part.colors);
+            all.remap.extend(part.remap.iter().map(|&i| base + i));
+        }
+        debug_assert_eq!(all.colors.len(), all.clip.len() * k);
+        all
+    }
+
+    fn run_unique_serial(&self, verts: &[VertexIn], cache: &mut VertexCache, out: &mut Unique) {
+        let k = self.layout.floats();
+        cache.reset(k);
+        let mut colors = [0.0f32; 12];
+        for v in verts {
+            let key = VertexCache::key(v);
+            let slot = VertexCache::slot(&key);
+            if cache.filled[slot] && VertexCache::same(&cache.keys[slot], &key) {
+                out.remap.push(cache.index[slot]);
+                continue;
+            }
+            let c = self.mvp * v.obj;
+            match &self.lighting {
+                None => {
+                    let col = Color::new(v.color[0], v.color[1], v.color[2]).clamp01();
+                    colors[..3].copy_from_slice(&col.to_array());
+                }
+                Some(lit) => self.light(lit, v, &mut colors[..k]),
+            }
+            let index = out.clip.len() as u32;
+            out.clip.push(c);
+            out.colors.extend_from_slice(&colors[..k]);
+            out.remap.push(index);
+            cache.filled[slot] = true;
+            cache.keys[slot] = key;
+            cache.index[slot] = index;
+        }
     }
 
     /// One chunk of [`VertexStage::run`]. A vertex that repeats one already processed in the
@@ -340,15 +414,6 @@ impl Pending {
         self.clip.extend_from_slice(clip);
         self.colors.extend_from_slice(colors);
         base
-    }
-
-    /// Makes room for `n` vertices of `k` colour floats each, for the vertex stage to write in
-    /// place; returns the index of the first and the room.
-    pub(crate) fn grow(&mut self, n: usize, k: usize) -> (u32, &mut [Vec4], &mut [f32]) {
-        let (base, cbase) = (self.clip.len(), self.colors.len());
-        self.clip.resize(base + n, Vec4::ZERO);
-        self.colors.resize(cbase + n * k, 0.0);
-        (base as u32, &mut self.clip[base..], &mut self.colors[cbase..])
     }
 
     /// Appends a triangle of vertices returned by [`Pending::add_vertices`]; in flat shading
