@@ -133,7 +133,7 @@ pub struct Terms {
 }
 
 /// Evaluates one light at point `p` with unit normal `n` and unit view vector `v`.
-#[inline]
+#[inline(always)]
 fn light_terms(p: Vec3, n: Vec3, v: Vec3, m: &Material, light: &PreparedLight, model: &LightingModel) -> LightTerms {
     let PreparedLight { light, distant_l, halfway: pre_h } = light;
     let pos = light.position;
@@ -172,7 +172,7 @@ fn light_terms(p: Vec3, n: Vec3, v: Vec3, m: &Material, light: &PreparedLight, m
 /// (as shininess almost always is: GL's range is 0..128), which is several times cheaper than
 /// `powf` and within 10⁻⁵ of it relatively (a few tens of ulps at e = 128, far below an 8-bit
 /// step); `powf` otherwise. 0⁰ = 1, as GL says.
-#[inline]
+#[inline(always)]
 fn power(x: f32, e: f32) -> f32 {
     if e == e.trunc() && (0.0..=1024.0).contains(&e) { x.powi(e as i32) } else { x.powf(e) }
 }
