@@ -295,7 +295,7 @@ fn call(gl: &mut Context, p: &mut Program, mem: &Input) {
             gl.delete_lists(first, range);
         }
         40 => {
-            let enabled = p.u8() % 2 == 0;
+            let enabled = p.u8().is_multiple_of(2);
             if let Some(a) = p.typed(gl, ClientArray::from_gl) {
                 gl.client_state(a, enabled);
             }
@@ -337,8 +337,9 @@ fn call(gl: &mut Context, p: &mut Program, mem: &Input) {
                 1 => gl.bind_buffer(target, u32::from(p.u8() % 8)),
                 2 => {
                     let size = p.count();
-                    let data = mem.0.get(..(size.max(0) as usize).min(mem.0.len()));
-                    let data = data.filter(|d| d.len() == size.max(0) as usize && p.u8() % 2 == 0);
+                    // The data from the input when it is long enough, else NULL (storage only).
+                    let with_data = p.u8().is_multiple_of(2);
+                    let data = mem.0.get(..size.max(0) as usize).filter(|_| with_data);
                     gl.buffer_data(target, size as isize, data);
                 }
                 _ => {

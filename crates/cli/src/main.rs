@@ -4,15 +4,17 @@
 //! `run` follows the data flow of STYLE.md: check the arguments that need no file (size,
 //! output format, thread count) so that a typo fails at once, load and validate the scene
 //! (`illum_scene::load`), apply the command-line overrides, render in a rayon pool of the
-//! requested size, encode and write the image atomically (`illum_imageio::save`), and print a
-//! one-line summary on stderr. `main` prints any error as `error: ` and its chain of causes and
-//! exits with status 2; clap's own usage errors exit with 2 as well.
+//! requested size, encode and write the image atomically (`illum_imageio::save`, which an
+//! interrupt lets finish: `signals`), and print a one-line summary on stderr. `main` prints any
+//! error as `error: ` and its chain of causes and exits with status 2; clap's own usage errors
+//! exit with 2 as well.
 
 mod args;
 mod info;
 mod progress;
 mod radiosity;
 mod sheet;
+mod signals;
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -149,6 +151,7 @@ fn apply(scene: &mut Scene, common: &CommonArgs, size: Option<Size>, model: bool
 /// `illum render`.
 fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     check_output(&args.output)?;
+    signals::install()?;
     let pool = thread_pool(args.common.threads)?;
     let mut scene = load(&args.scene)?;
     apply(&mut scene, &args.common, args.size, is_model(&args.scene));
@@ -181,7 +184,7 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let seconds = start.elapsed().as_secs_f64();
     bar.finish();
     let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
-    illum_imageio::save(&image, &args.output, transfer)?;
+    signals::while_writing(|| illum_imageio::save(&image, &args.output, transfer))?;
     if !quiet {
         eprintln!(
             "rendered {}x{} {}, {}, {} in {seconds:.2} s ({}) -> {}",
@@ -270,6 +273,7 @@ fn render_sheet(args: &SheetArgs, quiet: bool) -> Result<()> {
     Size { width: w.try_into().unwrap_or(u32::MAX), height: h.try_into().unwrap_or(u32::MAX) }
         .check()
         .map_err(|e| anyhow::anyhow!("--size {width}x{height}: the sheet of {} panels would be {e}", PANELS.len()))?;
+    signals::install()?;
     let pool = thread_pool(args.common.threads)?;
     let mut scene = load(&args.scene)?;
     apply(&mut scene, &args.common, Some(args.size), is_model(&args.scene));
@@ -293,7 +297,7 @@ fn render_sheet(args: &SheetArgs, quiet: bool) -> Result<()> {
     let title = format!("{name}: {}", plural(scene.n_triangles(), "triangle"));
     let image = layout.compose(&title, &panels);
     let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
-    illum_imageio::save(&image, &args.output, transfer)?;
+    signals::while_writing(|| illum_imageio::save(&image, &args.output, transfer))?;
     if !quiet {
         eprintln!(
             "rendered sheet {}x{} of {} panels {width}x{height}, {}, {} in {seconds:.2} s ({}) -> {}",

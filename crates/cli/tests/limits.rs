@@ -1,0 +1,117 @@
+//! Resource limits through the command line: each input just over its limit is refused before
+//! memory is taken for it, with status 2 and a message that states the limit.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+use illum_scene::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, MAX_INPUT_BYTES, MAX_TRIANGLES};
+
+/// A fresh directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("limits-{name}"));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).expect("the target's temporary directory is writable");
+    dir
+}
+
+/// Runs `illum render scene -o dir/out.png` with `extra` arguments.
+fn render(dir: &Path, scene: &Path, extra: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_illum"))
+        .arg("render")
+        .arg(scene)
+        .arg("-o")
+        .arg(dir.join("out.png"))
+        .args(extra)
+        .output()
+        .expect("the illum binary runs")
+}
+
+/// Writes `text` as `dir/name` and renders it; the render must fail quickly (well before any
+/// over-limit allocation could have been made and filled), naming every one of `needles`.
+fn assert_refused(dir: &Path, name: &str, text: &str, extra: &[&str], needles: &[&str]) {
+    let scene = dir.join(name);
+    fs::write(&scene, text).unwrap();
+    let start = Instant::now();
+    let o = render(dir, &scene, extra);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+    assert!(start.elapsed() < Duration::from_secs(20), "{name}: refused only after {:?}", start.elapsed());
+    for n in needles {
+        assert!(err.contains(n), "{name}: `{n}` not in: {err}");
+    }
+    assert!(!dir.join("out.png").exists(), "{name}: nothing is written");
+}
+
+#[test]
+fn image_size_just_over_each_limit() {
+    let dir = scratch("image");
+    let side = MAX_IMAGE_SIDE + 1;
+    let limit_s = MAX_IMAGE_SIDE.to_string();
+    assert_refused(&dir, "wide.toml", &format!("[render]\nwidth = {side}\n"), &[], &["wide.toml:2", &limit_s]);
+    assert_refused(&dir, "tall.toml", &format!("[render]\nheight = {side}\n"), &[], &["tall.toml:2", &limit_s]);
+    // 8192 × 8192 is exactly MAX_IMAGE_PIXELS; one more row is over it.
+    let rows = (MAX_IMAGE_PIXELS / 8192 + 1).to_string();
+    let pixels = MAX_IMAGE_PIXELS.to_string();
+    let text = format!("[render]\nwidth = 8192\nheight = {rows}\n");
+    assert_refused(&dir, "pixels.toml", &text, &[], &["pixels.toml:3", &pixels]);
+    let cube = "[[object]]\nshape = \"cube\"\n";
+    assert_refused(&dir, "cube.toml", cube, &["--size", &format!("{side}x1")], &["--size", &limit_s]);
+    assert_refused(&dir, "cube.toml", cube, &["--size", &format!("8192x{rows}")], &["--size", &pixels]);
+}
+
+#[test]
+fn subdivision_level_just_over_its_limit() {
+    let dir = scratch("level");
+    let text = "[[object]]\nshape = \"sphere\"\nlevel = 11\n";
+    assert_refused(&dir, "level.toml", text, &[], &["level.toml:3", "sphere level 11 is over the limit 10"]);
+}
+
+#[test]
+fn triangle_count_just_over_its_limit() {
+    let dir = scratch("triangles");
+    let limit = MAX_TRIANGLES.to_string();
+    // A 5000 × 5000 plane is exactly MAX_TRIANGLES (2 per cell); the cube before it takes the
+    // total 12 over, and the plane is refused before it is built.
+    const { assert!(2 * 5000 * 5000 == MAX_TRIANGLES) };
+    let text = "[[object]]\nshape = \"cube\"\n\n[[object]]\nshape = \"plane\"\ncells = 5000\n";
+    assert_refused(&dir, "plane.toml", text, &[], &["plane.toml:4", "50000012 triangles", &limit]);
+    // The teapot has 2 · 32 · n² triangles before welding: n = 884 is the first over the limit.
+    const { assert!(64 * 883 * 883 <= MAX_TRIANGLES && 64 * 884 * 884 > MAX_TRIANGLES) };
+    let text = "[[object]]\nshape = \"teapot\"\nresolution = 884\n";
+    assert_refused(&dir, "teapot.toml", text, &[], &["teapot.toml:1", "50013184 triangles", &limit]);
+    let text = "[[object]]\nshape = \"torus\"\nslices = 5000\nrings = 5001\n";
+    assert_refused(&dir, "torus.toml", text, &[], &["torus.toml:1", "50010000 triangles", &limit]);
+}
+
+#[test]
+fn an_input_file_just_over_1_gib_is_refused_before_it_is_read() {
+    let dir = scratch("file-size");
+    // A sparse file: no disk space is used, and reading it would take a second or more and a GiB.
+    let big = dir.join("big.obj");
+    fs::File::create(&big).unwrap().set_len(MAX_INPUT_BYTES + 1).unwrap();
+    let start = Instant::now();
+    let o = render(&dir, &big, &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(start.elapsed() < Duration::from_secs(5), "refused after {:?}", start.elapsed());
+    for n in ["big.obj", &format!("{} bytes", MAX_INPUT_BYTES + 1), &format!("limit of {MAX_INPUT_BYTES} bytes")] {
+        assert!(err.contains(n), "`{n}` not in: {err}");
+    }
+    // The same through a scene file's `file =` reference names the line that refers to it.
+    let scene = dir.join("scene.toml");
+    fs::write(&scene, "[[object]]\nshape = \"mesh\"\nfile = \"big.obj\"\n").unwrap();
+    let o = render(&dir, &scene, &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("scene.toml:3") && err.contains(&format!("limit of {MAX_INPUT_BYTES} bytes")), "{err}");
+    fs::remove_file(&big).unwrap();
+}
+
+#[test]
+fn thread_count_just_over_its_limit() {
+    let dir = scratch("threads");
+    let text = "[[object]]\nshape = \"cube\"\n";
+    assert_refused(&dir, "cube.toml", text, &["--threads", "1025"], &["--threads", "1025"]);
+}
