@@ -12,10 +12,11 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
-use illum_radiosity::{FormFactorMethod, RadiosityOptions, Solver, solve_elements};
+use illum_radiosity::{FormFactorMethod, FormFactors, RadiosityOptions, Solver, solve_elements};
 use illum_scene::NoProgress;
 
 struct Round {
+    clear: f64,
     elements: usize,
     patches: usize,
     iterations: u32,
@@ -58,9 +59,9 @@ fn main() {
     );
     println!();
     println!(
-        "| elements asked | elements | patches | iterations | residual | form factors | form factors/s | form-factor s | total s (median of {rounds}) | total s (best) |"
+        "| elements asked | elements | patches | clear pairs | iterations | residual | form factors | form factors/s | form-factor s | total s (median of {rounds}) | total s (best) |"
     );
-    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     let mut points = Vec::new();
     for &n in &counts {
         let mut options = RadiosityOptions::for_scene(&scene, n);
@@ -73,7 +74,9 @@ fn main() {
                 let solved = solve_elements(&scene, &options, &NoProgress, &AtomicBool::new(false)).expect("solves");
                 let total_seconds = start.elapsed().as_secs_f64();
                 let s = &solved.solution;
+                let ff = FormFactors::new(&solved.mesh, method).expect("valid method");
                 Round {
+                    clear: ff.clear_share(solved.mesh.patches.len()),
                     elements: solved.mesh.elements.len(),
                     patches: solved.mesh.patches.len(),
                     iterations: s.iterations,
@@ -88,9 +91,10 @@ fn main() {
         let best = results[0].total_seconds;
         let r = &results[results.len() / 2];
         println!(
-            "| {n} | {} | {} | {} | {:.4} | {:.3e} | {:.3e} | {:.3} | {:.3} | {:.3} |",
+            "| {n} | {} | {} | {:.1} % | {} | {:.4} | {:.3e} | {:.3e} | {:.3} | {:.3} | {:.3} |",
             r.elements,
             r.patches,
+            100.0 * r.clear,
             r.iterations,
             r.residual,
             r.form_factors as f64,

@@ -14,6 +14,8 @@
 //! radiosities to the vertices and triangulates around T-vertices; the result is a
 //! [`Solution`], view-independent, which [`solution`] saves to a small binary file and
 //! [`SolutionRenderer`] draws through the rasterizer with Gouraud interpolation.
+//! [`HybridRenderer`] is the two-pass method: the solution for the diffuse part, ray tracing
+//! (illum-raytrace's geometry and optics) for mirror reflection, refraction and highlights.
 //!
 //! Radiosities are in radiance units (radiosity / π), so a surface displays as its B and an
 //! emitter as its material's `emission`, as in the rasterizer. Sources are emissive materials
@@ -58,6 +60,7 @@ pub mod display;
 mod error;
 pub mod formfactor;
 pub mod hemicube;
+mod hybrid;
 pub mod mesh;
 pub mod raycast;
 pub mod refine;
@@ -72,6 +75,7 @@ use std::sync::atomic::AtomicBool;
 pub use display::DisplayMesh;
 pub use error::RadiosityError;
 pub use formfactor::{FormFactorMethod, FormFactors};
+pub use hybrid::HybridRenderer;
 pub use mesh::{MAX_ELEMENTS, MeshOptions, RadiosityMesh};
 pub use raycast::{PointToArea, RayCast};
 pub use refine::RefineOptions;
@@ -167,7 +171,8 @@ pub fn solve_elements(
     if let Some(r) = &options.refine
         && !stop.load(std::sync::atomic::Ordering::Relaxed)
     {
-        n_split = refine::refine(&mut mesh, &ff, &mut solution, r, progress);
+        let near = options.solve.near_field && solution.solver != Solver::Progressive;
+        n_split = refine::refine(&mut mesh, &ff, &mut solution, r, near, progress);
     }
     Ok(Solved { mesh, solution, n_split })
 }

@@ -61,30 +61,38 @@ impl Default for MeshOptions {
 
 impl MeshOptions {
     /// Options for `scene` that give about `n_elements` elements before refinement: patches of
-    /// a twelfth of the scene's bounding-box diagonal, elements of the size that divides the
-    /// total surface area into `n_elements` squares (grids round up, so there are somewhat
-    /// more).
+    /// a twelfth of the scene's bounding-box diagonal, and the element size, found by bisection
+    /// on the grids that meshing will make, whose element count is nearest `n_elements` from
+    /// below (or the smallest count there is, one element per patch).
     #[must_use]
     pub fn for_scene(scene: &Scene, n_elements: usize) -> MeshOptions {
         let b = scene.bounds();
         let diagonal = if b.is_empty() { 1.0 } else { (b.max - b.min).length().max(1e-6) };
-        let area: f32 = scene
+        let base = MeshOptions { patch_size: diagonal / 12.0, element_size: diagonal / 12.0, ..MeshOptions::default() };
+        let mut stats = MeshStats::default();
+        let cos_tol = base.quad_tolerance_deg.to_radians().cos();
+        let primitives: Vec<Polygon> = scene
             .objects
             .iter()
-            .map(|o| {
-                let m = &o.mesh;
-                m.triangles
-                    .iter()
-                    .map(|t| {
-                        let [a, b, c] = t.map(|i| o.transform.transform_point3(m.positions[i as usize]));
-                        0.5 * (b - a).cross(c - a).length()
-                    })
-                    .sum::<f32>()
+            .flat_map(|o| {
+                let (world, triangles) = world_triangles(o);
+                primitives_of(&triangles, &world, cos_tol, &mut stats).0.into_iter().map(|(p, _)| p)
             })
-            .sum();
-        let patch_size = diagonal / 12.0;
-        let element_size = (area / n_elements.max(1) as f32).sqrt().min(patch_size).max(diagonal * 1e-5);
-        MeshOptions { patch_size, element_size, ..MeshOptions::default() }
+            .collect();
+        let count = |element_size: f32| -> u64 {
+            let o = MeshOptions { element_size, ..base };
+            primitives.iter().map(|p| element_count(p, &o)).sum()
+        };
+        // The count falls as the size grows: find the smallest size whose count is ≤ n.
+        let (mut lo, mut hi) = ((diagonal * 1e-5).ln(), base.patch_size.ln());
+        if count(hi.exp()) > n_elements as u64 {
+            return base;
+        }
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            if count(mid.exp()) > n_elements as u64 { lo = mid } else { hi = mid }
+        }
+        MeshOptions { element_size: hi.exp(), ..base }
     }
 
     fn check(&self) -> Result<(), RadiosityError> {
@@ -261,6 +269,8 @@ pub struct Patch {
     pub center: Vec3,
     /// Unit normal, on the front.
     pub normal: Vec3,
+    /// Radius of a sphere around `center` holding the patch.
+    pub radius: f32,
 }
 
 /// An element: a receiver, and the unit the display interpolates.
@@ -378,20 +388,9 @@ impl RadiosityMesh {
             let rho = reflectance(material.material.k_d, options.clamp_reflectance, || {
                 (material.name.clone(), object.name.clone())
             })?;
-            let world: Vec<Vec3> =
-                object.mesh.positions.iter().map(|&p| object.transform.transform_point3(p)).collect();
-            // A mirroring transform keeps the front where it was (as illum_core's
-            // Mesh::transform does): swap the winding.
-            let mirrored = illum_core::Mat3::from_mat4(object.transform).determinant() < 0.0;
-            let swapped: Vec<[u32; 3]>;
-            let triangles = if mirrored {
-                swapped = object.mesh.triangles.iter().map(|t| [t[0], t[2], t[1]]).collect();
-                &swapped
-            } else {
-                &object.mesh.triangles
-            };
+            let (world, triangles) = world_triangles(object);
             let first_surface = mesh.surfaces.len() as u32;
-            let (prims, n_components) = primitives_of(triangles, &world, cos_tol, &mut mesh.stats);
+            let (prims, n_components) = primitives_of(&triangles, &world, cos_tol, &mut mesh.stats);
             for _ in 0..n_components {
                 mesh.surfaces.push(Surface {
                     object: object_idx as u32,
@@ -438,7 +437,14 @@ impl RadiosityMesh {
 
     fn push_patch(&mut self, shape: Polygon, surface: u32) -> u32 {
         let idx = self.patches.len() as u32;
-        self.patches.push(Patch { surface, shape, area: shape.area(), center: shape.center(), normal: shape.normal() });
+        self.patches.push(Patch {
+            surface,
+            shape,
+            area: shape.area(),
+            center: shape.center(),
+            normal: shape.normal(),
+            radius: shape.radius(),
+        });
         idx
     }
 
@@ -614,6 +620,15 @@ impl RadiosityMesh {
     pub fn total_area(&self) -> f64 {
         self.elements.iter().map(|e| f64::from(e.area)).sum()
     }
+}
+
+/// An object's positions in world space and its triangles, wound so that a mirroring
+/// transform keeps the front where it was (as illum_core's `Mesh::transform` does).
+fn world_triangles(object: &illum_scene::Object) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+    let world = object.mesh.positions.iter().map(|&p| object.transform.transform_point3(p)).collect();
+    let mirrored = illum_core::Mat3::from_mat4(object.transform).determinant() < 0.0;
+    let triangles = object.mesh.triangles.iter().map(|&t| if mirrored { [t[0], t[2], t[1]] } else { t }).collect();
+    (world, triangles)
 }
 
 fn reflectance(k_d: Color, clamp: Option<f32>, names: impl Fn() -> (String, String)) -> Result<Color, RadiosityError> {

@@ -75,14 +75,14 @@ impl RayCast {
         Ok(())
     }
 
-    /// Cells per side for `source` seen from `x`: ⌈density · 2r / d⌉ for a source of radius r
-    /// (around its centre), where d is the distance to its centre for the polygon estimator
-    /// (the cells only resolve visibility) and the distance to its nearest possible point,
-    /// |x − centre| − r, for the disc estimator (whose error ΔA / πr² grows near the source).
+    /// Cells per side for a source of centre `center` and radius `radius` (a sphere around
+    /// the centre holding it) seen from `x`: ⌈density · 2r / d⌉, where d is the distance to
+    /// the centre for the polygon estimator (the cells only resolve visibility) and the
+    /// distance to its nearest possible point, |x − centre| − r, for the disc estimator (whose
+    /// error ΔA / πr² grows near the source).
     #[must_use]
-    pub fn cells_for(&self, source: &Polygon, x: Vec3, emitter: bool) -> u32 {
+    pub fn cells_for(&self, center: Vec3, radius: f32, x: Vec3, emitter: bool) -> u32 {
         let lo = if emitter { self.min_cells.max(self.emitter_cells) } else { self.min_cells };
-        let (center, radius) = (source.center(), source.radius());
         let to_center = (x - center).length();
         let d = match self.estimator {
             PointToArea::Polygon => to_center,

@@ -16,7 +16,7 @@ use illum_scene::Progress;
 use crate::error::RadiosityError;
 use crate::formfactor::FormFactors;
 use crate::mesh::{MAX_ELEMENTS, RadiosityMesh};
-use crate::solve::{ElementSolution, gather};
+use crate::solve::{ElementSolution, gather, near_field as near_field_gather};
 
 /// When and how far to refine.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -74,13 +74,14 @@ pub(crate) fn corner_averages(mesh: &RadiosityMesh, values: &[Color]) -> Vec<Col
         .collect()
 }
 
-/// Refines `mesh` and extends `solution` to the new elements; returns how many elements were
-/// split.
+/// Refines `mesh` and extends `solution` to the new elements (with the near-field gather of
+/// [`crate::solve`] if `near_field`); returns how many elements were split.
 pub fn refine(
     mesh: &mut RadiosityMesh,
     ff: &FormFactors,
     solution: &mut ElementSolution,
     options: &RefineOptions,
+    near_field: bool,
     progress: &dyn Progress,
 ) -> usize {
     let mut n_split = 0;
@@ -126,6 +127,13 @@ pub fn refine(
         solution.form_factors += (children.len() * mesh.patches.len()) as u64;
         for (&e, row) in children.iter().zip(&rows) {
             solution.element_radiosity[e] = gather(mesh, e, row, &solution.patch_radiosity);
+        }
+        if near_field {
+            let values =
+                near_field_gather(mesh, ff, &children, &rows, &solution.element_radiosity, &solution.patch_radiosity);
+            for (&e, v) in children.iter().zip(values) {
+                solution.element_radiosity[e] = v;
+            }
         }
     }
     n_split

@@ -7,10 +7,11 @@
 //! solvers:
 //!
 //! - **Jacobi** and **Gauss–Seidel** on the full system: every element's row F_ep is computed
-//!   and kept (sparse), the patch system F_pq = Σ_{e∈p} (A_e / A_p) F_eq is iterated from
-//!   B = E until its residual ‖E + ρFB − B‖ / ‖B‖ (area-weighted 1-norms over patches and
-//!   channels) is at most the tolerance, then each element gathers B_e = E_e + ρ_e Σ_p F_ep B_p.
-//!   Memory grows with elements × patches.
+//!   and kept (sparse), the patch system (F_pq the average of its elements' rows,
+//!   [`crate::formfactor::patch_rows`]) is iterated from B = E until its residual
+//!   ‖E + ρFB − B‖ / ‖B‖ (area-weighted 1-norms over patches and channels) is at most the
+//!   tolerance, then each element gathers B_e = E_e + ρ_e Σ_p F_ep B_p. Memory grows with
+//!   elements × patches.
 //! - **Progressive refinement** (Cohen, Chen, Wallace and Greenberg 1988, "A Progressive
 //!   Refinement Approach to Fast Radiosity Image Generation"): the patch with the most unshot
 //!   power A_p ΔB_p shoots it to every element (one column of form factors, never stored), each
@@ -18,6 +19,14 @@
 //!   tolerance times the emitted power. Partial solutions are displayed with the paper's
 //!   ambient term: ambient = R Σ_p A_p ΔB_p / Σ_p A_p with R = 1 / (1 − ρ_avg) and ρ_avg the
 //!   area-weighted mean reflectance, each element showing B_e + ρ_e · ambient.
+//!
+//! **Near field.** Gathering from a patch's average radiosity is what makes substructuring
+//! cheap, and it is accurate where the patch is far; next to it (a floor under the face of a
+//! block, one wall at another's edge) the element sees a part of the patch much darker or
+//! brighter than its average. So, with ray-cast form factors, a final gather replaces each link
+//! to a patch whose centre lies within two of its radii by links to that patch's elements,
+//! with their gathered radiosities (one Jacobi step at element level; a two-level version of
+//! the hierarchy of Hanrahan, Salzman and Aupperle 1991).
 //!
 //! Both report through [`illum_scene::Progress`]: the full solvers count element rows, the
 //! progressive one the way to the tolerance on a log scale (1000 units: ln r / ln tolerance),
@@ -78,11 +87,20 @@ pub struct SolveOptions {
     pub max_iterations: u32,
     /// Progressive refinement: add Cohen et al.'s ambient term to the displayed radiosities.
     pub ambient: bool,
+    /// Full solvers with ray casting: gather from the elements of nearby patches instead of
+    /// their averages (see the module documentation).
+    pub near_field: bool,
 }
 
 impl Default for SolveOptions {
     fn default() -> SolveOptions {
-        SolveOptions { solver: Solver::GaussSeidel, tolerance: 0.01, max_iterations: 100_000, ambient: true }
+        SolveOptions {
+            solver: Solver::GaussSeidel,
+            tolerance: 0.01,
+            max_iterations: 100_000,
+            ambient: true,
+            near_field: true,
+        }
     }
 }
 
@@ -141,6 +159,53 @@ pub(crate) fn gather(mesh: &RadiosityMesh, e: usize, row: &Row, patch_radiosity:
     let s = mesh.element_surface(e);
     let sum: Color = row.iter().map(|&(p, f)| patch_radiosity[p as usize] * f).sum();
     s.emission + s.rho * sum
+}
+
+/// Whether element `e` should link to the elements of patch `q` rather than to the patch.
+fn is_near(mesh: &RadiosityMesh, e: usize, q: usize) -> bool {
+    let p = &mesh.patches[q];
+    mesh.elements[e].patch as usize != q && (mesh.elements[e].center - p.center).length() < 2.0 * p.radius
+}
+
+/// The near-field gather of `elements` (whose rows are `rows[k]` for `elements[k]`, or
+/// `rows[e]` when `elements` is every element): links to near patches go to their elements'
+/// radiosities `values`, the rest to the patches' `patch_radiosity`. Returns the new values of
+/// `elements`, in order; without element links (the hemicube) the plain gather.
+pub(crate) fn near_field(
+    mesh: &RadiosityMesh,
+    ff: &FormFactors,
+    elements: &[usize],
+    rows: &[Row],
+    values: &[Color],
+    patch_radiosity: &[Color],
+) -> Vec<Color> {
+    let mut elements_of = vec![Vec::new(); mesh.patches.len()];
+    for (e, el) in mesh.elements.iter().enumerate() {
+        elements_of[el.patch as usize].push(e);
+    }
+    elements
+        .par_iter()
+        .zip(rows.par_iter())
+        .map(|(&e, row)| {
+            let s = mesh.element_surface(e);
+            let mut sum = Color::BLACK;
+            for &(q, f) in row {
+                let q = q as usize;
+                let links = (elements_of[q].len() > 1 && is_near(mesh, e, q))
+                    .then(|| ff.element_links(mesh, e, q, &elements_of[q]))
+                    .flatten();
+                match links {
+                    Some(links) => {
+                        for (&t, &g) in elements_of[q].iter().zip(&links) {
+                            sum += values[t] * g;
+                        }
+                    }
+                    None => sum += patch_radiosity[q] * f,
+                }
+            }
+            s.emission + s.rho * sum
+        })
+        .collect()
 }
 
 /// Solves `mesh` with `ff`, stopping early (with what it has) when `stop` is raised.
@@ -223,7 +288,12 @@ fn solve_full(
         iterations += 1;
         residual = residual_of(&b);
     }
-    let element_radiosity = (0..n_e).into_par_iter().map(|e| gather(mesh, e, &rows[e], &b)).collect();
+    let mut element_radiosity: Vec<Color> = (0..n_e).into_par_iter().map(|e| gather(mesh, e, &rows[e], &b)).collect();
+    if options.near_field {
+        let all: Vec<usize> = (0..n_e).collect();
+        let refined = near_field(mesh, ff, &all, &rows, &element_radiosity, &b);
+        element_radiosity = refined;
+    }
     Ok(ElementSolution {
         element_radiosity,
         patch_radiosity: b,

@@ -90,7 +90,7 @@ fn differential_area_to_a_coaxial_disc() {
         let f: f32 = disc
             .iter()
             .map(|t| {
-                let cells = rc.cells_for(t, Vec3::ZERO, false);
+                let cells = rc.cells_for(t.center(), t.radius(), Vec3::ZERO, false);
                 point_to_polygon(None, Vec3::ZERO, Vec3::Z, t, t.normal(), cells, rc.estimator, &mut scratch)
             })
             .sum();

@@ -13,6 +13,7 @@ use illum_radiosity::{
     solve, solve_elements, solve_until,
 };
 use illum_scene::{NoProgress, Progress, Scene};
+use proptest::prelude::*;
 
 fn v(x: f32, y: f32, z: f32) -> Vec3 {
     Vec3::new(x, y, z)
@@ -219,4 +220,36 @@ fn refinement_splits_elements_along_a_shadow_boundary() {
     }
     // And everything is finite and non-negative.
     assert!(solved.solution.element_radiosity.iter().all(|c: &Color| c.is_finite() && c.r.min(c.g).min(c.b) >= 0.0));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    /// Random quads (some tiny, some degenerate, some crossing each other) under a lamp:
+    /// whatever the solver, the result is finite and non-negative or a clear error.
+    #[test]
+    fn random_scenes_never_panic_or_give_nan(
+        quads in proptest::collection::vec(
+            (proptest::array::uniform3(-1.0f32..1.0), proptest::array::uniform3(-1.0f32..1.0), 0.0f32..0.9),
+            1..6,
+        ),
+        solver in 0usize..3,
+    ) {
+        let lamp = quad([v(-0.3, 2., -0.3), v(0.3, 2., -0.3), v(0.3, 2., 0.3), v(-0.3, 2., 0.3)]);
+        let mut objects = vec![(lamp, diffuse(0.0, 3.0))];
+        for (c, d, rho) in quads {
+            let (c, d) = (Vec3::from_array(c), Vec3::from_array(d));
+            // A quad spanned by d and a perpendicular of it (zero when d is zero).
+            let e = d.cross(Vec3::Y).normalize_or_zero() * d.length();
+            objects.push((quad([c - d - e, c + d - e, c + d + e, c - d + e]), diffuse(rho, 0.0)));
+        }
+        let scene = scene_of(objects, v(0., 1., 4.));
+        let mut o = options(Solver::ALL[solver], FormFactorMethod::default(), 0.01);
+        o.mesh = MeshOptions { patch_size: 0.5, element_size: 0.25, ..MeshOptions::default() };
+        o.refine = Some(RefineOptions::default());
+        match solve(&scene, &o, &NoProgress) {
+            Ok(s) => prop_assert!(s.mesh.radiosity.iter().all(|c| c.is_finite() && c.r.min(c.g).min(c.b) >= 0.0)),
+            Err(e) => prop_assert!(matches!(e, RadiosityError::NoSurfaces { .. }), "{e}"),
+        }
+    }
 }
