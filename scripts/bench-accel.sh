@@ -75,7 +75,7 @@ END {
     printf "\n%s triangles; illum %s nodes; Embree %s; mesh hash illum %s, Embree %s (%s)\n", tris, branching, version, hash["illum"], hash["embree"], hash["illum"] == hash["embree"] ? "identical meshes" : "MESHES DIFFER"
     printf "hits: illum %s; Embree %s\n", hits["illum"], hits["embree"]
     split("build_s build_cpu_s primary_mrays random_mrays shadow_mrays primary_cpu_mrays random_cpu_mrays shadow_cpu_mrays", m, " ")
-    split("BVH build (s)|BVH build, CPU time of all threads (s)|primary rays (M/s)|random rays (M/s)|shadow rays (M/s)|primary, per CPU-second of a thread (M/s)|random, per CPU-second of a thread (M/s)|shadow, per CPU-second of a thread (M/s)", label, "|")
+    split("BVH build (s)|BVH build, CPU time of all threads (s)|primary rays (M/s)|random rays (M/s)|shadow rays (M/s)|primary rays per CPU-second (M)|random rays per CPU-second (M)|shadow rays per CPU-second (M)", label, "|")
     for (s = 1; s <= 2; s++) {
         stat = s == 1 ? "median" : "best"
         for (p = 1; p <= 2; p++) {

@@ -267,7 +267,7 @@ int main(int argc, char **argv) {
             for (int r = 0; r < reps; r++) {
                 res[kind] = kind == 0 ? trace(scene, &primary, 0, 1) : trace(scene, &random, kind == 2, 0);
                 w[kind][r] = res[kind].wall;
-                c[kind][r] = res[kind].cpu / nt;
+                c[kind][r] = res[kind].cpu;
             }
         double n[3] = {(double)primary.n, (double)random.n, (double)random.n};
         double mw[3], mc[3];

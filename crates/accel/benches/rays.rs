@@ -196,7 +196,8 @@ fn main() {
                 bvh = Some(built);
             }
             let bvh = bvh.expect("repeat is at least 1");
-            // Median wall seconds, median CPU seconds per thread, and the result.
+            // Median wall seconds, median CPU seconds (all threads), and the result. Rays per
+            // CPU-second measure the work a ray costs, whatever share of the cores the run got.
             let time = |f: &dyn Fn() -> (u64, f64)| {
                 let (mut wall, mut cpu) = (Vec::new(), Vec::new());
                 let mut result = (0, 0.0);
@@ -204,7 +205,7 @@ fn main() {
                     let (start, cpu_start) = (Instant::now(), cpu_seconds());
                     result = f();
                     wall.push(start.elapsed().as_secs_f64());
-                    cpu.push((cpu_seconds() - cpu_start) / threads as f64);
+                    cpu.push(cpu_seconds() - cpu_start);
                 }
                 (median(wall), median(cpu), result)
             };
@@ -236,7 +237,7 @@ fn main() {
                 s.n_nodes,
                 s.n_leaves,
                 s.max_depth,
-                mem.bytes_per_primitive(bvh.n_primitives()),
+                mem.bytes_per_primitive(),
                 s.n_excluded(),
             );
         });

@@ -271,17 +271,16 @@ fn binned_split(prims: &[BuildPrim], bounds: &Aabb, binning: &Binning, opts: &Bu
             if left.count == 0 || r.count == 0 {
                 continue;
             }
-            let cost = opts.traversal_cost
-                + (left.bounds.half_area() * blocks(left.count as usize)
-                    + r.bounds.half_area() * blocks(r.count as usize))
-                    / area;
+            // A_L·N_L + A_R·N_R; C_trav and the division by A come once, at the end.
+            let cost =
+                left.bounds.half_area() * blocks(left.count as usize) + r.bounds.half_area() * blocks(r.count as usize);
             // Strictly cheaper wins, so ties keep the lowest axis and bin: deterministic.
             if best.is_none_or(|b| cost < b.cost) {
                 best = Some(Split { axis, at: i, cost, left: left.bounds, right: r.bounds });
             }
         }
     }
-    best
+    best.map(|b| Split { cost: opts.traversal_cost + b.cost / area, ..b })
 }
 
 /// Nodes this small evaluate every split position of the centroid order exactly (a full SAH
@@ -320,13 +319,13 @@ fn sweep_split(prims: &[BuildPrim], bounds: &Aabb, opts: &BuildOptions) -> Optio
         let mut left = Aabb::EMPTY;
         for (i, r) in right.iter().enumerate().take(n).skip(1) {
             left = left.grow(at(i - 1).lo(), at(i - 1).hi());
-            let cost = opts.traversal_cost + (left.half_area() * blocks(i) + r.half_area() * blocks(n - i)) / area;
+            let cost = left.half_area() * blocks(i) + r.half_area() * blocks(n - i);
             if best.is_none_or(|b| cost < b.cost) {
                 best = Some(Split { axis, at: i, cost, left, right: *r });
             }
         }
     }
-    best
+    best.map(|b| Split { cost: opts.traversal_cost + b.cost / area, ..b })
 }
 
 /// Maps a float's bits to an unsigned integer of the same order (for non-NaN floats).

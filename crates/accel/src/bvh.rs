@@ -9,8 +9,7 @@ use rayon::prelude::*;
 use crate::build::{
     Aabb, Branching, BuildNode, BuildOptions, BuildPrim, MAX_BINS, MAX_LEAF_SIZE, bounds_of_par, build_node,
 };
-use crate::node::{LEAF_BIT, Link};
-use crate::node::{NodeOct, NodePair, NodeQuad, flatten_binary, flatten_wide};
+use crate::node::{LEAF_BIT, Link, NodeOct, NodePair, NodeQuad, flatten_binary, flatten_wide};
 use crate::ray::{Hit, Ray};
 use crate::sphere::{Sphere, sphere_surface};
 use crate::traverse::{Closest, Packet, SPHERE_BIT, traverse};
@@ -50,9 +49,10 @@ pub struct BuildStats {
     pub n_non_finite: usize,
     /// Excluded: a triangle with a vertex index past the end of its positions.
     pub n_bad_index: usize,
-    /// Nodes, counting the root (the padding slot beside it is not counted).
+    /// Nodes of the binary tree as built, the root and the leaves included (4- and 8-wide
+    /// layouts merge its interior nodes; [`MemoryUsage::node_bytes`] is what is stored).
     pub n_nodes: usize,
-    /// Leaves.
+    /// Leaves of the binary tree.
     pub n_leaves: usize,
     /// Packets of up to four triangles (or one sphere) that the leaves hold.
     pub n_packets: usize,
@@ -73,12 +73,14 @@ impl BuildStats {
 /// Memory held by a [`Bvh`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MemoryUsage {
-    /// Nodes, 32 bytes each (with the empty leaf beside the root).
+    /// Flattened nodes: 32 bytes per child slot, the unused slots of wide nodes included.
     pub node_bytes: usize,
-    /// Primitive packets, 160 bytes each (four triangles, or one sphere).
+    /// Primitive packets, 160 bytes each (up to four triangles, or one sphere).
     pub primitive_bytes: usize,
     /// Object table and the struct itself.
     pub other_bytes: usize,
+    /// Triangles and spheres in the tree.
+    pub n_primitives: usize,
 }
 
 impl MemoryUsage {
@@ -88,10 +90,10 @@ impl MemoryUsage {
         self.node_bytes + self.primitive_bytes + self.other_bytes
     }
 
-    /// Total bytes divided by the number of primitives in the tree (0 when empty).
+    /// Total bytes per primitive in the tree (per triangle for a mesh; 0 when empty).
     #[must_use]
-    pub fn bytes_per_primitive(&self, n_primitives: usize) -> f64 {
-        if n_primitives == 0 { 0.0 } else { self.total_bytes() as f64 / n_primitives as f64 }
+    pub fn bytes_per_primitive(&self) -> f64 {
+        if self.n_primitives == 0 { 0.0 } else { self.total_bytes() as f64 / self.n_primitives as f64 }
     }
 }
 
@@ -334,7 +336,7 @@ impl Bvh {
         self.stats.n_triangles + self.stats.n_spheres
     }
 
-    /// Bytes held by nodes and primitive records.
+    /// Bytes held by nodes and primitive packets, and per primitive.
     #[must_use]
     pub fn memory(&self) -> MemoryUsage {
         let node_bytes = match &self.nodes {
@@ -346,6 +348,7 @@ impl Bvh {
             node_bytes,
             primitive_bytes: self.packets.len() * size_of::<Packet>(),
             other_bytes: self.objects.len() * size_of::<Object>() + size_of::<Bvh>(),
+            n_primitives: self.n_primitives(),
         }
     }
 
@@ -579,7 +582,7 @@ mod tests {
                     assert!(mem.node_bytes >= 32 * s.n_leaves && mem.node_bytes < 64 * s.n_nodes, "{mem:?}")
                 }
             }
-            let per = mem.bytes_per_primitive(bvh.n_primitives());
+            let per = mem.bytes_per_primitive();
             assert!(per > 40.0 && per < 110.0, "{per}");
             assert!(s.max_depth <= crate::build::MAX_DEPTH);
         }
