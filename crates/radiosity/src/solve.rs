@@ -26,7 +26,8 @@
 //! brighter than its average. So, with ray-cast form factors, a final gather replaces each link
 //! to a patch whose centre lies within two of its radii by links to that patch's elements,
 //! with their gathered radiosities (one Jacobi step at element level; a two-level version of
-//! the hierarchy of Hanrahan, Salzman and Aupperle 1991).
+//! the hierarchy of Hanrahan, Salzman and Aupperle 1991), for patches of at most
+//! [`MAX_NEAR_ELEMENTS`] elements.
 //!
 //! Both report through [`illum_scene::Progress`]: the full solvers count element rows, the
 //! progressive one the way to the tolerance on a log scale (1000 units: ln r / ln tolerance),
@@ -161,6 +162,11 @@ pub(crate) fn gather(mesh: &RadiosityMesh, e: usize, row: &Row, patch_radiosity:
     s.emission + s.rho * sum
 }
 
+/// The near-field gather links to the elements of patches of at most this many elements; a
+/// patch of more keeps its one link, so that the pass costs at most this many form factors per
+/// near patch (with far more elements than patches, patches should be made smaller instead).
+pub const MAX_NEAR_ELEMENTS: usize = 64;
+
 /// Whether element `e` should link to the elements of patch `q` rather than to the patch.
 fn is_near(mesh: &RadiosityMesh, e: usize, q: usize) -> bool {
     let p = &mesh.patches[q];
@@ -191,7 +197,8 @@ pub(crate) fn near_field(
             let mut sum = Color::BLACK;
             for &(q, f) in row {
                 let q = q as usize;
-                let links = (elements_of[q].len() > 1 && is_near(mesh, e, q))
+                let n = elements_of[q].len();
+                let links = (n > 1 && n <= MAX_NEAR_ELEMENTS && is_near(mesh, e, q))
                     .then(|| ff.element_links(mesh, e, q, &elements_of[q]))
                     .flatten();
                 match links {
