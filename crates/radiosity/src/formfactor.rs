@@ -259,7 +259,7 @@ impl FormFactors {
     }
 
     /// Element `e`'s form factors to each of `targets`, elements of patch `q`, by ray casting
-    /// (the near-field links of [`crate::solve`]); `None` for the hemicube, whose item buffer
+    /// (the near-field links of [`mod@crate::solve`]); `None` for the hemicube, whose item buffer
     /// holds patches.
     #[must_use]
     pub fn element_links(&self, mesh: &RadiosityMesh, e: usize, q: usize, targets: &[usize]) -> Option<Vec<f32>> {

@@ -75,7 +75,7 @@ pub(crate) fn corner_averages(mesh: &RadiosityMesh, values: &[Color]) -> Vec<Col
 }
 
 /// Refines `mesh` and extends `solution` to the new elements (with the near-field gather of
-/// [`crate::solve`] if `near_field`); returns how many elements were split.
+/// [`mod@crate::solve`] if `near_field`); returns how many elements were split.
 pub fn refine(
     mesh: &mut RadiosityMesh,
     ff: &FormFactors,
