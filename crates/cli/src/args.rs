@@ -91,7 +91,8 @@ pub struct RenderArgs {
     #[arg(short, long, value_name = "FILE")]
     pub output: PathBuf,
     /// Shading mode, overriding the scene's and every object's own: a rasterizer mode, or
-    /// `raytrace` (Whitted), `path` (path tracing, the rendering equation) or `radiosity`.
+    /// `raytrace` (Whitted), `path` (path tracing, the rendering equation), `radiosity`, or
+    /// `hybrid` (radiosity, then ray tracing for the specular part).
     #[arg(long, value_name = "MODE", value_parser = method_parser())]
     pub shading: Option<Method>,
     /// Image size in pixels, overriding the scene's.
@@ -113,8 +114,8 @@ pub struct RenderArgs {
     /// Radiosity: about how many elements to cut the surfaces into [default: 2000].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
     pub elements: Option<u32>,
-    /// Render this solution of `illum radiosity` instead of solving (implies --shading
-    /// radiosity).
+    /// Render this solution of `illum radiosity` instead of solving (with --shading radiosity,
+    /// the default, or hybrid).
     #[arg(long, value_name = "FILE")]
     pub radiosity_solution: Option<PathBuf>,
     /// Options shared with `illum sheet`.
@@ -133,6 +134,9 @@ pub enum Method {
     Path,
     /// Radiosity: diffuse interreflection solved once, displayed by Gouraud interpolation.
     Radiosity,
+    /// The two-pass hybrid: radiosity for the diffuse part, ray tracing for mirrors,
+    /// refraction and highlights on top.
+    Hybrid,
 }
 
 impl Method {
@@ -143,6 +147,7 @@ impl Method {
             Method::Raytrace => "raytrace",
             Method::Path => "path",
             Method::Radiosity => "radiosity",
+            Method::Hybrid => "hybrid",
         }
     }
 }
@@ -290,11 +295,12 @@ pub fn parse_size(s: &str) -> Result<Size, String> {
 /// The `--shading` parser: the names of [`ShadingMode::ALL`], `raytrace` and `path`.
 fn method_parser() -> impl TypedValueParser<Value = Method> {
     let mut names: Vec<&'static str> = ShadingMode::ALL.map(ShadingMode::name).to_vec();
-    names.extend(["raytrace", "path", "radiosity"]);
+    names.extend(["raytrace", "path", "radiosity", "hybrid"]);
     PossibleValuesParser::new(names).map(|name| match name.as_str() {
         "raytrace" => Method::Raytrace,
         "path" => Method::Path,
         "radiosity" => Method::Radiosity,
+        "hybrid" => Method::Hybrid,
         other => {
             Method::Raster(ShadingMode::from_name(other).expect("PossibleValuesParser admits only the names listed"))
         }

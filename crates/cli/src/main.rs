@@ -157,6 +157,7 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     apply(&mut scene, &args.common, args.size, is_model(&args.scene));
     let method = match (args.shading, &args.radiosity_solution) {
         (None | Some(Method::Radiosity), Some(_)) => Method::Radiosity,
+        (Some(Method::Hybrid), Some(_)) => Method::Hybrid,
         (Some(m), Some(_)) => bail!("--radiosity-solution renders radiosity, not --shading {}", m.name()),
         (m, None) => m.unwrap_or(Method::Raster(scene.render.shading)),
     };
@@ -169,7 +170,7 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let renderer = renderer(method, args)?;
     let bar = Bar::new(quiet);
     let start = Instant::now();
-    let image = if method == Method::Radiosity {
+    let image = if matches!(method, Method::Radiosity | Method::Hybrid) {
         let solution = match &args.radiosity_solution {
             Some(path) => radiosity::load(path)?,
             None => pool.install(|| radiosity::solve(&scene, args.elements.map(|n| n as usize), &bar))?,
@@ -177,7 +178,18 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
         if !quiet {
             eprintln!("radiosity: {}", radiosity::describe(&solution));
         }
-        pool.install(|| illum_radiosity::SolutionRenderer::new(&solution).render(&scene, &bar))
+        if method == Method::Hybrid {
+            let mut hybrid = illum_radiosity::HybridRenderer::new(&solution);
+            if let Some(d) = args.depth {
+                hybrid.max_depth = d;
+            }
+            if let Some(n) = args.spp {
+                hybrid.samples_per_side = n.isqrt().max(1);
+            }
+            pool.install(|| hybrid.render(&scene, &bar))
+        } else {
+            pool.install(|| illum_radiosity::SolutionRenderer::new(&solution).render(&scene, &bar))
+        }
     } else {
         pool.install(|| renderer.render(&scene, &bar))
     };
@@ -205,15 +217,19 @@ fn renderer(method: Method, args: &RenderArgs) -> Result<Box<dyn Renderer + Sync
     let only = |flag: &str, methods: &str, ok: bool| {
         if ok { Ok(()) } else { Err(anyhow::anyhow!("{flag} applies to --shading {methods}, not {}", method.name())) }
     };
-    let global = matches!(method, Method::Raytrace | Method::Path);
-    only("--depth", "raytrace or path", args.depth.is_none() || global)?;
-    only("--spp", "raytrace or path", args.spp.is_none() || global)?;
+    let global = matches!(method, Method::Raytrace | Method::Path | Method::Hybrid);
+    only("--depth", "raytrace, path or hybrid", args.depth.is_none() || global)?;
+    only("--spp", "raytrace, path or hybrid", args.spp.is_none() || global)?;
     only("--seed", "path", args.seed.is_none() || method == Method::Path)?;
     only("--no-shadows", "raytrace", !args.no_shadows || method == Method::Raytrace)?;
-    only("--elements", "radiosity", args.elements.is_none() || method == Method::Radiosity)?;
+    only(
+        "--elements",
+        "radiosity or hybrid",
+        args.elements.is_none() || matches!(method, Method::Radiosity | Method::Hybrid),
+    )?;
     Ok(match method {
         // Radiosity renders its solution with a renderer that borrows it (see `render`).
-        Method::Raster(_) | Method::Radiosity => Box::new(Rasterizer),
+        Method::Raster(_) | Method::Radiosity | Method::Hybrid => Box::new(Rasterizer),
         Method::Raytrace => {
             let mut w = Whitted::default();
             if let Some(d) = args.depth {

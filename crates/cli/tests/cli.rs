@@ -300,6 +300,20 @@ fn radiosity_solves_once_and_renders_the_saved_solution() {
     let o = illum(&["render", s(&scene), "--radiosity-solution", s(&solution), "-o", s(&out), "--size", "32x32"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(load_png(&out, Transfer::Identity).expect("the PNG").pixels.iter().any(|c| c.r > 0.05));
+    let hybrid = dir.join("hybrid.png");
+    let o = illum(&[
+        "render",
+        s(&scene),
+        "--radiosity-solution",
+        s(&solution),
+        "--shading",
+        "hybrid",
+        "-o",
+        s(&hybrid),
+        "--size",
+        "16x16",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
     assert_fails(
         &illum(&["render", s(&scene), "--radiosity-solution", s(&solution), "--shading", "phong", "-o", s(&out)]),
         &["--radiosity-solution", "phong"],
