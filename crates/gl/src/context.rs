@@ -200,6 +200,102 @@ pub struct Context {
     pending: Pending,
     render_mode: RenderMode,
     feedback: Option<Feedback>,
+    attrib_stack: Vec<Attribs>,
+}
+
+/// GL_MAX_ATTRIB_STACK_DEPTH.
+pub const MAX_ATTRIB_STACK_DEPTH: usize = 16;
+
+/// The attribute groups of glPushAttrib (GL 2.1 Table 6.3 and following) that this context
+/// keeps. Other bits of a mask are accepted and have nothing to save.
+pub mod attrib {
+    /// GL_CURRENT_BIT: current colour and normal.
+    pub const CURRENT: u32 = 0x0000_0001;
+    /// GL_POINT_BIT: point size.
+    pub const POINT: u32 = 0x0000_0002;
+    /// GL_LINE_BIT: line width.
+    pub const LINE: u32 = 0x0000_0004;
+    /// GL_POLYGON_BIT: culling, front face, polygon mode.
+    pub const POLYGON: u32 = 0x0000_0008;
+    /// GL_LIGHTING_BIT: lights, light model, materials, colour material, shade model.
+    pub const LIGHTING: u32 = 0x0000_0040;
+    /// GL_DEPTH_BUFFER_BIT: depth test, function, clear value and mask.
+    pub const DEPTH_BUFFER: u32 = 0x0000_0100;
+    /// GL_VIEWPORT_BIT: viewport and depth range.
+    pub const VIEWPORT: u32 = 0x0000_0800;
+    /// GL_TRANSFORM_BIT: matrix mode, GL_NORMALIZE, GL_RESCALE_NORMAL.
+    pub const TRANSFORM: u32 = 0x0000_1000;
+    /// GL_ENABLE_BIT: every capability.
+    pub const ENABLE: u32 = 0x0000_2000;
+    /// GL_COLOR_BUFFER_BIT: clear colour (and the enables of blending, dithering, logic op and
+    /// the alpha test).
+    pub const COLOR_BUFFER: u32 = 0x0000_4000;
+    /// GL_LIST_BIT: list base.
+    pub const LIST: u32 = 0x0002_0000;
+}
+
+/// What glPushAttrib saved.
+#[derive(Clone, Debug)]
+struct Attribs {
+    mask: u32,
+    enabled: HashSet<Capability>,
+    current_color: [f32; 4],
+    current_normal: Vec3,
+    point_size: f32,
+    line_width: f32,
+    cull_face: Face,
+    front_face: FrontFace,
+    polygon_mode: [PolygonMode; 2],
+    lights: [LightState; MAX_LIGHTS],
+    model_ambient: [f32; 4],
+    local_viewer: bool,
+    two_side: bool,
+    separate_specular: bool,
+    materials: [MaterialState; 2],
+    color_material_face: Face,
+    color_material_mode: ColorMaterialMode,
+    shade_model: ShadeModel,
+    depth_func: DepthFunc,
+    depth_mask: bool,
+    clear_depth: f64,
+    viewport: Viewport,
+    depth_range: (f64, f64),
+    matrix_mode: MatrixMode,
+    clear_color: [f32; 4],
+    list_base: u32,
+}
+
+/// The capabilities each attribute group saves besides GL_ENABLE_BIT.
+fn group_capabilities(group: u32) -> &'static [Capability] {
+    use Capability as C;
+    match group {
+        attrib::POLYGON => &[
+            C::CullFace,
+            C::PolygonSmooth,
+            C::PolygonStipple,
+            C::PolygonOffsetFill,
+            C::PolygonOffsetLine,
+            C::PolygonOffsetPoint,
+        ],
+        attrib::LIGHTING => &[
+            C::Lighting,
+            C::ColorMaterial,
+            C::Light0,
+            C::Light1,
+            C::Light2,
+            C::Light3,
+            C::Light4,
+            C::Light5,
+            C::Light6,
+            C::Light7,
+        ],
+        attrib::DEPTH_BUFFER => &[C::DepthTest],
+        attrib::TRANSFORM => &[C::Normalize, C::RescaleNormal],
+        attrib::COLOR_BUFFER => &[C::Blend, C::Dither, C::ColorLogicOp, C::AlphaTest],
+        attrib::POINT => &[C::PointSmooth],
+        attrib::LINE => &[C::LineSmooth, C::LineStipple],
+        _ => &[],
+    }
 }
 
 /// The feedback buffer (glFeedbackBuffer) and what feedback mode has written to it.
@@ -287,6 +383,7 @@ impl Context {
             pending: Pending::default(),
             render_mode: RenderMode::Render,
             feedback: None,
+            attrib_stack: Vec::new(),
         }
     }
 
@@ -853,6 +950,122 @@ impl Context {
         self.point_size = size;
     }
 
+    // ------------------------------------------------------------------ attribute stack
+
+    /// glPushAttrib: saves the attribute groups of `mask` ([`attrib`]); GL_STACK_OVERFLOW beyond
+    /// GL_MAX_ATTRIB_STACK_DEPTH.
+    pub fn push_attrib(&mut self, mask: u32) {
+        if !self.state_command(|| Command::PushAttrib(mask)) {
+            return;
+        }
+        if self.attrib_stack.len() >= MAX_ATTRIB_STACK_DEPTH {
+            return self.record_error(GlError::StackOverflow);
+        }
+        self.attrib_stack.push(Attribs {
+            mask,
+            enabled: self.enabled.clone(),
+            current_color: self.current_color,
+            current_normal: self.current_normal,
+            point_size: self.point_size,
+            line_width: self.line_width,
+            cull_face: self.cull_face,
+            front_face: self.front_face,
+            polygon_mode: self.polygon_mode,
+            lights: self.lights,
+            model_ambient: self.model_ambient,
+            local_viewer: self.local_viewer,
+            two_side: self.two_side,
+            separate_specular: self.separate_specular,
+            materials: self.materials,
+            color_material_face: self.color_material_face,
+            color_material_mode: self.color_material_mode,
+            shade_model: self.shade_model,
+            depth_func: self.depth_func,
+            depth_mask: self.depth_mask,
+            clear_depth: self.clear_depth,
+            viewport: self.viewport,
+            depth_range: self.depth_range,
+            matrix_mode: self.matrix_mode,
+            clear_color: self.clear_color,
+            list_base: self.list_base,
+        });
+    }
+
+    /// glPopAttrib: restores the groups saved by the matching glPushAttrib; GL_STACK_UNDERFLOW
+    /// on an empty stack.
+    pub fn pop_attrib(&mut self) {
+        if !self.state_command(|| Command::PopAttrib) {
+            return;
+        }
+        let Some(a) = self.attrib_stack.pop() else {
+            return self.record_error(GlError::StackUnderflow);
+        };
+        let has = |g: u32| a.mask & g != 0;
+        if has(attrib::CURRENT) {
+            self.current_color = a.current_color;
+            self.current_normal = a.current_normal;
+        }
+        if has(attrib::POINT) {
+            self.point_size = a.point_size;
+        }
+        if has(attrib::LINE) {
+            self.line_width = a.line_width;
+        }
+        if has(attrib::POLYGON) {
+            self.cull_face = a.cull_face;
+            self.front_face = a.front_face;
+            self.polygon_mode = a.polygon_mode;
+        }
+        if has(attrib::LIGHTING) {
+            self.lights = a.lights;
+            self.model_ambient = a.model_ambient;
+            self.local_viewer = a.local_viewer;
+            self.two_side = a.two_side;
+            self.separate_specular = a.separate_specular;
+            self.materials = a.materials;
+            self.color_material_face = a.color_material_face;
+            self.color_material_mode = a.color_material_mode;
+            self.shade_model = a.shade_model;
+        }
+        if has(attrib::DEPTH_BUFFER) {
+            self.depth_func = a.depth_func;
+            self.depth_mask = a.depth_mask;
+            self.clear_depth = a.clear_depth;
+        }
+        if has(attrib::VIEWPORT) {
+            self.viewport = a.viewport;
+            self.depth_range = a.depth_range;
+        }
+        if has(attrib::TRANSFORM) {
+            self.matrix_mode = a.matrix_mode;
+        }
+        if has(attrib::COLOR_BUFFER) {
+            self.clear_color = a.clear_color;
+        }
+        if has(attrib::LIST) {
+            self.list_base = a.list_base;
+        }
+        if has(attrib::ENABLE) {
+            self.enabled = a.enabled.clone();
+        }
+        let groups = [
+            attrib::POLYGON,
+            attrib::LIGHTING,
+            attrib::DEPTH_BUFFER,
+            attrib::TRANSFORM,
+            attrib::COLOR_BUFFER,
+            attrib::POINT,
+            attrib::LINE,
+        ];
+        for cap in groups.into_iter().filter(|&g| has(g)).flat_map(group_capabilities) {
+            if a.enabled.contains(cap) {
+                self.enabled.insert(*cap);
+            } else {
+                self.enabled.remove(cap);
+            }
+        }
+    }
+
     // ------------------------------------------------------------------ display lists
 
     /// glGenLists: the first of `range` consecutive unused list names, 0 if there are none or
@@ -1379,7 +1592,7 @@ impl Context {
             let x = (c.x / c.w + 1.0) * 0.5 * vp.width as f32 + vp.x as f32;
             let y = (c.y / c.w + 1.0) * 0.5 * vp.height as f32 + vp.y as f32;
             let z = (c.z / c.w * (far - near) + (near + far)) * 0.5;
-            let col = layout.color(front, &colors[i * k..(i + 1) * k]);
+            let col = layout.color_sum(front, &colors[i * k..(i + 1) * k]);
             let rgba = [col.r, col.g, col.b, alphas[i]];
             match fb.ty {
                 FeedbackType::TwoD => fb.push(&[x, y]),
@@ -1782,6 +1995,8 @@ impl Context {
             GL_LIST_INDEX => ints(&[self.compiling.as_ref().map_or(0, |c| i64::from(c.name))]),
             GL_LIST_MODE => enums(&[self.compiling.as_ref().map_or(0, |c| c.mode.to_gl())]),
             GL_LIST_BASE => ints(&[self.list_base.into()]),
+            GL_ATTRIB_STACK_DEPTH => ints(&[self.attrib_stack.len() as i64]),
+            GL_MAX_ATTRIB_STACK_DEPTH => ints(&[MAX_ATTRIB_STACK_DEPTH as i64]),
             GL_RENDER_MODE => enums(&[self.render_mode.to_gl()]),
             GL_FEEDBACK_BUFFER_SIZE => ints(&[self.feedback.as_ref().map_or(0, |f| f.capacity as i64)]),
             GL_RED_BITS | GL_GREEN_BITS | GL_BLUE_BITS => ints(&[8]),
@@ -1849,5 +2064,261 @@ fn encode(ty: DataType, v: f32, out: &mut [u8]) {
         DataType::Int => out.copy_from_slice(&(((v * 4_294_967_295.0 - 1.0) / 2.0).round() as i32).to_ne_bytes()),
         DataType::Float => out.copy_from_slice(&(v as f32).to_ne_bytes()),
         DataType::Double => out.copy_from_slice(&v.to_ne_bytes()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use illum_core::color::to_unorm8;
+
+    fn rgb8(image: &Image, x: u32, y: u32) -> [u8; 3] {
+        image.get(x, y).to_array().map(to_unorm8)
+    }
+
+    fn quad(gl: &mut Context, colors: [[f32; 3]; 4]) {
+        gl.begin(Primitive::Quads);
+        for (c, (x, y)) in colors.iter().zip([(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]) {
+            gl.color(c[0], c[1], c[2], 1.0);
+            gl.vertex(x, y, 0.0, 1.0);
+        }
+        gl.end();
+    }
+
+    #[test]
+    fn errors_are_recorded_once_and_cleared_by_get_error() {
+        let mut gl = Context::new(4, 4);
+        gl.end();
+        assert_eq!(gl.get_error(), Some(GlError::InvalidOperation));
+        assert_eq!(gl.get_error(), None);
+        gl.begin(Primitive::Triangles);
+        gl.begin(Primitive::Triangles);
+        gl.frustum(-1.0, 1.0, -1.0, 1.0, 0.0, 1.0); // also an error, but the first one stays
+        gl.end();
+        assert_eq!(gl.get_error(), Some(GlError::InvalidOperation));
+        gl.frustum(-1.0, 1.0, -1.0, 1.0, 0.0, 1.0);
+        assert_eq!(gl.get_error(), Some(GlError::InvalidValue));
+        assert_eq!(gl.get(GL_PROJECTION_MATRIX).expect("valid").values[0], 1.0, "nothing was multiplied");
+        gl.viewport(0, 0, -1, 4);
+        assert_eq!(gl.get_error(), Some(GlError::InvalidValue));
+        assert_eq!(gl.get(0xFFFF), Err(GlError::InvalidEnum));
+        assert_eq!(gl.get_error(), Some(GlError::InvalidEnum));
+        gl.pop_matrix();
+        assert_eq!(gl.get_error(), Some(GlError::StackUnderflow));
+    }
+
+    #[test]
+    fn a_light_position_is_taken_through_the_modelview_of_the_call() {
+        let mut gl = Context::new(4, 4);
+        gl.translate(0.0, 0.0, -5.0);
+        gl.light(LightId::LIGHT1, LightParam::Position, &[1.0, 2.0, 3.0, 1.0]);
+        gl.load_identity();
+        assert_eq!(gl.get_light(LightId::LIGHT1, LightParam::Position), [1.0, 2.0, -2.0, 1.0]);
+        gl.rotate(90.0, 0.0, 0.0, 1.0);
+        gl.light(LightId::LIGHT1, LightParam::SpotDirection, &[1.0, 0.0, 0.0]);
+        let d = gl.get_light(LightId::LIGHT1, LightParam::SpotDirection);
+        assert!(d[0].abs() < 1e-6 && (d[1] - 1.0).abs() < 1e-6 && d[2] == 0.0);
+        gl.light(LightId::LIGHT1, LightParam::SpotCutoff, &[91.0]);
+        assert_eq!(gl.get_error(), Some(GlError::InvalidValue));
+        assert_eq!(gl.get_light(LightId::LIGHT1, LightParam::SpotCutoff), [180.0]);
+    }
+
+    #[test]
+    fn flat_quads_take_the_last_vertex_and_smooth_quads_split_at_v0_v2() {
+        let mut gl = Context::new(16, 16);
+        gl.shade_model(ShadeModel::Flat);
+        quad(&mut gl, [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 1.0, 0.0]]);
+        let image = gl.image();
+        assert_eq!(rgb8(&image, 2, 2), [255, 255, 0]);
+        assert_eq!(rgb8(&image, 13, 13), [255, 255, 0]);
+        // Smooth: with the diagonal v0–v2, the corner at v1 (bottom right) is pure v1 near it and
+        // the far corner's colour (v3) does not reach it.
+        gl.shade_model(ShadeModel::Smooth);
+        quad(&mut gl, [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]);
+        let image = gl.image();
+        let near_v1 = rgb8(&image, 14, 14); // image rows run top down: the bottom right corner
+        assert_eq!(near_v1[0], 0, "v3's red does not cross the v0–v2 diagonal");
+        assert!(near_v1[1] > 150);
+    }
+
+    #[test]
+    fn polygons_provoke_with_their_first_vertex() {
+        let mut gl = Context::new(8, 8);
+        gl.shade_model(ShadeModel::Flat);
+        gl.begin(Primitive::Polygon);
+        for (c, (x, y)) in [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [1.0, 1.0, 1.0]].iter().zip([
+            (-1.0, -1.0),
+            (1.0, -1.0),
+            (1.0, 1.0),
+            (-1.0, 1.0),
+        ]) {
+            gl.color(c[0], c[1], c[2], 1.0);
+            gl.vertex(x, y, 0.0, 1.0);
+        }
+        gl.end();
+        assert_eq!(rgb8(&gl.image(), 4, 4), [0, 255, 0]);
+    }
+
+    #[test]
+    fn display_lists_record_replay_and_nest() {
+        let mut gl = Context::new(8, 8);
+        let base = gl.gen_lists(2);
+        assert_eq!(gl.gen_lists(1), base + 2, "names are consecutive and reserved");
+        gl.new_list(base, ListMode::Compile);
+        gl.translate(0.5, 0.0, 0.0);
+        gl.end_list();
+        assert_eq!(gl.get(GL_MODELVIEW_MATRIX).expect("valid").values[12], 0.0, "compiled, not run");
+        gl.new_list(base + 1, ListMode::CompileAndExecute);
+        gl.call_list(base);
+        gl.call_list(base);
+        gl.end_list();
+        assert_eq!(gl.get(GL_MODELVIEW_MATRIX).expect("valid").values[12], 1.0);
+        gl.load_identity();
+        gl.call_list(base + 1);
+        assert_eq!(gl.get(GL_MODELVIEW_MATRIX).expect("valid").values[12], 1.0);
+        gl.new_list(base, ListMode::Compile);
+        gl.new_list(base, ListMode::Compile);
+        assert_eq!(gl.get_error(), Some(GlError::InvalidOperation));
+        gl.end_list();
+        gl.delete_lists(base, 2);
+        assert!(!gl.is_list(base) && !gl.is_list(base + 1));
+        gl.call_list(base); // undefined: nothing happens
+        assert_eq!(gl.get_error(), None);
+    }
+
+    #[test]
+    fn feedback_reports_window_positions_and_the_diffuse_alpha() {
+        let mut gl = Context::new(10, 10);
+        gl.enable(Capability::Lighting);
+        gl.enable(Capability::Light0);
+        gl.material(Face::Front, MaterialParam::Diffuse, &[0.5, 0.5, 0.5, 0.25]);
+        gl.feedback_buffer(64, FeedbackType::ThreeDColor, 0);
+        gl.render_mode(RenderMode::Feedback);
+        gl.begin(Primitive::Triangles);
+        gl.normal(0.0, 0.0, 1.0);
+        gl.vertex(-1.0, -1.0, 0.0, 1.0);
+        gl.vertex(1.0, -1.0, 0.0, 1.0);
+        gl.vertex(0.0, 1.0, 0.0, 1.0);
+        gl.end();
+        let (_, values) = gl.feedback_output().expect("in feedback mode");
+        let values = values.to_vec();
+        assert_eq!(gl.render_mode(RenderMode::Render), 2 + 3 * 7);
+        assert_eq!(values[..2], [GL_POLYGON_TOKEN as f32, 3.0]);
+        assert_eq!(values[2..5], [0.0, 0.0, 0.5]);
+        assert_eq!(values[8], 0.25, "alpha is the diffuse alpha");
+        assert_eq!(rgb8(&gl.image(), 5, 5), [0, 0, 0], "nothing was drawn");
+        gl.render_mode(RenderMode::Feedback);
+        gl.feedback_buffer(4, FeedbackType::ThreeD, 0);
+        assert_eq!(gl.get_error(), Some(GlError::InvalidOperation));
+    }
+
+    #[test]
+    fn push_and_pop_attrib_restore_the_chosen_groups() {
+        let mut gl = Context::new(4, 4);
+        gl.push_attrib(attrib::LIGHTING | attrib::ENABLE);
+        gl.enable(Capability::Lighting);
+        gl.enable(Capability::DepthTest);
+        gl.shade_model(ShadeModel::Flat);
+        gl.light(LightId::LIGHT0, LightParam::Diffuse, &[0.5, 0.0, 0.0, 1.0]);
+        gl.clear_color(1.0, 0.0, 0.0, 1.0);
+        gl.pop_attrib();
+        assert!(!gl.is_enabled(Capability::Lighting) && !gl.is_enabled(Capability::DepthTest));
+        assert_eq!(gl.get(GL_SHADE_MODEL).expect("valid").values, [f64::from(GL_SMOOTH)]);
+        assert_eq!(gl.get_light(LightId::LIGHT0, LightParam::Diffuse), [1.0; 4]);
+        assert_eq!(gl.get(GL_COLOR_CLEAR_VALUE).expect("valid").values[0], 1.0, "not in the groups pushed");
+        gl.pop_attrib();
+        assert_eq!(gl.get_error(), Some(GlError::StackUnderflow));
+    }
+
+    #[test]
+    fn colour_material_takes_the_current_colour_when_enabled() {
+        // GL 2.1 §2.14.3: while enabled, the tracked parameters always follow the current colour,
+        // so enabling it copies the colour even with no glColor after the glEnable.
+        let mut gl = Context::new(4, 4);
+        gl.color(0.1, 0.2, 0.3, 0.4);
+        gl.material(Face::FrontAndBack, MaterialParam::Diffuse, &[0.9, 0.9, 0.9, 1.0]);
+        gl.enable(Capability::ColorMaterial);
+        assert_eq!(gl.get_material(Face::Front, MaterialParam::Diffuse), [0.1, 0.2, 0.3, 0.4]);
+        gl.material(Face::Front, MaterialParam::Diffuse, &[0.7, 0.7, 0.7, 1.0]);
+        assert_eq!(
+            gl.get_material(Face::Front, MaterialParam::Diffuse),
+            [0.1, 0.2, 0.3, 0.4],
+            "tracked: glMaterial has no lasting effect"
+        );
+        gl.disable(Capability::ColorMaterial);
+        gl.color(1.0, 1.0, 1.0, 1.0);
+        assert_eq!(gl.get_material(Face::Back, MaterialParam::Ambient), [0.1, 0.2, 0.3, 0.4], "keeps the last colour");
+    }
+
+    #[test]
+    fn two_sided_lighting_lights_back_faces_with_the_back_material() {
+        let mut gl = Context::new(8, 8);
+        gl.enable(Capability::Lighting);
+        gl.enable(Capability::Light0);
+        gl.light_model(LightModelParam::TwoSide, &[1.0]);
+        gl.material(Face::Back, MaterialParam::Diffuse, &[0.0, 1.0, 0.0, 1.0]);
+        gl.material(Face::Back, MaterialParam::Ambient, &[0.0, 0.0, 0.0, 1.0]);
+        // Clockwise in the window: a back face; its normal points away, −n towards the light.
+        gl.begin(Primitive::Triangles);
+        gl.normal(0.0, 0.0, -1.0);
+        gl.vertex(-1.0, -1.0, 0.0, 1.0);
+        gl.vertex(-1.0, 1.0, 0.0, 1.0);
+        gl.vertex(1.0, -1.0, 0.0, 1.0);
+        gl.end();
+        assert_eq!(rgb8(&gl.image(), 2, 5), [0, 255, 0]);
+    }
+
+    #[test]
+    fn arrays_from_buffer_objects_draw_like_immediate_mode() {
+        let triangle = |gl: &mut Context| {
+            gl.begin(Primitive::Triangles);
+            for (x, y) in [(-1.0f32, -1.0f32), (1.0, -1.0), (0.0, 1.0)] {
+                gl.vertex(x, y, 0.0, 1.0);
+            }
+            gl.end();
+        };
+        let mut immediate = Context::new(8, 8);
+        triangle(&mut immediate);
+        let mut arrays = Context::new(8, 8);
+        let name = arrays.gen_buffers(1)[0];
+        arrays.bind_buffer(BufferTarget::Array, name);
+        let data: Vec<u8> = [-1.0f32, -1.0, 1.0, -1.0, 0.0, 1.0].iter().flat_map(|v| v.to_ne_bytes()).collect();
+        arrays.buffer_data(BufferTarget::Array, data.len() as isize, Some(&data));
+        arrays.vertex_pointer(2, DataType::Float, 0, 0);
+        arrays.client_state(ClientArray::Vertex, true);
+        arrays.draw_arrays(Primitive::Triangles, 0, 3);
+        assert_eq!(arrays.get_error(), None);
+        assert_eq!(arrays.image(), immediate.image());
+        arrays.draw_arrays(Primitive::Triangles, 0, 4);
+        assert_eq!(arrays.get_error(), Some(GlError::InvalidOperation), "past the end of the buffer");
+        arrays.bind_buffer(BufferTarget::Array, 0);
+        arrays.vertex_pointer(2, DataType::Float, 0, 64);
+        arrays.draw_arrays(Primitive::Triangles, 0, 3);
+        assert_eq!(arrays.get_error(), Some(GlError::InvalidOperation), "no client memory in the Rust API");
+    }
+
+    #[test]
+    fn read_pixels_packs_rows_to_the_alignment() {
+        let mut gl = Context::new(3, 2);
+        gl.clear_color(1.0, 0.5, 0.0, 1.0);
+        gl.clear(ClearBuffers { color: true, depth: false });
+        let rgb = gl.read_pixels(0, 0, 3, 2, PixelFormat::Rgb, DataType::UnsignedByte);
+        assert_eq!(rgb.len(), 2 * 12, "9 bytes a row padded to 12");
+        assert_eq!(rgb[..3], [255, 128, 0]);
+        gl.pixel_store(GL_PACK_ALIGNMENT, 1);
+        let rgba = gl.read_pixels(2, 1, 2, 1, PixelFormat::Rgba, DataType::UnsignedByte);
+        assert_eq!(rgba, [255, 128, 0, 255, 0, 0, 0, 0], "outside the window reads as 0");
+        gl.pixel_store(GL_PACK_ALIGNMENT, 3);
+        assert_eq!(gl.get_error(), Some(GlError::InvalidValue));
+    }
+
+    #[test]
+    fn get_converts_colours_to_integers_by_scaling() {
+        let mut gl = Context::new(4, 4);
+        gl.clear_color(1.0, 0.0, 0.5, 1.0);
+        let v = gl.get(GL_COLOR_CLEAR_VALUE).expect("valid");
+        assert_eq!(v.to_i32()[..2], [i32::MAX, 0]);
+        assert_eq!(gl.get(GL_VIEWPORT).expect("valid").to_i32(), [0, 0, 4, 4]);
+        assert_eq!(gl.get(GL_LIGHTING).expect("valid").to_bool(), [false]);
     }
 }

@@ -68,8 +68,8 @@ pub mod tools;
 
 pub use arrays::{ClientMemory, NoClientMemory};
 pub use context::{
-    ClearBuffers, Context, MAX_LIST_NESTING, MAX_MATRIX_STACK_DEPTH, MAX_TEXTURE_STACK_DEPTH, MAX_VIEWPORT_DIM,
-    StateValue, ValueKind,
+    ClearBuffers, Context, MAX_ATTRIB_STACK_DEPTH, MAX_LIST_NESTING, MAX_MATRIX_STACK_DEPTH, MAX_TEXTURE_STACK_DEPTH,
+    MAX_VIEWPORT_DIM, StateValue, ValueKind, attrib,
 };
 pub use enums::{
     BufferTarget, Capability, ClientArray, ColorMaterialMode, DataType, Face, FrontFace, LightModelParam, LightParam,

@@ -57,6 +57,8 @@ pub(crate) enum Command {
     PointSize(f32),
     CallList(u32),
     ListBase(u32),
+    PushAttrib(u32),
+    PopAttrib,
 }
 
 impl Command {
@@ -100,6 +102,8 @@ impl Command {
             Command::PointSize(s) => ctx.point_size(s),
             Command::CallList(l) => ctx.call_list(l),
             Command::ListBase(b) => ctx.list_base(b),
+            Command::PushAttrib(m) => ctx.push_attrib(m),
+            Command::PopAttrib => ctx.pop_attrib(),
         }
     }
 }

@@ -140,10 +140,16 @@ impl Layout {
     /// 8-bit colour buffer stores it ([`unorm8`]).
     #[inline]
     pub(crate) fn color(self, front: bool, v: &[f32]) -> Color {
+        let c = self.color_sum(front, v);
+        Color::new(unorm8(c.r), unorm8(c.g), unorm8(c.b))
+    }
+
+    /// [`Layout::color`] before the colour buffer's rounding: what feedback mode reports.
+    #[inline]
+    pub(crate) fn color_sum(self, front: bool, v: &[f32]) -> Color {
         let o = if self.two_sided && !front { self.side_floats() } else { 0 };
         let c = Color::new(v[o], v[o + 1], v[o + 2]);
-        let c = if self.separate { (c + Color::new(v[o + 3], v[o + 4], v[o + 5])).clamp01() } else { c };
-        Color::new(unorm8(c.r), unorm8(c.g), unorm8(c.b))
+        if self.separate { (c + Color::new(v[o + 3], v[o + 4], v[o + 5])).clamp01() } else { c }
     }
 }
 

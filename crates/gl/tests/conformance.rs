@@ -160,7 +160,13 @@ fn scratch_dir() -> PathBuf {
 
 /// Runs `cmd`, killing it after [`RUN_TIMEOUT`]; panics with its stderr when it fails.
 fn run(mut cmd: Command, what: &str) {
-    let mut child = cmd.stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap_or_else(|e| panic!("{what}: {e}"));
+    cmd.stdout(Stdio::null());
+    run_with_stdout(cmd, what);
+}
+
+/// [`run`] with the stdout `cmd` already has.
+fn run_with_stdout(mut cmd: Command, what: &str) {
+    let mut child = cmd.stdin(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap_or_else(|e| panic!("{what}: {e}"));
     let start = Instant::now();
     loop {
         if let Some(status) = child.try_wait().expect("waitable") {
@@ -182,6 +188,14 @@ fn run(mut cmd: Command, what: &str) {
         }
         std::thread::sleep(Duration::from_millis(10));
     }
+}
+
+/// Runs `cmd` with its stdout in `file` (see [`run`]) and returns what it printed.
+fn output(mut cmd: Command, file: &Path, what: &str) -> String {
+    let out = std::fs::File::create(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    cmd.stdout(out);
+    run_with_stdout(cmd, what);
+    std::fs::read_to_string(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()))
 }
 
 fn compile(source: &Path, binary: &Path, cc_args: &[&str], link: &[&str]) {
@@ -298,6 +312,57 @@ fn render(p: &Program, dir: &Path, shim: &Path, libs: &Path, display: &str, soft
     // softpipe hangs in feedback mode (c14); it is left out there.
     let softpipe = (softpipe && p.name != "c14_diffuse_alpha").then(|| mesa("softpipe"));
     Frames { illum, llvmpipe, softpipe }
+}
+
+/// What tests/programs/mesa_deviations.c prints on illum-gl: GL 2.1's values.
+const SPEC_VALUES: &str = "\
+cutoff_0_on_axis: 8 0.8600 0.8600 0.8600
+cutoff_90_behind: 8 0.0600 0.0600 0.0600
+color_material_enable_diffuse: 0.1000 0.2000 0.3000
+color_material_enable_lit: 8 0.1243 0.2486 0.3728
+errors: 0x0
+";
+
+/// What it prints on Mesa 22.3 llvmpipe (docs/conformance.md, "Mesa's deviations").
+const MESA_VALUES: &str = "\
+cutoff_0_on_axis: 8 0.0400 0.0400 0.0400
+cutoff_90_behind: 8 0.0400 0.0400 0.0400
+color_material_enable_diffuse: 0.9000 0.9000 0.9000
+color_material_enable_lit: 8 0.8785 0.9085 0.9385
+errors: 0x0
+";
+
+#[test]
+fn illum_follows_the_specification_where_mesa_deviates() {
+    check_prerequisites();
+    let dir = scratch_dir().join("deviations");
+    std::fs::create_dir_all(&dir).expect("the target folder is writable");
+    let libs = tools::lib_dir().expect("illum-gl's shared library is built with the tests");
+    let source = programs_dir().join("mesa_deviations.c");
+    let include = format!("-I{}", programs_dir().display());
+    let (lib_arg, rpath) = (format!("-L{}", libs.display()), format!("-Wl,-rpath,{}", libs.display()));
+    let (illum_bin, mesa_bin) = (dir.join("illum"), dir.join("mesa"));
+    compile(&source, &illum_bin, &[&include], &[&lib_arg, &rpath, "-lglut", "-lGLU", "-lGL", "-lm"]);
+    compile(&source, &mesa_bin, &[&include], &["-lglut", "-lGLU", "-lGL", "-lm"]);
+    let shim = dir.join("libmesa_capture.so");
+    let mut cmd = Command::new("cc");
+    cmd.args(["-shared", "-fPIC", "-O2", "-o"])
+        .arg(&shim)
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mesa_capture.c"))
+        .arg("-ldl");
+    run(cmd, "compiling mesa_capture.c");
+    let mut cmd = Command::new(&illum_bin);
+    cmd.env("ILLUM_OUTPUT", dir.join("frame.png"));
+    assert_eq!(output(cmd, &dir.join("illum.txt"), "mesa_deviations on illum"), SPEC_VALUES);
+    let xvfb = Xvfb::start();
+    let mut cmd = Command::new(&mesa_bin);
+    cmd.env("DISPLAY", &xvfb.display)
+        .env("LIBGL_ALWAYS_SOFTWARE", "1")
+        .env("GALLIUM_DRIVER", "llvmpipe")
+        .env("LD_PRELOAD", &shim)
+        .env("ILLUM_OUTPUT", dir.join("frame.ppm"));
+    let mesa = output(cmd, &dir.join("mesa.txt"), "mesa_deviations on Mesa");
+    assert_eq!(mesa, MESA_VALUES, "Mesa's behaviour changed: update docs/conformance.md");
 }
 
 fn row(s: &DiffStats) -> String {

@@ -868,10 +868,10 @@ entry! {
     fn glRasterPos3f(_x: f32, _y: f32, _z: f32) {}
     /// glPixelZoom (accepted).
     fn glPixelZoom(_x: f32, _y: f32) {}
-    /// glPushAttrib (accepted; attributes are not saved).
-    fn glPushAttrib(_mask: u32) {}
-    /// glPopAttrib (accepted).
-    fn glPopAttrib() {}
+    /// glPushAttrib.
+    fn glPushAttrib(mask: u32) { with_current(|c| c.push_attrib(mask)) }
+    /// glPopAttrib.
+    fn glPopAttrib() { with_current(|c| c.pop_attrib()) }
     /// glPushClientAttrib (accepted).
     fn glPushClientAttrib(_mask: u32) {}
     /// glPopClientAttrib (accepted).

@@ -1,0 +1,59 @@
+/* Where Mesa and the specification part: each check reads lit colours back through feedback
+ * mode (or the material through glGetMaterialfv) and prints one line, name then values. The
+ * conformance test holds illum-gl's lines to the values GL 2.1 gives (docs/conformance.md,
+ * "Mesa's deviations") and reports Mesa's. Light 0 is a spotlight at (0, 0, 2) pointing down -z
+ * with ambient 0.1; the material is GL's default (ambient 0.2, diffuse 0.8); global ambient 0.2. */
+#define NAME "mesa_deviations"
+#define WIDTH 8
+#define HEIGHT 8
+#include "common.h"
+
+static GLfloat fb[64];
+
+static void lit_point(const char *name, float x, float y, float z)
+{
+    glFeedbackBuffer(64, GL_3D_COLOR, fb);
+    glRenderMode(GL_FEEDBACK);
+    glBegin(GL_POINTS);
+    glNormal3f(0.0f, 0.0f, 1.0f);
+    glVertex3f(x, y, z);
+    glEnd();
+    int n = glRenderMode(GL_RENDER);
+    printf("%s: %d %.4f %.4f %.4f\n", name, n, fb[4], fb[5], fb[6]);
+}
+
+static void setup(void)
+{
+    glMatrixMode(GL_PROJECTION);
+    glOrtho(-2.0, 2.0, -2.0, 2.0, -10.0, 10.0);
+    glMatrixMode(GL_MODELVIEW);
+    glEnable(GL_LIGHTING);
+    glEnable(GL_LIGHT0);
+    light4(GL_LIGHT0, GL_AMBIENT, 0.1f, 0.1f, 0.1f, 1.0f);
+    light4(GL_LIGHT0, GL_POSITION, 0.0f, 0.0f, 2.0f, 1.0f);
+    GLfloat dir[3] = {0.0f, 0.0f, -1.0f};
+    glLightfv(GL_LIGHT0, GL_SPOT_DIRECTION, dir);
+
+    /* 1. Cut-off 0 and a vertex on the axis: spot direction . light-to-vertex = 1 >= cos 0. */
+    glLightf(GL_LIGHT0, GL_SPOT_CUTOFF, 0.0f);
+    lit_point("cutoff_0_on_axis", 0.0f, 0.0f, 0.0f);
+    /* 2. Cut-off 90, exponent 0, a vertex behind the light: the clamped dot product 0 is >=
+     *    cos 90 = 0, and 0^0 = 1, so the light's ambient term counts. */
+    glLightf(GL_LIGHT0, GL_SPOT_CUTOFF, 90.0f);
+    lit_point("cutoff_90_behind", 0.0f, 0.0f, 3.0f);
+    glLightf(GL_LIGHT0, GL_SPOT_CUTOFF, 180.0f);
+
+    /* 3. GL_COLOR_MATERIAL: the tracked parameters take the current colour when it is enabled,
+     *    even though a glMaterial call came after the glColor. */
+    GLfloat v[4];
+    glColor4f(0.1f, 0.2f, 0.3f, 1.0f);
+    material4(GL_FRONT_AND_BACK, GL_DIFFUSE, 0.9f, 0.9f, 0.9f, 1.0f);
+    glEnable(GL_COLOR_MATERIAL);
+    glGetMaterialfv(GL_FRONT, GL_DIFFUSE, v);
+    printf("color_material_enable_diffuse: %.4f %.4f %.4f\n", v[0], v[1], v[2]);
+    lit_point("color_material_enable_lit", 0.5f, 0.5f, 0.0f);
+    glDisable(GL_COLOR_MATERIAL);
+    printf("errors: 0x%x\n", glGetError());
+}
+
+static void draw(void) {}
