@@ -263,11 +263,21 @@ fn renderer(method: Method, args: &RenderArgs) -> Result<Box<dyn Renderer + Sync
 fn solve_radiosity(args: &RadiosityArgs, quiet: bool) -> Result<()> {
     let pool = thread_pool(args.threads)?;
     let scene = load(&args.scene)?;
+    radiosity::install_stop()?;
     let bar = Bar::new(quiet);
     let start = Instant::now();
-    let solution = pool.install(|| radiosity::solve(&scene, args.elements.map(|n| n as usize), &bar))?;
+    let (solution, interrupted) =
+        pool.install(|| radiosity::solve_interruptible(&scene, args.elements.map(|n| n as usize), &bar))?;
     bar.finish();
     solution.save(&args.output)?;
+    if interrupted {
+        eprintln!(
+            "illum: interrupted; wrote the solution so far: {} -> {}",
+            radiosity::describe(&solution),
+            args.output.display()
+        );
+        std::process::exit(signals::INTERRUPTED);
+    }
     if !quiet {
         eprintln!(
             "solved {} in {:.2} s ({}) -> {}",

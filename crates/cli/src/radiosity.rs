@@ -2,6 +2,7 @@
 //! interreflection once (illum-radiosity), save the view-independent solution, or render it.
 
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result};
 use illum_radiosity::{RadiosityOptions, Solution};
@@ -14,6 +15,27 @@ pub const DEFAULT_ELEMENTS: usize = 2000;
 pub fn solve(scene: &Scene, elements: Option<usize>, progress: &dyn Progress) -> Result<Solution> {
     let options = RadiosityOptions::for_scene(scene, elements.unwrap_or(DEFAULT_ELEMENTS));
     Ok(illum_radiosity::solve(scene, &options, progress)?)
+}
+
+/// Raised by Ctrl-C (SIGINT), SIGTERM or SIGHUP during `illum radiosity`: the solver stops
+/// after its current step and the partial solution is written (progressive refinement's
+/// ambient term keeps it displayable).
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Makes interrupts raise [`STOP`] instead of ending the process.
+pub fn install_stop() -> Result<()> {
+    ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst)).context("cannot install the interrupt handler")
+}
+
+/// Solves like [`solve`], stopping early when interrupted; the flag tells whether it was.
+pub fn solve_interruptible(
+    scene: &Scene,
+    elements: Option<usize>,
+    progress: &dyn Progress,
+) -> Result<(Solution, bool)> {
+    let options = RadiosityOptions::for_scene(scene, elements.unwrap_or(DEFAULT_ELEMENTS));
+    let solution = illum_radiosity::solve_until(scene, &options, progress, &STOP)?;
+    Ok((solution, STOP.load(Ordering::SeqCst)))
 }
 
 /// Loads a solution written by `illum radiosity`.
