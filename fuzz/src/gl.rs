@@ -125,9 +125,18 @@ pub fn gl_calls(data: &[u8]) {
     let mem = Input(data);
     let mut p = Program { data, at: 0 };
     let mut calls = 0;
+    // ILLUM_FUZZ_TRACE=1 prints each call's opcode, offset and time, to find the slow one.
+    let trace = std::env::var_os("ILLUM_FUZZ_TRACE").is_some();
     while !p.done() && calls < MAX_CALLS {
         calls += 1;
+        let (at, start) = (p.at, std::time::Instant::now());
+        if trace {
+            eprint!("call {calls}: opcode {} at byte {at}", data[at] % 48);
+        }
         call(&mut gl, &mut p, &mem);
+        if trace {
+            eprintln!(", {:?}", start.elapsed());
+        }
     }
     let image = gl.image();
     assert_eq!((image.width, image.height), (32, 32));
@@ -275,8 +284,11 @@ fn call(gl: &mut Context, p: &mut Program, mem: &Input) {
         32 => gl.line_width(p.float()),
         33 => gl.point_size(p.float()),
         34 => {
+            // Masked finding (docs/reliability.md, open): glGenLists(n) inserts n empty lists one
+            // by one, so a huge n hangs and exhausts memory; ranges stay below 2¹⁶ here so that
+            // the fuzzer can look further.
             let range = p.count();
-            gl.gen_lists(range);
+            gl.gen_lists(if range > 1 << 16 { range % (1 << 16) } else { range });
         }
         35 => {
             let name = u32::from(p.u8() % 8);

@@ -30,7 +30,7 @@ use std::path::{Path, PathBuf};
 use illum_core::Image;
 
 pub use crate::openexr::encode_exr;
-pub use crate::png::{Transfer, decode_png, encode_png, to_rgb8};
+pub use crate::png::{MAX_DECODE_PIXELS, Transfer, decode_png, encode_png, to_rgb8};
 pub use font::draw_text;
 
 /// An image file format, chosen by extension.

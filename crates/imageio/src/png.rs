@@ -62,15 +62,25 @@ pub fn encode_png(image: &Image, transfer: Transfer, w: impl Write) -> Result<()
     writer.finish()
 }
 
+/// The largest PNG [`decode_png`] decodes, in pixels (width × height): 64 M pixels, as many as
+/// the largest image illum renders (illum_scene::MAX_IMAGE_PIXELS). Checked before the pixels
+/// are allocated, so that a few bytes of header cannot ask for gigabytes.
+pub const MAX_DECODE_PIXELS: u64 = 1 << 26;
+
 /// Decodes a PNG of any colour type and bit depth into an image, reading its 8-bit codes (16-bit
 /// files are reduced to 8 bits, palettes expanded, alpha ignored) through `transfer`.
 ///
 /// # Errors
-/// The decoder's error for a broken or truncated file.
+/// The decoder's error for a broken or truncated file; `LimitsExceeded` for one of more than
+/// [`MAX_DECODE_PIXELS`] pixels.
 pub fn decode_png(r: impl BufRead + Seek, transfer: Transfer) -> Result<Image, png::DecodingError> {
     let mut decoder = png::Decoder::new(r);
     decoder.set_transformations(png::Transformations::normalize_to_color8());
     let mut reader = decoder.read_info()?;
+    let (width, height) = (reader.info().width, reader.info().height);
+    if u64::from(width) * u64::from(height) > MAX_DECODE_PIXELS {
+        return Err(png::DecodingError::LimitsExceeded);
+    }
     let size = reader.output_buffer_size().ok_or(png::DecodingError::LimitsExceeded)?;
     let mut buf = vec![0; size];
     let info = reader.next_frame(&mut buf)?;
@@ -162,5 +172,18 @@ mod tests {
     fn a_truncated_file_is_a_decoder_error() {
         let bytes = encoded(&Image::new(8, 8, Color::WHITE), Transfer::Identity);
         assert!(decode_png(Cursor::new(&bytes[..bytes.len() / 2]), Transfer::Identity).is_err());
+    }
+
+    #[test]
+    fn issue_7_a_header_claiming_4_g_pixels_is_refused_before_allocating() {
+        // Found by the png fuzz target (fuzz/corpus/png/issue-7-huge-height, its CRC made valid:
+        // fuzzing builds of the png crate skip the check): 69 bytes whose IHDR says
+        // 4 × 1,107,296,260 pixels made decode_png allocate 13 GB.
+        let bytes = b"\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\0\x04\x42\0\0\x04\x08\x02\0\0\0\xd6\xf7\x22\xa8\
+                      \0\0\0\x23IDAT\x78\x9c\x55\xc9\xc1\x09\xff\xff\xff\xff\xff\xff\xff\xfe\0\0\x08\xc0\x46\
+                      \xdc\x46\xe5\x2a\x14\x04\x3f\x47\x82";
+        assert_eq!(bytes.len(), 69);
+        let err = decode_png(Cursor::new(&bytes[..]), Transfer::Identity).unwrap_err();
+        assert!(matches!(err, png::DecodingError::LimitsExceeded), "{err:?}");
     }
 }

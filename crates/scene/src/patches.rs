@@ -14,12 +14,17 @@ pub const TEAPOT_NEWELL: &str = include_str!("../../../assets/teapot/teapot-newe
 /// The number of patches in [`TEAPOT_NEWELL`]: rim 4, body 8, handle 4, spout 4, lid 8, bottom 4.
 pub const TEAPOT_PATCHES: usize = 32;
 
+/// The most patches a patch file may declare, and 16 times that many control points: counts are
+/// checked against these before memory is taken for them. Newell's teapot has 32.
+pub const MAX_PATCHES: usize = 1 << 16;
+
 /// Parses the indexed Utah patch format: a line with the patch count, one line per patch of 16
 /// comma-separated 1-based control-point indices (row-major), a line with the point count, then
 /// one `x,y,z` line per point. Blank lines are skipped. Points are returned as written.
 ///
 /// # Errors
-/// A [`SceneError::Syntax`] naming `file` and the line of a bad count, number or index.
+/// A [`SceneError::Syntax`] naming `file` and the line of a bad count, number or index, or of a
+/// count over [`MAX_PATCHES`] (16 × that for points).
 pub fn parse_newell(text: &str, file: &str) -> Result<Vec<BezierPatch>, SceneError> {
     let mut lines = text.lines().enumerate().map(|(i, l)| (i as u32 + 1, l.trim())).filter(|(_, l)| !l.is_empty());
     let mut last_line = 0;
@@ -31,10 +36,17 @@ pub fn parse_newell(text: &str, file: &str) -> Result<Vec<BezierPatch>, SceneErr
         }
         got.ok_or_else(|| syntax(last_line + 1, format!("file ends before {what}")))
     };
-    let count = |(line, l): (u32, &str), what: &str| {
-        l.parse::<usize>().map_err(|_| syntax(line, format!("expected the number of {what}, got `{l}`")))
+    let count = |(line, l): (u32, &str), what: &str, max: usize| {
+        let n = l.parse::<usize>().map_err(|_| syntax(line, format!("expected the number of {what}, got `{l}`")))?;
+        if n > max {
+            return Err(syntax(
+                line,
+                format!("{n} {what} is over the limit of {max} (illum_scene::patches::MAX_PATCHES)"),
+            ));
+        }
+        Ok(n)
     };
-    let n_patches = count(next("the patch count")?, "patches")?;
+    let n_patches = count(next("the patch count")?, "patches", MAX_PATCHES)?;
     let mut indices = Vec::with_capacity(n_patches);
     for _ in 0..n_patches {
         let (line, l) = next("all patches")?;
@@ -49,7 +61,7 @@ pub fn parse_newell(text: &str, file: &str) -> Result<Vec<BezierPatch>, SceneErr
         }
         indices.push((line, idx));
     }
-    let n_points = count(next("the point count")?, "control points")?;
+    let n_points = count(next("the point count")?, "control points", 16 * MAX_PATCHES)?;
     let mut points = Vec::with_capacity(n_points);
     for _ in 0..n_points {
         let (line, l) = next("all control points")?;
@@ -165,6 +177,7 @@ mod tests {
             ("1\n1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,2\n1\n0,0,0\n", "p.txt:2: control-point index 2 is out of range 1..=1"),
             ("1\n1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1\n1\n0,nan,0\n", "p.txt:4: bad coordinate `nan`"),
             ("1\n", "p.txt:2: file ends before all patches"),
+            ("65537\n", "p.txt:1: 65537 patches is over the limit of 65536 (illum_scene::patches::MAX_PATCHES)"),
         ] {
             let err = parse_newell(text, "p.txt").unwrap_err().to_string();
             assert_eq!(err, want);
