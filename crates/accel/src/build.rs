@@ -34,19 +34,22 @@ pub(crate) const MAX_DEPTH: usize = MAX_SAH_DEPTH + 32;
 pub enum Branching {
     /// Two children per node: one 64-byte line holds both boxes.
     Binary,
-    /// Four children per node (two lines), tested in one 4-lane SIMD slab test.
+    /// Four children per node (two lines), tested in one 4-lane SIMD slab test; the default,
+    /// the fastest of the three on the benchmark of docs/performance.md.
     Quad,
     /// Eight children per node (four lines), tested in two 4-lane slab tests.
     Oct,
 }
 
-/// Parameters of the build. The defaults suit both coherent and incoherent rays.
+/// Parameters of the build. The defaults suit both coherent and incoherent rays (measured in
+/// docs/performance.md, "Ray casting").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BuildOptions {
     /// Number of centroid bins per axis, 2 to [`MAX_BINS`] (Wald uses 16; 32 gives slightly
     /// better trees at a slightly slower build).
     pub bins: usize,
-    /// Largest leaf, 1 to [`MAX_LEAF_SIZE`].
+    /// Largest leaf in primitives, 1 to [`MAX_LEAF_SIZE`]. Leaves test their triangles in
+    /// packets of four, so the default 4 is one packet.
     pub max_leaf_size: usize,
     /// Cost of visiting a node relative to testing one packet of up to four triangles (the
     /// SAH's C_trav / C_isect).

@@ -220,7 +220,7 @@ pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], packets: &[Pac
                 node.link(near)
             } else {
                 // More: insertion sort on (distance, lane).
-                let mut hit = [(0.0f32, 0usize); 8];
+                let mut hit = [(0.0f32, 0u32); 8];
                 let mut n = 0;
                 let mut bits = mask;
                 while bits != 0 && n < 8 {
@@ -231,13 +231,13 @@ pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], packets: &[Pac
                         hit[k] = hit[k - 1];
                         k -= 1;
                     }
-                    hit[k] = (t[lane], lane);
+                    hit[k] = (t[lane], lane as u32);
                     n += 1;
                 }
                 for &(t, lane) in hit[1..n].iter().rev() {
-                    stack.push(&mut sp, (node.link(lane), t));
+                    stack.push(&mut sp, (node.link(lane as usize), t));
                 }
-                node.link(hit[0].1)
+                node.link(hit[0].1 as usize)
             }
         };
         // Test leaves (and pop) until an interior node comes up.
