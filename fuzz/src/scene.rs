@@ -13,8 +13,8 @@ use illum_core::shapes::bezier_patches;
 use illum_scene::{MAX_TRIANGLES, MemoryFiles, Scene, load_from, load_str};
 
 /// Checks the invariants the loaders promise for a scene they accepted: material indices in
-/// range, a finite camera, at most [`MAX_TRIANGLES`] triangles, vertex indices in range and
-/// finite positions and normals.
+/// range, a finite camera, at most [`MAX_TRIANGLES`] triangles, vertex indices in range, finite
+/// positions and unit normals.
 ///
 /// # Panics
 /// When an invariant does not hold (a bug in the loader: that is what the fuzzer looks for).
@@ -32,7 +32,7 @@ pub fn check_scene(scene: &Scene) {
         assert_eq!(m.positions.len(), m.normals.len(), "{}", o.name);
         assert!(m.colors.as_ref().is_none_or(|c| c.len() == m.positions.len()), "{}", o.name);
         assert!(m.positions.iter().all(|p| p.is_finite()), "{}: positions", o.name);
-        assert!(m.normals.iter().all(|n| n.is_finite()), "{}: normals", o.name);
+        assert!(m.normals.iter().all(|n| (n.length() - 1.0).abs() < 1e-3), "{}: normals not unit", o.name);
         assert!(m.triangles.iter().flatten().all(|&i| (i as usize) < m.positions.len()), "{}: indices", o.name);
     }
 }

@@ -626,6 +626,15 @@ pub(crate) fn is_degenerate(p: [Vec3; 3]) -> bool {
     longest == 0.0 || len2(cross) <= 1e-12 * longest * longest
 }
 
+/// The unit vector along a file's normal `n` (finite), or `None` for the zero vector. Divided by
+/// its largest component first, so that a normal whose squared length overflows f32 (components
+/// over about 1.8·10¹⁹, where `normalize` gives the zero vector) or underflows it keeps its
+/// direction.
+fn unit_normal(n: Vec3) -> Option<Vec3> {
+    let largest = n.abs().max_element();
+    if largest > 0.0 { (n / largest).try_normalize() } else { None }
+}
+
 /// Collects triangles with shared vertices keyed by `K`.
 struct Builder<K> {
     mesh: Mesh,
@@ -836,7 +845,7 @@ fn build(
             }
             let file_normals: Option<Vec<Vec3>> =
                 corners.iter().map(|c| c.vn.map(|i| parsed.normals[i as usize])).collect();
-            let usable = file_normals.as_ref().filter(|ns| ns.iter().all(|n| n.length_squared() > 0.0));
+            let usable = file_normals.as_ref().filter(|ns| ns.iter().all(|&n| unit_normal(n).is_some()));
             if file_normals.is_some() && usable.is_none() && options.normals == NormalSource::File {
                 zero_normals += 1;
                 first_zero_normal.get_or_insert(face.line);
@@ -860,7 +869,7 @@ fn build(
                 let idx = match how {
                     Normals::Explicit => {
                         let vn = c.vn.unwrap_or(0);
-                        let n = usable.map_or(face_normal, |ns| ns[k].normalize());
+                        let n = usable.and_then(|ns| unit_normal(ns[k])).unwrap_or(face_normal);
                         explicit.vertex((c.v, vn), p, n, color(c))
                     }
                     _ => flat.vertex((face_idx, c.v), p, face_normal, color(c)),

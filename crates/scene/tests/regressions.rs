@@ -89,3 +89,15 @@ fn issue_7_a_huge_patch_count_is_refused_before_allocating() {
     let err = illum_scene::patches::parse_newell(text, "p.txt").unwrap_err().to_string();
     assert!(err.starts_with("p.txt:3: 1048577 control points is over the limit of 1048576"), "{err}");
 }
+
+#[test]
+fn issue_7_a_normal_whose_squared_length_overflows_keeps_its_direction() {
+    // `vn 1e30 1e30 1e30`: |n|² is infinite in f32 and glam's normalize gave (0, 0, 0).
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 1e30 0 1e30\nvn 0 0 1e-30\nf 1//1 2//1 3//2\n";
+    let (scene, warnings) = load_str(obj, "n.obj", None).unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let normals = &scene.objects[0].mesh.normals;
+    let h = std::f32::consts::FRAC_1_SQRT_2;
+    assert!(normals[..2].iter().all(|n| (n.x - h).abs() < 1e-6 && n.y == 0.0 && (n.z - h).abs() < 1e-6), "{normals:?}");
+    assert_eq!(normals[2], illum_core::Vec3::Z);
+}
