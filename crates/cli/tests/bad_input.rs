@@ -78,3 +78,13 @@ fn a_tiny_or_far_away_model_renders() {
         assert_renders_finite(obj, &scene);
     }
 }
+
+#[test]
+fn an_empty_scene_renders_its_background() {
+    let (mut scene, _) = illum_scene::load_str("[render]\nbackground = 0.25\n", "e.toml", None).unwrap();
+    scene.render.width = 8;
+    scene.render.height = 8;
+    assert_renders_finite("an empty scene", &scene);
+    let image = Rasterizer.render(&scene, &NoProgress);
+    assert!(image.pixels.iter().all(|&c| c == illum_core::Color::splat(0.25)));
+}

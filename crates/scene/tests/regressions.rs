@@ -101,3 +101,112 @@ fn issue_7_a_normal_whose_squared_length_overflows_keeps_its_direction() {
     assert!(normals[..2].iter().all(|n| (n.x - h).abs() < 1e-6 && n.y == 0.0 && (n.z - h).abs() < 1e-6), "{normals:?}");
     assert_eq!(normals[2], illum_core::Vec3::Z);
 }
+
+/// SplitMix64, for the garbage inputs.
+fn splitmix(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// `bytes` loaded as `m/NAME` (with `m/a.mtl` beside it, empty), through the byte decoder.
+fn load_bytes(name: &str, bytes: &[u8]) -> Result<illum_scene::Scene, illum_scene::SceneError> {
+    let mut files = illum_scene::MemoryFiles::new();
+    files.insert(format!("m/{name}"), bytes);
+    files.insert("m/a.mtl", "");
+    illum_scene::load_from(Path::new(&format!("m/{name}")), &files).map(|(s, _)| s)
+}
+
+#[test]
+fn every_prefix_of_a_scene_and_a_model_loads_or_fails_with_a_place() {
+    // Truncated files: each prefix is a valid file or an error naming a line, never a panic.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for (name, path) in [("s.toml", "scenes/09_spotlight.toml"), ("a.obj", "assets/cornell-box/cornell_box.obj")] {
+        let bytes = std::fs::read(root.join(path)).unwrap();
+        for end in 0..bytes.len() {
+            match load_bytes(name, &bytes[..end]) {
+                Ok(scene) => entries::check_scene(&scene),
+                Err(e) => assert!(e.location().is_some(), "{path} cut at {end}: {e}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn binary_garbage_is_an_error_naming_the_file() {
+    let mut state = 7;
+    for round in 0..200 {
+        let len = (splitmix(&mut state) % 2000) as usize;
+        let bytes: Vec<u8> = (0..len).map(|_| splitmix(&mut state) as u8).collect();
+        for name in ["g.toml", "g.obj"] {
+            match load_bytes(name, &bytes) {
+                Ok(scene) => entries::check_scene(&scene),
+                Err(e) => assert!(e.to_string().starts_with(&format!("m/{name}:")), "round {round}: {e}"),
+            }
+        }
+    }
+    // Invalid UTF-8 in a scene file is an encoding error at its line; OBJ files read it as Latin-1
+    // comments would be, with U+FFFD and a warning.
+    let e = load_bytes("g.toml", b"[render]\nwidth = 64\n\xff\xfe\x00\n").unwrap_err().to_string();
+    assert_eq!(e, "m/g.toml:3: not valid UTF-8 (save the file as UTF-8, or UTF-16 with a byte-order mark)");
+}
+
+#[test]
+fn negative_counts_are_type_errors_at_their_column() {
+    for (text, want) in [
+        ("[[object]]\nshape = \"sphere\"\nlevel = -1\n", "s.toml:3:9: invalid value: integer `-1`, expected u32"),
+        ("[render]\nwidth = -64\n", "s.toml:2:9: invalid value: integer `-64`, expected u32"),
+        ("[[object]]\nshape = \"teapot\"\nresolution = 0\n", "s.toml:3:14: resolution must be at least 1, got 0"),
+    ] {
+        assert_eq!(error(text), want);
+    }
+}
+
+#[test]
+fn a_model_whose_mtllib_names_itself_is_read_once_as_a_library() {
+    // No format includes itself: a scene names OBJ files, an OBJ names MTL files, an MTL names
+    // only textures (not read). An OBJ listing itself as its MTL library is parsed once as MTL
+    // (its statements unsupported there: warnings), so there is no cycle to follow.
+    let obj = "mtllib a.obj\nusemtl x\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    let mut files = illum_scene::MemoryFiles::new();
+    files.insert("m/a.obj", obj);
+    let (scene, warnings) = illum_scene::load_from(Path::new("m/a.obj"), &files).unwrap();
+    assert_eq!(scene.n_triangles(), 1);
+    assert!(warnings.iter().any(|w| w.to_string().contains("unsupported statement `mtllib` ignored")), "{warnings:?}");
+    // A scene whose mesh is the scene file itself: read as OBJ, it has no faces.
+    let mut files = illum_scene::MemoryFiles::new();
+    files.insert("m/s.toml", "[[object]]\nshape = \"mesh\"\nfile = \"s.toml\"\n");
+    let e = illum_scene::load_from(Path::new("m/s.toml"), &files).unwrap_err().to_string();
+    assert_eq!(e, "m/s.toml:3:8: m/s.toml has no faces to draw");
+}
+
+#[test]
+fn absolute_and_parent_paths_are_followed_as_written() {
+    // Like a compiler's #include: relative to the referring file, `..` allowed, an absolute path
+    // as it is. A front end that must not read the disk passes its own FileSource.
+    let tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    let mut files = illum_scene::MemoryFiles::new();
+    files.insert("scenes/s.toml", "[[object]]\nshape = \"mesh\"\nfile = \"../models/t.obj\"\n");
+    files.insert("scenes/../models/t.obj", tri);
+    files.insert("/abs/u.obj", tri);
+    files.insert("scenes/abs.toml", "[[object]]\nshape = \"mesh\"\nfile = \"/abs/u.obj\"\n");
+    for scene in ["scenes/s.toml", "scenes/abs.toml"] {
+        let (s, _) = illum_scene::load_from(Path::new(scene), &files).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(s.n_triangles(), 1, "{scene}");
+    }
+    files.insert("scenes/missing.toml", "[[object]]\nshape = \"mesh\"\nfile = \"/no/such.obj\"\n");
+    let e = illum_scene::load_from(Path::new("scenes/missing.toml"), &files).unwrap_err().to_string();
+    assert_eq!(e, "scenes/missing.toml:3:8: cannot read /no/such.obj");
+}
+
+#[test]
+fn an_empty_scene_file_is_an_empty_scene_and_an_empty_model_an_error() {
+    let (scene, warnings) = load_str("", "s.toml", None).unwrap();
+    assert!(scene.objects.is_empty() && scene.lights.is_empty() && warnings.is_empty());
+    entries::check_scene(&scene);
+    for text in ["", "# only a comment\n", "v 0 0 0\nv 1 0 0\n"] {
+        assert_eq!(load_str(text, "m.obj", None).unwrap_err().to_string(), "m.obj:1: no faces to draw");
+    }
+}
