@@ -231,11 +231,25 @@ pub fn illuminate_parts_prepared(
     model: &LightingModel,
     viewer: &Viewer,
 ) -> (Color, Color) {
+    sum_parts(p, n, material, lights.iter().copied(), model, viewer)
+}
+
+/// The primary and specular sums over `lights`: the one loop behind [`illuminate_parts`] and
+/// [`illuminate_parts_prepared`], so that the two agree bit for bit.
+#[inline(always)]
+fn sum_parts(
+    p: Vec3,
+    n: Vec3,
+    material: &Material,
+    lights: impl Iterator<Item = PreparedLight>,
+    model: &LightingModel,
+    viewer: &Viewer,
+) -> (Color, Color) {
     let v = view_vector(p, viewer, model);
     let mut base = material.emission + material.k_a * model.ambient;
     let mut specular = Color::BLACK;
     for light in lights {
-        let t = light_terms(p, n, v, material, light, model);
+        let t = light_terms(p, n, v, material, &light, model);
         base += t.ambient + t.diffuse;
         specular += t.specular;
     }
@@ -298,15 +312,7 @@ pub fn illuminate_parts(
     model: &LightingModel,
     viewer: &Viewer,
 ) -> (Color, Color) {
-    let v = view_vector(p, viewer, model);
-    let mut base = material.emission + material.k_a * model.ambient;
-    let mut specular = Color::BLACK;
-    for light in lights {
-        let t = light_terms(p, n, v, material, &unprepared(light), model);
-        base += t.ambient + t.diffuse;
-        specular += t.specular;
-    }
-    (base, specular)
+    sum_parts(p, n, material, lights.iter().map(unprepared), model, viewer)
 }
 
 /// [`illuminate`] term by term; `total` is bit-identical to what [`illuminate`] returns.
