@@ -21,7 +21,7 @@ use crate::consts::*;
 use crate::enums::*;
 use crate::error::{GlError, GlResult};
 use crate::lighting::{LightId, LightState, MAX_LIGHTS, MaterialState};
-use crate::lists::Command;
+use crate::lists::{Command, VertexRun};
 use crate::matrix::{self, MatrixStack};
 use crate::render::{self, Layout, Lighting, Pending, VertexIn, VertexSource, VertexStage};
 
@@ -1118,7 +1118,7 @@ impl Context {
         }
         match self.compiling.take() {
             Some(c) => {
-                self.lists.insert(c.name, Arc::from(c.commands));
+                self.lists.insert(c.name, Arc::from(crate::lists::fuse(c.commands)));
             }
             None => self.record_error(GlError::InvalidOperation),
         }
@@ -1139,6 +1139,48 @@ impl Context {
             c.execute(self);
         }
         self.list_depth -= 1;
+    }
+
+    /// Replays a fused glBegin … glEnd of a display list: the same vertices, normals and colours
+    /// as its commands give, and the same current normal and colour afterwards.
+    pub(crate) fn replay_run(&mut self, run: &VertexRun) {
+        if self.begin.is_some() {
+            // glBegin inside glBegin: replay command by command so that the errors and the open
+            // primitive come out as they would.
+            self.begin(run.mode);
+            for v in &run.vertices {
+                if let Some(n) = v.normal {
+                    self.normal(n.x, n.y, n.z);
+                }
+                if let Some([r, g, b, a]) = v.color {
+                    self.color(r, g, b, a);
+                }
+                self.vertex(v.obj.x, v.obj.y, v.obj.z, v.obj.w);
+            }
+            return self.end();
+        }
+        let (normal, color) = (self.current_normal, self.current_color);
+        // The primitive's vertex buffer is idle outside glBegin/glEnd: reuse its allocation.
+        let mut vertices = std::mem::take(&mut self.vertices);
+        vertices.clear();
+        vertices.extend(run.vertices.iter().map(|v| VertexIn {
+            obj: v.obj,
+            normal: v.normal.unwrap_or(normal),
+            color: v.color.unwrap_or(color),
+            material: 0,
+        }));
+        if let Some(n) = run.last_normal {
+            self.current_normal = n;
+        }
+        if let Some(c) = run.last_color {
+            self.current_color = c;
+            if self.enabled.contains(&Capability::ColorMaterial) {
+                self.track_color();
+            }
+        }
+        let snapshots = [self.materials];
+        self.draw_source(run.mode, &vertices[..], &snapshots);
+        self.vertices = vertices;
     }
 
     /// glCallLists with the names already read: each offset by glListBase.

@@ -59,6 +59,60 @@ pub(crate) enum Command {
     ListBase(u32),
     PushAttrib(u32),
     PopAttrib,
+    /// A glBegin … glEnd holding only vertices, normals and colours, replayed in one piece.
+    Run(VertexRun),
+}
+
+/// A primitive's vertices as a display list keeps them: each vertex with the normal and colour
+/// last given before it within the glBegin … glEnd, if any (`None`: the current one at replay).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct VertexRun {
+    pub(crate) mode: Primitive,
+    pub(crate) vertices: Vec<RunVertex>,
+    /// The normal and colour current after the run, where it sets them.
+    pub(crate) last_normal: Option<Vec3>,
+    pub(crate) last_color: Option<[f32; 4]>,
+}
+
+/// One vertex of a [`VertexRun`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct RunVertex {
+    pub(crate) obj: Vec4,
+    pub(crate) normal: Option<Vec3>,
+    pub(crate) color: Option<[f32; 4]>,
+}
+
+/// Replaces each glBegin … glEnd of a compiled list that holds only glVertex, glNormal and
+/// glColor by one [`Command::Run`], which replays without going through each command.
+pub(crate) fn fuse(commands: Vec<Command>) -> Vec<Command> {
+    let mut out = Vec::with_capacity(commands.len());
+    let mut i = 0;
+    while i < commands.len() {
+        if let Command::Begin(mode) = commands[i] {
+            let mut run = VertexRun { mode, vertices: Vec::new(), last_normal: None, last_color: None };
+            let mut j = i + 1;
+            let closed = loop {
+                match commands.get(j) {
+                    Some(Command::Normal(n)) => run.last_normal = Some(*n),
+                    Some(Command::Color(c)) => run.last_color = Some(*c),
+                    Some(Command::Vertex(v)) => {
+                        run.vertices.push(RunVertex { obj: *v, normal: run.last_normal, color: run.last_color });
+                    }
+                    Some(Command::End) => break true,
+                    _ => break false,
+                }
+                j += 1;
+            };
+            if closed {
+                out.push(Command::Run(run));
+                i = j + 1;
+                continue;
+            }
+        }
+        out.push(commands[i].clone());
+        i += 1;
+    }
+    out
 }
 
 impl Command {
@@ -104,6 +158,38 @@ impl Command {
             Command::ListBase(b) => ctx.list_base(b),
             Command::PushAttrib(m) => ctx.push_attrib(m),
             Command::PopAttrib => ctx.pop_attrib(),
+            Command::Run(ref run) => ctx.replay_run(run),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_plain_vertex_runs_are_fused() {
+        let v = |x: f32| Command::Vertex(Vec4::new(x, 0.0, 0.0, 1.0));
+        let commands = vec![
+            Command::Begin(Primitive::Triangles),
+            v(0.0),
+            Command::Normal(Vec3::X),
+            v(1.0),
+            Command::Color([1.0, 0.0, 0.0, 1.0]),
+            v(2.0),
+            Command::End,
+            Command::Begin(Primitive::Points),
+            Command::Material(Face::Front, MaterialParam::Shininess, [5.0, 0.0, 0.0, 0.0]),
+            v(3.0),
+            Command::End,
+        ];
+        let fused = fuse(commands);
+        assert_eq!(fused.len(), 5, "the second primitive holds a glMaterial and stays as it is");
+        let Command::Run(run) = &fused[0] else { panic!("a run: {:?}", fused[0]) };
+        assert_eq!(run.vertices.len(), 3);
+        assert_eq!(run.vertices[0].normal, None);
+        assert_eq!(run.vertices[1].normal, Some(Vec3::X));
+        assert_eq!(run.vertices[2].color, Some([1.0, 0.0, 0.0, 1.0]));
+        assert_eq!((run.last_normal, run.last_color), (Some(Vec3::X), Some([1.0, 0.0, 0.0, 1.0])));
     }
 }
