@@ -857,7 +857,16 @@ fn build(
                 NormalSource::File if face.smoothing == Some(0) => Normals::Flat,
                 NormalSource::File => Normals::Group(face.smoothing),
             };
-            let face_normal = polygon_normal(&points).normalize_or_zero();
+            // A polygon that folds back over itself has a zero Newell normal though its
+            // triangles have area: it then takes its first triangle's normal.
+            let face_normal = unit_normal(polygon_normal(&points))
+                .or_else(|| {
+                    triangles.iter().find_map(|t| {
+                        let [a, b, c] = t.map(|i| points[i]);
+                        unit_normal((b - a).cross(c - a))
+                    })
+                })
+                .unwrap_or(Vec3::Z);
             if let Normals::Group(g) = how {
                 groups.entry(g).or_default().add(corners, &triangles, face_normal);
                 continue;

@@ -210,3 +210,17 @@ fn an_empty_scene_file_is_an_empty_scene_and_an_empty_model_an_error() {
         assert_eq!(load_str(text, "m.obj", None).unwrap_err().to_string(), "m.obj:1: no faces to draw");
     }
 }
+
+#[test]
+fn issue_7_a_quad_folded_over_itself_gets_a_unit_normal() {
+    // Found by the scene_obj fuzz target (fuzz/corpus/scene_obj/issue-7-folded-quad): the
+    // corners (0,0,2) (2,0,0) (2,2,0) (2,0,0) make two triangles of opposite winding, whose
+    // Newell normal is zero; with `s off` every corner got the zero vector as its normal.
+    let obj = "v 0 0 2\nv 2 0 0\nv 2 2 0\nv 2 0 0\ns off\nf 1 2 3 4\n";
+    let (scene, _) = load_str(obj, "fold.obj", None).unwrap();
+    entries::check_scene(&scene);
+    let mesh = &scene.objects[0].mesh;
+    assert_eq!(mesh.n_triangles(), 2);
+    let first = (mesh.positions[1] - mesh.positions[0]).cross(mesh.positions[2] - mesh.positions[0]).normalize();
+    assert!(mesh.normals.iter().all(|n| n.abs_diff_eq(first, 1e-6)), "{:?}", mesh.normals);
+}
