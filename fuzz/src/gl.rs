@@ -30,6 +30,10 @@ impl ClientMemory for Input<'_> {
 struct Program<'a> {
     data: &'a [u8],
     at: usize,
+    /// Whether a list may be compiling (a glNewList since the last glEndList), and the lists
+    /// called since that glNewList (see opcode 37).
+    compiling: bool,
+    calls_in_list: u32,
 }
 
 /// Bases of the ranges GL's enumerants live in (primitives, lists, faces, lighting, pixel formats,
@@ -123,7 +127,7 @@ const MAX_CALLS: usize = 2_000;
 pub fn gl_calls(data: &[u8]) {
     let mut gl = Context::new(32, 32);
     let mem = Input(data);
-    let mut p = Program { data, at: 0 };
+    let mut p = Program { data, at: 0, compiling: false, calls_in_list: 0 };
     let mut calls = 0;
     // ILLUM_FUZZ_TRACE=1 prints each call's opcode, offset and time, to find the slow one.
     let trace = std::env::var_os("ILLUM_FUZZ_TRACE").is_some();
@@ -141,6 +145,12 @@ pub fn gl_calls(data: &[u8]) {
     let image = gl.image();
     assert_eq!((image.width, image.height), (32, 32));
     while gl.get_error().is_some() {}
+}
+
+/// Whether `gl` is compiling a display list (GL_LIST_INDEX is not 0); inside glBegin, where
+/// glGet is refused, assumed so.
+fn compiling(gl: &mut Context) -> bool {
+    gl.get(illum_gl::consts::GL_LIST_INDEX).map_or(true, |v| v.to_i32().first() != Some(&0))
 }
 
 /// One GL call, chosen by the next byte.
@@ -294,13 +304,38 @@ fn call(gl: &mut Context, p: &mut Program, mem: &Input) {
             let name = u32::from(p.u8() % 8);
             if let Some(mode) = p.typed(gl, ListMode::from_gl) {
                 gl.new_list(name, mode);
+                let was = std::mem::replace(&mut p.compiling, compiling(gl));
+                if p.compiling && !was {
+                    p.calls_in_list = 0;
+                }
             }
         }
-        36 => gl.end_list(),
-        37 => gl.call_list(u32::from(p.u8() % 8)),
+        36 => {
+            gl.end_list();
+            p.compiling = compiling(gl);
+            if !p.compiling {
+                p.calls_in_list = 0;
+            }
+        }
+        // Masked finding (docs/reliability.md, open): a list that calls lists twice (itself, or
+        // two others that do the same) runs 2⁶⁴ lists at GL's nesting limit of 64, a hang. Between
+        // glNewList and glEndList at most one list is called here, so that the fuzzer can look
+        // further; a list then calls at most one other and a call runs at most 64.
+        37 => {
+            let name = u32::from(p.u8() % 8);
+            p.calls_in_list += u32::from(p.compiling);
+            if p.calls_in_list <= 1 {
+                gl.call_list(name);
+            }
+        }
         38 => {
             let names: Vec<u32> = (0..p.u8() % 8).map(|_| u32::from(p.u8())).collect();
-            gl.call_lists(&names);
+            if p.compiling {
+                p.calls_in_list += names.len() as u32;
+            }
+            if p.calls_in_list <= 1 {
+                gl.call_lists(&names);
+            }
         }
         39 => {
             let (first, range) = (u32::from(p.u8() % 8), p.count());
