@@ -626,13 +626,13 @@ pub(crate) fn is_degenerate(p: [Vec3; 3]) -> bool {
     longest == 0.0 || len2(cross) <= 1e-12 * longest * longest
 }
 
-/// The unit vector along a file's normal `n` (finite), or `None` for the zero vector. Divided by
-/// its largest component first, so that a normal whose squared length overflows f32 (components
-/// over about 1.8·10¹⁹, where `normalize` gives the zero vector) or underflows it keeps its
+/// The unit vector along a file's normal `n` (finite), or `None` for the zero vector. Where the
+/// squared length overflows f32 (components over about 1.8·10¹⁹, where `normalize` gives the zero
+/// vector) or underflows it, `n` is divided by its largest component first, so that it keeps its
 /// direction.
 fn unit_normal(n: Vec3) -> Option<Vec3> {
     let largest = n.abs().max_element();
-    if largest > 0.0 { (n / largest).try_normalize() } else { None }
+    n.try_normalize().or_else(|| if largest > 0.0 { (n / largest).try_normalize() } else { None })
 }
 
 /// Collects triangles with shared vertices keyed by `K`.
