@@ -5,11 +5,13 @@
 //! **Design.** [`Context`] keeps GL's state (matrices, lights, materials, raster state, display
 //! lists, vertex arrays, buffer objects) and translates commands; it does no shading math.
 //! A vertex is transformed to eye and clip space, lit per vertex by
-//! `illum_lighting::illuminate_parts` with GL's eye-space conventions (light positions and spot
-//! directions transformed by the modelview current at glLight time, the infinite viewer along
-//! +z, a local viewer at the eye), clamped, and handed as varyings to
+//! `illum_lighting::illuminate_parts_prepared` with GL's eye-space conventions (light positions
+//! and spot directions transformed by the modelview current at glLight time, the infinite
+//! viewer along +z, a local viewer at the eye), clamped, and handed as varyings to
 //! `illum_raster::pipeline::draw_triangles`, which rasterizes with GL's rules; flat shading
-//! takes the provoking vertex's colour (GL 2.1 Table 2.12). Errors are recorded
+//! takes the provoking vertex's colour (GL 2.1 Table 2.12). Large draws are lit in parallel
+//! chunks, and a vertex repeated within a chunk (the shared corners of non-indexed triangles)
+//! is lit once. docs/conformance.md measures the result against Mesa. Errors are recorded
 //! GL-style for [`Context::get_error`]; no command panics. The GLUT subset ([`glut`]) renders
 //! off-screen: `glutMainLoop` calls reshape, then display, and writes the frame to a PNG.
 //!

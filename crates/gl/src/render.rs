@@ -389,6 +389,17 @@ impl Shader for SmoothShader {
     }
 }
 
+/// [`SmoothShader`] for the common layout, one colour per vertex: the interpolated colour as the
+/// colour buffer stores it, with nothing to choose.
+struct SingleColorShader;
+
+impl Shader for SingleColorShader {
+    #[inline]
+    fn shade(&self, _tri_idx: u32, _front_facing: bool, v: &[f32]) -> Color {
+        Color::new(unorm8(v[0]), unorm8(v[1]), unorm8(v[2]))
+    }
+}
+
 struct FlatShader<'a> {
     layout: Layout,
     table: &'a [f32],
@@ -456,7 +467,11 @@ impl Pending {
             if key.flat {
                 draw_triangles(fb, &key.state, &batch, &FlatShader { layout: key.layout, table: &self.flat_colors });
             } else {
-                draw_triangles(fb, &key.state, &batch, &SmoothShader { layout: key.layout });
+                if key.layout == (Layout { separate: false, two_sided: false }) {
+                    draw_triangles(fb, &key.state, &batch, &SingleColorShader);
+                } else {
+                    draw_triangles(fb, &key.state, &batch, &SmoothShader { layout: key.layout });
+                }
             }
         }
         self.clip.clear();
