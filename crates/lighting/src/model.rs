@@ -174,7 +174,25 @@ fn light_terms(p: Vec3, n: Vec3, v: Vec3, m: &Material, light: &PreparedLight, m
 /// step); `powf` otherwise. 0⁰ = 1, as GL says.
 #[inline(always)]
 fn power(x: f32, e: f32) -> f32 {
-    if e == e.trunc() && (0.0..=1024.0).contains(&e) { x.powi(e as i32) } else { x.powf(e) }
+    if e == e.trunc() && (0.0..=1024.0).contains(&e) { powi(x, e as u32) } else { x.powf(e) }
+}
+
+/// x^n by binary exponentiation, the operations of `f32::powi` (LLVM's `__powisf2`: square the
+/// base, multiply in each set bit, low bit first) in the same order, so the result is the same
+/// bit for bit; inline, because that library call took a quarter of GL lighting's time.
+#[inline(always)]
+fn powi(mut x: f32, mut n: u32) -> f32 {
+    let mut r = 1.0;
+    loop {
+        if n & 1 != 0 {
+            r *= x;
+        }
+        n /= 2;
+        if n == 0 {
+            return r;
+        }
+        x *= x;
+    }
 }
 
 /// A light with what does not depend on the surface point worked out once: the unit direction
@@ -544,6 +562,11 @@ mod tests {
             }
         }
         assert_eq!(power(0.0, 0.0), 1.0);
+        for n in 0..=1024u32 {
+            for x in [0.0f32, 0.3, 0.5, 0.7, 0.9, 0.99, 0.999_9, 1.0] {
+                assert_eq!(powi(x, n).to_bits(), x.powi(n as i32).to_bits(), "{x}^{n}");
+            }
+        }
         assert_eq!(power(0.0, 5.0), 0.0);
     }
 

@@ -372,29 +372,52 @@ fn setup_chunk(
     out
 }
 
-/// Calls `f(x, y, e)` for every pixel of rows `ya..=yb` covered by `cov`, left to right, with the
-/// (biased) edge-function values at the pixel centre.
+/// Calls `f(y, xa, xb)` for every row `y` of `ya..=yb` that `cov` covers, with the covered pixels
+/// `xa..=xb` of that row (the edge functions are linear in x, so each row's covered pixels are
+/// one run). The run is found exactly in integers: pixel k of the row is inside edge i when
+/// r_i + k s_i >= 0, with r_i the (biased) edge value at the row's first pixel and s_i its step.
 #[inline(always)]
-fn for_each_covered(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32, i32)) {
+fn for_each_covered_row(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32, i32, i32)) {
     let px0 = i64::from(cov.x0) * ONE + HALF;
     let py0 = i64::from(ya) * ONE + HALF;
     let step_x: [i64; 3] = std::array::from_fn(|i| i64::from(cov.a[i]) * ONE);
     let step_y: [i64; 3] = std::array::from_fn(|i| i64::from(cov.b[i]) * ONE);
     let mut row: [i64; 3] = std::array::from_fn(|i| i64::from(cov.a[i]) * px0 + i64::from(cov.b[i]) * py0 + cov.c[i]);
+    let last = i64::from(cov.x1) - i64::from(cov.x0);
     for y in ya..=yb {
-        let mut e = row;
-        for x in i32::from(cov.x0)..=i32::from(cov.x1) {
-            if (e[0] | e[1] | e[2]) >= 0 {
-                f(x, y);
+        let (mut lo, mut hi) = (0i64, last);
+        for i in 0..3 {
+            let (r, s) = (row[i], step_x[i]);
+            if s > 0 {
+                // First k with r + k s >= 0.
+                if r < 0 {
+                    lo = lo.max((-r + s - 1) / s);
+                }
+            } else if s < 0 {
+                // Last k with r + k s >= 0.
+                if r < 0 {
+                    hi = -1;
+                } else {
+                    hi = hi.min(r / -s);
+                }
+            } else if r < 0 {
+                hi = -1;
             }
-            e[0] += step_x[0];
-            e[1] += step_x[1];
-            e[2] += step_x[2];
+        }
+        if lo <= hi {
+            let x0 = i32::from(cov.x0);
+            f(y, x0 + lo as i32, x0 + hi as i32);
         }
         row[0] += step_y[0];
         row[1] += step_y[1];
         row[2] += step_y[2];
     }
+}
+
+/// Calls `f(x, y)` for every pixel of rows `ya..=yb` covered by `cov`, left to right.
+#[cfg(test)]
+fn for_each_covered(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32, i32)) {
+    for_each_covered_row(cov, ya, yb, |y, xa, xb| (xa..=xb).for_each(|x| f(x, y)));
 }
 
 /// Draws `batch` into `fb` with `shader`, under `state`.
@@ -494,17 +517,22 @@ impl<S: Shader> BandContext<'_, S> {
                 span = (span.0.min(usize::from(cov.x0)), span.1.max(usize::from(cov.x1)));
                 let id = (chunk_idx as u64) << 32 | u64::from(t);
                 let (ya, yb) = (i32::from(cov.y0).max(y_base), i32::from(cov.y1).min(y_top));
-                for_each_covered(cov, ya, yb, |x, y| {
-                    let idx = (y - y_base) as usize * self.width + x as usize;
-                    let z = (cov.z[0] * (x - i32::from(cov.x0)) as f32
-                        + cov.z[1] * (y - i32::from(cov.y0)) as f32
-                        + cov.z[2])
-                        .clamp(0.0, 1.0);
-                    if passes(z, depth[idx]) {
+                for_each_covered_row(cov, ya, yb, |y, xa, xb| {
+                    let base = (y - y_base) as usize * self.width;
+                    let (xa, xb) = (xa as usize, xb as usize);
+                    let zy = cov.z[1] * (y - i32::from(cov.y0)) as f32;
+                    let dx0 = (xa - usize::from(cov.x0)) as i32;
+                    let depth_row = &mut depth[base + xa..=base + xb];
+                    let visible_row = &mut visible[base + xa..=base + xb];
+                    // Branch-free so that the loop vectorises; same arithmetic, in the same
+                    // order, as z = z_x dx + z_y dy + z_0.
+                    for (k, (d, v)) in (dx0..).zip(depth_row.iter_mut().zip(visible_row.iter_mut())) {
+                        let z = (cov.z[0] * k as f32 + zy + cov.z[2]).clamp(0.0, 1.0);
+                        let pass = passes(z, *d);
                         if write {
-                            depth[idx] = z;
+                            *d = if pass { z } else { *d };
                         }
-                        visible[idx] = id;
+                        *v = if pass { id } else { *v };
                     }
                 });
             }
@@ -621,6 +649,51 @@ mod tests {
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
         ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn each_row_run_is_exactly_the_pixels_inside_all_three_edges() {
+        // The run finder against the per-pixel test (e_0 | e_1 | e_2) >= 0 it replaces, on
+        // random, thin, large and pixel-centre-aligned triangles, both windings.
+        let (w, h) = (48u32, 40u32);
+        let state = DrawState::new(w, h);
+        let bounds = (0, 0, w as i32 - 1, h as i32 - 1);
+        let mut seed = 11;
+        let mut checked = 0;
+        for n in 0..3000 {
+            let mut pt = || {
+                let (x, y) = (rng(&mut seed) * 70.0 - 11.0, rng(&mut seed) * 60.0 - 10.0);
+                if n % 7 == 0 { (x.floor() + 0.5, y.floor() + 0.5) } else { (x, y) }
+            };
+            let mut t = [pt(), pt(), pt()];
+            if n % 5 == 0 {
+                t[2] = (t[0].0 + 0.3 * (t[1].0 - t[0].0) + 0.01, t[0].1 + 0.3 * (t[1].1 - t[0].1)); // a sliver
+            }
+            let p = t.map(|(x, y)| Projected {
+                x: (x * ONE as f64).round() as i64,
+                y: (y * ONE as f64).round() as i64,
+                z: 0.5,
+                inv_w: 1.0,
+                outcode: 0,
+            });
+            let Some((cov, _)) = setup([&p[0], &p[1], &p[2]], [0, 1, 2], 0, &state, bounds) else { continue };
+            let mut runs = std::collections::BTreeSet::new();
+            for_each_covered(&cov, cov.y0.into(), cov.y1.into(), |x, y| assert!(runs.insert((x, y))));
+            let mut brute = std::collections::BTreeSet::new();
+            for y in i32::from(cov.y0)..=i32::from(cov.y1) {
+                for x in i32::from(cov.x0)..=i32::from(cov.x1) {
+                    let (px, py) = (i64::from(x) * ONE + HALF, i64::from(y) * ONE + HALF);
+                    let e: [i64; 3] =
+                        std::array::from_fn(|i| i64::from(cov.a[i]) * px + i64::from(cov.b[i]) * py + cov.c[i]);
+                    if (e[0] | e[1] | e[2]) >= 0 {
+                        brute.insert((x, y));
+                    }
+                }
+            }
+            assert_eq!(runs, brute, "triangle {n}: {t:?}");
+            checked += 1;
+        }
+        assert!(checked > 1000, "only {checked} triangles were set up");
     }
 
     #[test]
