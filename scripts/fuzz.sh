@@ -38,10 +38,9 @@ if [ -n "${CARGO_TARGET_DIR:-}" ]; then
     dir_args=(--target-dir "$CARGO_TARGET_DIR/fuzz")
 fi
 
-cargo +nightly fuzz build "${dir_args[@]}" "${targets[@]}" >&2 || {
-    # `cargo fuzz build` takes one target or all of them.
-    for t in "${targets[@]}"; do cargo +nightly fuzz build "${dir_args[@]}" "$t" >&2; done
-}
+# All targets at once (`cargo fuzz build` takes one target or all of them); `cargo fuzz run`
+# below then finds them built.
+cargo +nightly fuzz build "${dir_args[@]}" >&2
 
 status=0
 printf '%-12s %8s %12s %10s  %s\n' target seconds executions exec/s findings
