@@ -294,11 +294,7 @@ fn call(gl: &mut Context, p: &mut Program, mem: &Input) {
         32 => gl.line_width(p.float()),
         33 => gl.point_size(p.float()),
         34 => {
-            // Masked finding (docs/reliability.md, open): glGenLists(n) inserts n empty lists one
-            // by one, so a huge n hangs and exhausts memory; ranges stay below 2¹⁶ here so that
-            // the fuzzer can look further.
-            let range = p.count();
-            gl.gen_lists(if range > 1 << 16 { range % (1 << 16) } else { range });
+            gl.gen_lists(p.count());
         }
         35 => {
             let name = u32::from(p.u8() % 8);

@@ -186,6 +186,10 @@ pub struct Context {
     snapshots: Vec<[MaterialState; 2]>,
 
     lists: BTreeMap<u32, Arc<[Command]>>,
+    /// Names glGenLists reserved, as disjoint inclusive ranges `first -> last`: each name is an
+    /// empty list until glNewList defines it (then it is in `lists` too). Ranges, not one entry
+    /// per name, so that glGenLists(INT_MAX) costs nothing (a fuzz finding).
+    reserved: BTreeMap<u32, u32>,
     compiling: Option<Compiling>,
     list_base: u32,
     list_depth: usize,
@@ -364,6 +368,7 @@ impl Context {
             vertices: Vec::new(),
             snapshots: Vec::new(),
             lists: BTreeMap::new(),
+            reserved: BTreeMap::new(),
             compiling: None,
             list_base: 0,
             list_depth: 0,
@@ -1085,15 +1090,25 @@ impl Context {
         let mut first = 1u32;
         loop {
             let Some(last) = first.checked_add(range - 1) else { return 0 };
-            match self.lists.range(first..=last).next_back() {
-                Some((&used, _)) => first = used + 1,
-                None => {
-                    for name in first..=last {
-                        self.lists.insert(name, Arc::from(Vec::new()));
-                    }
-                    return first;
-                }
+            if let Some((&used, _)) = self.lists.range(first..=last).next_back() {
+                first = match used.checked_add(1) {
+                    Some(next) => next,
+                    None => return 0,
+                };
+                continue;
             }
+            // The reserved range with the largest start <= last is the only one that can overlap.
+            if let Some((_, &end)) = self.reserved.range(..=last).next_back()
+                && end >= first
+            {
+                first = match end.checked_add(1) {
+                    Some(next) => next,
+                    None => return 0,
+                };
+                continue;
+            }
+            self.reserved.insert(first, last);
+            return first;
         }
     }
 
@@ -1205,14 +1220,38 @@ impl Context {
         if range < 0 {
             return self.record_error(GlError::InvalidValue);
         }
-        for name in first..first.saturating_add(range as u32) {
+        if range == 0 {
+            return;
+        }
+        let last = first.saturating_add(range as u32 - 1);
+        let defined: Vec<u32> = self.lists.range(first..=last).map(|(&name, _)| name).collect();
+        for name in defined {
             self.lists.remove(&name);
+        }
+        // Cut [first, last] out of the reserved ranges, keeping what lies either side.
+        let overlapping: Vec<(u32, u32)> = self
+            .reserved
+            .range(..=last)
+            .rev()
+            .take_while(|&(_, &end)| end >= first)
+            .map(|(&start, &end)| (start, end))
+            .collect();
+        for (start, end) in overlapping {
+            self.reserved.remove(&start);
+            if start < first {
+                self.reserved.insert(start, first - 1);
+            }
+            if end > last {
+                self.reserved.insert(last + 1, end);
+            }
         }
     }
 
-    /// glIsList.
+    /// glIsList: a list defined by glNewList, or a name glGenLists reserved (an empty list).
     pub fn is_list(&mut self, name: u32) -> bool {
-        !self.inside_begin() && self.lists.contains_key(&name)
+        !self.inside_begin()
+            && (self.lists.contains_key(&name)
+                || self.reserved.range(..=name).next_back().is_some_and(|(_, &end)| end >= name))
     }
 
     // ------------------------------------------------------------------ vertex arrays
@@ -2199,6 +2238,39 @@ mod tests {
         }
         gl.end();
         assert_eq!(rgb8(&gl.image(), 4, 4), [0, 255, 0]);
+    }
+
+    #[test]
+    fn huge_list_ranges_are_reserved_and_freed_at_once() {
+        // glGenLists(INT_MAX) used to create 2^31 empty lists one by one (a fuzz finding).
+        let mut gl = Context::new(8, 8);
+        let a = gl.gen_lists(3);
+        assert_eq!(a, 1);
+        let big = gl.gen_lists(i32::MAX);
+        assert_eq!(big, 4, "the next free names");
+        assert!(gl.is_list(big) && gl.is_list(big + (i32::MAX as u32 - 1)) && !gl.is_list(big + i32::MAX as u32));
+        assert_eq!(gl.gen_lists(i32::MAX), 0, "no room for a second such range");
+        assert_eq!(gl.get_error(), None, "running out of names is not an error");
+        // Delete the middle of the big range: names either side stay reserved.
+        gl.delete_lists(10, 5);
+        assert!(gl.is_list(9) && !gl.is_list(10) && !gl.is_list(14) && gl.is_list(15));
+        assert_eq!(gl.gen_lists(5), 10, "the hole is found again");
+        assert_eq!(gl.gen_lists(1), big + i32::MAX as u32, "then the names after the big range");
+        gl.delete_lists(1, i32::MAX);
+        assert!(!gl.is_list(1) && !gl.is_list(i32::MAX as u32) && gl.is_list(i32::MAX as u32 + 1));
+        // A reserved name is an empty list until defined, and a defined one is deleted with it.
+        gl.new_list(3, ListMode::Compile);
+        gl.translate(1.0, 0.0, 0.0);
+        gl.end_list();
+        assert!(gl.is_list(3));
+        gl.call_list(4);
+        gl.call_list(3);
+        assert_eq!(gl.get(GL_MODELVIEW_MATRIX).expect("valid").values[12], 1.0);
+        gl.delete_lists(3, 1);
+        assert!(!gl.is_list(3));
+        assert_eq!(gl.gen_lists(2), 1, "names 1 and 2 are free again");
+        gl.delete_lists(0, 0);
+        assert_eq!(gl.get_error(), None);
     }
 
     #[test]
