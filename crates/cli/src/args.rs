@@ -7,6 +7,9 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use illum_lighting::LightingModel;
 use illum_scene::{FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, ShadingMode};
 
+/// `--elements` at most the radiosity mesh's limit, so that a bad count fails before meshing.
+const MAX_ELEMENTS: i64 = illum_radiosity::MAX_ELEMENTS as i64;
+
 /// The most worker threads `--threads` accepts: far above any core count this program will see,
 /// low enough that a typo (`--threads 20000`) is an error instead of an exhausted process table.
 pub const MAX_THREADS: u16 = 1024;
@@ -54,7 +57,7 @@ pub struct RadiosityArgs {
     #[arg(short, long, value_name = "FILE")]
     pub output: PathBuf,
     /// About how many elements to cut the surfaces into before refinement [default: 2000].
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_ELEMENTS))]
     pub elements: Option<u32>,
     /// Worker threads [default: all cores].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=i64::from(MAX_THREADS)))]
@@ -112,7 +115,7 @@ pub struct RenderArgs {
     #[arg(long)]
     pub no_shadows: bool,
     /// Radiosity: about how many elements to cut the surfaces into [default: 2000].
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_ELEMENTS))]
     pub elements: Option<u32>,
     /// Render this solution of `illum radiosity` instead of solving (with --shading radiosity,
     /// the default, or hybrid).

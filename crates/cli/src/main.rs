@@ -168,6 +168,13 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
         }
     }
     let renderer = renderer(method, args)?;
+    if method == Method::Hybrid {
+        // The hybrid's ray-tracing pass has the ray tracer's limits: check them before solving.
+        let mut w = Whitted::default();
+        w.max_depth = args.depth.unwrap_or(w.max_depth);
+        w.samples_per_side = args.spp.map_or(w.samples_per_side, |n| n.isqrt().max(1));
+        w.check()?;
+    }
     let bar = Bar::new(quiet);
     let start = Instant::now();
     let image = if matches!(method, Method::Radiosity | Method::Hybrid) {
@@ -186,6 +193,7 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
             if let Some(n) = args.spp {
                 hybrid.samples_per_side = n.isqrt().max(1);
             }
+            hybrid.check()?;
             pool.install(|| hybrid.render(&scene, &bar))
         } else {
             pool.install(|| illum_radiosity::SolutionRenderer::new(&solution).render(&scene, &bar))
@@ -239,7 +247,7 @@ fn renderer(method: Method, args: &RenderArgs) -> Result<Box<dyn Renderer + Sync
                 w.samples_per_side = n.isqrt().max(1);
             }
             w.shadows = !args.no_shadows;
-            w.check().map_err(|e| anyhow::anyhow!("{e}"))?;
+            w.check()?;
             Box::new(w)
         }
         Method::Path => {

@@ -115,3 +115,36 @@ fn thread_count_just_over_its_limit() {
     let text = "[[object]]\nshape = \"cube\"\n";
     assert_refused(&dir, "cube.toml", text, &["--threads", "1025"], &["--threads", "1025"]);
 }
+
+#[test]
+fn depth_samples_and_elements_just_over_their_limits() {
+    use illum_pathtrace::{MAX_DEPTH as PATH_DEPTH, MAX_SPP};
+    use illum_raytrace::{MAX_DEPTH as RAY_DEPTH, MAX_SAMPLES_PER_SIDE};
+    let dir = scratch("depth");
+    let sphere = "[[object]]\nshape = \"sphere\"\nlevel = 1\n";
+    let side = MAX_SAMPLES_PER_SIDE + 1;
+    let (ray_depth, ray_spp) = ((RAY_DEPTH + 1).to_string(), (side * side).to_string());
+    let ray_needles = [format!("ray depth {ray_depth} is out of range 0 ..= {RAY_DEPTH}")];
+    let raytrace = ["--shading", "raytrace"];
+    assert_refused(&dir, "s.toml", sphere, &[&raytrace[..], &["--depth", &ray_depth]].concat(), &[&ray_needles[0]]);
+    let spp_needle = format!("{side} samples per pixel side is out of range 1 ..= {MAX_SAMPLES_PER_SIDE}");
+    assert_refused(&dir, "s.toml", sphere, &[&raytrace[..], &["--spp", &ray_spp]].concat(), &[&spp_needle]);
+    let path = ["--shading", "path"];
+    let path_depth = (PATH_DEPTH + 1).to_string();
+    let needle = format!("path depth {path_depth} is out of range 0 ..= {PATH_DEPTH}");
+    assert_refused(&dir, "s.toml", sphere, &[&path[..], &["--depth", &path_depth]].concat(), &[&needle]);
+    let spp = (MAX_SPP + 1).to_string();
+    let needle = format!("{spp} samples per pixel is out of range 1 ..= {MAX_SPP}");
+    assert_refused(&dir, "s.toml", sphere, &[&path[..], &["--spp", &spp]].concat(), &[&needle]);
+    // The hybrid is refused before it solves (a lit, emissive box would take a while to solve).
+    let emitter = "[material.lamp]\nemission = 1\n\n[[object]]\nshape = \"cube\"\nmaterial = \"lamp\"\n";
+    let hybrid = ["--shading", "hybrid", "--elements", "4000000"];
+    assert_refused(&dir, "e.toml", emitter, &[&hybrid[..], &["--depth", &ray_depth]].concat(), &[&ray_needles[0]]);
+    assert_refused(&dir, "e.toml", emitter, &[&hybrid[..], &["--spp", &ray_spp]].concat(), &[&spp_needle]);
+    let elements = (illum_radiosity::MAX_ELEMENTS + 1).to_string();
+    let needle = format!("{elements} is not in 1..={}", illum_radiosity::MAX_ELEMENTS);
+    for shading in ["radiosity", "hybrid"] {
+        let args = ["--shading", shading, "--elements", &elements];
+        assert_refused(&dir, "e.toml", emitter, &args, &["--elements", &needle]);
+    }
+}

@@ -18,7 +18,7 @@ use illum_accel::{Bvh, Ray};
 use illum_core::{Color, Image};
 use illum_lighting::{Light, Material, Viewer, illuminate};
 use illum_raytrace::optics::split;
-use illum_raytrace::{CameraRays, Geometry, SurfaceHit};
+use illum_raytrace::{CameraRays, Geometry, MAX_DEPTH, MAX_SAMPLES_PER_SIDE, OptionsError, SurfaceHit};
 use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
 
@@ -49,6 +49,24 @@ impl<'a> HybridRenderer<'a> {
             min_contribution: 1e-3,
             samples_per_side: 1,
         }
+    }
+
+    /// Checks the options against the ray tracer's limits ([`MAX_DEPTH`],
+    /// [`MAX_SAMPLES_PER_SIDE`]) and the cut-off's range 0 ..= 1.
+    ///
+    /// # Errors
+    /// The first option out of its range.
+    pub fn check(&self) -> Result<(), OptionsError> {
+        if self.max_depth > MAX_DEPTH {
+            return Err(OptionsError::Depth { value: self.max_depth, max: MAX_DEPTH });
+        }
+        if !(1..=MAX_SAMPLES_PER_SIDE).contains(&self.samples_per_side) {
+            return Err(OptionsError::SamplesPerSide { value: self.samples_per_side, max: MAX_SAMPLES_PER_SIDE });
+        }
+        if !(0.0..=1.0).contains(&self.min_contribution) {
+            return Err(OptionsError::MinContribution { value: self.min_contribution });
+        }
+        Ok(())
     }
 
     /// The solution's radiosity where `ray` first meets its display mesh, if that is (to within
