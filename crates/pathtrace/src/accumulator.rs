@@ -164,6 +164,54 @@ impl Accumulator {
         self.sums[self.index(x, y)]
     }
 
+    /// Samples accumulated per pixel, row by row.
+    #[must_use]
+    pub fn counts(&self) -> &[u32] {
+        &self.counts
+    }
+
+    /// The pixels of `region` as an accumulator of the region's size, or `None` when the region
+    /// is empty or not inside this one.
+    #[must_use]
+    pub fn crop(&self, region: Region) -> Option<Accumulator> {
+        if region.n_pixels() == 0 || region.x1 > self.width || region.y1 > self.height {
+            return None;
+        }
+        let mut out = Accumulator::new(region.x1 - region.x0, region.y1 - region.y0);
+        let mut i = 0;
+        for y in region.y0..region.y1 {
+            for x in region.x0..region.x1 {
+                let j = self.index(x, y);
+                out.sums[i] = self.sums[j];
+                out.counts[i] = self.counts[j];
+                i += 1;
+            }
+        }
+        Some(out)
+    }
+
+    /// Adds `part` (the accumulator of a region, e.g. from [`Accumulator::crop`]) into this one
+    /// with its top left pixel at (`x0`, `y0`).
+    ///
+    /// # Errors
+    ///
+    /// [`MergeError`] when the part does not fit inside this accumulator there.
+    pub fn merge_at(&mut self, x0: u32, y0: u32, part: &Accumulator) -> Result<(), MergeError> {
+        let fits = u64::from(x0) + u64::from(part.width) <= u64::from(self.width)
+            && u64::from(y0) + u64::from(part.height) <= u64::from(self.height);
+        if !fits {
+            return Err(MergeError { this: (self.width, self.height), other: (part.width, part.height) });
+        }
+        for y in 0..part.height {
+            for x in 0..part.width {
+                let i = part.index(x, y);
+                let j = self.index(x0 + x, y0 + y);
+                self.add_fixed(j, part.sums[i], part.counts[i]);
+            }
+        }
+        Ok(())
+    }
+
     /// Adds `other`'s sums and counts to this one's, pixel by pixel.
     ///
     /// # Errors
@@ -312,6 +360,28 @@ mod tests {
         let mut huge = bytes.clone();
         huge[8..12].copy_from_slice(&100_000u32.to_le_bytes());
         assert!(matches!(Accumulator::decode(huge.as_slice()), Err(DecodeError::Size { width: 100_000, height: 2 })));
+    }
+
+    #[test]
+    fn a_cropped_region_merges_back_into_place() {
+        let mut a = Accumulator::new(4, 3);
+        for y in 0..3 {
+            for x in 0..4 {
+                a.add(x, y, Color::new(x as f32, y as f32, 0.5));
+            }
+        }
+        let r = Region { x0: 1, y0: 1, x1: 3, y1: 3 };
+        let part = a.crop(r).expect("inside");
+        assert_eq!((part.width(), part.height()), (2, 2));
+        assert_eq!(part.sums(1, 0), a.sums(2, 1));
+        let mut b = Accumulator::new(4, 3);
+        b.merge_at(1, 1, &part).expect("fits");
+        assert_eq!(b.sums(2, 2), a.sums(2, 2));
+        assert_eq!((b.samples(0, 0), b.samples(1, 1)), (0, 1));
+        assert_eq!(b.counts().iter().sum::<u32>(), 4);
+        assert!(a.crop(Region { x0: 0, y0: 0, x1: 5, y1: 1 }).is_none());
+        assert!(a.crop(Region { x0: 2, y0: 0, x1: 2, y1: 1 }).is_none());
+        assert!(b.merge_at(3, 0, &part).is_err());
     }
 
     #[test]
