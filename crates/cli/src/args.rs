@@ -43,6 +43,9 @@ pub enum Command {
     /// Solve a scene's diffuse interreflection by radiosity once and save the view-independent
     /// solution, for `illum render --radiosity-solution`.
     Radiosity(RadiosityArgs),
+    /// Reassemble the parts of a path-traced render (tiles, regions, sample ranges) into the
+    /// image one run gives, bit for bit.
+    Merge(crate::merge::MergeArgs),
 }
 
 /// `illum radiosity`.
@@ -118,6 +121,9 @@ pub struct RenderArgs {
     /// the default, or hybrid).
     #[arg(long, value_name = "FILE")]
     pub radiosity_solution: Option<PathBuf>,
+    /// Render-farm parts, progressive passes and statistics.
+    #[command(flatten)]
+    pub farm: crate::farm::FarmArgs,
     /// Options shared with `illum sheet`.
     #[command(flatten)]
     pub common: CommonArgs,

@@ -10,11 +10,14 @@
 //! exit with 2 as well.
 
 mod args;
+mod farm;
 mod info;
+mod merge;
 mod progress;
 mod radiosity;
 mod sheet;
 mod signals;
+mod stats;
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -60,6 +63,7 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Radiosity(args) => solve_radiosity(&args, cli.quiet),
+        Command::Merge(args) => merge::merge(&args, cli.quiet),
     }
 }
 
@@ -97,11 +101,17 @@ fn gl_run(args: &GlRunArgs, quiet: bool) -> Result<()> {
 /// extension and an existing directory.
 fn check_output(output: &Path) -> Result<Format> {
     let format = Format::from_path(output)?;
+    check_dir(output)?;
+    Ok(format)
+}
+
+/// Checks that the directory `output` would be written in exists.
+fn check_dir(output: &Path) -> Result<()> {
     let dir = output.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     if !dir.is_dir() {
         bail!("{}: the directory {} does not exist", output.display(), dir.display());
     }
-    Ok(format)
+    Ok(())
 }
 
 /// The rayon pool the renderer runs in: `threads` workers, or one per core.
@@ -150,7 +160,20 @@ fn apply(scene: &mut Scene, common: &CommonArgs, size: Option<Size>, model: bool
 
 /// `illum render`.
 fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
-    check_output(&args.output)?;
+    // The farm's options apply to a method the command line names, so they are checked before
+    // the scene is loaded.
+    if args.shading == Some(Method::Path) {
+        farm::check_outputs(&args.farm, &args.output)?;
+    } else {
+        let named = args.shading.map_or("the scene's shading", Method::name);
+        if let Some(flag) = args.farm.path_only() {
+            bail!("{flag} applies to --shading path, not {named}");
+        }
+        if args.farm.stats && args.shading != Some(Method::Raytrace) {
+            bail!("--stats applies to --shading raytrace or path, not {named}");
+        }
+        check_output(&args.output)?;
+    }
     signals::install()?;
     let pool = thread_pool(args.common.threads)?;
     let mut scene = load(&args.scene)?;
@@ -166,6 +189,9 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
         for o in &mut scene.objects {
             o.shading = None;
         }
+    }
+    if matches!(method, Method::Raytrace | Method::Path) {
+        return render_traced(method, args, &scene, &pool, quiet);
     }
     let renderer = renderer(method, args)?;
     let bar = Bar::new(quiet);
@@ -212,8 +238,41 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     Ok(())
 }
 
-/// The backend for `method`, with the command line's options checked against their ranges.
-fn renderer(method: Method, args: &RenderArgs) -> Result<Box<dyn Renderer + Sync>> {
+/// `illum render --shading raytrace|path`: the tracers, with their BVH built here so that
+/// `--stats` can report it, and the path tracer's farm and progressive options (farm.rs).
+fn render_traced(
+    method: Method,
+    args: &RenderArgs,
+    scene: &Scene,
+    pool: &rayon::ThreadPool,
+    quiet: bool,
+) -> Result<()> {
+    check_options(method, args)?;
+    let bar = Bar::new(quiet);
+    let srgb = args.common.srgb;
+    let traced = if method == Method::Path {
+        farm::render_path(path_tracer(args)?, scene, &args.farm, &args.output, srgb, pool, &bar)?
+    } else {
+        farm::render_whitted(&whitted(args)?, scene, &args.farm, &args.output, srgb, pool, &bar)?
+    };
+    if !quiet {
+        eprintln!(
+            "rendered {}x{} {}, {}, {} in {:.2} s ({}) -> {}",
+            traced.width,
+            traced.height,
+            method.name(),
+            plural(scene.objects.len(), "object"),
+            plural(scene.n_triangles(), "triangle"),
+            traced.seconds,
+            plural(pool.current_num_threads(), "thread"),
+            args.output.display()
+        );
+    }
+    Ok(())
+}
+
+/// Checks that every option given applies to `method`.
+fn check_options(method: Method, args: &RenderArgs) -> Result<()> {
     let only = |flag: &str, methods: &str, ok: bool| {
         if ok { Ok(()) } else { Err(anyhow::anyhow!("{flag} applies to --shading {methods}, not {}", method.name())) }
     };
@@ -226,37 +285,48 @@ fn renderer(method: Method, args: &RenderArgs) -> Result<Box<dyn Renderer + Sync
         "--elements",
         "radiosity or hybrid",
         args.elements.is_none() || matches!(method, Method::Radiosity | Method::Hybrid),
-    )?;
+    )
+}
+
+/// The backend for `method` (a rasterizer-based one), with the command line's options checked.
+fn renderer(method: Method, args: &RenderArgs) -> Result<Box<dyn Renderer + Sync>> {
+    check_options(method, args)?;
     Ok(match method {
         // Radiosity renders its solution with a renderer that borrows it (see `render`).
         Method::Raster(_) | Method::Radiosity | Method::Hybrid => Box::new(Rasterizer),
-        Method::Raytrace => {
-            let mut w = Whitted::default();
-            if let Some(d) = args.depth {
-                w.max_depth = d;
-            }
-            if let Some(n) = args.spp {
-                w.samples_per_side = n.isqrt().max(1);
-            }
-            w.shadows = !args.no_shadows;
-            w.check().map_err(|e| anyhow::anyhow!("{e}"))?;
-            Box::new(w)
-        }
-        Method::Path => {
-            let mut p = PathTracer::default();
-            if let Some(d) = args.depth {
-                p.max_depth = d;
-            }
-            if let Some(n) = args.spp {
-                p.spp = n;
-            }
-            if let Some(s) = args.seed {
-                p.seed = s;
-            }
-            p.check().map_err(|e| anyhow::anyhow!("{e}"))?;
-            Box::new(p)
-        }
+        Method::Raytrace => Box::new(whitted(args)?),
+        Method::Path => Box::new(path_tracer(args)?),
     })
+}
+
+/// The Whitted tracer of the command line's options, checked against their ranges.
+fn whitted(args: &RenderArgs) -> Result<Whitted> {
+    let mut w = Whitted::default();
+    if let Some(d) = args.depth {
+        w.max_depth = d;
+    }
+    if let Some(n) = args.spp {
+        w.samples_per_side = n.isqrt().max(1);
+    }
+    w.shadows = !args.no_shadows;
+    w.check().map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok(w)
+}
+
+/// The path tracer of the command line's options, checked against their ranges.
+fn path_tracer(args: &RenderArgs) -> Result<PathTracer> {
+    let mut p = PathTracer::default();
+    if let Some(d) = args.depth {
+        p.max_depth = d;
+    }
+    if let Some(n) = args.spp {
+        p.spp = n;
+    }
+    if let Some(s) = args.seed {
+        p.seed = s;
+    }
+    p.check().map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok(p)
 }
 
 /// `illum radiosity`.

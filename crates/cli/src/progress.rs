@@ -20,7 +20,7 @@ impl Bar {
             return Bar { bar: ProgressBar::hidden() };
         }
         let bar = ProgressBar::new(0);
-        let style = ProgressStyle::with_template("{prefix}{bar:40} {pos}/{len} {msg} ({elapsed})")
+        let style = ProgressStyle::with_template("{prefix}{bar:40} {pos}/{len} {msg} ({elapsed}, ETA {eta})")
             .expect("the template is a constant that parses");
         bar.set_style(style);
         // Redraw on a timer (a thread, so only for a visible bar), so that a long stretch without
@@ -32,6 +32,12 @@ impl Bar {
     /// Sets the text before the bar for the work that starts next (e.g. `"flat "`).
     pub fn set_prefix(&self, prefix: impl Into<String>) {
         self.bar.set_prefix(prefix.into());
+    }
+
+    /// Where the bar stands: position and length.
+    #[cfg(test)]
+    pub fn position_and_length(&self) -> (u64, Option<u64>) {
+        (self.bar.position(), self.bar.length())
     }
 
     /// Removes the bar from the terminal.

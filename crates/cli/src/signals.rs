@@ -21,6 +21,9 @@ pub const INTERRUPTED: i32 = 130;
 /// Held while the output file is being written; the interrupt handler takes it before exiting.
 static WRITING: Mutex<()> = Mutex::new(());
 
+/// What the handler adds to its message: the state of a checkpoint, once one is written.
+static NOTE: Mutex<String> = Mutex::new(String::new());
+
 /// Installs the handler for SIGINT, SIGTERM and SIGHUP (once per process).
 ///
 /// # Errors
@@ -30,10 +33,17 @@ pub fn install() -> Result<()> {
         // Wait for a write in progress; the lock is never released again, so no new write
         // starts before the exit.
         let _writing = WRITING.lock().unwrap_or_else(PoisonError::into_inner);
-        eprintln!("illum: interrupted; the output file is unchanged or complete");
+        let note = NOTE.lock().unwrap_or_else(PoisonError::into_inner);
+        let note = if note.is_empty() { String::new() } else { format!("; {note}") };
+        eprintln!("illum: interrupted; the output file is unchanged or complete{note}");
         std::process::exit(INTERRUPTED);
     })
     .context("cannot install the interrupt handler")
+}
+
+/// Sets what an interrupt reports beside the output (e.g. what the last checkpoint holds).
+pub fn set_note(note: String) {
+    *NOTE.lock().unwrap_or_else(PoisonError::into_inner) = note;
 }
 
 /// Runs `write` so that an interrupt waits for it to finish.

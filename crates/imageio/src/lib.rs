@@ -148,6 +148,18 @@ pub fn save(image: &Image, path: &Path, transfer: Transfer) -> Result<(), ImageE
     }
 }
 
+/// Writes `bytes` to `path` atomically, like [`save`] (for files other than images that the
+/// command line writes, such as render-farm parts).
+///
+/// # Errors
+/// A failure to create, write or rename the file; an existing file at `path` is left untouched.
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
+    use std::io::Write as _;
+    atomic::write_atomic(path, |w| {
+        w.write_all(bytes).map_err(|source| ImageError::Write { path: path.to_owned(), source })
+    })
+}
+
 /// Reads the PNG at `path` through `transfer` (see [`decode_png`]).
 ///
 /// # Errors
@@ -189,6 +201,8 @@ mod tests {
         save(&image, &path, Transfer::Identity).unwrap();
         assert_eq!(load_png(&path, Transfer::Identity).unwrap(), image);
         save(&image, &dir.join("x.exr"), Transfer::Identity).unwrap();
+        write_file(&dir.join("x.bin"), b"bytes").unwrap();
+        assert_eq!(fs::read(dir.join("x.bin")).unwrap(), b"bytes");
         assert_eq!(&fs::read(dir.join("x.exr")).unwrap()[..4], [0x76, 0x2f, 0x31, 0x01]); // EXR magic
         fs::remove_dir_all(dir).unwrap();
     }
