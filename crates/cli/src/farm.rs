@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use illum_core::Image;
 use illum_imageio::Transfer;
 use illum_pathtrace::{Accumulator, MAX_SPP, Part, PartHeader, PathTracer, Region};
 use illum_raytrace::{Geometry, TraceStats, Whitted};
@@ -226,7 +227,9 @@ pub fn render_path(
     let progress = Passes { bar, started: AtomicBool::new(false) };
     bar.start(region.n_pixels() * u64::from(samples.end - samples.start), "samples");
     progress.started.store(true, Ordering::Relaxed);
-    let mut total = Accumulator::new(w, h);
+    // The region's samples so far, of the region's size (a tile of a huge image needs only the
+    // tile's memory).
+    let mut total = Accumulator::new(region.x1 - region.x0, region.y1 - region.y0);
     let mut trace = TraceStats::default();
     let mut tracing = Duration::ZERO;
     let mut done = samples.start;
@@ -234,17 +237,17 @@ pub fn render_path(
         let n = if progressive { (done - samples.start).clamp(1, pass_cap) } else { samples.end - done };
         let pass = done..(done + n).min(samples.end);
         let t = Instant::now();
-        let (acc, stats) = pool.install(|| tracer.accumulate(scene, &geometry, region, pass.clone(), &progress));
+        let (acc, stats) = pool.install(|| tracer.accumulate_region(scene, &geometry, region, pass.clone(), &progress));
         tracing += t.elapsed();
-        total.merge(&acc).expect("every pass accumulates the whole image");
+        total.merge(&acc).expect("every pass accumulates the same region");
         trace = add(trace, stats);
         done = pass.end;
         if let Some(p) = &args.preview {
-            let image = total.to_image(scene.render.background);
+            let image = image_of(&total, region, scene);
             signals::while_writing(|| illum_imageio::save(&image, p, transfer))?;
         }
         if let Some(c) = &args.checkpoint {
-            let part = Part::cut(header(done), &total).expect("the region lies inside the image");
+            let part = Part { header: header(done), accumulator: total.clone() };
             // The note changes under the same lock, so an interrupt never reports a checkpoint
             // other than the one on disk.
             signals::while_writing(|| {
@@ -257,10 +260,10 @@ pub fn render_path(
     let seconds = start.elapsed().as_secs_f64();
     bar.finish();
     if is_part(output) {
-        let part = Part::cut(header(samples.end), &total).expect("the region lies inside the image");
+        let part = Part { header: header(samples.end), accumulator: total };
         signals::while_writing(|| write_part(&part, output))?;
     } else {
-        let image = total.to_image(scene.render.background);
+        let image = image_of(&total, region, scene);
         signals::while_writing(|| illum_imageio::save(&image, output, transfer))?;
     }
     if args.stats {
@@ -295,6 +298,22 @@ pub fn render_whitted(
         print!("{}", Report::new(&geometry, trace, n_pixels, spp, tracing).describe(pool.current_num_threads()));
     }
     Ok(Traced { width: image.width, height: image.height, seconds })
+}
+
+/// The image of `region`'s accumulator `acc` in the whole picture: the background elsewhere.
+fn image_of(acc: &Accumulator, region: Region, scene: &Scene) -> Image {
+    let background = scene.render.background;
+    let inside = acc.to_image(background);
+    if region == Region::full(scene.render.width, scene.render.height) {
+        return inside;
+    }
+    let mut image = Image::new(scene.render.width, scene.render.height, background);
+    for y in 0..inside.height {
+        for x in 0..inside.width {
+            image.set(region.x0 + x, region.y0 + y, inside.get(x, y));
+        }
+    }
+    image
 }
 
 /// Writes `part` to `path` atomically.

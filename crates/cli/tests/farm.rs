@@ -185,6 +185,12 @@ fn farm_options_are_checked_before_rendering() {
     fails(&["render", CORNELL, "--stats", "-o", png], &["--stats applies to --shading raytrace or path"]);
     fails(&["render", CORNELL, "--shading", "phong", "--checkpoint", part, "-o", png], &["--checkpoint applies"]);
     assert_eq!(fs::read_dir(&dir).unwrap().count(), 0, "nothing is written");
+    let help = String::from_utf8(ok(&["--help"]).stdout).unwrap();
+    assert!(help.contains("merge"), "{help}");
+    let help = String::from_utf8(ok(&["render", "--help"]).stdout).unwrap();
+    for flag in ["--tile", "--region", "--spp-range", "--checkpoint", "--preview", "--pass-spp", "--stats"] {
+        assert!(help.contains(flag), "`{flag}` not in: {help}");
+    }
 }
 
 #[test]

@@ -125,6 +125,25 @@ impl PathTracer {
         samples: Range<u32>,
         progress: &dyn Progress,
     ) -> (Accumulator, TraceStats) {
+        let (w, h) = (scene.render.width, scene.render.height);
+        let region = region.clipped(w, h);
+        let (part, stats) = self.accumulate_region(scene, geometry, region, samples, progress);
+        let mut acc = Accumulator::new(w, h);
+        acc.merge_at(region.x0, region.y0, &part).expect("the clipped region lies inside the image");
+        (acc, stats)
+    }
+
+    /// Like [`PathTracer::accumulate`], into an accumulator of the region's size only (its top
+    /// left pixel is the region's), as a render-farm part needs: a tile of a huge image takes
+    /// the tile's memory, not the image's. The region is clipped to the image first.
+    pub fn accumulate_region(
+        &self,
+        scene: &Scene,
+        geometry: &Geometry,
+        region: Region,
+        samples: Range<u32>,
+        progress: &dyn Progress,
+    ) -> (Accumulator, TraceStats) {
         let opts = self.clamped();
         let (w, h) = (scene.render.width, scene.render.height);
         let region = region.clipped(w, h);
@@ -163,11 +182,12 @@ impl PathTracer {
                 row
             })
             .collect();
-        let mut acc = Accumulator::new(w, h);
+        let rw = (region.x1 - region.x0) as usize;
+        let mut acc = Accumulator::new(region.x1 - region.x0, region.y1 - region.y0);
         let count = n_samples.min(u64::from(u32::MAX)) as u32;
-        for (y, row) in (region.y0..region.y1).zip(rows) {
-            for (x, sum) in (region.x0..region.x1).zip(row) {
-                acc.add_fixed(y as usize * w as usize + x as usize, sum, count);
+        for (dy, row) in rows.into_iter().enumerate() {
+            for (dx, sum) in row.into_iter().enumerate() {
+                acc.add_fixed(dy * rw + dx, sum, count);
             }
         }
         let [primary_rays, secondary_rays, shadow_rays] = counters.map(AtomicU64::into_inner);
