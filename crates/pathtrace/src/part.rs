@@ -183,23 +183,25 @@ impl Part {
     /// [`PartError`], saying what is wrong and, for the header, on which line.
     pub fn decode(mut r: impl BufRead) -> Result<Part, PartError> {
         let mut fields: Vec<(usize, String, Vec<u64>)> = Vec::new();
-        let mut line = String::new();
+        let mut raw = Vec::new();
         let mut n = 0;
         loop {
-            line.clear();
+            raw.clear();
             n += 1;
-            let read = (&mut r).take(MAX_LINE_BYTES as u64).read_line(&mut line)?;
+            // Bytes, not a String: a binary file (a PNG given by mistake) is "not a part", not
+            // a read error.
+            let read = (&mut r).take(MAX_LINE_BYTES as u64).read_until(b'\n', &mut raw)?;
             if n == 1 {
-                if line.trim_end_matches('\n') != PART_MAGIC {
+                if raw.strip_suffix(b"\n") != Some(PART_MAGIC.as_bytes()) {
                     return Err(PartError::NotAPart);
                 }
                 continue;
             }
             let bad = |message: String| PartError::Header { line: n, message };
-            if read == 0 || !line.ends_with('\n') {
-                return Err(bad("the header does not end (no empty line within it)".into()));
+            if read == 0 || !raw.ends_with(b"\n") {
+                return Err(bad(format!("the line is cut off or longer than {MAX_LINE_BYTES} bytes")));
             }
-            let text = line.trim_end_matches('\n');
+            let text = std::str::from_utf8(&raw[..raw.len() - 1]).map_err(|_| bad("the line is not text".into()))?;
             if text.is_empty() {
                 break;
             }
@@ -542,6 +544,9 @@ mod tests {
         let good = bytes(&p);
         let err = |b: &[u8]| Part::decode(b).expect_err("damaged").to_string();
         assert!(err(b"PNG").contains("not an illum part"));
+        assert!(err(b"\x89PNG\r\n\x1a\n\0\0\xff").contains("not an illum part"));
+        assert_eq!(err(b"illum-part 1\nsize 6 4"), "header line 2: the line is cut off or longer than 256 bytes");
+        assert_eq!(err(b"illum-part 1\nsize \xff\n"), "header line 2: the line is not text");
         assert!(err(&good[..good.len() - 1]).contains("ends before"));
         let mut longer = good.clone();
         longer.push(0);
