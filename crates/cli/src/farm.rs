@@ -209,6 +209,8 @@ pub fn render_path(
     let samples = args.spp_range.clone().unwrap_or(0..tracer.spp);
     let tracer = PathTracer { spp: samples.end, ..tracer };
     tracer.check().map_err(|e| anyhow::anyhow!("{e}"))?;
+    // Hashing the scene's text takes time on big meshes: once, and only when a part is written.
+    let fingerprint = std::cell::OnceCell::new();
     let header = |done: u32| PartHeader {
         width: w,
         height: h,
@@ -216,7 +218,7 @@ pub fn render_path(
         samples: samples.start..done,
         seed: tracer.seed,
         max_depth: tracer.max_depth,
-        fingerprint: tracer.fingerprint(scene),
+        fingerprint: *fingerprint.get_or_init(|| tracer.fingerprint(scene)),
         tile,
     };
     let transfer = if srgb { Transfer::Srgb } else { Transfer::Identity };
