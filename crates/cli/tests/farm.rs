@@ -205,6 +205,19 @@ fn progressive_passes_write_a_preview_and_a_checkpoint_of_the_same_samples() {
     assert_eq!(fs::read(p("out.exr")).unwrap(), fs::read(p("single.exr")).unwrap());
     assert_eq!(fs::read(&pv).unwrap(), fs::read(p("single.exr")).unwrap());
     assert_eq!(fs::read(&ck).unwrap(), fs::read(p("single.illumpart")).unwrap());
+    // A tile's preview is the whole picture: the tile's pixels, the background elsewhere.
+    let tile_preview = p("tile.png");
+    cornell(&p("tile.illumpart"), &["--spp", "2", "--tile", "1/2", "--preview", s(&tile_preview)]);
+    cornell(&p("whole.png"), &["--spp", "2"]);
+    let tile = illum_imageio::load_png(&tile_preview, illum_imageio::Transfer::Identity).unwrap();
+    let whole = illum_imageio::load_png(&p("whole.png"), illum_imageio::Transfer::Identity).unwrap();
+    assert_eq!((tile.width, tile.height), (32, 32));
+    for y in 0..32 {
+        for x in 0..32 {
+            let expect = if y >= 16 { whole.get(x, y) } else { illum_core::Color::BLACK };
+            assert_eq!(tile.get(x, y), expect, "({x}, {y})");
+        }
+    }
 }
 
 /// Waits at most `limit` for `path` to exist.
