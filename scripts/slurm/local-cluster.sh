@@ -35,6 +35,16 @@ stop_one() {
     rm -f "$pidfile"
 }
 
+# Waits up to 10 s for the daemon that just forked to write its pid file $1.
+wait_pidfile() {
+    for _ in $(seq 100); do
+        [ -s "$1" ] && return 0
+        sleep 0.1
+    done
+    echo "local-cluster: no pid file $1 after 10 s" >&2
+    return 1
+}
+
 # Is TCP port $1 on 127.0.0.1 free (nothing accepts a connection there)?
 port_free() {
     ! (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null
@@ -49,8 +59,17 @@ free_port() {
     echo "$p"
 }
 
+stop_all() {
+    stop_one "$dir/run/slurmd.pid"
+    stop_one "$dir/run/slurmctld.pid"
+    stop_one "$dir/run/munged.pid"
+}
+
 case $cmd in
 start)
+    # A start that fails half-way stops what it started, so no daemon outlives it.
+    ready=0
+    trap '[ "$ready" = 1 ] || stop_all' EXIT
     for c in munged slurmctld slurmd sbatch sinfo scontrol; do
         if ! command -v "$c" >/dev/null; then
             echo "local-cluster: \`$c\` not found: install Debian's slurm-wlm and munge (scripts/install-slurm.sh)" >&2
@@ -66,6 +85,7 @@ start)
     socket=$dir/munge/munge.socket
     munged --force --key-file="$dir/munge/munge.key" --socket="$socket" \
         --pid-file="$dir/run/munged.pid" --log-file="$dir/log/munged.log" --seed-file="$dir/munge/munged.seed"
+    wait_pidfile "$dir/run/munged.pid"
 
     host=$(hostname -s)
     user=$(id -un)
@@ -111,7 +131,9 @@ PartitionName=farm Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
     export SLURM_CONF=$conf
     slurmctld -f "$conf"
+    wait_pidfile "$dir/run/slurmctld.pid"
     slurmd -f "$conf"
+    wait_pidfile "$dir/run/slurmd.pid"
     # Ready when the node is idle.
     for _ in $(seq 300); do
         state=$(sinfo -h -o %T 2>/dev/null || true)
@@ -123,12 +145,11 @@ CONF
         tail -n 20 "$dir"/log/*.log >&2 || true
         exit 1
     fi
+    ready=1
     echo "export SLURM_CONF=$conf"
     ;;
 stop)
-    stop_one "$dir/run/slurmd.pid"
-    stop_one "$dir/run/slurmctld.pid"
-    stop_one "$dir/run/munged.pid"
+    stop_all
     ;;
 *)
     usage
