@@ -34,8 +34,15 @@ pub fn solve_interruptible(
     progress: &dyn Progress,
 ) -> Result<(Solution, bool)> {
     let options = RadiosityOptions::for_scene(scene, elements.unwrap_or(DEFAULT_ELEMENTS));
-    let solution = illum_radiosity::solve_until(scene, &options, progress, &STOP)?;
-    Ok((solution, STOP.load(Ordering::SeqCst)))
+    match illum_radiosity::solve_until(scene, &options, progress, &STOP) {
+        Ok(solution) => Ok((solution, STOP.load(Ordering::SeqCst))),
+        // Stopped before there was anything to write: an interrupt all the same (status 130).
+        Err(e @ illum_radiosity::RadiosityError::Interrupted { .. }) => {
+            eprintln!("illum: interrupted: {e}; nothing was written");
+            std::process::exit(crate::signals::INTERRUPTED)
+        }
+        Err(e) => Err(e.into()),
+    }
 }
 
 /// Loads a solution written by `illum radiosity`.

@@ -144,3 +144,67 @@ fn a_temporary_file_left_by_a_killed_writer_does_not_block_the_next_render() {
     assert_eq!(&fs::read(&out).unwrap()[1..4], b"PNG");
     assert_eq!(fs::read(&leftover).unwrap(), b"half a png");
 }
+
+/// `illum radiosity` of the Cornell box with `elements`, on one thread, writing `out`.
+fn start_radiosity(out: &Path, elements: &str) -> Child {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/15_cornell_box.toml");
+    Command::new(env!("CARGO_BIN_EXE_illum"))
+        .args(["-q", "radiosity", "--threads", "1", "--elements", elements, "-o"])
+        .arg(out)
+        .arg(scene)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the illum binary starts")
+}
+
+#[test]
+fn sigint_during_a_radiosity_solve_writes_the_solution_so_far() {
+    // The solver has phases: form factors (no solution yet: an interrupt there writes nothing),
+    // then sweeps, refinement and the final gather (an interrupt there stops at the next step
+    // and the solution so far is written). Where a signal lands depends on the machine's speed,
+    // so the run is timed once, uninterrupted, and signals are sent late in it, earlier each
+    // time one arrives after the end; every outcome is checked, and one must be a partial save.
+    let dir = scratch("radiosity");
+    let elements = "12000";
+    let full = dir.join("full.illumrad");
+    let t0 = Instant::now();
+    let o = start_radiosity(&full, elements).wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let total = t0.elapsed();
+    let mut saved = false;
+    for fraction in [0.9, 0.8, 0.95, 0.7, 0.97, 0.6, 0.5] {
+        let out = dir.join("partial.illumrad");
+        fs::write(&out, b"precious").unwrap();
+        let mut child = start_radiosity(&out, elements);
+        sleep(total.mul_f64(fraction));
+        if child.try_wait().unwrap().is_some() {
+            continue; // finished before the signal: try earlier
+        }
+        send(&child, "INT");
+        let status = wait_at_most(&mut child, Duration::from_secs(60));
+        let stderr = std::io::read_to_string(child.stderr.take().unwrap()).unwrap();
+        assert_eq!(status.code(), Some(130), "at {fraction} of the run: {status}, stderr: {stderr}");
+        if stderr.contains("nothing was written") {
+            assert_eq!(fs::read(&out).unwrap(), b"precious", "at {fraction}: {stderr}");
+            continue;
+        }
+        assert!(stderr.contains("wrote the solution so far"), "at {fraction}: {stderr}");
+        // The partial solution is a whole file that renders.
+        let png = dir.join("partial.png");
+        let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/15_cornell_box.toml");
+        let o = Command::new(env!("CARGO_BIN_EXE_illum"))
+            .args(["-q", "render", "--size", "32x32", "--radiosity-solution"])
+            .arg(&out)
+            .arg("-o")
+            .arg(&png)
+            .arg(&scene)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "the partial solution renders: {}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(names(&dir), ["full.illumrad", "partial.illumrad", "partial.png"], "no temporary file");
+        saved = true;
+        break;
+    }
+    assert!(saved, "no signal landed after the form factors (the whole run took {total:?})");
+}
