@@ -205,15 +205,25 @@ struct Projected {
     outcode: u8,
 }
 
+/// The outcode bit of a vertex that has no window position: w ≤ 0, NaN, or so small that 1/w
+/// overflows, or a non-finite coordinate. A triangle with such a vertex that no clip plane cuts
+/// (a corner at the eye, or NaN, which compares inside every plane) is not drawn.
+const UNPROJECTABLE: u8 = 0x80;
+
 fn project(clip: Vec4, vp: &Viewport, depth_range: (f32, f32)) -> Projected {
     let outcode = outcode(clip);
-    if clip.w <= 0.0 {
-        return Projected { outcode: outcode | 0x80, ..Projected::default() };
-    }
     let inv_w = 1.0 / clip.w;
+    if !(clip.w > 0.0 && inv_w.is_finite()) {
+        return Projected { outcode: outcode | UNPROJECTABLE, ..Projected::default() };
+    }
     let (nx, ny, nz) = (clip.x * inv_w, clip.y * inv_w, clip.z * inv_w);
     let xw = (nx + 1.0) * 0.5 * vp.width as f32 + vp.x as f32;
     let yw = (ny + 1.0) * 0.5 * vp.height as f32 + vp.y as f32;
+    if !(xw.is_finite() && yw.is_finite()) {
+        // A fuzz finding: w = 1e-40 gave 1/w = inf and x = i64::MAX, and setup's edge
+        // products overflowed.
+        return Projected { outcode: outcode | UNPROJECTABLE, ..Projected::default() };
+    }
     let (n, f) = depth_range;
     let z = (nz * (f - n) + (n + f)) * 0.5;
     Projected { x: (xw * ONE as f32).round() as i64, y: (yw * ONE as f32).round() as i64, z, inv_w, outcode }
@@ -343,7 +353,9 @@ fn setup_chunk(
         }
         let planes = codes[0] | codes[1] | codes[2];
         if planes == 0 {
-            push(&mut out, setup(p, *tri, tri_idx as u32, state, bounds));
+            if p.iter().all(|v| v.outcode & UNPROJECTABLE == 0) {
+                push(&mut out, setup(p, *tri, tri_idx as u32, state, bounds));
+            }
             continue;
         }
         poly.clear();
@@ -355,14 +367,17 @@ fn setup_chunk(
             });
         }
         clip_polygon(&mut poly, planes);
-        if poly.len() < 3 || poly.iter().any(|v| v.clip.w <= 0.0) {
+        if poly.len() < 3 {
+            continue;
+        }
+        let pp: Vec<Projected> = poly.iter().map(|v| project(v.clip, &state.viewport, state.depth_range)).collect();
+        if pp.iter().any(|v| v.outcode & UNPROJECTABLE != 0) {
             continue;
         }
         let base = (out.extra.len() / batch.stride.max(1)) as u32;
         for v in &poly {
             out.extra.extend_from_slice(&v.varyings);
         }
-        let pp: Vec<Projected> = poly.iter().map(|v| project(v.clip, &state.viewport, state.depth_range)).collect();
         // The clipped polygon is convex: fan it from its first vertex.
         for k in 1..pp.len() - 1 {
             let verts = [EXTRA | base, EXTRA | (base + k as u32), EXTRA | (base + k as u32 + 1)];
@@ -764,6 +779,39 @@ mod tests {
     fn degenerate_and_offscreen_triangles_draw_nothing() {
         let c = coverage_counts(8, 8, &[[(1.0, 1.0), (5.0, 5.0), (3.0, 3.0)], [(20.0, 1.0), (30.0, 1.0), (25.0, 6.0)]]);
         assert!(c.iter().all(|&n| n == 0));
+    }
+
+    #[test]
+    fn vertices_without_a_window_position_draw_nothing_and_do_not_overflow() {
+        // Fuzz finding (gl_calls): w = 1e-40 passes every clip test (|x| <= 4w) but 1/w is
+        // infinite, so x became i64::MAX and setup's edge products overflowed. Such a vertex,
+        // a NaN one, or one at the eye (w = 0) that no plane cuts, gives no triangle.
+        struct White;
+        impl Shader for White {
+            fn shade(&self, _: u32, _: bool, _: &[f32]) -> Color {
+                Color::WHITE
+            }
+        }
+        let ok = [Vec4::new(-0.5, -0.5, 0.0, 1.0), Vec4::new(0.5, -0.5, 0.0, 1.0), Vec4::new(0.0, 0.5, 0.0, 1.0)];
+        for bad in [
+            Vec4::new(1e-40, 1e-40, 0.0, 1e-40),
+            Vec4::new(f32::NAN, 0.0, 0.0, 1.0),
+            Vec4::new(0.0, 0.0, 0.0, 0.0),
+            Vec4::new(0.0, 0.0, 0.0, f32::NAN),
+        ] {
+            let clip = [ok[0], ok[1], ok[2], bad];
+            let triangles = [[0, 1, 3], [3, 1, 2], [0, 1, 2]];
+            let batch = Batch { clip: &clip, varyings: &[], stride: 0, triangles: &triangles };
+            let mut fb = Framebuffer::new(16, 16, Color::BLACK);
+            draw_triangles(&mut fb, &DrawState::new(16, 16), &batch, &White);
+            let lit = fb.color.iter().filter(|&&c| c == Color::WHITE).count();
+            // Only the third, well-formed triangle is drawn: about half of its 8 × 8 box.
+            assert!((20..=44).contains(&lit), "{bad}: {lit} pixels");
+            let alone = Batch { triangles: &triangles[2..], ..batch };
+            let mut reference = Framebuffer::new(16, 16, Color::BLACK);
+            draw_triangles(&mut reference, &DrawState::new(16, 16), &alone, &White);
+            assert_eq!(fb.color, reference.color, "{bad}");
+        }
     }
 
     #[test]
