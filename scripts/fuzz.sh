@@ -3,6 +3,12 @@
 # prints a table of targets, seconds, executions and findings (docs/reliability.md reports runs).
 #
 #   scripts/fuzz.sh [SECONDS] [TARGET...]
+#   scripts/fuzz.sh --ci              # what scripts/test.sh runs: see below
+#
+# --ci runs each target for a fixed number of inputs (about a minute each on this 2-core machine)
+# from a fixed seed, starting from the committed corpus and an empty working corpus: the same
+# inputs on every run, so the test suite cannot fail by chance, while still fuzzing past the
+# corpus on every CI run. Its working corpus is thrown away.
 #
 # Needs the nightly toolchain and cargo-fuzz (`cargo install cargo-fuzz`). Each target starts from
 # its committed seeds in fuzz/corpus/TARGET (read only) and a working corpus in
@@ -18,13 +24,25 @@
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
+ci=0
+if [ "${1:-}" = --ci ]; then
+    ci=1
+    shift
+    set -- 0 "$@"
+fi
 seconds=${1:-60}
 shift || true
 targets=("$@")
+# Inputs per target for --ci: about 45 s each at the rates of round 2 in docs/reliability.md.
+declare -A ci_runs=([scene_toml]=200000 [scene_obj]=70000 [mtl]=200000 [newell]=1200000 [png]=100000 [gl_calls]=200000)
 if [ ${#targets[@]} -eq 0 ]; then
     mapfile -t targets < <(sed -n 's/^name = "\(.*\)"$/\1/p' fuzz/Cargo.toml | grep -v '^illum-fuzz$')
 fi
 work=${FUZZ_WORK:-fuzz/target/work}
+if [ $ci = 1 ]; then
+    work=${CARGO_TARGET_DIR:-fuzz/target}/fuzz-ci-work
+    rm -rf "$work"
+fi
 rss=${FUZZ_RSS_MB:-2048}
 timeout=${FUZZ_TIMEOUT:-10}
 jobs=${FUZZ_JOBS:-1}
@@ -49,8 +67,15 @@ for t in "${targets[@]}"; do
     log="$work/$t.log"
     before=$(find "fuzz/artifacts/$t" -type f | wc -l)
     set +e
+    if [ $ci = 1 ]; then
+        [ -n "${ci_runs[$t]:-}" ] || { echo "fuzz.sh: no --ci input count for target $t" >&2; exit 2; }
+        budget=(-runs="${ci_runs[$t]}" -seed=1)
+    else
+        budget=(-max_total_time="$seconds")
+    fi
+    start=$SECONDS
     cargo +nightly fuzz run "${dir_args[@]}" "$t" "$work/corpus/$t" "fuzz/corpus/$t" -- \
-        -max_total_time="$seconds" -rss_limit_mb="$rss" -timeout="$timeout" "${parallel[@]}" \
+        "${budget[@]}" -rss_limit_mb="$rss" -timeout="$timeout" "${parallel[@]}" \
         -print_final_stats=1 >"$log" 2>&1
     rc=$?
     set -e
@@ -67,6 +92,7 @@ for t in "${targets[@]}"; do
     else
         what=none
     fi
-    printf '%-12s %8s %12s %10s  %s\n' "$t" "$seconds" "$runs" "$((runs / (seconds > 0 ? seconds : 1)))" "$what"
+    took=$((SECONDS - start))
+    printf '%-12s %8s %12s %10s  %s\n' "$t" "$took" "$runs" "$((runs / (took > 0 ? took : 1)))" "$what"
 done
 exit $status

@@ -2,15 +2,23 @@
 # Runs illum's whole test suite on a fresh Debian 12 machine with a Rust toolchain: installs what
 # the tests need (Mesa's software OpenGL, GLU, freeglut, Xvfb and a C compiler, for the GL
 # conformance tests against llvmpipe; Slurm and munge, for the render-farm test
-# crates/cli/tests/slurm.rs), then `cargo test --workspace`.
+# crates/cli/tests/slurm.rs; valgrind, the nightly toolchain and cargo-fuzz, for the hardening
+# steps), then `cargo test --workspace`, then the hardening steps of docs/reliability.md: every
+# GL conformance program under valgrind and ASan/UBSan (scripts/sanitize.sh), and every fuzz
+# target for a fixed number of inputs under ASan (scripts/fuzz.sh --ci).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 if [ "$(id -u)" = 0 ]; then
     scripts/install-mesa.sh
     scripts/install-slurm.sh
+    scripts/install-hardening.sh
 else
-    echo "test.sh: not root; assuming Mesa, freeglut, Xvfb, gcc, slurm-wlm and munge are installed" >&2
+    echo "test.sh: not root; assuming Mesa, freeglut, Xvfb, gcc, slurm-wlm, munge, valgrind and cargo-fuzz are installed" >&2
 fi
 
 cargo test --workspace --locked "$@"
+echo "test.sh: the GL conformance programs under valgrind and ASan/UBSan" >&2
+scripts/sanitize.sh
+echo "test.sh: the fuzz targets (scripts/fuzz.sh --ci)" >&2
+scripts/fuzz.sh --ci
