@@ -509,8 +509,9 @@ pub(crate) fn point(fb: &mut Framebuffer, state: &DrawState, clip: Vec4, color: 
     let y = ((clip.y * inv_w + 1.0) * 0.5 * vp.height as f32 + vp.y as f32).floor();
     let (n, f) = state.depth_range;
     let z = ((clip.z * inv_w * (f - n) + (n + f)) * 0.5).clamp(0.0, 1.0);
-    let inside_x = x >= vp.x.max(0) as f32 && x < ((vp.x + vp.width as i32).min(fb.width as i32)) as f32;
-    let inside_y = y >= vp.y.max(0) as f32 && y < ((vp.y + vp.height as i32).min(fb.height as i32)) as f32;
+    let Some((x0, y0, x1, y1)) = vp.pixel_bounds(fb.width, fb.height) else { return };
+    let inside_x = x >= x0 as f32 && x <= x1 as f32;
+    let inside_y = y >= y0 as f32 && y <= y1 as f32;
     if !inside_x || !inside_y {
         return;
     }

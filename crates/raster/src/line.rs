@@ -70,8 +70,8 @@ pub fn draw_line(
     let (lo, hi) = if len > 0.0 { (major_a, major_b) } else { (major_b, major_a) };
     let first = (lo - 0.5).ceil() as i64;
     let last = (hi - 0.5).ceil() as i64 - 1;
-    let x_lim = (vp.x.max(0), (vp.x + vp.width as i32).min(fb.width as i32) - 1);
-    let y_lim = (vp.y.max(0), (vp.y + vp.height as i32).min(fb.height as i32) - 1);
+    let Some((x0, y0, x1, y1)) = vp.pixel_bounds(fb.width, fb.height) else { return };
+    let (x_lim, y_lim) = ((x0, x1), (y0, y1));
     let mut vary = [0f32; MAX_VARYINGS];
     for m in first..=last {
         let centre = m as f32 + 0.5;

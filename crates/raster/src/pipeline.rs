@@ -95,6 +95,22 @@ pub struct Viewport {
     pub height: u32,
 }
 
+impl Viewport {
+    /// The pixels of a `width` × `height` framebuffer inside the viewport, as inclusive bounds
+    /// (x0, y0, x1, y1), or `None` when they do not overlap. In 64-bit arithmetic: GL allows any
+    /// `int` corner, and `x + width` overflowed i32 for a corner near `INT_MAX` (a fuzz finding).
+    #[must_use]
+    pub fn pixel_bounds(&self, width: u32, height: u32) -> Option<(i32, i32, i32, i32)> {
+        let (x, y) = (i64::from(self.x), i64::from(self.y));
+        let x0 = x.max(0);
+        let y0 = y.max(0);
+        let x1 = (x + i64::from(self.width) - 1).min(i64::from(width) - 1);
+        let y1 = (y + i64::from(self.height) - 1).min(i64::from(height) - 1);
+        // Inside the framebuffer, so the bounds fit in i32.
+        (x0 <= x1 && y0 <= y1).then_some((x0 as i32, y0 as i32, x1 as i32, y1 as i32))
+    }
+}
+
 /// Fixed-function state a draw call reads.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DrawState {
@@ -439,15 +455,7 @@ fn for_each_covered(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32, i32
 pub fn draw_triangles<S: Shader>(fb: &mut Framebuffer, state: &DrawState, batch: &Batch<'_>, shader: &S) {
     assert!(batch.stride <= MAX_VARYINGS, "at most {MAX_VARYINGS} varyings per vertex");
     let vp = &state.viewport;
-    let bounds = (
-        vp.x.max(0),
-        vp.y.max(0),
-        (vp.x + vp.width as i32 - 1).min(fb.width as i32 - 1),
-        (vp.y + vp.height as i32 - 1).min(fb.height as i32 - 1),
-    );
-    if bounds.0 > bounds.2 || bounds.1 > bounds.3 {
-        return;
-    }
+    let Some(bounds) = vp.pixel_bounds(fb.width, fb.height) else { return };
     let n_bands = fb.height.div_ceil(BAND_ROWS) as usize;
     let mut projected = vec![Projected::default(); batch.clip.len()];
     projected.par_chunks_mut(VERTEX_CHUNK).enumerate().for_each(|(k, out)| {
@@ -812,6 +820,18 @@ mod tests {
             draw_triangles(&mut reference, &DrawState::new(16, 16), &alone, &White);
             assert_eq!(fb.color, reference.color, "{bad}");
         }
+    }
+
+    #[test]
+    fn viewport_bounds_do_not_overflow_at_extreme_corners() {
+        let vp = |x, y, width, height| Viewport { x, y, width, height };
+        assert_eq!(vp(0, 0, 16, 8).pixel_bounds(10, 10), Some((0, 0, 9, 7)));
+        assert_eq!(vp(-4, 3, 8, 100).pixel_bounds(10, 10), Some((0, 3, 3, 9)));
+        // Fuzz finding (gl_calls): x + width - 1 overflowed i32 here.
+        assert_eq!(vp(i32::MAX, 0, 16384, 16).pixel_bounds(10, 10), None);
+        assert_eq!(vp(i32::MIN, i32::MIN, 0, 0).pixel_bounds(10, 10), None);
+        assert_eq!(vp(i32::MIN, 0, u32::MAX, 4).pixel_bounds(10, 10), Some((0, 0, 9, 3)));
+        assert_eq!(vp(0, 0, 0, 5).pixel_bounds(10, 10), None);
     }
 
     #[test]
