@@ -34,7 +34,8 @@ seconds=${1:-60}
 shift || true
 targets=("$@")
 # Inputs per target for --ci: about 45 s each at the rates of round 2 in docs/reliability.md.
-declare -A ci_runs=([scene_toml]=200000 [scene_obj]=70000 [mtl]=200000 [newell]=1200000 [png]=100000 [gl_calls]=200000)
+declare -A ci_runs=([scene_toml]=200000 [scene_obj]=70000 [mtl]=200000 [newell]=1200000 [png]=100000 [gl_calls]=200000
+    [illumpart]=1000000 [radiosity_solution]=300000)
 if [ ${#targets[@]} -eq 0 ]; then
     mapfile -t targets < <(sed -n 's/^name = "\(.*\)"$/\1/p' fuzz/Cargo.toml | grep -v '^illum-fuzz$')
 fi
@@ -42,6 +43,8 @@ work=${FUZZ_WORK:-fuzz/target/work}
 if [ $ci = 1 ]; then
     work=${CARGO_TARGET_DIR:-fuzz/target}/fuzz-ci-work
     rm -rf "$work"
+    # One rayon worker: the coverage the fuzzer steers by then does not depend on scheduling.
+    export RAYON_NUM_THREADS=1
 fi
 rss=${FUZZ_RSS_MB:-2048}
 timeout=${FUZZ_TIMEOUT:-10}
@@ -61,7 +64,7 @@ fi
 cargo +nightly fuzz build "${dir_args[@]}" >&2
 
 status=0
-printf '%-12s %8s %12s %10s  %s\n' target seconds executions exec/s findings
+printf '%-18s %8s %12s %10s  %s\n' target seconds executions exec/s findings
 for t in "${targets[@]}"; do
     mkdir -p "$work/corpus/$t" "fuzz/artifacts/$t" "fuzz/corpus/$t"
     log="$work/$t.log"
@@ -93,6 +96,6 @@ for t in "${targets[@]}"; do
         what=none
     fi
     took=$((SECONDS - start))
-    printf '%-12s %8s %12s %10s  %s\n' "$t" "$took" "$runs" "$((runs / (took > 0 ? took : 1)))" "$what"
+    printf '%-18s %8s %12s %10s  %s\n' "$t" "$took" "$runs" "$((runs / (took > 0 ? took : 1)))" "$what"
 done
 exit $status
