@@ -1436,6 +1436,23 @@ impl Context {
             return;
         }
         if self.compiling.is_some() && self.list_depth == 0 {
+            // Every element must be readable, checked once for the whole range: element by
+            // element, glDrawArrays(…, INT_MAX) over a small array took minutes to fail 2³¹
+            // times (a fuzz finding).
+            let a = self.arrays;
+            let readable = (|| {
+                a.vertex.view(first, span, false, &self.buffers, mem)?;
+                if a.normal.enabled {
+                    a.normal.view(first, span, true, &self.buffers, mem)?;
+                }
+                if a.color.enabled {
+                    a.color.view(first, span, true, &self.buffers, mem)?;
+                }
+                Ok(())
+            })();
+            if self.check(readable).is_none() {
+                return;
+            }
             // Compiled as the commands it stands for, reading the arrays now (GL 2.1 §5.4).
             self.begin(mode);
             match indices {
@@ -2409,6 +2426,20 @@ mod tests {
         arrays.vertex_pointer(2, DataType::Float, 0, 64);
         arrays.draw_arrays(Primitive::Triangles, 0, 3);
         assert_eq!(arrays.get_error(), Some(GlError::InvalidOperation), "no client memory in the Rust API");
+        // Compiled into a list: a range past the end is refused at once, not element by element
+        // (glDrawArrays(…, INT_MAX) took minutes, a fuzz finding), and the list draws nothing.
+        arrays.bind_buffer(BufferTarget::Array, name);
+        arrays.vertex_pointer(2, DataType::Float, 0, 0);
+        let list = arrays.gen_lists(1);
+        arrays.new_list(list, ListMode::Compile);
+        arrays.draw_arrays(Primitive::Triangles, 0, i32::MAX);
+        assert_eq!(arrays.get_error(), Some(GlError::InvalidOperation));
+        arrays.draw_arrays(Primitive::Triangles, 0, 3);
+        arrays.end_list();
+        assert_eq!(arrays.get_error(), None);
+        arrays.clear(ClearBuffers { color: true, depth: true });
+        arrays.call_list(list);
+        assert_eq!(arrays.image(), immediate.image(), "the valid draw was compiled, the bad one not");
     }
 
     #[test]
