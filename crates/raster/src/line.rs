@@ -60,6 +60,11 @@ pub fn draw_line(
     };
     let (xa, ya, za, wa) = to_window(ca);
     let (xb, yb, zb, wb) = to_window(cb);
+    if ![xa, ya, wa, xb, yb, wb].iter().all(|v| v.is_finite()) {
+        // w so small that 1/w overflows (it passes the clip tests): no window position. A fuzz
+        // finding: the loop below ran from i64::MIN to i64::MAX.
+        return;
+    }
     let x_major = (xb - xa).abs() >= (yb - ya).abs();
     let (major_a, major_b) = if x_major { (xa, xb) } else { (ya, yb) };
     let len = major_b - major_a;
@@ -68,10 +73,12 @@ pub fn draw_line(
     }
     // Pixel centres c + ½ with major coordinate in [a, b) (direction of travel).
     let (lo, hi) = if len > 0.0 { (major_a, major_b) } else { (major_b, major_a) };
-    let first = (lo - 0.5).ceil() as i64;
-    let last = (hi - 0.5).ceil() as i64 - 1;
     let Some((x0, y0, x1, y1)) = vp.pixel_bounds(fb.width, fb.height) else { return };
     let (x_lim, y_lim) = ((x0, x1), (y0, y1));
+    // Only the columns (rows) inside the framebuffer: the others are skipped below anyway.
+    let major_lim = if x_major { x_lim } else { y_lim };
+    let first = ((lo - 0.5).ceil() as i64).max(major_lim.0.into());
+    let last = ((hi - 0.5).ceil() as i64 - 1).min(major_lim.1.into());
     let mut vary = [0f32; MAX_VARYINGS];
     for m in first..=last {
         let centre = m as f32 + 0.5;
@@ -129,5 +136,30 @@ mod tests {
         let b = Vec4::new(0.5, 0.0, -3.0, 1.0);
         draw_line(&mut fb, &state, (a, &[]), (b, &[]), &|_| Color::WHITE);
         assert!(fb.color.iter().all(|c| *c == Color::BLACK));
+    }
+
+    #[test]
+    fn an_end_without_a_window_position_draws_nothing_at_once() {
+        // Fuzz finding (gl_calls): w = 1e-40 passes the clip tests but 1/w is infinite, and the
+        // column loop ran from i64::MIN to i64::MAX.
+        let mut fb = Framebuffer::new(4, 4, Color::BLACK);
+        let state = DrawState::new(4, 4);
+        let a = Vec4::new(1e-40, 0.0, 0.0, 1e-40);
+        let b = Vec4::new(0.5, 0.0, 0.0, 1.0);
+        draw_line(&mut fb, &state, (a, &[]), (b, &[]), &|_| Color::WHITE);
+        draw_line(&mut fb, &state, (b, &[]), (a, &[]), &|_| Color::WHITE);
+        assert!(fb.color.iter().all(|c| *c == Color::BLACK));
+    }
+
+    #[test]
+    fn a_line_far_longer_than_the_framebuffer_draws_its_visible_columns() {
+        // The loop is limited to the framebuffer's columns; the pixels are those it would draw.
+        let mut fb = Framebuffer::new(8, 4, Color::BLACK);
+        let state = DrawState { depth_test: None, ..DrawState::new(8, 4) };
+        let a = Vec4::new(-3.9, 0.0, 0.0, 1.0);
+        let b = Vec4::new(3.9, 0.0, 0.0, 1.0);
+        draw_line(&mut fb, &state, (a, &[]), (b, &[]), &|_| Color::WHITE);
+        let row: Vec<bool> = (0..8).map(|x| fb.pixel(x, 2) == Color::WHITE).collect();
+        assert_eq!(row, [true; 8]);
     }
 }
