@@ -1616,13 +1616,21 @@ impl Context {
             .enabled
             .contains(&Capability::ColorMaterial)
             .then(|| (self.color_material_face.sides(), self.color_material_mode.tracking()));
+        let batched = if lit { Lighting::batch(&materials, &lights, &model, color_material) } else { Vec::new() };
         let stage = VertexStage {
             modelview,
             mvp: self.projection.top() * modelview,
             normal_matrix,
             rescale: self.enabled.contains(&Capability::RescaleNormal).then_some(rescale),
             normalize: self.enabled.contains(&Capability::Normalize),
-            lighting: lit.then_some(Lighting { lights: &lights, model, viewer, materials: &materials, color_material }),
+            lighting: lit.then_some(Lighting {
+                lights: &lights,
+                model,
+                viewer,
+                materials: &materials,
+                color_material,
+                batched: &batched,
+            }),
             layout,
         };
         let k = layout.floats();

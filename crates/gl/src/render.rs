@@ -13,7 +13,9 @@
 //! last fragment that passes the depth test wins, so one call equals the sequence of calls.
 
 use illum_core::{Color, Mat3, Mat4, Vec3, Vec4};
-use illum_lighting::{ColorMaterial, LightingModel, Material, PreparedLight, Viewer, illuminate_parts_prepared};
+use illum_lighting::{
+    ColorMaterial, DistantLighting, LANES, LightingModel, Material, PreparedLight, Viewer, illuminate_parts_prepared,
+};
 use illum_raster::Framebuffer;
 use illum_raster::line::draw_line;
 use illum_raster::pipeline::{Batch, DrawState, Shader, draw_triangles};
@@ -70,6 +72,8 @@ struct VertexCache {
     colors: Vec<f32>,
     /// For [`VertexStage::run_unique`]: the vertex's index among the distinct ones.
     index: Vec<u32>,
+    /// For [`VertexStage::run_unique`]: the indices of the distinct vertices in the chunk.
+    firsts: Vec<u32>,
 }
 
 /// What [`VertexStage::run_unique`] gives.
@@ -177,6 +181,34 @@ pub(crate) struct Lighting<'a> {
     pub(crate) materials: &'a [[Material; 2]],
     /// GL_COLOR_MATERIAL: the faces and parameters that follow the vertex colour.
     pub(crate) color_material: Option<([bool; 2], ColorMaterial)>,
+    /// Per material snapshot and side, the material ready for lighting many normals at once
+    /// where the lights allow it (see [`DistantLighting`]) and colour material does not change
+    /// it per vertex; empty where none is.
+    pub(crate) batched: &'a [[Option<DistantLighting>; 2]],
+}
+
+impl Lighting<'_> {
+    /// [`Lighting::batched`] for `materials` under `lights`.
+    pub(crate) fn batch(
+        materials: &[[Material; 2]],
+        lights: &[PreparedLight],
+        model: &LightingModel,
+        color_material: Option<([bool; 2], ColorMaterial)>,
+    ) -> Vec<[Option<DistantLighting>; 2]> {
+        let tracked = color_material.map_or([false; 2], |(faces, _)| faces);
+        if tracked == [true; 2] || materials.len() > 64 {
+            return Vec::new();
+        }
+        let batched: Vec<[Option<DistantLighting>; 2]> = materials
+            .iter()
+            .map(|m| {
+                std::array::from_fn(|side| {
+                    (!tracked[side]).then(|| DistantLighting::new(&m[side], lights, model)).flatten()
+                })
+            })
+            .collect();
+        if batched.iter().all(|b| b.iter().all(Option::is_none)) { Vec::new() } else { batched }
+    }
 }
 
 /// The vertex stage of one draw.
@@ -250,29 +282,75 @@ impl VertexStage<'_> {
     fn run_unique_serial(&self, verts: &[VertexIn], cache: &mut VertexCache, out: &mut Unique) {
         let k = self.layout.floats();
         cache.reset(k);
-        let mut colors = [0.0f32; 12];
-        for v in verts {
+        // First the distinct vertices (their indices in `verts`), then their results.
+        let firsts = &mut cache.firsts;
+        firsts.clear();
+        out.remap.reserve(verts.len());
+        for (i, v) in verts.iter().enumerate() {
             let key = VertexCache::key(v);
             let slot = VertexCache::slot(&key);
             if cache.filled[slot] && VertexCache::same(&cache.keys[slot], &key) {
                 out.remap.push(cache.index[slot]);
                 continue;
             }
-            let c = self.mvp * v.obj;
-            match &self.lighting {
-                None => {
-                    let col = Color::new(v.color[0], v.color[1], v.color[2]).clamp01();
-                    colors[..3].copy_from_slice(&col.to_array());
-                }
-                Some(lit) => self.light(lit, v, &mut colors[..k]),
-            }
-            let index = out.clip.len() as u32;
-            out.clip.push(c);
-            out.colors.extend_from_slice(&colors[..k]);
+            let index = firsts.len() as u32;
+            firsts.push(i as u32);
             out.remap.push(index);
             cache.filled[slot] = true;
             cache.keys[slot] = key;
             cache.index[slot] = index;
+        }
+        out.clip.extend(firsts.iter().map(|&i| self.mvp * verts[i as usize].obj));
+        out.colors.resize(firsts.len() * k, 0.0);
+        match &self.lighting {
+            None => {
+                for (&i, col) in firsts.iter().zip(out.colors.chunks_exact_mut(k)) {
+                    let c = verts[i as usize].color;
+                    col[..3].copy_from_slice(&Color::new(c[0], c[1], c[2]).clamp01().to_array());
+                }
+            }
+            Some(lit) => self.light_many(lit, verts, firsts, &mut out.colors),
+        }
+    }
+
+    /// [`VertexStage::light`] of the vertices `verts[i]` for `i` in `which`, into consecutive
+    /// slots of `out`: [`LANES`] at a time where [`Lighting::batched`] allows it.
+    fn light_many(&self, lit: &Lighting<'_>, verts: &[VertexIn], which: &[u32], out: &mut [f32]) {
+        let k = self.layout.floats();
+        let mut groups = which.chunks_exact(LANES);
+        let mut outs = out.chunks_exact_mut(LANES * k);
+        for (group, out) in (&mut groups).zip(&mut outs) {
+            let first = &verts[group[0] as usize];
+            let material = first.material;
+            let batched = lit.batched.get(material as usize);
+            if batched.is_none() || group.iter().any(|&i| verts[i as usize].material != material) {
+                for (&i, o) in group.iter().zip(out.chunks_exact_mut(k)) {
+                    self.light(lit, &verts[i as usize], o);
+                }
+                continue;
+            }
+            let batched = batched.unwrap_or_else(|| unreachable!());
+            let n: [Vec3; LANES] = std::array::from_fn(|j| self.eye_normal(&verts[group[j] as usize]));
+            let sides = if self.layout.two_sided { 2 } else { 1 };
+            for (side, fast) in batched.iter().enumerate().take(sides) {
+                let o = side * self.layout.side_floats();
+                let Some(fast) = fast else {
+                    for (j, &i) in group.iter().enumerate() {
+                        let v = &verts[i as usize];
+                        let n = if side == 0 { n[j] } else { -n[j] };
+                        let (base, spec) = self.light_side(lit, v, n, side);
+                        self.store(&mut out[j * k + o..], base, spec);
+                    }
+                    continue;
+                };
+                let (base, spec) = if side == 0 { fast.parts(&n) } else { fast.parts(&n.map(|n| -n)) };
+                for j in 0..LANES {
+                    self.store(&mut out[j * k + o..], base[j], spec[j]);
+                }
+            }
+        }
+        for (&i, o) in groups.remainder().iter().zip(outs.into_remainder().chunks_exact_mut(k)) {
+            self.light(lit, &verts[i as usize], o);
         }
     }
 
@@ -319,12 +397,9 @@ impl VertexStage<'_> {
         a.clamp(0.0, 1.0)
     }
 
-    /// GL's per-vertex lighting (GL 2.1 §2.14.1) of one vertex into `out`.
+    /// The eye-space normal of a vertex as lighting uses it (rescaled, normalised).
     #[inline]
-    fn light(&self, lit: &Lighting<'_>, v: &VertexIn, out: &mut [f32]) {
-        let eye = self.modelview * v.obj;
-        // VP_pli uses V/V.w (§2.14.1); w = 0 is undefined in GL and left unscaled here.
-        let p = if eye.w != 0.0 && eye.w != 1.0 { eye.truncate() / eye.w } else { eye.truncate() };
+    fn eye_normal(&self, v: &VertexIn) -> Vec3 {
         let mut n = self.normal_matrix * v.normal;
         if let Some(f) = self.rescale {
             n *= f;
@@ -332,29 +407,50 @@ impl VertexStage<'_> {
         if self.normalize {
             n = n.normalize_or_zero();
         }
+        n
+    }
+
+    /// The primary and specular sums of one side of a vertex with eye-space normal `n` (already
+    /// flipped for the back).
+    #[inline]
+    fn light_side(&self, lit: &Lighting<'_>, v: &VertexIn, n: Vec3, side: usize) -> (Color, Color) {
+        let eye = self.modelview * v.obj;
+        // VP_pli uses V/V.w (§2.14.1); w = 0 is undefined in GL and left unscaled here.
+        let p = if eye.w != 0.0 && eye.w != 1.0 { eye.truncate() / eye.w } else { eye.truncate() };
         let color = Color::new(v.color[0], v.color[1], v.color[2]);
-        let materials = &lit.materials[v.material as usize];
+        let mut m = lit.materials[v.material as usize][side];
+        if let Some((faces, tracking)) = lit.color_material
+            && faces[side]
+        {
+            m = tracking.apply(&m, color);
+            if matches!(tracking, ColorMaterial::Diffuse | ColorMaterial::AmbientAndDiffuse) {
+                m.alpha = v.color[3];
+            }
+        }
+        illuminate_parts_prepared(p, n, &m, lit.lights, &lit.model, &lit.viewer)
+    }
+
+    /// One side's clamped colour varyings at the start of `out`.
+    #[inline]
+    fn store(&self, out: &mut [f32], base: Color, spec: Color) {
+        if self.layout.separate {
+            out[..3].copy_from_slice(&base.clamp01().to_array());
+            out[3..6].copy_from_slice(&spec.clamp01().to_array());
+        } else {
+            out[..3].copy_from_slice(&(base + spec).clamp01().to_array());
+        }
+    }
+
+    /// GL's per-vertex lighting (GL 2.1 §2.14.1) of one vertex into `out`.
+    #[inline]
+    fn light(&self, lit: &Lighting<'_>, v: &VertexIn, out: &mut [f32]) {
+        let n = self.eye_normal(v);
         let sides = if self.layout.two_sided { 2 } else { 1 };
         for side in 0..sides {
-            let mut m = materials[side];
-            if let Some((faces, tracking)) = lit.color_material
-                && faces[side]
-            {
-                m = tracking.apply(&m, color);
-                if matches!(tracking, ColorMaterial::Diffuse | ColorMaterial::AmbientAndDiffuse) {
-                    m.alpha = v.color[3];
-                }
-            }
             // The back of a two-sided surface is lit with the flipped normal (§2.14.1).
             let n = if side == 0 { n } else { -n };
-            let (base, spec) = illuminate_parts_prepared(p, n, &m, lit.lights, &lit.model, &lit.viewer);
-            let o = side * self.layout.side_floats();
-            if self.layout.separate {
-                out[o..o + 3].copy_from_slice(&base.clamp01().to_array());
-                out[o + 3..o + 6].copy_from_slice(&spec.clamp01().to_array());
-            } else {
-                out[o..o + 3].copy_from_slice(&(base + spec).clamp01().to_array());
-            }
+            let (base, spec) = self.light_side(lit, v, n, side);
+            self.store(&mut out[side * self.layout.side_floats()..], base, spec);
         }
     }
 }
@@ -605,6 +701,7 @@ mod tests {
             viewer,
             materials: &materials,
             color_material: None,
+            batched: &[],
         };
         let layout = Layout { separate: false, two_sided: true };
         let s = stage(layout, Some(lit));

@@ -25,10 +25,12 @@
 //! assert!((c.r - 0.8).abs() < 1e-6);
 //! ```
 
+mod batch;
 mod light;
 mod material;
 mod model;
 
+pub use batch::{DistantLighting, LANES};
 pub use light::{Attenuation, Light, LightKind, Spot};
 pub use material::{ColorMaterial, Material};
 pub use model::{

@@ -173,7 +173,7 @@ fn light_terms(p: Vec3, n: Vec3, v: Vec3, m: &Material, light: &PreparedLight, m
 /// `powf` and within 10⁻⁵ of it relatively (a few tens of ulps at e = 128, far below an 8-bit
 /// step); `powf` otherwise. 0⁰ = 1, as GL says.
 #[inline(always)]
-fn power(x: f32, e: f32) -> f32 {
+pub(crate) fn power(x: f32, e: f32) -> f32 {
     if e == e.trunc() && (0.0..=1024.0).contains(&e) { powi(x, e as u32) } else { x.powf(e) }
 }
 
@@ -181,7 +181,7 @@ fn power(x: f32, e: f32) -> f32 {
 /// base, multiply in each set bit, low bit first) in the same order, so the result is the same
 /// bit for bit; inline, because that library call took a quarter of GL lighting's time.
 #[inline(always)]
-fn powi(mut x: f32, mut n: u32) -> f32 {
+pub(crate) fn powi(mut x: f32, mut n: u32) -> f32 {
     let mut r = 1.0;
     loop {
         if n & 1 != 0 {
@@ -202,8 +202,8 @@ fn powi(mut x: f32, mut n: u32) -> f32 {
 pub struct PreparedLight {
     /// The light.
     pub light: Light,
-    distant_l: Option<Vec3>,
-    halfway: Option<Vec3>,
+    pub(crate) distant_l: Option<Vec3>,
+    pub(crate) halfway: Option<Vec3>,
 }
 
 /// Prepares `lights` for many evaluations under `model` seen by `viewer`.
