@@ -1174,16 +1174,7 @@ impl Context {
             }
             return self.end();
         }
-        let (normal, color) = (self.current_normal, self.current_color);
-        // The primitive's vertex buffer is idle outside glBegin/glEnd: reuse its allocation.
-        let mut vertices = std::mem::take(&mut self.vertices);
-        vertices.clear();
-        vertices.extend(run.vertices.iter().map(|v| VertexIn {
-            obj: v.obj,
-            normal: v.normal.unwrap_or(normal),
-            color: v.color.unwrap_or(color),
-            material: 0,
-        }));
+        let source = RunSource { run, normal: self.current_normal, color: self.current_color };
         if let Some(n) = run.last_normal {
             self.current_normal = n;
         }
@@ -1194,8 +1185,7 @@ impl Context {
             }
         }
         let snapshots = [self.materials];
-        self.draw_source(run.mode, &vertices[..], &snapshots);
-        self.vertices = vertices;
+        self.draw_source(run.mode, &source, &snapshots);
     }
 
     /// glCallLists with the names already read: each offset by glListBase.
@@ -2153,6 +2143,32 @@ fn encode(ty: DataType, v: f32, out: &mut [u8]) {
         DataType::Int => out.copy_from_slice(&(((v * 4_294_967_295.0 - 1.0) / 2.0).round() as i32).to_ne_bytes()),
         DataType::Float => out.copy_from_slice(&(v as f32).to_ne_bytes()),
         DataType::Double => out.copy_from_slice(&v.to_ne_bytes()),
+    }
+}
+
+/// A display list's vertex run as a [`VertexSource`]: each chunk is decoded where it is
+/// processed (in parallel), with the normal and colour current at the replay where the run
+/// gives none.
+struct RunSource<'a> {
+    run: &'a VertexRun,
+    normal: Vec3,
+    color: [f32; 4],
+}
+
+impl VertexSource for RunSource<'_> {
+    fn len(&self) -> usize {
+        self.run.vertices.len()
+    }
+
+    fn chunk<'s>(&'s self, range: std::ops::Range<usize>, scratch: &'s mut Vec<VertexIn>) -> &'s [VertexIn] {
+        scratch.clear();
+        scratch.extend(self.run.vertices[range].iter().map(|v| VertexIn {
+            obj: v.obj,
+            normal: v.normal.unwrap_or(self.normal),
+            color: v.color.unwrap_or(self.color),
+            material: 0,
+        }));
+        scratch
     }
 }
 
