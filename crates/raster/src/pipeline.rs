@@ -31,6 +31,8 @@ pub const MAX_VARYINGS: usize = 16;
 const SETUP_CHUNK: usize = 4096;
 /// Vertices per projection task.
 const VERTEX_CHUNK: usize = 8192;
+/// Pixels shaded together along a row.
+const LANES: usize = 8;
 
 /// A depth comparison (glDepthFunc).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -313,11 +315,12 @@ fn setup_chunk(
     batch: &Batch<'_>,
     projected: &[Projected],
     first_tri: usize,
+    last_tri: usize,
     state: &DrawState,
     bounds: (i32, i32, i32, i32),
     n_bands: usize,
 ) -> SetupChunk {
-    let end = (first_tri + SETUP_CHUNK).min(batch.triangles.len());
+    let end = (first_tri + SETUP_CHUNK).min(last_tri);
     let mut out = SetupChunk {
         coverage: Vec::with_capacity(end - first_tri),
         interp: Vec::with_capacity(end - first_tri),
@@ -440,19 +443,25 @@ pub fn draw_triangles<S: Shader>(fb: &mut Framebuffer, state: &DrawState, batch:
             *p = project(batch.clip[k * VERTEX_CHUNK + i], vp, state.depth_range);
         }
     });
-    let chunks: Vec<SetupChunk> = (0..batch.triangles.len())
-        .into_par_iter()
-        .step_by(SETUP_CHUNK)
-        .map(|first| setup_chunk(batch, &projected, first, state, bounds, n_bands))
-        .collect();
+    // Passes of at most DRAW_CHUNKS chunks, one after the other: the same as one pass, since
+    // triangles are drawn in submission order either way.
     let width = fb.width as usize;
     let band_px = BAND_ROWS as usize * width;
-    let ctx = BandContext { chunks: &chunks, batch, state, shader, width };
-    fb.color
-        .par_chunks_mut(band_px)
-        .zip(fb.depth.par_chunks_mut(band_px))
-        .enumerate()
-        .for_each(|(band, (color, depth))| ctx.band(band, color, depth));
+    let n = batch.triangles.len();
+    for pass in (0..n).step_by(DRAW_CHUNKS * SETUP_CHUNK) {
+        let end = (pass + DRAW_CHUNKS * SETUP_CHUNK).min(n);
+        let chunks: Vec<SetupChunk> = (pass..end)
+            .into_par_iter()
+            .step_by(SETUP_CHUNK)
+            .map(|first| setup_chunk(batch, &projected, first, end, state, bounds, n_bands))
+            .collect();
+        let ctx = BandContext { chunks: &chunks, batch, state, shader, width };
+        fb.color
+            .par_chunks_mut(band_px)
+            .zip(fb.depth.par_chunks_mut(band_px))
+            .enumerate()
+            .for_each(|(band, (color, depth))| ctx.band(band, color, depth));
+    }
 }
 
 struct BandContext<'a, S> {
@@ -465,10 +474,20 @@ struct BandContext<'a, S> {
 
 thread_local! {
     /// Per-thread visibility buffer, reused across bands and draws.
-    static VISIBLE: std::cell::RefCell<Vec<u64>> = const { std::cell::RefCell::new(Vec::new()) };
+    static VISIBLE: std::cell::RefCell<Vec<u32>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-const NONE: u64 = u64::MAX;
+/// A pixel that no fragment reached.
+const NONE: u32 = u32::MAX;
+
+/// Bits of a visibility id that hold the set-up triangle's index within its chunk: a chunk of
+/// [`SETUP_CHUNK`] triangles sets up at most 7 each (a triangle clipped by six planes is a
+/// polygon of at most nine vertices), fewer than 2^16. The chunk's index takes the other 16
+/// bits, so one draw holds at most [`DRAW_CHUNKS`] chunks.
+const ID_BITS: u32 = 16;
+
+/// Chunks per pass of [`draw_triangles`] (ids below [`NONE`]).
+const DRAW_CHUNKS: usize = (1 << (32 - ID_BITS)) - 1;
 
 impl<S: Shader> BandContext<'_, S> {
     fn band(&self, band: usize, color: &mut [Color], depth: &mut [f32]) {
@@ -505,7 +524,7 @@ impl<S: Shader> BandContext<'_, S> {
         band: usize,
         y_base: i32,
         y_top: i32,
-        visible: &mut [u64],
+        visible: &mut [u32],
         depth: &mut [f32],
         write: bool,
         passes: impl Fn(f32, f32) -> bool,
@@ -515,7 +534,7 @@ impl<S: Shader> BandContext<'_, S> {
             for &t in &chunk.bins[band] {
                 let cov = &chunk.coverage[t as usize];
                 span = (span.0.min(usize::from(cov.x0)), span.1.max(usize::from(cov.x1)));
-                let id = (chunk_idx as u64) << 32 | u64::from(t);
+                let id = (chunk_idx as u32) << ID_BITS | t;
                 let (ya, yb) = (i32::from(cov.y0).max(y_base), i32::from(cov.y1).min(y_top));
                 for_each_covered_row(cov, ya, yb, |y, xa, xb| {
                     let base = (y - y_base) as usize * self.width;
@@ -524,15 +543,40 @@ impl<S: Shader> BandContext<'_, S> {
                     let dx0 = (xa - usize::from(cov.x0)) as i32;
                     let depth_row = &mut depth[base + xa..=base + xb];
                     let visible_row = &mut visible[base + xa..=base + xb];
-                    // Branch-free so that the loop vectorises; same arithmetic, in the same
-                    // order, as z = z_x dx + z_y dy + z_0.
-                    for (k, (d, v)) in (dx0..).zip(depth_row.iter_mut().zip(visible_row.iter_mut())) {
-                        let z = (cov.z[0] * k as f32 + zy + cov.z[2]).clamp(0.0, 1.0);
+                    // Branch-free, in blocks of eight, so that the loop vectorises; same
+                    // arithmetic, in the same order, as z = z_x dx + z_y dy + z_0.
+                    let (z_x, z_0) = (cov.z[0], cov.z[2]);
+                    let test = |k: i32, d: &mut f32, v: &mut u32| {
+                        let z = (z_x * k as f32 + zy + z_0).clamp(0.0, 1.0);
                         let pass = passes(z, *d);
                         if write {
                             *d = if pass { z } else { *d };
                         }
                         *v = if pass { id } else { *v };
+                    };
+                    let mut d8 = depth_row.chunks_exact_mut(8);
+                    let mut v8 = visible_row.chunks_exact_mut(8);
+                    let mut k = dx0;
+                    for (d, v) in (&mut d8).zip(&mut v8) {
+                        let d: &mut [f32; 8] = d.try_into().unwrap_or_else(|_| unreachable!());
+                        let v: &mut [u32; 8] = v.try_into().unwrap_or_else(|_| unreachable!());
+                        // The lanes of `test`, with the choices made by masks.
+                        let z: [f32; 8] =
+                            std::array::from_fn(|j| (z_x * (k + j as i32) as f32 + zy + z_0).clamp(0.0, 1.0));
+                        let m: [u32; 8] = std::array::from_fn(|j| if passes(z[j], d[j]) { u32::MAX } else { 0 });
+                        if write {
+                            for j in 0..8 {
+                                d[j] = f32::from_bits(z[j].to_bits() & m[j] | d[j].to_bits() & !m[j]);
+                            }
+                        }
+                        for j in 0..8 {
+                            v[j] = id & m[j] | v[j] & !m[j];
+                        }
+                        k += 8;
+                    }
+                    for (d, v) in d8.into_remainder().iter_mut().zip(v8.into_remainder()) {
+                        test(k, d, v);
+                        k += 1;
                     }
                 });
             }
@@ -541,7 +585,7 @@ impl<S: Shader> BandContext<'_, S> {
     }
 
     /// Shades the visible pixels of columns `span.0..=span.1` (the band's covered extent).
-    fn shade(&self, visible: &[u64], y_base: i32, color: &mut [Color], span: (usize, usize)) {
+    fn shade(&self, visible: &[u32], y_base: i32, color: &mut [Color], span: (usize, usize)) {
         // The interpolation loop is specialised for the strides the renderers use.
         match self.batch.stride {
             0 => self.shade_n::<0>(visible, y_base, color, span),
@@ -555,7 +599,7 @@ impl<S: Shader> BandContext<'_, S> {
     /// Shades the visible pixels with `N` varyings (or the batch's stride when `N` is
     /// [`MAX_VARYINGS`]).
     #[inline(always)]
-    fn shade_n<const N: usize>(&self, visible: &[u64], y_base: i32, color: &mut [Color], span: (usize, usize)) {
+    fn shade_n<const N: usize>(&self, visible: &[u32], y_base: i32, color: &mut [Color], span: (usize, usize)) {
         let stride = if N == MAX_VARYINGS { self.batch.stride } else { N };
         let mut vary = [0f32; MAX_VARYINGS];
         let mut last = NONE;
@@ -565,40 +609,74 @@ impl<S: Shader> BandContext<'_, S> {
         let mut v = [[0f32; MAX_VARYINGS]; 3];
         for (row, (vis_row, color_row)) in visible.chunks(self.width).zip(color.chunks_mut(self.width)).enumerate() {
             let y = y_base as usize + row;
-            let cols = span.0..span.1 + 1;
-            for (x, (&id, out)) in vis_row[cols.clone()].iter().zip(color_row[cols].iter_mut()).enumerate() {
-                let x = x + span.0;
+            let mut x = span.0;
+            while x <= span.1 {
+                let id = vis_row[x];
                 if id == NONE {
+                    x += 1;
                     continue;
                 }
+                // The run of pixels showing the same triangle.
+                let end = vis_row[x + 1..=span.1].iter().position(|&i| i != id).map_or(span.1 + 1, |k| x + 1 + k);
                 if id != last {
                     // Neighbouring pixels mostly show the same triangle: look it up once.
                     last = id;
-                    let chunk = &self.chunks[(id >> 32) as usize];
-                    let t = (id & 0xffff_ffff) as usize;
+                    let chunk = &self.chunks[(id >> ID_BITS) as usize];
+                    let t = (id & ((1 << ID_BITS) - 1)) as usize;
                     s = &chunk.interp[t..t + 1];
                     for (dst, &r) in v.iter_mut().zip(&s[0].verts) {
                         dst[..stride].copy_from_slice(vertex_varyings(self.batch, chunk, r));
                     }
                 }
                 let s = &s[0];
-                let (dx, dy) = ((x - usize::from(s.x0)) as f32, (y - usize::from(s.y0)) as f32);
-                let l1 = s.l1[0] * dx + s.l1[1] * dy + s.l1[2];
-                let l2 = s.l2[0] * dx + s.l2[1] * dy + s.l2[2];
-                // Perspective correction: weight by 1/w and renormalise.
-                let wl = [(1.0 - l1 - l2) * s.inv_w[0], l1 * s.inv_w[1], l2 * s.inv_w[2]];
-                let inv = 1.0 / (wl[0] + wl[1] + wl[2]);
-                let b = [wl[0] * inv, wl[1] * inv, wl[2] * inv];
-                if N == MAX_VARYINGS {
-                    for k in 0..stride {
-                        vary[k] = b[0] * v[0][k] + b[1] * v[1][k] + b[2] * v[2][k];
+                let dy = (y - usize::from(s.y0)) as f32;
+                if end - x < LANES / 2 {
+                    // A short run (a small triangle): pixel by pixel, the same arithmetic.
+                    for (x, out) in (x..end).zip(&mut color_row[x..end]) {
+                        let dx = (x - usize::from(s.x0)) as f32;
+                        let l1 = s.l1[0] * dx + s.l1[1] * dy + s.l1[2];
+                        let l2 = s.l2[0] * dx + s.l2[1] * dy + s.l2[2];
+                        let wl = [(1.0 - l1 - l2) * s.inv_w[0], l1 * s.inv_w[1], l2 * s.inv_w[2]];
+                        let inv = 1.0 / (wl[0] + wl[1] + wl[2]);
+                        let b = [wl[0] * inv, wl[1] * inv, wl[2] * inv];
+                        let n = if N == MAX_VARYINGS { stride } else { N };
+                        for k in 0..n {
+                            vary[k] = b[0] * v[0][k] + b[1] * v[1][k] + b[2] * v[2][k];
+                        }
+                        *out = self.shader.shade(s.tri_idx, s.front, &vary[..stride]);
                     }
-                } else {
-                    for k in 0..N {
-                        vary[k] = b[0] * v[0][k] + b[1] * v[1][k] + b[2] * v[2][k];
+                    x = end;
+                    continue;
+                }
+                // The run's pixels in blocks of LANES, each lane with the arithmetic of one
+                // pixel; lanes past the run's end are computed and dropped.
+                for start in (x..end).step_by(LANES) {
+                    let dx0 = (start - usize::from(s.x0)) as i32;
+                    let dx: [f32; LANES] = std::array::from_fn(|j| (dx0 + j as i32) as f32);
+                    let l1: [f32; LANES] = std::array::from_fn(|j| s.l1[0] * dx[j] + s.l1[1] * dy + s.l1[2]);
+                    let l2: [f32; LANES] = std::array::from_fn(|j| s.l2[0] * dx[j] + s.l2[1] * dy + s.l2[2]);
+                    // Perspective correction: weight by 1/w and renormalise.
+                    let w0: [f32; LANES] = std::array::from_fn(|j| (1.0 - l1[j] - l2[j]) * s.inv_w[0]);
+                    let w1: [f32; LANES] = std::array::from_fn(|j| l1[j] * s.inv_w[1]);
+                    let w2: [f32; LANES] = std::array::from_fn(|j| l2[j] * s.inv_w[2]);
+                    let inv: [f32; LANES] = std::array::from_fn(|j| 1.0 / (w0[j] + w1[j] + w2[j]));
+                    let b0: [f32; LANES] = std::array::from_fn(|j| w0[j] * inv[j]);
+                    let b1: [f32; LANES] = std::array::from_fn(|j| w1[j] * inv[j]);
+                    let b2: [f32; LANES] = std::array::from_fn(|j| w2[j] * inv[j]);
+                    let mut lanes = [[0f32; LANES]; MAX_VARYINGS];
+                    let n = if N == MAX_VARYINGS { stride } else { N };
+                    for (k, lane) in lanes.iter_mut().enumerate().take(n) {
+                        *lane = std::array::from_fn(|j| b0[j] * v[0][k] + b1[j] * v[1][k] + b2[j] * v[2][k]);
+                    }
+                    let count = (end - start).min(LANES);
+                    for (j, out) in color_row[start..start + count].iter_mut().enumerate() {
+                        for (dst, lane) in vary.iter_mut().zip(&lanes).take(n) {
+                            *dst = lane[j];
+                        }
+                        *out = self.shader.shade(s.tri_idx, s.front, &vary[..stride]);
                     }
                 }
-                *out = self.shader.shade(s.tri_idx, s.front, &vary[..stride]);
+                x = end;
             }
         }
     }
