@@ -1163,7 +1163,8 @@ impl Context {
             // glBegin inside glBegin: replay command by command so that the errors and the open
             // primitive come out as they would.
             self.begin(run.mode);
-            for v in &run.vertices {
+            for i in 0..run.indices.len() {
+                let v = run.vertex(i);
                 if let Some(n) = v.normal {
                     self.normal(n.x, n.y, n.z);
                 }
@@ -1185,7 +1186,7 @@ impl Context {
             }
         }
         let snapshots = [self.materials];
-        self.draw_source(run.mode, &source, &snapshots);
+        self.draw_indexed(run.mode, &source, Some(&run.indices), &snapshots);
     }
 
     /// glCallLists with the names already read: each offset by glListBase.
@@ -1581,7 +1582,19 @@ impl Context {
 
     /// Transforms, lights and rasterizes one primitive's vertices.
     fn draw_source<S: VertexSource + ?Sized>(&mut self, mode: Primitive, source: &S, snapshots: &[[MaterialState; 2]]) {
-        let n = source.len();
+        self.draw_indexed(mode, source, None, snapshots);
+    }
+
+    /// [`Context::draw_source`] of the primitive whose vertex `i` is `source`'s vertex
+    /// `indices[i]` (`source` itself without indices).
+    fn draw_indexed<S: VertexSource + ?Sized>(
+        &mut self,
+        mode: Primitive,
+        source: &S,
+        indices: Option<&[u32]>,
+        snapshots: &[[MaterialState; 2]],
+    ) {
+        let n = indices.map_or(source.len(), <[u32]>::len);
         if n == 0 {
             return;
         }
@@ -1630,9 +1643,9 @@ impl Context {
             let flat = self.shade_model == ShadeModel::Flat;
             let state = self.draw_state();
             self.pending.prepare(&mut self.fb, state, layout, flat);
-            let unique = stage.run_unique(source);
+            let unique = if indices.is_some() { stage.run_each(source) } else { stage.run_unique(source) };
             let base = self.pending.add_vertices(&unique.clip, &unique.colors);
-            let remap = |i: usize| base + unique.remap[i];
+            let remap = |i: usize| base + indices.map_or_else(|| unique.remap[i], |idx| idx[i]);
             let pending = &mut self.pending;
             assembly::for_each_polygon(mode, n, |polygon, provoking| {
                 assembly::for_each_triangle_of(polygon, |t| {
@@ -1640,6 +1653,13 @@ impl Context {
                 });
             });
             return;
+        }
+        if let Some(indices) = indices {
+            // The other modes take the primitive's vertices one by one.
+            let mut scratch = Vec::new();
+            let distinct = source.chunk(0..source.len(), &mut scratch);
+            let vertices: Vec<VertexIn> = indices.iter().map(|&i| distinct[i as usize]).collect();
+            return self.draw_indexed(mode, &vertices[..], None, snapshots);
         }
         let mut clip = vec![Vec4::ZERO; n];
         let mut colors = vec![0.0f32; n * k];
@@ -2157,12 +2177,12 @@ struct RunSource<'a> {
 
 impl VertexSource for RunSource<'_> {
     fn len(&self) -> usize {
-        self.run.vertices.len()
+        self.run.distinct.len()
     }
 
     fn chunk<'s>(&'s self, range: std::ops::Range<usize>, scratch: &'s mut Vec<VertexIn>) -> &'s [VertexIn] {
         scratch.clear();
-        scratch.extend(self.run.vertices[range].iter().map(|v| VertexIn {
+        scratch.extend(self.run.distinct[range].iter().map(|v| VertexIn {
             obj: v.obj,
             normal: v.normal.unwrap_or(self.normal),
             color: v.color.unwrap_or(self.color),

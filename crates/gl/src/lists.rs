@@ -7,6 +7,8 @@
 //! variant here. glDrawArrays and glDrawElements are compiled as the glBegin, vertex and glEnd
 //! commands they stand for, with the array data read at compile time, as GL specifies.
 
+use std::collections::HashMap;
+
 use illum_core::{Mat4, Vec3, Vec4};
 use illum_raster::pipeline::DepthFunc;
 
@@ -65,10 +67,14 @@ pub(crate) enum Command {
 
 /// A primitive's vertices as a display list keeps them: each vertex with the normal and colour
 /// last given before it within the glBegin … glEnd, if any (`None`: the current one at replay).
+/// Vertices that repeat bit for bit (the shared corners of separate triangles) are kept once:
+/// vertex `i` of the primitive is `distinct[indices[i]]`, so that a replay transforms and
+/// lights each of them once (their results are the same, as they depend on nothing else).
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct VertexRun {
     pub(crate) mode: Primitive,
-    pub(crate) vertices: Vec<RunVertex>,
+    pub(crate) distinct: Vec<RunVertex>,
+    pub(crate) indices: Vec<u32>,
     /// The normal and colour current after the run, where it sets them.
     pub(crate) last_normal: Option<Vec3>,
     pub(crate) last_color: Option<[f32; 4]>,
@@ -82,6 +88,24 @@ pub(crate) struct RunVertex {
     pub(crate) color: Option<[f32; 4]>,
 }
 
+impl RunVertex {
+    /// The vertex's bits (position, normal, colour, and which of the last two it gives).
+    fn key(&self) -> [u32; 12] {
+        let o = self.obj.to_array().map(f32::to_bits);
+        let n = self.normal.map_or([0; 3], |n| n.to_array().map(f32::to_bits));
+        let c = self.color.map_or([0; 4], |c| c.map(f32::to_bits));
+        let given = u32::from(self.normal.is_some()) | u32::from(self.color.is_some()) << 1;
+        [o[0], o[1], o[2], o[3], n[0], n[1], n[2], c[0], c[1], c[2], c[3], given]
+    }
+}
+
+impl VertexRun {
+    /// Vertex `i` of the primitive.
+    pub(crate) fn vertex(&self, i: usize) -> &RunVertex {
+        &self.distinct[self.indices[i] as usize]
+    }
+}
+
 /// Replaces each glBegin … glEnd of a compiled list that holds only glVertex, glNormal and
 /// glColor by one [`Command::Run`], which replays without going through each command.
 pub(crate) fn fuse(commands: Vec<Command>) -> Vec<Command> {
@@ -89,14 +113,22 @@ pub(crate) fn fuse(commands: Vec<Command>) -> Vec<Command> {
     let mut i = 0;
     while i < commands.len() {
         if let Command::Begin(mode) = commands[i] {
-            let mut run = VertexRun { mode, vertices: Vec::new(), last_normal: None, last_color: None };
+            let mut run =
+                VertexRun { mode, distinct: Vec::new(), indices: Vec::new(), last_normal: None, last_color: None };
+            let mut seen: HashMap<[u32; 12], u32> = HashMap::new();
             let mut j = i + 1;
             let closed = loop {
                 match commands.get(j) {
                     Some(Command::Normal(n)) => run.last_normal = Some(*n),
                     Some(Command::Color(c)) => run.last_color = Some(*c),
                     Some(Command::Vertex(v)) => {
-                        run.vertices.push(RunVertex { obj: *v, normal: run.last_normal, color: run.last_color });
+                        let vertex = RunVertex { obj: *v, normal: run.last_normal, color: run.last_color };
+                        let next = run.distinct.len() as u32;
+                        let index = *seen.entry(vertex.key()).or_insert(next);
+                        if index == next {
+                            run.distinct.push(vertex);
+                        }
+                        run.indices.push(index);
                     }
                     Some(Command::End) => break true,
                     _ => break false,
@@ -186,10 +218,10 @@ mod tests {
         let fused = fuse(commands);
         assert_eq!(fused.len(), 5, "the second primitive holds a glMaterial and stays as it is");
         let Command::Run(run) = &fused[0] else { panic!("a run: {:?}", fused[0]) };
-        assert_eq!(run.vertices.len(), 3);
-        assert_eq!(run.vertices[0].normal, None);
-        assert_eq!(run.vertices[1].normal, Some(Vec3::X));
-        assert_eq!(run.vertices[2].color, Some([1.0, 0.0, 0.0, 1.0]));
+        assert_eq!(run.indices.len(), 3);
+        assert_eq!(run.vertex(0).normal, None);
+        assert_eq!(run.vertex(1).normal, Some(Vec3::X));
+        assert_eq!(run.vertex(2).color, Some([1.0, 0.0, 0.0, 1.0]));
         assert_eq!((run.last_normal, run.last_color), (Some(Vec3::X), Some([1.0, 0.0, 0.0, 1.0])));
     }
 }

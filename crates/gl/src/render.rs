@@ -250,13 +250,17 @@ impl VertexStage<'_> {
     /// Repeats are found within chunks (the vertex cache), which is where the shared corners of
     /// a mesh's consecutive triangles are; the rasterizer then projects each of them once.
     pub(crate) fn run_unique<S: VertexSource + ?Sized>(&self, source: &S) -> Unique {
+        self.run_chunks(source, true)
+    }
+
+    fn run_chunks<S: VertexSource + ?Sized>(&self, source: &S, dedup: bool) -> Unique {
         let n = source.len();
         let k = self.layout.floats();
         let chunk = |scratch: &mut Scratch, start: usize| {
             let end = (start + VERTEX_CHUNK).min(n);
             let verts = source.chunk(start..end, &mut scratch.verts);
             let mut out = Unique::default();
-            self.run_unique_serial(verts, &mut scratch.cache, &mut out);
+            self.run_unique_serial(verts, &mut scratch.cache, &mut out, dedup);
             out
         };
         let parts: Vec<Unique> = if n <= VERTEX_CHUNK {
@@ -279,14 +283,23 @@ impl VertexStage<'_> {
         all
     }
 
-    fn run_unique_serial(&self, verts: &[VertexIn], cache: &mut VertexCache, out: &mut Unique) {
+    /// [`VertexStage::run_unique`] of vertices known to be distinct: each one is processed, and
+    /// the remap is left empty.
+    pub(crate) fn run_each<S: VertexSource + ?Sized>(&self, source: &S) -> Unique {
+        self.run_chunks(source, false)
+    }
+
+    fn run_unique_serial(&self, verts: &[VertexIn], cache: &mut VertexCache, out: &mut Unique, dedup: bool) {
         let k = self.layout.floats();
         cache.reset(k);
         // First the distinct vertices (their indices in `verts`), then their results.
         let firsts = &mut cache.firsts;
         firsts.clear();
-        out.remap.reserve(verts.len());
-        for (i, v) in verts.iter().enumerate() {
+        if !dedup {
+            firsts.extend(0..verts.len() as u32);
+        }
+        out.remap.reserve(if dedup { verts.len() } else { 0 });
+        for (i, v) in verts.iter().enumerate().filter(|_| dedup) {
             let key = VertexCache::key(v);
             let slot = VertexCache::slot(&key);
             if cache.filled[slot] && VertexCache::same(&cache.keys[slot], &key) {
