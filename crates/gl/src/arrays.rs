@@ -113,6 +113,20 @@ pub(crate) struct View<'a> {
 }
 
 impl View<'_> {
+    /// Elements `range` as three floats each, where the view holds GL_FLOAT triples (the
+    /// common case: one bounds check for the whole range).
+    fn float3(&self, range: std::ops::Range<usize>) -> Option<impl Iterator<Item = [f32; 3]> + '_> {
+        if self.ty != DataType::Float || self.size != 3 || range.is_empty() {
+            return None;
+        }
+        let bytes = self.bytes.get(range.start * self.stride..(range.end - 1) * self.stride + 12)?;
+        let f = |e: &[u8], c: usize| f32::from_ne_bytes([e[4 * c], e[4 * c + 1], e[4 * c + 2], e[4 * c + 3]]);
+        Some((0..range.len()).map(move |k| {
+            let e = &bytes[k * self.stride..k * self.stride + 12];
+            [f(e, 0), f(e, 1), f(e, 2)]
+        }))
+    }
+
     /// Element `i` (counted from the view's first) as up to four floats, missing components 0,
     /// converted as GL does: integer colours and normals normalised (GL 2.1 Table 2.9), integer
     /// positions as they are.
@@ -198,6 +212,21 @@ impl crate::render::VertexSource for ArraysSource<'_> {
         scratch: &'s mut Vec<crate::render::VertexIn>,
     ) -> &'s [crate::render::VertexIn] {
         scratch.clear();
+        scratch.reserve(range.len());
+        if self.indices.is_none() && self.colors.is_none() && self.position_size == 3 {
+            // The common case: float positions and normals, no colours, no indices.
+            let positions = self.positions.float3(range.clone());
+            let normals = self.normals.as_ref().map(|v| v.float3(range.clone()));
+            if let (Some(positions), Some(Some(normals))) = (positions, normals) {
+                scratch.extend(positions.zip(normals).map(|(q, n)| crate::render::VertexIn {
+                    obj: illum_core::Vec4::new(q[0], q[1], q[2], 1.0),
+                    normal: illum_core::Vec3::from_array(n),
+                    color: self.color,
+                    material: 0,
+                }));
+                return scratch;
+            }
+        }
         for k in range {
             let e = self.indices.map_or(k, |ix| ix[k] as usize);
             let q = self.positions.get(e);
