@@ -103,16 +103,18 @@ impl DistantLighting {
         for t in &self.terms {
             // l·n, as Vec3::dot forms it.
             let ldn: Lanes = std::array::from_fn(|j| (t.l.x * nx[j] + t.l.y * ny[j]) + t.l.z * nz[j]);
-            let lit: [bool; LANES] = std::array::from_fn(|j| !(t.scale == 0.0 || ldn[j] <= 0.0 && self.needs_lit));
+            // All ones where the light reaches lane j, zero where its diffuse and specular
+            // terms are exactly zero: `keep` then selects the term or +0 bit for bit.
+            let lit: [u32; LANES] =
+                std::array::from_fn(|j| if t.scale == 0.0 || ldn[j] <= 0.0 && self.needs_lit { 0 } else { u32::MAX });
+            let keep = |x: f32, m: u32| f32::from_bits(x.to_bits() & m);
             let d: Lanes = std::array::from_fn(|j| ldn[j].max(0.0) * t.scale);
             for j in 0..LANES {
-                let (dr, dg, db) =
-                    if lit[j] { (t.kd_ld.r * d[j], t.kd_ld.g * d[j], t.kd_ld.b * d[j]) } else { (0.0, 0.0, 0.0) };
-                br[j] += t.ambient.r + dr;
-                bg[j] += t.ambient.g + dg;
-                bb[j] += t.ambient.b + db;
+                br[j] += t.ambient.r + keep(t.kd_ld.r * d[j], lit[j]);
+                bg[j] += t.ambient.g + keep(t.kd_ld.g * d[j], lit[j]);
+                bb[j] += t.ambient.b + keep(t.kd_ld.b * d[j], lit[j]);
             }
-            if !t.specular || !lit.iter().any(|&x| x) {
+            if !t.specular || lit.iter().all(|&m| m == 0) {
                 // The lanes' specular terms are all exactly zero: adding them changes nothing.
                 continue;
             }
@@ -123,10 +125,9 @@ impl DistantLighting {
             };
             for j in 0..LANES {
                 let s = p[j] * t.scale;
-                let (r, g, b) = if lit[j] { (t.ks_ls.r * s, t.ks_ls.g * s, t.ks_ls.b * s) } else { (0.0, 0.0, 0.0) };
-                sr[j] += r;
-                sg[j] += g;
-                sb[j] += b;
+                sr[j] += keep(t.ks_ls.r * s, lit[j]);
+                sg[j] += keep(t.ks_ls.g * s, lit[j]);
+                sb[j] += keep(t.ks_ls.b * s, lit[j]);
             }
         }
         (
