@@ -8,6 +8,7 @@
 //! commands they stand for, with the array data read at compile time, as GL specifies.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use illum_core::{Mat4, Vec3, Vec4};
 use illum_raster::pipeline::DepthFunc;
@@ -88,6 +89,25 @@ pub(crate) struct RunVertex {
     pub(crate) color: Option<[f32; 4]>,
 }
 
+/// A fast hash for vertex keys (which no adversary chooses): eight bytes at a time, multiplied
+/// and rotated (as FxHash does).
+#[derive(Default)]
+struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for c in bytes.chunks(8) {
+            let mut w = [0u8; 8];
+            w[..c.len()].copy_from_slice(c);
+            self.0 = (self.0.rotate_left(5) ^ u64::from_le_bytes(w)).wrapping_mul(0x517c_c1b7_2722_0a95);
+        }
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
 impl RunVertex {
     /// The vertex's bits (position, normal, colour, and which of the last two it gives).
     fn key(&self) -> [u32; 12] {
@@ -115,7 +135,7 @@ pub(crate) fn fuse(commands: Vec<Command>) -> Vec<Command> {
         if let Command::Begin(mode) = commands[i] {
             let mut run =
                 VertexRun { mode, distinct: Vec::new(), indices: Vec::new(), last_normal: None, last_color: None };
-            let mut seen: HashMap<[u32; 12], u32> = HashMap::new();
+            let mut seen: HashMap<[u32; 12], u32, BuildHasherDefault<KeyHasher>> = HashMap::default();
             let mut j = i + 1;
             let closed = loop {
                 match commands.get(j) {
