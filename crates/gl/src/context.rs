@@ -1163,7 +1163,8 @@ impl Context {
             // glBegin inside glBegin: replay command by command so that the errors and the open
             // primitive come out as they would.
             self.begin(run.mode);
-            for v in &run.vertices {
+            for i in 0..run.indices.len() {
+                let v = run.vertex(i);
                 if let Some(n) = v.normal {
                     self.normal(n.x, n.y, n.z);
                 }
@@ -1174,16 +1175,7 @@ impl Context {
             }
             return self.end();
         }
-        let (normal, color) = (self.current_normal, self.current_color);
-        // The primitive's vertex buffer is idle outside glBegin/glEnd: reuse its allocation.
-        let mut vertices = std::mem::take(&mut self.vertices);
-        vertices.clear();
-        vertices.extend(run.vertices.iter().map(|v| VertexIn {
-            obj: v.obj,
-            normal: v.normal.unwrap_or(normal),
-            color: v.color.unwrap_or(color),
-            material: 0,
-        }));
+        let source = RunSource { run, normal: self.current_normal, color: self.current_color };
         if let Some(n) = run.last_normal {
             self.current_normal = n;
         }
@@ -1194,8 +1186,7 @@ impl Context {
             }
         }
         let snapshots = [self.materials];
-        self.draw_source(run.mode, &vertices[..], &snapshots);
-        self.vertices = vertices;
+        self.draw_indexed(run.mode, &source, Some(&run.indices), &snapshots);
     }
 
     /// glCallLists with the names already read: each offset by glListBase.
@@ -1608,7 +1599,19 @@ impl Context {
 
     /// Transforms, lights and rasterizes one primitive's vertices.
     fn draw_source<S: VertexSource + ?Sized>(&mut self, mode: Primitive, source: &S, snapshots: &[[MaterialState; 2]]) {
-        let n = source.len();
+        self.draw_indexed(mode, source, None, snapshots);
+    }
+
+    /// [`Context::draw_source`] of the primitive whose vertex `i` is `source`'s vertex
+    /// `indices[i]` (`source` itself without indices).
+    fn draw_indexed<S: VertexSource + ?Sized>(
+        &mut self,
+        mode: Primitive,
+        source: &S,
+        indices: Option<&[u32]>,
+        snapshots: &[[MaterialState; 2]],
+    ) {
+        let n = indices.map_or(source.len(), <[u32]>::len);
         if n == 0 {
             return;
         }
@@ -1633,13 +1636,21 @@ impl Context {
             .enabled
             .contains(&Capability::ColorMaterial)
             .then(|| (self.color_material_face.sides(), self.color_material_mode.tracking()));
+        let batched = if lit { Lighting::batch(&materials, &lights, &model, color_material) } else { Vec::new() };
         let stage = VertexStage {
             modelview,
             mvp: self.projection.top() * modelview,
             normal_matrix,
             rescale: self.enabled.contains(&Capability::RescaleNormal).then_some(rescale),
             normalize: self.enabled.contains(&Capability::Normalize),
-            lighting: lit.then_some(Lighting { lights: &lights, model, viewer, materials: &materials, color_material }),
+            lighting: lit.then_some(Lighting {
+                lights: &lights,
+                model,
+                viewer,
+                materials: &materials,
+                color_material,
+                batched: &batched,
+            }),
             layout,
         };
         let k = layout.floats();
@@ -1649,9 +1660,9 @@ impl Context {
             let flat = self.shade_model == ShadeModel::Flat;
             let state = self.draw_state();
             self.pending.prepare(&mut self.fb, state, layout, flat);
-            let unique = stage.run_unique(source);
+            let unique = if indices.is_some() { stage.run_each(source) } else { stage.run_unique(source) };
             let base = self.pending.add_vertices(&unique.clip, &unique.colors);
-            let remap = |i: usize| base + unique.remap[i];
+            let remap = |i: usize| base + indices.map_or_else(|| unique.remap[i], |idx| idx[i]);
             let pending = &mut self.pending;
             assembly::for_each_polygon(mode, n, |polygon, provoking| {
                 assembly::for_each_triangle_of(polygon, |t| {
@@ -1659,6 +1670,13 @@ impl Context {
                 });
             });
             return;
+        }
+        if let Some(indices) = indices {
+            // The other modes take the primitive's vertices one by one.
+            let mut scratch = Vec::new();
+            let distinct = source.chunk(0..source.len(), &mut scratch);
+            let vertices: Vec<VertexIn> = indices.iter().map(|&i| distinct[i as usize]).collect();
+            return self.draw_indexed(mode, &vertices[..], None, snapshots);
         }
         let mut clip = vec![Vec4::ZERO; n];
         let mut colors = vec![0.0f32; n * k];
@@ -2162,6 +2180,32 @@ fn encode(ty: DataType, v: f32, out: &mut [u8]) {
         DataType::Int => out.copy_from_slice(&(((v * 4_294_967_295.0 - 1.0) / 2.0).round() as i32).to_ne_bytes()),
         DataType::Float => out.copy_from_slice(&(v as f32).to_ne_bytes()),
         DataType::Double => out.copy_from_slice(&v.to_ne_bytes()),
+    }
+}
+
+/// A display list's vertex run as a [`VertexSource`]: each chunk is decoded where it is
+/// processed (in parallel), with the normal and colour current at the replay where the run
+/// gives none.
+struct RunSource<'a> {
+    run: &'a VertexRun,
+    normal: Vec3,
+    color: [f32; 4],
+}
+
+impl VertexSource for RunSource<'_> {
+    fn len(&self) -> usize {
+        self.run.distinct.len()
+    }
+
+    fn chunk<'s>(&'s self, range: std::ops::Range<usize>, scratch: &'s mut Vec<VertexIn>) -> &'s [VertexIn] {
+        scratch.clear();
+        scratch.extend(self.run.distinct[range].iter().map(|v| VertexIn {
+            obj: v.obj,
+            normal: v.normal.unwrap_or(self.normal),
+            color: v.color.unwrap_or(self.color),
+            material: 0,
+        }));
+        scratch
     }
 }
 
