@@ -229,18 +229,23 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
     signals::while_writing(|| illum_imageio::save(&image, &args.output, transfer))?;
     if !quiet {
-        eprintln!(
-            "rendered {}x{} {}, {}, {} in {seconds:.2} s ({}) -> {}",
-            image.width,
-            image.height,
-            method.name(),
-            plural(scene.objects.len(), "object"),
-            plural(scene.n_triangles(), "triangle"),
-            plural(pool.current_num_threads(), "thread"),
-            args.output.display()
-        );
+        report((image.width, image.height), method, &scene, seconds, &pool, &args.output);
     }
     Ok(())
+}
+
+/// The one-line summary of a render on stderr.
+fn report(size: (u32, u32), method: Method, scene: &Scene, seconds: f64, pool: &rayon::ThreadPool, output: &Path) {
+    eprintln!(
+        "rendered {}x{} {}, {}, {} in {seconds:.2} s ({}) -> {}",
+        size.0,
+        size.1,
+        method.name(),
+        plural(scene.objects.len(), "object"),
+        plural(scene.n_triangles(), "triangle"),
+        plural(pool.current_num_threads(), "thread"),
+        output.display()
+    );
 }
 
 /// `illum render --shading raytrace|path`: the tracers, with their BVH built here so that
@@ -261,17 +266,7 @@ fn render_traced(
         farm::render_whitted(&whitted(args)?, scene, &args.farm, &args.output, srgb, pool, &bar)?
     };
     if !quiet {
-        eprintln!(
-            "rendered {}x{} {}, {}, {} in {:.2} s ({}) -> {}",
-            traced.width,
-            traced.height,
-            method.name(),
-            plural(scene.objects.len(), "object"),
-            plural(scene.n_triangles(), "triangle"),
-            traced.seconds,
-            plural(pool.current_num_threads(), "thread"),
-            args.output.display()
-        );
+        report((traced.width, traced.height), method, scene, traced.seconds, pool, &args.output);
     }
     Ok(())
 }
