@@ -43,6 +43,24 @@ pub enum Command {
     /// Solve a scene's diffuse interreflection by radiosity once and save the view-independent
     /// solution, for `illum render --radiosity-solution`.
     Radiosity(RadiosityArgs),
+    /// Serve the shading lab (the browser page, built by scripts/build-lab.sh) on 127.0.0.1 and
+    /// print its address.
+    Lab(LabArgs),
+}
+
+/// `illum lab`.
+#[derive(Debug, Args)]
+pub struct LabArgs {
+    /// The TCP port; 0 picks a free one.
+    #[arg(long, value_name = "P", default_value_t = 8080)]
+    pub port: u16,
+    /// The address to listen on. Anything but loopback exposes the lab to the network.
+    #[arg(long, value_name = "ADDR", default_value = "127.0.0.1")]
+    pub bind: std::net::IpAddr,
+    /// The folder of built lab files [default: `lab` beside the executable's folder, i.e.
+    /// target/lab, where scripts/build-lab.sh writes].
+    #[arg(long, value_name = "DIR")]
+    pub root: Option<PathBuf>,
 }
 
 /// `illum radiosity`.

@@ -1,5 +1,5 @@
 //! `illum`, the command line: `render` a scene to PNG or EXR, make the lecture's shading
-//! `sheet`, print a scene's `info`.
+//! `sheet`, print a scene's `info`, serve the shading `lab`.
 //!
 //! `run` follows the data flow of STYLE.md: check the arguments that need no file (size,
 //! output format, thread count) so that a typo fails at once, load and validate the scene
@@ -11,6 +11,7 @@
 
 mod args;
 mod info;
+mod lab;
 mod progress;
 mod radiosity;
 mod sheet;
@@ -60,6 +61,17 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Radiosity(args) => solve_radiosity(&args, cli.quiet),
+        Command::Lab(args) => {
+            let root = match args.root {
+                Some(r) => r,
+                None => lab::default_root()?,
+            };
+            lab::serve(&root, args.bind, args.port, |addr| {
+                use std::io::Write;
+                println!("illum lab: serving {} at http://{addr}/ (Ctrl-C stops it)", root.display());
+                let _ = std::io::stdout().flush();
+            })
+        }
     }
 }
 

@@ -62,6 +62,12 @@ pub struct Readout {
     pub global_ambient: Color,
     /// Each light's terms, in scene order.
     pub lights: Vec<LightReadout>,
+    /// The specular form: `(r·v)^α` (Phong) or `(n·h)^α` (Blinn).
+    pub specular_form: &'static str,
+    /// Shininess α.
+    pub shininess: f32,
+    /// Whether the model clamps each evaluation to [0, 1] (GL).
+    pub clamped: bool,
     /// The sum as the lighting model finishes it (clamped if the model clamps).
     pub total: Color,
     /// The 8-bit value on the canvas.
@@ -119,7 +125,10 @@ impl Readout {
         let d = self.displayed;
         let _ = write!(
             out,
-            "],\"total\":{},\"total_rgb8\":[{},{},{}],\"displayed\":[{},{},{}]}}",
+            "],\"specular_form\":{},\"shininess\":{},\"clamped\":{},\"total\":{},\"total_rgb8\":[{},{},{}],\"displayed\":[{},{},{}]}}",
+            s(self.specular_form),
+            self.shininess,
+            self.clamped,
             c(self.total),
             t[0],
             t[1],
@@ -352,6 +361,12 @@ pub(crate) fn at(scene: &Scene, x: u32, y: u32, displayed: [u8; 3]) -> Option<Re
                 l_dot_n: l.l_dot_n,
             })
             .collect(),
+        specular_form: match lighting.specular {
+            illum_lighting::Specular::Phong => "(r·v)^α",
+            illum_lighting::Specular::BlinnPhong => "(n·h)^α",
+        },
+        shininess: material.shininess,
+        clamped: lighting.clamp,
         total: terms.total,
         displayed,
     })

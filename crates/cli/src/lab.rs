@@ -1,0 +1,263 @@
+//! `illum lab`: serves the shading lab's static files (built by scripts/build-lab.sh) over HTTP.
+//!
+//! A small HTTP/1.1 server on std alone: the lab is a handful of static files, and a server
+//! crate would bring an async runtime for that. It binds to 127.0.0.1 unless told otherwise,
+//! answers GET and HEAD only, one request per connection, reads at most [`MAX_REQUEST_HEAD`]
+//! bytes of request head and accepts no body, and serves only regular files below its root:
+//! the path is percent-decoded, any `..`, backslash, NUL or hidden (`.name`) segment is refused,
+//! and the resolved file must still lie under the canonical root (no escape through symlinks).
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::{IpAddr, SocketAddr, TcpListener, TcpStream};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Duration;
+
+use anyhow::{Context, Result, bail};
+
+/// The most bytes of a request line and headers together.
+pub const MAX_REQUEST_HEAD: usize = 8 * 1024;
+/// The most connections served at once; more get 503.
+pub const MAX_CONNECTIONS: usize = 64;
+/// The largest file served (the lab's wasm is about 1.5 MB).
+pub const MAX_FILE_BYTES: u64 = 256 << 20;
+
+/// Where `illum lab` looks for the built files without `--root`: `lab` beside the folder of
+/// the executable (`target/lab` for `target/release/illum`), where scripts/build-lab.sh writes.
+pub fn default_root() -> Result<PathBuf> {
+    let exe = std::env::current_exe().context("cannot find the illum executable's folder")?;
+    let dir = exe.parent().and_then(Path::parent).context("the illum executable has no parent folder")?;
+    Ok(dir.join("lab"))
+}
+
+/// Binds `bind:port` and serves `root` until the process ends; `ready` gets the bound address.
+pub fn serve(root: &Path, bind: IpAddr, port: u16, ready: impl FnOnce(SocketAddr)) -> Result<()> {
+    if !root.join("index.html").is_file() || !root.join("pkg").is_dir() {
+        bail!(
+            "{}: no built lab here (index.html and pkg/ are missing); run scripts/build-lab.sh first, or pass --root",
+            root.display()
+        );
+    }
+    let root = Arc::new(root.canonicalize().with_context(|| format!("cannot resolve {}", root.display()))?);
+    let listener = TcpListener::bind((bind, port)).with_context(|| format!("cannot listen on {bind}:{port}"))?;
+    ready(listener.local_addr()?);
+    let active = Arc::new(AtomicUsize::new(0));
+    for stream in listener.incoming() {
+        let Ok(mut stream) = stream else { continue };
+        if active.fetch_add(1, Ordering::SeqCst) >= MAX_CONNECTIONS {
+            active.fetch_sub(1, Ordering::SeqCst);
+            let _ = respond_error(&mut stream, 503, "too many connections");
+            continue;
+        }
+        let (root, active) = (Arc::clone(&root), Arc::clone(&active));
+        std::thread::spawn(move || {
+            let _ = handle(stream, &root);
+            active.fetch_sub(1, Ordering::SeqCst);
+        });
+    }
+    Ok(())
+}
+
+/// A request line and the headers that matter here.
+#[derive(Debug, PartialEq, Eq)]
+struct Request {
+    method: String,
+    target: String,
+    body: bool,
+}
+
+/// Reads the request head, refusing one over [`MAX_REQUEST_HEAD`] bytes (431).
+fn read_head(stream: &mut impl Read) -> Result<Request, (u16, &'static str)> {
+    let mut reader = BufReader::new(stream.take(MAX_REQUEST_HEAD as u64 + 1));
+    let mut total = 0;
+    let mut lines = Vec::new();
+    loop {
+        let mut line = String::new();
+        let n = reader.read_line(&mut line).map_err(|_| (400, "unreadable request"))?;
+        total += n;
+        if total > MAX_REQUEST_HEAD {
+            return Err((431, "request head over 8 KiB"));
+        }
+        if n == 0 {
+            return Err((400, "incomplete request"));
+        }
+        let line = line.trim_end_matches(['\r', '\n']).to_owned();
+        if line.is_empty() {
+            break;
+        }
+        lines.push(line);
+    }
+    let first = lines.first().ok_or((400, "empty request"))?;
+    let mut parts = first.split(' ');
+    let (Some(method), Some(target), Some(version)) = (parts.next(), parts.next(), parts.next()) else {
+        return Err((400, "malformed request line"));
+    };
+    if !version.starts_with("HTTP/1.") || parts.next().is_some() {
+        return Err((400, "malformed request line"));
+    }
+    let body = lines.iter().skip(1).any(|h| {
+        let (name, value) = h.split_once(':').unwrap_or((h, ""));
+        let name = name.trim().to_ascii_lowercase();
+        (name == "content-length" && value.trim() != "0") || name == "transfer-encoding"
+    });
+    Ok(Request { method: method.to_owned(), target: target.to_owned(), body })
+}
+
+/// The file below `root` that `target` names, or the status to answer.
+fn resolve(root: &Path, target: &str) -> Result<PathBuf, (u16, &'static str)> {
+    let path = target.split(['?', '#']).next().unwrap_or("");
+    if !path.starts_with('/') {
+        return Err((400, "the path must start with /"));
+    }
+    let decoded = percent_decode(path).ok_or((400, "bad percent-encoding"))?;
+    let mut file = root.to_path_buf();
+    for segment in decoded.split('/').filter(|s| !s.is_empty()) {
+        if segment.starts_with('.') || segment.contains(['\\', '\0', ':']) {
+            return Err((403, "forbidden path"));
+        }
+        file.push(segment);
+    }
+    if decoded.ends_with('/') || file == root {
+        file.push("index.html");
+    }
+    let canonical = file.canonicalize().map_err(|_| (404, "not found"))?;
+    if !canonical.starts_with(root) {
+        return Err((403, "forbidden path"));
+    }
+    if !canonical.is_file() {
+        return Err((404, "not found"));
+    }
+    Ok(canonical)
+}
+
+fn percent_decode(s: &str) -> Option<String> {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+fn content_type(path: &Path) -> &'static str {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("html") => "text/html; charset=utf-8",
+        Some("js") => "text/javascript; charset=utf-8",
+        Some("css") => "text/css; charset=utf-8",
+        Some("wasm") => "application/wasm",
+        Some("png") => "image/png",
+        Some("toml" | "obj" | "mtl" | "txt" | "md") => "text/plain; charset=utf-8",
+        _ => "application/octet-stream",
+    }
+}
+
+fn handle(mut stream: TcpStream, root: &Path) -> std::io::Result<()> {
+    stream.set_read_timeout(Some(Duration::from_secs(10)))?;
+    stream.set_write_timeout(Some(Duration::from_secs(30)))?;
+    let request = match read_head(&mut stream) {
+        Ok(r) => r,
+        Err((status, why)) => return respond_error(&mut stream, status, why),
+    };
+    if request.method != "GET" && request.method != "HEAD" {
+        return respond_error(&mut stream, 405, "only GET and HEAD");
+    }
+    if request.body {
+        return respond_error(&mut stream, 413, "no request body is accepted");
+    }
+    let file = match resolve(root, &request.target) {
+        Ok(f) => f,
+        Err((status, why)) => return respond_error(&mut stream, status, why),
+    };
+    let len = std::fs::metadata(&file)?.len();
+    if len > MAX_FILE_BYTES {
+        return respond_error(&mut stream, 500, "file too large to serve");
+    }
+    let head = format!(
+        "HTTP/1.1 200 OK\r\nContent-Type: {}\r\nContent-Length: {len}\r\nCache-Control: no-store\r\n\
+         X-Content-Type-Options: nosniff\r\nConnection: close\r\n\r\n",
+        content_type(&file)
+    );
+    stream.write_all(head.as_bytes())?;
+    if request.method == "GET" {
+        std::io::copy(&mut std::fs::File::open(&file)?.take(len), &mut stream)?;
+    }
+    stream.flush()
+}
+
+fn respond_error(stream: &mut TcpStream, status: u16, why: &str) -> std::io::Result<()> {
+    let reason = match status {
+        400 => "Bad Request",
+        403 => "Forbidden",
+        404 => "Not Found",
+        405 => "Method Not Allowed",
+        413 => "Content Too Large",
+        431 => "Request Header Fields Too Large",
+        503 => "Service Unavailable",
+        _ => "Internal Server Error",
+    };
+    let body = format!("{status} {reason}: {why}\n");
+    let allow = if status == 405 { "Allow: GET, HEAD\r\n" } else { "" };
+    let head = format!(
+        "HTTP/1.1 {status} {reason}\r\nContent-Type: text/plain; charset=utf-8\r\nContent-Length: {}\r\n{allow}Connection: close\r\n\r\n",
+        body.len()
+    );
+    stream.write_all(head.as_bytes())?;
+    stream.write_all(body.as_bytes())?;
+    stream.flush()?;
+    // Closing with unread bytes (an over-long head, a refused body) would reset the connection
+    // before the client reads the answer: end the writing side, then drain a bounded amount.
+    stream.shutdown(std::net::Shutdown::Write)?;
+    stream.set_read_timeout(Some(Duration::from_secs(2)))?;
+    let _ = std::io::copy(&mut stream.take(1 << 20), &mut std::io::sink());
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn root() -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("illum-lab-serve-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("pkg")).unwrap();
+        std::fs::write(dir.join("index.html"), "<html>").unwrap();
+        std::fs::write(dir.join("pkg/a.wasm"), "\0asm").unwrap();
+        std::fs::write(dir.join(".secret"), "no").unwrap();
+        dir.canonicalize().unwrap()
+    }
+
+    #[test]
+    fn paths_resolve_below_the_root_only() {
+        let root = root();
+        assert_eq!(resolve(&root, "/").unwrap(), root.join("index.html"));
+        assert_eq!(resolve(&root, "/pkg/a.wasm?v=1").unwrap(), root.join("pkg/a.wasm"));
+        assert_eq!(resolve(&root, "/pkg/%61.wasm").unwrap(), root.join("pkg/a.wasm"));
+        for bad in ["/../etc/passwd", "/pkg/../../x", "/%2e%2e/x", "/%2E%2E%2Fx", "/.secret", "/pkg\\..\\x", "/a%00b"] {
+            assert_eq!(resolve(&root, bad).unwrap_err().0, 403, "{bad}");
+        }
+        assert_eq!(resolve(&root, "/missing.js").unwrap_err().0, 404);
+        assert_eq!(resolve(&root, "/pkg").unwrap_err().0, 404, "a folder is not a file");
+        assert_eq!(resolve(&root, "http://x/").unwrap_err().0, 400);
+        assert_eq!(resolve(&root, "/%zz").unwrap_err().0, 400);
+    }
+
+    #[test]
+    fn request_heads_are_capped_and_bodies_noticed() {
+        let ok = read_head(&mut "GET /x HTTP/1.1\r\nHost: a\r\n\r\n".as_bytes()).unwrap();
+        assert_eq!(ok, Request { method: "GET".into(), target: "/x".into(), body: false });
+        let post = read_head(&mut "POST / HTTP/1.1\r\nContent-Length: 5\r\n\r\nhello".as_bytes()).unwrap();
+        assert!(post.body);
+        let huge = format!("GET / HTTP/1.1\r\nX: {}\r\n\r\n", "a".repeat(MAX_REQUEST_HEAD));
+        assert_eq!(read_head(&mut huge.as_bytes()).unwrap_err().0, 431);
+        assert_eq!(read_head(&mut "GET /\r\n\r\n".as_bytes()).unwrap_err().0, 400);
+        assert_eq!(read_head(&mut "GET / HTTP/1.1\r\n".as_bytes()).unwrap_err().0, 400);
+    }
+}
