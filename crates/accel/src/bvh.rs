@@ -1,10 +1,11 @@
 //! The flattened BVH over triangles and spheres: building it from meshes, and tracing rays
 //! through it (closest hit and any hit).
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use glam::{Mat4, Vec3, Vec3A};
 use rayon::prelude::*;
+use web_time::Instant;
 
 use crate::build::{
     Aabb, Branching, BuildNode, BuildOptions, BuildPrim, MAX_BINS, MAX_LEAF_SIZE, bounds_of_par, build_node,

@@ -45,14 +45,14 @@ const errorText = () => page.evaluate(() => (document.getElementById('error').hi
 
 // Renders the page's exported scene with the CLI (written into `dir` of the lab root when it
 // names files relative to its own folder) and returns the largest channel difference.
-async function compareWithCli(label, dir = work) {
-  await frame();
+async function compareWithCli(label, dir = work, args = [], stats = null) {
+  if (stats === null) await frame();
   const text = await page.evaluate(() => window.illumLab.lab.export_scene());
   const toml = join(dir, `export-${label}.toml`);
   const png = join(work, `cli-${label}.png`);
   writeFileSync(toml, text);
   try {
-    execFileSync(illum, ['render', toml, '-o', png, '-q'], { stdio: ['ignore', 'ignore', 'pipe'] });
+    execFileSync(illum, ['render', toml, '-o', png, '-q', ...args], { stdio: ['ignore', 'ignore', 'pipe'] });
   } finally {
     if (dir !== work) rmSync(toml);
   }
@@ -65,6 +65,17 @@ async function compareWithCli(label, dir = work) {
     const d = Math.abs(lab[i] - cli.rgba[i]);
     if (d > 0) differing++;
     worst = Math.max(worst, d);
+  }
+  let over1 = 0;
+  for (let i = 0; i < lab.length; i++) if (Math.abs(lab[i] - cli.rgba[i]) > 1) over1++;
+  if (stats !== null) {
+    // Monte Carlo: a last-bit difference (wasm's libm against glibc's) can send one path
+    // elsewhere, so single pixels may differ; the share of channels off by more than 1/255
+    // is bounded instead (STYLE.md: noisy images are not compared pixel by pixel).
+    const share = over1 / lab.length;
+    console.log(`     ${label}: ${(100 * share).toFixed(3)} % of channels differ from illum render by more than 1/255 (worst ${worst}/255)`);
+    assert.ok(share <= stats, `${label}: ${(100 * share).toFixed(3)} % of channels differ by more than 1/255`);
+    return lab;
   }
   assert.ok(worst <= 1, `${label}: canvas and illum render differ by up to ${worst}/255 (${differing} channels differ)`);
   console.log(`     ${label}: canvas = illum render within ${worst}/255 (${differing} channels differ)`);
@@ -276,6 +287,41 @@ await test('dropped OBJ + MTL files load; a bad file shows the CLI\'s error and 
   await drop([{ name: 'huge.obj', size: (64 << 20) + 1 }]);
   assert.match(await errorText(), /huge\.obj: 67108865 bytes, over the lab's limit of 67108864 bytes \(64 MiB\) per file/);
   assert.deepEqual(await canvasPixels(), before);
+});
+
+async function runMethod(m) {
+  await page.click(`#modes button[data-method="${m}"]`);
+  await page.waitForFunction(() => document.getElementById('canvas').dataset.jobDone !== 'false', null, { timeout: 120000 });
+  assert.equal(await page.getAttribute('#canvas', 'data-job-done'), 'true', await errorText());
+}
+
+await test('ray tracing, path tracing and radiosity run in the worker and match the CLI', async () => {
+  await page.selectOption('#scene', 'sphere');
+  await page.waitForFunction(() => document.getElementById('status').textContent.includes('01_lecture_sphere'));
+  await page.selectOption('#size', '256');
+  await clickMode('phong');
+  await runMethod('raytrace');
+  await compareWithCli('raytrace', work, ['--shading', 'raytrace', '--srgb'], 0);
+  await page.fill('#spp', '4');
+  await runMethod('path');
+  assert.match(await page.textContent('#progress'), /path tracing: 4\/4 samples per pixel/);
+  await compareWithCli('path', work, ['--shading', 'path', '--spp', '4', '--srgb'], 0.01);
+  // The page stays responsive while the worker traces many samples.
+  await page.fill('#spp', '256');
+  await page.dispatchEvent('#spp', 'change');
+  const lag = await page.evaluate(() => new Promise((resolve) => {
+    const t0 = performance.now();
+    requestAnimationFrame(() => requestAnimationFrame(() => resolve(performance.now() - t0)));
+  }));
+  assert.ok(lag < 250, `two animation frames took ${lag} ms while path tracing`);
+  await page.selectOption('#scene', 'cornell');
+  await page.waitForFunction(() => document.getElementById('status').textContent.includes('15_cornell_box'));
+  await runMethod('radiosity');
+  await compareWithCli('radiosity', join(root, 'scenes'), ['--shading', 'radiosity', '--srgb'], 0);
+  await page.fill('#spp', '16');
+  await clickMode('gouraud');
+  await page.selectOption('#size', '512');
+  assert.equal(await page.textContent('#progress'), '');
 });
 
 await test('export PNG and export scene download what the canvas and the lab hold', async () => {

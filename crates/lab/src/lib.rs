@@ -22,6 +22,7 @@
 
 mod export;
 mod files;
+pub mod progressive;
 mod readout;
 pub mod wasm;
 
@@ -87,7 +88,7 @@ pub enum LabError {
 
 /// What the scene file said about its objects, kept to write them back on export.
 #[derive(Clone, Debug)]
-struct Source {
+pub(crate) struct Source {
     /// The main file's name (its folder is where relative mesh paths start).
     name: String,
     /// The `[[object]]` tables as written, or one mesh object for a model loaded alone.
@@ -95,7 +96,7 @@ struct Source {
     /// The names of the materials the file declares (the rest come from MTL files).
     declared: Vec<String>,
     /// Every file read, for reloading.
-    files: LabFiles,
+    pub(crate) files: LabFiles,
 }
 
 /// The orbit of the camera about its target, in radians, and a zoom factor on the distance.
@@ -112,7 +113,7 @@ const NO_ORBIT: Orbit = Orbit { yaw: 0.0, pitch: 0.0, zoom: 1.0 };
 #[derive(Clone, Debug)]
 pub struct Lab {
     scene: Scene,
-    source: Source,
+    pub(crate) source: Source,
     mode: Option<ShadingMode>,
     orbit: Orbit,
     split: Option<(ShadingMode, u32)>,

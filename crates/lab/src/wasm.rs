@@ -345,3 +345,94 @@ impl WebLab {
         format!("{stem}-lab.toml")
     }
 }
+
+#[wasm_bindgen]
+impl WebLab {
+    /// The name the exported scene takes among the source files (the main file's, or the
+    /// model's with `.toml`), so that its relative paths resolve.
+    pub fn export_path(&self) -> String {
+        crate::export::toml_name(self.lab.name())
+    }
+
+    /// The files the scene was loaded from, one name a line.
+    pub fn source_names(&self) -> String {
+        self.lab.source.files.names().collect::<Vec<_>>().join("\n")
+    }
+
+    /// The bytes of source file `name` (empty if there is none).
+    pub fn source_file(&self, name: &str) -> Vec<u8> {
+        use illum_scene::FileSource;
+        self.lab.source.files.read(std::path::Path::new(name)).unwrap_or_default()
+    }
+}
+
+/// A global-method job for the lab's worker (web/worker.js): files staged, then started, then
+/// stepped until done.
+#[wasm_bindgen]
+pub struct WebJob {
+    files: LabFiles,
+    job: Option<crate::progressive::Progressive>,
+}
+
+impl Default for WebJob {
+    fn default() -> WebJob {
+        WebJob::new()
+    }
+}
+
+#[wasm_bindgen]
+impl WebJob {
+    /// No files, no job.
+    #[wasm_bindgen(constructor)]
+    #[must_use]
+    pub fn new() -> WebJob {
+        WebJob { files: LabFiles::new(), job: None }
+    }
+
+    /// Stages a file.
+    ///
+    /// # Errors
+    /// A file over the size limit.
+    pub fn stage(&mut self, name: &str, bytes: Vec<u8>) -> Result<(), JsValue> {
+        Ok(self.files.insert(name, bytes)?)
+    }
+
+    /// Loads `main` for `method` (`raytrace`, `path`, `radiosity`) with `spp` path samples.
+    ///
+    /// # Errors
+    /// The loader's error or a bad option.
+    pub fn start(&mut self, main: &str, method: &str, spp: u32) -> Result<(), JsValue> {
+        let method = crate::progressive::Method::from_name(method)?;
+        self.job = Some(crate::progressive::Progressive::new(&self.files, main, method, spp)?);
+        Ok(())
+    }
+
+    /// One step; true when the image is final.
+    ///
+    /// # Errors
+    /// Not started, or the method's error.
+    pub fn step(&mut self) -> Result<bool, JsValue> {
+        let job = self.job.as_mut().ok_or_else(|| LabError::Invalid("no job started".into()))?;
+        Ok(job.step()?)
+    }
+
+    /// The image so far, RGBA, sRGB-encoded.
+    pub fn rgba(&self) -> Vec<u8> {
+        self.job.as_ref().map(|j| j.rgba().to_vec()).unwrap_or_default()
+    }
+
+    /// Width of the image.
+    pub fn width(&self) -> u32 {
+        self.job.as_ref().map_or(0, |j| j.size().0)
+    }
+
+    /// Height of the image.
+    pub fn height(&self) -> u32 {
+        self.job.as_ref().map_or(0, |j| j.size().1)
+    }
+
+    /// Samples per pixel so far.
+    pub fn samples(&self) -> u32 {
+        self.job.as_ref().map_or(0, crate::progressive::Progressive::samples)
+    }
+}

@@ -19,9 +19,15 @@ const PRESETS = {
 };
 
 const KEYS = { 0: 'scene', 1: 'wireframe', 2: 'ambient', 3: 'flat', 4: 'gouraud', 5: 'phong', 6: 'mixed' };
+const METHOD_KEYS = { 7: 'raytrace', 8: 'path', 9: 'radiosity' };
+const METHOD_NAMES = { raytrace: 'ray tracing', path: 'path tracing', radiosity: 'radiosity' };
 
 let lab;
 let mode = 'gouraud';
+// The global method shown instead of the rasterizer, if any, and the worker that runs it.
+let method = null;
+let worker = null;
+let jobId = 0;
 let split = { on: false, mode: 'phong', divider: 256 };
 let dirty = true;
 let cursor = null;
@@ -50,6 +56,7 @@ function attempt(f) {
 function invalidate() {
   dirty = true;
   readoutDirty = true;
+  if (method) startJob();
 }
 
 function setStatus() {
@@ -111,10 +118,55 @@ function afterLoad(warnings) {
 function setMode(m) {
   if (!attempt(() => lab.set_mode(m))) return;
   mode = m;
-  for (const b of document.querySelectorAll('#modes button[data-mode]')) {
+  method = null;
+  jobId++; // the worker drops a superseded job between steps
+  $('progress').textContent = '';
+  for (const b of document.querySelectorAll('#modes button')) {
     b.classList.toggle('active', b.dataset.mode === m);
   }
   invalidate();
+}
+
+// ---- global methods in the worker ------------------------------------------------------
+
+function setMethod(m) {
+  method = m;
+  for (const b of document.querySelectorAll('#modes button')) b.classList.toggle('active', b.dataset.method === m);
+  startJob();
+}
+
+// Sends the exported scene and its files to the worker; its frames replace the canvas.
+function startJob() {
+  if (!worker) {
+    worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    worker.onmessage = onJobMessage;
+    worker.onerror = (e) => showError(`the worker failed: ${e.message}`);
+  }
+  const main = lab.export_path();
+  const files = lab.source_names().split('\n').filter((n) => n && n !== main).map((n) => [n, lab.source_file(n)]);
+  files.push([main, new TextEncoder().encode(lab.export_scene())]);
+  const spp = Number($('spp').value);
+  jobId++;
+  canvas.dataset.jobDone = 'false';
+  $('progress').textContent = `${METHOD_NAMES[method]}: working…`;
+  worker.postMessage({ id: jobId, files, main, method, spp });
+}
+
+function onJobMessage(e) {
+  const m = e.data;
+  if (m.id !== jobId || !method) return;
+  if (m.error) {
+    showError(m.error);
+    $('progress').textContent = `${METHOD_NAMES[method]}: failed`;
+    canvas.dataset.jobDone = 'error';
+    return;
+  }
+  ctx.putImageData(new ImageData(new Uint8ClampedArray(m.rgba.buffer), m.width, m.height), 0, 0);
+  const spp = Number($('spp').value);
+  const what = method === 'path' ? `${m.samples}/${spp} samples per pixel` : 'done';
+  const flags = method === 'path' ? ` --spp ${m.samples}` : '';
+  $('progress').textContent = `${METHOD_NAMES[method]}: ${what} (${m.ms.toFixed(0)} ms a step; as illum render --shading ${method}${flags} --srgb)`;
+  if (m.done) canvas.dataset.jobDone = 'true';
 }
 
 function applySplit() {
@@ -217,6 +269,10 @@ const rgb = (c) => c.map(fmt).join('');
 function showReadout() {
   readoutDirty = false;
   if (!cursor) return;
+  if (method) {
+    $('readout').textContent = `the readout explains the local illumination model; ${METHOD_NAMES[method]} is shown now (choose a shading mode to read the equation)`;
+    return;
+  }
   const json = lab.readout(cursor.x, cursor.y);
   const out = $('readout');
   if (!json) {
@@ -251,6 +307,7 @@ function showReadout() {
 // ---- drawing -----------------------------------------------------------------------------
 
 function frame() {
+  if (dirty && method) dirty = false; // the worker draws
   if (dirty) {
     dirty = false;
     const t0 = performance.now();
@@ -291,6 +348,8 @@ function pixelAt(e) {
 
 function wire() {
   for (const b of document.querySelectorAll('#modes button[data-mode]')) b.addEventListener('click', () => setMode(b.dataset.mode));
+  for (const b of document.querySelectorAll('#modes button[data-method]')) b.addEventListener('click', () => setMethod(b.dataset.method));
+  $('spp').addEventListener('change', () => { if (method) startJob(); });
   $('split').addEventListener('change', () => { split.on = $('split').checked; applySplit(); });
   $('split-mode').addEventListener('change', () => { split.mode = $('split-mode').value; applySplit(); });
   $('reset-view').addEventListener('click', () => { lab.reset_view(); invalidate(); });
@@ -359,6 +418,7 @@ function wire() {
   document.addEventListener('keydown', (e) => {
     if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
     if (e.key in KEYS) setMode(KEYS[e.key]);
+    else if (e.key in METHOD_KEYS) setMethod(METHOD_KEYS[e.key]);
     else if (e.key === 's') { $('split').checked = !$('split').checked; split.on = $('split').checked; applySplit(); }
     else if (e.key === 'r') { lab.reset_view(); invalidate(); }
   });

@@ -35,7 +35,7 @@
 //! solution, when the stop flag is raised between iterations.
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
+use web_time::Instant;
 
 use illum_core::Color;
 use illum_scene::Progress;

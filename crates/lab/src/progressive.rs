@@ -1,0 +1,194 @@
+//! The global methods for the lab's Web Worker: Whitted ray tracing, path tracing and radiosity
+//! of an exported scene, in steps, so that the worker can post each result and stay responsive
+//! to a new job.
+//!
+//! Path tracing refines: each step adds [`SAMPLES_PER_STEP`] samples per pixel to a fixed-point
+//! accumulator, and because `illum_pathtrace` keys its random numbers by (seed, pixel, sample)
+//! and sums in fixed point, the image after N samples is bit for bit `illum render --shading path
+//! --spp N`. Ray tracing and radiosity take one step (their libraries render whole images); the
+//! worker keeps the page responsive meanwhile.
+
+use illum_core::Image;
+use illum_core::color::{linear_to_srgb, to_unorm8};
+use illum_pathtrace::{Accumulator, PathTracer, Region};
+use illum_raytrace::{Geometry, Whitted};
+use illum_scene::{NoProgress, Renderer, Scene};
+
+use crate::{LabError, LabFiles, MAX_TRIANGLES};
+
+/// Path-tracing samples per pixel added by one step.
+pub const SAMPLES_PER_STEP: u32 = 1;
+/// Radiosity elements before refinement (the CLI's default).
+pub const RADIOSITY_ELEMENTS: usize = 2000;
+
+/// A global method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Whitted ray tracing (`--shading raytrace`).
+    Raytrace,
+    /// Path tracing (`--shading path`).
+    Path,
+    /// Radiosity (`--shading radiosity`).
+    Radiosity,
+}
+
+impl Method {
+    /// The method of that command-line name.
+    ///
+    /// # Errors
+    /// An unknown name.
+    pub fn from_name(name: &str) -> Result<Method, LabError> {
+        match name {
+            "raytrace" => Ok(Method::Raytrace),
+            "path" => Ok(Method::Path),
+            "radiosity" => Ok(Method::Radiosity),
+            _ => Err(LabError::Invalid(format!("unknown global method `{name}` (raytrace, path, radiosity)"))),
+        }
+    }
+}
+
+/// One job of the worker.
+pub struct Progressive {
+    scene: Scene,
+    method: Method,
+    spp: u32,
+    geometry: Option<Geometry>,
+    acc: Option<Accumulator>,
+    samples: u32,
+    done: bool,
+    rgba: Vec<u8>,
+}
+
+impl Progressive {
+    /// Loads `main` from `files` for `method`; `spp` is the path tracer's target sample count.
+    ///
+    /// # Errors
+    /// The loader's error, a lab limit, or an spp out of the path tracer's range.
+    pub fn new(files: &LabFiles, main: &str, method: Method, spp: u32) -> Result<Progressive, LabError> {
+        let (scene, _) = illum_scene::load_from(std::path::Path::new(main), files)?;
+        let n = scene.n_triangles();
+        if n > MAX_TRIANGLES {
+            return Err(LabError::TooManyTriangles { name: main.to_owned(), n });
+        }
+        if method == Method::Path {
+            PathTracer { spp, ..PathTracer::default() }.check().map_err(|e| LabError::Invalid(e.to_string()))?;
+        }
+        let (w, h) = (scene.render.width as usize, scene.render.height as usize);
+        Ok(Progressive {
+            scene,
+            method,
+            spp,
+            geometry: None,
+            acc: None,
+            samples: 0,
+            done: false,
+            rgba: vec![255; w * h * 4],
+        })
+    }
+
+    /// Does one step; true once the image is final.
+    ///
+    /// # Errors
+    /// Radiosity's error (a scene without emission, too many elements).
+    pub fn step(&mut self) -> Result<bool, LabError> {
+        if self.done {
+            return Ok(true);
+        }
+        let image = match self.method {
+            Method::Raytrace => {
+                self.done = true;
+                Whitted::default().render(&self.scene, &NoProgress)
+            }
+            Method::Radiosity => {
+                self.done = true;
+                let options = illum_radiosity::RadiosityOptions::for_scene(&self.scene, RADIOSITY_ELEMENTS);
+                let solution = illum_radiosity::solve(&self.scene, &options, &NoProgress)
+                    .map_err(|e| LabError::Invalid(e.to_string()))?;
+                illum_radiosity::SolutionRenderer::new(&solution).render(&self.scene, &NoProgress)
+            }
+            Method::Path => {
+                let geometry = self.geometry.get_or_insert_with(|| Geometry::new(&self.scene));
+                let (w, h) = (self.scene.render.width, self.scene.render.height);
+                let tracer = PathTracer { spp: self.spp, ..PathTracer::default() };
+                let end = (self.samples + SAMPLES_PER_STEP).min(self.spp);
+                let (pass, _) =
+                    tracer.accumulate(&self.scene, geometry, Region::full(w, h), self.samples..end, &NoProgress);
+                self.samples = end;
+                let acc = self.acc.get_or_insert_with(|| Accumulator::new(w, h));
+                acc.merge(&pass).map_err(|e| LabError::Invalid(e.to_string()))?;
+                self.done = self.samples >= self.spp;
+                acc.to_image(self.scene.render.background)
+            }
+        };
+        self.encode(&image);
+        Ok(self.done)
+    }
+
+    /// Samples per pixel so far (path tracing), else 0 or 1.
+    #[must_use]
+    pub fn samples(&self) -> u32 {
+        if self.method == Method::Path { self.samples } else { u32::from(self.done) }
+    }
+
+    /// The image so far as RGBA, top row first, sRGB-encoded as `illum render --srgb` writes it
+    /// (these methods compute radiance, which is meant to be seen through the sRGB curve).
+    #[must_use]
+    pub fn rgba(&self) -> &[u8] {
+        &self.rgba
+    }
+
+    /// Width and height.
+    #[must_use]
+    pub fn size(&self) -> (u32, u32) {
+        (self.scene.render.width, self.scene.render.height)
+    }
+
+    fn encode(&mut self, image: &Image) {
+        for (px, c) in self.rgba.chunks_exact_mut(4).zip(&image.pixels) {
+            let srgb = c.to_array().map(|x| to_unorm8(linear_to_srgb(if x.is_nan() { 0.0 } else { x })));
+            px[..3].copy_from_slice(&srgb);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Lab;
+
+    fn small_sphere() -> (LabFiles, String) {
+        let mut lab = Lab::lecture_sphere();
+        lab.set_size(24, 20).unwrap();
+        let mut files = LabFiles::new();
+        files.insert("s.toml", lab.export_scene().into_bytes()).unwrap();
+        (files, "s.toml".into())
+    }
+
+    #[test]
+    fn path_tracing_in_steps_is_the_one_shot_render() {
+        let (files, main) = small_sphere();
+        let mut p = Progressive::new(&files, &main, Method::Path, 3).unwrap();
+        assert!(!p.step().unwrap());
+        assert_eq!(p.samples(), 1);
+        assert!(!p.step().unwrap());
+        assert!(p.step().unwrap());
+        let (scene, _) = illum_scene::load_from(std::path::Path::new(&main), &files).unwrap();
+        let once = PathTracer { spp: 3, ..PathTracer::default() }.render(&scene, &NoProgress);
+        let want: Vec<u8> = once
+            .pixels
+            .iter()
+            .flat_map(|c| c.to_array().map(|x| to_unorm8(linear_to_srgb(x))).into_iter().chain([255]))
+            .collect();
+        assert_eq!(p.rgba(), want);
+    }
+
+    #[test]
+    fn ray_tracing_is_one_step_and_bad_options_are_refused() {
+        let (files, main) = small_sphere();
+        let mut r = Progressive::new(&files, &main, Method::Raytrace, 1).unwrap();
+        assert!(r.step().unwrap());
+        assert!(r.rgba().chunks(4).any(|p| p[0] > 0));
+        assert!(Progressive::new(&files, &main, Method::Path, 0).is_err());
+        assert!(Method::from_name("whitted").is_err());
+    }
+}
