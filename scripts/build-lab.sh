@@ -28,6 +28,9 @@ if command -v rustup >/dev/null && ! rustup target list --installed | grep -qx w
     exit 1
 fi
 
+# WebAssembly SIMD (in every current browser) lets glam use 128-bit vectors: Phong shading is
+# about 1.3-1.6 times as fast (docs/performance.md). Only the wasm32 target gets the flag.
+export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="-C target-feature=+simd128"
 cargo build -p illum-lab --target wasm32-unknown-unknown --release --locked
 rm -rf "$out.tmp"
 mkdir -p "$out.tmp/pkg" "$out.tmp/scenes" "$out.tmp/assets/bunny"

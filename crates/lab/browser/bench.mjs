@@ -1,6 +1,7 @@
 // The lab's frame rate in headless chromium: the level-5 lecture sphere (4,096 triangles) at
 // 512×512 with two lights, in Gouraud and in Phong shading, the camera turning every frame so
-// that each frame is a full render (WebLab.render) and upload to the canvas (putImageData).
+// that each frame is a full render (WebLab.render) and upload to the canvas (putImageData), as
+// the page draws its frames.
 //
 //   ILLUM=target/debug/illum ILLUM_LAB_ROOT=target/lab node bench.mjs [FRAMES]
 //
@@ -17,7 +18,7 @@ const page = await openLab(browser, url, errors);
 const version = browser.version();
 
 const result = await page.evaluate(async (n) => {
-  const { lab } = window.illumLab;
+  const { lab, memory } = window.illumLab;
   lab.set_size(512, 512);
   lab.set_level(5);
   // A second light: a white point light up and to the left, as the page's "add" makes it.
@@ -32,8 +33,7 @@ const result = await page.evaluate(async (n) => {
       for (let i = 0; i < n; i++) {
         lab.orbit(0.01, 0, 1);
         lab.render();
-        const rgba = lab.rgba();
-        ctx.putImageData(new ImageData(new Uint8ClampedArray(rgba.buffer, rgba.byteOffset, rgba.length), 512, 512), 0, 0);
+        ctx.putImageData(new ImageData(new Uint8ClampedArray(memory.buffer, lab.rgba_ptr(), 512 * 512 * 4), 512, 512), 0, 0);
       }
       runs.push((n * 1000) / (performance.now() - t0));
     }

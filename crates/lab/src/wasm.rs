@@ -318,9 +318,15 @@ impl WebLab {
         self.lab.size().1
     }
 
-    /// The frame as RGBA bytes, top row first.
+    /// The frame as RGBA bytes, top row first (a copy; see [`WebLab::rgba_ptr`]).
     pub fn rgba(&self) -> Vec<u8> {
         self.lab.rgba().to_vec()
+    }
+
+    /// Where the frame's RGBA bytes start in the module's memory: the page views them in place
+    /// (`width · height · 4` bytes, valid until the next call into the lab) instead of copying.
+    pub fn rgba_ptr(&self) -> *const u8 {
+        self.lab.rgba().as_ptr()
     }
 
     /// The readout at pixel (`x`, `y`) from the top left, as JSON, or an empty string.

@@ -23,6 +23,7 @@ const METHOD_KEYS = { 7: 'raytrace', 8: 'path', 9: 'radiosity' };
 const METHOD_NAMES = { raytrace: 'ray tracing', path: 'path tracing', radiosity: 'radiosity' };
 
 let lab;
+let memory; // the module's memory, where the frame is viewed in place
 let mode = 'gouraud';
 // The global method shown instead of the rasterizer, if any, and the worker that runs it.
 let method = null;
@@ -312,8 +313,9 @@ function frame() {
     dirty = false;
     const t0 = performance.now();
     lab.render();
-    const rgba = lab.rgba();
-    ctx.putImageData(new ImageData(new Uint8ClampedArray(rgba.buffer, rgba.byteOffset, rgba.length), lab.width(), lab.height()), 0, 0);
+    const [w, h] = [lab.width(), lab.height()];
+    // A fresh view each frame: the memory's buffer changes when it grows.
+    ctx.putImageData(new ImageData(new Uint8ClampedArray(memory.buffer, lab.rgba_ptr(), w * h * 4), w, h), 0, 0);
     const ms = performance.now() - t0;
     frameTimes.push(ms);
     if (frameTimes.length > 20) frameTimes.shift();
@@ -453,7 +455,7 @@ function moveLight(dx, dy) {
 }
 
 async function main() {
-  await init();
+  memory = (await init()).memory;
   lab = new WebLab();
   wire();
   afterLoad('');
@@ -462,6 +464,7 @@ async function main() {
   // For scripts (tests and the benchmark): the lab object and a promise of the next frame.
   window.illumLab = {
     lab,
+    memory,
     invalidate,
     nextFrame: () => new Promise((resolve) => {
       const n = Number(canvas.dataset.frames || 0);
