@@ -151,6 +151,21 @@ await test('lights can be added (up to 8), retyped and removed', async () => {
   assert.equal(await page.evaluate(() => window.illumLab.lab.n_lights()), 1);
 });
 
+await test('shift-dragging in the view turns the selected distant light', async () => {
+  await page.selectOption('#light-idx', '0');
+  const before = await page.inputValue('#lights [data-light="1"]');
+  const image = await canvasPixels();
+  const box = await page.locator('#canvas').boundingBox();
+  await page.keyboard.down('Shift');
+  await page.mouse.move(box.x + 100, box.y + 100);
+  await page.mouse.down();
+  await page.mouse.move(box.x + 160, box.y + 120, { steps: 4 });
+  await page.mouse.up();
+  await page.keyboard.up('Shift');
+  assert.notEqual(await page.inputValue('#lights [data-light="1"]'), before);
+  assert.notDeepEqual(await compareWithCli('light-dragged'), image);
+});
+
 await test('the readout under the cursor is the equation at that pixel, term by term', async () => {
   await clickMode('phong');
   const box = await page.locator('#canvas').boundingBox();
