@@ -51,7 +51,12 @@ export async function openLab(browser, url, errors) {
   page.on('pageerror', (e) => errors.push(`page error: ${e.message}`));
   page.on('console', (m) => { if (m.type() === 'error') errors.push(`console error: ${m.text()}`); });
   await page.goto(url);
-  await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
+  try {
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
+  } catch (err) {
+    const shown = await page.textContent('#error').catch(() => '');
+    throw new Error(`the lab did not start: ${shown} ${errors.join('; ')} (${err.message})`);
+  }
   return page;
 }
 

@@ -90,6 +90,7 @@ async function clickMode(mode) {
 await test('the page starts with the lecture sphere and no errors', async () => {
   const status = await page.textContent('#status');
   assert.match(status, /01_lecture_sphere\.toml · 1,024 triangles · 512×512/);
+  assert.equal(await page.inputValue('#model'), 'opengl', 'the scene file says model = "opengl"');
   assert.equal(await errorText(), '');
 });
 

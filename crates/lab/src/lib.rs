@@ -238,6 +238,21 @@ impl Lab {
         Ok(())
     }
 
+    /// The preset the lighting model equals (`phong`, `blinn`, `opengl`), ambient aside, or
+    /// `None` for a scene file's own mix of options.
+    #[must_use]
+    pub fn model(&self) -> Option<&'static str> {
+        let m = LightingModel { ambient: Color::BLACK, ..self.scene.lighting };
+        [
+            ("phong", LightingModel::lecture_phong()),
+            ("blinn", LightingModel::lecture_blinn()),
+            ("opengl", LightingModel::opengl()),
+        ]
+        .into_iter()
+        .find(|(_, preset)| LightingModel { ambient: Color::BLACK, ..*preset } == m)
+        .map(|(name, _)| name)
+    }
+
     /// Sets the global ambient light L_a.
     ///
     /// # Errors

@@ -48,6 +48,15 @@ fn the_export_renders_on_the_command_line_to_the_labs_pixels_in_every_mode() {
 }
 
 #[test]
+fn the_model_is_named_by_its_preset() {
+    let mut lab = Lab::lecture_sphere();
+    assert_eq!(lab.model(), Some("opengl"), "scenes/01_lecture_sphere.toml says model = \"opengl\"");
+    lab.set_model("blinn").unwrap();
+    assert_eq!(lab.model(), Some("blinn"));
+    assert_eq!(lab.scene().lighting.ambient, Color::splat(0.2), "the ambient light stays");
+}
+
+#[test]
 fn the_orbit_and_the_edits_change_the_image() {
     let mut plain = Lab::lecture_sphere();
     plain.set_size(96, 80).unwrap();

@@ -208,6 +208,11 @@ impl WebLab {
         Ok(self.lab.set_model(name)?)
     }
 
+    /// The lighting model's preset name, or an empty string for a mix of its own.
+    pub fn model(&self) -> String {
+        self.lab.model().unwrap_or_default().to_owned()
+    }
+
     /// The global ambient light.
     pub fn global_ambient(&self) -> Vec<f32> {
         self.lab.scene().lighting.ambient.to_array().to_vec()

@@ -108,6 +108,8 @@ async function loadDropped(fileList) {
 function afterLoad(warnings) {
   showError(warnings ? `loaded with warnings:\n${warnings}` : '');
   applySize();
+  $('model').value = lab.model();
+  $('ambient').value = round(lab.global_ambient()[0]);
   fillLights();
   fillMaterials();
   setStatus();
