@@ -80,6 +80,9 @@ fn serves_its_files_with_their_types_and_refuses_the_rest() {
     let huge = format!("GET / HTTP/1.1\r\nX: {}\r\n\r\n", "a".repeat(10_000));
     assert_eq!(raw(&server, huge.as_bytes()).0, "HTTP/1.1 431 Request Header Fields Too Large");
     assert_eq!(raw(&server, b"garbage\r\n\r\n").0, "HTTP/1.1 400 Bad Request");
+    drop(server);
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_file(dir.parent().unwrap().join(format!("outside-{}.txt", std::process::id())));
 }
 
 #[test]
@@ -91,4 +94,5 @@ fn an_unbuilt_root_is_an_error_that_says_how_to_build_it() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("no built lab here") && err.contains("scripts/build-lab.sh"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
 }
