@@ -95,6 +95,22 @@ pub struct Viewport {
     pub height: u32,
 }
 
+impl Viewport {
+    /// The pixels of a `width` × `height` framebuffer inside the viewport, as inclusive bounds
+    /// (x0, y0, x1, y1), or `None` when they do not overlap. In 64-bit arithmetic: GL allows any
+    /// `int` corner, and `x + width` overflowed i32 for a corner near `INT_MAX` (a fuzz finding).
+    #[must_use]
+    pub fn pixel_bounds(&self, width: u32, height: u32) -> Option<(i32, i32, i32, i32)> {
+        let (x, y) = (i64::from(self.x), i64::from(self.y));
+        let x0 = x.max(0);
+        let y0 = y.max(0);
+        let x1 = (x + i64::from(self.width) - 1).min(i64::from(width) - 1);
+        let y1 = (y + i64::from(self.height) - 1).min(i64::from(height) - 1);
+        // Inside the framebuffer, so the bounds fit in i32.
+        (x0 <= x1 && y0 <= y1).then_some((x0 as i32, y0 as i32, x1 as i32, y1 as i32))
+    }
+}
+
 /// Fixed-function state a draw call reads.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DrawState {
@@ -205,15 +221,25 @@ struct Projected {
     outcode: u8,
 }
 
+/// The outcode bit of a vertex that has no window position: w ≤ 0, NaN, or so small that 1/w
+/// overflows, or a non-finite coordinate. A triangle with such a vertex that no clip plane cuts
+/// (a corner at the eye, or NaN, which compares inside every plane) is not drawn.
+const UNPROJECTABLE: u8 = 0x80;
+
 fn project(clip: Vec4, vp: &Viewport, depth_range: (f32, f32)) -> Projected {
     let outcode = outcode(clip);
-    if clip.w <= 0.0 {
-        return Projected { outcode: outcode | 0x80, ..Projected::default() };
-    }
     let inv_w = 1.0 / clip.w;
+    if !(clip.w > 0.0 && inv_w.is_finite()) {
+        return Projected { outcode: outcode | UNPROJECTABLE, ..Projected::default() };
+    }
     let (nx, ny, nz) = (clip.x * inv_w, clip.y * inv_w, clip.z * inv_w);
     let xw = (nx + 1.0) * 0.5 * vp.width as f32 + vp.x as f32;
     let yw = (ny + 1.0) * 0.5 * vp.height as f32 + vp.y as f32;
+    if !(xw.is_finite() && yw.is_finite()) {
+        // A fuzz finding: w = 1e-40 gave 1/w = inf and x = i64::MAX, and setup's edge
+        // products overflowed.
+        return Projected { outcode: outcode | UNPROJECTABLE, ..Projected::default() };
+    }
     let (n, f) = depth_range;
     let z = (nz * (f - n) + (n + f)) * 0.5;
     Projected { x: (xw * ONE as f32).round() as i64, y: (yw * ONE as f32).round() as i64, z, inv_w, outcode }
@@ -343,7 +369,9 @@ fn setup_chunk(
         }
         let planes = codes[0] | codes[1] | codes[2];
         if planes == 0 {
-            push(&mut out, setup(p, *tri, tri_idx as u32, state, bounds));
+            if p.iter().all(|v| v.outcode & UNPROJECTABLE == 0) {
+                push(&mut out, setup(p, *tri, tri_idx as u32, state, bounds));
+            }
             continue;
         }
         poly.clear();
@@ -355,14 +383,17 @@ fn setup_chunk(
             });
         }
         clip_polygon(&mut poly, planes);
-        if poly.len() < 3 || poly.iter().any(|v| v.clip.w <= 0.0) {
+        if poly.len() < 3 {
+            continue;
+        }
+        let pp: Vec<Projected> = poly.iter().map(|v| project(v.clip, &state.viewport, state.depth_range)).collect();
+        if pp.iter().any(|v| v.outcode & UNPROJECTABLE != 0) {
             continue;
         }
         let base = (out.extra.len() / batch.stride.max(1)) as u32;
         for v in &poly {
             out.extra.extend_from_slice(&v.varyings);
         }
-        let pp: Vec<Projected> = poly.iter().map(|v| project(v.clip, &state.viewport, state.depth_range)).collect();
         // The clipped polygon is convex: fan it from its first vertex.
         for k in 1..pp.len() - 1 {
             let verts = [EXTRA | base, EXTRA | (base + k as u32), EXTRA | (base + k as u32 + 1)];
@@ -372,24 +403,41 @@ fn setup_chunk(
     out
 }
 
-/// Calls `f(x, y, e)` for every pixel of rows `ya..=yb` covered by `cov`, left to right, with the
-/// (biased) edge-function values at the pixel centre.
+/// Calls `f(y, xa, xb)` for every row `y` of `ya..=yb` that `cov` covers, with the covered pixels
+/// `xa..=xb` of that row (the edge functions are linear in x, so each row's covered pixels are
+/// one run). The run is found exactly in integers: pixel k of the row is inside edge i when
+/// r_i + k s_i >= 0, with r_i the (biased) edge value at the row's first pixel and s_i its step.
 #[inline(always)]
-fn for_each_covered(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32, i32)) {
+fn for_each_covered_row(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32, i32, i32)) {
     let px0 = i64::from(cov.x0) * ONE + HALF;
     let py0 = i64::from(ya) * ONE + HALF;
     let step_x: [i64; 3] = std::array::from_fn(|i| i64::from(cov.a[i]) * ONE);
     let step_y: [i64; 3] = std::array::from_fn(|i| i64::from(cov.b[i]) * ONE);
     let mut row: [i64; 3] = std::array::from_fn(|i| i64::from(cov.a[i]) * px0 + i64::from(cov.b[i]) * py0 + cov.c[i]);
+    let last = i64::from(cov.x1) - i64::from(cov.x0);
     for y in ya..=yb {
-        let mut e = row;
-        for x in i32::from(cov.x0)..=i32::from(cov.x1) {
-            if (e[0] | e[1] | e[2]) >= 0 {
-                f(x, y);
+        let (mut lo, mut hi) = (0i64, last);
+        for i in 0..3 {
+            let (r, s) = (row[i], step_x[i]);
+            if s > 0 {
+                // First k with r + k s >= 0.
+                if r < 0 {
+                    lo = lo.max((-r + s - 1) / s);
+                }
+            } else if s < 0 {
+                // Last k with r + k s >= 0.
+                if r < 0 {
+                    hi = -1;
+                } else {
+                    hi = hi.min(r / -s);
+                }
+            } else if r < 0 {
+                hi = -1;
             }
-            e[0] += step_x[0];
-            e[1] += step_x[1];
-            e[2] += step_x[2];
+        }
+        if lo <= hi {
+            let x0 = i32::from(cov.x0);
+            f(y, x0 + lo as i32, x0 + hi as i32);
         }
         row[0] += step_y[0];
         row[1] += step_y[1];
@@ -397,19 +445,17 @@ fn for_each_covered(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32, i32
     }
 }
 
+/// Calls `f(x, y)` for every pixel of rows `ya..=yb` covered by `cov`, left to right.
+#[cfg(test)]
+fn for_each_covered(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32, i32)) {
+    for_each_covered_row(cov, ya, yb, |y, xa, xb| (xa..=xb).for_each(|x| f(x, y)));
+}
+
 /// Draws `batch` into `fb` with `shader`, under `state`.
 pub fn draw_triangles<S: Shader>(fb: &mut Framebuffer, state: &DrawState, batch: &Batch<'_>, shader: &S) {
     assert!(batch.stride <= MAX_VARYINGS, "at most {MAX_VARYINGS} varyings per vertex");
     let vp = &state.viewport;
-    let bounds = (
-        vp.x.max(0),
-        vp.y.max(0),
-        (vp.x + vp.width as i32 - 1).min(fb.width as i32 - 1),
-        (vp.y + vp.height as i32 - 1).min(fb.height as i32 - 1),
-    );
-    if bounds.0 > bounds.2 || bounds.1 > bounds.3 {
-        return;
-    }
+    let Some(bounds) = vp.pixel_bounds(fb.width, fb.height) else { return };
     let n_bands = fb.height.div_ceil(BAND_ROWS) as usize;
     let mut projected = vec![Projected::default(); batch.clip.len()];
     projected.par_chunks_mut(VERTEX_CHUNK).enumerate().for_each(|(k, out)| {
@@ -494,17 +540,22 @@ impl<S: Shader> BandContext<'_, S> {
                 span = (span.0.min(usize::from(cov.x0)), span.1.max(usize::from(cov.x1)));
                 let id = (chunk_idx as u64) << 32 | u64::from(t);
                 let (ya, yb) = (i32::from(cov.y0).max(y_base), i32::from(cov.y1).min(y_top));
-                for_each_covered(cov, ya, yb, |x, y| {
-                    let idx = (y - y_base) as usize * self.width + x as usize;
-                    let z = (cov.z[0] * (x - i32::from(cov.x0)) as f32
-                        + cov.z[1] * (y - i32::from(cov.y0)) as f32
-                        + cov.z[2])
-                        .clamp(0.0, 1.0);
-                    if passes(z, depth[idx]) {
+                for_each_covered_row(cov, ya, yb, |y, xa, xb| {
+                    let base = (y - y_base) as usize * self.width;
+                    let (xa, xb) = (xa as usize, xb as usize);
+                    let zy = cov.z[1] * (y - i32::from(cov.y0)) as f32;
+                    let dx0 = (xa - usize::from(cov.x0)) as i32;
+                    let depth_row = &mut depth[base + xa..=base + xb];
+                    let visible_row = &mut visible[base + xa..=base + xb];
+                    // Branch-free so that the loop vectorises; same arithmetic, in the same
+                    // order, as z = z_x dx + z_y dy + z_0.
+                    for (k, (d, v)) in (dx0..).zip(depth_row.iter_mut().zip(visible_row.iter_mut())) {
+                        let z = (cov.z[0] * k as f32 + zy + cov.z[2]).clamp(0.0, 1.0);
+                        let pass = passes(z, *d);
                         if write {
-                            depth[idx] = z;
+                            *d = if pass { z } else { *d };
                         }
-                        visible[idx] = id;
+                        *v = if pass { id } else { *v };
                     }
                 });
             }
@@ -624,6 +675,51 @@ mod tests {
     }
 
     #[test]
+    fn each_row_run_is_exactly_the_pixels_inside_all_three_edges() {
+        // The run finder against the per-pixel test (e_0 | e_1 | e_2) >= 0 it replaces, on
+        // random, thin, large and pixel-centre-aligned triangles, both windings.
+        let (w, h) = (48u32, 40u32);
+        let state = DrawState::new(w, h);
+        let bounds = (0, 0, w as i32 - 1, h as i32 - 1);
+        let mut seed = 11;
+        let mut checked = 0;
+        for n in 0..3000 {
+            let mut pt = || {
+                let (x, y) = (rng(&mut seed) * 70.0 - 11.0, rng(&mut seed) * 60.0 - 10.0);
+                if n % 7 == 0 { (x.floor() + 0.5, y.floor() + 0.5) } else { (x, y) }
+            };
+            let mut t = [pt(), pt(), pt()];
+            if n % 5 == 0 {
+                t[2] = (t[0].0 + 0.3 * (t[1].0 - t[0].0) + 0.01, t[0].1 + 0.3 * (t[1].1 - t[0].1)); // a sliver
+            }
+            let p = t.map(|(x, y)| Projected {
+                x: (x * ONE as f64).round() as i64,
+                y: (y * ONE as f64).round() as i64,
+                z: 0.5,
+                inv_w: 1.0,
+                outcode: 0,
+            });
+            let Some((cov, _)) = setup([&p[0], &p[1], &p[2]], [0, 1, 2], 0, &state, bounds) else { continue };
+            let mut runs = std::collections::BTreeSet::new();
+            for_each_covered(&cov, cov.y0.into(), cov.y1.into(), |x, y| assert!(runs.insert((x, y))));
+            let mut brute = std::collections::BTreeSet::new();
+            for y in i32::from(cov.y0)..=i32::from(cov.y1) {
+                for x in i32::from(cov.x0)..=i32::from(cov.x1) {
+                    let (px, py) = (i64::from(x) * ONE + HALF, i64::from(y) * ONE + HALF);
+                    let e: [i64; 3] =
+                        std::array::from_fn(|i| i64::from(cov.a[i]) * px + i64::from(cov.b[i]) * py + cov.c[i]);
+                    if (e[0] | e[1] | e[2]) >= 0 {
+                        brute.insert((x, y));
+                    }
+                }
+            }
+            assert_eq!(runs, brute, "triangle {n}: {t:?}");
+            checked += 1;
+        }
+        assert!(checked > 1000, "only {checked} triangles were set up");
+    }
+
+    #[test]
     fn shared_edges_leave_no_gap_and_no_double_pixel() {
         // A jittered 12×12 grid of quads, each split into two triangles with mixed windings,
         // some vertices snapped exactly onto pixel centres to hit the tie-breaking rule.
@@ -691,6 +787,51 @@ mod tests {
     fn degenerate_and_offscreen_triangles_draw_nothing() {
         let c = coverage_counts(8, 8, &[[(1.0, 1.0), (5.0, 5.0), (3.0, 3.0)], [(20.0, 1.0), (30.0, 1.0), (25.0, 6.0)]]);
         assert!(c.iter().all(|&n| n == 0));
+    }
+
+    #[test]
+    fn vertices_without_a_window_position_draw_nothing_and_do_not_overflow() {
+        // Fuzz finding (gl_calls): w = 1e-40 passes every clip test (|x| <= 4w) but 1/w is
+        // infinite, so x became i64::MAX and setup's edge products overflowed. Such a vertex,
+        // a NaN one, or one at the eye (w = 0) that no plane cuts, gives no triangle.
+        struct White;
+        impl Shader for White {
+            fn shade(&self, _: u32, _: bool, _: &[f32]) -> Color {
+                Color::WHITE
+            }
+        }
+        let ok = [Vec4::new(-0.5, -0.5, 0.0, 1.0), Vec4::new(0.5, -0.5, 0.0, 1.0), Vec4::new(0.0, 0.5, 0.0, 1.0)];
+        for bad in [
+            Vec4::new(1e-40, 1e-40, 0.0, 1e-40),
+            Vec4::new(f32::NAN, 0.0, 0.0, 1.0),
+            Vec4::new(0.0, 0.0, 0.0, 0.0),
+            Vec4::new(0.0, 0.0, 0.0, f32::NAN),
+        ] {
+            let clip = [ok[0], ok[1], ok[2], bad];
+            let triangles = [[0, 1, 3], [3, 1, 2], [0, 1, 2]];
+            let batch = Batch { clip: &clip, varyings: &[], stride: 0, triangles: &triangles };
+            let mut fb = Framebuffer::new(16, 16, Color::BLACK);
+            draw_triangles(&mut fb, &DrawState::new(16, 16), &batch, &White);
+            let lit = fb.color.iter().filter(|&&c| c == Color::WHITE).count();
+            // Only the third, well-formed triangle is drawn: about half of its 8 × 8 box.
+            assert!((20..=44).contains(&lit), "{bad}: {lit} pixels");
+            let alone = Batch { triangles: &triangles[2..], ..batch };
+            let mut reference = Framebuffer::new(16, 16, Color::BLACK);
+            draw_triangles(&mut reference, &DrawState::new(16, 16), &alone, &White);
+            assert_eq!(fb.color, reference.color, "{bad}");
+        }
+    }
+
+    #[test]
+    fn viewport_bounds_do_not_overflow_at_extreme_corners() {
+        let vp = |x, y, width, height| Viewport { x, y, width, height };
+        assert_eq!(vp(0, 0, 16, 8).pixel_bounds(10, 10), Some((0, 0, 9, 7)));
+        assert_eq!(vp(-4, 3, 8, 100).pixel_bounds(10, 10), Some((0, 3, 3, 9)));
+        // Fuzz finding (gl_calls): x + width - 1 overflowed i32 here.
+        assert_eq!(vp(i32::MAX, 0, 16384, 16).pixel_bounds(10, 10), None);
+        assert_eq!(vp(i32::MIN, i32::MIN, 0, 0).pixel_bounds(10, 10), None);
+        assert_eq!(vp(i32::MIN, 0, u32::MAX, 4).pixel_bounds(10, 10), Some((0, 0, 9, 3)));
+        assert_eq!(vp(0, 0, 0, 5).pixel_bounds(10, 10), None);
     }
 
     #[test]
