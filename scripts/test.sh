@@ -3,9 +3,11 @@
 # the tests need (Mesa's software OpenGL, GLU, freeglut, Xvfb and a C compiler, for the GL
 # conformance tests against llvmpipe; Slurm and munge, for the render-farm test
 # crates/cli/tests/slurm.rs; valgrind, the nightly toolchain and cargo-fuzz, for the hardening
-# steps), then `cargo test --workspace`, then the hardening steps of docs/reliability.md: every
-# GL conformance program under valgrind and ASan/UBSan (scripts/sanitize.sh), and every fuzz
-# target for a fixed number of inputs under ASan (scripts/fuzz.sh --ci).
+# steps; the wasm32 target, wasm-bindgen-cli, chromium and playwright-core for the lab), then
+# `cargo test --workspace`, the lab's browser suite (scripts/test-lab.sh, which fails loudly if
+# the wasm build or the browser is missing), then the hardening steps of docs/reliability.md:
+# every GL conformance program under valgrind and ASan/UBSan (scripts/sanitize.sh), and every
+# fuzz target for a fixed number of inputs under ASan (scripts/fuzz.sh --ci).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,8 +18,13 @@ if [ "$(id -u)" = 0 ]; then
 else
     echo "test.sh: not root; assuming Mesa, freeglut, Xvfb, gcc, slurm-wlm, munge, valgrind and cargo-fuzz are installed" >&2
 fi
+# Not root: it installs what it may (the wasm target, wasm-bindgen, playwright-core) and fails
+# on a missing chromium.
+scripts/install-lab.sh
 
 cargo test --workspace --locked "$@"
+echo "test.sh: the lab in chromium (scripts/test-lab.sh)" >&2
+scripts/test-lab.sh
 echo "test.sh: the GL conformance programs under valgrind and ASan/UBSan" >&2
 scripts/sanitize.sh
 echo "test.sh: the fuzz targets (scripts/fuzz.sh --ci)" >&2
