@@ -5,13 +5,7 @@
 # apt needs root (or sudo) on Debian 12.
 set -euo pipefail
 
-if ! command -v valgrind >/dev/null; then
-    echo "install-hardening: installing valgrind" >&2
-    sudo=()
-    [ "$(id -u)" = 0 ] || sudo=(sudo)
-    "${sudo[@]}" apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq valgrind >/dev/null
-fi
+"$(dirname "$0")/apt-install.sh" install-hardening valgrind
 
 if ! cargo +nightly --version >/dev/null 2>&1; then
     echo "install-hardening: the nightly toolchain is missing; installing it with rustup" >&2

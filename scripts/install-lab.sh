@@ -32,10 +32,7 @@ fi
 
 if ! command -v chromium >/dev/null; then
     [ "$(id -u)" = 0 ] || fail "chromium is missing; install Debian's: apt-get install chromium chromium-driver"
-    echo "install-lab: installing Debian's chromium"
-    export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq
-    apt-get install -y -qq chromium chromium-driver >/dev/null
+    "$(dirname "$0")/apt-install.sh" install-lab chromium chromium-driver >/dev/null
 fi
 chromium --version >/dev/null 2>&1 || fail "chromium does not run"
 
