@@ -1,5 +1,8 @@
 //! A progress bar on stderr for the backends' [`Progress`] reports, hidden when stderr is not a
-//! terminal (tests, pipes, logs) or with `--quiet`.
+//! terminal (tests, pipes, logs) or with `--quiet`. With `ILLUM_PROGRESS=lines` in the
+//! environment, a hidden bar (not a quiet one) prints one line per stage instead, when the
+//! stage starts (`illum: element rows: 0/12000`): for logs, and for tests that must act at a
+//! given stage.
 
 use std::io::IsTerminal;
 use std::time::Duration;
@@ -10,14 +13,20 @@ use indicatif::{ProgressBar, ProgressStyle};
 /// An indicatif bar behind the [`Progress`] trait (a newtype: both are foreign to this crate).
 pub struct Bar {
     bar: ProgressBar,
+    /// Print a line when a stage starts (`ILLUM_PROGRESS=lines`, stderr not a terminal).
+    lines: bool,
 }
 
 impl Bar {
     /// A bar on stderr, or a hidden one when `quiet` or when stderr is not a terminal.
     #[must_use]
     pub fn new(quiet: bool) -> Bar {
-        if quiet || !std::io::stderr().is_terminal() {
-            return Bar { bar: ProgressBar::hidden() };
+        if quiet {
+            return Bar { bar: ProgressBar::hidden(), lines: false };
+        }
+        if !std::io::stderr().is_terminal() {
+            let lines = std::env::var_os("ILLUM_PROGRESS").is_some_and(|v| v == "lines");
+            return Bar { bar: ProgressBar::hidden(), lines };
         }
         let bar = ProgressBar::new(0);
         let style = ProgressStyle::with_template("{prefix}{bar:40} {pos}/{len} {msg} ({elapsed}, ETA {eta})")
@@ -26,7 +35,7 @@ impl Bar {
         // Redraw on a timer (a thread, so only for a visible bar), so that a long stretch without
         // reports still shows time passing.
         bar.enable_steady_tick(Duration::from_millis(200));
-        Bar { bar }
+        Bar { bar, lines: false }
     }
 
     /// Sets the text before the bar for the work that starts next (e.g. `"flat "`).
@@ -48,6 +57,9 @@ impl Bar {
 
 impl Progress for Bar {
     fn start(&self, total: u64, unit: &str) {
+        if self.lines {
+            eprintln!("illum: {unit}: 0/{total}");
+        }
         self.bar.reset();
         self.bar.set_length(total);
         self.bar.set_message(unit.to_owned());

@@ -145,13 +145,15 @@ fn a_temporary_file_left_by_a_killed_writer_does_not_block_the_next_render() {
     assert_eq!(fs::read(&leftover).unwrap(), b"half a png");
 }
 
-/// `illum radiosity` of the Cornell box with `elements`, on one thread, writing `out`.
+/// `illum radiosity` of the Cornell box with `elements`, on one thread, writing `out`, with a
+/// line on stderr as each stage starts (`ILLUM_PROGRESS=lines`).
 fn start_radiosity(out: &Path, elements: &str) -> Child {
     let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/15_cornell_box.toml");
     Command::new(env!("CARGO_BIN_EXE_illum"))
-        .args(["-q", "radiosity", "--threads", "1", "--elements", elements, "-o"])
+        .args(["radiosity", "--threads", "1", "--elements", elements, "-o"])
         .arg(out)
         .arg(scene)
+        .env("ILLUM_PROGRESS", "lines")
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -160,51 +162,41 @@ fn start_radiosity(out: &Path, elements: &str) -> Child {
 
 #[test]
 fn sigint_during_a_radiosity_solve_writes_the_solution_so_far() {
-    // The solver has phases: form factors (no solution yet: an interrupt there writes nothing),
-    // then sweeps, refinement and the final gather (an interrupt there stops at the next step
-    // and the solution so far is written). Where a signal lands depends on the machine's speed,
-    // so the run is timed once, uninterrupted, and signals are sent late in it, earlier each
-    // time one arrives after the end; every outcome is checked, and one must be a partial save.
+    // The solver's stages: form factors (`element rows`; no solution exists yet), the sweeps,
+    // then refinement (`refined element rows`). A SIGINT once refinement has started stops the
+    // solve at its next step and writes the solution so far, with status 130.
     let dir = scratch("radiosity");
-    let elements = "12000";
-    let full = dir.join("full.illumrad");
-    let t0 = Instant::now();
-    let o = start_radiosity(&full, elements).wait_with_output().unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let total = t0.elapsed();
-    let mut saved = false;
-    for fraction in [0.9, 0.8, 0.95, 0.7, 0.97, 0.6, 0.5] {
-        let out = dir.join("partial.illumrad");
-        fs::write(&out, b"precious").unwrap();
-        let mut child = start_radiosity(&out, elements);
-        sleep(total.mul_f64(fraction));
-        if child.try_wait().unwrap().is_some() {
-            continue; // finished before the signal: try earlier
+    let out = dir.join("partial.illumrad");
+    fs::write(&out, b"precious").unwrap();
+    let mut child = start_radiosity(&out, "20000");
+    let mut stderr = std::io::BufReader::new(child.stderr.take().unwrap());
+    let mut seen = String::new();
+    loop {
+        let mut line = String::new();
+        let n = std::io::BufRead::read_line(&mut stderr, &mut line).unwrap();
+        assert!(n > 0, "the solve ended before refinement started: {seen}");
+        seen.push_str(&line);
+        if line.starts_with("illum: refined element rows") {
+            break;
         }
-        send(&child, "INT");
-        let status = wait_at_most(&mut child, Duration::from_secs(60));
-        let stderr = std::io::read_to_string(child.stderr.take().unwrap()).unwrap();
-        assert_eq!(status.code(), Some(130), "at {fraction} of the run: {status}, stderr: {stderr}");
-        if stderr.contains("nothing was written") {
-            assert_eq!(fs::read(&out).unwrap(), b"precious", "at {fraction}: {stderr}");
-            continue;
-        }
-        assert!(stderr.contains("wrote the solution so far"), "at {fraction}: {stderr}");
-        // The partial solution is a whole file that renders.
-        let png = dir.join("partial.png");
-        let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/15_cornell_box.toml");
-        let o = Command::new(env!("CARGO_BIN_EXE_illum"))
-            .args(["-q", "render", "--size", "32x32", "--radiosity-solution"])
-            .arg(&out)
-            .arg("-o")
-            .arg(&png)
-            .arg(&scene)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "the partial solution renders: {}", String::from_utf8_lossy(&o.stderr));
-        assert_eq!(names(&dir), ["full.illumrad", "partial.illumrad", "partial.png"], "no temporary file");
-        saved = true;
-        break;
     }
-    assert!(saved, "no signal landed after the form factors (the whole run took {total:?})");
+    assert!(seen.starts_with("illum: element rows"), "{seen}");
+    send(&child, "INT");
+    let status = wait_at_most(&mut child, Duration::from_secs(120));
+    let rest = std::io::read_to_string(stderr).unwrap();
+    assert_eq!(status.code(), Some(130), "{status}, stderr: {seen}{rest}");
+    assert!(rest.contains("wrote the solution so far"), "{rest}");
+    // The partial solution is a whole file that renders.
+    let png = dir.join("partial.png");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/15_cornell_box.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_illum"))
+        .args(["-q", "render", "--size", "32x32", "--radiosity-solution"])
+        .arg(&out)
+        .arg("-o")
+        .arg(&png)
+        .arg(&scene)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "the partial solution renders: {}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(names(&dir), ["partial.illumrad", "partial.png"], "no temporary file");
 }

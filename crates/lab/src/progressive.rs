@@ -5,7 +5,9 @@
 //! Path tracing refines: each step adds [`SAMPLES_PER_STEP`] samples per pixel to a fixed-point
 //! accumulator, and because `illum_pathtrace` keys its random numbers by (seed, pixel, sample)
 //! and sums in fixed point, the image after N samples is bit for bit `illum render --shading path
-//! --spp N`. Ray tracing and radiosity take one step (their libraries render whole images); the
+//! --spp N`. Ray tracing traces [`RAYTRACE_ROWS_PER_STEP`] rows a step (each pixel depends only
+//! on its own coordinates, so the bands make `illum render --shading raytrace`'s image); the rows
+//! not yet traced show the background. Radiosity takes one step (the solve is one call); the
 //! worker keeps the page responsive meanwhile.
 
 use illum_core::Image;
@@ -18,6 +20,8 @@ use crate::{LabError, LabFiles, MAX_TRIANGLES};
 
 /// Path-tracing samples per pixel added by one step.
 pub const SAMPLES_PER_STEP: u32 = 1;
+/// Ray-tracing rows traced by one step.
+pub const RAYTRACE_ROWS_PER_STEP: u32 = 16;
 /// Radiosity elements before refinement (the CLI's default).
 pub const RADIOSITY_ELEMENTS: usize = 2000;
 
@@ -54,6 +58,9 @@ pub struct Progressive {
     spp: u32,
     geometry: Option<Geometry>,
     acc: Option<Accumulator>,
+    /// Ray tracing: the image so far (rows below `samples` traced).
+    traced: Option<Image>,
+    /// Path tracing: samples per pixel so far; ray tracing: rows so far.
     samples: u32,
     done: bool,
     rgba: Vec<u8>,
@@ -80,6 +87,7 @@ impl Progressive {
             spp,
             geometry: None,
             acc: None,
+            traced: None,
             samples: 0,
             done: false,
             rgba: vec![255; w * h * 4],
@@ -96,8 +104,17 @@ impl Progressive {
         }
         let image = match self.method {
             Method::Raytrace => {
-                self.done = true;
-                Whitted::default().render(&self.scene, &NoProgress)
+                let geometry = self.geometry.get_or_insert_with(|| Geometry::new(&self.scene));
+                let (w, h) = (self.scene.render.width, self.scene.render.height);
+                let end = (self.samples + RAYTRACE_ROWS_PER_STEP).min(h);
+                let (rows, _) = Whitted::default().render_rows(&self.scene, geometry, self.samples..end, &NoProgress);
+                let background = self.scene.render.background;
+                let image = self.traced.get_or_insert_with(|| Image::new(w, h, background));
+                let (from, to) = (self.samples as usize * w as usize, end as usize * w as usize);
+                image.pixels[from..to].copy_from_slice(&rows);
+                self.samples = end;
+                self.done = end >= h;
+                image.clone()
             }
             Method::Radiosity => {
                 self.done = true;
@@ -124,10 +141,10 @@ impl Progressive {
         Ok(self.done)
     }
 
-    /// Samples per pixel so far (path tracing), else 0 or 1.
+    /// Samples per pixel so far (path tracing), rows so far (ray tracing), else 0 or 1.
     #[must_use]
     pub fn samples(&self) -> u32 {
-        if self.method == Method::Path { self.samples } else { u32::from(self.done) }
+        if self.method == Method::Radiosity { u32::from(self.done) } else { self.samples }
     }
 
     /// The image so far as RGBA, top row first, sRGB-encoded as `illum render --srgb` writes it
@@ -183,11 +200,30 @@ mod tests {
     }
 
     #[test]
-    fn ray_tracing_is_one_step_and_bad_options_are_refused() {
-        let (files, main) = small_sphere();
+    fn ray_tracing_in_bands_is_the_one_shot_render_and_bad_options_are_refused() {
+        let mut lab = Lab::lecture_sphere();
+        lab.set_size(24, 40).unwrap();
+        let mut files = LabFiles::new();
+        files.insert("s.toml", lab.export_scene().into_bytes()).unwrap();
+        let main = "s.toml".to_owned();
         let mut r = Progressive::new(&files, &main, Method::Raytrace, 1).unwrap();
+        // 40 rows in bands of 16: two steps with rows still to trace, then the last.
+        assert!(!r.step().unwrap());
+        assert_eq!(r.samples(), 16);
+        assert!(r.rgba()[24 * 16 * 4..].chunks(4).all(|p| p[..3] == r.rgba()[r.rgba().len() - 4..][..3]));
+        assert!(!r.step().unwrap());
         assert!(r.step().unwrap());
+        assert_eq!(r.samples(), 40);
+        let (scene, _) = illum_scene::load_from(std::path::Path::new(&main), &files).unwrap();
+        let once = Whitted::default().render(&scene, &NoProgress);
+        let want: Vec<u8> = once
+            .pixels
+            .iter()
+            .flat_map(|c| c.to_array().map(|x| to_unorm8(linear_to_srgb(x))).into_iter().chain([255]))
+            .collect();
+        assert_eq!(r.rgba(), want);
         assert!(r.rgba().chunks(4).any(|p| p[0] > 0));
+        let (files, main) = small_sphere();
         assert!(Progressive::new(&files, &main, Method::Path, 0).is_err());
         assert!(Method::from_name("whitted").is_err());
     }

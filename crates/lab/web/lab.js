@@ -166,7 +166,9 @@ function onJobMessage(e) {
   }
   ctx.putImageData(new ImageData(new Uint8ClampedArray(m.rgba.buffer), m.width, m.height), 0, 0);
   const spp = Number($('spp').value);
-  const what = method === 'path' ? `${m.samples}/${spp} samples per pixel` : 'done';
+  let what = 'done';
+  if (method === 'path') what = `${m.samples}/${spp} samples per pixel`;
+  else if (method === 'raytrace' && !m.done) what = `${m.samples}/${m.height} rows`;
   const flags = method === 'path' ? ` --spp ${m.samples}` : '';
   $('progress').textContent = `${METHOD_NAMES[method]}: ${what} (${m.ms.toFixed(0)} ms a step; as illum render --shading ${method}${flags} --srgb)`;
   if (m.done) canvas.dataset.jobDone = 'true';

@@ -188,8 +188,25 @@ impl Whitted {
     /// dA, the radiance a Lambertian surface of reflectance k_d reflects (the rendering
     /// equation's direct term), and the same intensity lights the specular term.
     pub fn render_with(&self, scene: &Scene, geometry: &Geometry, progress: &dyn Progress) -> (Image, TraceStats) {
+        let (w, h) = (scene.render.width, scene.render.height);
+        progress.start(u64::from(h), "rows");
+        let (pixels, stats) = self.render_rows(scene, geometry, 0..h, progress);
+        (Image { width: w, height: h, pixels }, stats)
+    }
+
+    /// The pixels of rows `rows` (top row 0) of [`Whitted::render_with`]'s image, row after
+    /// row: each pixel depends only on the scene and its own coordinates, so rendering an image
+    /// in bands gives the same pixels as rendering it whole. `progress` advances once a row.
+    pub fn render_rows(
+        &self,
+        scene: &Scene,
+        geometry: &Geometry,
+        rows: std::ops::Range<u32>,
+        progress: &dyn Progress,
+    ) -> (Vec<Color>, TraceStats) {
         let opts = self.clamped();
         let (w, h) = (scene.render.width, scene.render.height);
+        let rows = rows.start.min(h)..rows.end.min(h);
         let tracer = Tracer {
             scene,
             geometry,
@@ -201,8 +218,7 @@ impl Whitted {
                 && scene.materials.iter().any(|m| m.material.transmittance.max_component() > 0.0),
         };
         let counters = [AtomicU64::new(0), AtomicU64::new(0), AtomicU64::new(0)];
-        progress.start(u64::from(h), "rows");
-        let rows: Vec<Vec<Color>> = (0..h)
+        let rows: Vec<Vec<Color>> = rows
             .into_par_iter()
             .map(|y| {
                 let mut work = Work { lights: Vec::with_capacity(scene.lights.len()), stats: TraceStats::default() };
@@ -214,9 +230,8 @@ impl Whitted {
                 row
             })
             .collect();
-        let image = Image { width: w, height: h, pixels: rows.into_iter().flatten().collect() };
         let [primary_rays, secondary_rays, shadow_rays] = counters.map(AtomicU64::into_inner);
-        (image, TraceStats { primary_rays, secondary_rays, shadow_rays })
+        (rows.into_iter().flatten().collect(), TraceStats { primary_rays, secondary_rays, shadow_rays })
     }
 }
 
