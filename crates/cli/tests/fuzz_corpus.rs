@@ -12,21 +12,12 @@ mod gl;
 #[path = "../../../fuzz/src/media.rs"]
 mod media;
 
-/// Runs `entry` on every file of `target`'s corpus, naming the file that panics.
+#[path = "../../../fuzz/src/replay.rs"]
+mod corpus;
+
+/// Runs `entry` on every file of `target`'s committed corpus, naming the file that panics.
 fn replay(target: &str, entry: fn(&[u8])) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus").join(target);
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.expect("a readable directory entry").path())
-        .collect();
-    files.sort();
-    assert!(!files.is_empty(), "{} has no seeds", dir.display());
-    for path in files {
-        let bytes = std::fs::read(&path).expect("a readable corpus file");
-        if std::panic::catch_unwind(|| entry(&bytes)).is_err() {
-            panic!("fuzz corpus file {} panics", path.display());
-        }
-    }
+    corpus::replay(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz"), target, entry);
 }
 
 #[test]

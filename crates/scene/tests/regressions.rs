@@ -2,31 +2,19 @@
 //! the fuzz targets' own entry points on stable, and one test named for each bug the fuzzers or
 //! the bad-input catalogue of docs/reliability.md found.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use illum_scene::{MAX_TRIANGLES, load_str};
 
 #[path = "../../../fuzz/src/scene.rs"]
 mod entries;
 
-fn corpus(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus").join(target);
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.expect("a readable directory entry").path())
-        .collect();
-    files.sort();
-    assert!(!files.is_empty(), "{} has no seeds", dir.display());
-    files.into_iter().map(|p| (p.clone(), std::fs::read(&p).expect("a readable corpus file"))).collect()
-}
+#[path = "../../../fuzz/src/replay.rs"]
+mod corpus;
 
-/// Runs `entry` on every file of `target`'s corpus, naming the file that panics.
+/// Runs `entry` on every file of `target`'s committed corpus, naming the file that panics.
 fn replay(target: &str, entry: fn(&[u8])) {
-    for (path, bytes) in corpus(target) {
-        if std::panic::catch_unwind(|| entry(&bytes)).is_err() {
-            panic!("fuzz corpus file {} panics", path.display());
-        }
-    }
+    corpus::replay(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz"), target, entry);
 }
 
 #[test]
