@@ -156,6 +156,9 @@ pub fn describe(scene: &Scene, source: &str) -> String {
         if let Some(cm) = o.color_material {
             let _ = write!(line, ", colour material {cm:?}");
         }
+        if o.analytic.is_some() {
+            line.push_str(", analytic sphere for ray tracing");
+        }
         let _ = writeln!(out, "{line}");
     }
     let _ = writeln!(out, "lights: {}", scene.lights.len());

@@ -200,6 +200,11 @@ fn random_scene(seed: u64) -> (String, Backend) {
             }
             _ => {}
         }
+        // Analytic spheres for the ray tracers; they need a uniform scale.
+        let analytic = matches!(shape, "sphere" | "uv_sphere") && r.chance(0.5);
+        if analytic {
+            let _ = writeln!(t, "analytic = true");
+        }
         let _ = writeln!(t, "translate = {}", r.vec3(1.5));
         if r.chance(0.5) {
             let _ = writeln!(t, "rotate = {}", r.vec3(180.0));
@@ -208,7 +213,11 @@ fn random_scene(seed: u64) -> (String, Backend) {
             let _ = writeln!(
                 t,
                 "scale = {}",
-                if r.chance(0.5) { "[1.0, -0.5, 2.0]".to_owned() } else { format!("{:.3}", r.range(0.2, 2.0)) }
+                if !analytic && r.chance(0.5) {
+                    "[1.0, -0.5, 2.0]".to_owned()
+                } else {
+                    format!("{:.3}", r.range(0.2, 2.0))
+                }
             );
         }
         if r.chance(0.2) {

@@ -278,11 +278,11 @@ impl Walker<'_> {
             let to_light = s.point - hit.point;
             let d2 = to_light.length_squared();
             let wi = to_light / d2.sqrt();
-            let radiance = s.emitter.radiance_towards(-to_light);
-            let cos_e = wi.dot(s.emitter.normal).abs();
+            let radiance = s.radiance_towards(-to_light);
+            let cos_e = wi.dot(s.normal).abs();
             let f = bsdf.eval(wi);
             if radiance.max_component() > 0.0 && cos_e > 0.0 && f.max_component() > 0.0 && d2 > 0.0 {
-                let side = if to_light.dot(s.emitter.normal) < 0.0 { s.emitter.normal } else { -s.emitter.normal };
+                let side = if to_light.dot(s.normal) < 0.0 { s.normal } else { -s.normal };
                 let shadow = hit.spawn_to(offset_origin(s.point, side));
                 stats.shadow_rays += 1;
                 if !self.geometry.occluded(&shadow) {

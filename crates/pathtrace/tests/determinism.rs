@@ -30,6 +30,7 @@ fn busy_scene() -> Scene {
             back_material: None,
             shading: None,
             color_material: None,
+            analytic: None,
         });
     };
     let ball = shapes::tetra_sphere(2);
@@ -155,6 +156,7 @@ fn degenerate_input_gives_finite_pixels() {
         back_material: None,
         shading: None,
         color_material: None,
+        analytic: None,
     });
     scene.lights.push(Light::point(Vec3::ZERO, Color::splat(f32::MAX)));
     scene.lights.push(Light { position: Vec3::ZERO.extend(0.0), ..Light::distant(Vec3::Y, Color::WHITE) });

@@ -7,7 +7,7 @@ use illum_core::{Color, Image, Mat4, Mesh, Vec3, shapes};
 use illum_lighting::{LightingModel, Material};
 use illum_pathtrace::PathTracer;
 use illum_scene::{
-    Camera, NamedMaterial, NoProgress, Object, Projection, RenderSettings, Renderer, Scene, ShadingMode,
+    Analytic, Camera, NamedMaterial, NoProgress, Object, Projection, RenderSettings, Renderer, Scene, ShadingMode,
 };
 
 fn object(scene: &mut Scene, mesh: Mesh, transform: Mat4, material: Material) {
@@ -20,6 +20,7 @@ fn object(scene: &mut Scene, mesh: Mesh, transform: Mat4, material: Material) {
         back_material: None,
         shading: None,
         color_material: None,
+        analytic: None,
     });
 }
 
@@ -167,4 +168,90 @@ fn direct_light_under_a_square_lamp_matches_its_form_factor() {
         // With more bounces, light goes floor → lamp's black back → nowhere: the same answer.
         assert!((mean - expect).abs() < 0.01 * expect, "depth {max_depth}: {mean} against {expect}");
     }
+}
+
+/// Makes the last object an analytic sphere (its mesh stays, for the rasterizer).
+fn make_analytic(scene: &mut Scene) {
+    scene.objects.last_mut().expect("an object").analytic = Some(Analytic::Sphere);
+}
+
+#[test]
+fn inside_an_analytic_sphere_the_furnace_glows_at_e_over_one_minus_rho() {
+    // The enclosure is the exact sphere of radius 2 (its level-1 mesh would not even hold the
+    // camera's view). Seen from inside, the ray meets its back side: with two-sided lighting the
+    // back emits and reflects as the front. Emitter sampling of the sphere and the MIS weight of
+    // hitting it (emitter_pdf_area) must agree for L = E / (1 − ρ) to come out.
+    for (rho, e) in [(0.5, 1.0), (0.8, 0.5)] {
+        let mut scene = furnace(rho, e);
+        scene.objects.clear();
+        scene.lighting.two_sided = true;
+        let wall = Material { k_d: Color::splat(rho), emission: Color::splat(e), ..Material::default() };
+        object(&mut scene, shapes::tetra_sphere(1), Mat4::from_scale(Vec3::splat(2.0)), wall);
+        make_analytic(&mut scene);
+        let image = PathTracer { spp: 32, ..PathTracer::default() }.render(&scene, &NoProgress);
+        let expect = e / (1.0 - rho);
+        let (mean, worst) = block_errors(&image, expect);
+        assert!((mean - expect).abs() < 0.01 * expect, "ρ = {rho}: mean {mean}, expected {expect}");
+        assert!(worst < 0.04, "ρ = {rho}: a block mean is {worst} off");
+    }
+}
+
+#[test]
+fn a_lossless_analytic_glass_sphere_vanishes_in_the_furnace() {
+    let mut scene = furnace(0.5, 1.0);
+    let glass = Material {
+        k_a: Color::BLACK,
+        k_d: Color::BLACK,
+        transmittance: Color::WHITE,
+        ior: 1.5,
+        fresnel: true,
+        ..Material::default()
+    };
+    let ball = Mat4::from_translation(Vec3::new(-0.3, 0.05, -0.6)) * Mat4::from_scale(Vec3::splat(0.3));
+    object(&mut scene, shapes::tetra_sphere(0), ball, glass);
+    make_analytic(&mut scene);
+    let image = PathTracer { spp: 16, ..PathTracer::default() }.render(&scene, &NoProgress);
+    let (mean, worst) = block_errors(&image, 2.0);
+    assert!((mean - 2.0).abs() < 0.02, "mean {mean}");
+    assert!(worst < 0.04, "a block mean is {worst} off");
+}
+
+#[test]
+fn direct_light_under_a_spherical_lamp_matches_the_closed_form() {
+    // A sphere of radius R and radiance L_e whose centre is at height d over a point of a
+    // Lambertian floor sends it the irradiance E = π L_e (R/d)²: the form factor from a
+    // differential element to a sphere centred on its normal is (R/d)² (Howell's catalogue of
+    // configuration factors, element to sphere), so the floor's radiance there is
+    // k_d E / π = k_d L_e (R/d)². The lamp is exact (analytic); its level-0 mesh, a
+    // tetrahedron, would give a very different answer.
+    let camera = Camera {
+        eye: Vec3::new(0.0, 0.5, 0.0),
+        target: Vec3::ZERO,
+        up: Vec3::NEG_Z,
+        projection: Projection::Orthographic { height: 0.002 },
+        near: 0.01,
+        far: 1.0,
+    };
+    let mut scene = empty_scene(camera, 16);
+    let floor = Mesh {
+        positions: vec![
+            Vec3::new(-4.0, 0.0, 4.0),
+            Vec3::new(4.0, 0.0, 4.0),
+            Vec3::new(4.0, 0.0, -4.0),
+            Vec3::new(-4.0, 0.0, -4.0),
+        ],
+        normals: vec![Vec3::Y; 4],
+        colors: None,
+        triangles: vec![[0, 1, 2], [0, 2, 3]],
+    };
+    object(&mut scene, floor, Mat4::IDENTITY, Material { k_d: Color::splat(0.6), ..Material::default() });
+    let (r, d, l_e) = (0.25, 1.0, 4.0);
+    let lamp = Material { k_d: Color::BLACK, emission: Color::splat(l_e), ..Material::default() };
+    let at = Mat4::from_translation(Vec3::new(0.0, d, 0.0)) * Mat4::from_scale(Vec3::splat(r));
+    object(&mut scene, shapes::tetra_sphere(0), at, lamp);
+    make_analytic(&mut scene);
+    let expect = 0.6 * l_e * (r / d) * (r / d);
+    let image = PathTracer { spp: 256, max_depth: 1, ..PathTracer::default() }.render(&scene, &NoProgress);
+    let mean = image.pixels.iter().map(|c| c.r).sum::<f32>() / image.pixels.len() as f32;
+    assert!((mean - expect).abs() < 0.01 * expect, "{mean} against {expect}");
 }

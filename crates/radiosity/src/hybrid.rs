@@ -147,7 +147,8 @@ impl Renderer for HybridRenderer<'_> {
         let (w, h) = (scene.render.width, scene.render.height);
         let b = scene.bounds();
         let size = if b.is_empty() { 1.0 } else { (b.max - b.min).length() };
-        let pass = Pass { hybrid: self, scene, geometry: Geometry::new(scene), tolerance: 1e-4 * size.max(1e-30) };
+        let pass =
+            Pass { hybrid: self, scene, geometry: Geometry::meshes_only(scene), tolerance: 1e-4 * size.max(1e-30) };
         let rays = CameraRays::new(&scene.camera, w, h);
         let eye = Viewer { position: scene.camera.eye, direction: scene.camera.towards_eye() };
         let n = self.samples_per_side.max(1);

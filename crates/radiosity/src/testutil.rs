@@ -34,6 +34,7 @@ pub(crate) fn scene_of(objects: Vec<(Mesh, Mat4, Material)>) -> Scene {
             back_material: None,
             shading: None,
             color_material: None,
+            analytic: None,
         });
     }
     scene

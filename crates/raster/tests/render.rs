@@ -18,6 +18,7 @@ fn object(mesh: illum_core::Mesh, material: usize) -> Object {
         back_material: None,
         shading: None,
         color_material: None,
+        analytic: None,
     }
 }
 

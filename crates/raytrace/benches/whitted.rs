@@ -2,9 +2,10 @@
 //! bench/povray/whitted.toml), for scripts/bench-whitted.sh and docs/performance.md.
 //!
 //! `cargo bench -p illum-raytrace --bench whitted -- --threads 1,2 --repeat 3 [--scene FILE]
-//! [--depth 5]` prints one `key=value` line per round: the time to load the scene and build its
-//! meshes (`load_ms`), to build the BVH (`bvh_ms`), to trace (`trace_ms`) and their sum
-//! (`total_ms`), and the rays cast.
+//! [--depth 5] [--meshes]` prints one `key=value` line per round: the time to load the scene
+//! and build its meshes (`load_ms`), to build the BVH (`bvh_ms`), to trace (`trace_ms`) and
+//! their sum (`total_ms`), the primitives traced and the rays cast. `--meshes` traces every
+//! object's mesh, analytic spheres included (`Geometry::meshes_only`).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -18,6 +19,7 @@ struct Args {
     repeat: usize,
     depth: u32,
     samples_per_side: u32,
+    meshes: bool,
 }
 
 fn parse_args() -> Args {
@@ -28,6 +30,7 @@ fn parse_args() -> Args {
         repeat: 3,
         depth: 5,
         samples_per_side: 1,
+        meshes: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -39,6 +42,7 @@ fn parse_args() -> Args {
             "--repeat" => a.repeat = number(value()).max(1),
             "--depth" => a.depth = number(value()) as u32,
             "--samples-per-side" => a.samples_per_side = number(value()) as u32,
+            "--meshes" => a.meshes = true,
             // cargo bench passes --bench to every harness = false target.
             "--bench" => {}
             other => panic!("unknown flag {other}"),
@@ -57,7 +61,7 @@ fn main() {
                 let start = Instant::now();
                 let scene = illum_scene::load(&args.scene).unwrap_or_else(|e| panic!("{e}"));
                 let loaded = Instant::now();
-                let geometry = Geometry::new(&scene);
+                let geometry = if args.meshes { Geometry::meshes_only(&scene) } else { Geometry::new(&scene) };
                 let built = Instant::now();
                 let (image, stats) = whitted.render_with(&scene, &geometry, &NoProgress);
                 let traced = Instant::now();
@@ -65,10 +69,11 @@ fn main() {
                 let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
                 let trace_s = (traced - built).as_secs_f64();
                 println!(
-                    "round={round} threads={threads} width={} height={} triangles={} load_ms={:.1} bvh_ms={:.1} trace_ms={:.1} total_ms={:.1} rays={} mrays_per_s={:.2}",
+                    "round={round} threads={threads} width={} height={} triangles={} spheres={} load_ms={:.1} bvh_ms={:.1} trace_ms={:.1} total_ms={:.1} rays={} mrays_per_s={:.2}",
                     scene.render.width,
                     scene.render.height,
-                    scene.n_triangles(),
+                    geometry.build_stats().n_triangles,
+                    geometry.build_stats().n_spheres,
                     ms(start, loaded),
                     ms(loaded, built),
                     ms(built, traced),

@@ -4,10 +4,12 @@
 
 use std::sync::Arc;
 
-use illum_accel::{BuildOptions, BuildStats, Bvh, BvhBuilder, MemoryUsage, Ray, offset_ray_origin};
-use illum_core::{Color, Mat3, Mesh, Vec3};
+use std::f32::consts::PI;
+
+use illum_accel::{BuildOptions, BuildStats, Bvh, BvhBuilder, MemoryUsage, PrimKind, Ray, Sphere, offset_ray_origin};
+use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
 use illum_lighting::{ColorMaterial, Material};
-use illum_scene::{Scene, ShadingMode};
+use illum_scene::{Analytic, Scene, ShadingMode};
 
 /// Moves surface point `p` off its surface along the unit normal `n` (on the side the new ray
 /// goes into): `illum_accel::offset_ray_origin`, plus 2⁻¹⁶ · max_i |p_i| along `n`.
@@ -25,6 +27,36 @@ pub fn offset_origin(p: Vec3, n: Vec3) -> Vec3 {
     offset_ray_origin(p, n) + n * (p.abs().max_element() * (1.0 / 65536.0))
 }
 
+/// The world-space sphere of analytic surface `a` placed by `transform`, or `None` when the
+/// transform does not keep a sphere a sphere (its axes not of one length and at right angles,
+/// within a relative 10⁻⁵; the scene loader refuses such scales, so this guards only scenes
+/// built in code): such an object is traced as its mesh.
+fn world_sphere(a: Analytic, transform: Mat4) -> Option<Sphere> {
+    match a {
+        Analytic::Sphere => {
+            let m = Mat3::from_mat4(transform);
+            let (x, y, z) = (m.x_axis, m.y_axis, m.z_axis);
+            let r = x.length();
+            let tol = 1e-5 * r;
+            let uniform = (y.length() - r).abs() <= tol
+                && (z.length() - r).abs() <= tol
+                && x.dot(y).abs() <= tol * r
+                && y.dot(z).abs() <= tol * r
+                && z.dot(x).abs() <= tol * r;
+            (uniform && r.is_finite() && r > 0.0)
+                .then(|| Sphere { center: transform.transform_point3(Vec3::ZERO), radius: r })
+        }
+    }
+}
+
+/// The unit vector with z = 1 − 2u and azimuth 2πv: uniform on the sphere for uniform (u, v).
+fn uniform_sphere(u: f32, v: f32) -> Vec3 {
+    let z = 1.0 - 2.0 * u;
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let (sin, cos) = (2.0 * PI * v).sin_cos();
+    Vec3::new(r * cos, r * sin, z)
+}
+
 /// One object's shading data in world space.
 #[derive(Clone, Debug)]
 struct Surface {
@@ -40,14 +72,26 @@ struct Surface {
     emitter_base: Option<u32>,
 }
 
-/// An emissive triangle: an area light.
+/// The shape of an area light, in world space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EmitterShape {
+    /// An emissive triangle: its corners, counter-clockwise seen from its front.
+    Triangle([Vec3; 3]),
+    /// An emissive analytic sphere; its front is the outside.
+    Sphere {
+        /// Centre.
+        center: Vec3,
+        /// Radius.
+        radius: f32,
+    },
+}
+
+/// An area light: an emissive triangle or analytic sphere.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Emitter {
-    /// World-space corners.
-    pub corners: [Vec3; 3],
-    /// Unit front normal (counter-clockwise), or zero for a degenerate triangle.
-    pub normal: Vec3,
-    /// Area.
+    /// Where it is.
+    pub shape: EmitterShape,
+    /// Area (0 for a degenerate triangle or sphere, which is never chosen).
     pub area: f32,
     /// Radiance leaving the front side.
     pub front: Color,
@@ -55,23 +99,27 @@ pub struct Emitter {
     pub back: Color,
 }
 
-impl Emitter {
-    /// The radiance this emitter sends along `to_receiver` (any length, from the emitter).
-    #[must_use]
-    pub fn radiance_towards(&self, to_receiver: Vec3) -> Color {
-        if to_receiver.dot(self.normal) > 0.0 { self.front } else { self.back }
-    }
-}
-
 /// A point chosen on the area lights.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EmitterSample {
     /// The point.
     pub point: Vec3,
+    /// Unit front normal of the emitter at the point (the triangle's counter-clockwise normal,
+    /// or the sphere's outward one).
+    pub normal: Vec3,
     /// The emitter it lies on.
     pub emitter: Emitter,
     /// Probability density of having chosen it, per unit area: P(emitter) / area.
     pub pdf_area: f32,
+}
+
+impl EmitterSample {
+    /// The radiance the emitter sends from the point along `to_receiver` (any length, from
+    /// the point): its front radiance on the normal's side, its back radiance on the other.
+    #[must_use]
+    pub fn radiance_towards(&self, to_receiver: Vec3) -> Color {
+        if to_receiver.dot(self.normal) > 0.0 { self.emitter.front } else { self.emitter.back }
+    }
 }
 
 /// The emissive triangles, chosen with probability proportional to area × mean emission.
@@ -160,21 +208,38 @@ pub struct Geometry {
 }
 
 impl Geometry {
-    /// Builds the BVH over every object of `scene` (each mesh placed by its transform) on the
-    /// current rayon pool, and collects the emissive triangles.
+    /// Builds the BVH over every object of `scene` (each mesh placed by its transform, each
+    /// analytic sphere as the exact sphere: [`illum_scene::Analytic`]) on the current rayon
+    /// pool, and collects the emissive triangles and spheres.
     ///
-    /// Object `i`'s triangles are BVH object `i`, so a hit names its scene object directly.
+    /// Object `i`'s triangles (or sphere) are BVH object `i`, so a hit names its scene object
+    /// directly.
     #[must_use]
     pub fn new(scene: &Scene) -> Geometry {
+        Geometry::build(scene, true)
+    }
+
+    /// [`Geometry::new`] with every object's mesh, analytic or not: for a pass that must meet
+    /// the same polygons as the rasterizer or a radiosity mesh (the hybrid's).
+    #[must_use]
+    pub fn meshes_only(scene: &Scene) -> Geometry {
+        Geometry::build(scene, false)
+    }
+
+    fn build(scene: &Scene, analytic: bool) -> Geometry {
         let two_sided = scene.lighting.two_sided;
         let mut builder = BvhBuilder::new();
         let mut surfaces = Vec::with_capacity(scene.objects.len());
         let mut emitters = Emitters::default();
         for (object_idx, object) in scene.objects.iter().enumerate() {
             let mesh = &object.mesh;
-            builder.add_mesh(&mesh.positions, &mesh.triangles, object.transform);
+            let sphere = if analytic { object.analytic.and_then(|a| world_sphere(a, object.transform)) } else { None };
+            match sphere {
+                Some(s) => builder.add_spheres(&[s]),
+                None => builder.add_mesh(&mesh.positions, &mesh.triangles, object.transform),
+            };
             let normal_matrix = Mat3::from_mat4(object.transform).inverse().transpose();
-            let normals = if mesh.normals.len() == mesh.positions.len() {
+            let normals = if sphere.is_none() && mesh.normals.len() == mesh.positions.len() {
                 mesh.normals.iter().map(|&n| (normal_matrix * n).normalize_or_zero()).collect()
             } else {
                 Vec::new()
@@ -184,15 +249,23 @@ impl Geometry {
             let back_emission = if two_sided { back.emission } else { Color::BLACK };
             let emits = front.emission.max_component() > 0.0 || back_emission.max_component() > 0.0;
             let emitter_base = emits.then_some(emitters.list.len() as u32);
-            if emits {
+            if emits && let Some(s) = sphere {
+                let area = 4.0 * PI * s.radius * s.radius;
+                let ok = area.is_finite() && area > 0.0 && s.center.is_finite();
+                emitters.push(Emitter {
+                    shape: EmitterShape::Sphere { center: s.center, radius: s.radius },
+                    area: if ok { area } else { 0.0 },
+                    front: front.emission,
+                    back: back_emission,
+                });
+            } else if emits {
                 for t in 0..mesh.n_triangles() {
                     let corners = mesh.corners(t).map(|p| object.transform.transform_point3(p));
                     let cross = (corners[1] - corners[0]).cross(corners[2] - corners[0]);
                     let area = 0.5 * cross.length();
                     let ok = area.is_finite() && area > 0.0 && corners.iter().all(|c| c.is_finite());
                     emitters.push(Emitter {
-                        corners,
-                        normal: if ok { cross.normalize_or_zero() } else { Vec3::ZERO },
+                        shape: EmitterShape::Triangle(corners),
                         area: if ok { area } else { 0.0 },
                         front: front.emission,
                         back: back_emission,
@@ -204,7 +277,8 @@ impl Geometry {
                 normals,
                 front,
                 back,
-                color_material: object.color_material,
+                // Colour material follows vertex colours, which an exact sphere has none of.
+                color_material: if sphere.is_some() { None } else { object.color_material },
                 flat: scene.shading_of(object_idx) == ShadingMode::Flat,
                 emitter_base,
             });
@@ -237,22 +311,31 @@ impl Geometry {
         let hit = self.bvh.intersect(ray)?;
         let origin = self.bvh.origin(hit.prim_idx)?;
         let surface = &self.surfaces[origin.object as usize];
-        let tri = surface.mesh.triangles[origin.index as usize];
-        let (w0, w1, w2) = (1.0 - hit.u - hit.v, hit.u, hit.v);
         let face = hit.normal;
-        let interpolated = if surface.flat || surface.normals.is_empty() {
-            face
+        let (interpolated, colors) = if origin.kind == PrimKind::Sphere {
+            // The exact sphere's normal is its shading normal too.
+            (face, None)
         } else {
-            let [a, b, c] = tri.map(|i| surface.normals[i as usize]);
-            (w0 * a + w1 * b + w2 * c).try_normalize().unwrap_or(face)
+            let tri = surface.mesh.triangles[origin.index as usize];
+            let (w0, w1, w2) = (1.0 - hit.u - hit.v, hit.u, hit.v);
+            let interpolated = if surface.flat || surface.normals.is_empty() {
+                face
+            } else {
+                let [a, b, c] = tri.map(|i| surface.normals[i as usize]);
+                (w0 * a + w1 * b + w2 * c).try_normalize().unwrap_or(face)
+            };
+            let colors = surface.mesh.colors.as_ref().map(|colors| {
+                let [a, b, c] = tri.map(|i| colors[i as usize]);
+                a * w0 + b * w1 + c * w2
+            });
+            (interpolated, colors)
         };
         let front = ray.direction.dot(face) < 0.0;
         let facing = if front { 1.0 } else { -1.0 };
         let back_side = self.two_sided && !front;
         let mut material = if back_side { surface.back } else { surface.front };
-        if let (Some(cm), Some(colors)) = (surface.color_material, &surface.mesh.colors) {
-            let [a, b, c] = tri.map(|i| colors[i as usize]);
-            material = cm.apply(&material, a * w0 + b * w1 + c * w2);
+        if let (Some(cm), Some(color)) = (surface.color_material, colors) {
+            material = cm.apply(&material, color);
         }
         let emission = if front || self.two_sided { material.emission } else { Color::BLACK };
         Some(SurfaceHit {
@@ -277,8 +360,12 @@ impl Geometry {
 
     /// A point on the area lights from three uniforms in [0, 1): `u_pick` chooses an emitter with
     /// probability proportional to its area × mean emission (inverting the cumulative sums),
-    /// `(u, v)` a point uniformly on it by the square-root map
-    /// p = (1 − √u)·a + √u(1 − v)·b + √u·v·c (Shirley and Chiu 1997; PBRT 4, §A.5.5).
+    /// `(u, v)` a point uniformly on it: on a triangle by the square-root map
+    /// p = (1 − √u)·a + √u(1 − v)·b + √u·v·c (Shirley and Chiu 1997; PBRT 4, §A.5.5), on a
+    /// sphere by z = 1 − 2u, φ = 2πv (Archimedes: equal heights cut equal areas). A sphere's
+    /// whole surface is sampled, so about half its samples face away from a receiver outside
+    /// and are shadowed by the sphere itself: unbiased, at twice the variance of sampling the
+    /// visible cap.
     #[must_use]
     pub fn sample_emitter(&self, u_pick: f32, u: f32, v: f32) -> Option<EmitterSample> {
         if self.emitters.total <= 0.0 {
@@ -291,10 +378,18 @@ impl Geometry {
         if p.is_nan() || p <= 0.0 {
             return None;
         }
-        let su = u.sqrt();
-        let [a, b, c] = emitter.corners;
-        let point = (1.0 - su) * a + (su * (1.0 - v)) * b + (su * v) * c;
-        Some(EmitterSample { point, emitter, pdf_area: p / emitter.area })
+        let (point, normal) = match emitter.shape {
+            EmitterShape::Triangle([a, b, c]) => {
+                let su = u.sqrt();
+                let point = (1.0 - su) * a + (su * (1.0 - v)) * b + (su * v) * c;
+                (point, (b - a).cross(c - a).normalize_or_zero())
+            }
+            EmitterShape::Sphere { center, radius } => {
+                let n = uniform_sphere(u, v);
+                (center + radius * n, n)
+            }
+        };
+        Some(EmitterSample { point, normal, emitter, pdf_area: p / emitter.area })
     }
 
     /// The density per unit area with which [`Geometry::sample_emitter`] picks a point on
@@ -338,6 +433,7 @@ mod tests {
             back_material: None,
             shading: None,
             color_material: None,
+            analytic: None,
         }];
         scene
     }
@@ -406,5 +502,78 @@ mod tests {
         // radial direction, closer than the face normal need be.
         assert!(hit.shading_normal.dot(hit.point.normalize()) > 0.9995);
         assert!((hit.shading_normal.length() - 1.0).abs() < 1e-5);
+    }
+
+    /// The lecture sphere's object made analytic, placed by `transform`.
+    fn analytic_sphere_scene(level: u32, transform: Mat4) -> Scene {
+        let mut scene = Scene::lecture_sphere(level);
+        scene.objects[0].transform = transform;
+        scene.objects[0].analytic = Some(Analytic::Sphere);
+        scene
+    }
+
+    #[test]
+    fn an_analytic_sphere_is_hit_on_the_exact_sphere_its_mesh_lies_inside() {
+        let at = Mat4::from_translation(Vec3::new(1.0, 0.0, 0.0)) * Mat4::from_scale(Vec3::splat(2.0));
+        let scene = analytic_sphere_scene(2, at);
+        let exact = Geometry::new(&scene);
+        assert_eq!((exact.build_stats().n_spheres, exact.build_stats().n_triangles), (1, 0));
+        let ray = Ray::new(Vec3::new(1.6, 0.8, 10.0), -Vec3::Z);
+        let hit = exact.intersect(&ray).expect("hits the sphere");
+        // |(0.6, 0.8, z)| = 2: z = √(4 − 1) = √3, t = 10 − √3.
+        let expect_t = 10.0 - 3f32.sqrt();
+        assert!((hit.t - expect_t).abs() < 2e-6, "{} vs {expect_t}", hit.t);
+        let n = Vec3::new(0.3, 0.4, 3f32.sqrt() / 2.0);
+        assert!((hit.geometric_normal - n).length() < 1e-6 && hit.shading_normal == hit.geometric_normal);
+        assert!(hit.front && hit.object == 0 && hit.triangle == 0);
+        assert!(((hit.point - Vec3::X).length() - 2.0).abs() < 1e-6);
+        // The mesh (level 2: 64 triangles) lies inside the sphere: its hit is farther.
+        let mesh = Geometry::meshes_only(&scene);
+        assert_eq!(mesh.build_stats().n_triangles, 64);
+        let mesh_hit = mesh.intersect(&ray).expect("hits the mesh");
+        assert!(mesh_hit.t > hit.t + 0.01, "{} vs {}", mesh_hit.t, hit.t);
+        // From inside, the far side, its back face.
+        let inside = exact.intersect(&Ray::new(Vec3::X, Vec3::Y)).expect("hits from inside");
+        assert!((inside.t - 2.0).abs() < 1e-6 && !inside.front && inside.geometric_normal == -Vec3::Y);
+    }
+
+    #[test]
+    fn an_uneven_scale_in_code_traces_the_mesh() {
+        let scene = analytic_sphere_scene(2, Mat4::from_scale(Vec3::new(1.0, 2.0, 1.0)));
+        let geo = Geometry::new(&scene);
+        assert_eq!((geo.build_stats().n_spheres, geo.build_stats().n_triangles), (0, 64));
+        // A rotation and a negative uniform scale keep a sphere a sphere.
+        let turned = Mat4::from_rotation_y(0.7) * Mat4::from_scale(Vec3::splat(-1.5));
+        assert_eq!(Geometry::new(&analytic_sphere_scene(2, turned)).build_stats().n_spheres, 1);
+    }
+
+    #[test]
+    fn an_emissive_analytic_sphere_is_sampled_uniformly_over_its_area() {
+        let at = Mat4::from_translation(Vec3::new(0.0, 3.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.5));
+        let mut scene = analytic_sphere_scene(1, at);
+        scene.materials[0].material.emission = Color::splat(2.0);
+        let geo = Geometry::new(&scene);
+        assert!(geo.has_emitters());
+        let area = 4.0 * PI * 0.25;
+        let (n, mut mean_normal, mut mean_y) = (32, Vec3::ZERO, 0.0);
+        for i in 0..n {
+            for j in 0..n {
+                let (u, v) = ((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32);
+                let s = geo.sample_emitter(0.5, u, v).expect("a sample");
+                let c = Vec3::new(0.0, 3.0, 0.0);
+                assert!(((s.point - c).length() - 0.5).abs() < 1e-6);
+                assert!((s.normal - (s.point - c) / 0.5).length() < 1e-5);
+                assert!((s.pdf_area - 1.0 / area).abs() < 1e-6 * s.pdf_area);
+                assert_eq!(s.radiance_towards(s.normal), Color::splat(2.0));
+                assert_eq!(s.radiance_towards(-s.normal), Color::BLACK);
+                mean_normal += s.normal;
+                mean_y += s.point.y;
+            }
+        }
+        // Stratified over the whole surface: the normals cancel, the points average to the centre.
+        let count = (n * n) as f32;
+        assert!((mean_normal / count).length() < 1e-3, "{mean_normal}");
+        assert!((mean_y / count - 3.0).abs() < 1e-3);
+        assert!((geo.emitter_pdf_area(0, 0) - 1.0 / area).abs() < 1e-6 / area);
     }
 }

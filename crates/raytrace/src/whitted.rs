@@ -405,13 +405,13 @@ impl Tracer<'_> {
             if d.is_nan() || d <= 0.0 {
                 continue;
             }
-            let cos_e = (to_hit / d).dot(s.emitter.normal).abs();
-            let mut radiance = s.emitter.radiance_towards(to_hit);
+            let cos_e = (to_hit / d).dot(s.normal).abs();
+            let mut radiance = s.radiance_towards(to_hit);
             if cos_e.is_nan() || cos_e <= 0.0 || radiance.max_component() <= 0.0 {
                 continue;
             }
             if self.opts.shadows {
-                let side = if to_hit.dot(s.emitter.normal) > 0.0 { s.emitter.normal } else { -s.emitter.normal };
+                let side = if to_hit.dot(s.normal) > 0.0 { s.normal } else { -s.normal };
                 let target = offset_origin(s.point, side);
                 let reach = self.transmission(hit.spawn_to(target), work);
                 if reach.max_component() <= 0.0 {

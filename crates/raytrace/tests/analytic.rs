@@ -1,7 +1,8 @@
 //! Analytic tests of the Whitted ray tracer: each image is predicted by geometry alone. A mirror
 //! shows the reflected object where the law of reflection puts it; a slab shifts what is seen
 //! through it by the closed-form amount; total internal reflection sets in at the critical
-//! angle; a distant light's shadow is the occluder's silhouette, pixel for pixel.
+//! angle; a distant light's shadow is the occluder's silhouette, pixel for pixel; an analytic
+//! sphere is the exact sphere, silhouette and normals.
 
 mod common;
 
@@ -9,7 +10,7 @@ use common::{add, clear, emitter, ortho_scene, quad};
 use illum_core::{Color, Mat4, Vec3, shapes};
 use illum_lighting::{Light, Material};
 use illum_raytrace::{CameraRays, Fresnel, Whitted};
-use illum_scene::{NoProgress, Renderer};
+use illum_scene::{Analytic, NoProgress, Renderer};
 
 fn tracer(max_depth: u32) -> Whitted {
     Whitted { max_depth, fresnel: Fresnel::Never, ..Whitted::default() }
@@ -249,4 +250,43 @@ fn an_obj_with_mtl_mirror_and_glass_materials_ray_traces_with_no_other_input() {
     let c = image.get(15, 10);
     assert!((c.r - 0.72).abs() < 1e-5 && (c.g - 0.54).abs() < 1e-5 && (c.b - 0.36).abs() < 1e-5, "{c:?}");
     assert_eq!(image.get(2, 2), Color::BLACK, "outside the reflection");
+}
+
+#[test]
+fn an_analytic_sphere_shows_its_exact_disc_lit_by_its_exact_normal() {
+    // Seen along −z through an orthographic window 2.5 units high, the sphere of radius 1 at
+    // the origin covers the pixels whose centre (x, y) has x² + y² < 1, and a diffuse-only
+    // material (k_d 0.8) under a distant light travelling −z shows k_d (n·l) = 0.8 √(1 − x² − y²)
+    // there. Its level-3 mesh (256 triangles, the same object without `analytic`) is off by
+    // its facets.
+    let mut scene = ortho_scene(Vec3::new(0.0, 0.0, 10.0), Vec3::ZERO, Vec3::Y, 2.5, 80, 80);
+    let matte = Material { k_a: Color::BLACK, k_d: Color::splat(0.8), ..Material::default() };
+    let ball = add(&mut scene, "ball", shapes::tetra_sphere(3), Mat4::IDENTITY, matte);
+    scene.lights.push(Light::distant(Vec3::Z, Color::WHITE));
+    let rays = CameraRays::new(&scene.camera, 80, 80);
+    let worst = |scene: &illum_scene::Scene| {
+        let image = tracer(0).render(scene, &NoProgress);
+        let (mut worst, mut covered) = (0.0f32, 0);
+        for j in 0..80 {
+            for i in 0..80 {
+                let o = rays.origin(i as f32 + 0.5, j as f32 + 0.5);
+                let r2 = o.x * o.x + o.y * o.y;
+                if (r2 - 1.0).abs() < 1e-3 {
+                    continue; // On the rim, f32 decides.
+                }
+                let expect = if r2 < 1.0 { 0.8 * (1.0 - r2).sqrt() } else { 0.0 };
+                covered += usize::from(r2 < 1.0);
+                worst = worst.max((image.get(i, j).g - expect).abs());
+            }
+        }
+        (worst, covered)
+    };
+    scene.objects[ball].analytic = Some(Analytic::Sphere);
+    let (exact, covered) = worst(&scene);
+    assert!(exact < 2e-6, "the analytic sphere is off by {exact}");
+    // π r² in pixels of 1/32 unit: about 3217.
+    assert!((3150..3290).contains(&covered), "{covered}");
+    scene.objects[ball].analytic = None;
+    let (mesh, _) = worst(&scene);
+    assert!(mesh > 0.05, "the mesh is off by only {mesh}");
 }

@@ -151,6 +151,7 @@ pub(crate) struct ObjectFile {
     pub file: Option<S<String>>,
     pub smooth: Option<S<bool>>,
     pub crease_angle: Option<S<f32>>,
+    pub analytic: Option<S<bool>>,
     pub material: Option<S<String>>,
     pub back_material: Option<S<String>>,
     pub shading: Option<ShadingName>,

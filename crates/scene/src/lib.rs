@@ -27,6 +27,6 @@ pub use load::{
     MAX_TRIANGLES, MemoryFiles, default_view_from, load, load_from, load_str, load_with_warnings,
 };
 pub use model::{
-    FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, NamedMaterial, Object, RenderSettings, Scene, ShadingMode,
+    Analytic, FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, NamedMaterial, Object, RenderSettings, Scene, ShadingMode,
 };
 pub use render::{NoProgress, Progress, Renderer};

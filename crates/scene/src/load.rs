@@ -22,8 +22,8 @@ use crate::file::{
 };
 use crate::obj::{self, NormalSource, ObjOptions};
 use crate::{
-    Camera, FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, NamedMaterial, Object, Projection, RenderSettings, Scene,
-    ShadingMode, patches,
+    Analytic, Camera, FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, NamedMaterial, Object, Projection, RenderSettings,
+    Scene, ShadingMode, patches,
 };
 
 /// The most triangles a scene may hold, over all objects (about 2.4 GB of indices and
@@ -338,6 +338,7 @@ fn obj_scene(
                 back_material: None,
                 shading: None,
                 color_material,
+                analytic: None,
             }
         })
         .collect();
@@ -778,7 +779,7 @@ impl Validator<'_> {
     ) -> Result<()> {
         let o = s.get_ref();
         let shape = *o.shape.get_ref();
-        let keys: [(&str, bool, &[ShapeName]); 10] = [
+        let keys: [(&str, bool, &[ShapeName]); 11] = [
             ("level", o.level.is_some(), &[ShapeName::Sphere]),
             ("slices", o.slices.is_some(), &[ShapeName::UvSphere, ShapeName::Torus]),
             ("stacks", o.stacks.is_some(), &[ShapeName::UvSphere]),
@@ -789,6 +790,7 @@ impl Validator<'_> {
             ("resolution", o.resolution.is_some(), &[ShapeName::Teapot]),
             ("file", o.file.is_some(), &[ShapeName::Mesh]),
             ("smooth", o.smooth.is_some() || o.crease_angle.is_some(), &[ShapeName::Mesh]),
+            ("analytic", o.analytic.is_some(), &[ShapeName::Sphere, ShapeName::UvSphere]),
         ];
         for (key, present, shapes) in keys {
             if present && !shapes.contains(&shape) {
@@ -798,6 +800,7 @@ impl Validator<'_> {
         }
         let name = o.name.clone().unwrap_or_else(|| format!("{} {idx}", shape.name()));
         let transform = self.transform(o)?;
+        let analytic = self.analytic(o)?;
         let material = match &o.material {
             Some(m) => Some(self.material_ref(m, by_name, materials)?),
             None => None,
@@ -878,9 +881,32 @@ impl Validator<'_> {
                 back_material,
                 shading,
                 color_material,
+                analytic,
             });
         }
         Ok(())
+    }
+
+    /// `analytic = true` on a sphere shape: the exact unit sphere for the ray-based backends,
+    /// which needs a uniform scale (a sphere scaled unevenly is an ellipsoid).
+    fn analytic(&self, o: &ObjectFile) -> Result<Option<Analytic>> {
+        let Some(a) = &o.analytic else { return Ok(None) };
+        if !*a.get_ref() {
+            return Ok(None);
+        }
+        if let Some(sc) = &o.scale
+            && let ScaleFile::Axes([x, y, z]) = *sc.get_ref()
+            && !(x.abs() == y.abs() && y.abs() == z.abs())
+        {
+            return Err(self.invalid(
+                sc,
+                format!(
+                    "an analytic sphere needs a uniform scale (one number, or three of equal magnitude), got \
+                     [{x}, {y}, {z}]: scaled unevenly it would be an ellipsoid"
+                ),
+            ));
+        }
+        Ok(Some(Analytic::Sphere))
     }
 
     fn count<T: Copy>(&self, s: &Option<S<T>>, default: T) -> T {

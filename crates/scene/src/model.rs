@@ -89,6 +89,20 @@ pub struct Object {
     pub shading: Option<ShadingMode>,
     /// Per-vertex colours (if the mesh has them) replace these material parameters.
     pub color_material: Option<ColorMaterial>,
+    /// The exact surface the mesh approximates, for the ray-based backends; `None` traces the
+    /// mesh itself.
+    pub analytic: Option<Analytic>,
+}
+
+/// An exact surface that ray-based backends (Whitted, path tracing) intersect instead of an
+/// object's mesh; the rasterizer and radiosity, which need polygons, keep using the mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Analytic {
+    /// The unit sphere about the object-space origin, placed by the object's transform; which
+    /// must then scale uniformly (a sphere stays a sphere): centre `transform · 0`, radius the
+    /// scale's magnitude. A mesh sphere of the same object (`tetra_sphere`, `uv_sphere`) lies
+    /// inside it, its vertices on it.
+    Sphere,
 }
 
 /// A material with the name it was declared under.
@@ -250,6 +264,7 @@ impl Scene {
                 back_material: None,
                 shading: None,
                 color_material: None,
+                analytic: None,
             }],
             render: RenderSettings::default(),
         }

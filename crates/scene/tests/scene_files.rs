@@ -138,6 +138,18 @@ fn a_mesh_object_brings_its_mtl_materials_unless_one_is_given() {
 }
 
 #[test]
+fn analytic_marks_a_sphere_for_the_ray_tracers_and_keeps_its_mesh() {
+    let (scene, warnings) = scene(
+        "[[object]]\nshape = \"sphere\"\nlevel = 2\nanalytic = true\nscale = [-2, 2, 2]\n\
+         [[object]]\nshape = \"uv_sphere\"\nanalytic = false\n[[object]]\nshape = \"sphere\"\n",
+    );
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let analytic: Vec<_> = scene.objects.iter().map(|o| o.analytic).collect();
+    assert_eq!(analytic, [Some(illum_scene::Analytic::Sphere), None, None]);
+    assert_eq!(scene.objects[0].mesh.n_triangles(), 64);
+}
+
+#[test]
 fn defaults_fill_an_almost_empty_file() {
     let (s, warnings) = scene("[[object]]\nshape = \"cube\"\n");
     assert!(warnings.is_empty());
@@ -298,6 +310,11 @@ const BAD: &[(&str, &str)] = &[
         "1:1: the scene would have 50020002 triangles, over the limit of 50000000",
     ),
     ("[[object]]\nshape = \"cube\"\nlevel = 2\n", "1:1: `level` does not apply to shape `cube`"),
+    ("[[object]]\nshape = \"teapot\"\nanalytic = true\n", "1:1: `analytic` does not apply to shape `teapot`"),
+    (
+        "[[object]]\nshape = \"sphere\"\nanalytic = true\nscale = [1, 2, 1]\n",
+        "4:9: an analytic sphere needs a uniform scale (one number, or three of equal magnitude), got [1, 2, 1]",
+    ),
     ("[[object]]\nshape = \"sphere\"\ncrease_angle = 30\n", "1:1: `crease_angle` does not apply to shape `sphere`"),
     ("[[object]]\nshape = \"uv_sphere\"\nslices = 2\n", "3:10: slices must be at least 3, got 2"),
     ("[[object]]\nshape = \"teapot\"\nresolution = 0\n", "3:14: resolution must be at least 1, got 0"),

@@ -34,6 +34,7 @@ pub fn scene_of(objects: Vec<(Mesh, Material)>, eye: Vec3) -> Scene {
             back_material: None,
             shading: None,
             color_material: None,
+            analytic: None,
         });
     }
     scene

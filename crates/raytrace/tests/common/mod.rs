@@ -59,6 +59,7 @@ pub fn add(scene: &mut Scene, name: &str, mesh: Mesh, transform: Mat4, material:
         back_material: None,
         shading: None,
         color_material: None,
+        analytic: None,
     });
     scene.objects.len() - 1
 }
