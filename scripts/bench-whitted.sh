@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The Whitted benchmark: illum's ray tracer and POV-Ray 3.7 on the same scene
-# (bench/povray/whitted.toml and whitted.pov: checkerboard, mirror, glass and Phong spheres, a
+# (scenes/16_whitted.toml and whitted.pov: checkerboard, mirror, glass and Phong spheres, a
 # point light and a spotlight with shadows, depth 5, 640x480, one ray per pixel), interleaved
 # round by round (A B C A B C) on the same thread count: POV-Ray with its analytic spheres
 # (peer=povray), illum with its analytic spheres (peer=illum), POV-Ray with illum's
@@ -46,13 +46,13 @@ run_pov() { # scene name -> sets wall and trace (ms)
 for r in $(seq 1 "$rounds"); do
     run_pov bench/povray/whitted.pov povray
     pov+=("$wall") pov_trace+=("$trace")
-    line=$("$bin" --threads "$threads" --repeat 1 --scene bench/povray/whitted.toml | tail -1)
+    line=$("$bin" --threads "$threads" --repeat 1 --scene scenes/16_whitted.toml | tail -1)
     echo "round=$r peer=illum ${line#round=0 }"
     ill+=("$(echo "$line" | sed -n 's/.*total_ms=\([0-9.]*\).*/\1/p')")
     ill_trace+=("$(echo "$line" | sed -n 's/.*trace_ms=\([0-9.]*\).*/\1/p')")
     run_pov "$tmp/whitted-mesh.pov" povray-mesh
     mesh+=("$wall") mesh_trace+=("$trace")
-    line=$("$bin" --threads "$threads" --repeat 1 --scene bench/povray/whitted.toml --meshes | tail -1)
+    line=$("$bin" --threads "$threads" --repeat 1 --scene scenes/16_whitted.toml --meshes | tail -1)
     echo "round=$r peer=illum-mesh ${line#round=0 }"
     illm+=("$(echo "$line" | sed -n 's/.*total_ms=\([0-9.]*\).*/\1/p')")
     illm_trace+=("$(echo "$line" | sed -n 's/.*trace_ms=\([0-9.]*\).*/\1/p')")

@@ -1,4 +1,4 @@
-// The Whitted benchmark for POV-Ray 3.7, the same scene as whitted.toml (see that file and
+// The Whitted benchmark for POV-Ray 3.7, the same scene as scenes/16_whitted.toml (see that file and
 // docs/performance.md). POV-Ray is left-handed: every z here is minus illum's z. Its camera
 // `angle` is the horizontal field of view: 2 atan(tan(45°/2) · 640/480) = 57.822°. Its `phong`
 // highlight with `phong_size` is the lecture's k_s (r·v)^α; `ambient` multiplies the pigment by

@@ -1,5 +1,5 @@
 //! Wall time of the Whitted ray tracer on a scene file (by default the POV-Ray comparison scene,
-//! bench/povray/whitted.toml), for scripts/bench-whitted.sh and docs/performance.md.
+//! scenes/16_whitted.toml), for scripts/bench-whitted.sh and docs/performance.md.
 //!
 //! `cargo bench -p illum-raytrace --bench whitted -- --threads 1,2 --repeat 3 [--scene FILE]
 //! [--depth 5] [--meshes]` prints one `key=value` line per round: the time to load the scene
@@ -25,7 +25,7 @@ struct Args {
 fn parse_args() -> Args {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let mut a = Args {
-        scene: root.join("bench/povray/whitted.toml"),
+        scene: root.join("scenes/16_whitted.toml"),
         threads: vec![1, 2],
         repeat: 3,
         depth: 5,
