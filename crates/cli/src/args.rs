@@ -46,6 +46,11 @@ pub enum Command {
     /// Solve a scene's diffuse interreflection by radiosity once and save the view-independent
     /// solution, for `illum render --radiosity-solution`.
     Radiosity(RadiosityArgs),
+    /// Trace a scene (Whitted, or path tracing with `--shading path`) and report rays cast, rays
+    /// per pixel and per sample, rays/s, and the BVH's build time and memory: `illum render
+    /// --stats` with the image optional (`-o` writes it too).
+    #[command(mut_arg("output", |a| a.required(false)))]
+    Stats(RenderArgs),
     /// Reassemble the parts of a path-traced render (tiles, regions, sample ranges) into the
     /// image one run gives, bit for bit.
     Merge(crate::merge::MergeArgs),
@@ -112,8 +117,8 @@ pub struct RenderArgs {
     pub scene: PathBuf,
     /// Output image: .png (8-bit) or .exr (linear float). An existing file is replaced only once
     /// the new one is complete.
-    #[arg(short, long, value_name = "FILE")]
-    pub output: PathBuf,
+    #[arg(short, long, value_name = "FILE", required = true)]
+    pub output: Option<PathBuf>,
     /// Shading mode, overriding the scene's and every object's own: a rasterizer mode, or
     /// `raytrace` (Whitted), `path` (path tracing, the rendering equation), `radiosity`, or
     /// `hybrid` (radiosity, then ray tracing for the specular part).

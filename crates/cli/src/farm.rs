@@ -179,13 +179,13 @@ pub struct Traced {
     pub seconds: f64,
 }
 
-/// Renders `scene` with the path tracer under `args`, writing the output (an image or a part)
-/// and the progressive files.
+/// Renders `scene` with the path tracer under `args`, writing the output (an image or a part;
+/// nothing for `None`) and the progressive files.
 pub fn render_path(
     tracer: PathTracer,
     scene: &Scene,
     args: &FarmArgs,
-    output: &Path,
+    output: Option<&Path>,
     srgb: bool,
     pool: &rayon::ThreadPool,
     bar: &Bar,
@@ -261,12 +261,16 @@ pub fn render_path(
     }
     let seconds = start.elapsed().as_secs_f64();
     bar.finish();
-    if is_part(output) {
-        let part = Part { header: header(samples.end), accumulator: total };
-        signals::while_writing(|| write_part(&part, output))?;
-    } else {
-        let image = image_of(&total, region, scene);
-        signals::while_writing(|| illum_imageio::save(&image, output, transfer))?;
+    match output {
+        Some(output) if is_part(output) => {
+            let part = Part { header: header(samples.end), accumulator: total };
+            signals::while_writing(|| write_part(&part, output))?;
+        }
+        Some(output) => {
+            let image = image_of(&total, region, scene);
+            signals::while_writing(|| illum_imageio::save(&image, output, transfer))?;
+        }
+        None => {}
     }
     if args.stats {
         let report = Report::new(&geometry, trace, region.n_pixels(), samples.end - samples.start, tracing);
@@ -275,12 +279,12 @@ pub fn render_path(
     Ok(Traced { width: w, height: h, seconds })
 }
 
-/// Renders `scene` with the Whitted tracer, writing the image.
+/// Renders `scene` with the Whitted tracer, writing the image (nothing for `None`).
 pub fn render_whitted(
     whitted: &Whitted,
     scene: &Scene,
     args: &FarmArgs,
-    output: &Path,
+    output: Option<&Path>,
     srgb: bool,
     pool: &rayon::ThreadPool,
     bar: &Bar,
@@ -293,7 +297,9 @@ pub fn render_whitted(
     let seconds = start.elapsed().as_secs_f64();
     bar.finish();
     let transfer = if srgb { Transfer::Srgb } else { Transfer::Identity };
-    signals::while_writing(|| illum_imageio::save(&image, output, transfer))?;
+    if let Some(output) = output {
+        signals::while_writing(|| illum_imageio::save(&image, output, transfer))?;
+    }
     if args.stats {
         let spp = whitted.clamped().samples_per_side.pow(2);
         let n_pixels = u64::from(image.width) * u64::from(image.height);

@@ -52,6 +52,7 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Render(args) => render(&args, cli.quiet),
+        Command::Stats(args) => stats(args, cli.quiet),
         Command::Sheet(args) => render_sheet(&args, cli.quiet),
         Command::Info(args) => {
             let scene = load(&args.scene)?;
@@ -170,12 +171,26 @@ fn apply(scene: &mut Scene, common: &CommonArgs, size: Option<Size>, model: bool
     }
 }
 
-/// `illum render`.
+/// `illum stats`: `render --stats`, Whitted unless `--shading path`, the image optional.
+fn stats(mut args: RenderArgs, quiet: bool) -> Result<()> {
+    match args.shading {
+        None => args.shading = Some(Method::Raytrace),
+        Some(Method::Raytrace | Method::Path) => {}
+        Some(m) => bail!("illum stats traces rays: --shading raytrace or path, not {}", m.name()),
+    }
+    args.farm.stats = true;
+    render(&args, quiet)
+}
+
+/// `illum render` (and `illum stats`, which may leave `output` out: then nothing is written).
 fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
+    let output = args.output.as_deref();
     // The farm's options apply to a method the command line names, so they are checked before
     // the scene is loaded.
     if args.shading == Some(Method::Path) {
-        farm::check_outputs(&args.farm, &args.output)?;
+        if let Some(output) = output {
+            farm::check_outputs(&args.farm, output)?;
+        }
     } else {
         let named = args.shading.map_or("the scene's shading", Method::name);
         if let Some(flag) = args.farm.path_only() {
@@ -184,7 +199,9 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
         if args.farm.stats && args.shading != Some(Method::Raytrace) {
             bail!("--stats applies to --shading raytrace or path, not {named}");
         }
-        check_output(&args.output)?;
+        if let Some(output) = output {
+            check_output(output)?;
+        }
     }
     signals::install()?;
     let pool = thread_pool(args.common.threads)?;
@@ -205,6 +222,7 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     if matches!(method, Method::Raytrace | Method::Path) {
         return render_traced(method, args, &scene, &pool, quiet);
     }
+    let Some(output) = output else { bail!("render needs an output: -o FILE") };
     let renderer = renderer(method, args)?;
     if method == Method::Hybrid {
         // The hybrid's ray-tracing pass has the ray tracer's limits: check them before solving.
@@ -239,15 +257,22 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let seconds = start.elapsed().as_secs_f64();
     bar.finish();
     let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
-    signals::while_writing(|| illum_imageio::save(&image, &args.output, transfer))?;
+    signals::while_writing(|| illum_imageio::save(&image, output, transfer))?;
     if !quiet {
-        report((image.width, image.height), method, &scene, seconds, &pool, &args.output);
+        report((image.width, image.height), method, &scene, seconds, &pool, Some(output));
     }
     Ok(())
 }
 
 /// The one-line summary of a render on stderr.
-fn report(size: (u32, u32), method: Method, scene: &Scene, seconds: f64, pool: &rayon::ThreadPool, output: &Path) {
+fn report(
+    size: (u32, u32),
+    method: Method,
+    scene: &Scene,
+    seconds: f64,
+    pool: &rayon::ThreadPool,
+    output: Option<&Path>,
+) {
     eprintln!(
         "rendered {}x{} {}, {}, {} in {seconds:.2} s ({}) -> {}",
         size.0,
@@ -256,7 +281,7 @@ fn report(size: (u32, u32), method: Method, scene: &Scene, seconds: f64, pool: &
         plural(scene.objects.len(), "object"),
         plural(scene.n_triangles(), "triangle"),
         plural(pool.current_num_threads(), "thread"),
-        output.display()
+        output.map_or_else(|| "(not written)".into(), |o| o.display().to_string())
     );
 }
 
@@ -273,12 +298,12 @@ fn render_traced(
     let bar = Bar::new(quiet);
     let srgb = args.common.srgb;
     let traced = if method == Method::Path {
-        farm::render_path(path_tracer(args)?, scene, &args.farm, &args.output, srgb, pool, &bar)?
+        farm::render_path(path_tracer(args)?, scene, &args.farm, args.output.as_deref(), srgb, pool, &bar)?
     } else {
-        farm::render_whitted(&whitted(args)?, scene, &args.farm, &args.output, srgb, pool, &bar)?
+        farm::render_whitted(&whitted(args)?, scene, &args.farm, args.output.as_deref(), srgb, pool, &bar)?
     };
     if !quiet {
-        report((traced.width, traced.height), method, scene, traced.seconds, pool, &args.output);
+        report((traced.width, traced.height), method, scene, traced.seconds, pool, args.output.as_deref());
     }
     Ok(())
 }

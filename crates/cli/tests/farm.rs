@@ -352,3 +352,31 @@ fn stats_count_every_ray_and_the_bvhs_memory() {
     assert_eq!(number(&stat(&r, "bvh"), 0), 46.0, "{r}");
     assert_eq!(number(&stat(&r, "rays"), 1), 64.0, "one primary ray per pixel and sample: {r}");
 }
+
+#[test]
+fn illum_stats_is_render_stats_with_the_image_optional() {
+    let dir = scratch("stats-command");
+    let scene = dir.join("closed.toml");
+    fs::write(&scene, CLOSED_BOX).unwrap();
+    // Whitted by default, the same counts as `render --stats`, and nothing written.
+    let o = ok(&["stats", s(&scene), "--depth", "0", "--spp", "4"]);
+    let r = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(number(&stat(&r, "rays"), 0), f64::from(16 * 12 * 4 * 3), "{r}");
+    assert_eq!(number(&stat(&r, "bvh"), 0), 12.0, "{r}");
+    assert_eq!(fs::read_dir(&dir).unwrap().count(), 1, "only the scene file is there");
+    // Path tracing, a tile of it, and with -o the image too.
+    let r =
+        String::from_utf8(ok(&["stats", s(&scene), "--shading", "path", "--spp", "2", "--depth", "0"]).stdout).unwrap();
+    assert_eq!(number(&stat(&r, "rays"), 1), f64::from(16 * 12 * 2), "{r}");
+    let r = String::from_utf8(ok(&["stats", s(&scene), "--shading", "path", "--spp", "1", "--tile", "0/2"]).stdout)
+        .unwrap();
+    assert_eq!(number(&stat(&r, "rays"), 1), f64::from(16 * 6), "{r}");
+    let out = dir.join("seen.png");
+    ok(&["stats", s(&scene), "-o", s(&out)]);
+    assert!(out.is_file());
+    fails(
+        &["stats", s(&scene), "--shading", "gouraud"],
+        &["illum stats traces rays: --shading raytrace or path, not gouraud"],
+    );
+    fails(&["render", s(&scene), "--shading", "raytrace"], &["--output <FILE>"]);
+}
