@@ -230,7 +230,10 @@ impl Walker<'_> {
                     None => 1.0,
                     Some(pdf) => {
                         let cos_e = hit.geometric_normal.dot(-ray.direction).abs();
-                        let p_light = self.geometry.emitter_pdf_area(hit.object, hit.triangle) * hit.t * hit.t / cos_e;
+                        let p_light = self.geometry.emitter_pdf_area(ray.origin, hit.object, hit.triangle, hit.point)
+                            * hit.t
+                            * hit.t
+                            / cos_e;
                         power_heuristic(pdf, p_light)
                     }
                 };
@@ -274,7 +277,7 @@ impl Walker<'_> {
         let mut l = Color::BLACK;
         let u = rng.next_f32();
         let (u1, u2) = rng.next_2d();
-        if let Some(s) = self.geometry.sample_emitter(u, u1, u2) {
+        if let Some(s) = self.geometry.sample_emitter(hit.point, u, u1, u2) {
             let to_light = s.point - hit.point;
             let d2 = to_light.length_squared();
             let wi = to_light / d2.sqrt();

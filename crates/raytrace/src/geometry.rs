@@ -358,16 +358,17 @@ impl Geometry {
         self.emitters.total > 0.0
     }
 
-    /// A point on the area lights from three uniforms in [0, 1): `u_pick` chooses an emitter with
-    /// probability proportional to its area × mean emission (inverting the cumulative sums),
-    /// `(u, v)` a point uniformly on it: on a triangle by the square-root map
-    /// p = (1 − √u)·a + √u(1 − v)·b + √u·v·c (Shirley and Chiu 1997; PBRT 4, §A.5.5), on a
-    /// sphere by z = 1 − 2u, φ = 2πv (Archimedes: equal heights cut equal areas). A sphere's
-    /// whole surface is sampled, so about half its samples face away from a receiver outside
-    /// and are shadowed by the sphere itself: unbiased, at twice the variance of sampling the
-    /// visible cap.
+    /// A point on the area lights for lighting the point `from`, from three uniforms in
+    /// [0, 1): `u_pick` chooses an emitter with probability proportional to its area × mean
+    /// emission (inverting the cumulative sums), `(u, v)` a point on it. On a triangle the point
+    /// is uniform by the square-root map p = (1 − √u)·a + √u(1 − v)·b + √u·v·c (Shirley and Chiu
+    /// 1997; PBRT 4, §A.5.5), whatever `from` is. On a sphere seen from outside, the direction
+    /// from `from` is uniform in the cone the sphere subtends (cos θ = 1 − u(1 − cos θ_max),
+    /// φ = 2πv), so that every sample lands on the visible cap; from inside (or on) the sphere
+    /// the point is uniform over its surface (z = 1 − 2u, φ = 2πv). `pdf_area` is the density
+    /// per unit area at the point either way.
     #[must_use]
-    pub fn sample_emitter(&self, u_pick: f32, u: f32, v: f32) -> Option<EmitterSample> {
+    pub fn sample_emitter(&self, from: Vec3, u_pick: f32, u: f32, v: f32) -> Option<EmitterSample> {
         if self.emitters.total <= 0.0 {
             return None;
         }
@@ -378,30 +379,119 @@ impl Geometry {
         if p.is_nan() || p <= 0.0 {
             return None;
         }
-        let (point, normal) = match emitter.shape {
+        match emitter.shape {
             EmitterShape::Triangle([a, b, c]) => {
                 let su = u.sqrt();
                 let point = (1.0 - su) * a + (su * (1.0 - v)) * b + (su * v) * c;
-                (point, (b - a).cross(c - a).normalize_or_zero())
+                let normal = (b - a).cross(c - a).normalize_or_zero();
+                Some(EmitterSample { point, normal, emitter, pdf_area: p / emitter.area })
             }
             EmitterShape::Sphere { center, radius } => {
+                if let Some(cone) = Cone::towards(center, radius, from) {
+                    let (point, normal) = cone.sample(u, v);
+                    // The normal as emitter_pdf_area finds it from the point, so that both
+                    // strategies of multiple importance sampling see one density.
+                    let pdf_area = p * cone.pdf_area(point, (point - center).normalize_or_zero());
+                    return (pdf_area.is_finite() && pdf_area > 0.0).then_some(EmitterSample {
+                        point,
+                        normal,
+                        emitter,
+                        pdf_area,
+                    });
+                }
                 let n = uniform_sphere(u, v);
-                (center + radius * n, n)
+                Some(EmitterSample { point: center + radius * n, normal: n, emitter, pdf_area: p / emitter.area })
             }
-        };
-        Some(EmitterSample { point, normal, emitter, pdf_area: p / emitter.area })
+        }
     }
 
-    /// The density per unit area with which [`Geometry::sample_emitter`] picks a point on
-    /// triangle `triangle` of object `object` (0 for a surface that does not emit).
+    /// The density per unit area with which [`Geometry::sample_emitter`] for the point `from`
+    /// picks the point `point` on triangle `triangle` of object `object` (the triangle index is
+    /// 0 for an analytic sphere); 0 for a surface that does not emit.
     #[must_use]
-    pub fn emitter_pdf_area(&self, object: u32, triangle: u32) -> f32 {
+    pub fn emitter_pdf_area(&self, from: Vec3, object: u32, triangle: u32, point: Vec3) -> f32 {
         let Some(base) = self.surfaces.get(object as usize).and_then(|s| s.emitter_base) else {
             return 0.0;
         };
         let idx = (base + triangle) as usize;
-        let area = self.emitters.list[idx].area;
-        if area > 0.0 { self.emitters.probability(idx) / area } else { 0.0 }
+        let e = &self.emitters.list[idx];
+        if e.area <= 0.0 {
+            return 0.0;
+        }
+        let p = self.emitters.probability(idx);
+        match e.shape {
+            EmitterShape::Sphere { center, radius } => match Cone::towards(center, radius, from) {
+                Some(cone) => p * cone.pdf_area(point, (point - center).normalize_or_zero()),
+                None => p / e.area,
+            },
+            EmitterShape::Triangle(_) => p / e.area,
+        }
+    }
+}
+
+/// The cone of directions in which a sphere is seen from a point outside it, for sampling the
+/// sphere's visible cap uniformly in solid angle (PBRT 4, §6.2.4).
+#[derive(Clone, Copy, Debug)]
+struct Cone {
+    center: Vec3,
+    radius: f32,
+    from: Vec3,
+    /// Distance from `from` to the centre.
+    dist: f32,
+    /// sin² θ_max = r² / dist².
+    sin2_max: f32,
+    /// 1 − cos θ_max, from its Taylor series for narrow cones (where 1 − cos θ_max cancels).
+    one_minus_cos_max: f32,
+}
+
+/// Below this sin² θ_max (θ_max about 1.5°) the cone's sampling uses sin² θ ≈ u sin² θ_max and
+/// 1 − cos θ_max ≈ sin² θ_max / 2 (PBRT 4's threshold).
+const NARROW_CONE_SIN2: f32 = 0.000_685_23;
+
+impl Cone {
+    /// The cone from `from`, or `None` when `from` is inside the sphere or within 10⁻⁴ of
+    /// its radius from the surface (where the cone degenerates into a half-space).
+    fn towards(center: Vec3, radius: f32, from: Vec3) -> Option<Cone> {
+        let d2 = (center - from).length_squared();
+        let r2 = radius * radius;
+        if d2.is_nan() || d2 <= r2 * 1.0001 || !d2.is_finite() {
+            return None;
+        }
+        let sin2_max = r2 / d2;
+        let one_minus_cos_max =
+            if sin2_max < NARROW_CONE_SIN2 { 0.5 * sin2_max } else { 1.0 - (1.0 - sin2_max).max(0.0).sqrt() };
+        Some(Cone { center, radius, from, dist: d2.sqrt(), sin2_max, one_minus_cos_max })
+    }
+
+    /// A point of the visible cap and its outward normal, the direction from `from` uniform
+    /// in the cone: θ from cos θ = 1 − u(1 − cos θ_max), φ = 2πv; the point is where that
+    /// direction meets the sphere first, found from the angle α at the centre between `from`
+    /// and the point: cos α = sin² θ / sin θ_max + cos θ √(1 − sin² θ / sin² θ_max).
+    fn sample(&self, u: f32, v: f32) -> (Vec3, Vec3) {
+        let (sin2, cos) = if self.sin2_max < NARROW_CONE_SIN2 {
+            let s2 = self.sin2_max * u;
+            (s2, (1.0 - s2).sqrt())
+        } else {
+            let c = 1.0 - u * self.one_minus_cos_max;
+            ((1.0 - c * c).max(0.0), c)
+        };
+        let sin_max = self.sin2_max.sqrt();
+        let cos_alpha = (sin2 / sin_max + cos * (1.0 - sin2 / self.sin2_max).max(0.0).sqrt()).min(1.0);
+        let sin_alpha = (1.0 - cos_alpha * cos_alpha).max(0.0).sqrt();
+        let w = (self.from - self.center) / self.dist;
+        let (x, y) = w.any_orthonormal_pair();
+        let (sin_phi, cos_phi) = (2.0 * PI * v).sin_cos();
+        let normal = (cos_alpha * w + sin_alpha * (cos_phi * x + sin_phi * y)).normalize_or_zero();
+        (self.center + self.radius * normal, normal)
+    }
+
+    /// The density per unit area at `point` (outward normal `normal`) of [`Cone::sample`]:
+    /// 1 / (2π (1 − cos θ_max)) per steradian, times cos θ_e / d².
+    fn pdf_area(&self, point: Vec3, normal: Vec3) -> f32 {
+        let to_from = self.from - point;
+        let d2 = to_from.length_squared();
+        let cos_e = normal.dot(to_from).abs() / d2.sqrt();
+        cos_e / (d2 * 2.0 * PI * self.one_minus_cos_max)
     }
 }
 
@@ -462,22 +552,22 @@ mod tests {
         assert!(geo.has_emitters());
         let mut area_sum = 0.0;
         for i in 0..64 {
-            let s = geo.sample_emitter((i as f32 + 0.5) / 64.0, 0.3, 0.7).expect("an emitter");
+            let s = geo.sample_emitter(Vec3::ZERO, (i as f32 + 0.5) / 64.0, 0.3, 0.7).expect("an emitter");
             assert!((s.point.z - 1.0).abs() < 1e-6 && (0.0..=2.0).contains(&s.point.x));
             assert!((s.pdf_area - 0.25).abs() < 1e-6, "{}", s.pdf_area);
             area_sum += s.emitter.area;
         }
         assert!((area_sum / 64.0 - 2.0).abs() < 1e-5);
-        assert_eq!(geo.emitter_pdf_area(0, 1), 0.25);
-        assert_eq!(geo.emitter_pdf_area(7, 0), 0.0);
+        assert_eq!(geo.emitter_pdf_area(Vec3::ZERO, 0, 1, Vec3::new(1.0, 1.0, 1.0)), 0.25);
+        assert_eq!(geo.emitter_pdf_area(Vec3::ZERO, 7, 0, Vec3::ZERO), 0.0);
     }
 
     #[test]
     fn a_scene_without_emission_has_no_emitters() {
         let geo = Geometry::new(&Scene::lecture_sphere(2));
         assert!(!geo.has_emitters());
-        assert_eq!(geo.sample_emitter(0.5, 0.5, 0.5), None);
-        assert_eq!(geo.emitter_pdf_area(0, 3), 0.0);
+        assert_eq!(geo.sample_emitter(Vec3::ZERO, 0.5, 0.5, 0.5), None);
+        assert_eq!(geo.emitter_pdf_area(Vec3::ZERO, 0, 3, Vec3::ZERO), 0.0);
         assert_eq!(geo.build_stats().n_triangles, shapes::tetra_sphere(2).n_triangles());
     }
 
@@ -548,7 +638,7 @@ mod tests {
     }
 
     #[test]
-    fn an_emissive_analytic_sphere_is_sampled_uniformly_over_its_area() {
+    fn an_emissive_analytic_sphere_is_sampled_uniformly_over_its_area_from_inside() {
         let at = Mat4::from_translation(Vec3::new(0.0, 3.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.5));
         let mut scene = analytic_sphere_scene(1, at);
         scene.materials[0].material.emission = Color::splat(2.0);
@@ -559,8 +649,8 @@ mod tests {
         for i in 0..n {
             for j in 0..n {
                 let (u, v) = ((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32);
-                let s = geo.sample_emitter(0.5, u, v).expect("a sample");
                 let c = Vec3::new(0.0, 3.0, 0.0);
+                let s = geo.sample_emitter(c + Vec3::new(0.1, 0.0, 0.2), 0.5, u, v).expect("a sample");
                 assert!(((s.point - c).length() - 0.5).abs() < 1e-6);
                 assert!((s.normal - (s.point - c) / 0.5).length() < 1e-5);
                 assert!((s.pdf_area - 1.0 / area).abs() < 1e-6 * s.pdf_area);
@@ -574,6 +664,50 @@ mod tests {
         let count = (n * n) as f32;
         assert!((mean_normal / count).length() < 1e-3, "{mean_normal}");
         assert!((mean_y / count - 3.0).abs() < 1e-3);
-        assert!((geo.emitter_pdf_area(0, 0) - 1.0 / area).abs() < 1e-6 / area);
+        let inside = Vec3::new(0.0, 3.2, 0.0);
+        assert!((geo.emitter_pdf_area(inside, 0, 0, Vec3::new(0.0, 3.5, 0.0)) - 1.0 / area).abs() < 1e-6 / area);
+    }
+
+    #[test]
+    fn from_outside_an_analytic_sphere_is_sampled_in_the_cone_it_subtends() {
+        // Radius 0.5 at distance D from the point sampled for: sin θ_max = 0.5 / D. At D = 1000
+        // the cone is narrow (the Taylor branch). The direction to each sample makes the angle θ
+        // with the axis that u asked for: cos θ = 1 − u (1 − cos θ_max), uniform in solid angle
+        // (compared as sin² θ, relative to its value: f32 points 1000 units away hold sin θ to
+        // about 10⁻³ of itself when it is 4·10⁻⁵).
+        for (dist, sin2_tolerance) in [(3.0f32, 1e-4), (1000.0, 1e-2)] {
+            let c = Vec3::new(0.0, dist, 0.0);
+            let at = Mat4::from_translation(c) * Mat4::from_scale(Vec3::splat(0.5));
+            let mut scene = analytic_sphere_scene(1, at);
+            scene.materials[0].material.emission = Color::splat(2.0);
+            let geo = Geometry::new(&scene);
+            let from = Vec3::ZERO;
+            let sin2_max = 0.25 / (dist * dist);
+            let one_minus_cos = 1.0 - (1.0 - f64::from(sin2_max)).sqrt();
+            let pdf_solid_angle = 1.0 / (2.0 * std::f64::consts::PI * one_minus_cos);
+            let n = 64;
+            for i in 0..n {
+                for j in 0..n {
+                    let (u, v) = ((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32);
+                    let s = geo.sample_emitter(from, 0.5, u, v).expect("a sample");
+                    assert!(((s.point - c).length() - 0.5).abs() < 1e-5 * dist, "on the sphere");
+                    let to_from = from - s.point;
+                    assert!(s.normal.dot(to_from) >= -1e-4 * dist, "on the visible cap: {s:?}");
+                    // Per unit solid angle the density is 1 / (2π (1 − cos θ_max)) everywhere.
+                    let d2 = to_from.length_squared();
+                    let per_sr = f64::from(s.pdf_area * d2 / (s.normal.dot(to_from) / d2.sqrt()));
+                    if s.normal.dot(to_from) > 1e-2 * d2.sqrt() {
+                        assert!((per_sr / pdf_solid_angle - 1.0).abs() < 1e-3, "{per_sr} vs {pdf_solid_angle}");
+                    }
+                    let again = geo.emitter_pdf_area(from, 0, 0, s.point);
+                    assert_eq!(again, s.pdf_area);
+                    let dir = (s.point - from).normalize();
+                    let sin2 = f64::from(dir.x).powi(2) + f64::from(dir.z).powi(2);
+                    let cos = 1.0 - f64::from(u) * one_minus_cos;
+                    let expect = 1.0 - cos * cos;
+                    assert!((sin2 / expect - 1.0).abs() < sin2_tolerance, "D = {dist}, u = {u}: {sin2} vs {expect}");
+                }
+            }
+        }
     }
 }

@@ -399,7 +399,9 @@ impl Tracer<'_> {
         for i in 0..n {
             let u_pick = (i as f32 + rng.next_f32()) / n as f32;
             let (u, v) = rng.next_2d();
-            let Some(s) = self.geometry.sample_emitter(u_pick.min(1.0 - f32::EPSILON), u, v) else { continue };
+            let Some(s) = self.geometry.sample_emitter(hit.point, u_pick.min(1.0 - f32::EPSILON), u, v) else {
+                continue;
+            };
             let to_hit = hit.point - s.point;
             let d = to_hit.length();
             if d.is_nan() || d <= 0.0 {

@@ -290,3 +290,28 @@ fn an_analytic_sphere_shows_its_exact_disc_lit_by_its_exact_normal() {
     let (mesh, _) = worst(&scene);
     assert!(mesh > 0.05, "the mesh is off by only {mesh}");
 }
+
+#[test]
+fn an_analytic_spherical_lamp_lights_the_floor_below_by_its_form_factor() {
+    // A floor (k_d 0.6, lecture Phong, no ambient) under a sphere of radius R = 0.25 and
+    // radiance L_e = 4 centred at height d = 1: the point below it receives E = π L_e (R/d)²
+    // (the form factor of a sphere from an element facing its centre is (R/d)²), so the
+    // Whitted estimate of k_d/π · E over the sphere's area-light samples must give
+    // k_d L_e (R/d)² = 0.15. The samples fall on the cap visible from the floor, so 16 per
+    // pixel are close to it already.
+    let mut scene = ortho_scene(Vec3::new(0.0, 0.5, 0.0), Vec3::ZERO, Vec3::NEG_Z, 0.002, 8, 8);
+    let floor = quad(
+        Vec3::new(-4.0, 0.0, 4.0),
+        Vec3::new(4.0, 0.0, 4.0),
+        Vec3::new(4.0, 0.0, -4.0),
+        Vec3::new(-4.0, 0.0, -4.0),
+    );
+    let matte = Material { k_a: Color::BLACK, k_d: Color::splat(0.6), ..Material::default() };
+    add(&mut scene, "floor", floor, Mat4::IDENTITY, matte);
+    let at = Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.25));
+    let lamp = add(&mut scene, "lamp", shapes::tetra_sphere(0), at, emitter(Color::splat(4.0)));
+    scene.objects[lamp].analytic = Some(Analytic::Sphere);
+    let image = Whitted { area_light_samples: 16, ..tracer(0) }.render(&scene, &NoProgress);
+    let mean = image.pixels.iter().map(|c| c.r).sum::<f32>() / image.pixels.len() as f32;
+    assert!((mean - 0.15).abs() < 0.003, "{mean} against 0.15");
+}
