@@ -152,6 +152,9 @@ pub(crate) struct ObjectFile {
     pub smooth: Option<S<bool>>,
     pub crease_angle: Option<S<f32>>,
     pub material: Option<S<String>>,
+    /// `materials = { MTL_NAME = "scene material", ... }`: a mesh's MTL materials replaced one
+    /// by one.
+    pub materials: Option<S<BTreeMap<S<String>, S<String>>>>,
     pub back_material: Option<S<String>>,
     pub shading: Option<ShadingName>,
     pub color_material: Option<ColorMaterialName>,

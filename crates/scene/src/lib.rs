@@ -24,7 +24,8 @@ pub use camera::{Camera, Projection};
 pub use error::{Location, SceneError, Warning};
 pub use load::{
     DEFAULT_VIEW_FROM, FileSource, Fs, MAX_COORDINATE, MAX_INPUT_BYTES, MAX_SHININESS, MAX_SPOT_EXPONENT,
-    MAX_TRIANGLES, MemoryFiles, default_view_from, load, load_from, load_str, load_with_warnings,
+    MAX_TRIANGLES, MaterialSource, MemoryFiles, default_view_from, load, load_from, load_from_with_sources, load_str,
+    load_with_warnings,
 };
 pub use model::{
     FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, NamedMaterial, Object, RenderSettings, Scene, ShadingMode,

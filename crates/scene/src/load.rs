@@ -175,17 +175,47 @@ pub fn load_with_warnings(path: &Path) -> Result<(Scene, Vec<Warning>), SceneErr
 /// # Errors
 /// A [`SceneError`] naming the file and line of the first problem.
 pub fn load_from(path: &Path, files: &dyn FileSource) -> Result<(Scene, Vec<Warning>), SceneError> {
+    load_from_with_sources(path, files).map(|(scene, warnings, _)| (scene, warnings))
+}
+
+/// As [`load_from`], also saying where each of the scene's materials came from (one
+/// [`MaterialSource`] per entry of `Scene::materials`), so that a front end that edits the
+/// materials can write them back to a scene file (an MTL material through `materials = {..}`).
+///
+/// ```
+/// use std::path::Path;
+/// use illum_scene::{load_from_with_sources, MaterialSource, MemoryFiles};
+/// let mut files = MemoryFiles::new();
+/// files.insert("s.toml", "[material.gold]\nk_d = [1, 0.8, 0]\n[[object]]\nshape = \"mesh\"\nfile = \"tri.obj\"\n");
+/// files.insert("tri.obj", "mtllib tri.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+/// files.insert("tri.mtl", "newmtl red\nKd 1 0 0\n");
+/// let (scene, _, sources) = load_from_with_sources(Path::new("s.toml"), &files).unwrap();
+/// assert_eq!(scene.materials[1].name, "red");
+/// assert_eq!(sources, [MaterialSource::Scene, MaterialSource::Mtl { object: 0 }]);
+/// ```
+///
+/// # Errors
+/// As [`load_from`].
+pub fn load_from_with_sources(
+    path: &Path,
+    files: &dyn FileSource,
+) -> Result<(Scene, Vec<Warning>, Vec<MaterialSource>), SceneError> {
     let format = Format::of(path)?;
     let bytes = files.read(path).map_err(|source| SceneError::Io { at: None, path: path.to_owned(), source })?;
     let name = path.display().to_string();
     let base_dir = path.parent().unwrap_or(Path::new(""));
     let mut warnings = Vec::new();
     let text = decode_text(&bytes, &name, format == Format::Obj, &mut warnings)?;
-    let scene = match format {
+    let (scene, sources) = match format {
         Format::Toml => toml_scene(&text, &name, Some(base_dir), files, &mut warnings)?,
-        Format::Obj => obj_scene(&text, &name, Some(base_dir), files, &mut warnings)?,
+        Format::Obj => {
+            let scene = obj_scene(&text, &name, Some(base_dir), files, &mut warnings)?;
+            // A model alone is one mesh object: every material is its MTL's.
+            let sources = vec![MaterialSource::Mtl { object: 0 }; scene.materials.len()];
+            (scene, sources)
+        }
     };
-    Ok((scene, warnings))
+    Ok((scene, warnings, sources))
 }
 
 /// Loads a scene from text: `name` is used in messages and its extension (`.toml` or `.obj`)
@@ -210,7 +240,7 @@ pub fn load_str(text: &str, name: &str, base_dir: Option<&Path>) -> Result<(Scen
     let mut warnings = Vec::new();
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let scene = match format {
-        Format::Toml => toml_scene(text, name, base_dir, &Fs, &mut warnings)?,
+        Format::Toml => toml_scene(text, name, base_dir, &Fs, &mut warnings)?.0,
         Format::Obj => obj_scene(text, name, base_dir, &Fs, &mut warnings)?,
     };
     Ok((scene, warnings))
@@ -368,21 +398,26 @@ fn aspect(render: &RenderSettings) -> f32 {
     render.width as f32 / render.height as f32
 }
 
-/// Parses and validates a TOML scene.
+/// Parses and validates a TOML scene; also where each material came from.
 fn toml_scene(
     text: &str,
     name: &str,
     base_dir: Option<&Path>,
     files: &dyn FileSource,
     warnings: &mut Vec<Warning>,
-) -> Result<Scene, SceneError> {
+) -> Result<(Scene, Vec<MaterialSource>), SceneError> {
     let lines = LineIndex::new(text);
     let file: SceneFile = toml::from_str(text).map_err(|e| {
         let at = lines.locate(name, text, e.span().map_or(0, |s| s.start));
         SceneError::Toml { at, message: e.message().trim().to_owned() }
     })?;
-    let mut v = Validator { name, text, lines, base_dir, files, warnings, n_triangles: 0 };
-    v.scene(file)
+    let mut v = Validator { name, text, lines, base_dir, files, warnings, n_triangles: 0, mtl_owners: Vec::new() };
+    let scene = v.scene(file)?;
+    let mut sources = vec![MaterialSource::Scene; scene.materials.len()];
+    for (material, object) in v.mtl_owners {
+        sources[material] = MaterialSource::Mtl { object };
+    }
+    Ok((scene, sources))
 }
 
 struct Validator<'a> {
@@ -393,6 +428,8 @@ struct Validator<'a> {
     files: &'a dyn FileSource,
     warnings: &'a mut Vec<Warning>,
     n_triangles: u64,
+    /// (scene material, `[[object]]` index) for each material read from a mesh's MTL files.
+    mtl_owners: Vec<(usize, usize)>,
 }
 
 type Result<T, E = SceneError> = std::result::Result<T, E>;
@@ -839,20 +876,17 @@ impl Validator<'_> {
                 if model.parts.is_empty() {
                     return Err(SceneError::Empty { at, message: format!("{mesh_name} has no faces to draw") });
                 }
-                let base_idx = materials.len();
-                let used_mtl = material.is_none();
-                if used_mtl {
-                    materials.extend(model.materials);
-                }
+                let mtl_index = self.mtl_materials(idx, s, &mesh_name, model.materials, materials, by_name)?;
                 let n_parts = model.parts.len();
                 for part in model.parts {
                     let part_name = if n_parts == 1 { name.clone() } else { format!("{name}/{}", part.name) };
-                    let m = material.or(Some(base_idx + part.material).filter(|_| used_mtl));
+                    let m = material.or_else(|| mtl_index.get(part.material).copied());
                     self.add_triangles(s, part.mesh.n_triangles() as u128)?;
                     parts.push((part_name, part.mesh, m));
                 }
             }
             _ => {
+                self.no_materials_table(s, shape)?;
                 let mesh = self.builtin(s, shape)?;
                 parts.push((name, mesh, material));
             }
@@ -1041,6 +1075,90 @@ impl Validator<'_> {
             background,
             wire_color,
         })
+    }
+}
+
+/// Where a scene material came from (see [`load_from_with_sources`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MaterialSource {
+    /// Declared in the scene file (`[material.NAME]`), or the default material.
+    Scene,
+    /// Read from the MTL files of the mesh of `[[object]]` number `object` (from 0; a model
+    /// loaded alone is object 0), under its MTL name.
+    Mtl {
+        /// The object's index in the file.
+        object: usize,
+    },
+}
+
+// A mesh's MTL materials and the per-object table that replaces some of them,
+// `materials = { MTL_NAME = "scene material" }` (docs/scene-format.md).
+impl Validator<'_> {
+    /// Adds the MTL materials `mtl` of mesh object `idx` (file `mesh_name`) to `materials`, except
+    /// those its `materials` table replaces by declared ones, and returns the scene material of
+    /// each MTL material in order. With `material` given, no MTL material is used (empty).
+    fn mtl_materials(
+        &mut self,
+        idx: usize,
+        s: &S<ObjectFile>,
+        mesh_name: &str,
+        mtl: Vec<NamedMaterial>,
+        materials: &mut Vec<NamedMaterial>,
+        by_name: &HashMap<String, usize>,
+    ) -> Result<Vec<usize>> {
+        let o = s.get_ref();
+        let table = o.materials.as_ref();
+        if o.material.is_some() {
+            if let Some(t) = table {
+                return Err(self.invalid(
+                    t,
+                    "give `material` (one material for the whole mesh) or `materials` (some of its MTL \
+                     materials replaced), not both",
+                ));
+            }
+            return Ok(Vec::new());
+        }
+        let mut replaced = HashMap::new();
+        for (mtl_name, scene_name) in table.map(|t| t.get_ref().iter()).into_iter().flatten() {
+            if !mtl.iter().any(|m| &m.name == mtl_name.get_ref()) {
+                let known: Vec<String> = mtl.iter().map(|m| format!("`{}`", m.name)).collect();
+                return Err(self.invalid(
+                    mtl_name,
+                    format!(
+                        "`{}` is not a material of {mesh_name} (its faces use {})",
+                        mtl_name.get_ref(),
+                        known.join(", ")
+                    ),
+                ));
+            }
+            let target = self.material_ref(scene_name, by_name, materials)?;
+            replaced.insert(mtl_name.get_ref().as_str(), target);
+        }
+        let mut index = Vec::with_capacity(mtl.len());
+        for m in mtl {
+            if let Some(&target) = replaced.get(m.name.as_str()) {
+                index.push(target);
+            } else {
+                self.mtl_owners.push((materials.len(), idx));
+                index.push(materials.len());
+                materials.push(m);
+            }
+        }
+        Ok(index)
+    }
+
+    /// `materials = {..}` replaces MTL materials, so it applies to meshes only.
+    fn no_materials_table(&self, s: &S<ObjectFile>, shape: ShapeName) -> Result<()> {
+        match &s.get_ref().materials {
+            Some(t) => Err(self.invalid(
+                t,
+                format!(
+                    "`materials` (MTL materials replaced) does not apply to shape `{}`; use `material`",
+                    shape.name()
+                ),
+            )),
+            None => Ok(()),
+        }
     }
 }
 

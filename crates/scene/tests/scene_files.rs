@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use illum_core::{Color, Vec3, Vec4};
 use illum_lighting::{Attenuation, LightKind, Specular};
 use illum_scene::{
-    FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, MemoryFiles, Projection, Scene, SceneError, ShadingMode, Warning,
-    load, load_from, load_str,
+    FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, MaterialSource, MemoryFiles, Projection, Scene, SceneError,
+    ShadingMode, Warning, load, load_from, load_from_with_sources, load_str,
 };
 
 fn docs() -> PathBuf {
@@ -47,11 +47,11 @@ fn error(text: &str) -> String {
 #[test]
 fn every_documented_example_loads_without_warnings() {
     let examples = doc_examples();
-    assert_eq!(examples.len(), 2);
+    assert_eq!(examples.len(), 3);
     for (i, text) in examples.iter().enumerate() {
         let (_, warnings) =
             load_str(text, &format!("example-{i}.toml"), Some(&docs())).unwrap_or_else(|e| panic!("{e}"));
-        let expected_warnings = usize::from(i == 1); // the Cornell box's `Ka 20` lamp
+        let expected_warnings = usize::from(i >= 1); // the Cornell box's `Ka 20` lamp
         assert_eq!(warnings.len(), expected_warnings, "example {i}: {warnings:?}");
     }
 }
@@ -135,6 +135,47 @@ fn a_mesh_object_brings_its_mtl_materials_unless_one_is_given() {
     assert_eq!(s.materials.len(), 1, "the MTL's materials are not added");
     assert!(s.objects.iter().all(|o| o.material == 0));
     assert_eq!(s.n_triangles(), 36);
+}
+
+#[test]
+fn materials_replaces_the_mtl_materials_it_names_and_keeps_the_others() {
+    let (s, _, sources) = load_from_with_sources(Path::new("example-2.toml"), &{
+        let mut files = MemoryFiles::new();
+        files.insert("example-2.toml", doc_examples()[2].clone());
+        files.insert(
+            "../assets/cornell-box/cornell_box.obj",
+            std::fs::read(docs().join("../assets/cornell-box/cornell_box.obj")).unwrap(),
+        );
+        files.insert(
+            "../assets/cornell-box/cornell_box.mtl",
+            std::fs::read(docs().join("../assets/cornell-box/cornell_box.mtl")).unwrap(),
+        );
+        files
+    })
+    .unwrap();
+    let names: Vec<&str> = s.materials.iter().map(|m| m.name.as_str()).collect();
+    // The declared material first, then the MTL's in order of first use (`blue` is only
+    // named: the front wall's face is commented out), less `red`.
+    assert_eq!(names, ["red_edited", "white", "light", "green"]);
+    assert_eq!(sources[0], MaterialSource::Scene);
+    assert!(sources[1..].iter().all(|s| *s == MaterialSource::Mtl { object: 0 }), "{sources:?}");
+    let red_wall = s.objects.iter().find(|o| o.name.ends_with("/red_wall")).expect("the OBJ has a red wall");
+    assert_eq!(red_wall.material, 0);
+    assert_eq!(s.materials[0].material.k_d, Color::new(0.9, 0.1, 0.1));
+    let green_wall = s.objects.iter().find(|o| o.name.ends_with("/green_wall")).unwrap();
+    assert_eq!(s.materials[green_wall.material].material.k_d, Color::new(0.0, 1.0, 0.0), "unchanged");
+    // Declared materials are Scene, MTL ones say which object's mesh they came from.
+    let text = "[[object]]\nshape = \"cube\"\n[[object]]\nshape = \"mesh\"\nfile = \"../assets/cornell-box/cornell_box.obj\"\n";
+    let mut files = MemoryFiles::new();
+    files.insert("two.toml", text);
+    for f in ["cornell_box.obj", "cornell_box.mtl"] {
+        let path = format!("../assets/cornell-box/{f}");
+        files.insert(path.clone(), std::fs::read(docs().join(&path)).unwrap());
+    }
+    let (s, _, sources) = load_from_with_sources(Path::new("two.toml"), &files).unwrap();
+    assert_eq!(s.materials[0].name, "default", "the cube's");
+    assert_eq!(sources[0], MaterialSource::Scene);
+    assert_eq!(sources[1..], [MaterialSource::Mtl { object: 1 }; 4]);
 }
 
 #[test]
@@ -354,6 +395,47 @@ fn file_level_errors() {
     files.insert("s/scene.toml", "\n[[object]]\nshape = \"mesh\"\nfile = \"gone.obj\"\n");
     let err = load_from(Path::new("s/scene.toml"), &files).unwrap_err();
     assert_eq!(err.to_string(), "s/scene.toml:4:8: cannot read s/gone.obj");
+}
+
+#[test]
+fn a_bad_materials_table_names_its_line() {
+    let mut files = MemoryFiles::new();
+    files.insert("m/tri.obj", "mtllib tri.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    files.insert("m/tri.mtl", "newmtl red\nKd 1 0 0\nnewmtl unused\nKd 0 1 0\n");
+    let cases = [
+        (
+            "[material.blue]\nk_d = [0, 0, 1]\n[[object]]\nshape = \"mesh\"\nfile = \"tri.obj\"\nmaterials = { rde = \"blue\" }\n",
+            "m/s.toml:6:15: `rde` is not a material of m/tri.obj (its faces use `red`)",
+        ),
+        (
+            "[material.blue]\nk_d = [0, 0, 1]\n[[object]]\nshape = \"mesh\"\nfile = \"tri.obj\"\nmaterials = { unused = \"blue\" }\n",
+            "m/s.toml:6:15: `unused` is not a material of m/tri.obj (its faces use `red`)",
+        ),
+        (
+            "[material.blue]\nk_d = [0, 0, 1]\n[[object]]\nshape = \"mesh\"\nfile = \"tri.obj\"\nmaterials = { red = \"bleu\" }\n",
+            "m/s.toml:6:21: unknown material `bleu` (defined: `blue`)",
+        ),
+        (
+            "[material.blue]\n[[object]]\nshape = \"mesh\"\nfile = \"tri.obj\"\nmaterial = \"blue\"\nmaterials = { red = \"blue\" }\n",
+            "m/s.toml:6:13: give `material` (one material for the whole mesh) or `materials`",
+        ),
+        (
+            "[material.blue]\n[[object]]\nshape = \"cube\"\nmaterials = { red = \"blue\" }\n",
+            "m/s.toml:4:13: `materials` (MTL materials replaced) does not apply to shape `cube`; use `material`",
+        ),
+        ("[[object]]\nshape = \"mesh\"\nfile = \"tri.obj\"\nmaterials = { red = 3 }\n", "m/s.toml:4:"),
+    ];
+    for (text, want) in cases {
+        files.insert("m/s.toml", text);
+        let err = load_from(Path::new("m/s.toml"), &files).unwrap_err().to_string();
+        assert!(err.starts_with(want), "for\n{text}\ngot  {err}\nwant {want}");
+    }
+    // And a good one: the replaced MTL material is gone, the face uses `blue`.
+    files.insert("m/s.toml", "[material.blue]\nk_d = [0, 0, 1]\n[[object]]\nshape = \"mesh\"\nfile = \"tri.obj\"\nmaterials = { red = \"blue\" }\n");
+    let (s, warnings) = load_from(Path::new("m/s.toml"), &files).unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(s.materials.len(), 1);
+    assert_eq!(s.objects[0].material, 0);
 }
 
 #[test]
