@@ -81,8 +81,9 @@ pub use raycast::{PointToArea, RayCast};
 pub use refine::RefineOptions;
 pub use render::SolutionRenderer;
 pub use solution::{Solution, SolutionInfo};
-pub use solve::{ElementSolution, SolveOptions, Solver};
+pub use solve::{ElementSolution, Shooting, SolveOptions, Solver};
 
+use illum_core::Color;
 use illum_scene::{Progress, Scene};
 
 /// Everything a solve needs.
@@ -129,18 +130,144 @@ impl Solved {
     /// progressive solution) averaged to the vertices.
     #[must_use]
     pub fn to_solution(&self) -> Solution {
-        let values: Vec<_> =
-            (0..self.mesh.elements.len()).map(|e| self.solution.display_radiosity(&self.mesh, e)).collect();
-        Solution {
-            mesh: display::display_mesh(&self.mesh, &values),
-            info: SolutionInfo {
-                solver: self.solution.solver,
-                n_patches: self.mesh.patches.len() as u32,
-                n_elements: self.mesh.elements.len() as u32,
-                iterations: self.solution.iterations,
-                residual: self.solution.residual,
-                converged: self.solution.converged,
-            },
+        view_independent(&self.mesh, &self.solution)
+    }
+}
+
+/// `solution` of `mesh` averaged to the vertices, with its summary.
+fn view_independent(mesh: &RadiosityMesh, solution: &ElementSolution) -> Solution {
+    let values: Vec<_> = (0..mesh.elements.len()).map(|e| solution.display_radiosity(mesh, e)).collect();
+    Solution {
+        mesh: display::display_mesh(mesh, &values),
+        info: SolutionInfo {
+            solver: solution.solver,
+            n_patches: mesh.patches.len() as u32,
+            n_elements: mesh.elements.len() as u32,
+            iterations: solution.iterations,
+            residual: solution.residual,
+            converged: solution.converged,
+        },
+    }
+}
+
+/// A solve in steps, for a front end that shows the solution while it converges (the lab's
+/// Web Worker). With the progressive solver each [`SolveSteps::step`] shoots for about the time
+/// it is given, and [`SolveSteps::solution`] is the partial solution with its ambient term;
+/// the step after convergence refines (as one step). The full solvers take one step. Stepped
+/// to the end the solution is [`solve`]'s bit for bit: the same shots in the same order, however
+/// they are grouped into steps.
+#[derive(Debug)]
+pub struct SolveSteps {
+    mesh: RadiosityMesh,
+    ff: FormFactors,
+    options: RadiosityOptions,
+    shooting: Option<Shooting>,
+    /// The refined solution, once done.
+    done: Option<ElementSolution>,
+}
+
+impl SolveSteps {
+    /// Meshes `scene` and prepares its form factors; nothing is solved yet.
+    ///
+    /// # Errors
+    /// As [`solve_elements`].
+    pub fn new(scene: &Scene, options: &RadiosityOptions) -> Result<SolveSteps, RadiosityError> {
+        options.solve.check()?;
+        if let Some(r) = &options.refine {
+            r.check()?;
+        }
+        let mesh = RadiosityMesh::from_scene(scene, &options.mesh)?;
+        if !mesh.has_emitter() {
+            return Err(RadiosityError::NoEmitter);
+        }
+        let ff = FormFactors::new(&mesh, options.form_factors)?;
+        let shooting = match options.solve.solver {
+            Solver::Progressive => Some(Shooting::new(&mesh, &options.solve)?),
+            Solver::Jacobi | Solver::GaussSeidel => None,
+        };
+        Ok(SolveSteps { mesh, ff, options: *options, shooting, done: None })
+    }
+
+    /// Shoots until `budget` has passed (at least one shot) or the solve has converged; once it
+    /// has, refines and finishes (the full solvers do everything in their first step). True
+    /// once done.
+    ///
+    /// # Errors
+    /// As [`solve_elements`] (a non-finite result).
+    pub fn step(&mut self, budget: std::time::Duration) -> Result<bool, RadiosityError> {
+        if self.done.is_some() {
+            return Ok(true);
+        }
+        if let Some(shooting) = &mut self.shooting
+            && !shooting.converged_or_spent()
+        {
+            let start = web_time::Instant::now();
+            loop {
+                shooting.shoot(&self.mesh, &self.ff);
+                if shooting.converged_or_spent() || start.elapsed() >= budget {
+                    return Ok(false);
+                }
+            }
+        }
+        let mut solution = match &self.shooting {
+            Some(shooting) => {
+                let solution = shooting.solution(&self.mesh);
+                if let Some(e) = solution.element_radiosity.iter().position(|c| !c.is_finite()) {
+                    return Err(RadiosityError::NotFinite { solver: Solver::Progressive.name(), element: e });
+                }
+                solution
+            }
+            None => solve::solve_mesh(
+                &self.mesh,
+                &self.ff,
+                &self.options.solve,
+                &illum_scene::NoProgress,
+                &AtomicBool::new(false),
+            )?,
+        };
+        if let Some(r) = &self.options.refine {
+            let near = self.options.solve.near_field && solution.solver != Solver::Progressive;
+            refine::refine(&mut self.mesh, &self.ff, &mut solution, r, near, &illum_scene::NoProgress);
+        }
+        self.done = Some(solution);
+        Ok(true)
+    }
+
+    /// Shots so far (progressive), or the solver's iterations once done.
+    #[must_use]
+    pub fn iterations(&self) -> u32 {
+        match (&self.done, &self.shooting) {
+            (Some(d), _) => d.iterations,
+            (None, Some(s)) => s.iterations(),
+            (None, None) => 0,
+        }
+    }
+
+    /// The view-independent solution so far: the final one once done, before that the shots'
+    /// partial one (a full solver has none before its step: emission only).
+    #[must_use]
+    pub fn solution(&self) -> Solution {
+        match (&self.done, &self.shooting) {
+            (Some(d), _) => view_independent(&self.mesh, d),
+            (None, Some(s)) => view_independent(&self.mesh, &s.solution(&self.mesh)),
+            (None, None) => {
+                let emission: Vec<Color> =
+                    (0..self.mesh.elements.len()).map(|e| self.mesh.element_surface(e).emission).collect();
+                let n_p = self.mesh.patches.len();
+                let none = ElementSolution {
+                    element_radiosity: emission,
+                    patch_radiosity: vec![Color::BLACK; n_p],
+                    ambient: Color::BLACK,
+                    solver: self.options.solve.solver,
+                    iterations: 0,
+                    residual: 1.0,
+                    converged: false,
+                    form_factors: 0,
+                    form_factor_seconds: 0.0,
+                    solve_seconds: 0.0,
+                };
+                view_independent(&self.mesh, &none)
+            }
         }
     }
 }

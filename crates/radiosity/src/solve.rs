@@ -324,23 +324,105 @@ fn solve_progressive(
     stop: &AtomicBool,
 ) -> ElementSolution {
     const STEPS: u64 = 1000;
-    let (n_e, n_p) = (mesh.elements.len(), mesh.patches.len());
-    let mut element: Vec<Color> = (0..n_e).map(|e| mesh.element_surface(e).emission).collect();
-    let mut patch: Vec<Color> = (0..n_p).map(|p| mesh.patch_surface(p).emission).collect();
-    let mut unshot = patch.clone();
-    let rho_e: Vec<Color> = (0..n_e).map(|e| mesh.element_surface(e).rho).collect();
+    let mut shooting = Shooting::start(mesh, options, emitted);
     progress.start(STEPS, "‰ of the way to the residual (log scale)");
     let mut reported = 0;
-    let mut iterations = 0;
-    let mut form_factor_seconds = 0.0;
-    let start = Instant::now();
-    let residual_of = |unshot: &[Color]| {
-        let power: f64 = mesh.patches.iter().zip(unshot).map(|(p, &u)| f64::from(p.area) * l1(u)).sum();
-        (power / emitted) as f32
-    };
-    let mut residual = residual_of(&unshot);
-    while residual > options.tolerance && iterations < options.max_iterations && !stop.load(Ordering::Relaxed) {
-        let s = (0..n_p)
+    while !shooting.converged_or_spent() && !stop.load(Ordering::Relaxed) {
+        shooting.shoot(mesh, ff);
+        let done = ((f64::from(shooting.residual).ln() / f64::from(options.tolerance).ln()).clamp(0.0, 1.0)
+            * STEPS as f64) as u64;
+        if done > reported {
+            progress.advance(done - reported);
+            reported = done;
+        }
+    }
+    shooting.solution(mesh)
+}
+
+/// Progressive refinement one shot at a time (see the module documentation), for a front end
+/// that shows the solution while it converges: [`solve_mesh`] with [`Solver::Progressive`]
+/// makes exactly these shots, so stepping a `Shooting` to the end gives its solution bit for
+/// bit, however the shots are grouped.
+#[derive(Clone, Debug)]
+pub struct Shooting {
+    options: SolveOptions,
+    emitted: f64,
+    element: Vec<Color>,
+    patch: Vec<Color>,
+    unshot: Vec<Color>,
+    rho_e: Vec<Color>,
+    iterations: u32,
+    residual: f32,
+    form_factor_seconds: f64,
+    start: Instant,
+}
+
+impl Shooting {
+    /// Starts shooting on `mesh` from B = E, with `options`' tolerance, iteration limit and
+    /// ambient term (its solver is taken to be progressive).
+    ///
+    /// # Errors
+    /// A bad tolerance, or [`RadiosityError::NoEmitter`].
+    pub fn new(mesh: &RadiosityMesh, options: &SolveOptions) -> Result<Shooting, RadiosityError> {
+        options.check()?;
+        let emitted: f64 =
+            mesh.patches.iter().map(|p| f64::from(p.area) * l1(mesh.surfaces[p.surface as usize].emission)).sum();
+        if emitted <= 0.0 {
+            return Err(RadiosityError::NoEmitter);
+        }
+        Ok(Shooting::start(mesh, options, emitted))
+    }
+
+    fn start(mesh: &RadiosityMesh, options: &SolveOptions, emitted: f64) -> Shooting {
+        let (n_e, n_p) = (mesh.elements.len(), mesh.patches.len());
+        let element: Vec<Color> = (0..n_e).map(|e| mesh.element_surface(e).emission).collect();
+        let patch: Vec<Color> = (0..n_p).map(|p| mesh.patch_surface(p).emission).collect();
+        let unshot = patch.clone();
+        let rho_e: Vec<Color> = (0..n_e).map(|e| mesh.element_surface(e).rho).collect();
+        let mut shooting = Shooting {
+            options: SolveOptions { solver: Solver::Progressive, ..*options },
+            emitted,
+            element,
+            patch,
+            unshot,
+            rho_e,
+            iterations: 0,
+            residual: 0.0,
+            form_factor_seconds: 0.0,
+            start: Instant::now(),
+        };
+        shooting.residual = shooting.residual_now(mesh);
+        shooting
+    }
+
+    fn residual_now(&self, mesh: &RadiosityMesh) -> f32 {
+        let power: f64 = mesh.patches.iter().zip(&self.unshot).map(|(p, &u)| f64::from(p.area) * l1(u)).sum();
+        (power / self.emitted) as f32
+    }
+
+    /// Whether the unshot power is down to the tolerance or the iteration limit is reached.
+    #[must_use]
+    pub fn converged_or_spent(&self) -> bool {
+        self.residual <= self.options.tolerance || self.iterations >= self.options.max_iterations
+    }
+
+    /// Shots made so far.
+    #[must_use]
+    pub fn iterations(&self) -> u32 {
+        self.iterations
+    }
+
+    /// The unshot power over the emitted power.
+    #[must_use]
+    pub fn residual(&self) -> f32 {
+        self.residual
+    }
+
+    /// The patch with the most unshot power shoots it to every element (`ff` for `mesh`, the
+    /// mesh it was started on). Shoots even when converged; see [`Shooting::converged_or_spent`].
+    pub fn shoot(&mut self, mesh: &RadiosityMesh, ff: &FormFactors) {
+        let unshot = &mut self.unshot;
+        let s = (0..mesh.patches.len())
             .max_by(|&i, &j| {
                 let w = |k: usize| f64::from(mesh.patches[k].area) * l1(unshot[k]);
                 w(i).total_cmp(&w(j))
@@ -350,57 +432,57 @@ fn solve_progressive(
         unshot[s] = Color::BLACK;
         let t = Instant::now();
         let column = ff.column(mesh, s);
-        form_factor_seconds += t.elapsed().as_secs_f64();
+        self.form_factor_seconds += t.elapsed().as_secs_f64();
         for (e, &f) in column.iter().enumerate() {
             if f > 0.0 {
-                let gain = rho_e[e] * shot * f;
-                element[e] += gain;
+                let gain = self.rho_e[e] * shot * f;
+                self.element[e] += gain;
                 let el = &mesh.elements[e];
                 let share = gain * (el.area / mesh.patches[el.patch as usize].area);
                 unshot[el.patch as usize] += share;
-                patch[el.patch as usize] += share;
+                self.patch[el.patch as usize] += share;
             }
         }
-        iterations += 1;
-        residual = residual_of(&unshot);
-        let done =
-            ((f64::from(residual).ln() / f64::from(options.tolerance).ln()).clamp(0.0, 1.0) * STEPS as f64) as u64;
-        if done > reported {
-            progress.advance(done - reported);
-            reported = done;
-        }
+        self.iterations += 1;
+        self.residual = self.residual_now(mesh);
     }
-    let ambient = if options.ambient {
-        let total_area: f64 = mesh.patches.iter().map(|p| f64::from(p.area)).sum();
-        let mean = |f: &dyn Fn(usize) -> Color| {
-            let s = (0..n_p).fold([0f64; 3], |acc, p| {
-                let c = f(p).to_array();
-                let a = f64::from(mesh.patches[p].area);
-                [acc[0] + a * f64::from(c[0]), acc[1] + a * f64::from(c[1]), acc[2] + a * f64::from(c[2])]
-            });
-            s.map(|v| v / total_area)
+
+    /// The solution so far, with the ambient term if the options ask for it.
+    #[must_use]
+    pub fn solution(&self, mesh: &RadiosityMesh) -> ElementSolution {
+        let n_p = mesh.patches.len();
+        let ambient = if self.options.ambient {
+            let total_area: f64 = mesh.patches.iter().map(|p| f64::from(p.area)).sum();
+            let mean = |f: &dyn Fn(usize) -> Color| {
+                let s = (0..n_p).fold([0f64; 3], |acc, p| {
+                    let c = f(p).to_array();
+                    let a = f64::from(mesh.patches[p].area);
+                    [acc[0] + a * f64::from(c[0]), acc[1] + a * f64::from(c[1]), acc[2] + a * f64::from(c[2])]
+                });
+                s.map(|v| v / total_area)
+            };
+            let rho_avg = mean(&|p| mesh.patch_surface(p).rho);
+            let unshot_avg = mean(&|p| self.unshot[p]);
+            Color::new(
+                (unshot_avg[0] / (1.0 - rho_avg[0])) as f32,
+                (unshot_avg[1] / (1.0 - rho_avg[1])) as f32,
+                (unshot_avg[2] / (1.0 - rho_avg[2])) as f32,
+            )
+        } else {
+            Color::BLACK
         };
-        let rho_avg = mean(&|p| mesh.patch_surface(p).rho);
-        let unshot_avg = mean(&|p| unshot[p]);
-        Color::new(
-            (unshot_avg[0] / (1.0 - rho_avg[0])) as f32,
-            (unshot_avg[1] / (1.0 - rho_avg[1])) as f32,
-            (unshot_avg[2] / (1.0 - rho_avg[2])) as f32,
-        )
-    } else {
-        Color::BLACK
-    };
-    let solve_seconds = start.elapsed().as_secs_f64() - form_factor_seconds;
-    ElementSolution {
-        element_radiosity: element,
-        patch_radiosity: patch,
-        ambient,
-        solver: Solver::Progressive,
-        iterations,
-        residual,
-        converged: residual <= options.tolerance,
-        form_factors: u64::from(iterations) * n_e as u64,
-        form_factor_seconds,
-        solve_seconds,
+        let solve_seconds = self.start.elapsed().as_secs_f64() - self.form_factor_seconds;
+        ElementSolution {
+            element_radiosity: self.element.clone(),
+            patch_radiosity: self.patch.clone(),
+            ambient,
+            solver: Solver::Progressive,
+            iterations: self.iterations,
+            residual: self.residual,
+            converged: self.residual <= self.options.tolerance,
+            form_factors: u64::from(self.iterations) * mesh.elements.len() as u64,
+            form_factor_seconds: self.form_factor_seconds,
+            solve_seconds,
+        }
     }
 }

@@ -9,8 +9,8 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use common::{box_walls, diffuse, quad, scene_of};
 use illum_core::{Color, Mesh, Vec3};
 use illum_radiosity::{
-    FormFactorMethod, MeshOptions, RadiosityError, RadiosityOptions, RayCast, RefineOptions, SolveOptions, Solver,
-    solve, solve_elements, solve_until,
+    FormFactorMethod, MeshOptions, RadiosityError, RadiosityOptions, RayCast, RefineOptions, SolveOptions, SolveSteps,
+    Solver, solve, solve_elements, solve_until,
 };
 use illum_scene::{NoProgress, Progress, Scene};
 use proptest::prelude::*;
@@ -220,6 +220,49 @@ fn refinement_splits_elements_along_a_shadow_boundary() {
     }
     // And everything is finite and non-negative.
     assert!(solved.solution.element_radiosity.iter().all(|c: &Color| c.is_finite() && c.r.min(c.g).min(c.b) >= 0.0));
+}
+
+#[test]
+fn a_solve_in_steps_ends_at_the_one_shot_solution_bit_for_bit() {
+    // The shadow scene of the test above, refined: progressive refinement one shot a step
+    // shows a brighter floor as it goes and ends where `solve` does; a full solver takes one step.
+    let floor = quad([v(-2., 0., -2.), v(-2., 0., 2.), v(2., 0., 2.), v(2., 0., -2.)]);
+    let lamp = quad([v(-0.2, 2., -0.2), v(0.2, 2., -0.2), v(0.2, 2., 0.2), v(-0.2, 2., 0.2)]);
+    let blocker = quad([v(-0.4, 1., -0.4), v(-0.4, 1., 0.4), v(0.4, 1., 0.4), v(0.4, 1., -0.4)]);
+    let scene = scene_of(
+        vec![(floor, diffuse(0.5, 0.0)), (lamp, diffuse(0.0, 10.0)), (blocker, diffuse(0.5, 0.0))],
+        v(0., 5., 5.),
+    );
+    let total = |s: &illum_radiosity::Solution| s.mesh.radiosity.iter().map(|c| f64::from(c.r)).sum::<f64>();
+    for solver in [Solver::Progressive, Solver::GaussSeidel] {
+        let mut o = options(solver, FormFactorMethod::default(), 0.01);
+        o.mesh = MeshOptions { patch_size: 1.0, element_size: 0.25, ..MeshOptions::default() };
+        o.refine = Some(RefineOptions::default());
+        o.solve.ambient = false; // so that the partial solutions only grow
+        let once = solve(&scene, &o, &NoProgress).unwrap();
+        let mut steps = SolveSteps::new(&scene, &o).unwrap();
+        let mut n_steps = 0;
+        let mut last = total(&steps.solution());
+        while !steps.step(std::time::Duration::ZERO).unwrap() {
+            n_steps += 1;
+            let now = total(&steps.solution());
+            assert!(now >= last, "{solver:?} step {n_steps}: {now} < {last}");
+            last = now;
+        }
+        let stepped = steps.solution();
+        assert_eq!(stepped.mesh, once.mesh, "{solver:?}");
+        assert_eq!(stepped.info, once.info, "{solver:?}");
+        if solver == Solver::Progressive {
+            assert_eq!(n_steps as u32, once.info.iterations, "one shot a step, then the refining step");
+            assert!(n_steps >= 2);
+        } else {
+            assert_eq!(n_steps, 0, "a full solver finishes in its first step");
+        }
+        assert!(steps.step(std::time::Duration::ZERO).unwrap(), "done stays done");
+    }
+    let mut o = options(Solver::Progressive, FormFactorMethod::default(), 0.01);
+    o.solve.tolerance = 2.0;
+    assert!(SolveSteps::new(&scene, &o).is_err());
 }
 
 proptest! {
