@@ -247,7 +247,18 @@ await test('the bunny, the Cornell box and the sphere levels load and match the 
   await compareWithCli('bunny', join(root, 'scenes'));
   await page.selectOption('#scene', 'cornell');
   await page.waitForFunction(() => document.getElementById('status').textContent.includes('15_cornell_box'));
-  await compareWithCli('cornell', join(root, 'scenes'));
+  const cornell = await compareWithCli('cornell', join(root, 'scenes'));
+  // An MTL material edited on the page is exported under a new name and mapped onto the mesh.
+  const red = await page.$eval('#material-idx', (el) => [...el.options].find((o) => o.text === 'red').value);
+  await page.selectOption('#material-idx', red);
+  await page.fill('#material [data-mat="3"]', '0.1'); // k_d red
+  await page.dispatchEvent('#material [data-mat="3"]', 'change');
+  await page.fill('#material [data-mat="5"]', '0.8'); // k_d blue
+  await page.dispatchEvent('#material [data-mat="5"]', 'change');
+  assert.match(await page.textContent('#mtl-note'), /red → red_lab/);
+  const text = await page.evaluate(() => window.illumLab.lab.export_scene());
+  assert.match(text, /\[material\."red_lab"\]/);
+  assert.notDeepEqual(await compareWithCli('cornell-red-edited', join(root, 'scenes')), cornell);
   await page.selectOption('#scene', 'sphere');
   await page.waitForFunction(() => document.getElementById('status').textContent.includes('01_lecture_sphere'));
   await page.$eval('#level', (el) => { el.value = '6'; el.dispatchEvent(new Event('change')); });
@@ -311,7 +322,7 @@ async function runMethod(m) {
   assert.equal(await page.getAttribute('#canvas', 'data-job-done'), 'true', await errorText());
 }
 
-await test('ray tracing, path tracing and radiosity run in the worker and match the CLI', async () => {
+await test('ray tracing, path tracing, radiosity and the hybrid run in the worker and match the CLI', async () => {
   await page.selectOption('#scene', 'sphere');
   await page.waitForFunction(() => document.getElementById('status').textContent.includes('01_lecture_sphere'));
   await page.selectOption('#size', '256');
@@ -333,7 +344,18 @@ await test('ray tracing, path tracing and radiosity run in the worker and match 
   await page.selectOption('#scene', 'cornell');
   await page.waitForFunction(() => document.getElementById('status').textContent.includes('15_cornell_box'));
   await runMethod('radiosity');
-  await compareWithCli('radiosity', join(root, 'scenes'), ['--shading', 'radiosity', '--srgb'], 0);
+  // Progressive refinement shows the solution as it converges: frames before the last.
+  const frames = Number(await page.getAttribute('#canvas', 'data-job-frames'));
+  console.log(`     radiosity: ${frames} frames, ${await page.textContent('#progress')}`);
+  assert.ok(frames >= 3, `radiosity showed ${frames} frames (at least two before the last)`);
+  assert.match(await page.textContent('#progress'), /radiosity: \d+ shots, refined, done .*--shading radiosity --solver progressive --srgb/);
+  await compareWithCli('radiosity', join(root, 'scenes'), ['--shading', 'radiosity', '--solver', 'progressive', '--srgb'], 0);
+  await page.focus('#canvas');
+  await page.keyboard.press('h');
+  await page.waitForFunction(() => document.getElementById('canvas').dataset.jobDone !== 'false', null, { timeout: 120000 });
+  assert.equal(await page.getAttribute('#canvas', 'data-job-done'), 'true', await errorText());
+  assert.match(await page.textContent('#progress'), /radiosity \+ ray tracing: .*--shading hybrid --solver progressive --srgb/);
+  await compareWithCli('hybrid', join(root, 'scenes'), ['--shading', 'hybrid', '--solver', 'progressive', '--srgb'], 0);
   await page.fill('#spp', '16');
   await clickMode('gouraud');
   await page.selectOption('#size', '512');

@@ -3,15 +3,20 @@
 //!
 //! Camera, lighting, lights, the materials the scene file declares and the render settings are
 //! written from the edited [`Scene`]; the objects are the scene file's own `[[object]]` tables
-//! (meshes stay in their files), or one mesh object for a model loaded alone. Numbers are
-//! written as the shortest decimal that reads back as the same f32.
+//! (meshes stay in their files), or one mesh object for a model loaded alone. A material read
+//! from a mesh's MTL file and edited in the lab is declared as `[material."NAME_lab"]` and
+//! mapped onto its mesh with the object's `materials = { NAME = "NAME_lab" }`, so the file
+//! carries every edit; unedited MTL materials are read from the MTL again. Numbers are written
+//! as the shortest decimal that reads back as the same f32.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 use illum_core::{Color, Vec3};
-use illum_lighting::{LightKind, Specular};
-use illum_scene::{FlatNormal, Projection, Scene};
+use illum_lighting::{LightKind, Material, Specular};
+use illum_scene::{FlatNormal, MaterialSource, NamedMaterial, Projection, Scene};
+
+use crate::Source;
 
 /// The object tables and declared material names of the main file `name` with text `text`.
 pub(crate) fn source_objects(name: &str, text: &str) -> (Vec<toml::Table>, Vec<String>) {
@@ -62,9 +67,67 @@ fn quoted(s: &str) -> String {
     toml::Value::String(s.to_owned()).to_string()
 }
 
-/// `scene` in the scene format, with `objects` as its `[[object]]` tables and the materials
-/// named in `declared` (and an edited `default`) as its `[material.*]` tables.
-pub(crate) fn scene_toml(scene: &Scene, objects: &[toml::Table], declared: &[String]) -> String {
+/// The MTL materials of `scene` edited since `source` was loaded, each as (its MTL name, the
+/// scene material to declare for it), and `objects` with the `materials` tables that map them.
+/// The new names are `NAME_lab`, numbered `NAME_lab2`, ... where taken.
+pub(crate) fn mtl_edits(
+    scene: &Scene,
+    objects: &[toml::Table],
+    source: &Source,
+) -> (Vec<(String, NamedMaterial)>, Vec<toml::Table>) {
+    let mut objects = objects.to_vec();
+    let mut edits = Vec::new();
+    let mut taken: Vec<String> =
+        scene.materials.iter().map(|m| m.name.clone()).chain(source.declared.clone()).collect();
+    for ((named, from), loaded) in scene.materials.iter().zip(&source.materials).zip(&source.loaded) {
+        let MaterialSource::Mtl { object } = *from else { continue };
+        let Some(table) = objects.get_mut(object) else { continue };
+        if named.material == *loaded {
+            continue;
+        }
+        let mut name = format!("{}_lab", named.name);
+        for k in 2.. {
+            if !taken.contains(&name) {
+                break;
+            }
+            name = format!("{}_lab{k}", named.name);
+        }
+        taken.push(name.clone());
+        let map = table.entry("materials").or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if let Some(map) = map.as_table_mut() {
+            map.insert(named.name.clone(), toml::Value::String(name.clone()));
+        }
+        edits.push((named.name.clone(), NamedMaterial { name, material: named.material }));
+    }
+    (edits, objects)
+}
+
+/// `[material.NAME]` with every field.
+fn material_toml(out: &mut String, name: &str, m: &Material) {
+    let _ = writeln!(
+        out,
+        "[material.{}]\nk_a = {}\nk_d = {}\nk_s = {}\nshininess = {}\nemission = {}\nalpha = {}\n\
+         mirror = {}\ntransmittance = {}\nior = {}\nfresnel = {}\n",
+        quoted(name),
+        color(m.k_a),
+        color(m.k_d),
+        color(m.k_s),
+        num(m.shininess),
+        color(m.emission),
+        num(m.alpha),
+        color(m.mirror),
+        color(m.transmittance),
+        num(m.ior),
+        m.fresnel
+    );
+}
+
+/// `scene` in the scene format, with `objects` as its `[[object]]` tables, the materials
+/// `source` declares (and an edited `default`) as its `[material.*]` tables, and the edited MTL
+/// materials as further ones mapped onto their meshes ([`mtl_edits`]).
+pub(crate) fn scene_toml(scene: &Scene, objects: &[toml::Table], source: &Source) -> String {
+    let declared = &source.declared;
+    let (edits, objects) = mtl_edits(scene, objects, source);
     let mut out =
         String::from("# Exported by illum lab: `illum render THIS.toml -o out.png` draws the lab's view.\n\n");
     let c = &scene.camera;
@@ -137,29 +200,19 @@ pub(crate) fn scene_toml(scene: &Scene, objects: &[toml::Table], declared: &[Str
     }
 
     let mut written = Vec::new();
-    for named in &scene.materials {
-        let edited_default = named.name == "default" && named.material != illum_lighting::Material::default();
+    for (named, from) in scene.materials.iter().zip(&source.materials) {
+        if *from != MaterialSource::Scene {
+            continue;
+        }
+        let edited_default = named.name == "default" && named.material != Material::default();
         if !(declared.contains(&named.name) || edited_default) || written.contains(&&named.name) {
             continue;
         }
         written.push(&named.name);
-        let m = &named.material;
-        let _ = writeln!(
-            out,
-            "[material.{}]\nk_a = {}\nk_d = {}\nk_s = {}\nshininess = {}\nemission = {}\nalpha = {}\n\
-             mirror = {}\ntransmittance = {}\nior = {}\nfresnel = {}\n",
-            quoted(&named.name),
-            color(m.k_a),
-            color(m.k_d),
-            color(m.k_s),
-            num(m.shininess),
-            color(m.emission),
-            num(m.alpha),
-            color(m.mirror),
-            color(m.transmittance),
-            num(m.ior),
-            m.fresnel
-        );
+        material_toml(&mut out, &named.name, &named.material);
+    }
+    for (_, named) in &edits {
+        material_toml(&mut out, &named.name, &named.material);
     }
 
     let r = &scene.render;
@@ -184,9 +237,8 @@ pub(crate) fn scene_toml(scene: &Scene, objects: &[toml::Table], declared: &[Str
     // With a mode chosen for all (every object's own cleared), the objects' own go too.
     let strip = scene.objects.iter().all(|o| o.shading.is_none());
     let objects: Vec<toml::Value> = objects
-        .iter()
-        .map(|o| {
-            let mut o = o.clone();
+        .into_iter()
+        .map(|mut o| {
             if strip {
                 o.remove("shading");
             }

@@ -30,7 +30,7 @@ use illum_core::color::to_unorm8;
 use illum_core::{Color, Mat3, Vec3};
 use illum_lighting::{Light, LightingModel, Material};
 use illum_raster::Framebuffer;
-use illum_scene::{NoProgress, Scene, SceneError, ShadingMode};
+use illum_scene::{MaterialSource, NoProgress, Scene, SceneError, ShadingMode};
 
 pub use files::{LabFiles, MAX_FILE_BYTES, MAX_FILES};
 pub use readout::{LightReadout, Readout};
@@ -95,6 +95,10 @@ pub(crate) struct Source {
     objects: Vec<toml::Table>,
     /// The names of the materials the file declares (the rest come from MTL files).
     declared: Vec<String>,
+    /// Where each of the scene's materials came from (the file, or a mesh object's MTL files).
+    materials: Vec<MaterialSource>,
+    /// The materials as loaded, to tell which MTL materials were edited.
+    loaded: Vec<Material>,
     /// Every file read, for reloading.
     pub(crate) files: LabFiles,
 }
@@ -149,14 +153,15 @@ impl Lab {
     /// # Errors
     /// The loader's error naming file and line, or a lab limit.
     pub fn load_with_warnings(files: LabFiles, main: &str) -> Result<(Lab, Vec<String>), LabError> {
-        let (scene, warnings) = illum_scene::load_from(std::path::Path::new(main), &files)?;
+        let (scene, warnings, materials) = illum_scene::load_from_with_sources(std::path::Path::new(main), &files)?;
         let n = scene.n_triangles();
         if n > MAX_TRIANGLES {
             return Err(LabError::TooManyTriangles { name: main.to_owned(), n });
         }
         let text = files.read_text(main);
         let (objects, declared) = export::source_objects(main, &text);
-        let source = Source { name: main.to_owned(), objects, declared, files };
+        let loaded = scene.materials.iter().map(|m| m.material).collect();
+        let source = Source { name: main.to_owned(), objects, declared, materials, loaded, files };
         let (w, h) = (scene.render.width.min(MAX_SIDE), scene.render.height.min(MAX_SIDE));
         let mut lab = Lab {
             scene,
@@ -340,7 +345,7 @@ impl Lab {
         if !any {
             return Err(LabError::Invalid("this scene has no sphere (shape = \"sphere\") to subdivide".into()));
         }
-        let text = export::scene_toml(&self.shown_scene(), &objects, &self.source.declared);
+        let text = export::scene_toml(&self.shown_scene(), &objects, &self.source);
         let mut files = self.source.files.clone();
         let name = export::toml_name(&self.source.name);
         files.insert(&name, text.into_bytes())?;
@@ -457,20 +462,20 @@ impl Lab {
     }
 
     /// The edited scene (orbit and mode applied) in illum's scene format: `illum render` of it
-    /// gives the frame the lab shows (without the split).
+    /// gives the frame the lab shows (without the split). Edited MTL materials are declared
+    /// under new names and put on their meshes with `materials = {..}`.
     #[must_use]
     pub fn export_scene(&self) -> String {
-        export::scene_toml(&self.shown_scene(), &self.source.objects, &self.source.declared)
+        export::scene_toml(&self.shown_scene(), &self.source.objects, &self.source)
     }
 
-    /// Materials that [`Lab::export_scene`] cannot write because they come from an MTL file.
+    /// The MTL materials edited so far, by name, with the names the export declares them under.
     #[must_use]
-    pub fn mtl_materials(&self) -> Vec<String> {
-        self.scene
-            .materials
-            .iter()
-            .filter(|m| !self.source.declared.contains(&m.name))
-            .map(|m| m.name.clone())
+    pub fn edited_mtl_materials(&self) -> Vec<(String, String)> {
+        export::mtl_edits(&self.scene, &self.source.objects, &self.source)
+            .0
+            .into_iter()
+            .map(|(mtl, named)| (mtl, named.name))
             .collect()
     }
 }

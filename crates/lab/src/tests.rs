@@ -185,10 +185,78 @@ fn a_dropped_model_with_its_mtl_loads_and_exports_a_mesh_object() {
     let mut lab = Lab::load(files, &main).unwrap();
     lab.set_size(32, 32).unwrap();
     lab.render();
-    assert_eq!(lab.mtl_materials(), vec!["red".to_string()]);
+    assert!(lab.edited_mtl_materials().is_empty());
     let text = lab.export_scene();
     assert!(text.contains("shape = \"mesh\"") && text.contains("file = \"tri.obj\""), "{text}");
+    assert!(!text.contains("materials"), "nothing edited, nothing mapped:\n{text}");
     assert_eq!(cli_pixels(&text, &lab.source.files, "tri.toml"), lab.rgba());
+    let before = lab.rgba().to_vec();
+    let mut m = lab.scene().materials[0].material;
+    m.k_d = Color::new(0.2, 0.4, 0.9);
+    lab.set_material(0, m).unwrap();
+    lab.render();
+    assert_ne!(lab.rgba(), before, "the edit shows");
+    let text = lab.export_scene();
+    assert_eq!(lab.edited_mtl_materials(), [("red".to_string(), "red_lab".to_string())]);
+    assert_eq!(cli_pixels(&text, &lab.source.files, "tri.toml"), lab.rgba(), "{text}");
+}
+
+/// The Cornell box as the page loads it (scenes/15_cornell_box.*), at `w`×`h`.
+fn cornell_box(w: u32, h: u32) -> Lab {
+    let mut files = LabFiles::new();
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/");
+    for f in ["15_cornell_box.toml", "15_cornell_box.obj", "15_cornell_box.mtl"] {
+        files.insert(&format!("scenes/{f}"), std::fs::read(format!("{dir}{f}")).unwrap()).unwrap();
+    }
+    let mut lab = Lab::load(files, "scenes/15_cornell_box.toml").unwrap();
+    lab.set_size(w, h).unwrap();
+    lab
+}
+
+#[test]
+fn edited_mtl_materials_are_exported_and_render_to_the_labs_pixels() {
+    let mut lab = cornell_box(64, 64);
+    lab.render();
+    let plain = lab.rgba().to_vec();
+    let names: Vec<String> = lab.scene().materials.iter().map(|m| m.name.clone()).collect();
+    let idx = |n: &str| names.iter().position(|m| m == n).unwrap();
+    // The red wall turns blue and shiny; the white walls get a highlight.
+    let red = idx("red");
+    let mut m = lab.scene().materials[red].material;
+    m.k_a = Color::new(0.05, 0.1, 0.6);
+    m.k_d = Color::new(0.1, 0.2, 0.8);
+    m.k_s = Color::splat(0.5);
+    m.shininess = 30.0;
+    lab.set_material(red, m).unwrap();
+    let white = idx("white");
+    let mut m = lab.scene().materials[white].material;
+    m.k_s = Color::splat(0.25);
+    m.shininess = 8.0;
+    lab.set_material(white, m).unwrap();
+    lab.orbit(0.1, 0.05, 1.0);
+    for mode in [ShadingMode::Phong, ShadingMode::Gouraud, ShadingMode::Flat] {
+        lab.set_mode(Some(mode));
+        lab.render();
+        let text = lab.export_scene();
+        assert!(text.contains("[material.\"red_lab\"]") && text.contains("[material.\"white_lab\"]"), "{text}");
+        let cli = cli_pixels(&text, &lab.source.files, "scenes/15_cornell_box.toml");
+        assert_eq!(cli, lab.rgba(), "{mode:?}: the export does not render to the lab's pixels\n{text}");
+    }
+    lab.set_mode(Some(ShadingMode::Phong));
+    lab.reset_view();
+    lab.render();
+    let differ = lab.rgba().chunks(4).zip(plain.chunks(4)).filter(|(a, b)| a != b).count();
+    assert!(differ > 64 * 64 / 10, "the edits change the image ({differ} pixels)");
+    // The export loads back into the lab with the edits as its own materials, and the MTL's
+    // replaced ones gone.
+    let mut files = lab.source.files.clone();
+    files.insert("scenes/15_cornell_box-lab.toml", lab.export_scene().into_bytes()).unwrap();
+    let mut back = Lab::load(files, "scenes/15_cornell_box-lab.toml").unwrap();
+    let names: Vec<&str> = back.scene().materials.iter().map(|m| m.name.as_str()).collect();
+    assert!(names.contains(&"red_lab") && !names.contains(&"red") && !names.contains(&"white"), "{names:?}");
+    back.render();
+    assert_eq!(back.rgba(), lab.rgba());
+    assert!(back.edited_mtl_materials().is_empty());
 }
 
 #[test]

@@ -344,9 +344,10 @@ impl WebLab {
         self.lab.export_scene()
     }
 
-    /// The materials the export cannot carry (from MTL files), one a line.
-    pub fn mtl_materials(&self) -> String {
-        self.lab.mtl_materials().join("\n")
+    /// The MTL materials edited so far, one a line: its MTL name, a tab, and the name the
+    /// exported scene declares it under, for the page's note.
+    pub fn edited_mtl_materials(&self) -> String {
+        self.lab.edited_mtl_materials().iter().map(|(mtl, to)| format!("{mtl}\t{to}")).collect::<Vec<_>>().join("\n")
     }
 
     /// The exported scene's file name.
@@ -408,7 +409,7 @@ impl WebJob {
         Ok(self.files.insert(name, bytes)?)
     }
 
-    /// Loads `main` for `method` (`raytrace`, `path`, `radiosity`) with `spp` path samples.
+    /// Loads `main` for `method` (`raytrace`, `path`, `radiosity`, `hybrid`) with `spp` path samples.
     ///
     /// # Errors
     /// The loader's error or a bad option.
@@ -442,7 +443,7 @@ impl WebJob {
         self.job.as_ref().map_or(0, |j| j.size().1)
     }
 
-    /// Samples per pixel so far.
+    /// Samples per pixel (path), rows (ray tracing) or shots (radiosity, hybrid) so far.
     pub fn samples(&self) -> u32 {
         self.job.as_ref().map_or(0, crate::progressive::Progressive::samples)
     }

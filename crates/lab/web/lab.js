@@ -19,8 +19,8 @@ const PRESETS = {
 };
 
 const KEYS = { 0: 'scene', 1: 'wireframe', 2: 'ambient', 3: 'flat', 4: 'gouraud', 5: 'phong', 6: 'mixed' };
-const METHOD_KEYS = { 7: 'raytrace', 8: 'path', 9: 'radiosity' };
-const METHOD_NAMES = { raytrace: 'ray tracing', path: 'path tracing', radiosity: 'radiosity' };
+const METHOD_KEYS = { 7: 'raytrace', 8: 'path', 9: 'radiosity', h: 'hybrid' };
+const METHOD_NAMES = { raytrace: 'ray tracing', path: 'path tracing', radiosity: 'radiosity', hybrid: 'radiosity + ray tracing' };
 
 let lab;
 let memory; // the module's memory, where the frame is viewed in place
@@ -151,6 +151,7 @@ function startJob() {
   const spp = Number($('spp').value);
   jobId++;
   canvas.dataset.jobDone = 'false';
+  canvas.dataset.jobFrames = '0'; // frames shown of this job (the browser suite counts them)
   $('progress').textContent = `${METHOD_NAMES[method]}: working…`;
   worker.postMessage({ id: jobId, files, main, method, spp });
 }
@@ -165,11 +166,17 @@ function onJobMessage(e) {
     return;
   }
   ctx.putImageData(new ImageData(new Uint8ClampedArray(m.rgba.buffer), m.width, m.height), 0, 0);
+  canvas.dataset.jobFrames = String(Number(canvas.dataset.jobFrames) + 1);
   const spp = Number($('spp').value);
   let what = 'done';
   if (method === 'path') what = `${m.samples}/${spp} samples per pixel`;
   else if (method === 'raytrace' && !m.done) what = `${m.samples}/${m.height} rows`;
-  const flags = method === 'path' ? ` --spp ${m.samples}` : '';
+  else if (method === 'radiosity' || method === 'hybrid') {
+    const last = method === 'hybrid' ? ', refined, ray traced, done' : ', refined, done';
+    what = `${m.samples} shots${m.done ? last : ' (progressive refinement)'}`;
+  }
+  let flags = method === 'path' ? ` --spp ${m.samples}` : '';
+  if (method === 'radiosity' || method === 'hybrid') flags = ' --solver progressive';
   $('progress').textContent = `${METHOD_NAMES[method]}: ${what} (${m.ms.toFixed(0)} ms a step; as illum render --shading ${method}${flags} --srgb)`;
   if (m.done) canvas.dataset.jobDone = 'true';
 }
@@ -244,9 +251,14 @@ function fillMaterials() {
   sel.innerHTML = '';
   lab.material_names().split('\n').forEach((name, i) => sel.add(new Option(name, String(i))));
   showMaterial();
-  const mtl = lab.mtl_materials();
-  $('mtl-note').textContent = mtl
-    ? `From MTL files (edits show here; the exported scene reads the MTL file instead): ${mtl.split('\n').join(', ')}`
+  showMtlEdits();
+}
+
+// Edited MTL materials go into the exported scene under new names, mapped onto their meshes.
+function showMtlEdits() {
+  const edits = lab.edited_mtl_materials();
+  $('mtl-note').textContent = edits
+    ? `Edited MTL materials, exported as: ${edits.split('\n').map((l) => l.replace('\t', ' → ')).join(', ')}`
     : '';
 }
 
@@ -262,6 +274,7 @@ function editMaterial() {
   for (const input of document.querySelectorAll('#material [data-mat]')) v[Number(input.dataset.mat)] = Number(input.value);
   if (attempt(() => lab.set_material(i, new Float32Array(v)))) {
     $('shininess-out').textContent = round(v[9]);
+    showMtlEdits();
     invalidate();
   }
 }

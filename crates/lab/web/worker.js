@@ -1,4 +1,4 @@
-// The lab's Web Worker: runs the global methods (ray tracing, path tracing, radiosity) on its own
+// The lab's Web Worker: runs the global methods (ray tracing, path tracing, radiosity, the hybrid) on its own
 // WebAssembly instance, so that the page never freezes, and posts every step's image. A new job
 // supersedes the running one between steps.
 
