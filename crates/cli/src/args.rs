@@ -80,6 +80,10 @@ pub struct RadiosityArgs {
     /// About how many elements to cut the surfaces into before refinement [default: 2000].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_ELEMENTS))]
     pub elements: Option<u32>,
+    /// The solver: `gauss-seidel` [default], `jacobi`, or `progressive` (shooting, as the lab's
+    /// worker does).
+    #[arg(long, value_name = "NAME", value_parser = solver_parser())]
+    pub solver: Option<illum_radiosity::Solver>,
     /// Worker threads [default: all cores].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=i64::from(MAX_THREADS)))]
     pub threads: Option<u16>,
@@ -138,6 +142,10 @@ pub struct RenderArgs {
     /// Radiosity: about how many elements to cut the surfaces into [default: 2000].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_ELEMENTS))]
     pub elements: Option<u32>,
+    /// Radiosity: the solver, `gauss-seidel` [default], `jacobi`, or `progressive` (shooting,
+    /// as the lab's worker does).
+    #[arg(long, value_name = "NAME", value_parser = solver_parser())]
+    pub solver: Option<illum_radiosity::Solver>,
     /// Render this solution of `illum radiosity` instead of solving (with --shading radiosity,
     /// the default, or hybrid).
     #[arg(long, value_name = "FILE")]
@@ -365,4 +373,12 @@ mod tests {
         use clap::CommandFactory;
         Cli::command().debug_assert();
     }
+}
+
+/// `--solver`: a radiosity solver by its name.
+fn solver_parser() -> impl TypedValueParser<Value = illum_radiosity::Solver> {
+    let names = illum_radiosity::Solver::ALL.map(illum_radiosity::Solver::name);
+    PossibleValuesParser::new(names).map(|name| {
+        illum_radiosity::Solver::from_name(&name).expect("PossibleValuesParser admits only the names listed")
+    })
 }

@@ -215,7 +215,7 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let image = if matches!(method, Method::Radiosity | Method::Hybrid) {
         let solution = match &args.radiosity_solution {
             Some(path) => radiosity::load(path)?,
-            None => pool.install(|| radiosity::solve(&scene, args.elements.map(|n| n as usize), &bar))?,
+            None => pool.install(|| radiosity::solve(&scene, args.elements.map(|n| n as usize), args.solver, &bar))?,
         };
         if !quiet {
             eprintln!("radiosity: {}", radiosity::describe(&solution));
@@ -297,6 +297,11 @@ fn check_options(method: Method, args: &RenderArgs) -> Result<()> {
         "--elements",
         "radiosity or hybrid",
         args.elements.is_none() || matches!(method, Method::Radiosity | Method::Hybrid),
+    )?;
+    only(
+        "--solver",
+        "radiosity or hybrid",
+        args.solver.is_none() || matches!(method, Method::Radiosity | Method::Hybrid),
     )
 }
 
@@ -349,7 +354,7 @@ fn solve_radiosity(args: &RadiosityArgs, quiet: bool) -> Result<()> {
     let bar = Bar::new(quiet);
     let start = Instant::now();
     let (solution, interrupted) =
-        pool.install(|| radiosity::solve_interruptible(&scene, args.elements.map(|n| n as usize), &bar))?;
+        pool.install(|| radiosity::solve_interruptible(&scene, args.elements.map(|n| n as usize), args.solver, &bar))?;
     bar.finish();
     solution.save(&args.output)?;
     if interrupted {

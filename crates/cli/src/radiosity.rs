@@ -5,16 +5,29 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result};
-use illum_radiosity::{RadiosityOptions, Solution};
+use illum_radiosity::{RadiosityOptions, Solution, Solver};
 use illum_scene::{Progress, Scene};
 
 /// Elements the mesh is cut into when `--elements` is not given.
 pub const DEFAULT_ELEMENTS: usize = 2000;
 
+/// The options for `scene` with about `elements` elements before refinement and `solver`.
+fn options(scene: &Scene, elements: Option<usize>, solver: Option<Solver>) -> RadiosityOptions {
+    let mut options = RadiosityOptions::for_scene(scene, elements.unwrap_or(DEFAULT_ELEMENTS));
+    if let Some(solver) = solver {
+        options.solve.solver = solver;
+    }
+    options
+}
+
 /// Solves `scene` with about `elements` elements before refinement.
-pub fn solve(scene: &Scene, elements: Option<usize>, progress: &dyn Progress) -> Result<Solution> {
-    let options = RadiosityOptions::for_scene(scene, elements.unwrap_or(DEFAULT_ELEMENTS));
-    Ok(illum_radiosity::solve(scene, &options, progress)?)
+pub fn solve(
+    scene: &Scene,
+    elements: Option<usize>,
+    solver: Option<Solver>,
+    progress: &dyn Progress,
+) -> Result<Solution> {
+    Ok(illum_radiosity::solve(scene, &options(scene, elements, solver), progress)?)
 }
 
 /// Raised by Ctrl-C (SIGINT), SIGTERM or SIGHUP during `illum radiosity`: the solver stops
@@ -31,9 +44,10 @@ pub fn install_stop() -> Result<()> {
 pub fn solve_interruptible(
     scene: &Scene,
     elements: Option<usize>,
+    solver: Option<Solver>,
     progress: &dyn Progress,
 ) -> Result<(Solution, bool)> {
-    let options = RadiosityOptions::for_scene(scene, elements.unwrap_or(DEFAULT_ELEMENTS));
+    let options = options(scene, elements, solver);
     match illum_radiosity::solve_until(scene, &options, progress, &STOP) {
         Ok(solution) => Ok((solution, STOP.load(Ordering::SeqCst))),
         // Stopped before there was anything to write: an interrupt all the same (status 130).

@@ -322,4 +322,26 @@ fn radiosity_solves_once_and_renders_the_saved_solution() {
     // A scene without an emitter is an error naming the problem.
     let o = illum(&["render", SPHERE, "--shading", "radiosity", "-o", s(&out)]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    // --solver reaches both the saved solution and the render (the lab's worker shoots, as
+    // `--solver progressive` does).
+    let shot = dir.join("shot.rad");
+    let o = illum(&["radiosity", s(&scene), "-o", s(&shot), "--elements", "64", "--solver", "progressive"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let render = |args: &[&str], png: &Path| {
+        let mut all = vec!["render", s(&scene), "-o", s(png), "--size", "32x32"];
+        all.extend_from_slice(args);
+        let o = illum(&all);
+        assert!(o.status.success(), "{}", stderr(&o));
+        fs::read(png).expect("the PNG")
+    };
+    let saved = render(&["--radiosity-solution", s(&shot)], &dir.join("saved.png"));
+    let direct = render(&["--shading", "radiosity", "--elements", "64", "--solver", "progressive"], &dir.join("d.png"));
+    assert_eq!(saved, direct, "the same solver gives the same image");
+    let gauss_seidel = render(&["--shading", "radiosity", "--elements", "64"], &dir.join("gs.png"));
+    assert_ne!(direct, gauss_seidel, "progressive refinement stops at another 1 % residual than Gauss-Seidel");
+    assert_fails(
+        &illum(&["render", s(&scene), "--shading", "phong", "--solver", "jacobi", "-o", s(&out)]),
+        &["--solver applies to --shading radiosity or hybrid, not phong"],
+    );
+    assert_fails(&illum(&["radiosity", s(&scene), "-o", s(&shot), "--solver", "newton"]), &["newton", "progressive"]);
 }
