@@ -342,6 +342,14 @@ fn method_parser() -> impl TypedValueParser<Value = Method> {
     })
 }
 
+/// `--solver`: a radiosity solver by its name.
+fn solver_parser() -> impl TypedValueParser<Value = illum_radiosity::Solver> {
+    let names = illum_radiosity::Solver::ALL.map(illum_radiosity::Solver::name);
+    PossibleValuesParser::new(names).map(|name| {
+        illum_radiosity::Solver::from_name(&name).expect("PossibleValuesParser admits only the names listed")
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -373,12 +381,4 @@ mod tests {
         use clap::CommandFactory;
         Cli::command().debug_assert();
     }
-}
-
-/// `--solver`: a radiosity solver by its name.
-fn solver_parser() -> impl TypedValueParser<Value = illum_radiosity::Solver> {
-    let names = illum_radiosity::Solver::ALL.map(illum_radiosity::Solver::name);
-    PossibleValuesParser::new(names).map(|name| {
-        illum_radiosity::Solver::from_name(&name).expect("PossibleValuesParser admits only the names listed")
-    })
 }
