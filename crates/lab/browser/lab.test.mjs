@@ -241,7 +241,7 @@ await test('orbiting with the mouse turns the camera; the export still matches',
   assert.deepEqual(await canvasPixels(), before);
 });
 
-await test('the bunny, the Cornell box and the sphere levels load and match the CLI', async () => {
+await test('the bunny, the Cornell box, Whitted\'s spheres and the sphere levels load and match the CLI', async () => {
   await page.selectOption('#scene', 'bunny');
   await page.waitForFunction(() => document.getElementById('status').textContent.includes('13_bunny'));
   await compareWithCli('bunny', join(root, 'scenes'));
@@ -259,6 +259,10 @@ await test('the bunny, the Cornell box and the sphere levels load and match the 
   const text = await page.evaluate(() => window.illumLab.lab.export_scene());
   assert.match(text, /\[material\."red_lab"\]/);
   assert.notDeepEqual(await compareWithCli('cornell-red-edited', join(root, 'scenes')), cornell);
+  // Whitted's scene: its checkerboard is an OBJ beside it; the rasterizer shows the spheres' meshes.
+  await page.selectOption('#scene', 'whitted');
+  await page.waitForFunction(() => document.getElementById('status').textContent.includes('16_whitted'));
+  await compareWithCli('whitted', join(root, 'scenes'));
   await page.selectOption('#scene', 'sphere');
   await page.waitForFunction(() => document.getElementById('status').textContent.includes('01_lecture_sphere'));
   await page.$eval('#level', (el) => { el.value = '6'; el.dispatchEvent(new Event('change')); });

@@ -16,6 +16,7 @@ const PRESETS = {
   teapot: ['scenes/12_teapot.toml'],
   bunny: ['scenes/13_bunny.toml', 'assets/bunny/bunny.obj'],
   cornell: ['scenes/15_cornell_box.toml', 'scenes/15_cornell_box.obj', 'scenes/15_cornell_box.mtl'],
+  whitted: ['scenes/16_whitted.toml', 'scenes/16_checker.obj', 'scenes/16_checker.mtl'],
 };
 
 const KEYS = { 0: 'scene', 1: 'wireframe', 2: 'ambient', 3: 'flat', 4: 'gouraud', 5: 'phong', 6: 'mixed' };
