@@ -139,7 +139,7 @@ impl DistantLighting {
 
 /// `powi` (the whole-number case of [`power`]) in every lane: the same multiplications in the same order.
 #[inline(always)]
-fn powi_lanes(mut x: Lanes, mut n: u32) -> Lanes {
+pub(crate) fn powi_lanes(mut x: Lanes, mut n: u32) -> Lanes {
     let mut r = [1.0f32; LANES];
     loop {
         if n & 1 != 0 {

@@ -26,11 +26,13 @@
 //! ```
 
 mod batch;
+mod lanes;
 mod light;
 mod material;
 mod model;
 
 pub use batch::{DistantLighting, LANES};
+pub use lanes::{LaneLighting, Vec3Lanes};
 pub use light::{Attenuation, Light, LightKind, Spot};
 pub use material::{ColorMaterial, Material};
 pub use model::{

@@ -286,7 +286,7 @@ fn view_vector(p: Vec3, viewer: &Viewer, model: &LightingModel) -> Vec3 {
 }
 
 #[inline]
-fn finish(base: Color, specular: Color, model: &LightingModel) -> Color {
+pub(crate) fn finish(base: Color, specular: Color, model: &LightingModel) -> Color {
     match (model.clamp, model.separate_specular) {
         (false, _) => base + specular,
         (true, false) => (base + specular).clamp01(),
