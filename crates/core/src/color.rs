@@ -140,6 +140,7 @@ pub fn srgb_to_linear(x: f32) -> f32 {
 /// Quantise a value in [0, 1] to 8 bits with round-to-nearest, as GL does for UNORM8
 /// framebuffers (GL 2.1 §2.14.9: c·(2^8 − 1) rounded).
 #[must_use]
+#[inline]
 pub fn to_unorm8(x: f32) -> u8 {
     // Written so that NaN maps to 0 rather than relying on cast saturation alone.
     let x = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
