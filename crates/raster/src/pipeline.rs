@@ -31,8 +31,8 @@ pub const MAX_VARYINGS: usize = 16;
 const SETUP_CHUNK: usize = 4096;
 /// Vertices per projection task.
 const VERTEX_CHUNK: usize = 8192;
-/// Pixels shaded together along a row.
-const LANES: usize = 8;
+/// Pixels shaded together along a row (see [`Shader::shade_lanes`]).
+pub const LANES: usize = 8;
 
 /// A depth comparison (glDepthFunc).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -164,6 +164,65 @@ pub trait Shader: Sync {
     /// varyings, interpolated perspective-correctly, are `varyings`; `front_facing` follows the
     /// triangle's window-space winding and glFrontFace.
     fn shade(&self, tri_idx: u32, front_facing: bool, varyings: &[f32]) -> Color;
+
+    /// Whether the pipeline should gather fragments into lanes for [`Shader::shade_lanes`]
+    /// (worth it where shading a lane costs much less than shading its fragments one by one).
+    const LANES: bool = false;
+
+    /// The colours of the first `out.len()` (at most [`LANES`]) of the fragments in lanes:
+    /// fragment `j` is of triangle `tri_idx[j]`, faces `front_facing[j]` and has varying `k`
+    /// `varyings[k][j]`. Lanes past `out.len()` hold stale values and are to be ignored. Called
+    /// instead of [`Shader::shade`] where [`Shader::LANES`] is true; the default calls
+    /// [`Shader::shade`] for each fragment, and an override must give the same colours.
+    fn shade_lanes(
+        &self,
+        tri_idx: &[u32; LANES],
+        front_facing: &[bool; LANES],
+        varyings: &[[f32; LANES]],
+        out: &mut [Color],
+    ) {
+        let mut vary = [0f32; MAX_VARYINGS];
+        for (j, out) in out.iter_mut().enumerate() {
+            for (dst, lane) in vary.iter_mut().zip(varyings) {
+                *dst = lane[j];
+            }
+            *out = self.shade(tri_idx[j], front_facing[j], &vary[..varyings.len()]);
+        }
+    }
+}
+
+/// Fragments gathered for [`Shader::shade_lanes`]: up to [`LANES`] visible pixels of a band,
+/// from any triangles, with their varyings.
+struct Lanes {
+    varyings: [[f32; LANES]; MAX_VARYINGS],
+    tri_idx: [u32; LANES],
+    front: [bool; LANES],
+    /// Index of each fragment's pixel in the band's colours.
+    at: [usize; LANES],
+    len: usize,
+}
+
+impl Lanes {
+    fn new() -> Lanes {
+        Lanes {
+            varyings: [[0.0; LANES]; MAX_VARYINGS],
+            tri_idx: [0; LANES],
+            front: [false; LANES],
+            at: [0; LANES],
+            len: 0,
+        }
+    }
+
+    /// Shades the gathered fragments into `color` and empties the lanes.
+    #[inline(always)]
+    fn flush<S: Shader>(&mut self, shader: &S, stride: usize, color: &mut [Color]) {
+        let mut out = [Color::BLACK; LANES];
+        shader.shade_lanes(&self.tri_idx, &self.front, &self.varyings[..stride], &mut out[..self.len]);
+        for (&at, &c) in self.at.iter().zip(&out).take(self.len) {
+            color[at] = c;
+        }
+        self.len = 0;
+    }
 }
 
 /// The part of a set-up triangle that scan conversion reads, wound counter-clockwise.
@@ -609,6 +668,14 @@ impl<S: Shader> BandContext<'_, S> {
 
     /// Shades the visible pixels of columns `span.0..=span.1` (the band's covered extent).
     fn shade(&self, visible: &[u32], y_base: i32, color: &mut [Color], span: (usize, usize)) {
+        if S::LANES {
+            match self.batch.stride {
+                6 => self.shade_gathered::<6>(visible, y_base, color, span),
+                9 => self.shade_gathered::<9>(visible, y_base, color, span),
+                _ => self.shade_gathered::<MAX_VARYINGS>(visible, y_base, color, span),
+            }
+            return;
+        }
         // The interpolation loop is specialised for the strides the renderers use.
         match self.batch.stride {
             0 => self.shade_n::<0>(visible, y_base, color, span),
@@ -701,6 +768,62 @@ impl<S: Shader> BandContext<'_, S> {
                 }
                 x = end;
             }
+        }
+    }
+}
+
+impl<S: Shader> BandContext<'_, S> {
+    /// [`BandContext::shade_n`] for shaders of lanes: the same interpolation, pixel by pixel, of
+    /// every visible pixel in row order, gathered [`LANES`] at a time across runs, triangles and
+    /// rows for [`Shader::shade_lanes`], so that lanes are full even where triangles cover only
+    /// a few pixels of a row.
+    #[inline(always)]
+    fn shade_gathered<const N: usize>(&self, visible: &[u32], y_base: i32, color: &mut [Color], span: (usize, usize)) {
+        let stride = if N == MAX_VARYINGS { self.batch.stride } else { N };
+        let mut lanes = Lanes::new();
+        let mut last = NONE;
+        let mut s = &self.chunks[0].interp[0..0];
+        let mut v = [[0f32; MAX_VARYINGS]; 3];
+        for (row, vis_row) in visible.chunks(self.width).enumerate() {
+            let y = y_base as usize + row;
+            for (x, &id) in vis_row.iter().enumerate().take(span.1 + 1).skip(span.0) {
+                if id == NONE {
+                    continue;
+                }
+                if id != last {
+                    last = id;
+                    let chunk = &self.chunks[(id >> ID_BITS) as usize];
+                    let t = (id & ((1 << ID_BITS) - 1)) as usize;
+                    s = &chunk.interp[t..t + 1];
+                    for (dst, &r) in v.iter_mut().zip(&s[0].verts) {
+                        dst[..stride].copy_from_slice(vertex_varyings(self.batch, chunk, r));
+                    }
+                }
+                let s = &s[0];
+                let dy = (y - usize::from(s.y0)) as f32;
+                let dx = (x - usize::from(s.x0)) as f32;
+                // The arithmetic of shade_n's pixels, so that the varyings are the same bits.
+                let l1 = s.l1[0] * dx + s.l1[1] * dy + s.l1[2];
+                let l2 = s.l2[0] * dx + s.l2[1] * dy + s.l2[2];
+                let wl = [(1.0 - l1 - l2) * s.inv_w[0], l1 * s.inv_w[1], l2 * s.inv_w[2]];
+                let inv = 1.0 / (wl[0] + wl[1] + wl[2]);
+                let b = [wl[0] * inv, wl[1] * inv, wl[2] * inv];
+                let j = lanes.len;
+                let n = if N == MAX_VARYINGS { stride } else { N };
+                for (k, lane) in lanes.varyings.iter_mut().enumerate().take(n) {
+                    lane[j] = b[0] * v[0][k] + b[1] * v[1][k] + b[2] * v[2][k];
+                }
+                lanes.tri_idx[j] = s.tri_idx;
+                lanes.front[j] = s.front;
+                lanes.at[j] = row * self.width + x;
+                lanes.len += 1;
+                if lanes.len == LANES {
+                    lanes.flush(self.shader, stride, color);
+                }
+            }
+        }
+        if lanes.len > 0 {
+            lanes.flush(self.shader, stride, color);
         }
     }
 }
