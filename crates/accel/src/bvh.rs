@@ -561,9 +561,11 @@ mod tests {
     #[test]
     fn nodes_are_32_bytes_and_share_cache_lines() {
         assert_eq!((size_of::<NodePair>(), align_of::<NodePair>()), (64, 64), "two nodes of 32 bytes");
-        assert_eq!((size_of::<NodeQuad>(), align_of::<NodeQuad>()), (128, 64), "four nodes of 32 bytes");
-        assert_eq!((size_of::<NodeOct>(), align_of::<NodeOct>()), (256, 64), "eight nodes of 32 bytes");
-        assert_eq!(size_of::<Packet>(), 160);
+        // Wide nodes start on a 128-byte boundary (a pair of lines, which the L2 fetches
+        // together); packets on a 32-byte one, so that each spans exactly three lines.
+        assert_eq!((size_of::<NodeQuad>(), align_of::<NodeQuad>()), (128, 128), "four nodes of 32 bytes");
+        assert_eq!((size_of::<NodeOct>(), align_of::<NodeOct>()), (256, 128), "eight nodes of 32 bytes");
+        assert_eq!((size_of::<Packet>(), align_of::<Packet>()), (160, 32));
         let m = tetra_sphere(4);
         let mut b = BvhBuilder::new();
         b.add_mesh(&m.positions, &m.triangles, Mat4::IDENTITY);

@@ -61,6 +61,7 @@
 mod build;
 mod bvh;
 mod node;
+mod prefetch;
 mod ray;
 mod sphere;
 mod traverse;

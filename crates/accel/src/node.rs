@@ -113,7 +113,7 @@ impl WideNode for NodePair {
 /// groups make a node of `4·H` children (`H = 1`: 4-wide, `H = 2`: 8-wide). Unused lanes hold
 /// the point box at (+∞, +∞, +∞), which no ray enters.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(64))]
+#[repr(C, align(128))]
 pub(crate) struct NodeWide<const H: usize> {
     planes: [[Vec4; 6]; H],
     link: [[Link; 4]; H],

@@ -3,6 +3,7 @@
 use glam::{Vec3, Vec4};
 
 use crate::node::{Link, ROBUST_EXIT_RCP, WideNode};
+use crate::prefetch::{prefetch_bytes, prefetch_len};
 use crate::ray::Ray;
 use crate::sphere::intersect_sphere;
 use crate::triangle::WatertightRay;
@@ -70,7 +71,7 @@ impl Stack {
 /// lane 0 of `v[1][0]`. `idx` holds the input index of each lane ([`NO_PRIM`] when unused),
 /// with [`SPHERE_BIT`] set in lane 0 for a sphere. 160 bytes.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C)]
+#[repr(C, align(32))]
 pub(crate) struct Packet {
     pub(crate) v: [[Vec4; 3]; 3],
     pub(crate) idx: [u32; 4],
@@ -216,7 +217,9 @@ pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], packets: &[Pac
                 // Two children, the common case.
                 let second = rest.trailing_zeros() as usize;
                 let (near, far) = if t[first % 8] <= t[second % 8] { (first, second) } else { (second, first) };
-                stack.push(&mut sp, (node.link(far), t[far % 8]));
+                let far_link = node.link(far);
+                prefetch_link(nodes, packets, far_link);
+                stack.push(&mut sp, (far_link, t[far % 8]));
                 node.link(near)
             } else {
                 // More: insertion sort on (distance, lane).
@@ -235,7 +238,9 @@ pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], packets: &[Pac
                     n += 1;
                 }
                 for &(t, lane) in hit[1..n].iter().rev() {
-                    stack.push(&mut sp, (node.link(lane as usize), t));
+                    let link = node.link(lane as usize);
+                    prefetch_link(nodes, packets, link);
+                    stack.push(&mut sp, (link, t));
                 }
                 node.link(hit[0].1 as usize)
             }
@@ -249,6 +254,19 @@ pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], packets: &[Pac
         }
         node = &nodes[link.offset as usize];
     }
+}
+
+/// Prefetches what `link` points to: a node, or a leaf's first packet. Without a branch: the
+/// address is chosen by a conditional move, and the lines asked for are enough for either (a
+/// line past the end of a small node costs bandwidth only, never a fault).
+#[inline(always)]
+fn prefetch_link<N>(nodes: &[N], packets: &[Packet], link: Link) {
+    let (base, stride) = if link.is_leaf() {
+        (packets.as_ptr().cast::<u8>(), size_of::<Packet>())
+    } else {
+        (nodes.as_ptr().cast::<u8>(), size_of::<N>())
+    };
+    prefetch_bytes(base.wrapping_add(link.offset as usize * stride), prefetch_len::<N>());
 }
 
 /// Tests the packets of a leaf; true when an any-hit query is answered.
