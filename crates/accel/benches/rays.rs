@@ -38,7 +38,7 @@ fn parse_args() -> Args {
         width: 1920,
         height: 1080,
         n_random: 1 << 21,
-        branching: vec![Branching::Quad],
+        branching: vec![BuildOptions::default().branching],
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {

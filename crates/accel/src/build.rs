@@ -28,16 +28,18 @@ const MAX_SAH_DEPTH: usize = 48;
 /// No leaf is deeper than this: 32 halvings reduce any count below 2³² to one.
 pub(crate) const MAX_DEPTH: usize = MAX_SAH_DEPTH + 32;
 
-/// How many children the flattened nodes have. The build is binary either way; a 4-wide tree
-/// is the binary one collapsed, each node taking up to four of its descendants.
+/// How many children the flattened nodes have. The build is binary either way; a 4- or 8-wide
+/// tree is the binary one collapsed, each node taking up to four or eight of its descendants.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Branching {
     /// Two children per node: one 64-byte line holds both boxes.
     Binary,
-    /// Four children per node (two lines), tested in one 4-lane SIMD slab test; the default,
-    /// the fastest of the three on the benchmark of docs/performance.md.
+    /// Four children per node (two lines), tested in one 4-lane SIMD slab test.
     Quad,
-    /// Eight children per node (four lines), tested in two 4-lane slab tests.
+    /// Eight children per node (four lines), tested in two 4-lane slab tests; the default, the
+    /// fastest of the three on the benchmark of docs/performance.md once children are
+    /// prefetched (a random ray visits 7.8 nodes instead of 11.6, so its chain of dependent
+    /// misses is shorter).
     Oct,
 }
 
@@ -68,7 +70,7 @@ impl Default for BuildOptions {
             max_leaf_size: 4,
             traversal_cost: 1.0,
             parallel_threshold: 4096,
-            branching: Branching::Quad,
+            branching: Branching::Oct,
         }
     }
 }

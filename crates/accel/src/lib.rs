@@ -8,8 +8,8 @@
 //! threads. The tree is then flattened depth first into nodes of 32 bytes per child (a box and a
 //! 32-bit child or packet offset with a count), grouped so that siblings are tested together:
 //! [`Branching::Binary`] keeps both children of a node in one 64-byte cache line;
-//! [`Branching::Quad`] (the default) collapses the binary tree into 4-wide nodes, each child's
-//! box one lane of six 4-lane planes; [`Branching::Oct`] into 8-wide ones. A leaf's triangles
+//! [`Branching::Quad`] collapses the binary tree into 4-wide nodes, each child's box one lane
+//! of six 4-lane planes; [`Branching::Oct`] (the default) into 8-wide ones. A leaf's triangles
 //! are copied into packets of four, stored by coordinate (160 bytes with their input indices)
 //! and tested together; a sphere takes a packet of its own. The SAH counts packets, not
 //! triangles, which favours full ones.
@@ -17,13 +17,14 @@
 //! Traversal keeps an explicit stack. A node's child boxes are slab-tested in one SIMD pass
 //! against the precomputed reciprocal direction, each axis entering by the plane its sign
 //! selects; the nearest child hit is entered and the others are pushed farthest first with
-//! their entry distances, which lets a pop skip boxes beyond the closest hit. Box exits are
-//! widened by 1 + 2γ (Ize 2013) so that rounding never culls a box that a ray grazes. Triangles
-//! use the watertight test of Woop, Benthin and Wald (2013), four lanes at a time with the
-//! paper's operations in the paper's order: a ray through an edge or vertex shared by two
-//! triangles hits at least one of them. [`Bvh::intersect`] returns the closest
-//! [`Hit`] (distance, input primitive index, barycentrics, unit geometric normal, position);
-//! [`Bvh::occluded`] answers shadow rays at the first hit.
+//! their entry distances, which lets a pop skip boxes beyond the closest hit; the lines of the
+//! children pushed are prefetched then, so that their cache misses overlap the work on the
+//! nearest one. Box exits are widened by 1 + 2γ (Ize 2013) so that rounding never culls a box
+//! that a ray grazes. Triangles use the watertight test of Woop, Benthin and Wald (2013), four
+//! lanes at a time with the paper's operations in the paper's order: a ray through an edge or
+//! vertex shared by two triangles hits at least one of them. [`Bvh::intersect`] returns the
+//! closest [`Hit`] (distance, input primitive index, barycentrics, unit geometric normal,
+//! position); [`Bvh::occluded`] answers shadow rays at the first hit.
 //!
 //! Secondary rays start at [`offset_ray_origin`] (Wächter and Binder 2019), an offset along the
 //! geometric normal that scales with the position's floating-point error, so they neither
