@@ -3,7 +3,7 @@
 use glam::{Vec3, Vec4};
 
 use crate::node::{Link, ROBUST_EXIT_RCP, WideNode};
-use crate::prefetch::{prefetch_bytes, prefetch_len};
+use crate::prefetch::prefetch_line;
 use crate::ray::Ray;
 use crate::sphere::intersect_sphere;
 use crate::triangle::WatertightRay;
@@ -256,9 +256,11 @@ pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], packets: &[Pac
     }
 }
 
-/// Prefetches what `link` points to: a node, or a leaf's first packet. Without a branch: the
-/// address is chosen by a conditional move, and the lines asked for are enough for either (a
-/// line past the end of a small node costs bandwidth only, never a fault).
+/// Prefetches the lines of what `link` points to: a node, or a leaf's first packet (160
+/// bytes, three lines, as packets are aligned to 32 bytes; nodes to 128). Without a branch:
+/// the address and the last byte are chosen by conditional moves, and the lines past the end
+/// of the shorter of the two repeat its last line, so that a leaf does not pull in lines it
+/// will not read.
 #[inline(always)]
 fn prefetch_link<N>(nodes: &[N], packets: &[Packet], link: Link) {
     let (base, stride) = if link.is_leaf() {
@@ -266,7 +268,16 @@ fn prefetch_link<N>(nodes: &[N], packets: &[Packet], link: Link) {
     } else {
         (nodes.as_ptr().cast::<u8>(), size_of::<N>())
     };
-    prefetch_bytes(base.wrapping_add(link.offset as usize * stride), prefetch_len::<N>());
+    let p = base.wrapping_add(link.offset as usize * stride);
+    let last = stride - 1;
+    let (short, long) = (size_of::<N>().min(size_of::<Packet>()), size_of::<N>().max(size_of::<Packet>()));
+    for line in 0..short / 64 {
+        prefetch_line(p.wrapping_add(line * 64));
+    }
+    for line in short / 64..long / 64 {
+        prefetch_line(p.wrapping_add((line * 64).min(last)));
+    }
+    prefetch_line(p.wrapping_add(last));
 }
 
 /// Tests the packets of a leaf; true when an any-hit query is answered.
