@@ -126,11 +126,9 @@ fn corner_form_factor(a: f32, b: f32, c: f32) -> f32 {
     (x / sx * (y / sx).atan() + y / sy * (x / sy).atan()) / std::f32::consts::TAU
 }
 
-#[test]
-fn direct_light_under_a_square_lamp_matches_its_form_factor() {
-    // A white floor (k_d = 0.6) seen straight down through a tiny orthographic window, under a
-    // square lamp of side 2s = 1 and radiance 5 at height c = 0.8: L = k_d L_e F, F the form
-    // factor of four s × s corner rectangles. Direct light only (one bounce).
+/// A floor (k_d 0.6) of half-width `half` in y = 0, seen straight down through a tiny
+/// orthographic window at the origin (16x16 pixels over 0.002 units).
+fn floor_from_above(half: f32) -> Scene {
     let camera = Camera {
         eye: Vec3::new(0.0, 0.5, 0.0),
         target: Vec3::ZERO,
@@ -142,16 +140,25 @@ fn direct_light_under_a_square_lamp_matches_its_form_factor() {
     let mut scene = empty_scene(camera, 16);
     let floor = Mesh {
         positions: vec![
-            Vec3::new(-2.0, 0.0, 2.0),
-            Vec3::new(2.0, 0.0, 2.0),
-            Vec3::new(2.0, 0.0, -2.0),
-            Vec3::new(-2.0, 0.0, -2.0),
+            Vec3::new(-half, 0.0, half),
+            Vec3::new(half, 0.0, half),
+            Vec3::new(half, 0.0, -half),
+            Vec3::new(-half, 0.0, -half),
         ],
         normals: vec![Vec3::Y; 4],
         colors: None,
         triangles: vec![[0, 1, 2], [0, 2, 3]],
     };
     object(&mut scene, floor, Mat4::IDENTITY, Material { k_d: Color::splat(0.6), ..Material::default() });
+    scene
+}
+
+#[test]
+fn direct_light_under_a_square_lamp_matches_its_form_factor() {
+    // A white floor (k_d = 0.6) seen straight down through a tiny orthographic window, under a
+    // square lamp of side 2s = 1 and radiance 5 at height c = 0.8: L = k_d L_e F, F the form
+    // factor of four s × s corner rectangles. Direct light only (one bounce).
+    let mut scene = floor_from_above(2.0);
     let (s, c) = (0.5, 0.8);
     let lamp = Mesh {
         positions: vec![Vec3::new(-s, c, -s), Vec3::new(s, c, -s), Vec3::new(s, c, s), Vec3::new(-s, c, s)],
@@ -224,27 +231,7 @@ fn direct_light_under_a_spherical_lamp_matches_the_closed_form() {
     // configuration factors, element to sphere), so the floor's radiance there is
     // k_d E / π = k_d L_e (R/d)². The lamp is exact (analytic); its level-0 mesh, a
     // tetrahedron, would give a very different answer.
-    let camera = Camera {
-        eye: Vec3::new(0.0, 0.5, 0.0),
-        target: Vec3::ZERO,
-        up: Vec3::NEG_Z,
-        projection: Projection::Orthographic { height: 0.002 },
-        near: 0.01,
-        far: 1.0,
-    };
-    let mut scene = empty_scene(camera, 16);
-    let floor = Mesh {
-        positions: vec![
-            Vec3::new(-4.0, 0.0, 4.0),
-            Vec3::new(4.0, 0.0, 4.0),
-            Vec3::new(4.0, 0.0, -4.0),
-            Vec3::new(-4.0, 0.0, -4.0),
-        ],
-        normals: vec![Vec3::Y; 4],
-        colors: None,
-        triangles: vec![[0, 1, 2], [0, 2, 3]],
-    };
-    object(&mut scene, floor, Mat4::IDENTITY, Material { k_d: Color::splat(0.6), ..Material::default() });
+    let mut scene = floor_from_above(4.0);
     let (r, d, l_e) = (0.25, 1.0, 4.0);
     let lamp = Material { k_d: Color::BLACK, emission: Color::splat(l_e), ..Material::default() };
     let at = Mat4::from_translation(Vec3::new(0.0, d, 0.0)) * Mat4::from_scale(Vec3::splat(r));
