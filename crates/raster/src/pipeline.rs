@@ -16,7 +16,7 @@
 use illum_core::{Color, Vec4};
 use rayon::prelude::*;
 
-use crate::clip::{ClipVertex, clip_polygon, outcode};
+use crate::clip::{ClipVertex, GUARD, clip_polygon, outcode};
 use crate::framebuffer::Framebuffer;
 
 /// Bits of sub-pixel precision of snapped vertex positions (llvmpipe uses 8).
@@ -299,6 +299,15 @@ fn project(clip: Vec4, vp: &Viewport, depth_range: (f32, f32)) -> Projected {
     if !(xw.is_finite() && yw.is_finite()) {
         // A fuzz finding: w = 1e-40 gave 1/w = inf and x = i64::MAX, and setup's edge
         // products overflowed.
+        return Projected { outcode: outcode | UNPROJECTABLE, ..Projected::default() };
+    }
+    if !(nx.abs() <= 2.0 * GUARD && ny.abs() <= 2.0 * GUARD) {
+        // Far outside the guard band. Only a vertex that clipping made can be drawn from here
+        // (those of a triangle drawn unclipped are inside the band), and clipping keeps
+        // |x|, |y| ≤ GUARD · w up to rounding; but from corners with w near the smallest normal
+        // float it did not (a fuzz finding: y = 1.2e-10, w = 1.9e-38 after clipping gave
+        // y/w = 6e27, which saturated the sub-pixel i64 and overflowed setup's edge
+        // differences). Such a vertex has no usable window position.
         return Projected { outcode: outcode | UNPROJECTABLE, ..Projected::default() };
     }
     let (n, f) = depth_range;
@@ -1021,6 +1030,18 @@ mod tests {
             draw_triangles(&mut reference, &DrawState::new(16, 16), &alone, &White);
             assert_eq!(fb.color, reference.color, "{bad}");
         }
+    }
+
+    #[test]
+    fn a_vertex_far_outside_the_guard_band_has_no_window_position() {
+        // The fuzz finding's clipped vertex: y/w = 6e27 would saturate the sub-pixel i64.
+        let vp = Viewport { x: 0, y: 0, width: 32, height: 32 };
+        let far = project(Vec4::new(3.67342e-40, 1.191438e-10, 1.120393e-38, 1.8918112e-38), &vp, (0.0, 1.0));
+        assert_ne!(far.outcode & UNPROJECTABLE, 0);
+        // On the guard plane (|x| = GUARD · w), and at the viewport's corner, it has one.
+        let edge = project(Vec4::new(GUARD * 2.0, -2.0, 0.0, 2.0), &vp, (0.0, 1.0));
+        assert_eq!(edge.outcode & UNPROJECTABLE, 0);
+        assert_eq!((edge.x, edge.y), (16 * 5 * ONE, 0));
     }
 
     #[test]
