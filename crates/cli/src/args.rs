@@ -144,12 +144,18 @@ pub struct RenderArgs {
     /// Ray tracing: no shadow rays (every light reaches every point).
     #[arg(long)]
     pub no_shadows: bool,
-    /// Radiosity: about how many elements to cut the surfaces into [default: 2000].
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_ELEMENTS))]
+    /// Radiosity: about how many elements to cut the surfaces into [default: 2000]. Not with
+    /// --radiosity-solution, whose elements are fixed.
+    #[arg(
+        long,
+        value_name = "N",
+        value_parser = clap::value_parser!(u32).range(1..=MAX_ELEMENTS),
+        conflicts_with = "radiosity_solution"
+    )]
     pub elements: Option<u32>,
     /// Radiosity: the solver, `gauss-seidel` [default], `jacobi`, or `progressive` (shooting,
-    /// as the lab's worker does).
-    #[arg(long, value_name = "NAME", value_parser = solver_parser())]
+    /// as the lab's worker does). Not with --radiosity-solution, which is solved already.
+    #[arg(long, value_name = "NAME", value_parser = solver_parser(), conflicts_with = "radiosity_solution")]
     pub solver: Option<illum_radiosity::Solver>,
     /// Render this solution of `illum radiosity` instead of solving (with --shading radiosity,
     /// the default, or hybrid).

@@ -319,6 +319,13 @@ fn radiosity_solves_once_and_renders_the_saved_solution() {
         &["--radiosity-solution", "phong"],
     );
     assert_fails(&illum(&["render", s(&scene), "--radiosity-solution", s(&scene), "-o", s(&out)]), &["lamp.toml"]);
+    // A saved solution is solved already: the solving options are refused, not ignored.
+    for flag in [["--elements", "100"], ["--solver", "jacobi"]] {
+        assert_fails(
+            &illum(&[&["render", s(&scene), "--radiosity-solution", s(&solution), "-o", s(&out)][..], &flag].concat()),
+            &[flag[0], "cannot be used with", "--radiosity-solution"],
+        );
+    }
     // A scene without an emitter is an error naming the problem.
     let o = illum(&["render", SPHERE, "--shading", "radiosity", "-o", s(&out)]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
