@@ -76,25 +76,16 @@ fn furnace(rho: f32, emission: f32) -> Scene {
     scene
 }
 
-#[test]
-fn a_closed_diffuse_box_glows_at_e_over_one_minus_rho() {
-    // Every surface emits E and reflects ρ of what arrives: L = E + ρ L, so L = E / (1 − ρ)
-    // everywhere, in every direction (the white furnace).
-    for (rho, e, spp) in [(0.5, 1.0, 16), (0.8, 0.5, 32)] {
-        let scene = furnace(rho, e);
-        let image = PathTracer { spp, ..PathTracer::default() }.render(&scene, &NoProgress);
-        let expect = e / (1.0 - rho);
-        let (mean, worst) = block_errors(&image, expect);
-        assert!((mean - expect).abs() < 0.01 * expect, "ρ = {rho}: mean {mean}, expected {expect}");
-        assert!(worst < 0.04, "ρ = {rho}: a block mean is {worst} off");
-    }
+/// L = E / (1 − ρ) over the image: its mean within 1 %, every 8×8 block mean within 4 %.
+fn assert_glows_at_e_over_one_minus_rho(image: &Image, rho: f32, e: f32) {
+    let expect = e / (1.0 - rho);
+    let (mean, worst) = block_errors(image, expect);
+    assert!((mean - expect).abs() < 0.01 * expect, "ρ = {rho}: mean {mean}, expected {expect}");
+    assert!(worst < 0.04, "ρ = {rho}: a block mean is {worst} off");
 }
 
-#[test]
-fn a_lossless_glass_sphere_vanishes_in_the_furnace() {
-    // Fresnel-weighted glass reflects F and transmits 1 − F: it loses nothing, so in a uniform,
-    // isotropic radiance field it is invisible.
-    let mut scene = furnace(0.5, 1.0);
+/// Fresnel-weighted clear glass (η 1.5) and where its ball of radius 0.3 sits in the furnace.
+fn lossless_glass_ball() -> (Material, Mat4) {
     let glass = Material {
         k_a: Color::BLACK,
         k_d: Color::BLACK,
@@ -103,7 +94,26 @@ fn a_lossless_glass_sphere_vanishes_in_the_furnace() {
         fresnel: true,
         ..Material::default()
     };
-    let ball = Mat4::from_translation(Vec3::new(-0.3, 0.05, -0.6)) * Mat4::from_scale(Vec3::splat(0.3));
+    (glass, Mat4::from_translation(Vec3::new(-0.3, 0.05, -0.6)) * Mat4::from_scale(Vec3::splat(0.3)))
+}
+
+#[test]
+fn a_closed_diffuse_box_glows_at_e_over_one_minus_rho() {
+    // Every surface emits E and reflects ρ of what arrives: L = E + ρ L, so L = E / (1 − ρ)
+    // everywhere, in every direction (the white furnace).
+    for (rho, e, spp) in [(0.5, 1.0, 16), (0.8, 0.5, 32)] {
+        let scene = furnace(rho, e);
+        let image = PathTracer { spp, ..PathTracer::default() }.render(&scene, &NoProgress);
+        assert_glows_at_e_over_one_minus_rho(&image, rho, e);
+    }
+}
+
+#[test]
+fn a_lossless_glass_sphere_vanishes_in_the_furnace() {
+    // Fresnel-weighted glass reflects F and transmits 1 − F: it loses nothing, so in a uniform,
+    // isotropic radiance field it is invisible.
+    let mut scene = furnace(0.5, 1.0);
+    let (glass, ball) = lossless_glass_ball();
     object(&mut scene, shapes::tetra_sphere(3), ball, glass);
     let image = PathTracer { spp: 16, ..PathTracer::default() }.render(&scene, &NoProgress);
     let (mean, worst) = block_errors(&image, 2.0);
@@ -196,25 +206,14 @@ fn inside_an_analytic_sphere_the_furnace_glows_at_e_over_one_minus_rho() {
         object(&mut scene, shapes::tetra_sphere(1), Mat4::from_scale(Vec3::splat(2.0)), wall);
         make_analytic(&mut scene);
         let image = PathTracer { spp: 32, ..PathTracer::default() }.render(&scene, &NoProgress);
-        let expect = e / (1.0 - rho);
-        let (mean, worst) = block_errors(&image, expect);
-        assert!((mean - expect).abs() < 0.01 * expect, "ρ = {rho}: mean {mean}, expected {expect}");
-        assert!(worst < 0.04, "ρ = {rho}: a block mean is {worst} off");
+        assert_glows_at_e_over_one_minus_rho(&image, rho, e);
     }
 }
 
 #[test]
 fn a_lossless_analytic_glass_sphere_vanishes_in_the_furnace() {
     let mut scene = furnace(0.5, 1.0);
-    let glass = Material {
-        k_a: Color::BLACK,
-        k_d: Color::BLACK,
-        transmittance: Color::WHITE,
-        ior: 1.5,
-        fresnel: true,
-        ..Material::default()
-    };
-    let ball = Mat4::from_translation(Vec3::new(-0.3, 0.05, -0.6)) * Mat4::from_scale(Vec3::splat(0.3));
+    let (glass, ball) = lossless_glass_ball();
     object(&mut scene, shapes::tetra_sphere(0), ball, glass);
     make_analytic(&mut scene);
     let image = PathTracer { spp: 16, ..PathTracer::default() }.render(&scene, &NoProgress);
