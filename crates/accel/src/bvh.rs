@@ -384,7 +384,7 @@ impl Bvh {
             let (normal, point, u, v) = sphere_surface(center, radius, ray.at(c.t));
             Some(Hit { t: c.t, prim_idx: p.idx[0] & !SPHERE_BIT, u, v, normal, point })
         } else {
-            let [a, b, d] = [0, 1, 2].map(|corner| p.corner(corner, lane));
+            let (a, b, d) = (p.corner(0, lane), p.corner(1, lane), p.corner(2, lane));
             let normal = (b - a).cross(d - a).normalize_or_zero();
             let point = (1.0 - c.u - c.v) * a + c.u * b + c.v * d;
             Some(Hit { t: c.t, prim_idx: p.idx[lane], u: c.u, v: c.v, normal, point })

@@ -19,10 +19,13 @@ pub(crate) const NO_PRIM: u32 = u32::MAX;
 /// of the traversal time of primary rays.
 const INLINE_STACK: usize = 32;
 
-/// The traversal stack: pending children with their entry distances. The length lives in a
-/// local of the traversal so that it stays in a register.
+/// The traversal stack: pending children with their entry distances, links and distances in
+/// separate arrays (a pushed `(Link, f32)` pair was assembled in memory from three stores and
+/// read back as one wider load, which the store buffer cannot forward: a stall on every push).
+/// The length lives in a local of the traversal so that it stays in a register.
 struct Stack {
-    inline: [(Link, f32); INLINE_STACK],
+    links: [Link; INLINE_STACK],
+    dists: [f32; INLINE_STACK],
     spill: Vec<(Link, f32)>,
 }
 
@@ -30,16 +33,17 @@ impl Stack {
     #[inline(always)]
     fn new() -> Stack {
         // All-zero entries, so that initialisation is a plain memset.
-        Stack { inline: [(Link { offset: 0, meta: 0 }, 0.0); INLINE_STACK], spill: Vec::new() }
+        Stack { links: [Link { offset: 0, meta: 0 }; INLINE_STACK], dists: [0.0; INLINE_STACK], spill: Vec::new() }
     }
 
     #[inline(always)]
-    fn push(&mut self, len: &mut usize, e: (Link, f32)) {
+    fn push(&mut self, len: &mut usize, link: Link, t: f32) {
         debug_assert!(*len <= 7 * crate::build::MAX_DEPTH, "trees are at most MAX_DEPTH deep");
         if *len < INLINE_STACK {
-            self.inline[*len] = e;
+            self.links[*len] = link;
+            self.dists[*len] = t;
         } else {
-            self.spill_push(e);
+            self.spill_push((link, t));
         }
         *len += 1;
     }
@@ -50,7 +54,7 @@ impl Stack {
             return None;
         }
         *len -= 1;
-        if *len < INLINE_STACK { Some(self.inline[*len]) } else { self.spill_pop() }
+        if *len < INLINE_STACK { Some((self.links[*len], self.dists[*len])) } else { self.spill_pop() }
     }
 
     #[cold]
@@ -119,6 +123,7 @@ impl Packet {
     }
 
     /// Corner `corner` of the triangle in `lane`.
+    #[inline(always)]
     pub(crate) fn corner(&self, corner: usize, lane: usize) -> Vec3 {
         Vec3::new(self.v[corner][0][lane], self.v[corner][1][lane], self.v[corner][2][lane])
     }
@@ -219,7 +224,7 @@ pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], packets: &[Pac
                 let (near, far) = if t[first % 8] <= t[second % 8] { (first, second) } else { (second, first) };
                 let far_link = node.link(far);
                 prefetch_link(nodes, packets, far_link);
-                stack.push(&mut sp, (far_link, t[far % 8]));
+                stack.push(&mut sp, far_link, t[far % 8]);
                 node.link(near)
             } else {
                 // More: insertion sort on (distance, lane).
@@ -240,7 +245,7 @@ pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], packets: &[Pac
                 for &(t, lane) in hit[1..n].iter().rev() {
                     let link = node.link(lane as usize);
                     prefetch_link(nodes, packets, link);
-                    stack.push(&mut sp, (link, t));
+                    stack.push(&mut sp, link, t);
                 }
                 node.link(hit[0].1 as usize)
             }
