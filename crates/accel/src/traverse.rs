@@ -144,6 +144,7 @@ pub(crate) struct RayData {
 }
 
 impl RayData {
+    #[inline(always)]
     fn new(ray: &Ray) -> RayData {
         // A zero component becomes the tiniest normal float of its sign: its reciprocal (and
         // that times the exit factor) is finite, so the slab test never meets 0·∞ (Ize 2013
@@ -151,14 +152,21 @@ impl RayData {
         // parallel to may then pass the test at a huge distance; that costs time, never a
         // wrong hit.
         let safe = |d: f32| d.abs().max(f32::MIN_POSITIVE).copysign(d);
-        let d = ray.direction.to_array().map(safe);
-        let up = d.map(|d| d > 0.0);
+        let (dx, dy, dz) = (safe(ray.direction.x), safe(ray.direction.y), safe(ray.direction.z));
+        let (ix, iy, iz) = (1.0 / dx, 1.0 / dy, 1.0 / dz);
+        // Written out rather than with `array::map`, whose closures were not always inlined.
+        let plane = |up: bool, a: usize| if up { a } else { a + 3 };
+        let (ux, uy, uz) = (dx > 0.0, dy > 0.0, dz > 0.0);
         RayData {
-            origin: ray.origin.to_array().map(Vec4::splat),
-            inv_dir: d.map(|d| Vec4::splat(1.0 / d)),
-            inv_dir_exit: d.map(|d| Vec4::splat(1.0 / d * ROBUST_EXIT_RCP)),
-            near_plane: [0, 1, 2].map(|a| if up[a] { a } else { a + 3 }),
-            far_plane: [0, 1, 2].map(|a| if up[a] { a + 3 } else { a }),
+            origin: [Vec4::splat(ray.origin.x), Vec4::splat(ray.origin.y), Vec4::splat(ray.origin.z)],
+            inv_dir: [Vec4::splat(ix), Vec4::splat(iy), Vec4::splat(iz)],
+            inv_dir_exit: [
+                Vec4::splat(ix * ROBUST_EXIT_RCP),
+                Vec4::splat(iy * ROBUST_EXIT_RCP),
+                Vec4::splat(iz * ROBUST_EXIT_RCP),
+            ],
+            near_plane: [plane(ux, 0), plane(uy, 1), plane(uz, 2)],
+            far_plane: [plane(!ux, 0), plane(!uy, 1), plane(!uz, 2)],
             t_min: Vec4::splat(ray.t_min),
             watertight: WatertightRay::new(ray.origin, ray.direction),
         }

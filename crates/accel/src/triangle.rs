@@ -52,6 +52,7 @@ pub(crate) struct TriangleHit {
 
 impl WatertightRay {
     /// The constants for a ray; `direction` must be finite and non-zero.
+    #[inline(always)]
     pub(crate) fn new(origin: Vec3, direction: Vec3) -> WatertightRay {
         let a = direction.abs();
         let kz = if a.x > a.y {
@@ -61,13 +62,14 @@ impl WatertightRay {
         } else {
             2
         };
-        let perm = if direction[kz] < 0.0 { kz + 3 } else { kz };
+        let perm = if direction.to_array()[kz] < 0.0 { kz + 3 } else { kz };
         let k = PERMUTATIONS[perm];
-        let dz = direction[k[2]];
+        let (o, d) = (origin.to_array(), direction.to_array());
+        let dz = d[k[2]];
         WatertightRay {
             k,
-            origin: k.map(|axis| Vec4::splat(origin[axis])),
-            shear: [direction[k[0]] / dz, direction[k[1]] / dz, 1.0 / dz].map(Vec4::splat),
+            origin: [Vec4::splat(o[k[0]]), Vec4::splat(o[k[1]]), Vec4::splat(o[k[2]])],
+            shear: [Vec4::splat(d[k[0]] / dz), Vec4::splat(d[k[1]] / dz), Vec4::splat(1.0 / dz)],
         }
     }
 
