@@ -160,14 +160,11 @@ impl<const H: usize> WideNode for NodeWide<H> {
         let mut mask = 0;
         for h in 0..H {
             let p = &self.planes[h];
-            let slab = |plane: usize, axis: usize, inv: &[Vec4; 3]| (p[plane] - r.origin[axis]) * inv[axis];
-            let [nx, ny, nz] = r.near_plane;
-            let [fx, fy, fz] = r.far_plane;
-            let t_enter =
-                slab(nx, 0, &r.inv_dir).max(slab(ny, 1, &r.inv_dir)).max(slab(nz, 2, &r.inv_dir).max(r.t_min));
-            let t_exit = slab(fx, 0, &r.inv_dir_exit)
-                .min(slab(fy, 1, &r.inv_dir_exit))
-                .min(slab(fz, 2, &r.inv_dir_exit).min(Vec4::splat(t_far)));
+            // Axis a is entered by plane a (lo) going up, a + 3 (hi) going down.
+            let near = |a: usize| (p[a + 3 * usize::from(r.down[a])] - r.origin[a]) * r.inv_dir[a];
+            let far = |a: usize| (p[a + 3 * usize::from(!r.down[a])] - r.origin[a]) * r.inv_dir_exit[a];
+            let t_enter = near(0).max(near(1)).max(near(2).max(r.t_min));
+            let t_exit = far(0).min(far(1)).min(far(2).min(Vec4::splat(t_far)));
             t_enter.write_to_slice(&mut t[4 * h..4 * h + 4]);
             mask |= t_enter.cmple(t_exit).bitmask() << (4 * h);
         }

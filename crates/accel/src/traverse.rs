@@ -135,10 +135,11 @@ pub(crate) struct RayData {
     pub(crate) inv_dir: [Vec4; 3],
     /// `inv_dir` times `ROBUST_EXIT_RCP`, for exit distances.
     pub(crate) inv_dir_exit: [Vec4; 3],
-    /// Index (into `[lo_x, lo_y, lo_z, hi_x, hi_y, hi_z]`) of the plane each axis is entered
-    /// by: `lo` going up the axis, `hi` going down; `far_plane` the other.
-    pub(crate) near_plane: [usize; 3],
-    pub(crate) far_plane: [usize; 3],
+    /// Whether the ray goes down each axis: it then enters a box by the `hi` plane of that
+    /// axis and leaves by `lo` (planes `[lo_x, lo_y, lo_z, hi_x, hi_y, hi_z]`). Kept as flags,
+    /// so that the plane indices computed from them are provably in range (plane indices kept
+    /// as numbers cost a bounds check per slab).
+    pub(crate) down: [bool; 3],
     pub(crate) t_min: Vec4,
     watertight: WatertightRay,
 }
@@ -155,8 +156,6 @@ impl RayData {
         let (dx, dy, dz) = (safe(ray.direction.x), safe(ray.direction.y), safe(ray.direction.z));
         let (ix, iy, iz) = (1.0 / dx, 1.0 / dy, 1.0 / dz);
         // Written out rather than with `array::map`, whose closures were not always inlined.
-        let plane = |up: bool, a: usize| if up { a } else { a + 3 };
-        let (ux, uy, uz) = (dx > 0.0, dy > 0.0, dz > 0.0);
         RayData {
             origin: [Vec4::splat(ray.origin.x), Vec4::splat(ray.origin.y), Vec4::splat(ray.origin.z)],
             inv_dir: [Vec4::splat(ix), Vec4::splat(iy), Vec4::splat(iz)],
@@ -165,8 +164,7 @@ impl RayData {
                 Vec4::splat(iy * ROBUST_EXIT_RCP),
                 Vec4::splat(iz * ROBUST_EXIT_RCP),
             ],
-            near_plane: [plane(ux, 0), plane(uy, 1), plane(uz, 2)],
-            far_plane: [plane(!ux, 0), plane(!uy, 1), plane(!uz, 2)],
+            down: [dx < 0.0, dy < 0.0, dz < 0.0],
             t_min: Vec4::splat(ray.t_min),
             watertight: WatertightRay::new(ray.origin, ray.direction),
         }

@@ -129,6 +129,10 @@ struct Emitters {
     /// cdf[i] = Σ_{j ≤ i} weight_j in f64, so that long lists keep their small entries.
     cdf: Vec<f64>,
     total: f64,
+    /// Per emitter, filled by [`Emitters::finish`]: the probability of choosing it, and a
+    /// triangle's unit front normal (zero for a sphere), so that sampling computes neither.
+    prob: Vec<f32>,
+    normal: Vec<Vec3>,
 }
 
 impl Emitters {
@@ -143,8 +147,26 @@ impl Emitters {
         self.list.push(e);
     }
 
+    /// Computes the per-emitter tables once every emitter is in.
+    fn finish(&mut self) {
+        let total = self.total;
+        self.prob = self
+            .list
+            .iter()
+            .map(|e| if total > 0.0 { (Emitters::weight(e) / total) as f32 } else { 0.0 })
+            .collect();
+        self.normal = self
+            .list
+            .iter()
+            .map(|e| match e.shape {
+                EmitterShape::Triangle([a, b, c]) => (b - a).cross(c - a).normalize_or_zero(),
+                EmitterShape::Sphere { .. } => Vec3::ZERO,
+            })
+            .collect();
+    }
+
     fn probability(&self, idx: usize) -> f32 {
-        if self.total > 0.0 { (Emitters::weight(&self.list[idx]) / self.total) as f32 } else { 0.0 }
+        self.prob[idx]
     }
 }
 
@@ -283,6 +305,7 @@ impl Geometry {
                 emitter_base,
             });
         }
+        emitters.finish();
         let bvh = builder.build(&BuildOptions::default());
         Geometry { bvh, surfaces, emitters, two_sided }
     }
@@ -383,7 +406,7 @@ impl Geometry {
             EmitterShape::Triangle([a, b, c]) => {
                 let su = u.sqrt();
                 let point = (1.0 - su) * a + (su * (1.0 - v)) * b + (su * v) * c;
-                let normal = (b - a).cross(c - a).normalize_or_zero();
+                let normal = self.emitters.normal[idx];
                 Some(EmitterSample { point, normal, emitter, pdf_area: p / emitter.area })
             }
             EmitterShape::Sphere { center, radius } => {
