@@ -54,7 +54,12 @@ pub struct BuildOptions {
     /// packets of four, so the default 4 is one packet.
     pub max_leaf_size: usize,
     /// Cost of visiting a node relative to testing one packet of up to four triangles (the
-    /// SAH's C_trav / C_isect).
+    /// SAH's C_trav / C_isect). The SAH prices binary nodes, and the flattened tree merges
+    /// about three levels of them into one 8-wide node, whose visit costs less than a packet
+    /// test: the default 0.3 reflects that. With 1.0 the SAH kept walls of the Cornell box
+    /// that face each other in one leaf (one box spanning the room, entered by every ray), and
+    /// the path tracer ran 12 % more instructions per sample; the 1M-triangle sphere of the
+    /// ray-casting benchmark gets the same tree within 0.6 % of its nodes either way.
     pub traversal_cost: f32,
     /// Nodes with at least this many primitives build their two subtrees in parallel; at 16
     /// times this they also bin in parallel chunks. Changing it never changes the tree.
@@ -68,7 +73,7 @@ impl Default for BuildOptions {
         BuildOptions {
             bins: 16,
             max_leaf_size: 4,
-            traversal_cost: 1.0,
+            traversal_cost: 0.3,
             parallel_threshold: 4096,
             branching: Branching::Oct,
         }
