@@ -10,7 +10,7 @@
 
 use illum_core::{Color, Vec3};
 
-use crate::model::{PreparedLight, Specular, power};
+use crate::model::{PreparedLight, Specular, power, whole_exponent};
 use crate::{LightingModel, Material};
 
 /// Points lit per call of [`DistantLighting::parts`].
@@ -77,7 +77,7 @@ impl DistantLighting {
             terms.push(Term { l, h, ambient, kd_ld: m.k_d * light.diffuse, ks_ls, specular, scale });
         }
         let e = m.shininess;
-        let whole = (e == e.trunc() && (0.0..=1024.0).contains(&e)).then_some(e as u32);
+        let whole = whole_exponent(e);
         Some(DistantLighting {
             base: m.emission + m.k_a * model.ambient,
             shininess: e,

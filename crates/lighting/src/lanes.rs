@@ -14,7 +14,7 @@
 use illum_core::{Color, Vec3};
 
 use crate::batch::{LANES, powi_lanes};
-use crate::model::{PreparedLight, Specular, finish, power};
+use crate::model::{PreparedLight, Specular, finish, power, whole_exponent};
 use crate::{Light, LightingModel, Material, Viewer};
 
 type Lanes = [f32; LANES];
@@ -146,7 +146,7 @@ impl LaneLighting {
             })
             .collect();
         let e = m.shininess;
-        let whole = (e == e.trunc() && (0.0..=1024.0).contains(&e)).then_some(e as u32);
+        let whole = whole_exponent(e);
         LaneLighting {
             base: m.emission + m.k_a * model.ambient,
             shininess: e,

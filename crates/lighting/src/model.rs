@@ -174,7 +174,17 @@ fn light_terms(p: Vec3, n: Vec3, v: Vec3, m: &Material, light: &PreparedLight, m
 /// step); `powf` otherwise. 0⁰ = 1, as GL says.
 #[inline(always)]
 pub(crate) fn power(x: f32, e: f32) -> f32 {
-    if e == e.trunc() && (0.0..=1024.0).contains(&e) { powi(x, e as u32) } else { x.powf(e) }
+    match whole_exponent(e) {
+        Some(n) => powi(x, n),
+        None => x.powf(e),
+    }
+}
+
+/// The exponent `e` as the whole number that [`power`] raises to by multiplication, or `None`
+/// where it uses `powf`; the lane lighters decide once per material with it.
+#[inline(always)]
+pub(crate) fn whole_exponent(e: f32) -> Option<u32> {
+    (e == e.trunc() && (0.0..=1024.0).contains(&e)).then_some(e as u32)
 }
 
 /// x^n by binary exponentiation, the operations of `f32::powi` (LLVM's `__powisf2`: square the
