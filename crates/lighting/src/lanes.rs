@@ -431,10 +431,10 @@ mod tests {
                 std::array::from_fn(|j| if k == 0 && j < special.len() { special[j] } else { rng.vec(10.0) });
             let lanes = Vec3Lanes { x: v.map(|v| v.x), y: v.map(|v| v.y), z: v.map(|v| v.z) };
             let n = lanes.normalize_or_zero();
-            for j in 0..LANES {
+            for (j, v) in v.iter().enumerate() {
                 assert_eq!(
                     n.lane(j).to_array().map(f32::to_bits),
-                    v[j].normalize_or_zero().to_array().map(f32::to_bits)
+                    v.normalize_or_zero().to_array().map(f32::to_bits)
                 );
             }
         }
