@@ -11,9 +11,18 @@ box reconstruction filter (each sample lands in its own pixel, as in illum) and 
 integrator with max_depth 65 (illum's 64 bounces plus the camera segment; --max-depth sets the
 bounces) and Mitsuba's default Russian roulette.
 
+--scene cornell-spheres renders cornell-spheres.toml instead: the same box and lamp with that
+file's analytic spheres (`shape = "sphere"`, `translate`, a uniform `scale` as the radius) as
+Mitsuba `sphere` shapes. Their materials map as follows, and any other material is an error:
+a perfect mirror (k_d = k_s = 0, mirror = 1, no transmittance) to a `conductor` with
+`material = none` (reflectance 1 at every angle); glass (k_d = k_s = mirror = 0,
+transmittance = 1, fresnel = true) to a smooth `dielectric` with int_ior = ior (Mitsuba's
+exact Fresnel against illum's Schlick approximation, within 0.01 in reflectance at ior 1.5).
+
 Usage:
   pip install mitsuba          # 3.9; the llvm variants also need Debian's libllvm19
-  scripts/mitsuba-cornell.py --size 32 --spp 65536 --out crates/pathtrace/tests/data/cornell/mitsuba-32.exr
+  scripts/mitsuba-cornell.py --size 32 --spp 65536 --out crates/pathtrace/tests/data/cornell/mitsuba-32x32.exr
+  scripts/mitsuba-cornell.py --scene cornell-spheres --size 32 --spp 65536 --out crates/pathtrace/tests/data/cornell/mitsuba-spheres-32x32.exr
   scripts/mitsuba-cornell.py --variant llvm_ad_rgb --size 256 --spp 64 --time --repeat 3
 
 --time prints one line per round, `variant=... size=... spp=... seconds=... samples_per_second=...`
@@ -64,8 +73,38 @@ def read_mtl(path):
     return materials
 
 
-def scene_dict(mi, size, spp, seed, max_depth):
-    toml = tomllib.load(open(os.path.join(SCENE_DIR, "cornell.toml"), "rb"))
+def sphere_bsdf(name, m):
+    """The Mitsuba BSDF of illum material `m` (a table of cornell-spheres.toml) on a sphere."""
+    def value(key, default):
+        v = m.get(key, default)
+        return tuple(float(x) for x in v) if isinstance(v, list) else (float(v),) * 3
+
+    kd, ks, mirror, kt = value("k_d", 0.8), value("k_s", 0.0), value("mirror", 0.0), value("transmittance", 0.0)
+    black = lambda c: max(c) == 0.0
+    if black(kd) and black(ks) and black(kt) and mirror == (1.0, 1.0, 1.0) and not m.get("fresnel", False):
+        return {"type": "conductor", "material": "none"}
+    if black(kd) and black(ks) and black(mirror) and kt == (1.0, 1.0, 1.0) and m.get("fresnel", False):
+        return {"type": "dielectric", "int_ior": float(m["ior"]), "ext_ior": 1.0}
+    sys.exit(f"mitsuba-cornell.py: material {name!r} is neither a perfect mirror nor Fresnel glass: {m}")
+
+
+def spheres(toml):
+    """(centre, radius, material name) of every analytic sphere of an illum scene table."""
+    out = []
+    for o in toml.get("object", []):
+        if o.get("shape") != "sphere":
+            continue
+        if not o.get("analytic", False) or "rotate" in o:
+            sys.exit(f"mitsuba-cornell.py: sphere {o.get('name')!r} must be analytic and unrotated")
+        scale = o.get("scale", 1.0)
+        if isinstance(scale, list):
+            sys.exit(f"mitsuba-cornell.py: sphere {o.get('name')!r} needs a uniform scale (its radius)")
+        out.append((tuple(float(x) for x in o.get("translate", [0, 0, 0])), float(scale), o["material"]))
+    return out
+
+
+def scene_dict(mi, size, spp, seed, max_depth, scene_name="cornell"):
+    toml = tomllib.load(open(os.path.join(SCENE_DIR, f"{scene_name}.toml"), "rb"))
     cam = toml["camera"]
     vertices, groups = read_obj(os.path.join(SCENE_DIR, "cornell.obj"))
     materials = read_mtl(os.path.join(SCENE_DIR, "cornell.mtl"))
@@ -108,12 +147,20 @@ def scene_dict(mi, size, spp, seed, max_depth):
         if max(m["Ke"]) > 0:
             shape["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": list(m["Ke"])}}
         scene[f"shape_{name}"] = shape
+    for i, (center, radius, material) in enumerate(spheres(toml)):
+        scene[f"sphere_{i}"] = {
+            "type": "sphere",
+            "center": list(center),
+            "radius": radius,
+            "bsdf": sphere_bsdf(material, toml["material"][material]),
+        }
     return scene
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--variant", default="scalar_rgb")
+    ap.add_argument("--scene", default="cornell", choices=["cornell", "cornell-spheres"])
     ap.add_argument("--size", type=int, default=32)
     ap.add_argument("--spp", type=int, default=1024)
     ap.add_argument("--seed", type=int, default=0)
@@ -125,7 +172,7 @@ def main():
     import mitsuba as mi
 
     mi.set_variant(args.variant)
-    scene = mi.load_dict(scene_dict(mi, args.size, args.spp, args.seed, args.max_depth))
+    scene = mi.load_dict(scene_dict(mi, args.size, args.spp, args.seed, args.max_depth, args.scene))
     if args.time:
         # Warm-up: for the llvm variants with the same sample count, so that the timed rounds
         # reuse the compiled kernels (Dr.Jit caches them by their code, which holds the count).

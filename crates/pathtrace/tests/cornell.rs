@@ -8,6 +8,11 @@
 //! within 8 % and each channel of each within 10 % (the block holding the ceiling's corner, lit
 //! only indirectly, is the noisiest: over seeds 0 to 5 the mean error was 0.5-1.0 % and the
 //! worst block 1.5-6 %).
+//!
+//! cornell-spheres.toml adds a perfect mirror ball and a Fresnel glass ball (analytic spheres)
+//! and has its own Mitsuba image (`--scene cornell-spheres`, the same settings): the Dirac
+//! lobes, refraction and the emitter sampling around them against an independent renderer,
+//! by block means and by the pixels inside each ball.
 
 use std::path::{Path, PathBuf};
 
@@ -49,27 +54,89 @@ fn block_means(image: &Image) -> Vec<Color> {
     out
 }
 
-#[test]
-fn the_cornell_box_matches_mitsuba_within_2_percent_in_8x8_block_means() {
-    let (scene, warnings) = illum_scene::load_with_warnings(&data("cornell.toml")).expect("the scene loads");
+/// Loads `name` from tests/data/cornell (a 32x32 scene, without warnings) and Mitsuba's image
+/// of it, `reference`.
+fn scene_and_reference(name: &str, reference: &str) -> (illum_scene::Scene, Image) {
+    let (scene, warnings) = illum_scene::load_with_warnings(&data(name)).expect("the scene loads");
     assert!(warnings.is_empty(), "{warnings:?}");
     assert_eq!((scene.render.width, scene.render.height), (32, 32));
-    let reference = read_exr(&data("mitsuba-32x32.exr"));
+    let reference = read_exr(&data(reference));
     assert_eq!((reference.width, reference.height), (32, 32));
-    let image = PathTracer { spp: 192, seed: 7, ..PathTracer::default() }.render(&scene, &NoProgress);
-    let (ours, theirs) = (block_means(&image), block_means(&reference));
+    (scene, reference)
+}
+
+/// Mean and worst relative error of the 8x8 block means of `image` against Mitsuba's
+/// `reference`; panics where a channel of a block is off by more than `channel_tolerance` of
+/// Mitsuba's value.
+fn block_errors(image: &Image, reference: &Image, channel_tolerance: f32) -> (f32, f32) {
+    let (ours, theirs) = (block_means(image), block_means(reference));
     let mut errors = Vec::new();
-    for (a, b) in ours.iter().zip(&theirs) {
+    for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
         // The relative error of the block's mean over the three channels, and of each channel.
         errors.push((a.mean() - b.mean()).abs() / b.mean());
         for (x, y) in a.to_array().into_iter().zip(b.to_array()) {
-            assert!((x - y).abs() <= 0.1 * y, "block {a:?} against Mitsuba's {b:?}");
+            assert!((x - y).abs() <= channel_tolerance * y, "block {i}: {a:?} against Mitsuba's {b:?}");
         }
     }
     let mean_error = errors.iter().sum::<f32>() / errors.len() as f32;
     let worst = errors.iter().copied().fold(0.0, f32::max);
+    (mean_error, worst)
+}
+
+#[test]
+fn the_cornell_box_matches_mitsuba_within_2_percent_in_8x8_block_means() {
+    let (scene, reference) = scene_and_reference("cornell.toml", "mitsuba-32x32.exr");
+    let image = PathTracer { spp: 192, seed: 7, ..PathTracer::default() }.render(&scene, &NoProgress);
+    let (mean_error, worst) = block_errors(&image, &reference, 0.1);
     assert!(mean_error < 0.02, "mean relative error {mean_error} (worst block {worst})");
     assert!(worst < 0.08, "worst block {worst}");
+}
+
+/// The relative L1 error Σ|ours − Mitsuba's| / Σ Mitsuba's (of the channel means) over the
+/// pixels whose whole footprint (the rays through its four corners) sees the object named
+/// `object`, and how many pixels those are.
+fn object_error(scene: &illum_scene::Scene, image: &Image, reference: &Image, object: &str) -> (f32, usize) {
+    let index = scene.objects.iter().position(|o| o.name == object).expect("the object is in the scene") as u32;
+    let geometry = Geometry::new(scene);
+    let rays = CameraRays::new(&scene.camera, image.width, image.height);
+    let (mut diff, mut sum, mut n) = (0.0, 0.0, 0);
+    for y in 0..image.height {
+        for x in 0..image.width {
+            let inside = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].iter().all(|&(dx, dy)| {
+                geometry.intersect(&rays.ray(x as f32 + dx, y as f32 + dy)).is_some_and(|h| h.object == index)
+            });
+            if inside {
+                diff += (image.get(x, y).mean() - reference.get(x, y).mean()).abs();
+                sum += reference.get(x, y).mean();
+                n += 1;
+            }
+        }
+    }
+    (diff / sum, n)
+}
+
+#[test]
+fn a_mirror_ball_and_a_glass_ball_in_the_box_match_mitsuba() {
+    // cornell-spheres.toml: the box with a perfect mirror ball on the floor and a Fresnel glass
+    // ball (ior 1.5) on the short block, analytic spheres; Mitsuba's `conductor` (reflectance
+    // 1) and smooth `dielectric` (exact Fresnel, against illum's Schlick) at 65,536 spp.
+    let (scene, reference) = scene_and_reference("cornell-spheres.toml", "mitsuba-spheres-32x32.exr");
+    let image = PathTracer { spp: 2048, seed: 7, ..PathTracer::default() }.render(&scene, &NoProgress);
+    // The whole image, as for the empty box: over seeds 0 to 7 the mean error was 0.6-1.3 %
+    // and the worst block 2.1-5.9 % (caustics through the glass ball make it the noisier box).
+    let (mean_error, worst) = block_errors(&image, &reference, 0.1);
+    assert!(mean_error < 0.02, "mean relative error {mean_error} (worst block {worst})");
+    assert!(worst < 0.08, "worst block {worst}");
+    // Block means hardly see a ball of a few pixels, so the balls' own pixels are compared
+    // too. Over seeds 0 to 7 the relative L1 error was 1.7-4.1 % on the mirror ball and
+    // 1.8-5.2 % on the glass ball. Wrong optics fail: a mirror of reflectance 0.95 gave
+    // 6.3-8.2 %, glass without Fresnel 9.5-11.6 %, glass of ior 1.3 12-14 % (ior 1.6, 4.4-7.8 %,
+    // is within the noise of 14 pixels).
+    let (mirror, n_mirror) = object_error(&scene, &image, &reference, "mirror ball");
+    let (glass, n_glass) = object_error(&scene, &image, &reference, "glass ball");
+    assert_eq!((n_mirror, n_glass), (32, 14), "pixels inside the balls");
+    assert!(mirror < 0.055, "mirror ball: relative L1 error {mirror}");
+    assert!(glass < 0.075, "glass ball: relative L1 error {glass}");
 }
 
 /// Direct light from the lamp (radiance `le`, the rectangle 213 ≤ x ≤ 343, 227 ≤ z ≤ 332 in
@@ -114,3 +181,4 @@ fn direct_light_on_the_walls_matches_the_closed_form() {
         );
     }
 }
+
