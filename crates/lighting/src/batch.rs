@@ -119,10 +119,7 @@ impl DistantLighting {
                 continue;
             }
             let c: Lanes = std::array::from_fn(|j| ((nx[j] * t.h.x + ny[j] * t.h.y) + nz[j] * t.h.z).max(0.0));
-            let p = match self.whole {
-                Some(e) => powi_lanes(c, e),
-                None => c.map(|x| power(x, self.shininess)),
-            };
+            let p = power_lanes(c, self.whole, self.shininess);
             for j in 0..LANES {
                 let s = p[j] * t.scale;
                 sr[j] += keep(t.ks_ls.r * s, lit[j]);
@@ -137,9 +134,19 @@ impl DistantLighting {
     }
 }
 
+/// [`power`] in every lane, bit for bit: x^e by [`powi_lanes`] where `whole` is the exponent
+/// as a whole number ([`crate::model::whole_exponent`] of `e`), by `powf` otherwise.
+#[inline(always)]
+pub(crate) fn power_lanes(x: Lanes, whole: Option<u32>, e: f32) -> Lanes {
+    match whole {
+        Some(n) => powi_lanes(x, n),
+        None => x.map(|x| power(x, e)),
+    }
+}
+
 /// `powi` (the whole-number case of [`power`]) in every lane: the same multiplications in the same order.
 #[inline(always)]
-pub(crate) fn powi_lanes(mut x: Lanes, mut n: u32) -> Lanes {
+fn powi_lanes(mut x: Lanes, mut n: u32) -> Lanes {
     let mut r = [1.0f32; LANES];
     loop {
         if n & 1 != 0 {

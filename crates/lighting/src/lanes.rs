@@ -13,8 +13,8 @@
 
 use illum_core::{Color, Vec3};
 
-use crate::batch::{LANES, powi_lanes};
-use crate::model::{PreparedLight, Specular, finish, power, whole_exponent};
+use crate::batch::{LANES, power_lanes};
+use crate::model::{PreparedLight, Specular, finish, whole_exponent};
 use crate::{Light, LightingModel, Material, Viewer};
 
 type Lanes = [f32; LANES];
@@ -250,10 +250,7 @@ impl LaneLighting {
                 }
             };
             let c = c.map(|x| x.max(0.0));
-            let pw = match self.whole {
-                Some(e) => powi_lanes(c, e),
-                None => c.map(|x| power(x, self.shininess)),
-            };
+            let pw = power_lanes(c, self.whole, self.shininess);
             for j in 0..LANES {
                 let s = pw[j] * scale[j];
                 sr[j] += keep(t.ks_ls.r * s, lit[j]);
