@@ -83,13 +83,19 @@ fn block_errors(image: &Image, reference: &Image, channel_tolerance: f32) -> (f3
     (mean_error, worst)
 }
 
+/// The criterion: 8x8 block means within 2 % of Mitsuba's on average, each within 8 %
+/// and each channel of each within 10 %.
+fn assert_block_means_match(image: &Image, reference: &Image) {
+    let (mean_error, worst) = block_errors(image, reference, 0.1);
+    assert!(mean_error < 0.02, "mean relative error {mean_error} (worst block {worst})");
+    assert!(worst < 0.08, "worst block {worst}");
+}
+
 #[test]
 fn the_cornell_box_matches_mitsuba_within_2_percent_in_8x8_block_means() {
     let (scene, reference) = scene_and_reference("cornell.toml", "mitsuba-32x32.exr");
     let image = PathTracer { spp: 192, seed: 7, ..PathTracer::default() }.render(&scene, &NoProgress);
-    let (mean_error, worst) = block_errors(&image, &reference, 0.1);
-    assert!(mean_error < 0.02, "mean relative error {mean_error} (worst block {worst})");
-    assert!(worst < 0.08, "worst block {worst}");
+    assert_block_means_match(&image, &reference);
 }
 
 /// The relative L1 error Σ|ours − Mitsuba's| / Σ Mitsuba's (of the channel means) over the
@@ -124,9 +130,7 @@ fn a_mirror_ball_and_a_glass_ball_in_the_box_match_mitsuba() {
     let image = PathTracer { spp: 2048, seed: 7, ..PathTracer::default() }.render(&scene, &NoProgress);
     // The whole image, as for the empty box: over seeds 0 to 7 the mean error was 0.6-1.3 %
     // and the worst block 2.1-5.9 % (caustics through the glass ball make it the noisier box).
-    let (mean_error, worst) = block_errors(&image, &reference, 0.1);
-    assert!(mean_error < 0.02, "mean relative error {mean_error} (worst block {worst})");
-    assert!(worst < 0.08, "worst block {worst}");
+    assert_block_means_match(&image, &reference);
     // Block means hardly see a ball of a few pixels, so the balls' own pixels are compared
     // too. Over seeds 0 to 7 the relative L1 error was 1.7-4.1 % on the mirror ball and
     // 1.8-5.2 % on the glass ball. Wrong optics fail: a mirror of reflectance 0.95 gave
