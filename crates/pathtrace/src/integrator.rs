@@ -6,9 +6,9 @@ use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use illum_accel::Ray;
-use illum_core::{Color, Image};
+use illum_core::{Color, Image, Vec3};
 use illum_raytrace::rng::{SampleRng, pixel_scramble, sobol_2d};
-use illum_raytrace::{CameraRays, Fresnel, Geometry, SurfaceHit, TraceStats, offset_origin};
+use illum_raytrace::{CameraRays, Fresnel, Geometry, LANES, SurfaceHit, TraceStats, offset_origin};
 use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
 
@@ -157,24 +157,7 @@ impl PathTracer {
             .into_par_iter()
             .map(|y| {
                 let mut stats = TraceStats::default();
-                let row = (region.x0..region.x1)
-                    .map(|x| {
-                        let pixel = u64::from(y) * u64::from(w) + u64::from(x);
-                        let scramble = pixel_scramble(opts.seed, pixel);
-                        let mut sum = [0u64; 3];
-                        for s in samples.clone() {
-                            let mut rng = SampleRng::new(opts.seed, pixel, u64::from(s));
-                            let (jx, jy) = sobol_2d(s, scramble);
-                            let ray = rays.ray(x as f32 + jx, y as f32 + jy);
-                            stats.primary_rays += 1;
-                            let c = walker.radiance(ray, &mut rng, &mut stats);
-                            for (acc, v) in sum.iter_mut().zip(c.to_array()) {
-                                *acc = acc.saturating_add(Accumulator::quantize(v));
-                            }
-                        }
-                        sum
-                    })
-                    .collect();
+                let row = walker.row(&rays, y, region.x0..region.x1, samples.clone(), &mut stats);
                 counters[0].fetch_add(stats.primary_rays, Ordering::Relaxed);
                 counters[1].fetch_add(stats.secondary_rays, Ordering::Relaxed);
                 counters[2].fetch_add(stats.shadow_rays, Ordering::Relaxed);
@@ -205,76 +188,215 @@ impl Renderer for PathTracer {
     }
 }
 
-/// One path at a time.
+/// Paths traced together: [`LANES`] (16) paths walk in lockstep, one bounce at a time, so that the
+/// rays of a bounce (and its shadow rays) go through the BVH as one packet. A lane whose path
+/// ends takes the next (pixel, sample) of its row at once, so the lanes stay full until the
+/// row runs out.
+///
+/// Nothing a path computes depends on the lane it runs in or on the other paths: its random
+/// numbers come from (seed, pixel, sample) and the packet queries answer each lane as a lone
+/// ray would be answered. The image is the one paths traced one by one give, whatever the
+/// threads, tiles or sample ranges.
+/// What the paths of a row share.
 struct Walker<'a> {
     scene: &'a Scene,
     geometry: &'a Geometry,
     opts: PathTracer,
 }
 
+/// A shadow ray of next-event estimation and the light it brings if nothing blocks it.
+#[derive(Clone, Copy, Debug)]
+struct Shadow {
+    ray: Ray,
+    light: Color,
+    blocked: bool,
+}
+
+/// One path in flight.
+#[derive(Clone, Debug)]
+struct Path {
+    /// Index of its pixel in the row's sums.
+    slot: usize,
+    rng: SampleRng,
+    /// The ray to trace next.
+    ray: Ray,
+    /// Radiance gathered so far.
+    l: Color,
+    /// Throughput: the product of BSDF weights so far.
+    beta: Color,
+    /// The BSDF density of the last bounce, for weighting emission found by it; `None` after
+    /// the eye or a Dirac bounce, which light sampling cannot reproduce.
+    last_pdf: Option<f32>,
+    depth: u32,
+    /// This bounce's direct light: the throughput it is weighted by, and its shadow rays with
+    /// what each adds when unoccluded (in the order they were drawn).
+    direct_beta: Color,
+    shadows: Vec<Shadow>,
+    /// The walk ends once this bounce's shadow rays are resolved.
+    ends: bool,
+}
+
 impl Walker<'_> {
-    /// The radiance arriving along `ray`, one random walk.
-    fn radiance(&self, mut ray: Ray, rng: &mut SampleRng, stats: &mut TraceStats) -> Color {
-        let (mut l, mut beta) = (Color::BLACK, Color::WHITE);
-        // The BSDF density of the last bounce, for weighting emission found by it; `None` after
-        // the eye or a Dirac bounce, which light sampling cannot reproduce.
-        let mut last_pdf: Option<f32> = None;
-        let mut depth = 0;
+    /// Traces samples `samples` of pixels `xs` of row `y`; the fixed-point sums of each pixel.
+    fn row(&self, rays: &CameraRays, y: u32, xs: Range<u32>, samples: Range<u32>, stats: &mut TraceStats) -> Vec<[u64; 3]> {
+        let w = u64::from(self.scene.render.width);
+        let n_samples = samples.end.saturating_sub(samples.start) as usize;
+        let n_paths = xs.len() * n_samples;
+        let mut sums = vec![[0u64; 3]; xs.len()];
+        let mut lanes: [Option<Path>; LANES] = std::array::from_fn(|_| None);
+        // Shadow-ray lists, kept per lane so that their storage is reused.
+        let mut spare: Vec<Vec<Shadow>> = (0..LANES).map(|_| Vec::new()).collect();
+        let mut next = 0usize;
+        let mut hits: [Option<SurfaceHit>; LANES] = [None; LANES];
         loop {
-            let Some(hit) = self.geometry.intersect(&ray) else {
-                l += beta * self.scene.render.background;
-                break;
-            };
-            if hit.emission.max_component() > 0.0 {
-                let weight = match last_pdf {
-                    None => 1.0,
-                    Some(pdf) => {
-                        let cos_e = hit.geometric_normal.dot(-ray.direction).abs();
-                        let p_light = self.geometry.emitter_pdf_area(ray.origin, hit.object, hit.triangle, hit.point)
-                            * hit.t
-                            * hit.t
-                            / cos_e;
-                        power_heuristic(pdf, p_light)
-                    }
-                };
-                l += beta * hit.emission * weight;
-            }
-            if depth >= self.opts.max_depth {
-                break;
-            }
-            let bsdf = Bsdf::new(&hit, -ray.direction, self.opts.fresnel.applies_to(&hit.material));
-            if bsdf.is_black() {
-                break;
-            }
-            if bsdf.has_smooth() {
-                l += beta * self.direct(&hit, &bsdf, rng, stats);
-            }
-            let u = rng.next_f32();
-            let (u1, u2) = rng.next_2d();
-            let Some(s) = bsdf.sample(u, u1, u2) else { break };
-            beta = beta * s.weight;
-            last_pdf = s.pdf;
-            ray = hit.spawn(s.wi);
-            stats.secondary_rays += 1;
-            depth += 1;
-            if depth >= self.opts.rr_depth {
-                let q = beta.max_component().min(0.95);
-                if q.is_nan() || rng.next_f32() >= q {
+            // Fill the idle lanes with the next paths of the row.
+            for lane in lanes.iter_mut().filter(|l| l.is_none()) {
+                if next == n_paths {
                     break;
                 }
-                beta *= 1.0 / q;
+                let (slot, s) = (next / n_samples, samples.start + (next % n_samples) as u32);
+                next += 1;
+                let x = xs.start + slot as u32;
+                let pixel = u64::from(y) * w + u64::from(x);
+                let (jx, jy) = sobol_2d(s, pixel_scramble(self.opts.seed, pixel));
+                stats.primary_rays += 1;
+                *lane = Some(Path {
+                    slot,
+                    rng: SampleRng::new(self.opts.seed, pixel, u64::from(s)),
+                    ray: rays.ray(x as f32 + jx, y as f32 + jy),
+                    l: Color::BLACK,
+                    beta: Color::WHITE,
+                    last_pdf: None,
+                    depth: 0,
+                    direct_beta: Color::BLACK,
+                    shadows: spare.pop().unwrap_or_default(),
+                    ends: false,
+                });
             }
-            if !beta.is_finite() || beta.max_component() <= 0.0 {
+            let active = lane_mask(&lanes, |_| true);
+            if active == 0 {
                 break;
             }
+            let mut packet = [Ray::new(Vec3::ZERO, Vec3::Z); LANES];
+            for (i, p) in lanes.iter().enumerate() {
+                if let Some(p) = p {
+                    packet[i] = p.ray;
+                }
+            }
+            self.geometry.intersect_lanes(&packet, active, &mut hits);
+            for (path, hit) in lanes.iter_mut().zip(&hits) {
+                if let Some(path) = path {
+                    self.bounce(path, hit.as_ref(), stats);
+                }
+            }
+            // The shadow rays, k-th of every lane together.
+            let mut k = 0;
+            loop {
+                let pending = lane_mask(&lanes, |p| p.shadows.len() > k);
+                if pending == 0 {
+                    break;
+                }
+                for (i, p) in lanes.iter().enumerate() {
+                    if let Some(p) = p.as_ref().filter(|p| p.shadows.len() > k) {
+                        packet[i] = p.shadows[k].ray;
+                    }
+                }
+                stats.shadow_rays += u64::from(pending.count_ones());
+                let blocked = self.geometry.occluded_lanes(&packet, pending);
+                for (i, p) in lanes.iter_mut().enumerate() {
+                    if let Some(p) = p.as_mut().filter(|_| pending & blocked & (1 << i) != 0) {
+                        p.shadows[k].blocked = true;
+                    }
+                }
+                k += 1;
+            }
+            for lane in &mut lanes {
+                let Some(p) = lane else { continue };
+                if !p.shadows.is_empty() {
+                    let mut direct = Color::BLACK;
+                    for s in p.shadows.iter().filter(|s| !s.blocked) {
+                        direct += s.light;
+                    }
+                    p.l += p.direct_beta * direct;
+                    p.shadows.clear();
+                }
+                if p.ends {
+                    for (acc, v) in sums[p.slot].iter_mut().zip(p.l.to_array()) {
+                        *acc = acc.saturating_add(Accumulator::quantize(v));
+                    }
+                    let done = lane.take().expect("a path in flight");
+                    spare.push(done.shadows);
+                }
+            }
         }
-        l
+        sums
     }
 
-    /// Light arriving at `hit` directly, times the smooth part of the BSDF: one sample of the
-    /// area lights (weighted against BSDF sampling) and every point, spot and distant light.
-    fn direct(&self, hit: &SurfaceHit, bsdf: &Bsdf, rng: &mut SampleRng, stats: &mut TraceStats) -> Color {
-        let mut l = Color::BLACK;
+    /// One bounce of `path` at `hit` (its ray's closest surface, if any): the emission seen,
+    /// the shadow rays of next-event estimation, and the next ray or the end of the walk.
+    fn bounce(&self, path: &mut Path, hit: Option<&SurfaceHit>, stats: &mut TraceStats) {
+        let ray = path.ray;
+        let Some(hit) = hit else {
+            path.l += path.beta * self.scene.render.background;
+            path.ends = true;
+            return;
+        };
+        if hit.emission.max_component() > 0.0 {
+            let weight = match path.last_pdf {
+                None => 1.0,
+                Some(pdf) => {
+                    let cos_e = hit.geometric_normal.dot(-ray.direction).abs();
+                    let p_light = self.geometry.emitter_pdf_area(ray.origin, hit.object, hit.triangle, hit.point)
+                        * hit.t
+                        * hit.t
+                        / cos_e;
+                    power_heuristic(pdf, p_light)
+                }
+            };
+            path.l += path.beta * hit.emission * weight;
+        }
+        if path.depth >= self.opts.max_depth {
+            path.ends = true;
+            return;
+        }
+        let bsdf = Bsdf::new(hit, -ray.direction, self.opts.fresnel.applies_to(&hit.material));
+        if bsdf.is_black() {
+            path.ends = true;
+            return;
+        }
+        if bsdf.has_smooth() {
+            path.direct_beta = path.beta;
+            self.direct(hit, &bsdf, &mut path.rng, &mut path.shadows);
+        }
+        let rng = &mut path.rng;
+        let u = rng.next_f32();
+        let (u1, u2) = rng.next_2d();
+        let Some(s) = bsdf.sample(u, u1, u2) else {
+            path.ends = true;
+            return;
+        };
+        path.beta = path.beta * s.weight;
+        path.last_pdf = s.pdf;
+        path.ray = hit.spawn(s.wi);
+        stats.secondary_rays += 1;
+        path.depth += 1;
+        if path.depth >= self.opts.rr_depth {
+            let q = path.beta.max_component().min(0.95);
+            if q.is_nan() || rng.next_f32() >= q {
+                path.ends = true;
+                return;
+            }
+            path.beta *= 1.0 / q;
+        }
+        if !path.beta.is_finite() || path.beta.max_component() <= 0.0 {
+            path.ends = true;
+        }
+    }
+
+    /// The shadow rays of the light arriving at `hit` directly, each with the radiance it
+    /// brings times the smooth part of the BSDF: one sample of the area lights (weighted against
+    /// BSDF sampling) and every point, spot and distant light.
+    fn direct(&self, hit: &SurfaceHit, bsdf: &Bsdf, rng: &mut SampleRng, shadows: &mut Vec<Shadow>) {
         let u = rng.next_f32();
         let (u1, u2) = rng.next_2d();
         if let Some(s) = self.geometry.sample_emitter(hit.point, u, u1, u2) {
@@ -287,12 +409,10 @@ impl Walker<'_> {
             if radiance.max_component() > 0.0 && cos_e > 0.0 && f.max_component() > 0.0 && d2 > 0.0 {
                 let side = if to_light.dot(s.normal) < 0.0 { s.normal } else { -s.normal };
                 let shadow = hit.spawn_to(offset_origin(s.point, side));
-                stats.shadow_rays += 1;
-                if !self.geometry.occluded(&shadow) {
-                    let p_light = s.pdf_area * d2 / cos_e;
-                    let weight = power_heuristic(p_light, bsdf.pdf(wi));
-                    l += f * radiance * (bsdf.cos_theta(wi) * weight / p_light);
-                }
+                let p_light = s.pdf_area * d2 / cos_e;
+                let weight = power_heuristic(p_light, bsdf.pdf(wi));
+                let light = f * radiance * (bsdf.cos_theta(wi) * weight / p_light);
+                shadows.push(Shadow { ray: shadow, light, blocked: false });
             }
         }
         for light in &self.scene.lights {
@@ -314,11 +434,18 @@ impl Walker<'_> {
                 Some(q) => hit.spawn_to(q),
                 None => hit.spawn(wi),
             };
-            stats.shadow_rays += 1;
-            if !self.geometry.occluded(&shadow) {
-                l += f * e * bsdf.cos_theta(wi);
-            }
+            shadows.push(Shadow { ray: shadow, light: f * e * bsdf.cos_theta(wi), blocked: false });
         }
-        l
     }
+}
+
+/// Bit `i` set for each lane `i` holding a path for which `f` holds.
+fn lane_mask(lanes: &[Option<Path>; LANES], f: impl Fn(&Path) -> bool) -> u16 {
+    let mut mask = 0u16;
+    for (i, p) in lanes.iter().enumerate() {
+        if p.as_ref().is_some_and(&f) {
+            mask |= 1 << i;
+        }
+    }
+    mask
 }

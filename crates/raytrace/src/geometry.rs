@@ -6,7 +6,12 @@ use std::sync::Arc;
 
 use std::f32::consts::PI;
 
-use illum_accel::{BuildOptions, BuildStats, Bvh, BvhBuilder, MemoryUsage, PrimKind, Ray, Sphere, offset_ray_origin};
+use illum_accel::{
+    BuildOptions, BuildStats, Bvh, BvhBuilder, Hit, MemoryUsage, PrimKind, Ray, Sphere, offset_ray_origin,
+};
+
+/// Rays in a packet of [`Geometry::intersect_lanes`] and [`Geometry::occluded_lanes`].
+pub const LANES: usize = 16;
 use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
 use illum_lighting::{ColorMaterial, Material};
 use illum_scene::{Analytic, Scene, ShadingMode};
@@ -331,7 +336,35 @@ impl Geometry {
     /// The closest surface along `ray`, with its shading data.
     #[must_use]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceHit> {
-        let hit = self.bvh.intersect(ray)?;
+        self.surface_hit(ray, &self.bvh.intersect(ray)?)
+    }
+
+    /// [`Geometry::intersect`] for each ray of `rays` whose bit is set in `active` (bit `i`
+    /// for `rays[i]`), into `out[i]`; the other entries of `out` are left as they are. Each
+    /// answer is exactly the one a lone ray gets.
+    pub fn intersect_lanes(&self, rays: &[Ray; LANES], active: u16, out: &mut [Option<SurfaceHit>; LANES]) {
+        for (i, (ray, out)) in rays.iter().zip(out.iter_mut()).enumerate() {
+            if active & (1 << i) != 0 {
+                *out = self.intersect(ray);
+            }
+        }
+    }
+
+    /// [`Geometry::occluded`] for each ray of `rays` whose bit is set in `active`: bit `i` of
+    /// the answer is set when `rays[i]` is blocked.
+    #[must_use]
+    pub fn occluded_lanes(&self, rays: &[Ray; LANES], active: u16) -> u16 {
+        let mut blocked = 0;
+        for (i, ray) in rays.iter().enumerate() {
+            if active & (1 << i) != 0 && self.occluded(ray) {
+                blocked |= 1 << i;
+            }
+        }
+        blocked
+    }
+
+    /// The shading data of `hit`, found along `ray`.
+    fn surface_hit(&self, ray: &Ray, hit: &Hit) -> Option<SurfaceHit> {
         let origin = self.bvh.origin(hit.prim_idx)?;
         let surface = &self.surfaces[origin.object as usize];
         let face = hit.normal;
