@@ -84,6 +84,7 @@ pub struct Hit {
 /// epsilon would be too small far from the origin and too large near it. Within `1/32` of zero,
 /// where ulps shrink towards denormals but the error of `p` still stems from larger vertex
 /// coordinates, it moves by the fixed `n_i / 65536` instead. Both constants are the chapter's.
+#[inline]
 #[must_use]
 pub fn offset_ray_origin(p: Vec3, normal: Vec3) -> Vec3 {
     const NEAR_ZERO: f32 = 1.0 / 32.0;

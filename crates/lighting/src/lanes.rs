@@ -429,10 +429,7 @@ mod tests {
             let lanes = Vec3Lanes { x: v.map(|v| v.x), y: v.map(|v| v.y), z: v.map(|v| v.z) };
             let n = lanes.normalize_or_zero();
             for (j, v) in v.iter().enumerate() {
-                assert_eq!(
-                    n.lane(j).to_array().map(f32::to_bits),
-                    v.normalize_or_zero().to_array().map(f32::to_bits)
-                );
+                assert_eq!(n.lane(j).to_array().map(f32::to_bits), v.normalize_or_zero().to_array().map(f32::to_bits));
             }
         }
     }

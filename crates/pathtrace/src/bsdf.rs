@@ -2,16 +2,20 @@
 //! energy-conserving Phong lobe (k_s, shininess), a mirror (k_r) and a dielectric's transmission
 //! (k_t, ior), weighted as the Whitted tracer weights them.
 
+#![allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
+
 use std::f32::consts::{FRAC_1_PI, TAU};
 
+use illum_core::Color;
 use illum_core::vectors::reflection;
-use illum_core::{Color, Vec3};
-use illum_raytrace::SurfaceHit;
 use illum_raytrace::optics::split;
+use illum_raytrace::{LANES, SurfaceHit};
 
-use crate::sampling::{cosine_hemisphere, cosine_hemisphere_pdf, phong_lobe, phong_lobe_pdf};
+use crate::lanes::{Lf, V3, cosine_hemisphere, dot, mask_of, on};
+use crate::sampling::{phong_lobe, phong_lobe_pdf};
 
-/// The scattering at one hit, seen from the outgoing direction `wo`.
+/// The scattering at the hits of up to [`LANES`] paths, one per lane, each seen from its
+/// outgoing direction `wo`.
 ///
 /// f(wo, wi) = k_d/π + k_s (α + 2)/(2π) max(0, r·wi)^α for wi on the side of `wo` (both the
 /// shading and the geometric normal must agree), with r the mirror direction of wo: the
@@ -25,150 +29,298 @@ use crate::sampling::{cosine_hemisphere, cosine_hemisphere_pdf, phong_lobe, phon
 /// weight (k_d, k_s, k_r, k_t), then a direction in it: cosine-weighted for the Lambertian lobe,
 /// cos^α about r for the Phong lobe. The two smooth lobes share directions, so the density of a
 /// direction is the mixture p_d·pdf_d + p_s·pdf_s.
-#[derive(Clone, Copy, Debug)]
-pub struct Bsdf {
-    n: Vec3,
-    ng: Vec3,
-    r: Vec3,
-    k_d: Color,
-    k_s: Color,
-    exponent: f32,
-    reflect: Color,
-    transmit: Color,
-    reflected: Vec3,
-    transmitted: Option<Vec3>,
+///
+/// Lanes not in [`Bsdfs::new`]'s mask hold a black BSDF.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Bsdfs {
+    n: V3,
+    ng: V3,
+    r: V3,
+    k_d: V3,
+    k_s: V3,
+    exponent: Lf,
+    reflect: V3,
+    transmit: V3,
+    reflected: V3,
+    transmitted: V3,
+    /// Lanes with a transmitted direction (not totally reflected).
+    has_transmitted: u16,
     /// Lobe probabilities: diffuse, glossy, mirror, transmission (summing to 1, or all 0).
-    p: [f32; 4],
+    p: [Lf; 4],
+    /// Lanes with a glossy lobe (p[1] > 0), the only ones that need `powf`.
+    glossy: u16,
 }
 
-/// A direction drawn from a [`Bsdf`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BsdfSample {
+/// Directions drawn from [`Bsdfs`].
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct BsdfSamples {
+    /// Lanes that drew a direction.
+    pub(crate) valid: u16,
+    /// Of those, the lanes whose direction came from a Dirac lobe, which light sampling cannot
+    /// produce (no density).
+    pub(crate) dirac: u16,
     /// The incident direction (unit, away from the surface).
-    pub wi: Vec3,
+    pub(crate) wi: V3,
     /// f · cos θ / pdf for smooth lobes, k / p for Dirac ones: what the path throughput is
     /// multiplied by.
-    pub weight: Color,
-    /// The density of `wi` per unit solid angle for smooth lobes (for multiple importance
-    /// sampling); `None` for Dirac lobes, which light sampling cannot produce.
-    pub pdf: Option<f32>,
+    pub(crate) weight: V3,
+    /// The density of `wi` per unit solid angle, for multiple importance sampling (smooth
+    /// lobes only).
+    pub(crate) pdf: Lf,
 }
 
-impl Bsdf {
-    /// The scattering of `hit`'s material towards `wo` (= −ray direction); `fresnel` chooses
-    /// Schlick's weights for the Dirac lobes.
-    #[must_use]
-    pub fn new(hit: &SurfaceHit, wo: Vec3, fresnel: bool) -> Bsdf {
-        let m = &hit.material;
-        let (n, ng) = (hit.shading_normal, hit.geometric_normal);
-        // A shading normal facing away from wo would flip the lobes: use the face instead.
-        let n = if n.dot(wo) > 0.0 { n } else { ng };
-        let exponent = if m.shininess.is_finite() { m.shininess.max(0.0) } else { 0.0 };
-        let (reflect, transmit, reflected, transmitted) =
+impl Bsdfs {
+    /// The scattering of each hit `hits[i]` (lanes in `mask`, which must hold a hit) towards
+    /// `wo[i]` (= −ray direction); `fresnel(material)` chooses Schlick's weights for the Dirac
+    /// lobes.
+    #[inline(always)]
+    pub(crate) fn new(
+        hits: &[Option<SurfaceHit>; LANES],
+        wo: &V3,
+        mask: u16,
+        fresnel: impl Fn(&illum_lighting::Material) -> bool,
+    ) -> Bsdfs {
+        let mut b = Bsdfs::default();
+        let mut weights = [[0.0f32; LANES]; 4];
+        for (i, hit) in hits.iter().enumerate() {
+            let Some(hit) = hit.as_ref().filter(|_| on(mask, i)) else { continue };
+            let m = &hit.material;
+            let wo = wo.get(i);
+            let (n, ng) = (hit.shading_normal, hit.geometric_normal);
+            // A shading normal facing away from wo would flip the lobes: use the face instead.
+            let n = if n.dot(wo) > 0.0 { n } else { ng };
+            b.n.set(i, n);
+            b.ng.set(i, ng);
+            b.r.set(i, reflection(wo, n));
+            b.k_d.set_color(i, m.k_d);
+            b.k_s.set_color(i, m.k_s);
+            b.exponent[i] = if m.shininess.is_finite() { m.shininess.max(0.0) } else { 0.0 };
+            let (mut reflect, mut transmit) = (Color::BLACK, Color::BLACK);
             if m.mirror.max_component() > 0.0 || m.transmittance.max_component() > 0.0 {
-                let s = split(m, wo, n, ng, hit.front, fresnel);
-                (s.reflect, s.transmit, s.reflected, s.transmitted)
-            } else {
-                (Color::BLACK, Color::BLACK, Vec3::ZERO, None)
-            };
-        let weights = [m.k_d.mean(), m.k_s.mean(), reflect.mean(), transmit.mean()]
-            .map(|w| if w.is_finite() { w.max(0.0) } else { 0.0 });
-        let total: f32 = weights.iter().sum();
-        let p = if total > 0.0 { weights.map(|w| w / total) } else { [0.0; 4] };
-        Bsdf {
-            n,
-            ng,
-            r: reflection(wo, n),
-            k_d: m.k_d,
-            k_s: m.k_s,
-            exponent,
-            reflect,
-            transmit,
-            reflected,
-            transmitted,
-            p,
+                let s = split(m, wo, n, ng, hit.front, fresnel(m));
+                (reflect, transmit) = (s.reflect, s.transmit);
+                b.reflected.set(i, s.reflected);
+                if let Some(t) = s.transmitted {
+                    b.transmitted.set(i, t);
+                    b.has_transmitted |= 1 << i;
+                }
+            }
+            b.reflect.set_color(i, reflect);
+            b.transmit.set_color(i, transmit);
+            for (k, w) in [m.k_d.mean(), m.k_s.mean(), reflect.mean(), transmit.mean()].into_iter().enumerate() {
+                weights[k][i] = if w.is_finite() { w.max(0.0) } else { 0.0 };
+            }
         }
+        for i in 0..LANES {
+            let total = weights[0][i] + weights[1][i] + weights[2][i] + weights[3][i];
+            for k in 0..4 {
+                b.p[k][i] = if total > 0.0 { weights[k][i] / total } else { 0.0 };
+            }
+        }
+        b.glossy = mask_of(|i| b.p[1][i] > 0.0);
+        b
     }
 
-    /// True when nothing is scattered (a black or purely emissive surface): the path ends.
-    #[must_use]
-    pub fn is_black(&self) -> bool {
-        self.p.iter().all(|&p| p == 0.0)
+    /// Lanes that scatter nothing (a black or purely emissive surface): their paths end.
+    #[inline(always)]
+    pub(crate) fn black(&self) -> u16 {
+        mask_of(|i| (self.p[0][i] == 0.0) & (self.p[1][i] == 0.0) & (self.p[2][i] == 0.0) & (self.p[3][i] == 0.0))
     }
 
-    /// True when some light is scattered by the smooth lobes, so that light sampling can help.
-    #[must_use]
-    pub fn has_smooth(&self) -> bool {
-        self.p[0] + self.p[1] > 0.0
+    /// Lanes where the smooth lobes scatter some light, so that light sampling can help.
+    #[inline(always)]
+    pub(crate) fn smooth(&self) -> u16 {
+        mask_of(|i| self.p[0][i] + self.p[1][i] > 0.0)
     }
 
     /// max(0, cos θ) of `wi` against the shading normal, the cosine of the rendering equation.
-    #[must_use]
-    pub fn cos_theta(&self, wi: Vec3) -> f32 {
-        wi.dot(self.n).max(0.0)
+    #[inline(always)]
+    pub(crate) fn cos_theta(&self, wi: &V3) -> Lf {
+        dot(wi, &self.n).map(|c| c.max(0.0))
     }
 
-    /// The smooth part f(wo, wi) (the Dirac lobes are zero almost everywhere).
-    #[must_use]
-    pub fn eval(&self, wi: Vec3) -> Color {
-        if wi.dot(self.n) <= 0.0 || wi.dot(self.ng) <= 0.0 {
-            return Color::BLACK;
+    /// The smooth part f(wo, wi) (the Dirac lobes are zero almost everywhere), in every lane.
+    #[inline(always)]
+    pub(crate) fn eval(&self, wi: &V3) -> V3 {
+        let (cn, cg) = (dot(wi, &self.n), dot(wi, &self.ng));
+        let mut f = V3::ZERO;
+        for i in 0..LANES {
+            let above = (cn[i] > 0.0) & (cg[i] > 0.0);
+            f.x[i] = if above { self.k_d.x[i] * FRAC_1_PI } else { 0.0 };
+            f.y[i] = if above { self.k_d.y[i] * FRAC_1_PI } else { 0.0 };
+            f.z[i] = if above { self.k_d.z[i] * FRAC_1_PI } else { 0.0 };
         }
-        let mut f = self.k_d * FRAC_1_PI;
-        if self.p[1] > 0.0 {
-            let c = self.r.dot(wi);
-            if c > 0.0 {
-                f += self.k_s * ((self.exponent + 2.0) / TAU * c.powf(self.exponent));
+        if self.glossy != 0 {
+            let c = dot(&self.r, wi);
+            for i in (0..LANES).filter(|&i| on(self.glossy, i) && cn[i] > 0.0 && cg[i] > 0.0 && c[i] > 0.0) {
+                let e = self.exponent[i];
+                let g = (e + 2.0) / TAU * c[i].powf(e);
+                f.set_color(i, f.color(i) + self.k_s.color(i) * g);
             }
         }
         f
     }
 
-    /// Density of `wi` under [`Bsdf::sample`]'s smooth lobes, per unit solid angle.
-    #[must_use]
-    pub fn pdf(&self, wi: Vec3) -> f32 {
-        if wi.dot(self.n) <= 0.0 || wi.dot(self.ng) <= 0.0 {
-            return 0.0;
+    /// Density of `wi` under [`Bsdfs::sample`]'s smooth lobes, per unit solid angle, in every
+    /// lane.
+    #[inline(always)]
+    pub(crate) fn pdf(&self, wi: &V3) -> Lf {
+        let (cn, cg) = (dot(wi, &self.n), dot(wi, &self.ng));
+        let mut pdf = [0.0; LANES];
+        for i in 0..LANES {
+            let above = (cn[i] > 0.0) & (cg[i] > 0.0);
+            pdf[i] = if above { self.p[0][i] * (cn[i].max(0.0) * FRAC_1_PI) } else { 0.0 };
         }
-        let mut pdf = self.p[0] * cosine_hemisphere_pdf(wi.dot(self.n));
-        if self.p[1] > 0.0 {
-            pdf += self.p[1] * phong_lobe_pdf(self.r.dot(wi), self.exponent);
+        if self.glossy != 0 {
+            let c = dot(&self.r, wi);
+            for i in (0..LANES).filter(|&i| on(self.glossy, i) && cn[i] > 0.0 && cg[i] > 0.0) {
+                pdf[i] += self.p[1][i] * phong_lobe_pdf(c[i], self.exponent[i]);
+            }
         }
         pdf
     }
 
-    /// Draws an incident direction from `u_lobe` (which lobe) and (`u1`, `u2`) (where in it).
-    /// `None` when the surface scatters nothing or the drawn direction falls below it.
-    #[must_use]
-    pub fn sample(&self, u_lobe: f32, u1: f32, u2: f32) -> Option<BsdfSample> {
-        let [pd, ps, pr, _] = self.p;
-        if self.is_black() {
-            return None;
+    /// Draws an incident direction in each lane of `mask` from `u_lobe` (which lobe) and
+    /// (`u1`, `u2`) (where in it). A lane is not valid when its surface scatters nothing or
+    /// the drawn direction falls below it.
+    #[inline(always)]
+    pub(crate) fn sample(&self, mask: u16, u_lobe: &Lf, u1: &Lf, u2: &Lf) -> BsdfSamples {
+        let mut s = BsdfSamples::default();
+        let mask = mask & !self.black();
+        let [pd, ps, pr, _] = &self.p;
+        // Directions of the Lambertian lobe everywhere; the others replace them where chosen.
+        for i in 0..LANES {
+            s.wi.set(i, cosine_hemisphere(self.n.get(i), u1[i], u2[i]));
         }
-        if u_lobe < pd + ps {
-            let wi =
-                if u_lobe < pd { cosine_hemisphere(self.n, u1, u2) } else { phong_lobe(self.r, self.exponent, u1, u2) };
-            let pdf = self.pdf(wi);
-            if pdf <= 0.0 || !pdf.is_finite() {
-                return None;
-            }
-            let weight = self.eval(wi) * (wi.dot(self.n) / pdf);
-            return Some(BsdfSample { wi, weight, pdf: Some(pdf) });
+        let smooth = mask_of(|i| u_lobe[i] < pd[i] + ps[i]) & mask;
+        let glossy = mask_of(|i| u_lobe[i] >= pd[i]) & smooth;
+        for i in (0..LANES).filter(|&i| on(glossy, i)) {
+            s.wi.set(i, phong_lobe(self.r.get(i), self.exponent[i], u1[i], u2[i]));
         }
-        if u_lobe < pd + ps + pr || self.transmitted.is_none() {
-            return Some(BsdfSample { wi: self.reflected, weight: self.reflect * (1.0 / self.p[2]), pdf: None })
-                .filter(|_| self.p[2] > 0.0);
+        let mirror = mask_of(|i| u_lobe[i] < pd[i] + ps[i] + pr[i] || !on(self.has_transmitted, i)) & mask & !smooth;
+        let transmitted = mask & !smooth & !mirror;
+        let pdf = self.pdf(&s.wi);
+        let f = self.eval(&s.wi);
+        let cn = dot(&s.wi, &self.n);
+        for i in 0..LANES {
+            let k = cn[i] / pdf[i];
+            let (wx, wy, wz) = (f.x[i] * k, f.y[i] * k, f.z[i] * k);
+            let rm = 1.0 / self.p[2][i];
+            let rt = 1.0 / self.p[3][i];
+            let (mx, my, mz) = (self.reflect.x[i] * rm, self.reflect.y[i] * rm, self.reflect.z[i] * rm);
+            let (tx, ty, tz) = (self.transmit.x[i] * rt, self.transmit.y[i] * rt, self.transmit.z[i] * rt);
+            let is_m = on(mirror, i);
+            let is_t = on(transmitted, i);
+            s.weight.x[i] = if is_m {
+                mx
+            } else if is_t {
+                tx
+            } else {
+                wx
+            };
+            s.weight.y[i] = if is_m {
+                my
+            } else if is_t {
+                ty
+            } else {
+                wy
+            };
+            s.weight.z[i] = if is_m {
+                mz
+            } else if is_t {
+                tz
+            } else {
+                wz
+            };
+            s.wi.x[i] = if is_m {
+                self.reflected.x[i]
+            } else if is_t {
+                self.transmitted.x[i]
+            } else {
+                s.wi.x[i]
+            };
+            s.wi.y[i] = if is_m {
+                self.reflected.y[i]
+            } else if is_t {
+                self.transmitted.y[i]
+            } else {
+                s.wi.y[i]
+            };
+            s.wi.z[i] = if is_m {
+                self.reflected.z[i]
+            } else if is_t {
+                self.transmitted.z[i]
+            } else {
+                s.wi.z[i]
+            };
         }
-        let wi = self.transmitted?;
-        Some(BsdfSample { wi, weight: self.transmit * (1.0 / self.p[3]), pdf: None })
+        s.pdf = pdf;
+        let smooth_ok = mask_of(|i| (pdf[i] > 0.0) & pdf[i].is_finite()) & smooth;
+        let mirror_ok = mask_of(|i| self.p[2][i] > 0.0) & mirror;
+        s.valid = smooth_ok | mirror_ok | transmitted;
+        s.dirac = mirror_ok | transmitted;
+        s
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use illum_core::Vec3;
     use illum_lighting::Material;
     use illum_raytrace::rng::SampleRng;
+
+    /// The BSDF of one hit, in lane 0, and a scalar face for the tests.
+    struct Bsdf(Bsdfs);
+
+    /// A direction drawn from lane 0.
+    #[derive(Debug, PartialEq)]
+    struct BsdfSample {
+        wi: Vec3,
+        weight: Color,
+        pdf: Option<f32>,
+    }
+
+    impl Bsdf {
+        fn new(hit: &SurfaceHit, wo: Vec3, fresnel: bool) -> Bsdf {
+            let mut hits = [None; LANES];
+            hits[0] = Some(*hit);
+            let mut w = V3::ZERO;
+            w.set(0, wo);
+            Bsdf(Bsdfs::new(&hits, &w, 1, |_| fresnel))
+        }
+
+        fn is_black(&self) -> bool {
+            self.0.black() & 1 != 0
+        }
+
+        fn has_smooth(&self) -> bool {
+            self.0.smooth() & 1 != 0
+        }
+
+        fn splat(wi: Vec3) -> V3 {
+            let mut w = V3::ZERO;
+            w.set(0, wi);
+            w
+        }
+
+        fn eval(&self, wi: Vec3) -> Color {
+            self.0.eval(&Bsdf::splat(wi)).color(0)
+        }
+
+        fn pdf(&self, wi: Vec3) -> f32 {
+            self.0.pdf(&Bsdf::splat(wi))[0]
+        }
+
+        fn sample(&self, u: f32, u1: f32, u2: f32) -> Option<BsdfSample> {
+            let s = self.0.sample(1, &[u; LANES], &[u1; LANES], &[u2; LANES]);
+            (s.valid & 1 != 0).then(|| BsdfSample {
+                wi: s.wi.get(0),
+                weight: s.weight.color(0),
+                pdf: (s.dirac & 1 == 0).then_some(s.pdf[0]),
+            })
+        }
+    }
 
     fn hit(material: Material) -> SurfaceHit {
         SurfaceHit {

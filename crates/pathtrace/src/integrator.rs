@@ -1,19 +1,23 @@
 //! The path tracer proper: Kajiya's rendering equation estimated by random walks from the eye,
 //! with light sampled at every smooth bounce.
 
+#![allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
+
 use std::f32::consts::PI;
 use std::ops::Range;
+use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use illum_accel::Ray;
-use illum_core::{Color, Image, Vec3};
-use illum_raytrace::rng::{SampleRng, pixel_scramble, sobol_2d};
+use illum_core::{Image, Vec3};
+use illum_raytrace::rng::{GAMMA, SampleRng, mix64, pixel_scramble, sobol_2d};
 use illum_raytrace::{CameraRays, Fresnel, Geometry, LANES, SurfaceHit, TraceStats, offset_origin};
 use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
 
 use crate::accumulator::{Accumulator, Region};
-use crate::bsdf::Bsdf;
+use crate::bsdf::Bsdfs;
+use crate::lanes::{Lf, V3, dot, mask_of, offset_origins, on};
 use crate::sampling::power_heuristic;
 
 /// The most samples per pixel [`PathTracer::spp`] may ask for in one run.
@@ -188,264 +192,577 @@ impl Renderer for PathTracer {
     }
 }
 
-/// Paths traced together: [`LANES`] (16) paths walk in lockstep, one bounce at a time, so that the
-/// rays of a bounce (and its shadow rays) go through the BVH as one packet. A lane whose path
-/// ends takes the next (pixel, sample) of its row at once, so the lanes stay full until the
-/// row runs out.
+/// Paths traced together: [`LANES`] (16) paths walk in lockstep, one bounce at a time, in
+/// structure-of-arrays lanes, so that the rays of a bounce (and its shadow rays) go through
+/// the BVH as one packet and the shading maths runs in SIMD lanes. A lane whose path ends takes
+/// the next (pixel, sample) of its row at once, so the lanes stay full until the row runs out.
 ///
 /// Nothing a path computes depends on the lane it runs in or on the other paths: its random
-/// numbers come from (seed, pixel, sample) and the packet queries answer each lane as a lone
-/// ray would be answered. The image is the one paths traced one by one give, whatever the
-/// threads, tiles or sample ranges.
-/// What the paths of a row share.
+/// numbers come from (seed, pixel, sample), each lane's arithmetic is its own, and the packet
+/// queries answer each lane as a lone ray would be answered. The image is the one paths traced
+/// one by one give, whatever the threads, tiles or sample ranges; and the same on every
+/// machine, as the SIMD widths compute the same IEEE operations ([`crate::lanes`]).
 struct Walker<'a> {
     scene: &'a Scene,
     geometry: &'a Geometry,
     opts: PathTracer,
 }
 
-/// A shadow ray of next-event estimation and the light it brings if nothing blocks it.
-#[derive(Clone, Copy, Debug)]
-struct Shadow {
-    ray: Ray,
-    light: Color,
-    blocked: bool,
+/// The state of the paths in flight, one per lane.
+#[derive(Clone, Copy, Debug, Default)]
+struct Paths {
+    /// Lanes holding a path.
+    live: u16,
+    /// Index of each path's pixel in the row's sums.
+    slot: [u32; LANES],
+    /// Each path's random stream ([`SampleRng::counter`]).
+    rng: [u64; LANES],
+    /// The ray to trace next.
+    origin: V3,
+    direction: V3,
+    t_max: Lf,
+    /// Radiance gathered so far.
+    l: V3,
+    /// Throughput: the product of BSDF weights so far.
+    beta: V3,
+    /// The BSDF density of the last bounce, for weighting emission found by it; not used in
+    /// the lanes of `dirac`, whose last bounce was the eye or a Dirac lobe, which light
+    /// sampling cannot reproduce.
+    last_pdf: Lf,
+    dirac: u16,
+    depth: [u32; LANES],
 }
 
-/// One path in flight.
-#[derive(Clone, Debug)]
-struct Path {
-    /// Index of its pixel in the row's sums.
-    slot: usize,
-    rng: SampleRng,
-    /// The ray to trace next.
-    ray: Ray,
-    /// Radiance gathered so far.
-    l: Color,
-    /// Throughput: the product of BSDF weights so far.
-    beta: Color,
-    /// The BSDF density of the last bounce, for weighting emission found by it; `None` after
-    /// the eye or a Dirac bounce, which light sampling cannot reproduce.
-    last_pdf: Option<f32>,
-    depth: u32,
-    /// This bounce's direct light: the throughput it is weighted by, and its shadow rays with
-    /// what each adds when unoccluded (in the order they were drawn).
-    direct_beta: Color,
-    shadows: Vec<Shadow>,
-    /// The walk ends once this bounce's shadow rays are resolved.
-    ends: bool,
+impl Paths {
+    /// Uniforms in [0, 1) for the lanes of `mask`, each from its own stream (the top 24 bits
+    /// of the next 64, as [`SampleRng::next_f32`]); other lanes' streams do not move.
+    #[inline(always)]
+    fn next_f32(&mut self, mask: u16) -> Lf {
+        let mut u = [0.0; LANES];
+        for i in 0..LANES {
+            let c = self.rng[i].wrapping_add(if on(mask, i) { GAMMA } else { 0 });
+            self.rng[i] = c;
+            u[i] = (mix64(c) >> 40) as f32 * (1.0 / (1u64 << 24) as f32);
+        }
+        u
+    }
+
+    /// Two uniforms per lane of `mask` from one draw, as [`SampleRng::next_2d`].
+    #[inline(always)]
+    fn next_2d(&mut self, mask: u16) -> (Lf, Lf) {
+        let (mut a, mut b) = ([0.0; LANES], [0.0; LANES]);
+        for i in 0..LANES {
+            let c = self.rng[i].wrapping_add(if on(mask, i) { GAMMA } else { 0 });
+            self.rng[i] = c;
+            let bits = mix64(c);
+            a[i] = (bits >> 40) as f32 * (1.0 / (1u64 << 24) as f32);
+            b[i] = ((bits >> 8) & 0xff_ffff) as f32 * (1.0 / (1u64 << 24) as f32);
+        }
+        (a, b)
+    }
+
+    /// The ray of lane `i`.
+    #[inline(always)]
+    fn ray(&self, i: usize) -> Ray {
+        Ray { origin: self.origin.get(i), direction: self.direction.get(i), t_min: 0.0, t_max: self.t_max[i] }
+    }
+}
+
+/// The shadow rays of one light source (or of the area-light sample), one per lane of `mask`,
+/// with the light each brings if nothing blocks it.
+#[derive(Clone, Copy, Debug)]
+struct Shadows {
+    mask: u16,
+    rays: [Ray; LANES],
+    light: V3,
+}
+
+impl Default for Shadows {
+    fn default() -> Shadows {
+        Shadows { mask: 0, rays: [Ray::new(Vec3::ZERO, Vec3::Z); LANES], light: V3::ZERO }
+    }
+}
+
+/// Which instruction set a row is traced with; all compute the same bits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Simd {
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    Baseline,
+}
+
+impl Simd {
+    /// The widest this machine runs, or a narrower one named by the environment variable
+    /// `ILLUM_SIMD` (`avx512`, `avx2` or `baseline`: for comparing them; every one gives the
+    /// same image). Decided once per process.
+    fn detect() -> Simd {
+        static CHOICE: OnceLock<Simd> = OnceLock::new();
+        *CHOICE.get_or_init(|| {
+            let cap = std::env::var("ILLUM_SIMD").unwrap_or_default();
+            #[cfg(target_arch = "x86_64")]
+            {
+                let avx512 = std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                    && std::arch::is_x86_feature_detected!("avx512bw")
+                    && std::arch::is_x86_feature_detected!("avx512dq");
+                if avx512 && !matches!(cap.as_str(), "avx2" | "baseline") {
+                    return Simd::Avx512;
+                }
+                if std::arch::is_x86_feature_detected!("avx2") && cap != "baseline" {
+                    return Simd::Avx2;
+                }
+            }
+            let _ = cap;
+            Simd::Baseline
+        })
+    }
 }
 
 impl Walker<'_> {
     /// Traces samples `samples` of pixels `xs` of row `y`; the fixed-point sums of each pixel.
-    fn row(&self, rays: &CameraRays, y: u32, xs: Range<u32>, samples: Range<u32>, stats: &mut TraceStats) -> Vec<[u64; 3]> {
+    fn row(
+        &self,
+        rays: &CameraRays,
+        y: u32,
+        xs: Range<u32>,
+        samples: Range<u32>,
+        stats: &mut TraceStats,
+    ) -> Vec<[u64; 3]> {
+        self.row_with(Simd::detect(), rays, y, xs, samples, stats)
+    }
+
+    /// [`Walker::row`] with the instructions of `simd`, which the CPU must have.
+    #[allow(unsafe_code)]
+    fn row_with(
+        &self,
+        simd: Simd,
+        rays: &CameraRays,
+        y: u32,
+        xs: Range<u32>,
+        samples: Range<u32>,
+        stats: &mut TraceStats,
+    ) -> Vec<[u64; 3]> {
+        match simd {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: the CPU has the features (detected just now), all that calling a function
+            // compiled for them asks.
+            Simd::Avx512 => unsafe { self.row_avx512(rays, y, xs, samples, stats) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above.
+            Simd::Avx2 => unsafe { self.row_avx2(rays, y, xs, samples, stats) },
+            Simd::Baseline => self.row_lanes(rays, y, xs, samples, stats),
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq")]
+    fn row_avx512(
+        &self,
+        rays: &CameraRays,
+        y: u32,
+        xs: Range<u32>,
+        samples: Range<u32>,
+        stats: &mut TraceStats,
+    ) -> Vec<[u64; 3]> {
+        self.row_lanes(rays, y, xs, samples, stats)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn row_avx2(
+        &self,
+        rays: &CameraRays,
+        y: u32,
+        xs: Range<u32>,
+        samples: Range<u32>,
+        stats: &mut TraceStats,
+    ) -> Vec<[u64; 3]> {
+        self.row_lanes(rays, y, xs, samples, stats)
+    }
+
+    #[inline(always)]
+    fn row_lanes(
+        &self,
+        rays: &CameraRays,
+        y: u32,
+        xs: Range<u32>,
+        samples: Range<u32>,
+        stats: &mut TraceStats,
+    ) -> Vec<[u64; 3]> {
         let w = u64::from(self.scene.render.width);
         let n_samples = samples.end.saturating_sub(samples.start) as usize;
         let n_paths = xs.len() * n_samples;
         let mut sums = vec![[0u64; 3]; xs.len()];
-        let mut lanes: [Option<Path>; LANES] = std::array::from_fn(|_| None);
-        // Shadow-ray lists, kept per lane so that their storage is reused.
-        let mut spare: Vec<Vec<Shadow>> = (0..LANES).map(|_| Vec::new()).collect();
-        let mut next = 0usize;
+        let mut paths = Paths::default();
+        // One batch for the area-light sample, one per point, spot or distant light.
+        let mut shadows = vec![Shadows::default(); 1 + self.scene.lights.len()];
         let mut hits: [Option<SurfaceHit>; LANES] = [None; LANES];
+        let mut next = 0usize;
         loop {
             // Fill the idle lanes with the next paths of the row.
-            for lane in lanes.iter_mut().filter(|l| l.is_none()) {
-                if next == n_paths {
-                    break;
+            for i in 0..LANES {
+                if on(paths.live, i) || next == n_paths {
+                    continue;
                 }
                 let (slot, s) = (next / n_samples, samples.start + (next % n_samples) as u32);
                 next += 1;
                 let x = xs.start + slot as u32;
                 let pixel = u64::from(y) * w + u64::from(x);
                 let (jx, jy) = sobol_2d(s, pixel_scramble(self.opts.seed, pixel));
+                let ray = rays.ray(x as f32 + jx, y as f32 + jy);
+                paths.live |= 1 << i;
+                paths.slot[i] = slot as u32;
+                paths.rng[i] = SampleRng::new(self.opts.seed, pixel, u64::from(s)).counter();
+                paths.origin.set(i, ray.origin);
+                paths.direction.set(i, ray.direction);
+                paths.t_max[i] = ray.t_max;
+                paths.l.set(i, Vec3::ZERO);
+                paths.beta.set(i, Vec3::ONE);
+                paths.dirac |= 1 << i;
+                paths.depth[i] = 0;
                 stats.primary_rays += 1;
-                *lane = Some(Path {
-                    slot,
-                    rng: SampleRng::new(self.opts.seed, pixel, u64::from(s)),
-                    ray: rays.ray(x as f32 + jx, y as f32 + jy),
-                    l: Color::BLACK,
-                    beta: Color::WHITE,
-                    last_pdf: None,
-                    depth: 0,
-                    direct_beta: Color::BLACK,
-                    shadows: spare.pop().unwrap_or_default(),
-                    ends: false,
-                });
             }
-            let active = lane_mask(&lanes, |_| true);
-            if active == 0 {
+            if paths.live == 0 {
                 break;
             }
-            let mut packet = [Ray::new(Vec3::ZERO, Vec3::Z); LANES];
-            for (i, p) in lanes.iter().enumerate() {
-                if let Some(p) = p {
-                    packet[i] = p.ray;
+            let ends = self.bounce(&mut paths, &mut hits, &mut shadows, stats);
+            for i in (0..LANES).filter(|&i| on(ends, i)) {
+                let sum = &mut sums[paths.slot[i] as usize];
+                for (acc, v) in sum.iter_mut().zip(paths.l.get(i).to_array()) {
+                    *acc = acc.saturating_add(Accumulator::quantize(v));
                 }
             }
-            self.geometry.intersect_lanes(&packet, active, &mut hits);
-            for (path, hit) in lanes.iter_mut().zip(&hits) {
-                if let Some(path) = path {
-                    self.bounce(path, hit.as_ref(), stats);
-                }
-            }
-            // The shadow rays, k-th of every lane together.
-            let mut k = 0;
-            loop {
-                let pending = lane_mask(&lanes, |p| p.shadows.len() > k);
-                if pending == 0 {
-                    break;
-                }
-                for (i, p) in lanes.iter().enumerate() {
-                    if let Some(p) = p.as_ref().filter(|p| p.shadows.len() > k) {
-                        packet[i] = p.shadows[k].ray;
-                    }
-                }
-                stats.shadow_rays += u64::from(pending.count_ones());
-                let blocked = self.geometry.occluded_lanes(&packet, pending);
-                for (i, p) in lanes.iter_mut().enumerate() {
-                    if let Some(p) = p.as_mut().filter(|_| pending & blocked & (1 << i) != 0) {
-                        p.shadows[k].blocked = true;
-                    }
-                }
-                k += 1;
-            }
-            for lane in &mut lanes {
-                let Some(p) = lane else { continue };
-                if !p.shadows.is_empty() {
-                    let mut direct = Color::BLACK;
-                    for s in p.shadows.iter().filter(|s| !s.blocked) {
-                        direct += s.light;
-                    }
-                    p.l += p.direct_beta * direct;
-                    p.shadows.clear();
-                }
-                if p.ends {
-                    for (acc, v) in sums[p.slot].iter_mut().zip(p.l.to_array()) {
-                        *acc = acc.saturating_add(Accumulator::quantize(v));
-                    }
-                    let done = lane.take().expect("a path in flight");
-                    spare.push(done.shadows);
-                }
-            }
+            paths.live &= !ends;
         }
         sums
     }
 
-    /// One bounce of `path` at `hit` (its ray's closest surface, if any): the emission seen,
-    /// the shadow rays of next-event estimation, and the next ray or the end of the walk.
-    fn bounce(&self, path: &mut Path, hit: Option<&SurfaceHit>, stats: &mut TraceStats) {
-        let ray = path.ray;
-        let Some(hit) = hit else {
-            path.l += path.beta * self.scene.render.background;
-            path.ends = true;
-            return;
-        };
-        if hit.emission.max_component() > 0.0 {
-            let weight = match path.last_pdf {
-                None => 1.0,
-                Some(pdf) => {
-                    let cos_e = hit.geometric_normal.dot(-ray.direction).abs();
-                    let p_light = self.geometry.emitter_pdf_area(ray.origin, hit.object, hit.triangle, hit.point)
-                        * hit.t
-                        * hit.t
-                        / cos_e;
-                    power_heuristic(pdf, p_light)
-                }
-            };
-            path.l += path.beta * hit.emission * weight;
-        }
-        if path.depth >= self.opts.max_depth {
-            path.ends = true;
-            return;
-        }
-        let bsdf = Bsdf::new(hit, -ray.direction, self.opts.fresnel.applies_to(&hit.material));
-        if bsdf.is_black() {
-            path.ends = true;
-            return;
-        }
-        if bsdf.has_smooth() {
-            path.direct_beta = path.beta;
-            self.direct(hit, &bsdf, &mut path.rng, &mut path.shadows);
-        }
-        let rng = &mut path.rng;
-        let u = rng.next_f32();
-        let (u1, u2) = rng.next_2d();
-        let Some(s) = bsdf.sample(u, u1, u2) else {
-            path.ends = true;
-            return;
-        };
-        path.beta = path.beta * s.weight;
-        path.last_pdf = s.pdf;
-        path.ray = hit.spawn(s.wi);
-        stats.secondary_rays += 1;
-        path.depth += 1;
-        if path.depth >= self.opts.rr_depth {
-            let q = path.beta.max_component().min(0.95);
-            if q.is_nan() || rng.next_f32() >= q {
-                path.ends = true;
-                return;
+    /// One bounce of every live path: the closest hits of their rays, the emission seen there,
+    /// next-event estimation with its shadow rays, and the next rays. Returns the lanes whose
+    /// walks ended (their radiance is complete).
+    #[inline(always)]
+    fn bounce(
+        &self,
+        paths: &mut Paths,
+        hits: &mut [Option<SurfaceHit>; LANES],
+        shadows: &mut [Shadows],
+        stats: &mut TraceStats,
+    ) -> u16 {
+        let live = paths.live;
+        let mut packet = [Ray::new(Vec3::ZERO, Vec3::Z); LANES];
+        for (i, r) in packet.iter_mut().enumerate() {
+            if on(live, i) {
+                *r = paths.ray(i);
             }
-            path.beta *= 1.0 / q;
         }
-        if !path.beta.is_finite() || path.beta.max_component() <= 0.0 {
-            path.ends = true;
+        self.geometry.intersect_lanes(&packet, live, hits);
+        let hit_mask = mask_of(|i| hits[i].is_some()) & live;
+        let mut ends = live & !hit_mask;
+        let background = self.scene.render.background;
+        for i in (0..LANES).filter(|&i| on(ends, i)) {
+            paths.l.set_color(i, paths.l.color(i) + paths.beta.color(i) * background);
         }
+        // Emission seen, weighted against light sampling unless the last bounce was Dirac.
+        for (i, hit) in hits.iter().enumerate() {
+            let Some(hit) = hit.as_ref().filter(|h| on(hit_mask, i) && h.emission.max_component() > 0.0) else {
+                continue;
+            };
+            let weight = if on(paths.dirac, i) {
+                1.0
+            } else {
+                let ray = packet[i];
+                let cos_e = hit.geometric_normal.dot(-ray.direction).abs();
+                let p_light =
+                    self.geometry.emitter_pdf_area(ray.origin, hit.object, hit.triangle, hit.point) * hit.t * hit.t
+                        / cos_e;
+                power_heuristic(paths.last_pdf[i], p_light)
+            };
+            paths.l.set_color(i, paths.l.color(i) + paths.beta.color(i) * hit.emission * weight);
+        }
+        ends |= mask_of(|i| paths.depth[i] >= self.opts.max_depth) & hit_mask;
+        let going = hit_mask & !ends;
+        let mut wo = V3::ZERO;
+        for i in 0..LANES {
+            wo.x[i] = -paths.direction.x[i];
+            wo.y[i] = -paths.direction.y[i];
+            wo.z[i] = -paths.direction.z[i];
+        }
+        let bsdf = Bsdfs::new(hits, &wo, going, |m| self.opts.fresnel.applies_to(m));
+        ends |= bsdf.black() & going;
+        let going = going & !bsdf.black();
+        let smooth = bsdf.smooth() & going;
+        let direct_beta = paths.beta;
+        if smooth != 0 {
+            self.direct(paths, hits, &bsdf, smooth, shadows);
+        }
+        let u = paths.next_f32(going);
+        let (u1, u2) = paths.next_2d(going);
+        let s = bsdf.sample(going, &u, &u1, &u2);
+        ends |= going & !s.valid;
+        let going = going & s.valid;
+        let mut point = V3::ZERO;
+        let mut ng = V3::ZERO;
+        for (i, hit) in hits.iter().enumerate() {
+            if let Some(h) = hit.as_ref().filter(|_| on(going, i)) {
+                point.set(i, h.point);
+                ng.set(i, h.geometric_normal);
+            }
+        }
+        let origin = spawn_origins(&point, &ng, &s.wi);
+        for i in 0..LANES {
+            if on(going, i) {
+                paths.beta.x[i] *= s.weight.x[i];
+                paths.beta.y[i] *= s.weight.y[i];
+                paths.beta.z[i] *= s.weight.z[i];
+                paths.last_pdf[i] = s.pdf[i];
+                paths.origin.x[i] = origin.x[i];
+                paths.origin.y[i] = origin.y[i];
+                paths.origin.z[i] = origin.z[i];
+                paths.direction.x[i] = s.wi.x[i];
+                paths.direction.y[i] = s.wi.y[i];
+                paths.direction.z[i] = s.wi.z[i];
+                paths.t_max[i] = f32::INFINITY;
+                paths.depth[i] += 1;
+            }
+        }
+        paths.dirac = (paths.dirac & !going) | (s.dirac & going);
+        stats.secondary_rays += u64::from(going.count_ones());
+        // Russian roulette: a path survives with probability q and is reweighted by 1/q.
+        let roulette = mask_of(|i| paths.depth[i] >= self.opts.rr_depth) & going;
+        if roulette != 0 {
+            let u = paths.next_f32(roulette);
+            let mut killed = 0u16;
+            for i in 0..LANES {
+                let q = paths.beta.x[i].max(paths.beta.y[i]).max(paths.beta.z[i]).min(0.95);
+                let dies = q.is_nan() || u[i] >= q;
+                killed |= u16::from(dies && on(roulette, i)) << i;
+                let k = if on(roulette, i) && !dies { 1.0 / q } else { 1.0 };
+                paths.beta.x[i] *= k;
+                paths.beta.y[i] *= k;
+                paths.beta.z[i] *= k;
+            }
+            ends |= killed;
+        }
+        ends |= mask_of(|i| {
+            let b = paths.beta.color(i);
+            !b.is_finite() || b.max_component() <= 0.0
+        }) & going
+            & !ends;
+        if smooth != 0 {
+            // The shadow rays, one light at a time, and the direct light they let through, in
+            // the order the lights were sampled.
+            let mut direct = V3::ZERO;
+            for batch in shadows.iter().filter(|b| b.mask != 0) {
+                stats.shadow_rays += u64::from(batch.mask.count_ones());
+                let blocked = self.geometry.occluded_lanes(&batch.rays, batch.mask);
+                let open = batch.mask & !blocked;
+                for i in 0..LANES {
+                    if on(open, i) {
+                        direct.x[i] += batch.light.x[i];
+                        direct.y[i] += batch.light.y[i];
+                        direct.z[i] += batch.light.z[i];
+                    }
+                }
+            }
+            for i in 0..LANES {
+                if on(smooth, i) {
+                    paths.l.x[i] += direct_beta.x[i] * direct.x[i];
+                    paths.l.y[i] += direct_beta.y[i] * direct.y[i];
+                    paths.l.z[i] += direct_beta.z[i] * direct.z[i];
+                }
+            }
+        }
+        ends
     }
 
-    /// The shadow rays of the light arriving at `hit` directly, each with the radiance it
-    /// brings times the smooth part of the BSDF: one sample of the area lights (weighted against
-    /// BSDF sampling) and every point, spot and distant light.
-    fn direct(&self, hit: &SurfaceHit, bsdf: &Bsdf, rng: &mut SampleRng, shadows: &mut Vec<Shadow>) {
-        let u = rng.next_f32();
-        let (u1, u2) = rng.next_2d();
-        if let Some(s) = self.geometry.sample_emitter(hit.point, u, u1, u2) {
-            let to_light = s.point - hit.point;
-            let d2 = to_light.length_squared();
-            let wi = to_light / d2.sqrt();
-            let radiance = s.radiance_towards(-to_light);
-            let cos_e = wi.dot(s.normal).abs();
-            let f = bsdf.eval(wi);
-            if radiance.max_component() > 0.0 && cos_e > 0.0 && f.max_component() > 0.0 && d2 > 0.0 {
-                let side = if to_light.dot(s.normal) < 0.0 { s.normal } else { -s.normal };
-                let shadow = hit.spawn_to(offset_origin(s.point, side));
-                let p_light = s.pdf_area * d2 / cos_e;
-                let weight = power_heuristic(p_light, bsdf.pdf(wi));
-                let light = f * radiance * (bsdf.cos_theta(wi) * weight / p_light);
-                shadows.push(Shadow { ray: shadow, light, blocked: false });
+    /// The shadow rays of the light arriving directly at the hits of the lanes in `smooth`,
+    /// each with the radiance it brings times the smooth part of the BSDF, into `shadows`: one
+    /// sample of the area lights (weighted against BSDF sampling) in `shadows[0]`, and each
+    /// point, spot and distant light in the next.
+    #[inline(always)]
+    fn direct(
+        &self,
+        paths: &mut Paths,
+        hits: &[Option<SurfaceHit>; LANES],
+        bsdf: &Bsdfs,
+        smooth: u16,
+        shadows: &mut [Shadows],
+    ) {
+        let u = paths.next_f32(smooth);
+        let (u1, u2) = paths.next_2d(smooth);
+        let mut point = V3::ZERO;
+        let mut ng = V3::ZERO;
+        for (i, hit) in hits.iter().enumerate() {
+            if let Some(h) = hit.as_ref().filter(|_| on(smooth, i)) {
+                point.set(i, h.point);
+                ng.set(i, h.geometric_normal);
             }
         }
-        for light in &self.scene.lights {
-            let p = light.position;
-            let (wi, attenuation, target) = if p.w == 0.0 {
-                (p.truncate().normalize_or_zero(), 1.0, None)
-            } else {
-                let q = p.truncate() / p.w;
-                let d = (q - hit.point).length();
-                ((q - hit.point) / d, light.attenuation.factor(d), Some(q))
-            };
-            let spot = light.spot.map_or(1.0, |s| s.factor(-wi));
-            let e = light.diffuse * (PI * attenuation * spot);
-            let f = bsdf.eval(wi);
-            if e.max_component() <= 0.0 || f.max_component() <= 0.0 || !wi.is_finite() {
-                continue;
+        // The area-light sample: a point on an emitter per lane.
+        let (area, rest) = shadows.split_first_mut().expect("the area-light batch");
+        area.mask = 0;
+        let mut to_light = V3::ZERO;
+        let mut normal = V3::ZERO;
+        let mut radiance = V3::ZERO;
+        let mut pdf_area = [0.0f32; LANES];
+        let mut target = V3::ZERO;
+        let mut sampled = 0u16;
+        for i in (0..LANES).filter(|&i| on(smooth, i)) {
+            let Some(s) = self.geometry.sample_emitter(point.get(i), u[i], u1[i], u2[i]) else { continue };
+            let d = s.point - point.get(i);
+            to_light.set(i, d);
+            normal.set(i, s.normal);
+            radiance.set_color(i, s.radiance_towards(-d));
+            pdf_area[i] = s.pdf_area;
+            let side = if d.dot(s.normal) < 0.0 { s.normal } else { -s.normal };
+            target.set(i, offset_origin(s.point, side));
+            sampled |= 1 << i;
+        }
+        if sampled != 0 {
+            let d2 = dot(&to_light, &to_light);
+            let mut wi = V3::ZERO;
+            for i in 0..LANES {
+                let r = d2[i].sqrt();
+                wi.x[i] = to_light.x[i] / r;
+                wi.y[i] = to_light.y[i] / r;
+                wi.z[i] = to_light.z[i] / r;
             }
-            let shadow = match target {
-                Some(q) => hit.spawn_to(q),
-                None => hit.spawn(wi),
-            };
-            shadows.push(Shadow { ray: shadow, light: f * e * bsdf.cos_theta(wi), blocked: false });
+            let cos_e = dot(&wi, &normal).map(f32::abs);
+            let f = bsdf.eval(&wi);
+            let pdf = bsdf.pdf(&wi);
+            let cos = bsdf.cos_theta(&wi);
+            let lit = mask_of(|i| {
+                radiance.color(i).max_component() > 0.0
+                    && cos_e[i] > 0.0
+                    && f.color(i).max_component() > 0.0
+                    && d2[i] > 0.0
+            }) & sampled;
+            let origins = shadow_origins(&point, &ng, &target);
+            for i in 0..LANES {
+                let p_light = pdf_area[i] * d2[i] / cos_e[i];
+                let weight = power_heuristic(p_light, pdf[i]);
+                let k = cos[i] * weight / p_light;
+                area.light.x[i] = f.x[i] * radiance.x[i] * k;
+                area.light.y[i] = f.y[i] * radiance.y[i] * k;
+                area.light.z[i] = f.z[i] * radiance.z[i] * k;
+            }
+            for i in (0..LANES).filter(|&i| on(lit, i)) {
+                let o = origins.get(i);
+                area.rays[i] = Ray { origin: o, direction: target.get(i) - o, t_min: 0.0, t_max: 1.0 };
+            }
+            area.mask = lit;
+        }
+        for (light, batch) in self.scene.lights.iter().zip(rest) {
+            batch.mask = 0;
+            let p = light.position;
+            let mut wi = V3::ZERO;
+            let mut e = V3::ZERO;
+            for i in (0..LANES).filter(|&i| on(smooth, i)) {
+                let x = point.get(i);
+                let (w, attenuation) = if p.w == 0.0 {
+                    (p.truncate().normalize_or_zero(), 1.0)
+                } else {
+                    let q = p.truncate() / p.w;
+                    let d = (q - x).length();
+                    ((q - x) / d, light.attenuation.factor(d))
+                };
+                let spot = light.spot.map_or(1.0, |s| s.factor(-w));
+                wi.set(i, w);
+                e.set_color(i, light.diffuse * (PI * attenuation * spot));
+            }
+            let f = bsdf.eval(&wi);
+            let cos = bsdf.cos_theta(&wi);
+            for i in (0..LANES).filter(|&i| on(smooth, i)) {
+                let (w, e_i, f_i) = (wi.get(i), e.color(i), f.color(i));
+                if e_i.max_component() <= 0.0 || f_i.max_component() <= 0.0 || !w.is_finite() {
+                    continue;
+                }
+                let x = point.get(i);
+                let n = ng.get(i);
+                batch.rays[i] = if p.w == 0.0 {
+                    Ray::new(offset_origin(x, if n.dot(w) < 0.0 { -n } else { n }), w)
+                } else {
+                    let q = p.truncate() / p.w;
+                    let o = offset_origin(x, if n.dot(q - x) < 0.0 { -n } else { n });
+                    Ray { origin: o, direction: q - o, t_min: 0.0, t_max: 1.0 }
+                };
+                batch.light.set_color(i, f_i * e_i * cos[i]);
+                batch.mask |= 1 << i;
+            }
         }
     }
 }
 
-/// Bit `i` set for each lane `i` holding a path for which `f` holds.
-fn lane_mask(lanes: &[Option<Path>; LANES], f: impl Fn(&Path) -> bool) -> u16 {
-    let mut mask = 0u16;
-    for (i, p) in lanes.iter().enumerate() {
-        if p.as_ref().is_some_and(&f) {
-            mask |= 1 << i;
+/// Origins of rays leaving surface points `p` (geometric normals `n`, either side) along `wi`:
+/// [`offset_origin`] towards the side each goes into (`SurfaceHit::spawn`), in every lane.
+#[inline(always)]
+fn spawn_origins(p: &V3, n: &V3, wi: &V3) -> V3 {
+    let side = dot(n, wi);
+    let mut toward = V3::ZERO;
+    for i in 0..LANES {
+        let k = if side[i] < 0.0 { -1.0 } else { 1.0 };
+        toward.x[i] = n.x[i] * k;
+        toward.y[i] = n.y[i] * k;
+        toward.z[i] = n.z[i] * k;
+    }
+    offset_origins(p, &toward)
+}
+
+/// Origins of shadow rays from surface points `p` (geometric normals `n`) to `target`
+/// (`SurfaceHit::spawn_to`), in every lane.
+#[inline(always)]
+fn shadow_origins(p: &V3, n: &V3, target: &V3) -> V3 {
+    let mut d = V3::ZERO;
+    for i in 0..LANES {
+        d.set(i, target.get(i) - p.get(i));
+    }
+    spawn_origins(p, n, &d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The row sums of a whole image, traced with `simd`.
+    fn image_sums(scene: &Scene, simd: Simd) -> Vec<Vec<[u64; 3]>> {
+        let geometry = Geometry::new(scene);
+        let walker =
+            Walker { scene, geometry: &geometry, opts: PathTracer { spp: 6, seed: 5, ..PathTracer::default() } };
+        let (w, h) = (scene.render.width, scene.render.height);
+        let rays = CameraRays::new(&scene.camera, w, h);
+        let mut stats = TraceStats::default();
+        (0..h).map(|y| walker.row_with(simd, &rays, y, 0..w, 0..6, &mut stats)).collect()
+    }
+
+    #[test]
+    fn every_simd_width_traces_the_same_bits() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        // Lambertian walls and an area light; a mirror and a glass ball; Phong spheres, a
+        // mirror, glass, a point light and a spotlight.
+        for file in [
+            "tests/data/cornell/cornell.toml",
+            "tests/data/cornell/cornell-spheres.toml",
+            "../../scenes/16_whitted.toml",
+        ] {
+            let mut scene = illum_scene::load(&root.join(file)).expect("the scene loads");
+            (scene.render.width, scene.render.height) = (20, 16);
+            let base = image_sums(&scene, Simd::Baseline);
+            assert!(base.iter().flatten().any(|s| s.iter().any(|&v| v > 0)), "{file} is lit");
+            let mut variants = vec![];
+            #[cfg(target_arch = "x86_64")]
+            {
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    variants.push(Simd::Avx2);
+                }
+                if Simd::detect() == Simd::Avx512 {
+                    variants.push(Simd::Avx512);
+                }
+            }
+            for simd in variants {
+                assert!(image_sums(&scene, simd) == base, "{file}: {simd:?} differs from the baseline");
+            }
         }
     }
-    mask
 }

@@ -25,10 +25,10 @@
 mod accumulator;
 mod bsdf;
 mod integrator;
+mod lanes;
 mod part;
 pub mod sampling;
 
 pub use accumulator::{Accumulator, DecodeError, MAGIC, MAX_SAMPLE_VALUE, MergeError, Region};
-pub use bsdf::{Bsdf, BsdfSample};
 pub use integrator::{MAX_DEPTH, MAX_SPP, OptionsError, PathTracer};
 pub use part::{AssembleError, Assembly, Fnv1a, PART_MAGIC, Part, PartError, PartHeader};

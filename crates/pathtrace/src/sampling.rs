@@ -9,6 +9,7 @@ use illum_core::Vec3;
 /// (Duff, Burgess, Christensen, Hery, Kensler, Liani and Villemin 2017, "Building an
 /// Orthonormal Basis, Revisited", JCGT 6(1)).
 #[must_use]
+#[inline(always)]
 pub fn frame(n: Vec3) -> (Vec3, Vec3) {
     let sign = 1f32.copysign(n.z);
     let a = -1.0 / (sign + n.z);

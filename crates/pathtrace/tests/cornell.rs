@@ -185,4 +185,3 @@ fn direct_light_on_the_walls_matches_the_closed_form() {
         );
     }
 }
-

@@ -27,6 +27,7 @@ use illum_scene::{Analytic, Scene, ShadingMode};
 /// rays found the wall itself and its direct light came out 19 % dark, against Mitsuba 3 and
 /// the closed form. The extra term, relative to the point's largest coordinate, covers that
 /// error and is too small to matter elsewhere (a relative 1.5 · 10⁻⁵).
+#[inline]
 #[must_use]
 pub fn offset_origin(p: Vec3, n: Vec3) -> Vec3 {
     offset_ray_origin(p, n) + n * (p.abs().max_element() * (1.0 / 65536.0))
@@ -155,11 +156,8 @@ impl Emitters {
     /// Computes the per-emitter tables once every emitter is in.
     fn finish(&mut self) {
         let total = self.total;
-        self.prob = self
-            .list
-            .iter()
-            .map(|e| if total > 0.0 { (Emitters::weight(e) / total) as f32 } else { 0.0 })
-            .collect();
+        self.prob =
+            self.list.iter().map(|e| if total > 0.0 { (Emitters::weight(e) / total) as f32 } else { 0.0 }).collect();
         self.normal = self
             .list
             .iter()

@@ -12,8 +12,8 @@ pub fn mix64(z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// The golden-ratio increment of SplitMix64.
-const GAMMA: u64 = 0x9e37_79b9_7f4a_7c15;
+/// The golden-ratio increment of SplitMix64: [`SampleRng`] draws `mix64(counter += GAMMA)`.
+pub const GAMMA: u64 = 0x9e37_79b9_7f4a_7c15;
 
 /// The random stream of one (seed, pixel, sample): dimension d is `mix64(key + (d + 1)·γ)`, a
 /// SplitMix64 stream started from a key that hashes the three numbers.
@@ -32,6 +32,13 @@ impl SampleRng {
     #[must_use]
     pub fn new(seed: u64, pixel: u64, sample: u64) -> SampleRng {
         SampleRng { counter: mix64(mix64(mix64(seed) ^ pixel) ^ sample) }
+    }
+
+    /// The counter: the stream continues with `mix64(counter + GAMMA)`, for code that draws
+    /// from many streams at once (one per SIMD lane).
+    #[must_use]
+    pub fn counter(&self) -> u64 {
+        self.counter
     }
 
     /// The next 64 random bits.
