@@ -105,14 +105,15 @@ pub(crate) fn sin_cos_turns(u: f32) -> (f32, f32) {
     let s = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362_880.0)))));
     let c =
         1.0 + t2 * (-0.5 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40_320.0 + t2 * (-1.0 / 3_628_800.0)))));
-    // q ∈ {0, 1, 2, 3, 4} for u ∈ [0, 1); 4 is a whole turn, as 0.
+    // q ∈ {0, 1, 2, 3, 4} for u ∈ [0, 1); 4 is a whole turn, as 0. Quarter turn q maps
+    // (s, c) to (s, c), (c, −s), (−s, −c), (−c, s): written as selects and exact sign flips,
+    // which vectorise where a `match` would not.
     let quarter = (q as i32) & 3;
-    match quarter {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    let swap = quarter & 1 != 0;
+    let sin_sign = if quarter & 2 != 0 { -1.0 } else { 1.0 };
+    let cos_sign = if (quarter + 1) & 2 != 0 { -1.0 } else { 1.0 };
+    let (a, b) = if swap { (c, s) } else { (s, c) };
+    (a * sin_sign, b * cos_sign)
 }
 
 /// An orthonormal basis (t, b) around unit `n` (Duff et al. 2017; `sampling::frame`).
