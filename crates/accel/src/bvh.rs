@@ -291,7 +291,7 @@ fn tree_stats(node: &BuildNode, depth: usize, stats: &mut BuildStats) {
 
 /// The flattened tree in one of the two layouts.
 #[derive(Clone, Debug)]
-enum Nodes {
+pub(crate) enum Nodes {
     Binary(Vec<NodePair>),
     Quad(Vec<NodeQuad>),
     Oct(Vec<NodeOct>),
@@ -300,8 +300,8 @@ enum Nodes {
 /// A bounding volume hierarchy over triangles and spheres (see the crate documentation).
 #[derive(Clone, Debug)]
 pub struct Bvh {
-    nodes: Nodes,
-    packets: Vec<Packet>,
+    pub(crate) nodes: Nodes,
+    pub(crate) packets: Vec<Packet>,
     bounds: Option<Aabb>,
     objects: Vec<Object>,
     n_inputs: usize,
@@ -377,17 +377,23 @@ impl Bvh {
     #[must_use]
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
         let c = self.traverse::<false>(ray)?;
+        Some(self.hit(ray, c))
+    }
+
+    /// The [`Hit`] of `ray` for the nearest primitive found by a traversal.
+    #[inline(always)]
+    pub(crate) fn hit(&self, ray: &Ray, c: Closest) -> Hit {
         let p = &self.packets[c.packet as usize];
         let lane = c.lane as usize;
         if p.is_sphere() {
             let (center, radius) = p.sphere_data();
             let (normal, point, u, v) = sphere_surface(center, radius, ray.at(c.t));
-            Some(Hit { t: c.t, prim_idx: p.idx[0] & !SPHERE_BIT, u, v, normal, point })
+            Hit { t: c.t, prim_idx: p.idx[0] & !SPHERE_BIT, u, v, normal, point }
         } else {
             let (a, b, d) = (p.corner(0, lane), p.corner(1, lane), p.corner(2, lane));
             let normal = (b - a).cross(d - a).normalize_or_zero();
             let point = (1.0 - c.u - c.v) * a + c.u * b + c.v * d;
-            Some(Hit { t: c.t, prim_idx: p.idx[lane], u: c.u, v: c.v, normal, point })
+            Hit { t: c.t, prim_idx: p.idx[lane], u: c.u, v: c.v, normal, point }
         }
     }
 

@@ -61,6 +61,7 @@
 
 mod build;
 mod bvh;
+pub mod lanes;
 mod node;
 mod prefetch;
 mod ray;
@@ -70,5 +71,6 @@ mod triangle;
 
 pub use build::{Branching, BuildOptions, MAX_BINS, MAX_LEAF_SIZE};
 pub use bvh::{BuildStats, Bvh, BvhBuilder, MemoryUsage, PrimKind, PrimOrigin};
+pub use lanes::{LANES, RayLanes};
 pub use ray::{Hit, Ray, offset_ray_origin};
 pub use sphere::Sphere;

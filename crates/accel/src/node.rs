@@ -115,7 +115,7 @@ impl WideNode for NodePair {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(128))]
 pub(crate) struct NodeWide<const H: usize> {
-    planes: [[Vec4; 6]; H],
+    pub(crate) planes: [[Vec4; 6]; H],
     link: [[Link; 4]; H],
 }
 
@@ -137,6 +137,14 @@ impl<const H: usize> NodeWide<H> {
             n.link[h][lane] = *link;
         }
         n
+    }
+
+    /// The box of child `i < 4·H` as `[lo_x, lo_y, lo_z, hi_x, hi_y, hi_z]` (all +∞ in an
+    /// unused slot).
+    #[inline(always)]
+    pub(crate) fn child_box(&self, i: usize) -> [f32; 6] {
+        let (h, lane) = ((i / 4) % H, i % 4);
+        std::array::from_fn(|plane| self.planes[h][plane][lane])
     }
 
     #[cfg(test)]

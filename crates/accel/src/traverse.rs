@@ -113,7 +113,7 @@ impl Packet {
     }
 
     /// Lanes that hold a primitive.
-    fn valid(&self) -> u32 {
+    pub(crate) fn valid(&self) -> u32 {
         self.idx.iter().enumerate().map(|(lane, &i)| u32::from(i != NO_PRIM) << lane).sum()
     }
 
@@ -146,7 +146,7 @@ pub(crate) struct RayData {
 
 impl RayData {
     #[inline(always)]
-    fn new(ray: &Ray) -> RayData {
+    pub(crate) fn new(ray: &Ray) -> RayData {
         // A zero component becomes the tiniest normal float of its sign: its reciprocal (and
         // that times the exit factor) is finite, so the slab test never meets 0·∞ (Ize 2013
         // instead relies on IEEE rules that SIMD min/max do not follow). Boxes the ray runs
@@ -181,27 +181,65 @@ pub(crate) struct Closest {
     pub(crate) lane: u32,
 }
 
+/// Boxes are culled against the nearest hit so far widened by this factor, 1 + 2⁻¹⁰: a box
+/// whose computed entry rounds a little past a hit inside it must still be entered, so that the
+/// hit found does not depend on the order the boxes are visited in (the packet traversal of
+/// [`crate::lanes`] visits them in another order and must find the same hit). A primitive's
+/// computed `t` lies below its box's computed entry only by rounding, a few units in the last
+/// place for well-conditioned hits and more for grazing ones; 2⁻¹⁰ leaves room for errors
+/// about 16 000 times the unit roundoff, and costs the visit of a box just beyond the hit now
+/// and then.
+pub(crate) const CULL_SLACK: f32 = 1.0 + 1.0 / 1024.0;
+
+/// The distance bound boxes are tested against: `t_far` widened by [`CULL_SLACK`], capped at
+/// `f32::MAX` so that the empty slots of wide nodes (boxes at +∞) are never entered.
+#[inline(always)]
+pub(crate) fn cull_bound(t_far: f32) -> f32 {
+    (t_far * CULL_SLACK).min(f32::MAX)
+}
+
+/// Whether a ray can hit anything: finite origin and direction, a non-zero direction, a finite
+/// `t_min` below `t_max`.
+#[inline(always)]
+pub(crate) fn valid_ray(ray: &Ray) -> bool {
+    ray.origin.is_finite()
+        && ray.direction.is_finite()
+        && ray.direction != Vec3::ZERO
+        && ray.t_min.is_finite()
+        && ray.t_min < ray.t_max
+}
+
 /// Traverses `nodes` (node 0 first). Each step tests the boxes of a node's children at once;
 /// of those hit, the nearest is taken next and the others are pushed farthest first with their
 /// entry distances, to be skipped on pop if a closer hit has been found since. A leaf's
 /// primitives are tested when it is taken. With `ANY`, the first hit ends it.
 #[inline(always)]
 pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], packets: &[Packet], ray: &Ray) -> Option<Closest> {
-    let valid = ray.origin.is_finite()
-        && ray.direction.is_finite()
-        && ray.direction != Vec3::ZERO
-        && ray.t_min.is_finite()
-        && ray.t_min < ray.t_max;
-    if !valid || nodes.is_empty() {
+    if !valid_ray(ray) || nodes.is_empty() {
         return None;
     }
     let r = RayData::new(ray);
     // Capped so that the empty lanes of 4-wide nodes (boxes at +∞) are never entered.
-    let mut t_far = ray.t_max.min(f32::MAX);
-    let mut closest = None;
+    traverse_from::<ANY, N>(nodes, packets, ray, &r, 0, ray.t_max.min(f32::MAX), None)
+}
+
+/// [`traverse`] of the subtree under node `start` for a valid ray, resumed with the hit found so
+/// far (`closest`, whose `t` is `t_far`, or `None` with `t_far` the capped `t_max`): the packet
+/// traversal of [`crate::lanes`] hands lanes that are left alone in a subtree to this.
+#[inline(always)]
+pub(crate) fn traverse_from<const ANY: bool, N: WideNode>(
+    nodes: &[N],
+    packets: &[Packet],
+    ray: &Ray,
+    r: &RayData,
+    start: usize,
+    mut t_far: f32,
+    mut closest: Option<Closest>,
+) -> Option<Closest> {
+    let mut t_cull = cull_bound(t_far);
     let mut stack = Stack::new();
     let mut sp = 0;
-    let mut node = &nodes[0];
+    let mut node = &nodes[start];
     let mut t = [0.0f32; 8];
     // Pops the nearest pending child that may still hold a closer hit; ends the traversal
     // when there is none.
@@ -209,14 +247,14 @@ pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], packets: &[Pac
         () => {
             loop {
                 let Some((link, t_enter)) = stack.pop(&mut sp) else { return closest };
-                if t_enter <= t_far {
+                if t_enter <= t_cull {
                     break link;
                 }
             }
         };
     }
     loop {
-        let mask = node.entry(&r, t_far, &mut t);
+        let mask = node.entry(r, t_cull, &mut t);
         let mut link = if mask == 0 {
             pop!()
         } else {
@@ -258,9 +296,11 @@ pub(crate) fn traverse<const ANY: bool, N: WideNode>(nodes: &[N], packets: &[Pac
         };
         // Test leaves (and pop) until an interior node comes up.
         while link.is_leaf() {
-            if leaf::<ANY>(packets, link.packets(), &r, ray, &mut t_far, &mut closest) {
+            let found = leaf::<ANY>(packets, link.packets(), r, ray, &mut t_far, &mut closest);
+            if ANY && found {
                 return closest;
             }
+            t_cull = cull_bound(t_far);
             link = pop!();
         }
         node = &nodes[link.offset as usize];
@@ -293,7 +333,7 @@ fn prefetch_link<N>(nodes: &[N], packets: &[Packet], link: Link) {
 
 /// Tests the packets of a leaf; true when an any-hit query is answered.
 #[inline(always)]
-fn leaf<const ANY: bool>(
+pub(crate) fn leaf<const ANY: bool>(
     packets: &[Packet],
     range: std::ops::Range<usize>,
     r: &RayData,

@@ -17,6 +17,15 @@
 
 use glam::{Vec3, Vec4};
 
+/// The upper end of the range test on the scaled distance `t · det` is `t_max` widened by this
+/// factor, 1 + 2⁻²⁰ (16 units of roundoff): that test only saves the division, and the exact
+/// test `t < t_max` after it decides. Unwidened, rounding could reject a hit whose `t` is below
+/// `t_max` by an ulp or two, so that of two primitives hit an ulp apart the one tested first
+/// would win (`t_max` being the nearest hit so far): the hit found would depend on the order
+/// the primitives are tested in. Widened, a primitive is accepted exactly when its `t` lies in
+/// `[t_min, t_max)` (and the scaled test passes at `t_min`, which does not move).
+pub(crate) const RANGE_SLACK: f32 = 1.0 + 1.0 / 1_048_576.0;
+
 /// The per-ray constants of the watertight test: the permutation, the origin and the shear.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct WatertightRay {
@@ -73,6 +82,13 @@ impl WatertightRay {
         }
     }
 
+    /// The axis permutation (kx, ky, kz) and the shear (S_x, S_y, S_z), for the lane form of
+    /// the test in [`crate::lanes`], which must use the same constants.
+    #[inline(always)]
+    pub(crate) fn constants(&self) -> ([usize; 3], [f32; 3]) {
+        (self.k, [self.shear[0].x, self.shear[1].x, self.shear[2].x])
+    }
+
     /// Intersects four triangles, lane `i` of `v[corner][axis]` being corner `corner` of
     /// triangle `i`, for `t_min ≤ t < t_max`; only the lanes set in `valid` count.
     #[inline(always)]
@@ -108,7 +124,7 @@ impl WatertightRay {
         let positive = u.cmpgt(zero) | w_v.cmpgt(zero) | w.cmpgt(zero);
         let det = u + w_v + w;
         let t_scaled = u * (sz * a[2]) + w_v * (sz * b[2]) + w * (sz * c[2]);
-        let (lo, hi) = (Vec4::splat(t_min) * det, Vec4::splat(t_max) * det);
+        let (lo, hi) = (Vec4::splat(t_min) * det, Vec4::splat(t_max * RANGE_SLACK) * det);
         let det_positive = det.cmpgt(zero);
         let in_up = t_scaled.cmpge(lo) & t_scaled.cmplt(hi);
         let in_down = t_scaled.cmple(lo) & t_scaled.cmpgt(hi);
@@ -153,10 +169,11 @@ impl WatertightRay {
             return None;
         }
         let t_scaled = u * (sz * a[2]) + v * (sz * b[2]) + w * (sz * c[2]);
+        let hi = t_max * RANGE_SLACK;
         let in_range = if det > 0.0 {
-            t_scaled >= t_min * det && t_scaled < t_max * det
+            t_scaled >= t_min * det && t_scaled < hi * det
         } else {
-            t_scaled <= t_min * det && t_scaled > t_max * det
+            t_scaled <= t_min * det && t_scaled > hi * det
         };
         if !in_range {
             return None;

@@ -1,0 +1,1192 @@
+//! Sixteen rays at once: [`Bvh::intersect_lanes`] and [`Bvh::occluded_lanes`], for a path tracer
+//! that traces [`LANES`] independent paths in lockstep.
+//!
+//! **Traversal.** The 16 rays are stored by coordinate ([`RayLanes`]) and go down the 4- or
+//! 8-wide tree together. Each child box of a node is slab-tested against every lane (the lanes
+//! in SIMD lanes, the box broadcast) with the arithmetic of the single-ray test: the plane each
+//! axis enters by chosen by the sign of the lane's direction, the clamped reciprocal, the exit
+//! widened by Ize's factor. A child is entered by the lanes whose own test hit it; the nearest
+//! one (by the smallest entry distance among its lanes) is taken next and the others are pushed
+//! farthest first with their lane mask and every lane's entry distance, so that a pop drops the
+//! lanes that have found a closer hit since. A lane therefore tests a leaf's primitives only if
+//! its own slab tests entered every box above that leaf.
+//!
+//! **Primitives.** Each triangle of a leaf packet is tested against all the leaf's lanes: the
+//! triangle broadcast, each lane with its own axis permutation (chosen by selects), shear and
+//! range, and per lane the operations of the single-ray watertight test in the same order
+//! (exact zeros redone in f64 for the lanes that have them), so that every (ray, triangle)
+//! result is bit for bit the scalar one. The four triangles of a packet are all tested with the
+//! lane's distance bound from before the packet and the nearest kept (the lowest triangle on
+//! ties), as the single-ray leaf does. Spheres are tested lane by lane with the single-ray
+//! sphere test. The [`Hit`] of a lane is then built by the same code as [`Bvh::intersect`]'s.
+//!
+//! **Hybrid.** Incoherent rays soon split up: a subtree entered by few lanes is cheaper to
+//! trace one ray at a time. A query with at most [`START_SCALAR`] valid active lanes runs the
+//! single-ray query per lane; a subtree that at most [`SUBTREE_SCALAR`] lanes enter is handed to
+//! the single-ray traversal of that subtree, lane by lane, resumed with the lane's hit so far.
+//!
+//! **Layouts.** The packet traversal serves [`Branching::Oct`](crate::Branching::Oct) (the
+//! default, the one tuned) and [`Branching::Quad`](crate::Branching::Quad); a
+//! [`Branching::Binary`](crate::Branching::Binary) tree is traced lane by lane with the
+//! single-ray queries.
+//!
+//! **SIMD.** The lane code is portable: functions over `[f32; 16]` arrays with per-lane loops and
+//! selects, never `mul_add` and never reassociated (Rust neither contracts nor reorders float
+//! operations, so every instruction set computes the same IEEE results). It is compiled three
+//! times, for AVX-512 (F, VL, BW, DQ), for AVX2 (without FMA) and for the baseline target, and
+//! the widest the processor has is chosen once per call (`is_x86_feature_detected!` caches its
+//! answer). All three give the same bits.
+//!
+//! **Exactness.** Per lane, `occluded_lanes` answers exactly what [`Bvh::occluded`] answers: an
+//! any-hit query keeps its bound, so the leaves it can reach do not depend on the order they are
+//! visited in. `intersect_lanes` returns what [`Bvh::intersect`] returns, with one exception
+//! that no test has met: the lanes visit the leaves in another order than a single ray does
+//! (the child order follows the packet), and the nearest hit of a traversal depends on the
+//! order when two primitives are hit at the same `t` (either may be returned) — and, in
+//! principle, when they are hit within a few units in the last place of each other at a point
+//! that also lies within rounding of a box face, where a bound found first can cull a box whose
+//! computed entry rounds past a hit inside it. The same holds for a lane's independence from
+//! the other lanes: its primitive tests and box tests are its own, only the order of the visits
+//! depends on the packet.
+
+use glam::Vec3;
+
+use crate::bvh::{Bvh, Nodes};
+use crate::node::{Link, NodeWide, ROBUST_EXIT_RCP, WideNode};
+use crate::ray::{Hit, Ray};
+use crate::sphere::intersect_sphere;
+use crate::traverse::{Closest, NO_PRIM, Packet, RayData, cull_bound, traverse_from, valid_ray};
+use crate::triangle::{RANGE_SLACK, WatertightRay};
+
+/// Rays per packet query.
+pub const LANES: usize = 16;
+
+/// A query with at most this many valid active lanes is answered lane by lane by the single-ray
+/// traversal.
+pub const START_SCALAR: u32 = 2;
+
+/// A subtree entered by at most this many lanes is traced lane by lane by the single-ray
+/// traversal (resumed with each lane's nearest hit so far).
+pub const SUBTREE_SCALAR: u32 = 2;
+
+type F = [f32; LANES];
+type U = [u32; LANES];
+
+/// Sixteen rays in structure-of-arrays form: lane `i` is the ray with origin
+/// `(origin[0][i], origin[1][i], origin[2][i])`, direction likewise, and interval
+/// `[t_min[i], t_max[i])`, as in [`Ray`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RayLanes {
+    /// Origins by axis: `origin[axis][lane]`.
+    pub origin: [[f32; LANES]; 3],
+    /// Directions by axis: `direction[axis][lane]`.
+    pub direction: [[f32; LANES]; 3],
+    /// Smallest accepted ray parameter of each lane.
+    pub t_min: [f32; LANES],
+    /// Hits of each lane must lie before this parameter.
+    pub t_max: [f32; LANES],
+}
+
+impl RayLanes {
+    /// The ray in lane `lane` (`lane < LANES`).
+    #[must_use]
+    #[inline(always)]
+    pub fn ray(&self, lane: usize) -> Ray {
+        Ray {
+            origin: Vec3::new(self.origin[0][lane], self.origin[1][lane], self.origin[2][lane]),
+            direction: Vec3::new(self.direction[0][lane], self.direction[1][lane], self.direction[2][lane]),
+            t_min: self.t_min[lane],
+            t_max: self.t_max[lane],
+        }
+    }
+
+    /// Stores `ray` in lane `lane` (`lane < LANES`).
+    #[inline(always)]
+    pub fn set(&mut self, lane: usize, ray: &Ray) {
+        for axis in 0..3 {
+            self.origin[axis][lane] = ray.origin[axis];
+            self.direction[axis][lane] = ray.direction[axis];
+        }
+        self.t_min[lane] = ray.t_min;
+        self.t_max[lane] = ray.t_max;
+    }
+
+    /// The first [`LANES`] rays of `rays` in lanes 0, 1, …; lanes past the end of `rays` hold
+    /// the all-zero ray (invalid: it hits nothing).
+    #[must_use]
+    pub fn from_rays(rays: &[Ray]) -> RayLanes {
+        let mut r = RayLanes::default();
+        for (lane, ray) in rays.iter().take(LANES).enumerate() {
+            r.set(lane, ray);
+        }
+        r
+    }
+}
+
+/// The instruction sets the lane code is compiled for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Isa {
+    /// AVX-512 F, VL, BW and DQ.
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+    /// AVX2 (without FMA, which the code has no use for).
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    /// The compilation target's baseline.
+    Base,
+}
+
+impl Isa {
+    /// The widest this processor runs.
+    #[inline]
+    pub(crate) fn detect() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx512f")
+                && std::is_x86_feature_detected!("avx512vl")
+                && std::is_x86_feature_detected!("avx512bw")
+                && std::is_x86_feature_detected!("avx512dq")
+            {
+                return Isa::Avx512;
+            }
+            if std::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Base
+    }
+
+    /// Every variant this processor runs, the widest first.
+    #[cfg(test)]
+    pub(crate) fn available() -> Vec<Isa> {
+        let mut v = Vec::new();
+        #[cfg(target_arch = "x86_64")]
+        {
+            if Isa::detect() == Isa::Avx512 {
+                v.push(Isa::Avx512);
+            }
+            if std::is_x86_feature_detected!("avx2") {
+                v.push(Isa::Avx2);
+            }
+        }
+        v.push(Isa::Base);
+        v
+    }
+}
+
+/// Per-lane constants of a query.
+struct LaneRays {
+    origin: [F; 3],
+    inv_dir: [F; 3],
+    /// `inv_dir` times `ROBUST_EXIT_RCP`.
+    inv_dir_exit: [F; 3],
+    t_min: F,
+    /// The watertight permutation (kx, ky, kz) of each lane.
+    k: [U; 3],
+    /// The origin in each lane's permuted order.
+    perm_origin: [F; 3],
+    /// The watertight shear of each lane.
+    shear: [F; 3],
+}
+
+/// What a query has found so far, per lane.
+struct LaneState {
+    /// The nearest hit's `t` where `hit` has the lane, else the capped `t_max`.
+    t_far: F,
+    u: F,
+    v: F,
+    packet: U,
+    tri: U,
+    /// Lanes with a hit.
+    hit: u16,
+}
+
+impl LaneState {
+    #[inline(always)]
+    fn closest(&self, lane: usize) -> Option<Closest> {
+        (self.hit & (1 << lane) != 0).then(|| Closest {
+            t: self.t_far[lane],
+            u: self.u[lane],
+            v: self.v[lane],
+            packet: self.packet[lane],
+            lane: self.tri[lane],
+        })
+    }
+
+    #[inline(always)]
+    fn set(&mut self, lane: usize, c: Option<Closest>) {
+        if let Some(c) = c {
+            self.t_far[lane] = c.t;
+            self.u[lane] = c.u;
+            self.v[lane] = c.v;
+            self.packet[lane] = c.packet;
+            self.tri[lane] = c.lane;
+            self.hit |= 1 << lane;
+        }
+    }
+}
+
+/// `a < b ? a : b`: one `minps` on x86 (the single-ray box test's `Vec4::min`); no NaN reaches
+/// it.
+#[inline(always)]
+fn min(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
+}
+
+/// `a > b ? a : b`, the counterpart of [`min`].
+#[inline(always)]
+fn max(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
+/// The bits of the lanes where `f` holds.
+#[inline(always)]
+fn bits(f: impl Fn(usize) -> bool) -> u16 {
+    let mut m = 0u16;
+    for i in 0..LANES {
+        m |= u16::from(f(i)) << i;
+    }
+    m
+}
+
+/// The lanes of `rays` set in `active` that are valid rays, and their constants.
+#[inline(always)]
+fn prepare(rays: &RayLanes, active: u16, st: &mut LaneState) -> (LaneRays, u16) {
+    let mut l = LaneRays {
+        origin: rays.origin,
+        inv_dir: [[1.0; LANES]; 3],
+        inv_dir_exit: [[1.0; LANES]; 3],
+        t_min: rays.t_min,
+        k: [[0; LANES], [1; LANES], [2; LANES]],
+        perm_origin: [[0.0; LANES]; 3],
+        shear: [[0.0; LANES]; 3],
+    };
+    let mut valid = 0u16;
+    for lane in 0..LANES {
+        let ray = rays.ray(lane);
+        if active & (1 << lane) == 0 || !valid_ray(&ray) {
+            continue;
+        }
+        valid |= 1 << lane;
+        // As RayData::new: a zero component becomes the tiniest normal float of its sign.
+        let safe = |d: f32| d.abs().max(f32::MIN_POSITIVE).copysign(d);
+        for axis in 0..3 {
+            let inv = 1.0 / safe(ray.direction[axis]);
+            l.inv_dir[axis][lane] = inv;
+            l.inv_dir_exit[axis][lane] = inv * ROBUST_EXIT_RCP;
+        }
+        let (k, shear) = WatertightRay::new(ray.origin, ray.direction).constants();
+        for i in 0..3 {
+            l.k[i][lane] = k[i] as u32;
+            l.perm_origin[i][lane] = ray.origin[k[i]];
+            l.shear[i][lane] = shear[i];
+        }
+        // Capped so that the empty slots of wide nodes (boxes at +∞) are never entered.
+        st.t_far[lane] = ray.t_max.min(f32::MAX);
+    }
+    (l, valid)
+}
+
+/// Each lane's bound for box tests, as the single-ray traversal computes it.
+#[inline(always)]
+fn culls(t_far: &F) -> F {
+    let mut c = [0.0; LANES];
+    for i in 0..LANES {
+        c[i] = cull_bound(t_far[i]);
+    }
+    c
+}
+
+/// The lanes of `active` whose interval `[t_min, t_cull]` overlaps box `b` (`[lo, hi]` by
+/// axis), with every lane's entry distance in `t`: per lane the arithmetic of
+/// `NodeWide::entry`.
+#[inline(always)]
+fn enter(l: &LaneRays, t_cull: &F, b: &[f32; 6], active: u16, t: &mut F) -> u16 {
+    let mut ok = [false; LANES];
+    for i in 0..LANES {
+        let mut near = [0.0; 3];
+        let mut far = [0.0; 3];
+        for a in 0..3 {
+            let down = l.inv_dir[a][i] < 0.0;
+            let (n, f) = if down { (b[a + 3], b[a]) } else { (b[a], b[a + 3]) };
+            near[a] = (n - l.origin[a][i]) * l.inv_dir[a][i];
+            far[a] = (f - l.origin[a][i]) * l.inv_dir_exit[a][i];
+        }
+        let t_enter = max(max(near[0], near[1]), max(near[2], l.t_min[i]));
+        let t_exit = min(min(far[0], far[1]), min(far[2], t_cull[i]));
+        t[i] = t_enter;
+        ok[i] = t_enter <= t_exit;
+    }
+    bits(|i| ok[i]) & active
+}
+
+/// Hits of one triangle for every lane: which lanes of `active` hit it with
+/// `t_min ≤ t < t_far`, and their `t` and weights of the second and third corner. Per lane the
+/// operations of `WatertightRay::intersect_one`, in its order.
+#[inline(always)]
+fn triangle(l: &LaneRays, tri: &[[f32; 3]; 3], t_far: &F, active: u16) -> (u16, F, F, F) {
+    // Corners relative to the origin in the lane's permuted frame, then sheared.
+    let mut e = [[0.0f32; LANES]; 6];
+    let mut zero = [false; LANES];
+    for i in 0..LANES {
+        let pick = |p: &[f32; 3], k: u32| {
+            if k == 0 {
+                p[0]
+            } else if k == 1 {
+                p[1]
+            } else {
+                p[2]
+            }
+        };
+        let rel = |p: &[f32; 3]| {
+            [
+                pick(p, l.k[0][i]) - l.perm_origin[0][i],
+                pick(p, l.k[1][i]) - l.perm_origin[1][i],
+                pick(p, l.k[2][i]) - l.perm_origin[2][i],
+            ]
+        };
+        let (a, b, c) = (rel(&tri[0]), rel(&tri[1]), rel(&tri[2]));
+        let (sx, sy) = (l.shear[0][i], l.shear[1][i]);
+        let (ax, ay) = (a[0] - sx * a[2], a[1] - sy * a[2]);
+        let (bx, by) = (b[0] - sx * b[2], b[1] - sy * b[2]);
+        let (cx, cy) = (c[0] - sx * c[2], c[1] - sy * c[2]);
+        let u = cx * by - cy * bx;
+        let v = ax * cy - ay * cx;
+        let w = bx * ay - by * ax;
+        e[0][i] = u;
+        e[1][i] = v;
+        e[2][i] = w;
+        e[3][i] = a[2];
+        e[4][i] = b[2];
+        e[5][i] = c[2];
+        zero[i] = u == 0.0 || v == 0.0 || w == 0.0;
+    }
+    let zeros = bits(|i| zero[i]) & active;
+    if zeros != 0 {
+        redo_zeros(l, tri, zeros, &mut e);
+    }
+    let mut ok = [false; LANES];
+    let mut ts = [0.0f32; LANES];
+    let mut dets = [0.0f32; LANES];
+    for i in 0..LANES {
+        let (u, v, w) = (e[0][i], e[1][i], e[2][i]);
+        let negative = u < 0.0 || v < 0.0 || w < 0.0;
+        let positive = u > 0.0 || v > 0.0 || w > 0.0;
+        let det = u + v + w;
+        let sz = l.shear[2][i];
+        let t_scaled = u * (sz * e[3][i]) + v * (sz * e[4][i]) + w * (sz * e[5][i]);
+        let (lo, hi) = (l.t_min[i] * det, (t_far[i] * RANGE_SLACK) * det);
+        let det_positive = det > 0.0;
+        let in_up = t_scaled >= lo && t_scaled < hi;
+        let in_down = t_scaled <= lo && t_scaled > hi;
+        let in_range = if det_positive { in_up } else { in_down };
+        ok[i] = !(negative && positive) && det != 0.0 && in_range;
+        ts[i] = t_scaled;
+        dets[i] = det;
+    }
+    let candidates = bits(|i| ok[i]) & active;
+    if candidates == 0 {
+        return (0, [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+    }
+    let (mut t, mut u, mut v) = ([0.0f32; LANES], [0.0f32; LANES], [0.0f32; LANES]);
+    let mut exact = [false; LANES];
+    for i in 0..LANES {
+        let rcp = 1.0 / dets[i];
+        t[i] = ts[i] * rcp;
+        u[i] = e[1][i] * rcp;
+        v[i] = e[2][i] * rcp;
+        // The division may round t just outside the range.
+        exact[i] = t[i] >= l.t_min[i] && t[i] < t_far[i];
+    }
+    (candidates & bits(|i| exact[i]), t, u, v)
+}
+
+/// The edge functions of the lanes in `zeros` (one of them exactly zero) redone in f64, where
+/// the products of two floats are exact, from the sheared corners (recomputed for those lanes
+/// with the same operations).
+#[cold]
+#[inline(never)]
+fn redo_zeros(l: &LaneRays, tri: &[[f32; 3]; 3], zeros: u16, e: &mut [F; 6]) {
+    let mut bits = zeros;
+    while bits != 0 {
+        let i = bits.trailing_zeros() as usize;
+        bits &= bits - 1;
+        let k = [l.k[0][i] as usize, l.k[1][i] as usize, l.k[2][i] as usize];
+        let o = [l.perm_origin[0][i], l.perm_origin[1][i], l.perm_origin[2][i]];
+        let rel = |p: &[f32; 3]| [p[k[0]] - o[0], p[k[1]] - o[1], p[k[2]] - o[2]];
+        let (a, b, c) = (rel(&tri[0]), rel(&tri[1]), rel(&tri[2]));
+        let (sx, sy) = (l.shear[0][i], l.shear[1][i]);
+        let (ax, ay) = (a[0] - sx * a[2], a[1] - sy * a[2]);
+        let (bx, by) = (b[0] - sx * b[2], b[1] - sy * b[2]);
+        let (cx, cy) = (c[0] - sx * c[2], c[1] - sy * c[2]);
+        let f = |p: f32, q: f32, r: f32, s: f32| (f64::from(p) * f64::from(q) - f64::from(r) * f64::from(s)) as f32;
+        e[0][i] = f(cx, by, cy, bx);
+        e[1][i] = f(ax, cy, ay, cx);
+        e[2][i] = f(bx, ay, by, ax);
+    }
+}
+
+/// Tests the packets of a leaf for the lanes in `lanes`; with `ANY`, lanes with a hit join
+/// `done`.
+#[inline(always)]
+fn leaf_lanes<const ANY: bool>(
+    packets: &[Packet],
+    range: std::ops::Range<usize>,
+    l: &LaneRays,
+    rays: &RayLanes,
+    mut lanes: u16,
+    st: &mut LaneState,
+    done: &mut u16,
+) {
+    let start = range.start;
+    for (k, p) in packets[range].iter().enumerate() {
+        if lanes == 0 {
+            return;
+        }
+        let packet = (start + k) as u32;
+        if p.is_sphere() {
+            let (center, radius) = p.sphere_data();
+            let mut bits = lanes;
+            while bits != 0 {
+                let i = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let ray = rays.ray(i);
+                if let Some(t) = intersect_sphere(center, radius, ray.origin, ray.direction, ray.t_min, st.t_far[i]) {
+                    st.set(i, Some(Closest { t, u: 0.0, v: 0.0, packet, lane: 0 }));
+                    if ANY {
+                        *done |= 1 << i;
+                        lanes &= !(1 << i);
+                    }
+                }
+            }
+            continue;
+        }
+        // All four triangles against the bound from before the packet; the nearest kept, the
+        // lowest triangle on ties (as the single-ray leaf picks among its four lanes).
+        let (mut best_t, mut best_u, mut best_v) = ([f32::INFINITY; LANES], [0.0f32; LANES], [0.0f32; LANES]);
+        let mut best_tri = [0u32; LANES];
+        let mut any = 0u16;
+        let valid = p.valid();
+        for j in 0..4 {
+            if valid & (1 << j) == 0 {
+                continue;
+            }
+            let tri = [p.corner(0, j).to_array(), p.corner(1, j).to_array(), p.corner(2, j).to_array()];
+            let (m, t, u, v) = triangle(l, &tri, &st.t_far, lanes);
+            if m == 0 {
+                continue;
+            }
+            any |= m;
+            for i in 0..LANES {
+                let take = m & (1 << i) != 0 && t[i] < best_t[i];
+                if take {
+                    best_t[i] = t[i];
+                    best_u[i] = u[i];
+                    best_v[i] = v[i];
+                    best_tri[i] = j as u32;
+                }
+            }
+        }
+        if any == 0 {
+            continue;
+        }
+        for i in 0..LANES {
+            if any & (1 << i) != 0 {
+                st.t_far[i] = best_t[i];
+                st.u[i] = best_u[i];
+                st.v[i] = best_v[i];
+                st.tri[i] = best_tri[i];
+                st.packet[i] = packet;
+            }
+        }
+        st.hit |= any;
+        if ANY {
+            *done |= any;
+            lanes &= !any;
+        }
+    }
+}
+
+/// Stack entries kept inline; deeper ones spill to the heap.
+const INLINE_STACK: usize = 48;
+
+/// Pending children: link, the lanes that entered it, and every lane's entry distance.
+struct LaneStack {
+    links: [Link; INLINE_STACK],
+    masks: [u16; INLINE_STACK],
+    dists: [F; INLINE_STACK],
+    spill: Vec<(Link, u16, F)>,
+}
+
+impl LaneStack {
+    #[inline(always)]
+    fn push(&mut self, len: &mut usize, link: Link, mask: u16, t: &F) {
+        if *len < INLINE_STACK {
+            self.links[*len] = link;
+            self.masks[*len] = mask;
+            self.dists[*len] = *t;
+        } else {
+            self.spill_push((link, mask, *t));
+        }
+        *len += 1;
+    }
+
+    /// Pops the next entry with the lanes that may still find a closer hit in it (none, `0`,
+    /// when all have).
+    #[inline(always)]
+    fn pop(&mut self, len: &mut usize, t_cull: &F) -> Option<(Link, u16)> {
+        if *len == 0 {
+            return None;
+        }
+        *len -= 1;
+        let (link, mask, t) = if *len < INLINE_STACK {
+            (self.links[*len], self.masks[*len], &self.dists[*len])
+        } else {
+            let (link, mask, t) = self.spill_pop();
+            return Some((link, mask & bits(|i| t[i] <= t_cull[i])));
+        };
+        Some((link, mask & bits(|i| t[i] <= t_cull[i])))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn spill_push(&mut self, e: (Link, u16, F)) {
+        self.spill.push(e);
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn spill_pop(&mut self) -> (Link, u16, F) {
+        self.spill.pop().expect("pushed before")
+    }
+}
+
+/// The packet query over a 4·H-wide tree: fills `st` for the valid lanes of `active`.
+#[inline(always)]
+fn kernel<const ANY: bool, const H: usize>(
+    nodes: &[NodeWide<H>],
+    packets: &[Packet],
+    rays: &RayLanes,
+    active: u16,
+    st: &mut LaneState,
+) {
+    let (l, valid) = prepare(rays, active, st);
+    if valid == 0 || nodes.is_empty() {
+        return;
+    }
+    // Lanes left alone: the single-ray query.
+    let scalar = |lanes: u16, start: usize, st: &mut LaneState| {
+        let mut bits = lanes;
+        while bits != 0 {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let ray = rays.ray(i);
+            let r = RayData::new(&ray);
+            let c = traverse_from::<ANY, NodeWide<H>>(nodes, packets, &ray, &r, start, st.t_far[i], st.closest(i));
+            st.set(i, c);
+        }
+    };
+    if valid.count_ones() <= START_SCALAR {
+        scalar(valid, 0, st);
+        return;
+    }
+    let mut done = 0u16;
+    let mut stack = LaneStack {
+        links: [Link { offset: 0, meta: 0 }; INLINE_STACK],
+        masks: [0; INLINE_STACK],
+        dists: [[0.0; LANES]; INLINE_STACK],
+        spill: Vec::new(),
+    };
+    let mut sp = 0;
+    let mut node = 0usize;
+    let mut mask = valid;
+    let mut t = [[0.0f32; LANES]; 8];
+    loop {
+        // Interior node `node`, entered by the lanes of `mask`.
+        let n = &nodes[node];
+        let cull = culls(&st.t_far);
+        let mut masks = [0u16; 8];
+        let mut keys = [f32::INFINITY; 8];
+        let mut order = [0u8; 8];
+        let mut count = 0;
+        for c in 0..4 * H {
+            let link = n.link(c);
+            if link == Link::EMPTY {
+                break;
+            }
+            let m = enter(&l, &cull, &n.child_box(c), mask, &mut t[c % 8]);
+            if m == 0 {
+                continue;
+            }
+            let mut key = f32::INFINITY;
+            for i in 0..LANES {
+                let ti = if m & (1 << i) != 0 { t[c % 8][i] } else { f32::INFINITY };
+                key = min(key, ti);
+            }
+            masks[c % 8] = m;
+            keys[c % 8] = key;
+            // Insertion by key, the lower child first on ties.
+            let mut k = count;
+            while k > 0 && keys[order[k - 1] as usize % 8] > key {
+                order[k] = order[k - 1];
+                k -= 1;
+            }
+            order[k % 8] = c as u8;
+            count += 1;
+        }
+        // The nearest next, the others pushed farthest first.
+        let mut next = None;
+        if count > 0 {
+            for &c in order[1..count].iter().rev() {
+                let c = c as usize % 8;
+                stack.push(&mut sp, n.link(c), masks[c], &t[c]);
+            }
+            let c = order[0] as usize % 8;
+            next = Some((n.link(c), masks[c]));
+        }
+        // Leaves, and subtrees for few lanes, until an interior node for many comes up.
+        loop {
+            let (link, lanes) = match next.take() {
+                Some(e) => e,
+                None => match stack.pop(&mut sp, &culls(&st.t_far)) {
+                    Some(e) => e,
+                    None => return,
+                },
+            };
+            let lanes = lanes & !done;
+            if lanes == 0 {
+                continue;
+            }
+            if link.is_leaf() {
+                leaf_lanes::<ANY>(packets, link.packets(), &l, rays, lanes, st, &mut done);
+                if ANY && done == valid {
+                    return;
+                }
+            } else if lanes.count_ones() <= SUBTREE_SCALAR {
+                scalar(lanes, link.offset as usize, st);
+                if ANY {
+                    done |= lanes & st.hit;
+                    if done == valid {
+                        return;
+                    }
+                }
+            } else {
+                node = link.offset as usize;
+                mask = lanes;
+                break;
+            }
+        }
+    }
+}
+
+/// One instantiation of the kernel per instruction set and query kind.
+macro_rules! variants {
+    ($name:ident, $any:literal) => {
+        mod $name {
+            use super::*;
+
+            #[inline(always)]
+            fn run<const H: usize>(
+                nodes: &[NodeWide<H>],
+                packets: &[Packet],
+                rays: &RayLanes,
+                active: u16,
+                st: &mut LaneState,
+            ) {
+                kernel::<$any, H>(nodes, packets, rays, active, st)
+            }
+
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq")]
+            pub(super) fn avx512<const H: usize>(
+                nodes: &[NodeWide<H>],
+                packets: &[Packet],
+                rays: &RayLanes,
+                active: u16,
+                st: &mut LaneState,
+            ) {
+                run::<H>(nodes, packets, rays, active, st)
+            }
+
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx2")]
+            pub(super) fn avx2<const H: usize>(
+                nodes: &[NodeWide<H>],
+                packets: &[Packet],
+                rays: &RayLanes,
+                active: u16,
+                st: &mut LaneState,
+            ) {
+                run::<H>(nodes, packets, rays, active, st)
+            }
+
+            #[inline(never)]
+            pub(super) fn base<const H: usize>(
+                nodes: &[NodeWide<H>],
+                packets: &[Packet],
+                rays: &RayLanes,
+                active: u16,
+                st: &mut LaneState,
+            ) {
+                run::<H>(nodes, packets, rays, active, st)
+            }
+        }
+    };
+}
+
+variants!(closest, false);
+variants!(any, true);
+
+/// Runs the packet kernel compiled for `isa`.
+#[allow(unsafe_code)]
+#[inline(always)]
+fn dispatch<const ANY: bool, const H: usize>(
+    isa: Isa,
+    nodes: &[NodeWide<H>],
+    packets: &[Packet],
+    rays: &RayLanes,
+    active: u16,
+    st: &mut LaneState,
+) {
+    match (isa, ANY) {
+        // SAFETY: `Isa::Avx512` and `Isa::Avx2` come from `Isa::detect` (or, in tests,
+        // `Isa::available`), which checked that the processor has the features these
+        // variants are compiled with.
+        #[cfg(target_arch = "x86_64")]
+        (Isa::Avx512, false) => unsafe { closest::avx512::<H>(nodes, packets, rays, active, st) },
+        #[cfg(target_arch = "x86_64")]
+        (Isa::Avx512, true) => unsafe { any::avx512::<H>(nodes, packets, rays, active, st) },
+        #[cfg(target_arch = "x86_64")]
+        (Isa::Avx2, false) => unsafe { closest::avx2::<H>(nodes, packets, rays, active, st) },
+        #[cfg(target_arch = "x86_64")]
+        (Isa::Avx2, true) => unsafe { any::avx2::<H>(nodes, packets, rays, active, st) },
+        (Isa::Base, false) => closest::base::<H>(nodes, packets, rays, active, st),
+        (Isa::Base, true) => any::base::<H>(nodes, packets, rays, active, st),
+    }
+}
+
+impl Bvh {
+    /// The closest hit of each ray of `rays` whose bit is set in `active`: `out[i]` becomes
+    /// exactly what [`Bvh::intersect`]`(&rays.ray(i))` returns (see the [module
+    /// documentation](crate::lanes) for the one exception, two primitives hit at the same
+    /// `t`). Lanes not in `active` leave their `out` untouched.
+    pub fn intersect_lanes(&self, rays: &RayLanes, active: u16, out: &mut [Option<Hit>; LANES]) {
+        self.intersect_lanes_isa(Isa::detect(), rays, active, out);
+    }
+
+    /// Bit `i` is set iff [`Bvh::occluded`]`(&rays.ray(i))`, for the lanes set in `active`;
+    /// the other bits are clear.
+    #[must_use]
+    pub fn occluded_lanes(&self, rays: &RayLanes, active: u16) -> u16 {
+        self.occluded_lanes_isa(Isa::detect(), rays, active)
+    }
+
+    /// [`Bvh::intersect_lanes`] with the kernel compiled for `isa`.
+    pub(crate) fn intersect_lanes_isa(&self, isa: Isa, rays: &RayLanes, active: u16, out: &mut [Option<Hit>; LANES]) {
+        let mut st = LaneState {
+            t_far: [0.0; LANES],
+            u: [0.0; LANES],
+            v: [0.0; LANES],
+            packet: [NO_PRIM; LANES],
+            tri: [0; LANES],
+            hit: 0,
+        };
+        match &self.nodes {
+            Nodes::Binary(_) => {
+                for (i, o) in out.iter_mut().enumerate() {
+                    if active & (1 << i) != 0 {
+                        *o = self.intersect(&rays.ray(i));
+                    }
+                }
+                return;
+            }
+            Nodes::Quad(n) => dispatch::<false, 1>(isa, n, &self.packets, rays, active, &mut st),
+            Nodes::Oct(n) => dispatch::<false, 2>(isa, n, &self.packets, rays, active, &mut st),
+        }
+        for (i, o) in out.iter_mut().enumerate() {
+            if active & (1 << i) != 0 {
+                *o = st.closest(i).map(|c| self.hit(&rays.ray(i), c));
+            }
+        }
+    }
+
+    /// [`Bvh::occluded_lanes`] with the kernel compiled for `isa`.
+    pub(crate) fn occluded_lanes_isa(&self, isa: Isa, rays: &RayLanes, active: u16) -> u16 {
+        let mut st = LaneState {
+            t_far: [0.0; LANES],
+            u: [0.0; LANES],
+            v: [0.0; LANES],
+            packet: [NO_PRIM; LANES],
+            tri: [0; LANES],
+            hit: 0,
+        };
+        match &self.nodes {
+            Nodes::Binary(_) => {
+                return bits(|i| active & (1 << i) != 0 && self.occluded(&rays.ray(i)));
+            }
+            Nodes::Quad(n) => dispatch::<true, 1>(isa, n, &self.packets, rays, active, &mut st),
+            Nodes::Oct(n) => dispatch::<true, 2>(isa, n, &self.packets, rays, active, &mut st),
+        }
+        st.hit & active
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Branching, BuildOptions, BvhBuilder, Sphere};
+    use glam::Mat4;
+    use illum_core::shapes::tetra_sphere;
+
+    /// splitmix64 (Steele, Lea and Flood 2014): a seeded generator for test rays.
+    struct Rng(u64);
+
+    impl Rng {
+        fn bits(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        }
+
+        fn next(&mut self) -> f32 {
+            (self.bits() >> 40) as f32 / (1u64 << 24) as f32
+        }
+
+        fn vec(&mut self, lo: Vec3, hi: Vec3) -> Vec3 {
+            Vec3::new(self.next(), self.next(), self.next()) * (hi - lo) + lo
+        }
+    }
+
+    /// A scene with the geometry of each primitive index, to check ties.
+    struct Scene {
+        builder: BvhBuilder,
+        prims: Vec<Prim>,
+        lo: Vec3,
+        hi: Vec3,
+    }
+
+    #[derive(Clone, Copy)]
+    enum Prim {
+        Triangle([Vec3; 3]),
+        Sphere(Sphere),
+    }
+
+    impl Scene {
+        fn new() -> Scene {
+            Scene { builder: BvhBuilder::new(), prims: Vec::new(), lo: Vec3::INFINITY, hi: Vec3::NEG_INFINITY }
+        }
+
+        fn mesh(&mut self, positions: &[Vec3], triangles: &[[u32; 3]], m: Mat4) {
+            self.builder.add_mesh(positions, triangles, m);
+            for t in triangles {
+                let p = t.map(|i| m.transform_point3(positions[i as usize]));
+                for q in p {
+                    (self.lo, self.hi) = (self.lo.min(q), self.hi.max(q));
+                }
+                self.prims.push(Prim::Triangle(p));
+            }
+        }
+
+        fn spheres(&mut self, s: &[Sphere]) {
+            self.builder.add_spheres(s);
+            self.prims.extend(s.iter().map(|&s| Prim::Sphere(s)));
+        }
+    }
+
+    /// Triangle meshes and spheres, like the BVH tests' mixed scene.
+    fn mixed() -> Scene {
+        let mut s = Scene::new();
+        let m = tetra_sphere(3);
+        s.mesh(&m.positions, &m.triangles, Mat4::IDENTITY);
+        s.mesh(
+            &m.positions,
+            &m.triangles,
+            Mat4::from_translation(Vec3::new(2.5, 0.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.5)),
+        );
+        s.spheres(&[
+            Sphere { center: Vec3::new(-2.0, 0.5, 0.0), radius: 0.7 },
+            Sphere { center: Vec3::new(0.0, 0.0, 0.0), radius: 0.5 },
+            Sphere { center: Vec3::new(0.0, 2.0, 1.0), radius: 0.25 },
+        ]);
+        s
+    }
+
+    /// The `v` and `f` lines of an OBJ file (1-based indices, polygons as fans).
+    pub(crate) fn parse_obj(text: &str) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let (mut positions, mut triangles) = (Vec::new(), Vec::new());
+        for line in text.lines() {
+            let mut it = line.split_whitespace();
+            match it.next() {
+                Some("v") => {
+                    let c: Vec<f32> = it.take(3).map(|x| x.parse().expect("a coordinate")).collect();
+                    positions.push(Vec3::new(c[0], c[1], c[2]));
+                }
+                Some("f") => {
+                    let idx: Vec<u32> = it
+                        .map(|x| x.split('/').next().and_then(|i| i.parse::<u32>().ok()).expect("an index") - 1)
+                        .collect();
+                    for k in 1..idx.len() - 1 {
+                        triangles.push([idx[0], idx[k], idx[k + 1]]);
+                    }
+                }
+                _ => {}
+            }
+        }
+        (positions, triangles)
+    }
+
+    fn cornell() -> Scene {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../pathtrace/tests/data/cornell/cornell.obj");
+        let text = std::fs::read_to_string(path).expect("the Cornell box of the path tracer's tests");
+        let (p, t) = parse_obj(&text);
+        assert_eq!(t.len(), 32);
+        let mut s = Scene::new();
+        s.mesh(&p, &t, Mat4::IDENTITY);
+        s
+    }
+
+    /// Random rays for `scene`: origins inside and around its bounds, directions anywhere (some
+    /// along axes, some aimed at points on triangle edges, where two triangles tie), some with
+    /// a finite `t_max`, and a few invalid ones.
+    fn random_ray(rng: &mut Rng, scene: &Scene) -> Ray {
+        let (lo, hi) = (scene.lo, scene.hi);
+        let size = hi - lo;
+        let origin = if rng.next() < 0.5 { rng.vec(lo, hi) } else { rng.vec(lo - 0.5 * size, hi + 0.5 * size) };
+        let kind = rng.bits() % 16;
+        let direction = match kind {
+            0 => {
+                // Along an axis.
+                let mut d = Vec3::ZERO;
+                d[(rng.bits() % 3) as usize] = if rng.next() < 0.5 { -1.0 } else { 1.0 };
+                d
+            }
+            1..=4 => {
+                // At a point of a triangle's edge or at a corner.
+                let k = (rng.bits() % scene.prims.len() as u64) as usize;
+                let target = match scene.prims[k] {
+                    Prim::Triangle(p) => {
+                        let e = (rng.bits() % 3) as usize;
+                        let s = if kind == 4 { 0.0 } else { rng.next() };
+                        p[e] + s * (p[(e + 1) % 3] - p[e])
+                    }
+                    Prim::Sphere(s) => s.center,
+                };
+                target - origin
+            }
+            _ => rng.vec(Vec3::splat(-1.0), Vec3::ONE),
+        };
+        let mut ray = Ray::new(origin, direction);
+        if rng.next() < 0.25 {
+            ray.t_max = rng.next() * 2.0;
+        }
+        if rng.next() < 0.1 {
+            ray.t_min = rng.next() * 0.5;
+        }
+        match rng.bits() % 40 {
+            0 => ray.origin.x = f32::NAN,
+            1 => ray.direction = Vec3::ZERO,
+            2 => ray.t_min = ray.t_max,
+            3 => ray.direction.y = f32::INFINITY,
+            4 => ray.t_max = f32::NAN,
+            _ => {}
+        }
+        ray
+    }
+
+    fn bits_of(h: &Option<Hit>) -> Option<[u32; 10]> {
+        h.map(|h| {
+            [
+                h.t.to_bits(),
+                h.prim_idx,
+                h.u.to_bits(),
+                h.v.to_bits(),
+                h.normal.x.to_bits(),
+                h.normal.y.to_bits(),
+                h.normal.z.to_bits(),
+                h.point.x.to_bits(),
+                h.point.y.to_bits(),
+                h.point.z.to_bits(),
+            ]
+        })
+    }
+
+    /// Whether primitive `prim` is hit by `ray` at exactly `t`.
+    fn hit_at(scene: &Scene, ray: &Ray, prim: u32, t: f32) -> bool {
+        match scene.prims[prim as usize] {
+            Prim::Triangle(p) => WatertightRay::new(ray.origin, ray.direction)
+                .intersect_one(&p.map(|q| q.to_array()), ray.t_min, f32::INFINITY)
+                .is_some_and(|h| h.t == t),
+            Prim::Sphere(s) => {
+                intersect_sphere(s.center, s.radius, ray.origin, ray.direction, ray.t_min, f32::INFINITY) == Some(t)
+            }
+        }
+    }
+
+    /// Asserts that `got` is the single-ray answer `expect` bit for bit, or a hit at the same
+    /// `t` on another primitive that the ray also hits there. Returns whether it was such a tie.
+    fn same(scene: &Scene, ray: &Ray, got: &Option<Hit>, expect: &Option<Hit>) -> bool {
+        if bits_of(got) == bits_of(expect) {
+            return false;
+        }
+        let (Some(g), Some(e)) = (got, expect) else { panic!("{ray:?}: {got:?} vs {expect:?}") };
+        assert_eq!(g.t.to_bits(), e.t.to_bits(), "{ray:?}: {g:?} vs {e:?}");
+        assert_ne!(g.prim_idx, e.prim_idx, "{ray:?}: {g:?} vs {e:?}");
+        assert!(hit_at(scene, ray, g.prim_idx, g.t) && hit_at(scene, ray, e.prim_idx, e.t), "{ray:?}");
+        true
+    }
+
+    fn check_scene(scene: &Scene, name: &str, n_packets: usize, seed: u64) {
+        for branching in [Branching::Binary, Branching::Quad, Branching::Oct] {
+            for max_leaf_size in [1, 4] {
+                let bvh = scene.builder.build(&BuildOptions { branching, max_leaf_size, ..BuildOptions::default() });
+                let mut rng = Rng(seed);
+                let (mut n_hits, mut n_ties, mut n_occluded) = (0, 0, 0);
+                for p in 0..n_packets {
+                    let rays: Vec<Ray> = (0..LANES).map(|_| random_ray(&mut rng, scene)).collect();
+                    let lanes = RayLanes::from_rays(&rays);
+                    // All lanes, then random masks (some with few lanes: the single-ray paths).
+                    let active = match p % 4 {
+                        0 => u16::MAX,
+                        1 => (rng.bits() as u16) & (rng.bits() as u16),
+                        _ => rng.bits() as u16,
+                    };
+                    let sentinel = Some(Hit { t: -1.0, prim_idx: 7, u: 0.0, v: 0.0, normal: Vec3::X, point: Vec3::Y });
+                    let mut out = [sentinel; LANES];
+                    bvh.intersect_lanes(&lanes, active, &mut out);
+                    let occluded = bvh.occluded_lanes(&lanes, active);
+                    for (i, ray) in rays.iter().enumerate() {
+                        assert_eq!(format!("{:?}", lanes.ray(i)), format!("{ray:?}"));
+                        if active & (1 << i) == 0 {
+                            assert_eq!(bits_of(&out[i]), bits_of(&sentinel), "inactive lanes are left alone");
+                            assert_eq!(occluded & (1 << i), 0);
+                            continue;
+                        }
+                        let expect = bvh.intersect(ray);
+                        n_ties += usize::from(same(scene, ray, &out[i], &expect));
+                        n_hits += usize::from(expect.is_some());
+                        let occ = bvh.occluded(ray);
+                        n_occluded += usize::from(occ);
+                        assert_eq!(occluded & (1 << i) != 0, occ, "{name} {branching:?}: {ray:?}");
+                    }
+                }
+                assert!(n_hits > n_packets * 3 && n_occluded > n_packets * 3, "{name}: {n_hits} {n_occluded}");
+                eprintln!(
+                    "{name} {branching:?} leaf {max_leaf_size}: {n_hits} hits, {n_ties} ties on another primitive"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn lanes_match_single_rays_on_a_mixed_scene_for_every_layout() {
+        check_scene(&mixed(), "mixed", 400, 1);
+    }
+
+    #[test]
+    fn lanes_match_single_rays_in_the_cornell_box_for_every_layout() {
+        check_scene(&cornell(), "cornell", 400, 2);
+    }
+
+    #[test]
+    fn lanes_match_single_rays_on_a_fine_sphere_mesh() {
+        // Deeper trees: the subtrees handed to the single-ray traversal.
+        let mut s = Scene::new();
+        let m = tetra_sphere(6);
+        s.mesh(&m.positions, &m.triangles, Mat4::IDENTITY);
+        let bvh = s.builder.build(&BuildOptions::default());
+        let mut rng = Rng(5);
+        let mut n_hits = 0;
+        for _ in 0..300 {
+            let rays: Vec<Ray> = (0..LANES).map(|_| random_ray(&mut rng, &s)).collect();
+            let lanes = RayLanes::from_rays(&rays);
+            let mut out = [None; LANES];
+            bvh.intersect_lanes(&lanes, u16::MAX, &mut out);
+            let occluded = bvh.occluded_lanes(&lanes, u16::MAX);
+            for (i, ray) in rays.iter().enumerate() {
+                let expect = bvh.intersect(ray);
+                n_hits += usize::from(expect.is_some());
+                same(&s, ray, &out[i], &expect);
+                assert_eq!(occluded & (1 << i) != 0, bvh.occluded(ray), "{ray:?}");
+            }
+        }
+        assert!(n_hits > 1000, "{n_hits}");
+    }
+
+    #[test]
+    fn a_lane_gives_the_same_bits_whatever_the_other_lanes_hold() {
+        for scene in [cornell(), mixed()] {
+            let bvh = scene.builder.build(&BuildOptions::default());
+            let mut rng = Rng(9);
+            let mut n_ties = 0;
+            for _ in 0..200 {
+                let ray = random_ray(&mut rng, &scene);
+                let lane = (rng.bits() % LANES as u64) as usize;
+                let mut first: Option<(Option<Hit>, bool)> = None;
+                for trial in 0..8 {
+                    let mut lanes = RayLanes::default();
+                    for i in 0..LANES {
+                        lanes.set(i, &random_ray(&mut rng, &scene));
+                    }
+                    lanes.set(lane, &ray);
+                    let active = match trial {
+                        0 => 1 << lane,
+                        1 => u16::MAX,
+                        _ => rng.bits() as u16 | 1 << lane,
+                    };
+                    let mut out = [None; LANES];
+                    bvh.intersect_lanes(&lanes, active, &mut out);
+                    let occluded = bvh.occluded_lanes(&lanes, active) & (1 << lane) != 0;
+                    let (h0, o0) = *first.get_or_insert((out[lane], occluded));
+                    assert_eq!(o0, occluded, "lane {lane} trial {trial}: {ray:?}");
+                    // The same bits, or the same t on another primitive also hit there.
+                    n_ties += usize::from(same(&scene, &ray, &out[lane], &h0));
+                }
+            }
+            eprintln!("{n_ties} exact ties resolved differently");
+        }
+    }
+
+    #[test]
+    fn every_instruction_set_gives_the_same_bits() {
+        let isas = Isa::available();
+        eprintln!("instruction sets here: {isas:?}");
+        for scene in [cornell(), mixed()] {
+            for branching in [Branching::Quad, Branching::Oct] {
+                let bvh = scene.builder.build(&BuildOptions { branching, ..BuildOptions::default() });
+                let mut rng = Rng(13);
+                for p in 0..300 {
+                    let rays: Vec<Ray> = (0..LANES).map(|_| random_ray(&mut rng, &scene)).collect();
+                    let lanes = RayLanes::from_rays(&rays);
+                    let active = if p % 2 == 0 { u16::MAX } else { rng.bits() as u16 };
+                    let mut base = [None; LANES];
+                    bvh.intersect_lanes_isa(Isa::Base, &lanes, active, &mut base);
+                    let base_occluded = bvh.occluded_lanes_isa(Isa::Base, &lanes, active);
+                    for &isa in &isas {
+                        let mut out = [None; LANES];
+                        bvh.intersect_lanes_isa(isa, &lanes, active, &mut out);
+                        assert_eq!(out.map(|h| bits_of(&h)), base.map(|h| bits_of(&h)), "{isa:?}");
+                        assert_eq!(bvh.occluded_lanes_isa(isa, &lanes, active), base_occluded, "{isa:?}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn ray_lanes_store_and_return_rays() {
+        let mut r = RayLanes::default();
+        assert_eq!(r.ray(3), Ray { origin: Vec3::ZERO, direction: Vec3::ZERO, t_min: 0.0, t_max: 0.0 });
+        let ray =
+            Ray { origin: Vec3::new(1.0, 2.0, 3.0), direction: Vec3::new(-1.0, 0.5, 0.25), t_min: 0.5, t_max: 9.0 };
+        r.set(15, &ray);
+        assert_eq!(r.ray(15), ray);
+        assert_eq!((r.origin[1][15], r.direction[2][15], r.t_max[15]), (2.0, 0.25, 9.0));
+        // The all-zero ray is invalid: nothing is hit, in any layout.
+        let bvh = cornell().builder.build(&BuildOptions::default());
+        let mut out = [None; LANES];
+        bvh.intersect_lanes(&r, u16::MAX, &mut out);
+        assert!(out[..15].iter().all(Option::is_none));
+    }
+}
