@@ -67,7 +67,7 @@ pub const START_SCALAR: u32 = 2;
 
 /// A subtree entered by at most this many lanes is traced lane by lane by the single-ray
 /// traversal (resumed with each lane's nearest hit so far).
-pub const SUBTREE_SCALAR: u32 = 2;
+pub const SUBTREE_SCALAR: u32 = 6;
 
 type F = [f32; LANES];
 type U = [u32; LANES];
@@ -183,6 +183,8 @@ struct LaneRays {
     t_min: F,
     /// The watertight permutation (kx, ky, kz) of each lane.
     k: [U; 3],
+    /// All ones where `k[j]` is 0 (`k_is[j][0]`) or 1 (`k_is[j][1]`), else zero.
+    k_is: [[U; 2]; 3],
     /// The origin in each lane's permuted order.
     perm_origin: [F; 3],
     /// The watertight shear of each lane.
@@ -258,6 +260,7 @@ fn prepare(rays: &RayLanes, active: u16, st: &mut LaneState) -> (LaneRays, u16) 
         inv_dir_exit: [[1.0; LANES]; 3],
         t_min: rays.t_min,
         k: [[0; LANES], [1; LANES], [2; LANES]],
+        k_is: [[[0; LANES]; 2]; 3],
         perm_origin: [[0.0; LANES]; 3],
         shear: [[0.0; LANES]; 3],
     };
@@ -278,6 +281,8 @@ fn prepare(rays: &RayLanes, active: u16, st: &mut LaneState) -> (LaneRays, u16) 
         let (k, shear) = WatertightRay::new(ray.origin, ray.direction).constants();
         for i in 0..3 {
             l.k[i][lane] = k[i] as u32;
+            l.k_is[i][0][lane] = if k[i] == 0 { u32::MAX } else { 0 };
+            l.k_is[i][1][lane] = if k[i] == 1 { u32::MAX } else { 0 };
             l.perm_origin[i][lane] = ray.origin[k[i]];
             l.shear[i][lane] = shear[i];
         }
@@ -329,21 +334,14 @@ fn triangle(l: &LaneRays, tri: &[[f32; 3]; 3], t_far: &F, active: u16) -> (u16, 
     let mut e = [[0.0f32; LANES]; 6];
     let mut zero = [false; LANES];
     for i in 0..LANES {
-        let pick = |p: &[f32; 3], k: u32| {
-            if k == 0 {
-                p[0]
-            } else if k == 1 {
-                p[1]
-            } else {
-                p[2]
-            }
+        // Coordinate k of p by bitwise selects (as `p[k]`, the compiler would gather).
+        let pick = |p: &[f32; 3], j: usize| {
+            let (is0, is1) = (l.k_is[j][0][i], l.k_is[j][1][i]);
+            let (x, y, z) = (p[0].to_bits(), p[1].to_bits(), p[2].to_bits());
+            f32::from_bits((x & is0) | (y & is1) | (z & !(is0 | is1)))
         };
         let rel = |p: &[f32; 3]| {
-            [
-                pick(p, l.k[0][i]) - l.perm_origin[0][i],
-                pick(p, l.k[1][i]) - l.perm_origin[1][i],
-                pick(p, l.k[2][i]) - l.perm_origin[2][i],
-            ]
+            [pick(p, 0) - l.perm_origin[0][i], pick(p, 1) - l.perm_origin[1][i], pick(p, 2) - l.perm_origin[2][i]]
         };
         let (a, b, c) = (rel(&tri[0]), rel(&tri[1]), rel(&tri[2]));
         let (sx, sy) = (l.shear[0][i], l.shear[1][i]);
@@ -619,9 +617,8 @@ fn kernel<const ANY: bool, const H: usize>(
                 continue;
             }
             let mut key = f32::INFINITY;
-            for i in 0..LANES {
-                let ti = if m & (1 << i) != 0 { t[c % 8][i] } else { f32::INFINITY };
-                key = min(key, ti);
+            for (i, &ti) in t[c % 8].iter().enumerate() {
+                key = min(key, if m & (1 << i) != 0 { ti } else { f32::INFINITY });
             }
             masks[c % 8] = m;
             keys[c % 8] = key;

@@ -24,7 +24,17 @@
 //! lanes at a time with the paper's operations in the paper's order: a ray through an edge or
 //! vertex shared by two triangles hits at least one of them. [`Bvh::intersect`] returns the
 //! closest [`Hit`] (distance, input primitive index, barycentrics, unit geometric normal,
-//! position); [`Bvh::occluded`] answers shadow rays at the first hit.
+//! position); [`Bvh::occluded`] answers shadow rays at the first hit. Boxes are culled against
+//! the nearest hit widened by 1 + 2⁻¹⁰ and the triangles' scaled range test is widened by
+//! 1 + 2⁻²⁰ before the exact `t` test, so that the hit found does not depend on the order the
+//! leaves are visited in (bar exact ties between two primitives).
+//!
+//! [`lanes`] traces [`LANES`] = 16 rays at once ([`Bvh::intersect_lanes`],
+//! [`Bvh::occluded_lanes`], rays stored by coordinate in [`RayLanes`]), for a path tracer that
+//! follows 16 paths in lockstep: a packet traversal of the 8-wide (and 4-wide) tree whose lane
+//! code is compiled for AVX-512, AVX2 and the baseline and chosen at run time, with per-lane
+//! arithmetic identical to the single-ray tests, handing subtrees that few lanes enter to the
+//! single-ray traversal.
 //!
 //! Secondary rays start at [`offset_ray_origin`] (Wächter and Binder 2019), an offset along the
 //! geometric normal that scales with the position's floating-point error, so they neither
