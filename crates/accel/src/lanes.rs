@@ -244,11 +244,29 @@ fn max(a: f32, b: f32) -> f32 {
 /// The bits of the lanes where `f` holds.
 #[inline(always)]
 fn bits(f: impl Fn(usize) -> bool) -> u16 {
-    let mut m = 0u16;
+    let mut b = [false; LANES];
     for i in 0..LANES {
-        m |= u16::from(f(i)) << i;
+        b[i] = f(i);
     }
-    m
+    pack(&b)
+}
+
+/// Lane `i`'s flag as bit `i`: eight flags (bytes 0 or 1) at a time gathered into the top byte
+/// of a product, (Σ b_i 2^{8i}) · Σ 2^{56−7i} = Σ b_i 2^{56+i} + terms above 2^63 or below
+/// 2^56 that never carry into it; a few instructions where a loop of shifts and ors compiles
+/// to a chain of shuffles.
+#[inline(always)]
+fn pack(b: &[bool; LANES]) -> u16 {
+    const M: u64 = 0x0102_0408_1020_4080;
+    let mut lo = [0u8; 8];
+    let mut hi = [0u8; 8];
+    for i in 0..8 {
+        lo[i] = u8::from(b[i]);
+        hi[i] = u8::from(b[i + 8]);
+    }
+    let lo = u64::from_le_bytes(lo).wrapping_mul(M) >> 56;
+    let hi = u64::from_le_bytes(hi).wrapping_mul(M) >> 56;
+    (lo | (hi << 8)) as u16
 }
 
 /// The lanes of `rays` set in `active` that are valid rays, and their constants.
