@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use illum_accel::Ray;
 use illum_core::{Image, Vec3};
 use illum_raytrace::rng::{GAMMA, SampleRng, mix64, pixel_scramble, sobol_2d};
-use illum_raytrace::{CameraRays, Fresnel, Geometry, LANES, SurfaceHit, TraceStats, offset_origin};
+use illum_raytrace::{CameraRays, Fresnel, Geometry, LANES, RayLanes, SurfaceHit, TraceStats, offset_origin};
 use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
 
@@ -260,12 +260,6 @@ impl Paths {
         }
         (a, b)
     }
-
-    /// The ray of lane `i`.
-    #[inline(always)]
-    fn ray(&self, i: usize) -> Ray {
-        Ray { origin: self.origin.get(i), direction: self.direction.get(i), t_min: 0.0, t_max: self.t_max[i] }
-    }
 }
 
 /// The shadow rays of one light source (or of the area-light sample), one per lane of `mask`,
@@ -273,13 +267,13 @@ impl Paths {
 #[derive(Clone, Copy, Debug)]
 struct Shadows {
     mask: u16,
-    rays: [Ray; LANES],
+    rays: RayLanes,
     light: V3,
 }
 
 impl Default for Shadows {
     fn default() -> Shadows {
-        Shadows { mask: 0, rays: [Ray::new(Vec3::ZERO, Vec3::Z); LANES], light: V3::ZERO }
+        Shadows { mask: 0, rays: RayLanes::default(), light: V3::ZERO }
     }
 }
 
@@ -451,12 +445,12 @@ impl Walker<'_> {
         stats: &mut TraceStats,
     ) -> u16 {
         let live = paths.live;
-        let mut packet = [Ray::new(Vec3::ZERO, Vec3::Z); LANES];
-        for (i, r) in packet.iter_mut().enumerate() {
-            if on(live, i) {
-                *r = paths.ray(i);
-            }
-        }
+        let packet = RayLanes {
+            origin: [paths.origin.x, paths.origin.y, paths.origin.z],
+            direction: [paths.direction.x, paths.direction.y, paths.direction.z],
+            t_min: [0.0; LANES],
+            t_max: paths.t_max,
+        };
         self.geometry.intersect_lanes(&packet, live, hits);
         let hit_mask = mask_of(|i| hits[i].is_some()) & live;
         let mut ends = live & !hit_mask;
@@ -472,7 +466,7 @@ impl Walker<'_> {
             let weight = if on(paths.dirac, i) {
                 1.0
             } else {
-                let ray = packet[i];
+                let ray = packet.ray(i);
                 let cos_e = hit.geometric_normal.dot(-ray.direction).abs();
                 let p_light =
                     self.geometry.emitter_pdf_area(ray.origin, hit.object, hit.triangle, hit.point) * hit.t * hit.t
@@ -650,7 +644,7 @@ impl Walker<'_> {
             }
             for i in (0..LANES).filter(|&i| on(lit, i)) {
                 let o = origins.get(i);
-                area.rays[i] = Ray { origin: o, direction: target.get(i) - o, t_min: 0.0, t_max: 1.0 };
+                area.rays.set(i, &Ray { origin: o, direction: target.get(i) - o, t_min: 0.0, t_max: 1.0 });
             }
             area.mask = lit;
         }
@@ -681,13 +675,14 @@ impl Walker<'_> {
                 }
                 let x = point.get(i);
                 let n = ng.get(i);
-                batch.rays[i] = if p.w == 0.0 {
+                let ray = if p.w == 0.0 {
                     Ray::new(offset_origin(x, if n.dot(w) < 0.0 { -n } else { n }), w)
                 } else {
                     let q = p.truncate() / p.w;
                     let o = offset_origin(x, if n.dot(q - x) < 0.0 { -n } else { n });
                     Ray { origin: o, direction: q - o, t_min: 0.0, t_max: 1.0 }
                 };
+                batch.rays.set(i, &ray);
                 batch.light.set_color(i, f_i * e_i * cos[i]);
                 batch.mask |= 1 << i;
             }

@@ -6,12 +6,8 @@ use std::sync::Arc;
 
 use std::f32::consts::PI;
 
-use illum_accel::{
-    BuildOptions, BuildStats, Bvh, BvhBuilder, Hit, MemoryUsage, PrimKind, Ray, Sphere, offset_ray_origin,
-};
-
-/// Rays in a packet of [`Geometry::intersect_lanes`] and [`Geometry::occluded_lanes`].
-pub const LANES: usize = 16;
+pub use illum_accel::{LANES, RayLanes};
+use illum_accel::{BuildOptions, BuildStats, Bvh, BvhBuilder, Hit, MemoryUsage, PrimKind, Ray, Sphere, offset_ray_origin};
 use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
 use illum_lighting::{ColorMaterial, Material};
 use illum_scene::{Analytic, Scene, ShadingMode};
@@ -338,27 +334,24 @@ impl Geometry {
     }
 
     /// [`Geometry::intersect`] for each ray of `rays` whose bit is set in `active` (bit `i`
-    /// for `rays[i]`), into `out[i]`; the other entries of `out` are left as they are. Each
-    /// answer is exactly the one a lone ray gets.
-    pub fn intersect_lanes(&self, rays: &[Ray; LANES], active: u16, out: &mut [Option<SurfaceHit>; LANES]) {
-        for (i, (ray, out)) in rays.iter().zip(out.iter_mut()).enumerate() {
+    /// for lane `i`), into `out[i]`, by one packet query of the BVH
+    /// ([`Bvh::intersect_lanes`]); the other entries of `out` are left as they are. Each answer
+    /// is exactly the one a lone ray gets.
+    pub fn intersect_lanes(&self, rays: &RayLanes, active: u16, out: &mut [Option<SurfaceHit>; LANES]) {
+        let mut hits = [None; LANES];
+        self.bvh.intersect_lanes(rays, active, &mut hits);
+        for (i, (hit, out)) in hits.iter().zip(out.iter_mut()).enumerate() {
             if active & (1 << i) != 0 {
-                *out = self.intersect(ray);
+                *out = hit.as_ref().and_then(|h| self.surface_hit(&rays.ray(i), h));
             }
         }
     }
 
-    /// [`Geometry::occluded`] for each ray of `rays` whose bit is set in `active`: bit `i` of
-    /// the answer is set when `rays[i]` is blocked.
+    /// [`Geometry::occluded`] for each ray of `rays` whose bit is set in `active`, by one
+    /// packet query: bit `i` of the answer is set when lane `i` is blocked.
     #[must_use]
-    pub fn occluded_lanes(&self, rays: &[Ray; LANES], active: u16) -> u16 {
-        let mut blocked = 0;
-        for (i, ray) in rays.iter().enumerate() {
-            if active & (1 << i) != 0 && self.occluded(ray) {
-                blocked |= 1 << i;
-            }
-        }
-        blocked
+    pub fn occluded_lanes(&self, rays: &RayLanes, active: u16) -> u16 {
+        self.bvh.occluded_lanes(rays, active)
     }
 
     /// The shading data of `hit`, found along `ray`.
