@@ -55,7 +55,7 @@ use crate::bvh::{Bvh, Nodes};
 use crate::node::{Link, NodeWide, ROBUST_EXIT_RCP, WideNode};
 use crate::ray::{Hit, Ray};
 use crate::sphere::intersect_sphere;
-use crate::traverse::{Closest, NO_PRIM, Packet, RayData, cull_bound, traverse_from, valid_ray};
+use crate::traverse::{Closest, NO_PRIM, Packet, RayData, cull_bound, traverse_from};
 use crate::triangle::{RANGE_SLACK, WatertightRay};
 
 /// Rays per packet query.
@@ -269,7 +269,9 @@ fn pack(b: &[bool; LANES]) -> u16 {
     (lo | (hi << 8)) as u16
 }
 
-/// The lanes of `rays` set in `active` that are valid rays, and their constants.
+/// The lanes of `rays` set in `active` that are valid rays, and their constants: per lane
+/// the values of `RayData::new` and `WatertightRay::new`, computed with selects for all lanes
+/// at once (the same operations, so the same bits).
 #[inline(always)]
 fn prepare(rays: &RayLanes, active: u16, st: &mut LaneState) -> (LaneRays, u16) {
     let mut l = LaneRays {
@@ -282,31 +284,59 @@ fn prepare(rays: &RayLanes, active: u16, st: &mut LaneState) -> (LaneRays, u16) 
         perm_origin: [[0.0; LANES]; 3],
         shear: [[0.0; LANES]; 3],
     };
-    let mut valid = 0u16;
-    for lane in 0..LANES {
-        let ray = rays.ray(lane);
-        if active & (1 << lane) == 0 || !valid_ray(&ray) {
-            continue;
-        }
-        valid |= 1 << lane;
+    let mut ok = [false; LANES];
+    for i in 0..LANES {
+        let o = [rays.origin[0][i], rays.origin[1][i], rays.origin[2][i]];
+        let d = [rays.direction[0][i], rays.direction[1][i], rays.direction[2][i]];
+        let (t_min, t_max) = (rays.t_min[i], rays.t_max[i]);
+        // `valid_ray`, without branches.
+        ok[i] = o[0].is_finite()
+            & o[1].is_finite()
+            & o[2].is_finite()
+            & d[0].is_finite()
+            & d[1].is_finite()
+            & d[2].is_finite()
+            & ((d[0] != 0.0) | (d[1] != 0.0) | (d[2] != 0.0))
+            & t_min.is_finite()
+            & (t_min < t_max);
         // As RayData::new: a zero component becomes the tiniest normal float of its sign.
-        let safe = |d: f32| d.abs().max(f32::MIN_POSITIVE).copysign(d);
         for axis in 0..3 {
-            let inv = 1.0 / safe(ray.direction[axis]);
-            l.inv_dir[axis][lane] = inv;
-            l.inv_dir_exit[axis][lane] = inv * ROBUST_EXIT_RCP;
+            let safe = d[axis].abs().max(f32::MIN_POSITIVE).copysign(d[axis]);
+            let inv = 1.0 / safe;
+            l.inv_dir[axis][i] = inv;
+            l.inv_dir_exit[axis][i] = inv * ROBUST_EXIT_RCP;
         }
-        let (k, shear) = WatertightRay::new(ray.origin, ray.direction).constants();
-        for i in 0..3 {
-            l.k[i][lane] = k[i] as u32;
-            l.k_is[i][0][lane] = if k[i] == 0 { u32::MAX } else { 0 };
-            l.k_is[i][1][lane] = if k[i] == 1 { u32::MAX } else { 0 };
-            l.perm_origin[i][lane] = ray.origin[k[i]];
-            l.shear[i][lane] = shear[i];
+        // As WatertightRay::new: z the largest |component|, x and y the next two in cyclic
+        // order, swapped when d_z < 0.
+        let (ax, ay, az) = (d[0].abs(), d[1].abs(), d[2].abs());
+        let kz: u32 = if ax > ay {
+            if ax > az { 0 } else { 2 }
+        } else if ay > az {
+            1
+        } else {
+            2
+        };
+        let pick = |v: &[f32; 3], k: u32| if k == 0 { v[0] } else if k == 1 { v[1] } else { v[2] };
+        let dz = pick(&d, kz);
+        let kx0 = if kz == 0 { 1 } else if kz == 1 { 2 } else { 0 };
+        let ky0 = if kz == 0 { 2 } else if kz == 1 { 0 } else { 1 };
+        let (kx, ky) = if dz < 0.0 { (ky0, kx0) } else { (kx0, ky0) };
+        let k = [kx, ky, kz];
+        for j in 0..3 {
+            l.k[j][i] = k[j];
+            l.k_is[j][0][i] = if k[j] == 0 { u32::MAX } else { 0 };
+            l.k_is[j][1][i] = if k[j] == 1 { u32::MAX } else { 0 };
+            l.perm_origin[j][i] = pick(&o, k[j]);
         }
+        l.shear[0][i] = pick(&d, kx) / dz;
+        l.shear[1][i] = pick(&d, ky) / dz;
+        l.shear[2][i] = 1.0 / dz;
         // Capped so that the empty slots of wide nodes (boxes at +∞) are never entered.
-        st.t_far[lane] = ray.t_max.min(f32::MAX);
+        if ok[i] && active & (1 << i) != 0 {
+            st.t_far[i] = t_max.min(f32::MAX);
+        }
     }
+    let valid = pack(&ok) & active;
     (l, valid)
 }
 
@@ -526,53 +556,46 @@ fn leaf_lanes<const ANY: bool>(
 /// Stack entries kept inline; deeper ones spill to the heap.
 const INLINE_STACK: usize = 48;
 
-/// Pending children: link, the lanes that entered it, and every lane's entry distance.
+/// Pending children: link and the lanes that entered it. No entry distances: a lane whose
+/// nearest hit has moved in front of a popped box only costs that box's tests, whose `t_far`
+/// bounds reject it, and the stack stays small enough to initialise on every query.
 struct LaneStack {
     links: [Link; INLINE_STACK],
     masks: [u16; INLINE_STACK],
-    dists: [F; INLINE_STACK],
-    spill: Vec<(Link, u16, F)>,
+    spill: Vec<(Link, u16)>,
 }
 
 impl LaneStack {
     #[inline(always)]
-    fn push(&mut self, len: &mut usize, link: Link, mask: u16, t: &F) {
+    fn push(&mut self, len: &mut usize, link: Link, mask: u16) {
         if *len < INLINE_STACK {
             self.links[*len] = link;
             self.masks[*len] = mask;
-            self.dists[*len] = *t;
         } else {
-            self.spill_push((link, mask, *t));
+            self.spill_push((link, mask));
         }
         *len += 1;
     }
 
-    /// Pops the next entry with the lanes that may still find a closer hit in it (none, `0`,
-    /// when all have).
+    /// Pops the next entry with the lanes that entered it.
     #[inline(always)]
-    fn pop(&mut self, len: &mut usize, t_cull: &F) -> Option<(Link, u16)> {
+    fn pop(&mut self, len: &mut usize) -> Option<(Link, u16)> {
         if *len == 0 {
             return None;
         }
         *len -= 1;
-        let (link, mask, t) = if *len < INLINE_STACK {
-            (self.links[*len], self.masks[*len], &self.dists[*len])
-        } else {
-            let (link, mask, t) = self.spill_pop();
-            return Some((link, mask & bits(|i| t[i] <= t_cull[i])));
-        };
-        Some((link, mask & bits(|i| t[i] <= t_cull[i])))
+        if *len < INLINE_STACK { Some((self.links[*len], self.masks[*len])) } else { Some(self.spill_pop()) }
     }
 
     #[cold]
     #[inline(never)]
-    fn spill_push(&mut self, e: (Link, u16, F)) {
+    fn spill_push(&mut self, e: (Link, u16)) {
         self.spill.push(e);
     }
 
     #[cold]
     #[inline(never)]
-    fn spill_pop(&mut self) -> (Link, u16, F) {
+    fn spill_pop(&mut self) -> (Link, u16) {
         self.spill.pop().expect("pushed before")
     }
 }
@@ -607,12 +630,8 @@ fn kernel<const ANY: bool, const H: usize>(
         return;
     }
     let mut done = 0u16;
-    let mut stack = LaneStack {
-        links: [Link { offset: 0, meta: 0 }; INLINE_STACK],
-        masks: [0; INLINE_STACK],
-        dists: [[0.0; LANES]; INLINE_STACK],
-        spill: Vec::new(),
-    };
+    let mut stack =
+        LaneStack { links: [Link { offset: 0, meta: 0 }; INLINE_STACK], masks: [0; INLINE_STACK], spill: Vec::new() };
     let mut sp = 0;
     let mut node = 0usize;
     let mut mask = valid;
@@ -654,7 +673,7 @@ fn kernel<const ANY: bool, const H: usize>(
         if count > 0 {
             for &c in order[1..count].iter().rev() {
                 let c = c as usize % 8;
-                stack.push(&mut sp, n.link(c), masks[c], &t[c]);
+                stack.push(&mut sp, n.link(c), masks[c]);
             }
             let c = order[0] as usize % 8;
             next = Some((n.link(c), masks[c]));
@@ -663,7 +682,7 @@ fn kernel<const ANY: bool, const H: usize>(
         loop {
             let (link, lanes) = match next.take() {
                 Some(e) => e,
-                None => match stack.pop(&mut sp, &culls(&st.t_far)) {
+                None => match stack.pop(&mut sp) {
                     Some(e) => e,
                     None => return,
                 },

@@ -82,13 +82,6 @@ impl WatertightRay {
         }
     }
 
-    /// The axis permutation (kx, ky, kz) and the shear (S_x, S_y, S_z), for the lane form of
-    /// the test in [`crate::lanes`], which must use the same constants.
-    #[inline(always)]
-    pub(crate) fn constants(&self) -> ([usize; 3], [f32; 3]) {
-        (self.k, [self.shear[0].x, self.shear[1].x, self.shear[2].x])
-    }
-
     /// Intersects four triangles, lane `i` of `v[corner][axis]` being corner `corner` of
     /// triangle `i`, for `t_min ≤ t < t_max`; only the lanes set in `valid` count.
     #[inline(always)]
