@@ -56,7 +56,7 @@ use crate::node::{Link, NodeWide, ROBUST_EXIT_RCP, WideNode};
 use crate::ray::{Hit, Ray};
 use crate::sphere::intersect_sphere;
 use crate::traverse::{Closest, NO_PRIM, Packet, RayData, cull_bound, traverse_from};
-use crate::triangle::{RANGE_SLACK, WatertightRay};
+use crate::triangle::RANGE_SLACK;
 
 /// Rays per packet query.
 pub const LANES: usize = 16;
