@@ -868,6 +868,7 @@ impl Bvh {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::triangle::WatertightRay;
     use crate::{Branching, BuildOptions, BvhBuilder, Sphere};
     use glam::Mat4;
     use illum_core::shapes::tetra_sphere;
