@@ -49,6 +49,8 @@
 //! the other lanes: its primitive tests and box tests are its own, only the order of the visits
 //! depends on the packet.
 
+#![allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
+
 use glam::Vec3;
 
 use crate::bvh::{Bvh, Nodes};
@@ -316,10 +318,30 @@ fn prepare(rays: &RayLanes, active: u16, st: &mut LaneState) -> (LaneRays, u16) 
         } else {
             2
         };
-        let pick = |v: &[f32; 3], k: u32| if k == 0 { v[0] } else if k == 1 { v[1] } else { v[2] };
+        let pick = |v: &[f32; 3], k: u32| {
+            if k == 0 {
+                v[0]
+            } else if k == 1 {
+                v[1]
+            } else {
+                v[2]
+            }
+        };
         let dz = pick(&d, kz);
-        let kx0 = if kz == 0 { 1 } else if kz == 1 { 2 } else { 0 };
-        let ky0 = if kz == 0 { 2 } else if kz == 1 { 0 } else { 1 };
+        let kx0 = if kz == 0 {
+            1
+        } else if kz == 1 {
+            2
+        } else {
+            0
+        };
+        let ky0 = if kz == 0 {
+            2
+        } else if kz == 1 {
+            0
+        } else {
+            1
+        };
         let (kx, ky) = if dz < 0.0 { (ky0, kx0) } else { (kx0, ky0) };
         let k = [kx, ky, kz];
         for j in 0..3 {
