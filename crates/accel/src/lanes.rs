@@ -7,9 +7,10 @@
 //! axis enters by chosen by the sign of the lane's direction, the clamped reciprocal, the exit
 //! widened by Ize's factor. A child is entered by the lanes whose own test hit it; the nearest
 //! one (by the smallest entry distance among its lanes) is taken next and the others are pushed
-//! farthest first with their lane mask and every lane's entry distance, so that a pop drops the
-//! lanes that have found a closer hit since. A lane therefore tests a leaf's primitives only if
-//! its own slab tests entered every box above that leaf.
+//! farthest first with their lane mask (not their entry distances: a lane that has found a
+//! closer hit since only costs the popped box's tests, which its bound rejects, and the stack
+//! stays small enough to set up on every query). A lane therefore tests a leaf's primitives only
+//! if its own slab tests entered every box above that leaf.
 //!
 //! **Primitives.** Each triangle of a leaf packet is tested against all the leaf's lanes: the
 //! triangle broadcast, each lane with its own axis permutation (chosen by selects), shear and
