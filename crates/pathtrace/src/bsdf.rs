@@ -9,7 +9,7 @@ use std::f32::consts::{FRAC_1_PI, TAU};
 use illum_core::Color;
 use illum_core::vectors::reflection;
 use illum_raytrace::optics::split;
-use illum_raytrace::{LANES, SurfaceHit};
+use illum_raytrace::{Geometry, LANES, SurfaceLanes};
 
 use crate::lanes::{Lf, V3, cosine_hemisphere, dot, mask_of, on};
 use crate::sampling::{phong_lobe, phong_lobe_pdf};
@@ -70,51 +70,58 @@ pub(crate) struct BsdfSamples {
 }
 
 impl Bsdfs {
-    /// The scattering of each hit `hits[i]` (lanes in `mask`, which must hold a hit) towards
+    /// The scattering of each hit of `hits` in `mask` (which must be hit lanes) towards
     /// `wo[i]` (= −ray direction); `fresnel(material)` chooses Schlick's weights for the Dirac
-    /// lobes.
+    /// lobes, whose materials come from `geometry` ([`Geometry::lane_material`]).
     #[inline(always)]
     pub(crate) fn new(
-        hits: &[Option<SurfaceHit>; LANES],
+        hits: &SurfaceLanes,
+        geometry: &Geometry,
         wo: &V3,
         mask: u16,
         fresnel: impl Fn(&illum_lighting::Material) -> bool,
     ) -> Bsdfs {
         let mut b = Bsdfs::default();
+        let ns = V3 { x: hits.shading_normal[0], y: hits.shading_normal[1], z: hits.shading_normal[2] };
+        let ng = V3 { x: hits.geometric_normal[0], y: hits.geometric_normal[1], z: hits.geometric_normal[2] };
+        let facing = dot(&ns, wo);
         let mut weights = [[0.0f32; LANES]; 4];
-        for (i, hit) in hits.iter().enumerate() {
-            let Some(hit) = hit.as_ref().filter(|_| on(mask, i)) else { continue };
-            let m = &hit.material;
-            let wo = wo.get(i);
-            let (n, ng) = (hit.shading_normal, hit.geometric_normal);
+        for i in 0..LANES {
             // A shading normal facing away from wo would flip the lobes: use the face instead.
-            let n = if n.dot(wo) > 0.0 { n } else { ng };
+            let n = if facing[i] > 0.0 { ns.get(i) } else { ng.get(i) };
+            let wo = wo.get(i);
             b.n.set(i, n);
-            b.ng.set(i, ng);
             b.r.set(i, reflection(wo, n));
-            b.k_d.set_color(i, m.k_d);
-            b.k_s.set_color(i, m.k_s);
-            b.exponent[i] = if m.shininess.is_finite() { m.shininess.max(0.0) } else { 0.0 };
-            let (mut reflect, mut transmit) = (Color::BLACK, Color::BLACK);
-            if m.mirror.max_component() > 0.0 || m.transmittance.max_component() > 0.0 {
-                let s = split(m, wo, n, ng, hit.front, fresnel(m));
-                (reflect, transmit) = (s.reflect, s.transmit);
-                b.reflected.set(i, s.reflected);
-                if let Some(t) = s.transmitted {
-                    b.transmitted.set(i, t);
-                    b.has_transmitted |= 1 << i;
-                }
-            }
-            b.reflect.set_color(i, reflect);
-            b.transmit.set_color(i, transmit);
-            for (k, w) in [m.k_d.mean(), m.k_s.mean(), reflect.mean(), transmit.mean()].into_iter().enumerate() {
+            let shininess = hits.shininess[i];
+            b.exponent[i] = if shininess.is_finite() { shininess.max(0.0) } else { 0.0 };
+            let k_d = Color::new(hits.k_d[0][i], hits.k_d[1][i], hits.k_d[2][i]);
+            let k_s = Color::new(hits.k_s[0][i], hits.k_s[1][i], hits.k_s[2][i]);
+            b.k_d.set_color(i, k_d);
+            b.k_s.set_color(i, k_s);
+            for (k, w) in [k_d.mean(), k_s.mean()].into_iter().enumerate() {
                 weights[k][i] = if w.is_finite() { w.max(0.0) } else { 0.0 };
+            }
+        }
+        b.ng = ng;
+        for i in (0..LANES).filter(|&i| on(hits.specular & mask, i)) {
+            let m = geometry.lane_material(hits.material[i]);
+            let s = split(m, wo.get(i), b.n.get(i), ng.get(i), on(hits.front, i), fresnel(m));
+            b.reflected.set(i, s.reflected);
+            if let Some(t) = s.transmitted {
+                b.transmitted.set(i, t);
+                b.has_transmitted |= 1 << i;
+            }
+            b.reflect.set_color(i, s.reflect);
+            b.transmit.set_color(i, s.transmit);
+            for (k, w) in [s.reflect.mean(), s.transmit.mean()].into_iter().enumerate() {
+                weights[k + 2][i] = if w.is_finite() { w.max(0.0) } else { 0.0 };
             }
         }
         for i in 0..LANES {
             let total = weights[0][i] + weights[1][i] + weights[2][i] + weights[3][i];
             for k in 0..4 {
-                b.p[k][i] = if total > 0.0 { weights[k][i] / total } else { 0.0 };
+                let p = if total > 0.0 { weights[k][i] / total } else { 0.0 };
+                b.p[k][i] = if on(mask, i) { p } else { 0.0 };
             }
         }
         b.glossy = mask_of(|i| b.p[1][i] > 0.0);

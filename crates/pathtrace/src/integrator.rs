@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use illum_accel::Ray;
 use illum_core::{Image, Vec3};
 use illum_raytrace::rng::{GAMMA, SampleRng, mix64, pixel_scramble, sobol_2d};
-use illum_raytrace::{CameraRays, Fresnel, Geometry, LANES, RayLanes, SurfaceHit, TraceStats, offset_origin};
+use illum_raytrace::{CameraRays, Fresnel, Geometry, LANES, RayLanes, SurfaceLanes, TraceStats, offset_origin};
 use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
 
@@ -392,7 +392,7 @@ impl Walker<'_> {
         let mut paths = Paths::default();
         // One batch for the area-light sample, one per point, spot or distant light.
         let mut shadows = vec![Shadows::default(); 1 + self.scene.lights.len()];
-        let mut hits: [Option<SurfaceHit>; LANES] = [None; LANES];
+        let mut hits = SurfaceLanes::default();
         let mut next = 0usize;
         loop {
             // Fill the idle lanes with the next paths of the row.
@@ -440,7 +440,7 @@ impl Walker<'_> {
     fn bounce(
         &self,
         paths: &mut Paths,
-        hits: &mut [Option<SurfaceHit>; LANES],
+        hits: &mut SurfaceLanes,
         shadows: &mut [Shadows],
         stats: &mut TraceStats,
     ) -> u16 {
@@ -452,28 +452,30 @@ impl Walker<'_> {
             t_max: paths.t_max,
         };
         self.geometry.intersect_lanes(&packet, live, hits);
-        let hit_mask = mask_of(|i| hits[i].is_some()) & live;
+        let hit_mask = hits.hit & live;
+        let point = V3 { x: hits.point[0], y: hits.point[1], z: hits.point[2] };
+        let ng = V3 { x: hits.geometric_normal[0], y: hits.geometric_normal[1], z: hits.geometric_normal[2] };
         let mut ends = live & !hit_mask;
         let background = self.scene.render.background;
         for i in (0..LANES).filter(|&i| on(ends, i)) {
             paths.l.set_color(i, paths.l.color(i) + paths.beta.color(i) * background);
         }
         // Emission seen, weighted against light sampling unless the last bounce was Dirac.
-        for (i, hit) in hits.iter().enumerate() {
-            let Some(hit) = hit.as_ref().filter(|h| on(hit_mask, i) && h.emission.max_component() > 0.0) else {
-                continue;
-            };
+        let emission = V3 { x: hits.emission[0], y: hits.emission[1], z: hits.emission[2] };
+        let emits = mask_of(|i| emission.color(i).max_component() > 0.0) & hit_mask;
+        for i in (0..LANES).filter(|&i| on(emits, i)) {
             let weight = if on(paths.dirac, i) {
                 1.0
             } else {
                 let ray = packet.ray(i);
-                let cos_e = hit.geometric_normal.dot(-ray.direction).abs();
+                let t = hits.t[i];
+                let cos_e = ng.get(i).dot(-ray.direction).abs();
                 let p_light =
-                    self.geometry.emitter_pdf_area(ray.origin, hit.object, hit.triangle, hit.point) * hit.t * hit.t
+                    self.geometry.emitter_pdf_area(ray.origin, hits.object[i], hits.triangle[i], point.get(i)) * t * t
                         / cos_e;
                 power_heuristic(paths.last_pdf[i], p_light)
             };
-            paths.l.set_color(i, paths.l.color(i) + paths.beta.color(i) * hit.emission * weight);
+            paths.l.set_color(i, paths.l.color(i) + paths.beta.color(i) * emission.color(i) * weight);
         }
         ends |= mask_of(|i| paths.depth[i] >= self.opts.max_depth) & hit_mask;
         let going = hit_mask & !ends;
@@ -483,27 +485,19 @@ impl Walker<'_> {
             wo.y[i] = -paths.direction.y[i];
             wo.z[i] = -paths.direction.z[i];
         }
-        let bsdf = Bsdfs::new(hits, &wo, going, |m| self.opts.fresnel.applies_to(m));
+        let bsdf = Bsdfs::new(hits, self.geometry, &wo, going, |m| self.opts.fresnel.applies_to(m));
         ends |= bsdf.black() & going;
         let going = going & !bsdf.black();
         let smooth = bsdf.smooth() & going;
         let direct_beta = paths.beta;
         if smooth != 0 {
-            self.direct(paths, hits, &bsdf, smooth, shadows);
+            self.direct(paths, &point, &ng, &bsdf, smooth, shadows);
         }
         let u = paths.next_f32(going);
         let (u1, u2) = paths.next_2d(going);
         let s = bsdf.sample(going, &u, &u1, &u2);
         ends |= going & !s.valid;
         let going = going & s.valid;
-        let mut point = V3::ZERO;
-        let mut ng = V3::ZERO;
-        for (i, hit) in hits.iter().enumerate() {
-            if let Some(h) = hit.as_ref().filter(|_| on(going, i)) {
-                point.set(i, h.point);
-                ng.set(i, h.geometric_normal);
-            }
-        }
         let origin = spawn_origins(&point, &ng, &s.wi);
         for i in 0..LANES {
             if on(going, i) {
@@ -576,24 +570,9 @@ impl Walker<'_> {
     /// sample of the area lights (weighted against BSDF sampling) in `shadows[0]`, and each
     /// point, spot and distant light in the next.
     #[inline(always)]
-    fn direct(
-        &self,
-        paths: &mut Paths,
-        hits: &[Option<SurfaceHit>; LANES],
-        bsdf: &Bsdfs,
-        smooth: u16,
-        shadows: &mut [Shadows],
-    ) {
+    fn direct(&self, paths: &mut Paths, point: &V3, ng: &V3, bsdf: &Bsdfs, smooth: u16, shadows: &mut [Shadows]) {
         let u = paths.next_f32(smooth);
         let (u1, u2) = paths.next_2d(smooth);
-        let mut point = V3::ZERO;
-        let mut ng = V3::ZERO;
-        for (i, hit) in hits.iter().enumerate() {
-            if let Some(h) = hit.as_ref().filter(|_| on(smooth, i)) {
-                point.set(i, h.point);
-                ng.set(i, h.geometric_normal);
-            }
-        }
         // The area-light sample: a point on an emitter per lane.
         let (area, rest) = shadows.split_first_mut().expect("the area-light batch");
         area.mask = 0;

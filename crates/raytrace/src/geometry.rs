@@ -6,8 +6,10 @@ use std::sync::Arc;
 
 use std::f32::consts::PI;
 
+use illum_accel::{
+    BuildOptions, BuildStats, Bvh, BvhBuilder, Hit, MemoryUsage, PrimKind, PrimOrigin, Ray, Sphere, offset_ray_origin,
+};
 pub use illum_accel::{LANES, RayLanes};
-use illum_accel::{BuildOptions, BuildStats, Bvh, BvhBuilder, Hit, MemoryUsage, PrimKind, Ray, Sphere, offset_ray_origin};
 use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
 use illum_lighting::{ColorMaterial, Material};
 use illum_scene::{Analytic, Scene, ShadingMode};
@@ -167,6 +169,42 @@ impl Emitters {
     fn probability(&self, idx: usize) -> f32 {
         self.prob[idx]
     }
+}
+
+/// The closest surfaces along the [`LANES`] rays of a packet, by lane, with what the path
+/// tracer's shading reads ([`Geometry::intersect_lanes`]): the fields of [`SurfaceHit`] in
+/// structure-of-arrays form, the material's colours (colour material applied) and an index for
+/// the rest of it ([`Geometry::lane_material`]). Entries of lanes not in `hit` are stale.
+#[derive(Clone, Debug, Default)]
+pub struct SurfaceLanes {
+    /// Lanes whose ray hit something.
+    pub hit: u16,
+    /// Lanes that hit a front (counter-clockwise) face.
+    pub front: u16,
+    /// Lanes whose material reflects or transmits (k_r or k_t non-zero).
+    pub specular: u16,
+    /// Ray parameter of each hit.
+    pub t: [f32; LANES],
+    /// Hit points, `point[axis][lane]`.
+    pub point: [[f32; LANES]; 3],
+    /// Unit geometric normals on the side the ray came from.
+    pub geometric_normal: [[f32; LANES]; 3],
+    /// Unit shading normals on the side the ray came from.
+    pub shading_normal: [[f32; LANES]; 3],
+    /// k_d of the side hit, colour material applied, `k_d[channel][lane]`.
+    pub k_d: [[f32; LANES]; 3],
+    /// k_s likewise.
+    pub k_s: [[f32; LANES]; 3],
+    /// The specular exponent.
+    pub shininess: [f32; LANES],
+    /// Radiance emitted back along the ray ([`SurfaceHit::emission`]).
+    pub emission: [[f32; LANES]; 3],
+    /// The material, for [`Geometry::lane_material`].
+    pub material: [u32; LANES],
+    /// Object index in the scene.
+    pub object: [u32; LANES],
+    /// Triangle index in the object's mesh (0 for an exact sphere).
+    pub triangle: [u32; LANES],
 }
 
 /// What shading needs to know about the closest surface along a ray.
@@ -333,18 +371,64 @@ impl Geometry {
         self.surface_hit(ray, &self.bvh.intersect(ray)?)
     }
 
-    /// [`Geometry::intersect`] for each ray of `rays` whose bit is set in `active` (bit `i`
-    /// for lane `i`), into `out[i]`, by one packet query of the BVH
-    /// ([`Bvh::intersect_lanes`]); the other entries of `out` are left as they are. Each answer
-    /// is exactly the one a lone ray gets.
-    pub fn intersect_lanes(&self, rays: &RayLanes, active: u16, out: &mut [Option<SurfaceHit>; LANES]) {
+    /// The closest surfaces along the rays of `rays` whose bit is set in `active` (bit `i` for
+    /// lane `i`), by one packet query of the BVH ([`Bvh::intersect_lanes`]), into `out`: per
+    /// lane what [`Geometry::intersect`] finds (the same hit, bit for bit), in the
+    /// structure-of-arrays form of [`SurfaceLanes`], without copying materials.
+    pub fn intersect_lanes(&self, rays: &RayLanes, active: u16, out: &mut SurfaceLanes) {
         let mut hits = [None; LANES];
         self.bvh.intersect_lanes(rays, active, &mut hits);
-        for (i, (hit, out)) in hits.iter().zip(out.iter_mut()).enumerate() {
-            if active & (1 << i) != 0 {
-                *out = hit.as_ref().and_then(|h| self.surface_hit(&rays.ray(i), h));
+        (out.hit, out.front, out.specular) = (0, 0, 0);
+        for (i, hit) in hits.iter().enumerate() {
+            let Some(hit) = hit.as_ref().filter(|_| active & (1 << i) != 0) else { continue };
+            let Some(origin) = self.bvh.origin(hit.prim_idx) else { continue };
+            let surface = &self.surfaces[origin.object as usize];
+            let face = hit.normal;
+            let (interpolated, colors) = self.interpolated(surface, origin, hit);
+            let direction = Vec3::new(rays.direction[0][i], rays.direction[1][i], rays.direction[2][i]);
+            let front = direction.dot(face) < 0.0;
+            let facing = if front { 1.0 } else { -1.0 };
+            let back_side = self.two_sided && !front;
+            let material = if back_side { &surface.back } else { &surface.front };
+            let (mut k_d, mut k_s, mut emission) = (material.k_d, material.k_s, material.emission);
+            if let (Some(cm), Some(color)) = (surface.color_material, colors) {
+                let m = cm.apply(material, color);
+                (k_d, k_s, emission) = (m.k_d, m.k_s, m.emission);
+            }
+            let emission = if front || self.two_sided { emission } else { Color::BLACK };
+            let (ng, ns) = (facing * face, facing * interpolated);
+            out.t[i] = hit.t;
+            for axis in 0..3 {
+                out.point[axis][i] = hit.point[axis];
+                out.geometric_normal[axis][i] = ng[axis];
+                out.shading_normal[axis][i] = ns[axis];
+            }
+            for (c, (d, (s, e))) in
+                k_d.to_array().into_iter().zip(k_s.to_array().into_iter().zip(emission.to_array())).enumerate()
+            {
+                out.k_d[c][i] = d;
+                out.k_s[c][i] = s;
+                out.emission[c][i] = e;
+            }
+            out.shininess[i] = material.shininess;
+            out.material[i] = 2 * origin.object + u32::from(back_side);
+            out.object[i] = origin.object;
+            out.triangle[i] = origin.index;
+            out.hit |= 1 << i;
+            out.front |= u16::from(front) << i;
+            if material.mirror.max_component() > 0.0 || material.transmittance.max_component() > 0.0 {
+                out.specular |= 1 << i;
             }
         }
+    }
+
+    /// The material of a lane of [`SurfaceLanes`] (its `material` entry): the side hit, without
+    /// colour material, which changes none of what reflection and refraction read (k_r, k_t,
+    /// η, Fresnel).
+    #[must_use]
+    pub fn lane_material(&self, index: u32) -> &Material {
+        let surface = &self.surfaces[(index / 2) as usize];
+        if index % 2 == 1 { &surface.back } else { &surface.front }
     }
 
     /// [`Geometry::occluded`] for each ray of `rays` whose bit is set in `active`, by one
@@ -359,24 +443,7 @@ impl Geometry {
         let origin = self.bvh.origin(hit.prim_idx)?;
         let surface = &self.surfaces[origin.object as usize];
         let face = hit.normal;
-        let (interpolated, colors) = if origin.kind == PrimKind::Sphere {
-            // The exact sphere's normal is its shading normal too.
-            (face, None)
-        } else {
-            let tri = surface.mesh.triangles[origin.index as usize];
-            let (w0, w1, w2) = (1.0 - hit.u - hit.v, hit.u, hit.v);
-            let interpolated = if surface.flat || surface.normals.is_empty() {
-                face
-            } else {
-                let [a, b, c] = tri.map(|i| surface.normals[i as usize]);
-                (w0 * a + w1 * b + w2 * c).try_normalize().unwrap_or(face)
-            };
-            let colors = surface.mesh.colors.as_ref().map(|colors| {
-                let [a, b, c] = tri.map(|i| colors[i as usize]);
-                a * w0 + b * w1 + c * w2
-            });
-            (interpolated, colors)
-        };
+        let (interpolated, colors) = self.interpolated(surface, origin, hit);
         let front = ray.direction.dot(face) < 0.0;
         let facing = if front { 1.0 } else { -1.0 };
         let back_side = self.two_sided && !front;
@@ -397,6 +464,30 @@ impl Geometry {
             object: origin.object,
             triangle: origin.index,
         })
+    }
+
+    /// The interpolated unit normal of `hit` on `surface` (the face normal for flat objects,
+    /// meshes without normals and exact spheres), and the interpolated vertex colour if the
+    /// mesh has colours.
+    fn interpolated(&self, surface: &Surface, origin: PrimOrigin, hit: &Hit) -> (Vec3, Option<Color>) {
+        let face = hit.normal;
+        if origin.kind == PrimKind::Sphere {
+            // The exact sphere's normal is its shading normal too.
+            return (face, None);
+        }
+        let tri = surface.mesh.triangles[origin.index as usize];
+        let (w0, w1, w2) = (1.0 - hit.u - hit.v, hit.u, hit.v);
+        let interpolated = if surface.flat || surface.normals.is_empty() {
+            face
+        } else {
+            let [a, b, c] = tri.map(|i| surface.normals[i as usize]);
+            (w0 * a + w1 * b + w2 * c).try_normalize().unwrap_or(face)
+        };
+        let colors = surface.mesh.colors.as_ref().map(|colors| {
+            let [a, b, c] = tri.map(|i| colors[i as usize]);
+            a * w0 + b * w1 + c * w2
+        });
+        (interpolated, colors)
     }
 
     /// True when the scene has area lights (emissive triangles of positive area).
