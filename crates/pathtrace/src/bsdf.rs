@@ -8,8 +8,9 @@ use std::f32::consts::{FRAC_1_PI, TAU};
 
 use illum_core::Color;
 use illum_core::vectors::reflection;
+use illum_lighting::Material;
 use illum_raytrace::optics::split;
-use illum_raytrace::{Geometry, LANES, SurfaceLanes};
+use illum_raytrace::{LANES, SurfaceLanes};
 
 use crate::lanes::{Lf, V3, cosine_hemisphere, dot, mask_of, on};
 use crate::sampling::{phong_lobe, phong_lobe_pdf};
@@ -72,14 +73,15 @@ pub(crate) struct BsdfSamples {
 impl Bsdfs {
     /// The scattering of each hit of `hits` in `mask` (which must be hit lanes) towards
     /// `wo[i]` (= −ray direction); `fresnel(material)` chooses Schlick's weights for the Dirac
-    /// lobes, whose materials come from `geometry` ([`Geometry::lane_material`]).
+    /// lobes, of the lanes whose materials reflect or transmit, which `material(index)` finds
+    /// ([`illum_raytrace::Geometry::lane_material`]).
     #[inline(always)]
     pub(crate) fn new(
         hits: &SurfaceLanes,
-        geometry: &Geometry,
+        material: impl Fn(u32) -> Material,
         wo: &V3,
         mask: u16,
-        fresnel: impl Fn(&illum_lighting::Material) -> bool,
+        fresnel: impl Fn(&Material) -> bool,
     ) -> Bsdfs {
         let mut b = Bsdfs::default();
         let ns = V3 { x: hits.shading_normal[0], y: hits.shading_normal[1], z: hits.shading_normal[2] };
@@ -104,8 +106,8 @@ impl Bsdfs {
         }
         b.ng = ng;
         for i in (0..LANES).filter(|&i| on(hits.specular & mask, i)) {
-            let m = geometry.lane_material(hits.material[i]);
-            let s = split(m, wo.get(i), b.n.get(i), ng.get(i), on(hits.front, i), fresnel(m));
+            let m = material(hits.material[i]);
+            let s = split(&m, wo.get(i), b.n.get(i), ng.get(i), on(hits.front, i), fresnel(&m));
             b.reflected.set(i, s.reflected);
             if let Some(t) = s.transmitted {
                 b.transmitted.set(i, t);
@@ -274,7 +276,6 @@ impl Bsdfs {
 mod tests {
     use super::*;
     use illum_core::Vec3;
-    use illum_lighting::Material;
     use illum_raytrace::rng::SampleRng;
 
     /// The BSDF of one hit, in lane 0, and a scalar face for the tests.
@@ -289,12 +290,22 @@ mod tests {
     }
 
     impl Bsdf {
-        fn new(hit: &SurfaceHit, wo: Vec3, fresnel: bool) -> Bsdf {
-            let mut hits = [None; LANES];
-            hits[0] = Some(*hit);
+        /// The BSDF of `material` hit on the front of the plane z = 0, seen from `wo`.
+        fn new(material: Material, wo: Vec3, fresnel: bool) -> Bsdf {
+            let mut hits = SurfaceLanes { hit: 1, front: 1, ..SurfaceLanes::default() };
+            hits.geometric_normal[2][0] = 1.0;
+            hits.shading_normal[2][0] = 1.0;
+            for (c, (d, s)) in material.k_d.to_array().into_iter().zip(material.k_s.to_array()).enumerate() {
+                hits.k_d[c][0] = d;
+                hits.k_s[c][0] = s;
+            }
+            hits.shininess[0] = material.shininess;
+            if material.mirror.max_component() > 0.0 || material.transmittance.max_component() > 0.0 {
+                hits.specular = 1;
+            }
             let mut w = V3::ZERO;
             w.set(0, wo);
-            Bsdf(Bsdfs::new(&hits, &w, 1, |_| fresnel))
+            Bsdf(Bsdfs::new(&hits, |_| material, &w, 1, |_| fresnel))
         }
 
         fn is_black(&self) -> bool {
@@ -329,21 +340,6 @@ mod tests {
         }
     }
 
-    fn hit(material: Material) -> SurfaceHit {
-        SurfaceHit {
-            t: 1.0,
-            point: Vec3::ZERO,
-            geometric_normal: Vec3::Z,
-            shading_normal: Vec3::Z,
-            lit_normal: Vec3::Z,
-            front: true,
-            material,
-            emission: Color::BLACK,
-            object: 0,
-            triangle: 0,
-        }
-    }
-
     /// ∫ f cos θ dω by importance sampling: the directional albedo seen from `wo`.
     fn albedo(bsdf: &Bsdf, n: u64) -> Color {
         let mut sum = Color::BLACK;
@@ -361,7 +357,7 @@ mod tests {
     #[test]
     fn a_lambertian_surface_reflects_k_d() {
         let m = Material { k_d: Color::new(0.5, 0.25, 0.75), ..Material::default() };
-        let b = Bsdf::new(&hit(m), Vec3::new(0.3, 0.0, 0.95).normalize(), false);
+        let b = Bsdf::new(m, Vec3::new(0.3, 0.0, 0.95).normalize(), false);
         // Every cosine-sampled direction carries exactly k_d.
         let s = b.sample(0.3, 0.2, 0.9).expect("a direction");
         assert!((s.weight.r - 0.5).abs() < 1e-5 && (s.weight.b - 0.75).abs() < 1e-5);
@@ -375,9 +371,9 @@ mod tests {
         // hemisphere. At grazing angles part of the lobe falls below the surface: less.
         for alpha in [1.0, 30.0, 300.0] {
             let m = Material { k_d: Color::BLACK, k_s: Color::splat(0.8), shininess: alpha, ..Material::default() };
-            let a = albedo(&Bsdf::new(&hit(m), Vec3::Z, false), 20_000);
+            let a = albedo(&Bsdf::new(m, Vec3::Z, false), 20_000);
             assert!((a.r - 0.8).abs() < 0.02, "α = {alpha}: {a:?}");
-            let grazing = albedo(&Bsdf::new(&hit(m), Vec3::new(0.95, 0.0, 0.3).normalize(), false), 20_000);
+            let grazing = albedo(&Bsdf::new(m, Vec3::new(0.95, 0.0, 0.3).normalize(), false), 20_000);
             assert!(grazing.r < 0.8, "α = {alpha}: {grazing:?}");
         }
     }
@@ -386,7 +382,7 @@ mod tests {
     fn mirror_and_glass_lobes_carry_their_weights() {
         let chrome = Material { k_d: Color::BLACK, mirror: Color::splat(0.9), ..Material::default() };
         let wo = Vec3::new(0.6, 0.0, 0.8);
-        let s = Bsdf::new(&hit(chrome), wo, false).sample(0.5, 0.1, 0.1).expect("the mirror");
+        let s = Bsdf::new(chrome, wo, false).sample(0.5, 0.1, 0.1).expect("the mirror");
         assert_eq!(s.pdf, None);
         assert!(s.wi.abs_diff_eq(Vec3::new(-0.6, 0.0, 0.8), 1e-6) && (s.weight.r - 0.9).abs() < 1e-6);
         let glass = Material {
@@ -396,7 +392,7 @@ mod tests {
             ior: 1.5,
             ..Material::default()
         };
-        let b = Bsdf::new(&hit(glass), wo, false);
+        let b = Bsdf::new(glass, wo, false);
         let a = albedo(&b, 4000);
         assert!((a.r - 1.0).abs() < 1e-3, "k_r + k_t in expectation: {a:?}");
         let t = b.sample(0.95, 0.0, 0.0).expect("transmitted");
@@ -406,7 +402,7 @@ mod tests {
     #[test]
     fn a_black_surface_scatters_nothing() {
         let m = Material { k_d: Color::BLACK, ..Material::default() };
-        let b = Bsdf::new(&hit(m), Vec3::Z, true);
+        let b = Bsdf::new(m, Vec3::Z, true);
         assert!(b.is_black() && !b.has_smooth());
         assert_eq!(b.sample(0.5, 0.5, 0.5), None);
     }

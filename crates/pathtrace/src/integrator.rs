@@ -485,7 +485,8 @@ impl Walker<'_> {
             wo.y[i] = -paths.direction.y[i];
             wo.z[i] = -paths.direction.z[i];
         }
-        let bsdf = Bsdfs::new(hits, self.geometry, &wo, going, |m| self.opts.fresnel.applies_to(m));
+        let bsdf =
+            Bsdfs::new(hits, |i| *self.geometry.lane_material(i), &wo, going, |m| self.opts.fresnel.applies_to(m));
         ends |= bsdf.black() & going;
         let going = going & !bsdf.black();
         let smooth = bsdf.smooth() & going;
@@ -612,7 +613,7 @@ impl Walker<'_> {
                     && f.color(i).max_component() > 0.0
                     && d2[i] > 0.0
             }) & sampled;
-            let origins = shadow_origins(&point, &ng, &target);
+            let origins = shadow_origins(point, ng, &target);
             for i in 0..LANES {
                 let p_light = pdf_area[i] * d2[i] / cos_e[i];
                 let weight = power_heuristic(p_light, pdf[i]);
