@@ -469,15 +469,18 @@ impl Geometry {
     /// The interpolated unit normal of `hit` on `surface` (the face normal for flat objects,
     /// meshes without normals and exact spheres), and the interpolated vertex colour if the
     /// mesh has colours.
+    #[inline]
     fn interpolated(&self, surface: &Surface, origin: PrimOrigin, hit: &Hit) -> (Vec3, Option<Color>) {
         let face = hit.normal;
-        if origin.kind == PrimKind::Sphere {
-            // The exact sphere's normal is its shading normal too.
+        let smooth = !surface.flat && !surface.normals.is_empty();
+        if origin.kind == PrimKind::Sphere || (!smooth && surface.mesh.colors.is_none()) {
+            // The exact sphere's normal is its shading normal too; a flat, uncoloured mesh
+            // needs no vertex data.
             return (face, None);
         }
         let tri = surface.mesh.triangles[origin.index as usize];
         let (w0, w1, w2) = (1.0 - hit.u - hit.v, hit.u, hit.v);
-        let interpolated = if surface.flat || surface.normals.is_empty() {
+        let interpolated = if !smooth {
             face
         } else {
             let [a, b, c] = tri.map(|i| surface.normals[i as usize]);
