@@ -126,6 +126,114 @@ impl RayLanes {
     }
 }
 
+/// The closest hits of a packet by lane ([`Bvh::intersect_lanes_soa`]): lane `i` holds the
+/// fields of the [`Hit`] of ray `i` when bit `i` of `hit` is set; other lanes' entries are
+/// stale.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HitLanes {
+    /// Lanes with a hit.
+    pub hit: u16,
+    /// [`Hit::t`] by lane.
+    pub t: [f32; LANES],
+    /// [`Hit::u`] by lane.
+    pub u: [f32; LANES],
+    /// [`Hit::v`] by lane.
+    pub v: [f32; LANES],
+    /// [`Hit::prim_idx`] by lane.
+    pub prim_idx: [u32; LANES],
+    /// [`Hit::normal`], `normal[axis][lane]`.
+    pub normal: [[f32; LANES]; 3],
+    /// [`Hit::point`], `point[axis][lane]`.
+    pub point: [[f32; LANES]; 3],
+}
+
+impl HitLanes {
+    /// The hit of lane `lane`, if any.
+    #[must_use]
+    pub fn get(&self, lane: usize) -> Option<Hit> {
+        (self.hit & (1 << lane) != 0).then(|| Hit {
+            t: self.t[lane],
+            prim_idx: self.prim_idx[lane],
+            u: self.u[lane],
+            v: self.v[lane],
+            normal: Vec3::new(self.normal[0][lane], self.normal[1][lane], self.normal[2][lane]),
+            point: Vec3::new(self.point[0][lane], self.point[1][lane], self.point[2][lane]),
+        })
+    }
+
+    /// Stores `hit` in lane `lane` (none: clears its bit).
+    pub fn set(&mut self, lane: usize, hit: Option<Hit>) {
+        let Some(h) = hit else {
+            self.hit &= !(1 << lane);
+            return;
+        };
+        self.hit |= 1 << lane;
+        (self.t[lane], self.u[lane], self.v[lane], self.prim_idx[lane]) = (h.t, h.u, h.v, h.prim_idx);
+        for axis in 0..3 {
+            self.normal[axis][lane] = h.normal[axis];
+            self.point[axis][lane] = h.point[axis];
+        }
+    }
+}
+
+/// The [`HitLanes`] of what a query found, `st`, for the lanes of `active`: per lane the
+/// arithmetic of `Bvh::hit` (the face normal from the packet's corners, the point from the
+/// barycentrics), the corners gathered lane by lane and the rest computed for all lanes at
+/// once; spheres lane by lane.
+#[inline(always)]
+fn finish(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
+    let found = st.hit & active;
+    let mut corners = [[[0.0f32; LANES]; 3]; 3];
+    let mut spheres = 0u16;
+    for i in 0..LANES {
+        if found & (1 << i) == 0 {
+            continue;
+        }
+        let p = &bvh.packets[st.packet[i] as usize];
+        if p.is_sphere() {
+            spheres |= 1 << i;
+            continue;
+        }
+        let lane = st.tri[i] as usize % 4;
+        for (c, corner) in corners.iter_mut().enumerate() {
+            for axis in 0..3 {
+                corner[axis][i] = p.v[c][axis][lane];
+            }
+        }
+        out.prim_idx[i] = p.idx[lane];
+    }
+    let [a, b, d] = &corners;
+    for i in 0..LANES {
+        let (ax, ay, az) = (a[0][i], a[1][i], a[2][i]);
+        let (e1x, e1y, e1z) = (b[0][i] - ax, b[1][i] - ay, b[2][i] - az);
+        let (e2x, e2y, e2z) = (d[0][i] - ax, d[1][i] - ay, d[2][i] - az);
+        // glam's cross and normalize_or_zero, written out.
+        let nx = e1y * e2z - e2y * e1z;
+        let ny = e1z * e2x - e2z * e1x;
+        let nz = e1x * e2y - e2x * e1y;
+        let rcp = 1.0 / (nx * nx + ny * ny + nz * nz).sqrt();
+        let ok = rcp.is_finite() && rcp > 0.0;
+        let n = [if ok { nx * rcp } else { 0.0 }, if ok { ny * rcp } else { 0.0 }, if ok { nz * rcp } else { 0.0 }];
+        let (u, v) = (st.u[i], st.v[i]);
+        let w = 1.0 - u - v;
+        // Lanes outside `found` keep what they held.
+        let keep = found & (1 << i) == 0;
+        for axis in 0..3 {
+            let point = w * a[axis][i] + u * b[axis][i] + v * d[axis][i];
+            out.normal[axis][i] = if keep { out.normal[axis][i] } else { n[axis] };
+            out.point[axis][i] = if keep { out.point[axis][i] } else { point };
+        }
+        out.t[i] = if keep { out.t[i] } else { st.t_far[i] };
+        out.u[i] = if keep { out.u[i] } else { u };
+        out.v[i] = if keep { out.v[i] } else { v };
+    }
+    for i in (0..LANES).filter(|&i| spheres & (1 << i) != 0) {
+        let c = st.closest(i).expect("a hit lane");
+        out.set(i, Some(bvh.hit(&rays.ray(i), c)));
+    }
+    out.hit = (out.hit & !active) | found;
+}
+
 /// The instruction sets the lane code is compiled for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Isa {
@@ -254,12 +362,13 @@ fn bits(f: impl Fn(usize) -> bool) -> u16 {
     pack(&b)
 }
 
-/// Lane `i`'s flag as bit `i`: eight flags (bytes 0 or 1) at a time gathered into the top byte
+/// The lane mask of 16 flags, lane `i`'s flag as bit `i`: eight flags (bytes 0 or 1) at a time gathered into the top byte
 /// of a product, (Σ b_i 2^{8i}) · Σ 2^{56−7i} = Σ b_i 2^{56+i} + terms above 2^63 or below
 /// 2^56 that never carry into it; a few instructions where a loop of shifts and ors compiles
 /// to a chain of shuffles.
 #[inline(always)]
-fn pack(b: &[bool; LANES]) -> u16 {
+#[must_use]
+pub fn pack(b: &[bool; LANES]) -> u16 {
     const M: u64 = 0x0102_0408_1020_4080;
     let mut lo = [0u8; 8];
     let mut hi = [0u8; 8];
@@ -822,6 +931,18 @@ fn dispatch<const ANY: bool, const H: usize>(
     }
 }
 
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq")]
+fn finish_avx512(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
+    finish(bvh, rays, st, active, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn finish_avx2(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
+    finish(bvh, rays, st, active, out);
+}
+
 impl Bvh {
     /// The closest hit of each ray of `rays` whose bit is set in `active`: `out[i]` becomes
     /// exactly what [`Bvh::intersect`]`(&rays.ray(i))` returns (see the [module
@@ -840,6 +961,25 @@ impl Bvh {
 
     /// [`Bvh::intersect_lanes`] with the kernel compiled for `isa`.
     pub(crate) fn intersect_lanes_isa(&self, isa: Isa, rays: &RayLanes, active: u16, out: &mut [Option<Hit>; LANES]) {
+        let mut hits = HitLanes::default();
+        self.intersect_lanes_soa_isa(isa, rays, active, &mut hits);
+        for (i, o) in out.iter_mut().enumerate() {
+            if active & (1 << i) != 0 {
+                *o = hits.get(i);
+            }
+        }
+    }
+
+    /// [`Bvh::intersect_lanes`] into structure-of-arrays hits: lane `i` of `out` becomes
+    /// exactly what [`Bvh::intersect`]`(&rays.ray(i))` returns (the same exception), for the
+    /// lanes of `active`; the others are left as they are.
+    pub fn intersect_lanes_soa(&self, rays: &RayLanes, active: u16, out: &mut HitLanes) {
+        self.intersect_lanes_soa_isa(Isa::detect(), rays, active, out);
+    }
+
+    /// [`Bvh::intersect_lanes_soa`] with the kernel compiled for `isa`.
+    #[allow(unsafe_code)]
+    pub(crate) fn intersect_lanes_soa_isa(&self, isa: Isa, rays: &RayLanes, active: u16, out: &mut HitLanes) {
         let mut st = LaneState {
             t_far: [0.0; LANES],
             u: [0.0; LANES],
@@ -850,20 +990,22 @@ impl Bvh {
         };
         match &self.nodes {
             Nodes::Binary(_) => {
-                for (i, o) in out.iter_mut().enumerate() {
-                    if active & (1 << i) != 0 {
-                        *o = self.intersect(&rays.ray(i));
-                    }
+                for i in (0..LANES).filter(|&i| active & (1 << i) != 0) {
+                    out.set(i, self.intersect(&rays.ray(i)));
                 }
                 return;
             }
             Nodes::Quad(n) => dispatch::<false, 1>(isa, n, &self.packets, rays, active, &mut st),
             Nodes::Oct(n) => dispatch::<false, 2>(isa, n, &self.packets, rays, active, &mut st),
         }
-        for (i, o) in out.iter_mut().enumerate() {
-            if active & (1 << i) != 0 {
-                *o = st.closest(i).map(|c| self.hit(&rays.ray(i), c));
-            }
+        match isa {
+            // SAFETY: as in `dispatch`: the processor has the features of `isa`.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => unsafe { finish_avx512(self, rays, &st, active, out) },
+            // SAFETY: as above.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => unsafe { finish_avx2(self, rays, &st, active, out) },
+            Isa::Base => finish(self, rays, &st, active, out),
         }
     }
 

@@ -71,14 +71,15 @@ pub(crate) fn on(mask: u16, i: usize) -> bool {
     mask & (1 << i) != 0
 }
 
-/// The mask of the lanes for which `f(i)` holds.
+/// The mask of the lanes for which `f(i)` holds (flags first, then packed by
+/// [`illum_accel::pack_lanes`]: a loop of shifts and ors compiles to a chain of shuffles).
 #[inline(always)]
 pub(crate) fn mask_of(f: impl Fn(usize) -> bool) -> u16 {
-    let mut m = 0u16;
+    let mut b = [false; LANES];
     for i in 0..LANES {
-        m |= u16::from(f(i)) << i;
+        b[i] = f(i);
     }
-    m
+    illum_accel::pack_lanes(&b)
 }
 
 /// Per lane, `a · b` (x·x + y·y + z·z, in that order, as glam's `dot`).

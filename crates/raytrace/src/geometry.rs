@@ -7,7 +7,8 @@ use std::sync::Arc;
 use std::f32::consts::PI;
 
 use illum_accel::{
-    BuildOptions, BuildStats, Bvh, BvhBuilder, Hit, MemoryUsage, PrimKind, PrimOrigin, Ray, Sphere, offset_ray_origin,
+    BuildOptions, BuildStats, Bvh, BvhBuilder, Hit, HitLanes, MemoryUsage, PrimKind, PrimOrigin, Ray, Sphere,
+    offset_ray_origin,
 };
 pub use illum_accel::{LANES, RayLanes};
 use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
@@ -64,6 +65,8 @@ fn uniform_sphere(u: f32, v: f32) -> Vec3 {
 /// One object's shading data in world space.
 #[derive(Clone, Debug)]
 struct Surface {
+    /// Exact spheres are marked so that their hits skip the vertex data.
+    sphere: bool,
     mesh: Arc<Mesh>,
     /// World-space unit vertex normals; empty when the mesh has none for every vertex.
     normals: Vec<Vec3>,
@@ -74,6 +77,15 @@ struct Surface {
     flat: bool,
     /// Index of this object's first triangle in [`Emitters::list`], if it emits.
     emitter_base: Option<u32>,
+}
+
+impl Surface {
+    /// True when a hit's shading normal is the face normal and no vertex colour applies (an
+    /// exact sphere, or a flat or normal-less mesh without colours): what
+    /// `Geometry::interpolated` returns without reading vertex data.
+    fn flat_uncoloured(&self) -> bool {
+        self.sphere || ((self.flat || self.normals.is_empty()) && self.mesh.colors.is_none())
+    }
 }
 
 /// The shape of an area light, in world space.
@@ -332,6 +344,7 @@ impl Geometry {
                 }
             }
             surfaces.push(Surface {
+                sphere: sphere.is_some(),
                 mesh: Arc::clone(mesh),
                 normals,
                 front,
@@ -376,33 +389,43 @@ impl Geometry {
     /// lane what [`Geometry::intersect`] finds (the same hit, bit for bit), in the
     /// structure-of-arrays form of [`SurfaceLanes`], without copying materials.
     pub fn intersect_lanes(&self, rays: &RayLanes, active: u16, out: &mut SurfaceLanes) {
-        let mut hits = [None; LANES];
-        self.bvh.intersect_lanes(rays, active, &mut hits);
+        let mut hits = HitLanes::default();
+        self.bvh.intersect_lanes_soa(rays, active, &mut hits);
+        let found = hits.hit & active;
         (out.hit, out.front, out.specular) = (0, 0, 0);
-        for (i, hit) in hits.iter().enumerate() {
-            let Some(hit) = hit.as_ref().filter(|_| active & (1 << i) != 0) else { continue };
-            let Some(origin) = self.bvh.origin(hit.prim_idx) else { continue };
+        // Which side each ray meets: the geometric normal turned towards the ray.
+        let mut front = [false; LANES];
+        for i in 0..LANES {
+            let (n, d) = (&hits.normal, &rays.direction);
+            let facing = d[0][i] * n[0][i] + d[1][i] * n[1][i] + d[2][i] * n[2][i];
+            front[i] = facing < 0.0;
+            let k = if front[i] { 1.0 } else { -1.0 };
+            for axis in 0..3 {
+                out.point[axis][i] = hits.point[axis][i];
+                out.geometric_normal[axis][i] = k * n[axis][i];
+                out.shading_normal[axis][i] = k * n[axis][i];
+            }
+            out.t[i] = hits.t[i];
+        }
+        for i in (0..LANES).filter(|&i| found & (1 << i) != 0) {
+            let Some(origin) = self.bvh.origin(hits.prim_idx[i]) else { continue };
             let surface = &self.surfaces[origin.object as usize];
-            let face = hit.normal;
-            let (interpolated, colors) = self.interpolated(surface, origin, hit);
-            let direction = Vec3::new(rays.direction[0][i], rays.direction[1][i], rays.direction[2][i]);
-            let front = direction.dot(face) < 0.0;
-            let facing = if front { 1.0 } else { -1.0 };
-            let back_side = self.two_sided && !front;
+            let back_side = self.two_sided && !front[i];
             let material = if back_side { &surface.back } else { &surface.front };
             let (mut k_d, mut k_s, mut emission) = (material.k_d, material.k_s, material.emission);
-            if let (Some(cm), Some(color)) = (surface.color_material, colors) {
-                let m = cm.apply(material, color);
-                (k_d, k_s, emission) = (m.k_d, m.k_s, m.emission);
+            if !surface.flat_uncoloured() {
+                let hit = hits.get(i).expect("a hit lane");
+                let (interpolated, colors) = self.interpolated(surface, origin, &hit);
+                let k = if front[i] { 1.0 } else { -1.0 };
+                for axis in 0..3 {
+                    out.shading_normal[axis][i] = k * interpolated[axis];
+                }
+                if let (Some(cm), Some(color)) = (surface.color_material, colors) {
+                    let m = cm.apply(material, color);
+                    (k_d, k_s, emission) = (m.k_d, m.k_s, m.emission);
+                }
             }
-            let emission = if front || self.two_sided { emission } else { Color::BLACK };
-            let (ng, ns) = (facing * face, facing * interpolated);
-            out.t[i] = hit.t;
-            for axis in 0..3 {
-                out.point[axis][i] = hit.point[axis];
-                out.geometric_normal[axis][i] = ng[axis];
-                out.shading_normal[axis][i] = ns[axis];
-            }
+            let emission = if front[i] || self.two_sided { emission } else { Color::BLACK };
             for (c, (d, (s, e))) in
                 k_d.to_array().into_iter().zip(k_s.to_array().into_iter().zip(emission.to_array())).enumerate()
             {
@@ -415,7 +438,7 @@ impl Geometry {
             out.object[i] = origin.object;
             out.triangle[i] = origin.index;
             out.hit |= 1 << i;
-            out.front |= u16::from(front) << i;
+            out.front |= u16::from(front[i]) << i;
             if material.mirror.max_component() > 0.0 || material.transmittance.max_component() > 0.0 {
                 out.specular |= 1 << i;
             }
