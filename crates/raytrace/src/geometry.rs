@@ -388,6 +388,7 @@ impl Geometry {
     /// lane `i`), by one packet query of the BVH ([`Bvh::intersect_lanes`]), into `out`: per
     /// lane what [`Geometry::intersect`] finds (the same hit, bit for bit), in the
     /// structure-of-arrays form of [`SurfaceLanes`], without copying materials.
+    #[allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
     pub fn intersect_lanes(&self, rays: &RayLanes, active: u16, out: &mut SurfaceLanes) {
         let mut hits = HitLanes::default();
         self.bvh.intersect_lanes_soa(rays, active, &mut hits);
