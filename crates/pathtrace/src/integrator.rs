@@ -577,24 +577,35 @@ impl Walker<'_> {
         // The area-light sample: a point on an emitter per lane.
         let (area, rest) = shadows.split_first_mut().expect("the area-light batch");
         area.mask = 0;
-        let mut to_light = V3::ZERO;
+        let mut on_light = V3::ZERO;
         let mut normal = V3::ZERO;
-        let mut radiance = V3::ZERO;
+        let (mut front, mut back) = (V3::ZERO, V3::ZERO);
         let mut pdf_area = [0.0f32; LANES];
-        let mut target = V3::ZERO;
         let mut sampled = 0u16;
         for i in (0..LANES).filter(|&i| on(smooth, i)) {
             let Some(s) = self.geometry.sample_emitter(point.get(i), u[i], u1[i], u2[i]) else { continue };
-            let d = s.point - point.get(i);
-            to_light.set(i, d);
+            on_light.set(i, s.point);
             normal.set(i, s.normal);
-            radiance.set_color(i, s.radiance_towards(-d));
+            front.set_color(i, s.emitter.front);
+            back.set_color(i, s.emitter.back);
             pdf_area[i] = s.pdf_area;
-            let side = if d.dot(s.normal) < 0.0 { s.normal } else { -s.normal };
-            target.set(i, offset_origin(s.point, side));
             sampled |= 1 << i;
         }
         if sampled != 0 {
+            // Towards the light; the radiance its sampled side sends (`radiance_towards`); the
+            // shadow ray's end moved off the light towards the receiver.
+            let mut to_light = V3::ZERO;
+            let mut radiance = V3::ZERO;
+            let mut side = V3::ZERO;
+            for i in 0..LANES {
+                let d = on_light.get(i) - point.get(i);
+                to_light.set(i, d);
+                let n = normal.get(i);
+                let lit = (-d).dot(n) > 0.0;
+                radiance.set(i, if lit { front.get(i) } else { back.get(i) });
+                side.set(i, if d.dot(n) < 0.0 { n } else { -n });
+            }
+            let target = offset_origins(&on_light, &side);
             let d2 = dot(&to_light, &to_light);
             let mut wi = V3::ZERO;
             for i in 0..LANES {
