@@ -4,7 +4,8 @@
 # conformance tests against llvmpipe; Slurm and munge, for the render-farm test
 # crates/cli/tests/slurm.rs; valgrind, the nightly toolchain and cargo-fuzz, for the hardening
 # steps; the wasm32 target, wasm-bindgen-cli, chromium and playwright-core for the lab), then
-# `cargo test --workspace`, the lab's browser suite (scripts/test-lab.sh, which fails loudly if
+# `cargo test --workspace`, the SIMD identity tests again in the release profile, the lab's
+# browser suite (scripts/test-lab.sh, which fails loudly if
 # the wasm build or the browser is missing), then the hardening steps of docs/reliability.md:
 # every GL conformance program under valgrind and ASan/UBSan (scripts/sanitize.sh), and every
 # fuzz target for a fixed number of inputs under ASan (scripts/fuzz.sh --ci).
@@ -23,6 +24,10 @@ fi
 scripts/install-lab.sh
 
 cargo test --workspace --locked "$@"
+# The SIMD lane code must give the same bits at every width (AVX-512, AVX2, baseline) as the
+# optimiser compiles it for a release: its identity tests again, in the release profile.
+echo "test.sh: the SIMD identity tests in the release profile" >&2
+cargo test --release --locked -p illum-accel -p illum-pathtrace --lib -- every_instruction_set every_simd_width
 echo "test.sh: the lab in chromium (scripts/test-lab.sh)" >&2
 scripts/test-lab.sh
 echo "test.sh: the GL conformance programs under valgrind and ASan/UBSan" >&2
