@@ -21,7 +21,8 @@
 
 use std::f32::consts::PI;
 
-use illum_accel::{Bvh, Ray, offset_ray_origin};
+use illum_accel::{Bvh, Ray};
+use illum_raytrace::offset_origin;
 use illum_core::Vec3;
 
 use crate::error::RadiosityError;
@@ -181,7 +182,10 @@ pub fn point_to_polygon(
             continue;
         }
         let visible = bvh.is_none_or(|bvh| {
-            let y = offset_ray_origin(target, source_normal);
+            // Off the source by more than the error of a hit on it, relative to the point's
+            // magnitude too (`offset_origin`): a segment ending a few ulps short of a large
+            // wall in a coordinate plane must not be decided by rounding.
+            let y = offset_origin(target, source_normal);
             !bvh.occluded(&Ray::spawn_to(x, n, y))
         });
         if visible {
