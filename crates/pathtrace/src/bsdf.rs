@@ -2,16 +2,21 @@
 //! energy-conserving Phong lobe (k_s, shininess), a mirror (k_r) and a dielectric's transmission
 //! (k_t, ior), weighted as the Whitted tracer weights them.
 
+#![allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
+
 use std::f32::consts::{FRAC_1_PI, TAU};
 
+use illum_core::Color;
 use illum_core::vectors::reflection;
-use illum_core::{Color, Vec3};
-use illum_raytrace::SurfaceHit;
+use illum_lighting::Material;
 use illum_raytrace::optics::split;
+use illum_raytrace::{LANES, SurfaceLanes};
 
-use crate::sampling::{cosine_hemisphere, cosine_hemisphere_pdf, phong_lobe, phong_lobe_pdf};
+use crate::lanes::{Lf, V3, cosine_hemisphere, dot, mask_of, on};
+use crate::sampling::{phong_lobe, phong_lobe_pdf};
 
-/// The scattering at one hit, seen from the outgoing direction `wo`.
+/// The scattering at the hits of up to [`LANES`] paths, one per lane, each seen from its
+/// outgoing direction `wo`.
 ///
 /// f(wo, wi) = k_d/π + k_s (α + 2)/(2π) max(0, r·wi)^α for wi on the side of `wo` (both the
 /// shading and the geometric normal must agree), with r the mirror direction of wo: the
@@ -25,163 +30,313 @@ use crate::sampling::{cosine_hemisphere, cosine_hemisphere_pdf, phong_lobe, phon
 /// weight (k_d, k_s, k_r, k_t), then a direction in it: cosine-weighted for the Lambertian lobe,
 /// cos^α about r for the Phong lobe. The two smooth lobes share directions, so the density of a
 /// direction is the mixture p_d·pdf_d + p_s·pdf_s.
-#[derive(Clone, Copy, Debug)]
-pub struct Bsdf {
-    n: Vec3,
-    ng: Vec3,
-    r: Vec3,
-    k_d: Color,
-    k_s: Color,
-    exponent: f32,
-    reflect: Color,
-    transmit: Color,
-    reflected: Vec3,
-    transmitted: Option<Vec3>,
+///
+/// Lanes not in [`Bsdfs::new`]'s mask hold a black BSDF.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Bsdfs {
+    n: V3,
+    ng: V3,
+    r: V3,
+    k_d: V3,
+    k_s: V3,
+    exponent: Lf,
+    reflect: V3,
+    transmit: V3,
+    reflected: V3,
+    transmitted: V3,
+    /// Lanes with a transmitted direction (not totally reflected).
+    has_transmitted: u16,
     /// Lobe probabilities: diffuse, glossy, mirror, transmission (summing to 1, or all 0).
-    p: [f32; 4],
+    p: [Lf; 4],
+    /// Lanes with a glossy lobe (p[1] > 0), the only ones that need `powf`.
+    glossy: u16,
 }
 
-/// A direction drawn from a [`Bsdf`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BsdfSample {
+/// Directions drawn from [`Bsdfs`].
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct BsdfSamples {
+    /// Lanes that drew a direction.
+    pub(crate) valid: u16,
+    /// Of those, the lanes whose direction came from a Dirac lobe, which light sampling cannot
+    /// produce (no density).
+    pub(crate) dirac: u16,
     /// The incident direction (unit, away from the surface).
-    pub wi: Vec3,
+    pub(crate) wi: V3,
     /// f · cos θ / pdf for smooth lobes, k / p for Dirac ones: what the path throughput is
     /// multiplied by.
-    pub weight: Color,
-    /// The density of `wi` per unit solid angle for smooth lobes (for multiple importance
-    /// sampling); `None` for Dirac lobes, which light sampling cannot produce.
-    pub pdf: Option<f32>,
+    pub(crate) weight: V3,
+    /// The density of `wi` per unit solid angle, for multiple importance sampling (smooth
+    /// lobes only).
+    pub(crate) pdf: Lf,
 }
 
-impl Bsdf {
-    /// The scattering of `hit`'s material towards `wo` (= −ray direction); `fresnel` chooses
-    /// Schlick's weights for the Dirac lobes.
-    #[must_use]
-    pub fn new(hit: &SurfaceHit, wo: Vec3, fresnel: bool) -> Bsdf {
-        let m = &hit.material;
-        let (n, ng) = (hit.shading_normal, hit.geometric_normal);
-        // A shading normal facing away from wo would flip the lobes: use the face instead.
-        let n = if n.dot(wo) > 0.0 { n } else { ng };
-        let exponent = if m.shininess.is_finite() { m.shininess.max(0.0) } else { 0.0 };
-        let (reflect, transmit, reflected, transmitted) =
-            if m.mirror.max_component() > 0.0 || m.transmittance.max_component() > 0.0 {
-                let s = split(m, wo, n, ng, hit.front, fresnel);
-                (s.reflect, s.transmit, s.reflected, s.transmitted)
-            } else {
-                (Color::BLACK, Color::BLACK, Vec3::ZERO, None)
-            };
-        let weights = [m.k_d.mean(), m.k_s.mean(), reflect.mean(), transmit.mean()]
-            .map(|w| if w.is_finite() { w.max(0.0) } else { 0.0 });
-        let total: f32 = weights.iter().sum();
-        let p = if total > 0.0 { weights.map(|w| w / total) } else { [0.0; 4] };
-        Bsdf {
-            n,
-            ng,
-            r: reflection(wo, n),
-            k_d: m.k_d,
-            k_s: m.k_s,
-            exponent,
-            reflect,
-            transmit,
-            reflected,
-            transmitted,
-            p,
+impl Bsdfs {
+    /// The scattering of each hit of `hits` in `mask` (which must be hit lanes) towards
+    /// `wo[i]` (= −ray direction); `fresnel(material)` chooses Schlick's weights for the Dirac
+    /// lobes, of the lanes whose materials reflect or transmit, which `material(index)` finds
+    /// ([`illum_raytrace::Geometry::lane_material`]).
+    #[inline(always)]
+    pub(crate) fn new(
+        hits: &SurfaceLanes,
+        material: impl Fn(u32) -> Material,
+        wo: &V3,
+        mask: u16,
+        fresnel: impl Fn(&Material) -> bool,
+    ) -> Bsdfs {
+        let mut b = Bsdfs::default();
+        let ns = V3 { x: hits.shading_normal[0], y: hits.shading_normal[1], z: hits.shading_normal[2] };
+        let ng = V3 { x: hits.geometric_normal[0], y: hits.geometric_normal[1], z: hits.geometric_normal[2] };
+        let facing = dot(&ns, wo);
+        let mut weights = [[0.0f32; LANES]; 4];
+        for i in 0..LANES {
+            // A shading normal facing away from wo would flip the lobes: use the face instead.
+            let n = if facing[i] > 0.0 { ns.get(i) } else { ng.get(i) };
+            let wo = wo.get(i);
+            b.n.set(i, n);
+            b.r.set(i, reflection(wo, n));
+            let shininess = hits.shininess[i];
+            b.exponent[i] = if shininess.is_finite() { shininess.max(0.0) } else { 0.0 };
+            let k_d = Color::new(hits.k_d[0][i], hits.k_d[1][i], hits.k_d[2][i]);
+            let k_s = Color::new(hits.k_s[0][i], hits.k_s[1][i], hits.k_s[2][i]);
+            b.k_d.set_color(i, k_d);
+            b.k_s.set_color(i, k_s);
+            for (k, w) in [k_d.mean(), k_s.mean()].into_iter().enumerate() {
+                weights[k][i] = if w.is_finite() { w.max(0.0) } else { 0.0 };
+            }
         }
+        b.ng = ng;
+        for i in (0..LANES).filter(|&i| on(hits.specular & mask, i)) {
+            let m = material(hits.material[i]);
+            let s = split(&m, wo.get(i), b.n.get(i), ng.get(i), on(hits.front, i), fresnel(&m));
+            b.reflected.set(i, s.reflected);
+            if let Some(t) = s.transmitted {
+                b.transmitted.set(i, t);
+                b.has_transmitted |= 1 << i;
+            }
+            b.reflect.set_color(i, s.reflect);
+            b.transmit.set_color(i, s.transmit);
+            for (k, w) in [s.reflect.mean(), s.transmit.mean()].into_iter().enumerate() {
+                weights[k + 2][i] = if w.is_finite() { w.max(0.0) } else { 0.0 };
+            }
+        }
+        for i in 0..LANES {
+            let total = weights[0][i] + weights[1][i] + weights[2][i] + weights[3][i];
+            for k in 0..4 {
+                let p = if total > 0.0 { weights[k][i] / total } else { 0.0 };
+                b.p[k][i] = if on(mask, i) { p } else { 0.0 };
+            }
+        }
+        b.glossy = mask_of(|i| b.p[1][i] > 0.0);
+        b
     }
 
-    /// True when nothing is scattered (a black or purely emissive surface): the path ends.
-    #[must_use]
-    pub fn is_black(&self) -> bool {
-        self.p.iter().all(|&p| p == 0.0)
+    /// Lanes that scatter nothing (a black or purely emissive surface): their paths end.
+    #[inline(always)]
+    pub(crate) fn black(&self) -> u16 {
+        mask_of(|i| (self.p[0][i] == 0.0) & (self.p[1][i] == 0.0) & (self.p[2][i] == 0.0) & (self.p[3][i] == 0.0))
     }
 
-    /// True when some light is scattered by the smooth lobes, so that light sampling can help.
-    #[must_use]
-    pub fn has_smooth(&self) -> bool {
-        self.p[0] + self.p[1] > 0.0
+    /// Lanes where the smooth lobes scatter some light, so that light sampling can help.
+    #[inline(always)]
+    pub(crate) fn smooth(&self) -> u16 {
+        mask_of(|i| self.p[0][i] + self.p[1][i] > 0.0)
     }
 
     /// max(0, cos θ) of `wi` against the shading normal, the cosine of the rendering equation.
-    #[must_use]
-    pub fn cos_theta(&self, wi: Vec3) -> f32 {
-        wi.dot(self.n).max(0.0)
+    #[inline(always)]
+    pub(crate) fn cos_theta(&self, wi: &V3) -> Lf {
+        dot(wi, &self.n).map(|c| c.max(0.0))
     }
 
-    /// The smooth part f(wo, wi) (the Dirac lobes are zero almost everywhere).
-    #[must_use]
-    pub fn eval(&self, wi: Vec3) -> Color {
-        if wi.dot(self.n) <= 0.0 || wi.dot(self.ng) <= 0.0 {
-            return Color::BLACK;
+    /// The smooth part f(wo, wi) (the Dirac lobes are zero almost everywhere), in every lane.
+    #[inline(always)]
+    pub(crate) fn eval(&self, wi: &V3) -> V3 {
+        let (cn, cg) = (dot(wi, &self.n), dot(wi, &self.ng));
+        let mut f = V3::ZERO;
+        for i in 0..LANES {
+            let above = (cn[i] > 0.0) & (cg[i] > 0.0);
+            f.x[i] = if above { self.k_d.x[i] * FRAC_1_PI } else { 0.0 };
+            f.y[i] = if above { self.k_d.y[i] * FRAC_1_PI } else { 0.0 };
+            f.z[i] = if above { self.k_d.z[i] * FRAC_1_PI } else { 0.0 };
         }
-        let mut f = self.k_d * FRAC_1_PI;
-        if self.p[1] > 0.0 {
-            let c = self.r.dot(wi);
-            if c > 0.0 {
-                f += self.k_s * ((self.exponent + 2.0) / TAU * c.powf(self.exponent));
+        if self.glossy != 0 {
+            let c = dot(&self.r, wi);
+            for i in (0..LANES).filter(|&i| on(self.glossy, i) && cn[i] > 0.0 && cg[i] > 0.0 && c[i] > 0.0) {
+                let e = self.exponent[i];
+                let g = (e + 2.0) / TAU * c[i].powf(e);
+                f.set_color(i, f.color(i) + self.k_s.color(i) * g);
             }
         }
         f
     }
 
-    /// Density of `wi` under [`Bsdf::sample`]'s smooth lobes, per unit solid angle.
-    #[must_use]
-    pub fn pdf(&self, wi: Vec3) -> f32 {
-        if wi.dot(self.n) <= 0.0 || wi.dot(self.ng) <= 0.0 {
-            return 0.0;
+    /// Density of `wi` under [`Bsdfs::sample`]'s smooth lobes, per unit solid angle, in every
+    /// lane.
+    #[inline(always)]
+    pub(crate) fn pdf(&self, wi: &V3) -> Lf {
+        let (cn, cg) = (dot(wi, &self.n), dot(wi, &self.ng));
+        let mut pdf = [0.0; LANES];
+        for i in 0..LANES {
+            let above = (cn[i] > 0.0) & (cg[i] > 0.0);
+            pdf[i] = if above { self.p[0][i] * (cn[i].max(0.0) * FRAC_1_PI) } else { 0.0 };
         }
-        let mut pdf = self.p[0] * cosine_hemisphere_pdf(wi.dot(self.n));
-        if self.p[1] > 0.0 {
-            pdf += self.p[1] * phong_lobe_pdf(self.r.dot(wi), self.exponent);
+        if self.glossy != 0 {
+            let c = dot(&self.r, wi);
+            for i in (0..LANES).filter(|&i| on(self.glossy, i) && cn[i] > 0.0 && cg[i] > 0.0) {
+                pdf[i] += self.p[1][i] * phong_lobe_pdf(c[i], self.exponent[i]);
+            }
         }
         pdf
     }
 
-    /// Draws an incident direction from `u_lobe` (which lobe) and (`u1`, `u2`) (where in it).
-    /// `None` when the surface scatters nothing or the drawn direction falls below it.
-    #[must_use]
-    pub fn sample(&self, u_lobe: f32, u1: f32, u2: f32) -> Option<BsdfSample> {
-        let [pd, ps, pr, _] = self.p;
-        if self.is_black() {
-            return None;
+    /// Draws an incident direction in each lane of `mask` from `u_lobe` (which lobe) and
+    /// (`u1`, `u2`) (where in it). A lane is not valid when its surface scatters nothing or
+    /// the drawn direction falls below it.
+    #[inline(always)]
+    pub(crate) fn sample(&self, mask: u16, u_lobe: &Lf, u1: &Lf, u2: &Lf) -> BsdfSamples {
+        let mut s = BsdfSamples::default();
+        let mask = mask & !self.black();
+        let [pd, ps, pr, _] = &self.p;
+        // Directions of the Lambertian lobe everywhere; the others replace them where chosen.
+        for i in 0..LANES {
+            s.wi.set(i, cosine_hemisphere(self.n.get(i), u1[i], u2[i]));
         }
-        if u_lobe < pd + ps {
-            let wi =
-                if u_lobe < pd { cosine_hemisphere(self.n, u1, u2) } else { phong_lobe(self.r, self.exponent, u1, u2) };
-            let pdf = self.pdf(wi);
-            if pdf <= 0.0 || !pdf.is_finite() {
-                return None;
-            }
-            let weight = self.eval(wi) * (wi.dot(self.n) / pdf);
-            return Some(BsdfSample { wi, weight, pdf: Some(pdf) });
+        let smooth = mask_of(|i| u_lobe[i] < pd[i] + ps[i]) & mask;
+        let glossy = mask_of(|i| u_lobe[i] >= pd[i]) & smooth;
+        for i in (0..LANES).filter(|&i| on(glossy, i)) {
+            s.wi.set(i, phong_lobe(self.r.get(i), self.exponent[i], u1[i], u2[i]));
         }
-        if u_lobe < pd + ps + pr || self.transmitted.is_none() {
-            return Some(BsdfSample { wi: self.reflected, weight: self.reflect * (1.0 / self.p[2]), pdf: None })
-                .filter(|_| self.p[2] > 0.0);
+        let mirror = mask_of(|i| u_lobe[i] < pd[i] + ps[i] + pr[i] || !on(self.has_transmitted, i)) & mask & !smooth;
+        let transmitted = mask & !smooth & !mirror;
+        let pdf = self.pdf(&s.wi);
+        let f = self.eval(&s.wi);
+        let cn = dot(&s.wi, &self.n);
+        for i in 0..LANES {
+            let k = cn[i] / pdf[i];
+            let (wx, wy, wz) = (f.x[i] * k, f.y[i] * k, f.z[i] * k);
+            let rm = 1.0 / self.p[2][i];
+            let rt = 1.0 / self.p[3][i];
+            let (mx, my, mz) = (self.reflect.x[i] * rm, self.reflect.y[i] * rm, self.reflect.z[i] * rm);
+            let (tx, ty, tz) = (self.transmit.x[i] * rt, self.transmit.y[i] * rt, self.transmit.z[i] * rt);
+            let is_m = on(mirror, i);
+            let is_t = on(transmitted, i);
+            s.weight.x[i] = if is_m {
+                mx
+            } else if is_t {
+                tx
+            } else {
+                wx
+            };
+            s.weight.y[i] = if is_m {
+                my
+            } else if is_t {
+                ty
+            } else {
+                wy
+            };
+            s.weight.z[i] = if is_m {
+                mz
+            } else if is_t {
+                tz
+            } else {
+                wz
+            };
+            s.wi.x[i] = if is_m {
+                self.reflected.x[i]
+            } else if is_t {
+                self.transmitted.x[i]
+            } else {
+                s.wi.x[i]
+            };
+            s.wi.y[i] = if is_m {
+                self.reflected.y[i]
+            } else if is_t {
+                self.transmitted.y[i]
+            } else {
+                s.wi.y[i]
+            };
+            s.wi.z[i] = if is_m {
+                self.reflected.z[i]
+            } else if is_t {
+                self.transmitted.z[i]
+            } else {
+                s.wi.z[i]
+            };
         }
-        let wi = self.transmitted?;
-        Some(BsdfSample { wi, weight: self.transmit * (1.0 / self.p[3]), pdf: None })
+        s.pdf = pdf;
+        let smooth_ok = mask_of(|i| (pdf[i] > 0.0) & pdf[i].is_finite()) & smooth;
+        let mirror_ok = mask_of(|i| self.p[2][i] > 0.0) & mirror;
+        s.valid = smooth_ok | mirror_ok | transmitted;
+        s.dirac = mirror_ok | transmitted;
+        s
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use illum_lighting::Material;
+    use illum_core::Vec3;
     use illum_raytrace::rng::SampleRng;
 
-    fn hit(material: Material) -> SurfaceHit {
-        SurfaceHit {
-            t: 1.0,
-            point: Vec3::ZERO,
-            geometric_normal: Vec3::Z,
-            shading_normal: Vec3::Z,
-            lit_normal: Vec3::Z,
-            front: true,
-            material,
-            emission: Color::BLACK,
-            object: 0,
-            triangle: 0,
+    /// The BSDF of one hit, in lane 0, and a scalar face for the tests.
+    struct Bsdf(Bsdfs);
+
+    /// A direction drawn from lane 0.
+    #[derive(Debug, PartialEq)]
+    struct BsdfSample {
+        wi: Vec3,
+        weight: Color,
+        pdf: Option<f32>,
+    }
+
+    impl Bsdf {
+        /// The BSDF of `material` hit on the front of the plane z = 0, seen from `wo`.
+        fn new(material: Material, wo: Vec3, fresnel: bool) -> Bsdf {
+            let mut hits = SurfaceLanes { hit: 1, front: 1, ..SurfaceLanes::default() };
+            hits.geometric_normal[2][0] = 1.0;
+            hits.shading_normal[2][0] = 1.0;
+            for (c, (d, s)) in material.k_d.to_array().into_iter().zip(material.k_s.to_array()).enumerate() {
+                hits.k_d[c][0] = d;
+                hits.k_s[c][0] = s;
+            }
+            hits.shininess[0] = material.shininess;
+            if material.mirror.max_component() > 0.0 || material.transmittance.max_component() > 0.0 {
+                hits.specular = 1;
+            }
+            let mut w = V3::ZERO;
+            w.set(0, wo);
+            Bsdf(Bsdfs::new(&hits, |_| material, &w, 1, |_| fresnel))
+        }
+
+        fn is_black(&self) -> bool {
+            self.0.black() & 1 != 0
+        }
+
+        fn has_smooth(&self) -> bool {
+            self.0.smooth() & 1 != 0
+        }
+
+        fn splat(wi: Vec3) -> V3 {
+            let mut w = V3::ZERO;
+            w.set(0, wi);
+            w
+        }
+
+        fn eval(&self, wi: Vec3) -> Color {
+            self.0.eval(&Bsdf::splat(wi)).color(0)
+        }
+
+        fn pdf(&self, wi: Vec3) -> f32 {
+            self.0.pdf(&Bsdf::splat(wi))[0]
+        }
+
+        fn sample(&self, u: f32, u1: f32, u2: f32) -> Option<BsdfSample> {
+            let s = self.0.sample(1, &[u; LANES], &[u1; LANES], &[u2; LANES]);
+            (s.valid & 1 != 0).then(|| BsdfSample {
+                wi: s.wi.get(0),
+                weight: s.weight.color(0),
+                pdf: (s.dirac & 1 == 0).then_some(s.pdf[0]),
+            })
         }
     }
 
@@ -202,7 +357,7 @@ mod tests {
     #[test]
     fn a_lambertian_surface_reflects_k_d() {
         let m = Material { k_d: Color::new(0.5, 0.25, 0.75), ..Material::default() };
-        let b = Bsdf::new(&hit(m), Vec3::new(0.3, 0.0, 0.95).normalize(), false);
+        let b = Bsdf::new(m, Vec3::new(0.3, 0.0, 0.95).normalize(), false);
         // Every cosine-sampled direction carries exactly k_d.
         let s = b.sample(0.3, 0.2, 0.9).expect("a direction");
         assert!((s.weight.r - 0.5).abs() < 1e-5 && (s.weight.b - 0.75).abs() < 1e-5);
@@ -216,9 +371,9 @@ mod tests {
         // hemisphere. At grazing angles part of the lobe falls below the surface: less.
         for alpha in [1.0, 30.0, 300.0] {
             let m = Material { k_d: Color::BLACK, k_s: Color::splat(0.8), shininess: alpha, ..Material::default() };
-            let a = albedo(&Bsdf::new(&hit(m), Vec3::Z, false), 20_000);
+            let a = albedo(&Bsdf::new(m, Vec3::Z, false), 20_000);
             assert!((a.r - 0.8).abs() < 0.02, "α = {alpha}: {a:?}");
-            let grazing = albedo(&Bsdf::new(&hit(m), Vec3::new(0.95, 0.0, 0.3).normalize(), false), 20_000);
+            let grazing = albedo(&Bsdf::new(m, Vec3::new(0.95, 0.0, 0.3).normalize(), false), 20_000);
             assert!(grazing.r < 0.8, "α = {alpha}: {grazing:?}");
         }
     }
@@ -227,7 +382,7 @@ mod tests {
     fn mirror_and_glass_lobes_carry_their_weights() {
         let chrome = Material { k_d: Color::BLACK, mirror: Color::splat(0.9), ..Material::default() };
         let wo = Vec3::new(0.6, 0.0, 0.8);
-        let s = Bsdf::new(&hit(chrome), wo, false).sample(0.5, 0.1, 0.1).expect("the mirror");
+        let s = Bsdf::new(chrome, wo, false).sample(0.5, 0.1, 0.1).expect("the mirror");
         assert_eq!(s.pdf, None);
         assert!(s.wi.abs_diff_eq(Vec3::new(-0.6, 0.0, 0.8), 1e-6) && (s.weight.r - 0.9).abs() < 1e-6);
         let glass = Material {
@@ -237,7 +392,7 @@ mod tests {
             ior: 1.5,
             ..Material::default()
         };
-        let b = Bsdf::new(&hit(glass), wo, false);
+        let b = Bsdf::new(glass, wo, false);
         let a = albedo(&b, 4000);
         assert!((a.r - 1.0).abs() < 1e-3, "k_r + k_t in expectation: {a:?}");
         let t = b.sample(0.95, 0.0, 0.0).expect("transmitted");
@@ -247,7 +402,7 @@ mod tests {
     #[test]
     fn a_black_surface_scatters_nothing() {
         let m = Material { k_d: Color::BLACK, ..Material::default() };
-        let b = Bsdf::new(&hit(m), Vec3::Z, true);
+        let b = Bsdf::new(m, Vec3::Z, true);
         assert!(b.is_black() && !b.has_smooth());
         assert_eq!(b.sample(0.5, 0.5, 0.5), None);
     }

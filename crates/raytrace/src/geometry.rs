@@ -6,7 +6,11 @@ use std::sync::Arc;
 
 use std::f32::consts::PI;
 
-use illum_accel::{BuildOptions, BuildStats, Bvh, BvhBuilder, MemoryUsage, PrimKind, Ray, Sphere, offset_ray_origin};
+use illum_accel::{
+    BuildOptions, BuildStats, Bvh, BvhBuilder, Hit, HitLanes, MemoryUsage, PrimKind, PrimOrigin, Ray, Sphere,
+    offset_ray_origin,
+};
+pub use illum_accel::{LANES, RayLanes};
 use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
 use illum_lighting::{ColorMaterial, Material};
 use illum_scene::{Analytic, Scene, ShadingMode};
@@ -22,6 +26,7 @@ use illum_scene::{Analytic, Scene, ShadingMode};
 /// rays found the wall itself and its direct light came out 19 % dark, against Mitsuba 3 and
 /// the closed form. The extra term, relative to the point's largest coordinate, covers that
 /// error and is too small to matter elsewhere (a relative 1.5 · 10⁻⁵).
+#[inline]
 #[must_use]
 pub fn offset_origin(p: Vec3, n: Vec3) -> Vec3 {
     offset_ray_origin(p, n) + n * (p.abs().max_element() * (1.0 / 65536.0))
@@ -60,6 +65,8 @@ fn uniform_sphere(u: f32, v: f32) -> Vec3 {
 /// One object's shading data in world space.
 #[derive(Clone, Debug)]
 struct Surface {
+    /// Exact spheres are marked so that their hits skip the vertex data.
+    sphere: bool,
     mesh: Arc<Mesh>,
     /// World-space unit vertex normals; empty when the mesh has none for every vertex.
     normals: Vec<Vec3>,
@@ -70,6 +77,15 @@ struct Surface {
     flat: bool,
     /// Index of this object's first triangle in [`Emitters::list`], if it emits.
     emitter_base: Option<u32>,
+}
+
+impl Surface {
+    /// True when a hit's shading normal is the face normal and no vertex colour applies (an
+    /// exact sphere, or a flat or normal-less mesh without colours): what
+    /// `Geometry::interpolated` returns without reading vertex data.
+    fn flat_uncoloured(&self) -> bool {
+        self.sphere || ((self.flat || self.normals.is_empty()) && self.mesh.colors.is_none())
+    }
 }
 
 /// The shape of an area light, in world space.
@@ -150,11 +166,8 @@ impl Emitters {
     /// Computes the per-emitter tables once every emitter is in.
     fn finish(&mut self) {
         let total = self.total;
-        self.prob = self
-            .list
-            .iter()
-            .map(|e| if total > 0.0 { (Emitters::weight(e) / total) as f32 } else { 0.0 })
-            .collect();
+        self.prob =
+            self.list.iter().map(|e| if total > 0.0 { (Emitters::weight(e) / total) as f32 } else { 0.0 }).collect();
         self.normal = self
             .list
             .iter()
@@ -168,6 +181,42 @@ impl Emitters {
     fn probability(&self, idx: usize) -> f32 {
         self.prob[idx]
     }
+}
+
+/// The closest surfaces along the [`LANES`] rays of a packet, by lane, with what the path
+/// tracer's shading reads ([`Geometry::intersect_lanes`]): the fields of [`SurfaceHit`] in
+/// structure-of-arrays form, the material's colours (colour material applied) and an index for
+/// the rest of it ([`Geometry::lane_material`]). Entries of lanes not in `hit` are stale.
+#[derive(Clone, Debug, Default)]
+pub struct SurfaceLanes {
+    /// Lanes whose ray hit something.
+    pub hit: u16,
+    /// Lanes that hit a front (counter-clockwise) face.
+    pub front: u16,
+    /// Lanes whose material reflects or transmits (k_r or k_t non-zero).
+    pub specular: u16,
+    /// Ray parameter of each hit.
+    pub t: [f32; LANES],
+    /// Hit points, `point[axis][lane]`.
+    pub point: [[f32; LANES]; 3],
+    /// Unit geometric normals on the side the ray came from.
+    pub geometric_normal: [[f32; LANES]; 3],
+    /// Unit shading normals on the side the ray came from.
+    pub shading_normal: [[f32; LANES]; 3],
+    /// k_d of the side hit, colour material applied, `k_d[channel][lane]`.
+    pub k_d: [[f32; LANES]; 3],
+    /// k_s likewise.
+    pub k_s: [[f32; LANES]; 3],
+    /// The specular exponent.
+    pub shininess: [f32; LANES],
+    /// Radiance emitted back along the ray ([`SurfaceHit::emission`]).
+    pub emission: [[f32; LANES]; 3],
+    /// The material, for [`Geometry::lane_material`].
+    pub material: [u32; LANES],
+    /// Object index in the scene.
+    pub object: [u32; LANES],
+    /// Triangle index in the object's mesh (0 for an exact sphere).
+    pub triangle: [u32; LANES],
 }
 
 /// What shading needs to know about the closest surface along a ray.
@@ -295,6 +344,7 @@ impl Geometry {
                 }
             }
             surfaces.push(Surface {
+                sphere: sphere.is_some(),
                 mesh: Arc::clone(mesh),
                 normals,
                 front,
@@ -331,28 +381,93 @@ impl Geometry {
     /// The closest surface along `ray`, with its shading data.
     #[must_use]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceHit> {
-        let hit = self.bvh.intersect(ray)?;
+        self.surface_hit(ray, &self.bvh.intersect(ray)?)
+    }
+
+    /// The closest surfaces along the rays of `rays` whose bit is set in `active` (bit `i` for
+    /// lane `i`), by one packet query of the BVH ([`Bvh::intersect_lanes`]), into `out`: per
+    /// lane what [`Geometry::intersect`] finds (the same hit, bit for bit), in the
+    /// structure-of-arrays form of [`SurfaceLanes`], without copying materials.
+    #[allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
+    pub fn intersect_lanes(&self, rays: &RayLanes, active: u16, out: &mut SurfaceLanes) {
+        let mut hits = HitLanes::default();
+        self.bvh.intersect_lanes_soa(rays, active, &mut hits);
+        let found = hits.hit & active;
+        (out.hit, out.front, out.specular) = (0, 0, 0);
+        // Which side each ray meets: the geometric normal turned towards the ray.
+        let mut front = [false; LANES];
+        for i in 0..LANES {
+            let (n, d) = (&hits.normal, &rays.direction);
+            let facing = d[0][i] * n[0][i] + d[1][i] * n[1][i] + d[2][i] * n[2][i];
+            front[i] = facing < 0.0;
+            let k = if front[i] { 1.0 } else { -1.0 };
+            for axis in 0..3 {
+                out.point[axis][i] = hits.point[axis][i];
+                out.geometric_normal[axis][i] = k * n[axis][i];
+                out.shading_normal[axis][i] = k * n[axis][i];
+            }
+            out.t[i] = hits.t[i];
+        }
+        for i in (0..LANES).filter(|&i| found & (1 << i) != 0) {
+            let Some(origin) = self.bvh.origin(hits.prim_idx[i]) else { continue };
+            let surface = &self.surfaces[origin.object as usize];
+            let back_side = self.two_sided && !front[i];
+            let material = if back_side { &surface.back } else { &surface.front };
+            let (mut k_d, mut k_s, mut emission) = (material.k_d, material.k_s, material.emission);
+            if !surface.flat_uncoloured() {
+                let hit = hits.get(i).expect("a hit lane");
+                let (interpolated, colors) = self.interpolated(surface, origin, &hit);
+                let k = if front[i] { 1.0 } else { -1.0 };
+                for axis in 0..3 {
+                    out.shading_normal[axis][i] = k * interpolated[axis];
+                }
+                if let (Some(cm), Some(color)) = (surface.color_material, colors) {
+                    let m = cm.apply(material, color);
+                    (k_d, k_s, emission) = (m.k_d, m.k_s, m.emission);
+                }
+            }
+            let emission = if front[i] || self.two_sided { emission } else { Color::BLACK };
+            for (c, (d, (s, e))) in
+                k_d.to_array().into_iter().zip(k_s.to_array().into_iter().zip(emission.to_array())).enumerate()
+            {
+                out.k_d[c][i] = d;
+                out.k_s[c][i] = s;
+                out.emission[c][i] = e;
+            }
+            out.shininess[i] = material.shininess;
+            out.material[i] = 2 * origin.object + u32::from(back_side);
+            out.object[i] = origin.object;
+            out.triangle[i] = origin.index;
+            out.hit |= 1 << i;
+            out.front |= u16::from(front[i]) << i;
+            if material.mirror.max_component() > 0.0 || material.transmittance.max_component() > 0.0 {
+                out.specular |= 1 << i;
+            }
+        }
+    }
+
+    /// The material of a lane of [`SurfaceLanes`] (its `material` entry): the side hit, without
+    /// colour material, which changes none of what reflection and refraction read (k_r, k_t,
+    /// η, Fresnel).
+    #[must_use]
+    pub fn lane_material(&self, index: u32) -> &Material {
+        let surface = &self.surfaces[(index / 2) as usize];
+        if index % 2 == 1 { &surface.back } else { &surface.front }
+    }
+
+    /// [`Geometry::occluded`] for each ray of `rays` whose bit is set in `active`, by one
+    /// packet query: bit `i` of the answer is set when lane `i` is blocked.
+    #[must_use]
+    pub fn occluded_lanes(&self, rays: &RayLanes, active: u16) -> u16 {
+        self.bvh.occluded_lanes(rays, active)
+    }
+
+    /// The shading data of `hit`, found along `ray`.
+    fn surface_hit(&self, ray: &Ray, hit: &Hit) -> Option<SurfaceHit> {
         let origin = self.bvh.origin(hit.prim_idx)?;
         let surface = &self.surfaces[origin.object as usize];
         let face = hit.normal;
-        let (interpolated, colors) = if origin.kind == PrimKind::Sphere {
-            // The exact sphere's normal is its shading normal too.
-            (face, None)
-        } else {
-            let tri = surface.mesh.triangles[origin.index as usize];
-            let (w0, w1, w2) = (1.0 - hit.u - hit.v, hit.u, hit.v);
-            let interpolated = if surface.flat || surface.normals.is_empty() {
-                face
-            } else {
-                let [a, b, c] = tri.map(|i| surface.normals[i as usize]);
-                (w0 * a + w1 * b + w2 * c).try_normalize().unwrap_or(face)
-            };
-            let colors = surface.mesh.colors.as_ref().map(|colors| {
-                let [a, b, c] = tri.map(|i| colors[i as usize]);
-                a * w0 + b * w1 + c * w2
-            });
-            (interpolated, colors)
-        };
+        let (interpolated, colors) = self.interpolated(surface, origin, hit);
         let front = ray.direction.dot(face) < 0.0;
         let facing = if front { 1.0 } else { -1.0 };
         let back_side = self.two_sided && !front;
@@ -373,6 +488,33 @@ impl Geometry {
             object: origin.object,
             triangle: origin.index,
         })
+    }
+
+    /// The interpolated unit normal of `hit` on `surface` (the face normal for flat objects,
+    /// meshes without normals and exact spheres), and the interpolated vertex colour if the
+    /// mesh has colours.
+    #[inline]
+    fn interpolated(&self, surface: &Surface, origin: PrimOrigin, hit: &Hit) -> (Vec3, Option<Color>) {
+        let face = hit.normal;
+        let smooth = !surface.flat && !surface.normals.is_empty();
+        if origin.kind == PrimKind::Sphere || (!smooth && surface.mesh.colors.is_none()) {
+            // The exact sphere's normal is its shading normal too; a flat, uncoloured mesh
+            // needs no vertex data.
+            return (face, None);
+        }
+        let tri = surface.mesh.triangles[origin.index as usize];
+        let (w0, w1, w2) = (1.0 - hit.u - hit.v, hit.u, hit.v);
+        let interpolated = if !smooth {
+            face
+        } else {
+            let [a, b, c] = tri.map(|i| surface.normals[i as usize]);
+            (w0 * a + w1 * b + w2 * c).try_normalize().unwrap_or(face)
+        };
+        let colors = surface.mesh.colors.as_ref().map(|colors| {
+            let [a, b, c] = tri.map(|i| colors[i as usize]);
+            a * w0 + b * w1 + c * w2
+        });
+        (interpolated, colors)
     }
 
     /// True when the scene has area lights (emissive triangles of positive area).
