@@ -487,8 +487,9 @@ impl Walker<'_> {
         }
         let bsdf =
             Bsdfs::new(hits, |i| *self.geometry.lane_material(i), &wo, going, |m| self.opts.fresnel.applies_to(m));
-        ends |= bsdf.black() & going;
-        let going = going & !bsdf.black();
+        let black = bsdf.black();
+        ends |= black & going;
+        let going = going & !black;
         let smooth = bsdf.smooth() & going;
         let direct_beta = paths.beta;
         if smooth != 0 {
