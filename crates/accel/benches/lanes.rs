@@ -13,65 +13,8 @@ use std::time::Instant;
 use illum_accel::{Bvh, LANES, Ray, RayLanes};
 use illum_core::{Vec3, shapes::tetra_sphere};
 
-/// splitmix64 (Steele, Lea and Flood 2014), top 24 bits as a float in [0, 1).
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn next_f32(&mut self) -> f32 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 40) as f32 * (1.0 / 16_777_216.0)
-    }
-}
-
-/// Origins uniform in the box, directions uniform on the sphere (rejection from the cube),
-/// as `rays.rs` makes them.
-fn random_rays(n: usize, lo: Vec3, hi: Vec3, seed: u64) -> Vec<Ray> {
-    let mut rng = SplitMix(seed);
-    (0..n)
-        .map(|_| {
-            let ox = lo.x + (hi.x - lo.x) * rng.next_f32();
-            let oy = lo.y + (hi.y - lo.y) * rng.next_f32();
-            let oz = lo.z + (hi.z - lo.z) * rng.next_f32();
-            let d = loop {
-                let d = Vec3::new(2.0 * rng.next_f32() - 1.0, 2.0 * rng.next_f32() - 1.0, 2.0 * rng.next_f32() - 1.0);
-                let l2 = d.x * d.x + d.y * d.y + d.z * d.z;
-                if l2 > 1.0e-4 && l2 <= 1.0 {
-                    break d;
-                }
-            };
-            let inv = 1.0 / (d.x * d.x + d.y * d.y + d.z * d.z).sqrt();
-            Ray::new(Vec3::new(ox, oy, oz), Vec3::new(d.x * inv, d.y * inv, d.z * inv))
-        })
-        .collect()
-}
-
-/// The `v` and `f` lines of an OBJ file (1-based indices, polygons as fans).
-fn parse_obj(text: &str) -> (Vec<Vec3>, Vec<[u32; 3]>) {
-    let (mut positions, mut triangles) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let mut it = line.split_whitespace();
-        match it.next() {
-            Some("v") => {
-                let c: Vec<f32> = it.take(3).map(|x| x.parse().expect("a coordinate")).collect();
-                positions.push(Vec3::new(c[0], c[1], c[2]));
-            }
-            Some("f") => {
-                let idx: Vec<u32> = it
-                    .map(|x| x.split('/').next().and_then(|i| i.parse::<u32>().ok()).expect("an index") - 1)
-                    .collect();
-                for k in 1..idx.len() - 1 {
-                    triangles.push([idx[0], idx[k], idx[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    (positions, triangles)
-}
+mod common;
+use common::{cornell_box, median, random_rays};
 
 fn bounds(p: &[Vec3]) -> (Vec3, Vec3) {
     p.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &q| (lo.min(q), hi.max(q)))
@@ -106,11 +49,6 @@ fn lanes_occluded(bvh: &Bvh, packets: &[RayLanes]) -> (u64, f64) {
     (packets.iter().map(|p| u64::from(bvh.occluded_lanes(p, u16::MAX).count_ones())).sum(), 0.0)
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn main() {
     let mut repeat = 5;
     let mut only: Option<String> = None;
@@ -124,8 +62,7 @@ fn main() {
             _ => {}
         }
     }
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../pathtrace/tests/data/cornell/cornell.obj");
-    let (cp, ct) = parse_obj(&std::fs::read_to_string(path).expect("the Cornell box OBJ"));
+    let (cp, ct) = cornell_box();
     let (clo, chi) = bounds(&cp);
     let sphere_needed = only.as_deref().is_none_or(|o| o.starts_with("sphere"));
     let cornell_needed = only.as_deref().is_none_or(|o| o.starts_with("cornell"));

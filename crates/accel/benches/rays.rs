@@ -13,6 +13,9 @@ use illum_accel::{Branching, BuildOptions, Bvh, BvhBuilder, Ray};
 use illum_core::{Mat4, Vec3, shapes::tetra_sphere};
 use rayon::prelude::*;
 
+mod common;
+use common::{median, normalize, random_rays};
+
 /// tan(22.5°): a vertical field of view of 45°.
 const TAN_HALF_FOV: f32 = 0.414_213_56;
 /// The camera sits on +z looking at the origin.
@@ -69,12 +72,6 @@ fn parse_args() -> Args {
     a
 }
 
-/// v / |v| with the reciprocal square root taken in f32, as the C program does it.
-fn normalize(v: Vec3) -> Vec3 {
-    let inv = 1.0 / (v.x * v.x + v.y * v.y + v.z * v.z).sqrt();
-    Vec3::new(v.x * inv, v.y * inv, v.z * inv)
-}
-
 /// Pinhole camera rays through pixel centres, row by row from the top.
 fn primary_rays(width: u32, height: u32) -> Vec<Ray> {
     let aspect = width as f32 / height as f32;
@@ -88,40 +85,6 @@ fn primary_rays(width: u32, height: u32) -> Vec<Ray> {
         }
     }
     rays
-}
-
-/// splitmix64 (Steele, Lea and Flood 2014), top 24 bits as a float in [0, 1).
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn next_f32(&mut self) -> f32 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 40) as f32 * (1.0 / 16_777_216.0)
-    }
-}
-
-/// Origins uniform in the box, directions uniform on the sphere (rejection from the cube).
-fn random_rays(n: usize, lo: Vec3, hi: Vec3) -> Vec<Ray> {
-    let mut rng = SplitMix(SEED);
-    (0..n)
-        .map(|_| {
-            let ox = lo.x + (hi.x - lo.x) * rng.next_f32();
-            let oy = lo.y + (hi.y - lo.y) * rng.next_f32();
-            let oz = lo.z + (hi.z - lo.z) * rng.next_f32();
-            let d = loop {
-                let d = Vec3::new(2.0 * rng.next_f32() - 1.0, 2.0 * rng.next_f32() - 1.0, 2.0 * rng.next_f32() - 1.0);
-                let l2 = d.x * d.x + d.y * d.y + d.z * d.z;
-                if l2 > 1.0e-4 && l2 <= 1.0 {
-                    break d;
-                }
-            };
-            Ray::new(Vec3::new(ox, oy, oz), normalize(d))
-        })
-        .collect()
 }
 
 /// FNV-1a over the corner coordinates' bits, triangle by triangle.
@@ -166,18 +129,13 @@ fn cpu_seconds() -> f64 {
     ns as f64 * 1e-9
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn main() {
     let args = parse_args();
     let mesh = tetra_sphere(args.level);
     let (lo, hi) =
         mesh.positions.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)));
     let primary = primary_rays(args.width, args.height);
-    let random = random_rays(args.n_random, lo, hi);
+    let random = random_rays(args.n_random, lo, hi, SEED);
     let hash = mesh_hash(&mesh.positions, &mesh.triangles);
     for (&threads, &branching) in args.threads.iter().flat_map(|t| args.branching.iter().map(move |b| (t, b))) {
         let options = BuildOptions { branching, ..BuildOptions::default() };

@@ -1113,37 +1113,16 @@ mod tests {
         s
     }
 
-    /// The `v` and `f` lines of an OBJ file (1-based indices, polygons as fans).
-    pub(crate) fn parse_obj(text: &str) -> (Vec<Vec3>, Vec<[u32; 3]>) {
-        let (mut positions, mut triangles) = (Vec::new(), Vec::new());
-        for line in text.lines() {
-            let mut it = line.split_whitespace();
-            match it.next() {
-                Some("v") => {
-                    let c: Vec<f32> = it.take(3).map(|x| x.parse().expect("a coordinate")).collect();
-                    positions.push(Vec3::new(c[0], c[1], c[2]));
-                }
-                Some("f") => {
-                    let idx: Vec<u32> = it
-                        .map(|x| x.split('/').next().and_then(|i| i.parse::<u32>().ok()).expect("an index") - 1)
-                        .collect();
-                    for k in 1..idx.len() - 1 {
-                        triangles.push([idx[0], idx[k], idx[k + 1]]);
-                    }
-                }
-                _ => {}
-            }
-        }
-        (positions, triangles)
-    }
-
+    /// The Cornell box of the path tracer's tests, its objects placed and merged.
     fn cornell() -> Scene {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../pathtrace/tests/data/cornell/cornell.obj");
-        let text = std::fs::read_to_string(path).expect("the Cornell box of the path tracer's tests");
-        let (p, t) = parse_obj(&text);
-        assert_eq!(t.len(), 32);
+        let box_scene =
+            illum_scene::load(std::path::Path::new(path)).expect("the Cornell box of the path tracer's tests");
         let mut s = Scene::new();
-        s.mesh(&p, &t, Mat4::IDENTITY);
+        for o in &box_scene.objects {
+            s.mesh(&o.mesh.positions, &o.mesh.triangles, o.transform);
+        }
+        assert_eq!(s.builder.build(&BuildOptions::default()).stats().n_triangles, 32);
         s
     }
 
