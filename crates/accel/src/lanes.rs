@@ -234,9 +234,10 @@ fn finish(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut Hit
     out.hit = (out.hit & !active) | found;
 }
 
-/// The instruction sets the lane code is compiled for.
+/// The instruction sets the lane code (here and in the path tracer's bounce loop) is compiled
+/// for; every one computes the same bits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Isa {
+pub enum Isa {
     /// AVX-512 F, VL, BW and DQ.
     #[cfg(target_arch = "x86_64")]
     Avx512,
@@ -248,9 +249,29 @@ pub(crate) enum Isa {
 }
 
 impl Isa {
-    /// The widest this processor runs.
+    /// The widest this processor runs, or a narrower one named by the environment variable
+    /// `ILLUM_SIMD` (`avx2` or `baseline`, for comparing them; any other value sets no cap).
+    /// Decided once per process.
     #[inline]
-    pub(crate) fn detect() -> Isa {
+    #[must_use]
+    pub fn detect() -> Isa {
+        static CHOICE: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+        *CHOICE.get_or_init(|| {
+            let cap = std::env::var("ILLUM_SIMD").unwrap_or_default();
+            let widest = Isa::available()[0];
+            match cap.as_str() {
+                "baseline" => Isa::Base,
+                #[cfg(target_arch = "x86_64")]
+                "avx2" if widest == Isa::Avx512 => Isa::Avx2,
+                _ => widest,
+            }
+        })
+    }
+
+    /// Every variant this processor runs, the widest first (the baseline last, always).
+    #[must_use]
+    pub fn available() -> Vec<Isa> {
+        let mut v = Vec::new();
         #[cfg(target_arch = "x86_64")]
         {
             if std::is_x86_feature_detected!("avx512f")
@@ -258,22 +279,6 @@ impl Isa {
                 && std::is_x86_feature_detected!("avx512bw")
                 && std::is_x86_feature_detected!("avx512dq")
             {
-                return Isa::Avx512;
-            }
-            if std::is_x86_feature_detected!("avx2") {
-                return Isa::Avx2;
-            }
-        }
-        Isa::Base
-    }
-
-    /// Every variant this processor runs, the widest first.
-    #[cfg(test)]
-    pub(crate) fn available() -> Vec<Isa> {
-        let mut v = Vec::new();
-        #[cfg(target_arch = "x86_64")]
-        {
-            if Isa::detect() == Isa::Avx512 {
                 v.push(Isa::Avx512);
             }
             if std::is_x86_feature_detected!("avx2") {
@@ -315,6 +320,18 @@ struct LaneState {
 }
 
 impl LaneState {
+    /// Nothing found yet.
+    fn new() -> LaneState {
+        LaneState {
+            t_far: [0.0; LANES],
+            u: [0.0; LANES],
+            v: [0.0; LANES],
+            packet: [NO_PRIM; LANES],
+            tri: [0; LANES],
+            hit: 0,
+        }
+    }
+
     #[inline(always)]
     fn closest(&self, lane: usize) -> Option<Closest> {
         (self.hit & (1 << lane) != 0).then(|| Closest {
@@ -915,9 +932,9 @@ fn dispatch<const ANY: bool, const H: usize>(
     st: &mut LaneState,
 ) {
     match (isa, ANY) {
-        // SAFETY: `Isa::Avx512` and `Isa::Avx2` come from `Isa::detect` (or, in tests,
-        // `Isa::available`), which checked that the processor has the features these
-        // variants are compiled with.
+        // SAFETY: `Isa::Avx512` and `Isa::Avx2` reach here only from `Isa::detect` or
+        // `Isa::available` (the crate builds them nowhere else), which checked that the
+        // processor has the features these variants are compiled with.
         #[cfg(target_arch = "x86_64")]
         (Isa::Avx512, false) => unsafe { closest::avx512::<H>(nodes, packets, rays, active, st) },
         #[cfg(target_arch = "x86_64")]
@@ -980,14 +997,7 @@ impl Bvh {
     /// [`Bvh::intersect_lanes_soa`] with the kernel compiled for `isa`.
     #[allow(unsafe_code)]
     pub(crate) fn intersect_lanes_soa_isa(&self, isa: Isa, rays: &RayLanes, active: u16, out: &mut HitLanes) {
-        let mut st = LaneState {
-            t_far: [0.0; LANES],
-            u: [0.0; LANES],
-            v: [0.0; LANES],
-            packet: [NO_PRIM; LANES],
-            tri: [0; LANES],
-            hit: 0,
-        };
+        let mut st = LaneState::new();
         match &self.nodes {
             Nodes::Binary(_) => {
                 for i in (0..LANES).filter(|&i| active & (1 << i) != 0) {
@@ -1011,14 +1021,7 @@ impl Bvh {
 
     /// [`Bvh::occluded_lanes`] with the kernel compiled for `isa`.
     pub(crate) fn occluded_lanes_isa(&self, isa: Isa, rays: &RayLanes, active: u16) -> u16 {
-        let mut st = LaneState {
-            t_far: [0.0; LANES],
-            u: [0.0; LANES],
-            v: [0.0; LANES],
-            packet: [NO_PRIM; LANES],
-            tri: [0; LANES],
-            hit: 0,
-        };
+        let mut st = LaneState::new();
         match &self.nodes {
             Nodes::Binary(_) => {
                 return bits(|i| active & (1 << i) != 0 && self.occluded(&rays.ray(i)));

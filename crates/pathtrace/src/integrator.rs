@@ -5,10 +5,9 @@
 
 use std::f32::consts::PI;
 use std::ops::Range;
-use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use illum_accel::Ray;
+use illum_accel::{Isa, Ray};
 use illum_core::{Image, Vec3};
 use illum_raytrace::rng::{GAMMA, SampleRng, mix64, pixel_scramble, sobol_2d};
 use illum_raytrace::{CameraRays, Fresnel, Geometry, LANES, RayLanes, SurfaceLanes, TraceStats, offset_origin};
@@ -277,43 +276,6 @@ impl Default for Shadows {
     }
 }
 
-/// Which instruction set a row is traced with; all compute the same bits.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Simd {
-    #[cfg(target_arch = "x86_64")]
-    Avx512,
-    #[cfg(target_arch = "x86_64")]
-    Avx2,
-    Baseline,
-}
-
-impl Simd {
-    /// The widest this machine runs, or a narrower one named by the environment variable
-    /// `ILLUM_SIMD` (`avx512`, `avx2` or `baseline`: for comparing them; every one gives the
-    /// same image). Decided once per process.
-    fn detect() -> Simd {
-        static CHOICE: OnceLock<Simd> = OnceLock::new();
-        *CHOICE.get_or_init(|| {
-            let cap = std::env::var("ILLUM_SIMD").unwrap_or_default();
-            #[cfg(target_arch = "x86_64")]
-            {
-                let avx512 = std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                    && std::arch::is_x86_feature_detected!("avx512bw")
-                    && std::arch::is_x86_feature_detected!("avx512dq");
-                if avx512 && !matches!(cap.as_str(), "avx2" | "baseline") {
-                    return Simd::Avx512;
-                }
-                if std::arch::is_x86_feature_detected!("avx2") && cap != "baseline" {
-                    return Simd::Avx2;
-                }
-            }
-            let _ = cap;
-            Simd::Baseline
-        })
-    }
-}
-
 impl Walker<'_> {
     /// Traces samples `samples` of pixels `xs` of row `y`; the fixed-point sums of each pixel.
     fn row(
@@ -324,29 +286,30 @@ impl Walker<'_> {
         samples: Range<u32>,
         stats: &mut TraceStats,
     ) -> Vec<[u64; 3]> {
-        self.row_with(Simd::detect(), rays, y, xs, samples, stats)
+        self.row_with(Isa::detect(), rays, y, xs, samples, stats)
     }
 
-    /// [`Walker::row`] with the instructions of `simd`, which the CPU must have.
+    /// [`Walker::row`] with the instructions of `isa`, which must come from [`Isa::detect`] or
+    /// [`Isa::available`] (the CPU has them).
     #[allow(unsafe_code)]
     fn row_with(
         &self,
-        simd: Simd,
+        isa: Isa,
         rays: &CameraRays,
         y: u32,
         xs: Range<u32>,
         samples: Range<u32>,
         stats: &mut TraceStats,
     ) -> Vec<[u64; 3]> {
-        match simd {
+        match isa {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: the CPU has the features (detected just now), all that calling a function
             // compiled for them asks.
-            Simd::Avx512 => unsafe { self.row_avx512(rays, y, xs, samples, stats) },
+            Isa::Avx512 => unsafe { self.row_avx512(rays, y, xs, samples, stats) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as above.
-            Simd::Avx2 => unsafe { self.row_avx2(rays, y, xs, samples, stats) },
-            Simd::Baseline => self.row_lanes(rays, y, xs, samples, stats),
+            Isa::Avx2 => unsafe { self.row_avx2(rays, y, xs, samples, stats) },
+            Isa::Base => self.row_lanes(rays, y, xs, samples, stats),
         }
     }
 
@@ -712,15 +675,15 @@ fn shadow_origins(p: &V3, n: &V3, target: &V3) -> V3 {
 mod tests {
     use super::*;
 
-    /// The row sums of a whole image, traced with `simd`.
-    fn image_sums(scene: &Scene, simd: Simd) -> Vec<Vec<[u64; 3]>> {
+    /// The row sums of a whole image, traced with `isa`.
+    fn image_sums(scene: &Scene, isa: Isa) -> Vec<Vec<[u64; 3]>> {
         let geometry = Geometry::new(scene);
         let walker =
             Walker { scene, geometry: &geometry, opts: PathTracer { spp: 6, seed: 5, ..PathTracer::default() } };
         let (w, h) = (scene.render.width, scene.render.height);
         let rays = CameraRays::new(&scene.camera, w, h);
         let mut stats = TraceStats::default();
-        (0..h).map(|y| walker.row_with(simd, &rays, y, 0..w, 0..6, &mut stats)).collect()
+        (0..h).map(|y| walker.row_with(isa, &rays, y, 0..w, 0..6, &mut stats)).collect()
     }
 
     #[test]
@@ -735,20 +698,10 @@ mod tests {
         ] {
             let mut scene = illum_scene::load(&root.join(file)).expect("the scene loads");
             (scene.render.width, scene.render.height) = (20, 16);
-            let base = image_sums(&scene, Simd::Baseline);
+            let base = image_sums(&scene, Isa::Base);
             assert!(base.iter().flatten().any(|s| s.iter().any(|&v| v > 0)), "{file} is lit");
-            let mut variants = vec![];
-            #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx2") {
-                    variants.push(Simd::Avx2);
-                }
-                if Simd::detect() == Simd::Avx512 {
-                    variants.push(Simd::Avx512);
-                }
-            }
-            for simd in variants {
-                assert!(image_sums(&scene, simd) == base, "{file}: {simd:?} differs from the baseline");
+            for isa in Isa::available() {
+                assert!(image_sums(&scene, isa) == base, "{file}: {isa:?} differs from the baseline");
             }
         }
     }
