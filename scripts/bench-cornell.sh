@@ -4,19 +4,24 @@
 # the same size and the same samples per pixel, interleaved round by round. Prints one line per
 # run and the medians of samples (camera paths) per second.
 #
-#   scripts/bench-cornell.sh [--rounds 3] [--size 256] [--spp 16] [--threads 2]
+#   scripts/bench-cornell.sh [--rounds 3] [--size 256] [--spp 16] [--threads 2] [--rr-depth 3]
+#
+# Both renderers get the same integrator settings: at most 64 bounces, Russian roulette from
+# --rr-depth bounces (illum's default, 3; Mitsuba's own default of 5 makes its paths longer and
+# its samples dearer, so it is always passed explicitly).
 #
 # Needs `pip install mitsuba` (3.9). Mitsuba uses every core; illum is given --threads (the
 # machine's core count by default), so both use the same number.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-rounds=3 size=256 spp=16 threads=$(nproc)
+rounds=3 size=256 spp=16 threads=$(nproc) rr_depth=3
 while [ $# -gt 0 ]; do
     case "$1" in
         --rounds) rounds=$2; shift 2 ;;
         --size) size=$2; shift 2 ;;
         --spp) spp=$2; shift 2 ;;
         --threads) threads=$2; shift 2 ;;
+        --rr-depth) rr_depth=$2; shift 2 ;;
         *) echo "bench-cornell.sh: unknown option $1" >&2; exit 2 ;;
     esac
 done
@@ -36,11 +41,11 @@ python3 -c 'import mitsuba; print("mitsuba", mitsuba.__version__)' >&2
 declare -A rates
 for r in $(seq 1 "$rounds"); do
     for v in "${variants[@]}"; do
-        line=$(python3 scripts/mitsuba-cornell.py --variant "$v" --size "$size" --spp "$spp" --time | tail -1)
+        line=$(python3 scripts/mitsuba-cornell.py --variant "$v" --size "$size" --spp "$spp" --rr-depth "$rr_depth" --time | tail -1)
         echo "round=$r peer=mitsuba $line"
         rates[$v]+="$(echo "$line" | sed -n 's/.*samples_per_second=\([0-9]*\).*/\1/p') "
     done
-    line=$("$bin" --size "$size" --spp "$spp" --threads "$threads" --repeat 1 | tail -1)
+    line=$("$bin" --size "$size" --spp "$spp" --threads "$threads" --rr-depth "$rr_depth" --repeat 1 | tail -1)
     echo "round=$r peer=illum ${line#round=0 }"
     rates[illum]+="$(echo "$line" | sed -n 's/.*samples_per_second=\([0-9]*\).*/\1/p') "
 done

@@ -9,7 +9,10 @@ OBJ files), `diffuse` BSDFs with the MTL's Kd, an `area` emitter with the lamp's
 normals, a `perspective` sensor with the same vertical field of view, near and far planes, a
 box reconstruction filter (each sample lands in its own pixel, as in illum) and the `path`
 integrator with max_depth 65 (illum's 64 bounces plus the camera segment; --max-depth sets the
-bounces) and Mitsuba's default Russian roulette.
+bounces) and Russian roulette from illum's default depth, 3 (--rr-depth; Mitsuba's own default
+is 5). Both count depth the same way: the camera path's first surface interaction makes it 1,
+and roulette plays once it is at least rr_depth, with the same survival probability (the
+largest component of the throughput, at most 0.95).
 
 --scene cornell-spheres renders cornell-spheres.toml instead: the same box and lamp with that
 file's analytic spheres (`shape = "sphere"`, `translate`, a uniform `scale` as the radius) as
@@ -103,7 +106,7 @@ def spheres(toml):
     return out
 
 
-def scene_dict(mi, size, spp, seed, max_depth, scene_name="cornell"):
+def scene_dict(mi, size, spp, seed, max_depth, rr_depth, scene_name="cornell"):
     toml = tomllib.load(open(os.path.join(SCENE_DIR, f"{scene_name}.toml"), "rb"))
     cam = toml["camera"]
     vertices, groups = read_obj(os.path.join(SCENE_DIR, "cornell.obj"))
@@ -111,7 +114,7 @@ def scene_dict(mi, size, spp, seed, max_depth, scene_name="cornell"):
     tmp = tempfile.mkdtemp(prefix="mitsuba-cornell-")
     scene = {
         "type": "scene",
-        "integrator": {"type": "path", "max_depth": max_depth + 1},
+        "integrator": {"type": "path", "max_depth": max_depth + 1, "rr_depth": rr_depth},
         "sensor": {
             "type": "perspective",
             "fov": float(cam["fov"]),
@@ -165,6 +168,12 @@ def main():
     ap.add_argument("--spp", type=int, default=1024)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--max-depth", type=int, default=64, help="bounces, as illum counts them (Mitsuba's max_depth - 1)")
+    ap.add_argument(
+        "--rr-depth",
+        type=int,
+        default=3,
+        help="bounces before Russian roulette, as both renderers count them (illum's default, 3; Mitsuba's own is 5)",
+    )
     ap.add_argument("--out", help="EXR to write")
     ap.add_argument("--time", action="store_true", help="print the render time")
     ap.add_argument("--repeat", type=int, default=1)
@@ -172,7 +181,7 @@ def main():
     import mitsuba as mi
 
     mi.set_variant(args.variant)
-    scene = mi.load_dict(scene_dict(mi, args.size, args.spp, args.seed, args.max_depth, args.scene))
+    scene = mi.load_dict(scene_dict(mi, args.size, args.spp, args.seed, args.max_depth, args.rr_depth, args.scene))
     if args.time:
         # Warm-up: for the llvm variants with the same sample count, so that the timed rounds
         # reuse the compiled kernels (Dr.Jit caches them by their code, which holds the count).

@@ -3,8 +3,8 @@
 //! docs/performance.md.
 //!
 //! `cargo bench -p illum-pathtrace --bench cornell -- --size 256 --spp 64 --threads 1,2
-//! --repeat 3` prints one `key=value` line per round: load and BVH time, render time and
-//! samples (camera paths) per second.
+//! --repeat 3 [--rr-depth 3]` prints one `key=value` line per round: load and BVH time, render
+//! time, samples (camera paths) per second and rays (all kinds) per sample.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -15,6 +15,7 @@ use illum_scene::NoProgress;
 
 fn main() {
     let (mut size, mut spp, mut threads, mut repeat) = (256u32, 64u32, vec![1usize, 2], 3usize);
+    let mut rr_depth = PathTracer::default().rr_depth;
     let mut scene_path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/cornell/cornell.toml");
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -26,11 +27,12 @@ fn main() {
             "--threads" => threads = value().split(',').map(|s| number(s.to_string())).collect(),
             "--repeat" => repeat = number(value()).max(1),
             "--scene" => scene_path = PathBuf::from(value()),
+            "--rr-depth" => rr_depth = number(value()) as u32,
             "--bench" => {}
             other => panic!("unknown flag {other}"),
         }
     }
-    let pt = PathTracer { spp, ..PathTracer::default() };
+    let pt = PathTracer { spp, rr_depth, ..PathTracer::default() };
     for round in 0..repeat {
         for &n in &threads {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build().expect("a thread pool");
@@ -47,11 +49,12 @@ fn main() {
                 let render_s = (done - built).as_secs_f64();
                 let samples = f64::from(size) * f64::from(size) * f64::from(spp);
                 println!(
-                    "round={round} threads={n} size={size} spp={spp} setup_ms={:.1} render_ms={:.1} samples_per_second={:.0} rays_per_second={:.0}",
+                    "round={round} threads={n} size={size} spp={spp} rr_depth={rr_depth} setup_ms={:.1} render_ms={:.1} samples_per_second={:.0} rays_per_second={:.0} rays_per_sample={:.3}",
                     (built - start).as_secs_f64() * 1e3,
                     render_s * 1e3,
                     samples / render_s,
                     stats.total() as f64 / render_s,
+                    stats.total() as f64 / samples,
                 );
             });
         }
