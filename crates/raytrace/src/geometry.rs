@@ -389,7 +389,10 @@ impl Geometry {
     /// lane what [`Geometry::intersect`] finds (the same hit, bit for bit), in the
     /// structure-of-arrays form of [`SurfaceLanes`], without copying materials.
     #[allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
+    #[inline(always)]
     pub fn intersect_lanes(&self, rays: &RayLanes, active: u16, out: &mut SurfaceLanes) {
+        // Inlined, so that a caller compiled for wider SIMD (the path tracer's bounce loop)
+        // runs the lane loops below with its instructions.
         let mut hits = HitLanes::default();
         self.bvh.intersect_lanes_soa(rays, active, &mut hits);
         let found = hits.hit & active;
@@ -408,13 +411,30 @@ impl Geometry {
             }
             out.t[i] = hits.t[i];
         }
+        // The vertex normals of the lanes whose shading normal interpolates them (smooth
+        // meshes without vertex colours), `corner_normals[corner][axis][lane]`, interpolated
+        // below for all lanes at once.
+        let mut interpolate = 0u16;
+        let mut corner_normals = [[[0.0f32; LANES]; 3]; 3];
         for i in (0..LANES).filter(|&i| found & (1 << i) != 0) {
             let Some(origin) = self.bvh.origin(hits.prim_idx[i]) else { continue };
             let surface = &self.surfaces[origin.object as usize];
             let back_side = self.two_sided && !front[i];
             let material = if back_side { &surface.back } else { &surface.front };
             let (mut k_d, mut k_s, mut emission) = (material.k_d, material.k_s, material.emission);
-            if !surface.flat_uncoloured() {
+            if surface.flat_uncoloured() {
+                // The face normal, set above.
+            } else if surface.mesh.colors.is_none() {
+                // Not flat, uncoloured, a mesh: smooth with vertex normals (`interpolated`).
+                let tri = surface.mesh.triangles[origin.index as usize];
+                for (corner, &v) in corner_normals.iter_mut().zip(&tri) {
+                    let n = surface.normals[v as usize];
+                    for axis in 0..3 {
+                        corner[axis][i] = n[axis];
+                    }
+                }
+                interpolate |= 1 << i;
+            } else {
                 let hit = hits.get(i).expect("a hit lane");
                 let (interpolated, colors) = self.interpolated(surface, origin, &hit);
                 let k = if front[i] { 1.0 } else { -1.0 };
@@ -442,6 +462,27 @@ impl Geometry {
             out.front |= u16::from(front[i]) << i;
             if material.mirror.max_component() > 0.0 || material.transmittance.max_component() > 0.0 {
                 out.specular |= 1 << i;
+            }
+        }
+        if interpolate != 0 {
+            // `interpolated`'s arithmetic, (w0·a + w1·b + w2·c).try_normalize() or the face
+            // normal, written out per lane: the same operations in the same order.
+            let [a, b, c] = &corner_normals;
+            for i in 0..LANES {
+                let (w1, w2) = (hits.u[i], hits.v[i]);
+                let w0 = 1.0 - w1 - w2;
+                let mx = w0 * a[0][i] + w1 * b[0][i] + w2 * c[0][i];
+                let my = w0 * a[1][i] + w1 * b[1][i] + w2 * c[1][i];
+                let mz = w0 * a[2][i] + w1 * b[2][i] + w2 * c[2][i];
+                let m = [mx, my, mz];
+                let rcp = 1.0 / (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]).sqrt();
+                let ok = rcp.is_finite() && rcp > 0.0;
+                let k = if front[i] { 1.0 } else { -1.0 };
+                let lane = interpolate & (1 << i) != 0;
+                for axis in 0..3 {
+                    let n = if ok { m[axis] * rcp } else { hits.normal[axis][i] };
+                    out.shading_normal[axis][i] = if lane { k * n } else { out.shading_normal[axis][i] };
+                }
             }
         }
     }
