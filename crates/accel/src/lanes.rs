@@ -379,23 +379,42 @@ fn bits(f: impl Fn(usize) -> bool) -> u16 {
     pack(&b)
 }
 
-/// The lane mask of 16 flags, lane `i`'s flag as bit `i`: eight flags (bytes 0 or 1) at a time gathered into the top byte
-/// of a product, (Σ b_i 2^{8i}) · Σ 2^{56−7i} = Σ b_i 2^{56+i} + terms above 2^63 or below
-/// 2^56 that never carry into it; a few instructions where a loop of shifts and ors compiles
-/// to a chain of shuffles.
+/// The lane mask of 16 flags, lane `i`'s flag as bit `i`. On x86-64 by SSE2 (part of the
+/// baseline): the flags as 16 bytes, shifted into their sign bits and gathered by one
+/// `pmovmskb`, which compilers turn into a mask-register move where AVX-512 made the flags (a
+/// loop of shifts and ors compiles to a chain of shuffles, and the portable form below to byte
+/// extractions). Elsewhere eight flags (bytes 0 or 1) at a time gathered into the top byte of a
+/// product, (Σ b_i 2^{8i}) · Σ 2^{56−7i} = Σ b_i 2^{56+i} + terms above 2^63 or below 2^56
+/// that never carry into it.
 #[inline(always)]
 #[must_use]
+#[allow(unsafe_code)]
 pub fn pack(b: &[bool; LANES]) -> u16 {
-    const M: u64 = 0x0102_0408_1020_4080;
-    let mut lo = [0u8; 8];
-    let mut hi = [0u8; 8];
-    for i in 0..8 {
-        lo[i] = u8::from(b[i]);
-        hi[i] = u8::from(b[i + 8]);
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_loadu_si128, _mm_movemask_epi8, _mm_slli_epi16};
+        // SAFETY: SSE2 is part of every x86-64 target; the load reads the 16 bytes of `b`
+        // (a bool is one byte, 0 or 1) with no alignment asked.
+        unsafe {
+            let v = _mm_loadu_si128(b.as_ptr().cast());
+            // Bit 0 of each byte to bit 7: 16-bit shifts by 7 move nothing across bytes, as
+            // every byte is 0 or 1.
+            _mm_movemask_epi8(_mm_slli_epi16::<7>(v)) as u16
+        }
     }
-    let lo = u64::from_le_bytes(lo).wrapping_mul(M) >> 56;
-    let hi = u64::from_le_bytes(hi).wrapping_mul(M) >> 56;
-    (lo | (hi << 8)) as u16
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        const M: u64 = 0x0102_0408_1020_4080;
+        let mut lo = [0u8; 8];
+        let mut hi = [0u8; 8];
+        for i in 0..8 {
+            lo[i] = u8::from(b[i]);
+            hi[i] = u8::from(b[i + 8]);
+        }
+        let lo = u64::from_le_bytes(lo).wrapping_mul(M) >> 56;
+        let hi = u64::from_le_bytes(hi).wrapping_mul(M) >> 56;
+        (lo | (hi << 8)) as u16
+    }
 }
 
 /// The lanes of `rays` set in `active` that are valid rays, and their constants: per lane
@@ -1040,6 +1059,14 @@ mod tests {
     use crate::{Branching, BuildOptions, BvhBuilder, Sphere};
     use glam::Mat4;
     use illum_core::shapes::tetra_sphere;
+
+    #[test]
+    fn pack_puts_flag_i_in_bit_i_for_every_mask() {
+        for m in 0..=u16::MAX {
+            let flags: [bool; LANES] = std::array::from_fn(|i| m & (1 << i) != 0);
+            assert_eq!(pack(&flags), m);
+        }
+    }
 
     /// splitmix64 (Steele, Lea and Flood 2014): a seeded generator for test rays.
     struct Rng(u64);
