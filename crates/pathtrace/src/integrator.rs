@@ -10,7 +10,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use illum_accel::{Isa, Ray};
 use illum_core::{Image, Vec3};
 use illum_raytrace::rng::{GAMMA, SampleRng, mix64, pixel_scramble, sobol_2d};
-use illum_raytrace::{CameraRays, Fresnel, Geometry, LANES, RayLanes, SurfaceLanes, TraceStats, offset_origin};
+use illum_raytrace::{
+    CameraRays, EmitterLanes, Fresnel, Geometry, LANES, RayLanes, SurfaceLanes, TraceStats, offset_origin,
+};
 use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
 
@@ -541,20 +543,14 @@ impl Walker<'_> {
         // The area-light sample: a point on an emitter per lane.
         let (area, rest) = shadows.split_first_mut().expect("the area-light batch");
         area.mask = 0;
-        let mut on_light = V3::ZERO;
-        let mut normal = V3::ZERO;
-        let (mut front, mut back) = (V3::ZERO, V3::ZERO);
-        let mut pdf_area = [0.0f32; LANES];
-        let mut sampled = 0u16;
-        for i in (0..LANES).filter(|&i| on(smooth, i)) {
-            let Some(s) = self.geometry.sample_emitter(point.get(i), u[i], u1[i], u2[i]) else { continue };
-            on_light.set(i, s.point);
-            normal.set(i, s.normal);
-            front.set_color(i, s.emitter.front);
-            back.set_color(i, s.emitter.back);
-            pdf_area[i] = s.pdf_area;
-            sampled |= 1 << i;
-        }
+        let mut e = EmitterLanes::default();
+        self.geometry.sample_emitter_lanes(&[point.x, point.y, point.z], &u, &u1, &u2, smooth, &mut e);
+        let sampled = e.sampled;
+        let on_light = V3 { x: e.point[0], y: e.point[1], z: e.point[2] };
+        let normal = V3 { x: e.normal[0], y: e.normal[1], z: e.normal[2] };
+        let front = V3 { x: e.front[0], y: e.front[1], z: e.front[2] };
+        let back = V3 { x: e.back[0], y: e.back[1], z: e.back[2] };
+        let pdf_area = e.pdf_area;
         if sampled != 0 {
             // Towards the light; the radiance its sampled side sends (`radiance_towards`); the
             // shadow ray's end moved off the light towards the receiver.

@@ -219,6 +219,25 @@ pub struct SurfaceLanes {
     pub triangle: [u32; LANES],
 }
 
+/// Points chosen on the area lights for the [`LANES`] lanes of a packet
+/// ([`Geometry::sample_emitter_lanes`]): the fields of [`EmitterSample`] by lane, in
+/// structure-of-arrays form. Entries of lanes not in `sampled` are stale.
+#[derive(Clone, Debug, Default)]
+pub struct EmitterLanes {
+    /// Lanes that got a point.
+    pub sampled: u16,
+    /// The points, `point[axis][lane]`.
+    pub point: [[f32; LANES]; 3],
+    /// Unit front normals of the emitters at the points.
+    pub normal: [[f32; LANES]; 3],
+    /// Radiance leaving the emitter's front side, `front[channel][lane]`.
+    pub front: [[f32; LANES]; 3],
+    /// Radiance leaving its back side.
+    pub back: [[f32; LANES]; 3],
+    /// Density per unit area of having chosen the point.
+    pub pdf_area: [f32; LANES],
+}
+
 /// What shading needs to know about the closest surface along a ray.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfaceHit {
@@ -611,6 +630,108 @@ impl Geometry {
         }
     }
 
+    /// [`Geometry::sample_emitter`] for each lane of `mask`, from the lane's point `from` and
+    /// uniforms, into `out`: per lane the same sample, bit for bit. The emitter choice (on
+    /// lists of up to 64 emitters) and the point on a triangle are computed for all lanes at
+    /// once; spheres lane by lane.
+    #[allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
+    #[inline(always)]
+    pub fn sample_emitter_lanes(
+        &self,
+        from: &[[f32; LANES]; 3],
+        u_pick: &[f32; LANES],
+        u: &[f32; LANES],
+        v: &[f32; LANES],
+        mask: u16,
+        out: &mut EmitterLanes,
+    ) {
+        out.sampled = 0;
+        let list = &self.emitters.list;
+        if self.emitters.total <= 0.0 || mask == 0 || list.is_empty() {
+            return;
+        }
+        // The emitter of each lane: the first whose cumulative sum exceeds the target, as the
+        // binary search finds it (the sums never decrease, so it is the count of those ≤ it).
+        let mut target = [0.0f64; LANES];
+        for i in 0..LANES {
+            target[i] = f64::from(u_pick[i]) * self.emitters.total;
+        }
+        let mut idx = [0u32; LANES];
+        if list.len() <= 64 {
+            for &c in &self.emitters.cdf {
+                for i in 0..LANES {
+                    idx[i] += u32::from(c <= target[i]);
+                }
+            }
+        } else {
+            for i in 0..LANES {
+                idx[i] = self.emitters.cdf.partition_point(|&c| c <= target[i]) as u32;
+            }
+        }
+        let last = (list.len() - 1) as u32;
+        // The corners, normals and probabilities of the chosen triangles, lane by lane.
+        let mut corners = [[[0.0f32; LANES]; 3]; 3];
+        let mut prob = [0.0f32; LANES];
+        let mut area = [1.0f32; LANES];
+        let mut triangles = 0u16;
+        let mut spheres = 0u16;
+        for i in (0..LANES).filter(|&i| mask & (1 << i) != 0) {
+            let k = idx[i].min(last) as usize;
+            let p = self.emitters.probability(k);
+            if p.is_nan() || p <= 0.0 {
+                continue;
+            }
+            let e = &list[k];
+            match e.shape {
+                EmitterShape::Triangle(tri) => {
+                    for (corner, c) in corners.iter_mut().zip(tri) {
+                        for axis in 0..3 {
+                            corner[axis][i] = c[axis];
+                        }
+                    }
+                    let n = self.emitters.normal[k];
+                    for (c, (f, b)) in e.front.to_array().into_iter().zip(e.back.to_array()).enumerate() {
+                        out.front[c][i] = f;
+                        out.back[c][i] = b;
+                    }
+                    for axis in 0..3 {
+                        out.normal[axis][i] = n[axis];
+                    }
+                    prob[i] = p;
+                    area[i] = e.area;
+                    triangles |= 1 << i;
+                }
+                EmitterShape::Sphere { .. } => spheres |= 1 << i,
+            }
+        }
+        // The square-root map of `sample_emitter`, its operations in its order.
+        let [a, b, c] = &corners;
+        for i in 0..LANES {
+            let su = u[i].sqrt();
+            let (wa, wb, wc) = (1.0 - su, su * (1.0 - v[i]), su * v[i]);
+            for axis in 0..3 {
+                let p = wa * a[axis][i] + wb * b[axis][i] + wc * c[axis][i];
+                out.point[axis][i] = if triangles & (1 << i) != 0 { p } else { out.point[axis][i] };
+            }
+            out.pdf_area[i] = prob[i] / area[i];
+        }
+        out.sampled = triangles;
+        for i in (0..LANES).filter(|&i| spheres & (1 << i) != 0) {
+            let p = Vec3::new(from[0][i], from[1][i], from[2][i]);
+            let Some(s) = self.sample_emitter(p, u_pick[i], u[i], v[i]) else { continue };
+            for axis in 0..3 {
+                out.point[axis][i] = s.point[axis];
+                out.normal[axis][i] = s.normal[axis];
+            }
+            for (c, (f, b)) in s.emitter.front.to_array().into_iter().zip(s.emitter.back.to_array()).enumerate() {
+                out.front[c][i] = f;
+                out.back[c][i] = b;
+            }
+            out.pdf_area[i] = s.pdf_area;
+            out.sampled |= 1 << i;
+        }
+    }
+
     /// The density per unit area with which [`Geometry::sample_emitter`] for the point `from`
     /// picks the point `point` on triangle `triangle` of object `object` (the triangle index is
     /// 0 for an analytic sphere); 0 for a surface that does not emit.
@@ -841,6 +962,57 @@ mod tests {
         // A rotation and a negative uniform scale keep a sphere a sphere.
         let turned = Mat4::from_rotation_y(0.7) * Mat4::from_scale(Vec3::splat(-1.5));
         assert_eq!(Geometry::new(&analytic_sphere_scene(2, turned)).build_stats().n_spheres, 1);
+    }
+
+    #[test]
+    fn emitter_samples_in_lanes_are_those_of_one_by_one_bit_for_bit() {
+        // The two-triangle lamp (emitting 3) and an emissive analytic sphere (2), so that lanes
+        // choose both kinds; points inside and outside the sphere.
+        let mut scene = lamp_scene(true);
+        let mut sphere = analytic_sphere_scene(1, Mat4::from_translation(Vec3::new(0.0, 3.0, 0.0)));
+        sphere.materials[0].material.emission = Color::splat(2.0);
+        let mut ball = sphere.objects[0].clone();
+        ball.material = scene.materials.len();
+        scene.materials.push(sphere.materials[0].clone());
+        scene.objects.push(ball);
+        let geo = Geometry::new(&scene);
+        let mut seed = 1u32;
+        let mut next = move || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32
+        };
+        let (mut triangles, mut spheres) = (0, 0);
+        for round in 0..200 {
+            let mut from = [[0.0f32; LANES]; 3];
+            let (mut u_pick, mut u, mut v) = ([0.0f32; LANES], [0.0f32; LANES], [0.0f32; LANES]);
+            for i in 0..LANES {
+                for axis in from.iter_mut() {
+                    axis[i] = 8.0 * next() - 4.0;
+                }
+                (u_pick[i], u[i], v[i]) = (next(), next(), next());
+            }
+            let mask = if round % 2 == 0 { u16::MAX } else { (next() * 65_536.0) as u16 };
+            let mut lanes = EmitterLanes::default();
+            geo.sample_emitter_lanes(&from, &u_pick, &u, &v, mask, &mut lanes);
+            for i in 0..LANES {
+                let p = Vec3::new(from[0][i], from[1][i], from[2][i]);
+                let one = if mask & (1 << i) != 0 { geo.sample_emitter(p, u_pick[i], u[i], v[i]) } else { None };
+                assert_eq!(lanes.sampled & (1 << i) != 0, one.is_some(), "lane {i}");
+                let Some(s) = one else { continue };
+                let bits = |a: [f32; 3]| a.map(f32::to_bits);
+                let lane = |x: &[[f32; LANES]; 3]| bits([x[0][i], x[1][i], x[2][i]]);
+                assert_eq!(lane(&lanes.point), bits(s.point.to_array()), "lane {i}");
+                assert_eq!(lane(&lanes.normal), bits(s.normal.to_array()));
+                assert_eq!(lane(&lanes.front), bits(s.emitter.front.to_array()));
+                assert_eq!(lane(&lanes.back), bits(s.emitter.back.to_array()));
+                assert_eq!(lanes.pdf_area[i].to_bits(), s.pdf_area.to_bits());
+                match s.emitter.shape {
+                    EmitterShape::Triangle(_) => triangles += 1,
+                    EmitterShape::Sphere { .. } => spheres += 1,
+                }
+            }
+        }
+        assert!(triangles > 100 && spheres > 100, "{triangles} triangle and {spheres} sphere samples");
     }
 
     #[test]

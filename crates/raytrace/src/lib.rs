@@ -33,7 +33,9 @@ pub mod rng;
 mod whitted;
 
 pub use camera::CameraRays;
-pub use geometry::{Emitter, EmitterSample, Geometry, LANES, RayLanes, SurfaceHit, SurfaceLanes, offset_origin};
+pub use geometry::{
+    Emitter, EmitterLanes, EmitterSample, Geometry, LANES, RayLanes, SurfaceHit, SurfaceLanes, offset_origin,
+};
 pub use optics::Fresnel;
 pub use whitted::{
     MAX_AREA_LIGHT_SAMPLES, MAX_DEPTH, MAX_SAMPLES_PER_SIDE, MAX_SHADOW_SURFACES, OptionsError, TraceStats, Whitted,
