@@ -24,8 +24,8 @@ exact Fresnel against illum's Schlick approximation, within 0.01 in reflectance 
 
 Usage:
   pip install mitsuba          # 3.9; the llvm variants also need Debian's libllvm19
-  scripts/mitsuba-cornell.py --size 32 --spp 65536 --out crates/pathtrace/tests/data/cornell/mitsuba-32x32.exr
-  scripts/mitsuba-cornell.py --scene cornell-spheres --size 32 --spp 65536 --out crates/pathtrace/tests/data/cornell/mitsuba-spheres-32x32.exr
+  scripts/mitsuba-cornell.py --size 32 --spp 65536 --rr-depth 5 --out crates/pathtrace/tests/data/cornell/mitsuba-32x32.exr
+  scripts/mitsuba-cornell.py --scene cornell-spheres --size 32 --spp 65536 --rr-depth 5 --out crates/pathtrace/tests/data/cornell/mitsuba-spheres-32x32.exr
   scripts/mitsuba-cornell.py --variant llvm_ad_rgb --size 256 --spp 64 --time --repeat 3
 
 --time prints one line per round, `variant=... size=... spp=... seconds=... samples_per_second=...`
