@@ -965,6 +965,68 @@ mod tests {
     }
 
     #[test]
+    fn packet_hits_are_those_of_one_ray_at_a_time_bit_for_bit() {
+        // Smooth and flat meshes, one- and two-sided lighting, emission, vertex colours with
+        // colour material (the teapot and mixed scenes), analytic spheres.
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+        let mut scenes = vec![Scene::lecture_sphere(3), lamp_scene(true), lamp_scene(false)];
+        let mut flat = Scene::lecture_sphere(2);
+        flat.objects[0].shading = Some(ShadingMode::Flat);
+        scenes.push(flat);
+        for file in ["10_two_sided.toml", "12_teapot.toml", "14_mixed.toml", "16_whitted.toml"] {
+            scenes.push(illum_scene::load(&root.join(file)).expect("the scene loads"));
+        }
+        let mut seed = 7u32;
+        let mut next = move || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32
+        };
+        for (k, scene) in scenes.iter().enumerate() {
+            let geo = Geometry::new(scene);
+            let (mut hits, mut smooth) = (0, 0);
+            for round in 0..300 {
+                let mut rays = RayLanes::default();
+                for i in 0..LANES {
+                    // From around the scene towards a point near its middle.
+                    let o = Vec3::new(next(), next(), next()) * 10.0 - 5.0;
+                    let target = Vec3::new(next(), next(), next()) * 2.0 - 1.0;
+                    rays.set(i, &Ray::new(o, (target - o).normalize()));
+                }
+                let active = if round % 3 == 0 { (next() * 65_536.0) as u16 } else { u16::MAX };
+                let mut lanes = SurfaceLanes::default();
+                geo.intersect_lanes(&rays, active, &mut lanes);
+                for i in 0..LANES {
+                    let one = if active & (1 << i) != 0 { geo.intersect(&rays.ray(i)) } else { None };
+                    assert_eq!(lanes.hit & (1 << i) != 0, one.is_some(), "scene {k}, lane {i}");
+                    let Some(h) = one else { continue };
+                    hits += 1;
+                    if lanes.t[i].to_bits() == h.t.to_bits() && lanes.triangle[i] != h.triangle {
+                        continue; // an exact tie between two triangles, decided by visit order
+                    }
+                    let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+                    let lane = |x: &[[f32; LANES]; 3]| [x[0][i], x[1][i], x[2][i]].map(f32::to_bits);
+                    let context = format!("scene {k}, lane {i}: {h:?}");
+                    assert_eq!(lanes.t[i].to_bits(), h.t.to_bits(), "{context}");
+                    assert_eq!(lane(&lanes.point), bits(h.point), "{context}");
+                    assert_eq!(lane(&lanes.geometric_normal), bits(h.geometric_normal), "{context}");
+                    assert_eq!(lane(&lanes.shading_normal), bits(h.shading_normal), "{context}");
+                    assert_eq!(lanes.front & (1 << i) != 0, h.front, "{context}");
+                    assert_eq!(lane(&lanes.k_d), h.material.k_d.to_array().map(f32::to_bits), "{context}");
+                    assert_eq!(lane(&lanes.k_s), h.material.k_s.to_array().map(f32::to_bits), "{context}");
+                    assert_eq!(lane(&lanes.emission), h.emission.to_array().map(f32::to_bits), "{context}");
+                    assert_eq!(lanes.shininess[i].to_bits(), h.material.shininess.to_bits(), "{context}");
+                    assert_eq!((lanes.object[i], lanes.triangle[i]), (h.object, h.triangle), "{context}");
+                    smooth += usize::from(h.shading_normal != h.geometric_normal);
+                }
+            }
+            assert!(hits > 500, "scene {k}: {hits} hits");
+            if k == 0 {
+                assert!(smooth > 500, "the lecture sphere's normals are interpolated: {smooth}");
+            }
+        }
+    }
+
+    #[test]
     fn emitter_samples_in_lanes_are_those_of_one_by_one_bit_for_bit() {
         // The two-triangle lamp (emitting 3) and an emissive analytic sphere (2), so that lanes
         // choose both kinds; points inside and outside the sphere.
@@ -974,8 +1036,23 @@ mod tests {
         let mut ball = sphere.objects[0].clone();
         ball.material = scene.materials.len();
         scene.materials.push(sphere.materials[0].clone());
+        scene.objects.push(ball.clone());
+        let (triangles, spheres) = emitter_lanes_match(&Geometry::new(&scene));
+        assert!(triangles > 100 && spheres > 100, "{triangles} triangle and {spheres} sphere samples");
+        // The ball as its 256-triangle mesh as well: more emitters than the lanes count through,
+        // so each lane searches the cumulative sums.
+        ball.analytic = None;
+        ball.mesh = Arc::new(shapes::tetra_sphere(3));
         scene.objects.push(ball);
         let geo = Geometry::new(&scene);
+        assert!(geo.emitters.list.len() > 64);
+        let (triangles, spheres) = emitter_lanes_match(&geo);
+        assert!(triangles > 100 && spheres > 50, "{triangles} triangle and {spheres} sphere samples");
+    }
+
+    /// Checks [`Geometry::sample_emitter_lanes`] against [`Geometry::sample_emitter`] lane by
+    /// lane on random points and uniforms; the triangle and sphere samples it compared.
+    fn emitter_lanes_match(geo: &Geometry) -> (usize, usize) {
         let mut seed = 1u32;
         let mut next = move || {
             seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
@@ -1012,7 +1089,7 @@ mod tests {
                 }
             }
         }
-        assert!(triangles > 100 && spheres > 100, "{triangles} triangle and {spheres} sphere samples");
+        (triangles, spheres)
     }
 
     #[test]
