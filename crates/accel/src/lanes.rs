@@ -183,25 +183,30 @@ impl HitLanes {
 #[inline(always)]
 fn finish(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
     let found = st.hit & active;
+    if found == 0 || bvh.packets.is_empty() {
+        out.hit &= !active;
+        return;
+    }
+    // The corners of every lane's triangle, read without branches (lanes without a hit read
+    // packet 0, and spheres their packet's data, both unused), so that the loads can be
+    // vector gathers: corners stored lane by lane and then read as vectors would stall on
+    // store forwarding.
     let mut corners = [[[0.0f32; LANES]; 3]; 3];
-    let mut spheres = 0u16;
+    let mut sphere = [false; LANES];
+    let last = bvh.packets.len() - 1;
     for i in 0..LANES {
-        if found & (1 << i) == 0 {
-            continue;
-        }
-        let p = &bvh.packets[st.packet[i] as usize];
-        if p.is_sphere() {
-            spheres |= 1 << i;
-            continue;
-        }
+        let hit = found & (1 << i) != 0;
+        let p = &bvh.packets[(if hit { st.packet[i] as usize } else { 0 }).min(last)];
         let lane = st.tri[i] as usize % 4;
         for (c, corner) in corners.iter_mut().enumerate() {
             for axis in 0..3 {
-                corner[axis][i] = p.v[c][axis][lane];
+                corner[axis][i] = p.v[c][axis].to_array()[lane];
             }
         }
-        out.prim_idx[i] = p.idx[lane];
+        out.prim_idx[i] = if hit { p.idx[lane] } else { out.prim_idx[i] };
+        sphere[i] = p.is_sphere();
     }
+    let spheres = pack(&sphere) & found;
     let [a, b, d] = &corners;
     for i in 0..LANES {
         let (ax, ay, az) = (a[0][i], a[1][i], a[2][i]);
