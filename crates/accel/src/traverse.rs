@@ -125,7 +125,9 @@ impl Packet {
     /// Corner `corner` of the triangle in `lane`.
     #[inline(always)]
     pub(crate) fn corner(&self, corner: usize, lane: usize) -> Vec3 {
-        Vec3::new(self.v[corner][0][lane], self.v[corner][1][lane], self.v[corner][2][lane])
+        // By array index: glam's `Vec4` index is a match, which compiles to branches.
+        let [x, y, z] = &self.v[corner];
+        Vec3::new(x.to_array()[lane], y.to_array()[lane], z.to_array()[lane])
     }
 }
 
