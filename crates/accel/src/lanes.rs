@@ -188,9 +188,8 @@ fn finish(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut Hit
         return;
     }
     // The corners of every lane's triangle, read without branches (lanes without a hit read
-    // packet 0, and spheres their packet's data, both unused), so that the loads can be
-    // vector gathers: corners stored lane by lane and then read as vectors would stall on
-    // store forwarding.
+    // packet 0, and spheres their packet's data, both unused): per-lane branches on the hit,
+    // the sphere and glam's `Vec4` index (a match) mispredict on incoherent hits.
     let mut corners = [[[0.0f32; LANES]; 3]; 3];
     let mut sphere = [false; LANES];
     let last = bvh.packets.len() - 1;
