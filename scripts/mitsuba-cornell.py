@@ -178,6 +178,8 @@ def main():
     ap.add_argument("--time", action="store_true", help="print the render time")
     ap.add_argument("--repeat", type=int, default=1)
     args = ap.parse_args()
+    if args.rr_depth < 1:
+        ap.error(f"--rr-depth must be at least 1 (Mitsuba's path integrator asks for it), not {args.rr_depth}")
     import mitsuba as mi
 
     mi.set_variant(args.variant)
