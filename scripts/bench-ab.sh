@@ -29,3 +29,6 @@ ma=$(median "${ra[@]}") mb=$(median "${rb[@]}")
 echo "A: ${ra[*]} median $ma"
 echo "B: ${rb[*]} median $mb"
 awk -v a="$ma" -v b="$mb" 'BEGIN {printf "B/A %.3f\n", b / a}'
+best() { printf '%s\n' "$@" | sort -n | tail -1; }
+ba=$(best "${ra[@]}") bb=$(best "${rb[@]}")
+awk -v a="$ba" -v b="$bb" 'BEGIN {printf "best A %d, best B %d, B/A %.3f\n", a, b, b / a}'

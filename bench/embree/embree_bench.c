@@ -10,6 +10,12 @@
 //            (rejection from the cube), from splitmix64 with a fixed seed;
 //   shadow:  the random rays again as occlusion queries.
 //
+// `--obj FILE` traces the triangles of an OBJ instead (the Cornell box of the path tracer's tests),
+// `--rays FILE` the rays of a file that crates/accel/benches/lanes.rs writes (`--write-rays`)
+// instead of the random ones, and `--packet 16` traces in packets of 16 (rtcIntersect16 /
+// rtcOccluded16, Embree's hybrid packet traversal, as Mitsuba 3's LLVM variants call it):
+// scripts/bench-cornell-rays.sh compares them with illum on the same rays.
+//
 // Build with bench/embree/build.sh (needs libembree-dev); run:
 //   bench/embree/embree_bench --level 9 --threads 1,2 --repeat 3
 // Compile without -ffast-math and with -ffp-contract=off: the rays must be bit-identical to
@@ -74,6 +80,47 @@ static soup tetra_sphere(int level) {
 }
 
 // FNV-1a over the corner coordinates' bits, as rays.rs's mesh_hash.
+// The triangles of a Wavefront OBJ's `v` and `f` lines (polygons fanned from their first corner;
+// `f` corners as `i`, `i/t`, `i//n` or `i/t/n`, negative indices counted from the end), for
+// `--obj`: the scene of the path tracer's Cornell box, crates/pathtrace/tests/data/cornell.
+static soup load_obj(const char *path) {
+    FILE *f = fopen(path, "r");
+    if (!f) { fprintf(stderr, "%s: cannot open\n", path); exit(2); }
+    size_t nv = 0, cap_v = 64;
+    float *v = malloc(3 * sizeof(float) * cap_v);
+    soup s = {malloc(9 * sizeof(float) * 64), 0, 64};
+    char line[1024];
+    int lineno = 0;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        if (line[0] == 'v' && line[1] == ' ') {
+            if (nv == cap_v) { cap_v *= 2; v = realloc(v, 3 * sizeof(float) * cap_v); }
+            if (sscanf(line + 2, "%f %f %f", &v[3 * nv], &v[3 * nv + 1], &v[3 * nv + 2]) != 3) {
+                fprintf(stderr, "%s:%d: bad vertex\n", path, lineno); exit(2);
+            }
+            nv++;
+        } else if (line[0] == 'f' && line[1] == ' ') {
+            long idx[64];
+            int n = 0;
+            for (char *tok = strtok(line + 2, " \t\r\n"); tok && n < 64; tok = strtok(NULL, " \t\r\n")) {
+                long i = strtol(tok, NULL, 10);
+                i = i < 0 ? (long)nv + i : i - 1;
+                if (i < 0 || i >= (long)nv) { fprintf(stderr, "%s:%d: bad index\n", path, lineno); exit(2); }
+                idx[n++] = i;
+            }
+            for (int k = 1; k + 1 < n; k++) {
+                if (s.n_triangles == s.cap) { s.cap *= 2; s.xyz = realloc(s.xyz, 9 * sizeof(float) * s.cap); }
+                long c[3] = {idx[0], idx[k], idx[k + 1]};
+                float *p = s.xyz + 9 * s.n_triangles++;
+                for (int j = 0; j < 3; j++) memcpy(p + 3 * j, v + 3 * c[j], 3 * sizeof(float));
+            }
+        }
+    }
+    fclose(f);
+    free(v);
+    return s;
+}
+
 static uint64_t mesh_hash(const soup *s) {
     uint64_t h = 0xcbf29ce484222325ull;
     for (size_t i = 0; i < 9 * s->n_triangles; i++) {
@@ -84,10 +131,35 @@ static uint64_t mesh_hash(const soup *s) {
     return h;
 }
 
-typedef struct { float *o, *d; size_t n; } rays;
+// Origins and directions; `span`, when not NULL, holds each ray's (tnear, tfar), else they are
+// (0, ∞).
+typedef struct { float *o, *d; size_t n; float *span; } rays;
 
 static rays alloc_rays(size_t n) {
-    rays r = {malloc(3 * sizeof(float) * n), malloc(3 * sizeof(float) * n), n};
+    rays r = {malloc(3 * sizeof(float) * n), malloc(3 * sizeof(float) * n), n, NULL};
+    return r;
+}
+
+// Rays from a file of little-endian f32 records (origin, direction, tnear, tfar), as
+// crates/accel/benches/lanes.rs writes them with --write-rays.
+static rays read_rays(const char *path) {
+    FILE *f = fopen(path, "rb");
+    if (!f) { fprintf(stderr, "%s: cannot open\n", path); exit(2); }
+    fseek(f, 0, SEEK_END);
+    long bytes = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    if (bytes <= 0 || bytes % 32) { fprintf(stderr, "%s: not a whole number of 32-byte rays\n", path); exit(2); }
+    size_t n = (size_t)bytes / 32;
+    rays r = alloc_rays(n);
+    r.span = malloc(2 * sizeof(float) * n);
+    float rec[8];
+    for (size_t i = 0; i < n; i++) {
+        if (fread(rec, sizeof rec, 1, f) != 1) { fprintf(stderr, "%s: short read\n", path); exit(2); }
+        memcpy(r.o + 3 * i, rec, 3 * sizeof(float));
+        memcpy(r.d + 3 * i, rec + 3, 3 * sizeof(float));
+        memcpy(r.span + 2 * i, rec + 6, 2 * sizeof(float));
+    }
+    fclose(f);
     return r;
 }
 
@@ -151,8 +223,8 @@ static double now(clockid_t clock) {
 static void init_ray(struct RTCRay *ray, const rays *r, size_t i) {
     ray->org_x = r->o[3 * i]; ray->org_y = r->o[3 * i + 1]; ray->org_z = r->o[3 * i + 2];
     ray->dir_x = r->d[3 * i]; ray->dir_y = r->d[3 * i + 1]; ray->dir_z = r->d[3 * i + 2];
-    ray->tnear = 0.0f;
-    ray->tfar = INFINITY;
+    ray->tnear = r->span ? r->span[2 * i] : 0.0f;
+    ray->tfar = r->span ? r->span[2 * i + 1] : INFINITY;
     ray->time = 0.0f;
     ray->mask = 0xffffffffu;
     ray->id = 0;
@@ -160,6 +232,50 @@ static void init_ray(struct RTCRay *ray, const rays *r, size_t i) {
 }
 
 typedef struct { double wall, cpu; long hits; double tsum; } result;
+
+// The rays in packets of 16 (rtcIntersect16 / rtcOccluded16, consecutive rays in one packet, the
+// last one padded with invalid lanes): Embree's packet traversal, which switches to one ray at a
+// time when few lanes stay active (its "hybrid" mode), as Mitsuba 3's LLVM variants call it.
+static result trace16(RTCScene scene, const rays *r, int shadow, int coherent) {
+    long hits = 0;
+    double tsum = 0.0;
+    double w0 = now(CLOCK_MONOTONIC), c0 = now(CLOCK_PROCESS_CPUTIME_ID);
+    long n_packets = (long)((r->n + 15) / 16);
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : hits, tsum)
+    for (long p = 0; p < n_packets; p++) {
+        struct RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+        int valid[16];
+        struct RTCRayHit16 rh;
+        for (int k = 0; k < 16; k++) {
+            size_t i = (size_t)p * 16 + (size_t)k;
+            valid[k] = i < r->n ? -1 : 0;
+            size_t j = i < r->n ? i : 0;
+            rh.ray.org_x[k] = r->o[3 * j]; rh.ray.org_y[k] = r->o[3 * j + 1]; rh.ray.org_z[k] = r->o[3 * j + 2];
+            rh.ray.dir_x[k] = r->d[3 * j]; rh.ray.dir_y[k] = r->d[3 * j + 1]; rh.ray.dir_z[k] = r->d[3 * j + 2];
+            rh.ray.tnear[k] = r->span ? r->span[2 * j] : 0.0f;
+            rh.ray.tfar[k] = r->span ? r->span[2 * j + 1] : INFINITY;
+            rh.ray.time[k] = 0.0f;
+            rh.ray.mask[k] = 0xffffffffu;
+            rh.ray.id[k] = 0;
+            rh.ray.flags[k] = 0;
+            rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+        }
+        if (shadow) {
+            rtcOccluded16(valid, scene, &ctx, &rh.ray);
+            for (int k = 0; k < 16; k++)
+                if (valid[k] && rh.ray.tfar[k] == -INFINITY) hits++;
+        } else {
+            rtcIntersect16(valid, scene, &ctx, &rh);
+            for (int k = 0; k < 16; k++)
+                if (valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID) { hits++; tsum += rh.ray.tfar[k]; }
+        }
+    }
+    result res = {now(CLOCK_MONOTONIC) - w0, now(CLOCK_PROCESS_CPUTIME_ID) - c0, hits, tsum};
+    return res;
+}
 
 static result trace(RTCScene scene, const rays *r, int shadow, int coherent) {
     long hits = 0;
@@ -223,11 +339,17 @@ int main(int argc, char **argv) {
     unsigned width = 1920, height = 1080;
     size_t n_random = (size_t)1 << 21;
     int threads[8] = {1, 2}, n_threads = 2;
+    const char *obj = NULL;
+    int packet = 1;
+    const char *ray_file = NULL;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!strcmp(argv[i], "--level")) level = atoi(argv[i + 1]);
         else if (!strcmp(argv[i], "--repeat")) repeat = atoi(argv[i + 1]) > 0 ? atoi(argv[i + 1]) : 1;
         else if (!strcmp(argv[i], "--width")) width = (unsigned)atoi(argv[i + 1]);
         else if (!strcmp(argv[i], "--height")) height = (unsigned)atoi(argv[i + 1]);
+        else if (!strcmp(argv[i], "--obj")) obj = argv[i + 1];
+        else if (!strcmp(argv[i], "--packet")) packet = atoi(argv[i + 1]);
+        else if (!strcmp(argv[i], "--rays")) ray_file = argv[i + 1];
         else if (!strcmp(argv[i], "--random")) n_random = (size_t)atol(argv[i + 1]);
         else if (!strcmp(argv[i], "--threads")) {
             n_threads = 0;
@@ -235,8 +357,9 @@ int main(int argc, char **argv) {
                 threads[n_threads++] = atoi(tok);
         } else { fprintf(stderr, "unknown option %s\n", argv[i]); return 2; }
     }
+    if (packet != 1 && packet != 16) { fprintf(stderr, "--packet must be 1 or 16\n"); return 2; }
     if (level < 0 || level > 10) { fprintf(stderr, "level must be 0..10\n"); return 2; }
-    soup s = tetra_sphere(level);
+    soup s = obj ? load_obj(obj) : tetra_sphere(level);
     vec3 lo = v3(INFINITY, INFINITY, INFINITY), hi = v3(-INFINITY, -INFINITY, -INFINITY);
     for (size_t i = 0; i < 3 * s.n_triangles; i++) {
         const float *p = s.xyz + 3 * i;
@@ -244,7 +367,7 @@ int main(int argc, char **argv) {
         hi = v3(fmaxf(hi.x, p[0]), fmaxf(hi.y, p[1]), fmaxf(hi.z, p[2]));
     }
     rays primary = primary_rays(width, height);
-    rays random = random_rays(n_random, lo, hi);
+    rays random = ray_file ? read_rays(ray_file) : random_rays(n_random, lo, hi);
     uint64_t hash = mesh_hash(&s);
 
     for (int k = 0; k < n_threads; k++) {
@@ -265,7 +388,8 @@ int main(int argc, char **argv) {
         int reps = repeat < 16 ? repeat : 16;
         for (int kind = 0; kind < 3; kind++)
             for (int r = 0; r < reps; r++) {
-                res[kind] = kind == 0 ? trace(scene, &primary, 0, 1) : trace(scene, &random, kind == 2, 0);
+                result (*f)(RTCScene, const rays *, int, int) = packet == 16 ? trace16 : trace;
+                res[kind] = kind == 0 ? f(scene, &primary, 0, 1) : f(scene, &random, kind == 2, 0);
                 w[kind][r] = res[kind].wall;
                 c[kind][r] = res[kind].cpu;
             }
@@ -275,12 +399,12 @@ int main(int argc, char **argv) {
             mw[kind] = n[kind] / median(w[kind], reps) / 1e6;
             mc[kind] = n[kind] / median(c[kind], reps) / 1e6;
         }
-        printf("embree version=%d.%d.%d level=%d triangles=%zu mesh_hash=%016llx threads=%d build_s=%.4f build_cpu_s=%.4f "
+        printf("embree version=%d.%d.%d packet=%d level=%d triangles=%zu mesh_hash=%016llx threads=%d build_s=%.4f build_cpu_s=%.4f "
                "primary_mrays=%.3f random_mrays=%.3f shadow_mrays=%.3f "
                "primary_cpu_mrays=%.3f random_cpu_mrays=%.3f shadow_cpu_mrays=%.3f "
                "primary_rays=%zu primary_hits=%ld primary_tsum=%.3f "
                "random_rays=%zu random_hits=%ld random_tsum=%.3f shadow_hits=%ld\n",
-               RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH, level, s.n_triangles,
+               RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH, packet, level, s.n_triangles,
                (unsigned long long)hash, nt, median(builds, repeat), median(build_cpu, repeat), mw[0], mw[1], mw[2], mc[0], mc[1], mc[2],
                primary.n, res[0].hits, res[0].tsum, random.n, res[1].hits, res[1].tsum, res[2].hits);
         fflush(stdout);

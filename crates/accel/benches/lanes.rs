@@ -3,6 +3,14 @@
 //! Cornell box of the path tracer's tests with random rays from inside it and (b) the
 //! 1M-triangle sphere of `rays.rs` with its random rays.
 //!
+//! Two more ray sets in the Cornell box look like a path tracer's: `cornell-bounce`, rays leaving
+//! the hit points of the random rays (origins offset off the surface as the path tracer does)
+//! in cosine-weighted directions about the normal facing the incoming ray, and `cornell-shadow`,
+//! segments from those points to uniform points on the lamp (`t_max` 1, as shadow rays).
+//! `--write-rays DIR` writes every set to `DIR/<name>.rays` (little-endian f32 records: origin,
+//! direction, t_min, t_max) for `bench/embree/embree_bench --rays`, so that Embree traces the
+//! very same rays.
+//!
 //! `cargo bench -p illum-accel --bench lanes -- --repeat 5` runs each comparison interleaved
 //! `repeat` times and prints medians. `--only cornell-scalar-closest` (scene, kind and query
 //! names as in the output) runs one workload once, for instruction counts under cachegrind;
@@ -10,11 +18,11 @@
 
 use std::time::Instant;
 
-use illum_accel::{Bvh, LANES, Ray, RayLanes};
+use illum_accel::{Bvh, LANES, Ray, RayLanes, offset_ray_origin};
 use illum_core::{Vec3, shapes::tetra_sphere};
 
 mod common;
-use common::{cornell_box, median, random_rays};
+use common::{SplitMix, cornell_box, median, normalize, random_rays};
 
 fn bounds(p: &[Vec3]) -> (Vec3, Vec3) {
     p.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &q| (lo.min(q), hi.max(q)))
@@ -49,16 +57,56 @@ fn lanes_occluded(bvh: &Bvh, packets: &[RayLanes]) -> (u64, f64) {
     (packets.iter().map(|p| u64::from(bvh.occluded_lanes(p, u16::MAX).count_ones())).sum(), 0.0)
 }
 
+/// The bounce and shadow rays of the hits of `rays` (see the module comment), from stream
+/// `seed`.
+fn path_rays(bvh: &Bvh, rays: &[Ray], seed: u64) -> (Vec<Ray>, Vec<Ray>) {
+    let mut rng = SplitMix(seed);
+    let (mut bounce, mut shadow) = (Vec::new(), Vec::new());
+    for r in rays {
+        let Some(h) = bvh.intersect(r) else { continue };
+        let n = if h.normal.dot(r.direction) < 0.0 { h.normal } else { -h.normal };
+        let origin = offset_ray_origin(h.point, n);
+        // Cosine-weighted about n (Malley's method) in a frame of n (Duff et al. 2017).
+        let (u1, u2) = (rng.next_f32(), rng.next_f32());
+        let (rad, phi) = (u1.sqrt(), std::f32::consts::TAU * u2);
+        let (x, y, z) = (rad * phi.cos(), rad * phi.sin(), (1.0 - u1).max(0.0).sqrt());
+        let sign = 1.0f32.copysign(n.z);
+        let a = -1.0 / (sign + n.z);
+        let b = n.x * n.y * a;
+        let t = Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x);
+        let bt = Vec3::new(b, sign + n.y * n.y * a, -n.y);
+        bounce.push(Ray::new(origin, normalize(t * x + bt * y + n * z)));
+        // The lamp of cornell.obj: x in [213, 343], z in [227, 332] at y = 548; the segment ends
+        // just below it, as the path tracer moves shadow rays' ends off the light.
+        let target = Vec3::new(213.0 + 130.0 * rng.next_f32(), 547.99, 227.0 + 105.0 * rng.next_f32());
+        shadow.push(Ray { origin, direction: target - origin, t_min: 0.0, t_max: 1.0 });
+    }
+    (bounce, shadow)
+}
+
+/// `rays` as little-endian f32 records (origin, direction, t_min, t_max).
+fn write_rays(path: &std::path::Path, rays: &[Ray]) {
+    let mut bytes = Vec::with_capacity(rays.len() * 32);
+    for r in rays {
+        for f in [r.origin.x, r.origin.y, r.origin.z, r.direction.x, r.direction.y, r.direction.z, r.t_min, r.t_max] {
+            bytes.extend_from_slice(&f.to_le_bytes());
+        }
+    }
+    std::fs::write(path, bytes).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+}
+
 fn main() {
     let mut repeat = 5;
     let mut only: Option<String> = None;
     let mut n_rays: Option<usize> = None;
+    let mut write_dir: Option<std::path::PathBuf> = None;
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
         match flag.as_str() {
             "--repeat" => repeat = it.next().and_then(|s| s.parse().ok()).expect("--repeat N"),
             "--only" => only = it.next(),
             "--rays" => n_rays = it.next().and_then(|s| s.parse().ok()),
+            "--write-rays" => write_dir = it.next().map(std::path::PathBuf::from),
             _ => {}
         }
     }
@@ -68,17 +116,22 @@ fn main() {
     let cornell_needed = only.as_deref().is_none_or(|o| o.starts_with("cornell"));
     let mut scenes: Vec<(&str, Bvh, Vec<Ray>)> = Vec::new();
     if cornell_needed {
-        scenes.push((
-            "cornell",
-            Bvh::from_triangles(&cp, &ct),
-            random_rays(n_rays.unwrap_or(1 << 20), clo, chi, 0x1234_5678),
-        ));
+        let rays = random_rays(n_rays.unwrap_or(1 << 20), clo, chi, 0x1234_5678);
+        let (bounce, shadow) = path_rays(&Bvh::from_triangles(&cp, &ct), &rays, 0x9abc_def0);
+        scenes.push(("cornell", Bvh::from_triangles(&cp, &ct), rays));
+        scenes.push(("cornell-bounce", Bvh::from_triangles(&cp, &ct), bounce));
+        scenes.push(("cornell-shadow", Bvh::from_triangles(&cp, &ct), shadow));
     }
     if sphere_needed {
         let mesh = tetra_sphere(9);
         let (lo, hi) = bounds(&mesh.positions);
         let bvh = Bvh::from_triangles(&mesh.positions, &mesh.triangles);
         scenes.push(("sphere", bvh, random_rays(n_rays.unwrap_or(1 << 19), lo, hi, 0x1234_5678)));
+    }
+    if let Some(dir) = &write_dir {
+        for (name, _, rays) in &scenes {
+            write_rays(&dir.join(format!("{name}.rays")), rays);
+        }
     }
     for (name, bvh, rays) in &scenes {
         let packets: Vec<RayLanes> = rays.chunks(LANES).map(RayLanes::from_rays).collect();
