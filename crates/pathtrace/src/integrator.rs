@@ -359,18 +359,34 @@ impl Walker<'_> {
         let mut shadows = vec![Shadows::default(); 1 + self.scene.lights.len()];
         let mut hits = SurfaceLanes::default();
         let mut next = 0usize;
+        // The camera rays of paths `first..first + LANES`, made together (`ray_lanes`).
+        let mut eye = RayLanes::default();
+        let mut first = 0usize;
+        let mut made = 0usize;
+        let path = |p: usize| {
+            let (slot, s) = (p / n_samples, samples.start + (p % n_samples) as u32);
+            let x = xs.start + slot as u32;
+            (slot, s, x, u64::from(y) * w + u64::from(x))
+        };
         loop {
             // Fill the idle lanes with the next paths of the row.
             for i in 0..LANES {
                 if on(paths.live, i) || next == n_paths {
                     continue;
                 }
-                let (slot, s) = (next / n_samples, samples.start + (next % n_samples) as u32);
+                if next >= first + made {
+                    (first, made) = (next, (n_paths - next).min(LANES));
+                    let (mut px, mut py) = ([0.0f32; LANES], [0.0f32; LANES]);
+                    for k in 0..made {
+                        let (_, s, x, pixel) = path(next + k);
+                        let (jx, jy) = sobol_2d(s, pixel_scramble(self.opts.seed, pixel));
+                        (px[k], py[k]) = (x as f32 + jx, y as f32 + jy);
+                    }
+                    rays.ray_lanes(&px, &py, &mut eye);
+                }
+                let (slot, s, _, pixel) = path(next);
+                let ray = eye.ray(next - first);
                 next += 1;
-                let x = xs.start + slot as u32;
-                let pixel = u64::from(y) * w + u64::from(x);
-                let (jx, jy) = sobol_2d(s, pixel_scramble(self.opts.seed, pixel));
-                let ray = rays.ray(x as f32 + jx, y as f32 + jy);
                 paths.live |= 1 << i;
                 paths.slot[i] = slot as u32;
                 paths.rng[i] = SampleRng::new(self.opts.seed, pixel, u64::from(s)).counter();
