@@ -839,6 +839,13 @@ fn kernel<const ANY: bool, const H: usize>(
             if m == 0 {
                 continue;
             }
+            masks[c % 8] = m;
+            if ANY {
+                // Any hit answers a shadow ray, wherever it lies: children in their order.
+                order[count % 8] = c as u8;
+                count += 1;
+                continue;
+            }
             // The nearest entry among the lanes that entered, by a tree of minima (a chain of
             // sixteen dependent ones cost 7 % of the closest-hit query); the key only orders
             // the children, never decides a hit.
@@ -847,7 +854,6 @@ fn kernel<const ANY: bool, const H: usize>(
                 *k = if m & (1 << i) != 0 { ti } else { f32::INFINITY };
             }
             let key = min_lanes(&k16);
-            masks[c % 8] = m;
             keys[c % 8] = key;
             // Insertion by key, the lower child first on ties.
             let mut k = count;

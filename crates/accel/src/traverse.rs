@@ -264,6 +264,17 @@ pub(crate) fn traverse_from<const ANY: bool, N: WideNode>(
             let rest = mask & (mask - 1);
             if rest == 0 {
                 node.link(first)
+            } else if ANY {
+                // Any hit answers a shadow ray, wherever it lies: children in their order.
+                let mut bits = rest;
+                while bits != 0 {
+                    let lane = bits.trailing_zeros() as usize % 8;
+                    bits &= bits - 1;
+                    let link = node.link(lane);
+                    prefetch_link(nodes, packets, link);
+                    stack.push(&mut sp, link, t[lane]);
+                }
+                node.link(first)
             } else if rest & (rest - 1) == 0 {
                 // Two children, the common case.
                 let second = rest.trailing_zeros() as usize;
