@@ -59,7 +59,7 @@ use crate::node::{Link, NodeWide, ROBUST_EXIT_RCP, WideNode};
 use crate::ray::{Hit, Ray};
 use crate::sphere::intersect_sphere;
 use crate::traverse::{Closest, NO_PRIM, Packet, RayData, cull_bound, traverse_from};
-use crate::triangle::RANGE_SLACK;
+use crate::triangle::{RANGE_SLACK, WatertightRay};
 
 /// Rays per packet query.
 pub const LANES: usize = 16;
@@ -69,8 +69,11 @@ pub const LANES: usize = 16;
 pub const START_SCALAR: u32 = 2;
 
 /// A subtree entered by at most this many lanes is traced lane by lane by the single-ray
-/// traversal (resumed with each lane's nearest hit so far).
-pub const SUBTREE_SCALAR: u32 = 6;
+/// traversal (resumed with each lane's nearest hit so far). One: since leaves that few lanes
+/// reach test those lanes one ray at a time ([`SPARSE_LEAF`]), keeping two or more lanes in the
+/// packet traversal is the faster (Cornell path tracer 1.04 over a threshold of 3, which was
+/// 1.01 over 6; the 1M-triangle sphere's random packets 2-4 % slower).
+pub const SUBTREE_SCALAR: u32 = 1;
 
 type F = [f32; LANES];
 type U = [u32; LANES];
@@ -693,6 +696,49 @@ fn leaf_lanes<const ANY: bool>(
             }
             continue;
         }
+        if lanes.count_ones() <= SPARSE_LEAF {
+            // Few lanes: each ray against the four triangles at once, the single-ray test
+            // (the same operations per pair), cheaper than four tests of all sixteen lanes.
+            let valid = p.valid();
+            let mut any = 0u16;
+            let mut bits = lanes;
+            while bits != 0 {
+                let i = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let w = WatertightRay::from_parts(
+                    [l.k[0][i] as usize, l.k[1][i] as usize, l.k[2][i] as usize],
+                    [l.perm_origin[0][i], l.perm_origin[1][i], l.perm_origin[2][i]],
+                    [l.shear[0][i], l.shear[1][i], l.shear[2][i]],
+                );
+                let h = w.intersect4(&p.v, valid, l.t_min[i], st.t_far[i]);
+                if h.mask == 0 {
+                    continue;
+                }
+                // The nearest triangle, the lowest on ties (as the loop below picks).
+                let t = h.t.to_array();
+                let mut tri = h.mask.trailing_zeros() as usize % 4;
+                let mut rest = h.mask & (h.mask - 1);
+                while rest != 0 {
+                    let j = rest.trailing_zeros() as usize % 4;
+                    rest &= rest - 1;
+                    if t[j] < t[tri] {
+                        tri = j;
+                    }
+                }
+                st.t_far[i] = t[tri];
+                st.u[i] = h.u.to_array()[tri];
+                st.v[i] = h.v.to_array()[tri];
+                st.tri[i] = tri as u32;
+                st.packet[i] = packet;
+                any |= 1 << i;
+            }
+            st.hit |= any;
+            if ANY {
+                *done |= any;
+                lanes &= !any;
+            }
+            continue;
+        }
         // All four triangles against the bound from before the packet; the nearest kept, the
         // lowest triangle on ties (as the single-ray leaf picks among its four lanes).
         let (mut best_t, mut best_u, mut best_v) = ([f32::INFINITY; LANES], [0.0f32; LANES], [0.0f32; LANES]);
@@ -738,6 +784,10 @@ fn leaf_lanes<const ANY: bool>(
         }
     }
 }
+
+/// A leaf entered by at most this many lanes tests each of their rays against its triangles
+/// four at a time (the single-ray test) instead of each triangle against all sixteen lanes.
+const SPARSE_LEAF: u32 = 5;
 
 /// Stack entries kept inline; deeper ones spill to the heap.
 const INLINE_STACK: usize = 48;

@@ -82,6 +82,14 @@ impl WatertightRay {
         }
     }
 
+    /// The constants of a ray from their parts, as [`WatertightRay::new`] computes them: the
+    /// permutation, the origin in permuted order and the shear (the packet queries keep them
+    /// per lane).
+    #[inline(always)]
+    pub(crate) fn from_parts(k: [usize; 3], origin: [f32; 3], shear: [f32; 3]) -> WatertightRay {
+        WatertightRay { k, origin: origin.map(Vec4::splat), shear: shear.map(Vec4::splat) }
+    }
+
     /// Intersects four triangles, lane `i` of `v[corner][axis]` being corner `corner` of
     /// triangle `i`, for `t_min ≤ t < t_max`; only the lanes set in `valid` count.
     #[inline(always)]
