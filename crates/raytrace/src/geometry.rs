@@ -288,6 +288,40 @@ impl SurfaceHit {
     }
 }
 
+/// How a hit on an object gets its shading normal and colours (`Geometry::intersect_lanes`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Shading {
+    /// The face normal, the material's colours ([`Surface::flat_uncoloured`]).
+    Face,
+    /// Vertex normals interpolated, the material's colours (a smooth mesh without colours).
+    Smooth,
+    /// Whatever `Geometry::interpolated` gives (vertex colours).
+    General,
+}
+
+/// What a packet hit on one side of an object reads, gathered once at build time.
+#[derive(Clone, Copy, Debug)]
+struct LaneSide {
+    k_d: Color,
+    k_s: Color,
+    emission: Color,
+    shininess: f32,
+    /// The material reflects (k_r) or transmits (k_t).
+    specular: bool,
+}
+
+impl LaneSide {
+    fn of(m: &Material) -> LaneSide {
+        LaneSide {
+            k_d: m.k_d,
+            k_s: m.k_s,
+            emission: m.emission,
+            shininess: m.shininess,
+            specular: m.mirror.max_component() > 0.0 || m.transmittance.max_component() > 0.0,
+        }
+    }
+}
+
 /// The scene's triangles in one BVH with their shading data.
 #[derive(Clone, Debug)]
 pub struct Geometry {
@@ -295,6 +329,12 @@ pub struct Geometry {
     surfaces: Vec<Surface>,
     emitters: Emitters,
     two_sided: bool,
+    /// The object of each input primitive ([`Bvh::origin`]'s, without its search).
+    object_of: Vec<u32>,
+    /// Each object's first input primitive.
+    first_prim: Vec<u32>,
+    /// Per object: how its hits are shaded, and its front and back sides' data.
+    lane_sides: Vec<(Shading, [LaneSide; 2])>,
 }
 
 impl Geometry {
@@ -376,7 +416,26 @@ impl Geometry {
         }
         emitters.finish();
         let bvh = builder.build(&BuildOptions::default());
-        Geometry { bvh, surfaces, emitters, two_sided }
+        let (mut object_of, mut first_prim) = (Vec::new(), Vec::with_capacity(surfaces.len()));
+        for (object, surface) in surfaces.iter().enumerate() {
+            first_prim.push(object_of.len() as u32);
+            let n = if surface.sphere { 1 } else { surface.mesh.n_triangles() };
+            object_of.extend(std::iter::repeat_n(object as u32, n));
+        }
+        let lane_sides = surfaces
+            .iter()
+            .map(|s| {
+                let shading = if s.flat_uncoloured() {
+                    Shading::Face
+                } else if s.mesh.colors.is_none() {
+                    Shading::Smooth
+                } else {
+                    Shading::General
+                };
+                (shading, [LaneSide::of(&s.front), LaneSide::of(&s.back)])
+            })
+            .collect();
+        Geometry { bvh, surfaces, emitters, two_sided, object_of, first_prim, lane_sides }
     }
 
     /// The BVH's build counts (excluded degenerate and non-finite triangles among them).
@@ -385,10 +444,14 @@ impl Geometry {
         self.bvh.stats()
     }
 
-    /// Memory held by the BVH.
+    /// Memory held by the BVH, with the primitive-to-object table of the packet hits in
+    /// `other_bytes`.
     #[must_use]
     pub fn memory(&self) -> MemoryUsage {
-        self.bvh.memory()
+        let mut m = self.bvh.memory();
+        m.other_bytes += (self.object_of.len() + self.first_prim.len()) * size_of::<u32>()
+            + self.lane_sides.len() * size_of::<(Shading, [LaneSide; 2])>();
+        m
     }
 
     /// Whether anything lies on `ray` within its interval (a shadow ray).
@@ -435,34 +498,45 @@ impl Geometry {
         // below for all lanes at once.
         let mut interpolate = 0u16;
         let mut corner_normals = [[[0.0f32; LANES]; 3]; 3];
-        for i in (0..LANES).filter(|&i| found & (1 << i) != 0) {
-            let Some(origin) = self.bvh.origin(hits.prim_idx[i]) else { continue };
-            let surface = &self.surfaces[origin.object as usize];
+        let mut bits = found;
+        while bits != 0 {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let prim = hits.prim_idx[i];
+            let Some(&object) = self.object_of.get(prim as usize) else { continue };
+            let index = prim - self.first_prim[object as usize];
+            let (shading, sides) = &self.lane_sides[object as usize];
             let back_side = self.two_sided && !front[i];
-            let material = if back_side { &surface.back } else { &surface.front };
-            let (mut k_d, mut k_s, mut emission) = (material.k_d, material.k_s, material.emission);
-            if surface.flat_uncoloured() {
-                // The face normal, set above.
-            } else if surface.mesh.colors.is_none() {
-                // Not flat, uncoloured, a mesh: smooth with vertex normals (`interpolated`).
-                let tri = surface.mesh.triangles[origin.index as usize];
-                for (corner, &v) in corner_normals.iter_mut().zip(&tri) {
-                    let n = surface.normals[v as usize];
-                    for axis in 0..3 {
-                        corner[axis][i] = n[axis];
+            let side = &sides[usize::from(back_side)];
+            let (mut k_d, mut k_s, mut emission) = (side.k_d, side.k_s, side.emission);
+            match shading {
+                Shading::Face => {}
+                Shading::Smooth => {
+                    // Smooth with vertex normals (`interpolated`), interpolated below.
+                    let surface = &self.surfaces[object as usize];
+                    let tri = surface.mesh.triangles[index as usize];
+                    for (corner, &v) in corner_normals.iter_mut().zip(&tri) {
+                        let n = surface.normals[v as usize];
+                        for axis in 0..3 {
+                            corner[axis][i] = n[axis];
+                        }
                     }
+                    interpolate |= 1 << i;
                 }
-                interpolate |= 1 << i;
-            } else {
-                let hit = hits.get(i).expect("a hit lane");
-                let (interpolated, colors) = self.interpolated(surface, origin, &hit);
-                let k = if front[i] { 1.0 } else { -1.0 };
-                for axis in 0..3 {
-                    out.shading_normal[axis][i] = k * interpolated[axis];
-                }
-                if let (Some(cm), Some(color)) = (surface.color_material, colors) {
-                    let m = cm.apply(material, color);
-                    (k_d, k_s, emission) = (m.k_d, m.k_s, m.emission);
+                Shading::General => {
+                    let surface = &self.surfaces[object as usize];
+                    let material = if back_side { &surface.back } else { &surface.front };
+                    let Some(origin) = self.bvh.origin(prim) else { continue };
+                    let hit = hits.get(i).expect("a hit lane");
+                    let (interpolated, colors) = self.interpolated(surface, origin, &hit);
+                    let k = if front[i] { 1.0 } else { -1.0 };
+                    for axis in 0..3 {
+                        out.shading_normal[axis][i] = k * interpolated[axis];
+                    }
+                    if let (Some(cm), Some(color)) = (surface.color_material, colors) {
+                        let m = cm.apply(material, color);
+                        (k_d, k_s, emission) = (m.k_d, m.k_s, m.emission);
+                    }
                 }
             }
             let emission = if front[i] || self.two_sided { emission } else { Color::BLACK };
@@ -473,15 +547,13 @@ impl Geometry {
                 out.k_s[c][i] = s;
                 out.emission[c][i] = e;
             }
-            out.shininess[i] = material.shininess;
-            out.material[i] = 2 * origin.object + u32::from(back_side);
-            out.object[i] = origin.object;
-            out.triangle[i] = origin.index;
+            out.shininess[i] = side.shininess;
+            out.material[i] = 2 * object + u32::from(back_side);
+            out.object[i] = object;
+            out.triangle[i] = index;
             out.hit |= 1 << i;
             out.front |= u16::from(front[i]) << i;
-            if material.mirror.max_component() > 0.0 || material.transmittance.max_component() > 0.0 {
-                out.specular |= 1 << i;
-            }
+            out.specular |= u16::from(side.specular) << i;
         }
         if interpolate != 0 {
             // `interpolated`'s arithmetic, (w0·a + w1·b + w2·c).try_normalize() or the face
@@ -962,6 +1034,25 @@ mod tests {
         // A rotation and a negative uniform scale keep a sphere a sphere.
         let turned = Mat4::from_rotation_y(0.7) * Mat4::from_scale(Vec3::splat(-1.5));
         assert_eq!(Geometry::new(&analytic_sphere_scene(2, turned)).build_stats().n_spheres, 1);
+    }
+
+    #[test]
+    fn the_primitive_table_names_the_objects_the_bvh_does() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+        let mut scenes = vec![Scene::lecture_sphere(3), lamp_scene(true)];
+        for file in ["12_teapot.toml", "14_mixed.toml", "16_whitted.toml"] {
+            scenes.push(illum_scene::load(&root.join(file)).expect("the scene loads"));
+        }
+        for (k, scene) in scenes.iter().enumerate() {
+            let geo = Geometry::new(scene);
+            assert!(geo.object_of.len() > 1, "scene {k}");
+            for prim in 0..geo.object_of.len() as u32 + 3 {
+                let table =
+                    geo.object_of.get(prim as usize).map(|&object| (object, prim - geo.first_prim[object as usize]));
+                let bvh = geo.bvh.origin(prim).map(|o| (o.object, o.index));
+                assert_eq!(table, bvh, "scene {k}, primitive {prim}");
+            }
+        }
     }
 
     #[test]
