@@ -12,7 +12,7 @@ use illum_lighting::Material;
 use illum_raytrace::optics::split;
 use illum_raytrace::{LANES, SurfaceLanes};
 
-use crate::lanes::{Lf, V3, cosine_hemisphere, dot, mask_of, on};
+use crate::lanes::{Lf, V3, cosine_hemisphere, dot, mask_of, max0, on};
 use crate::sampling::{phong_lobe, phong_lobe_pdf};
 
 /// The scattering at the hits of up to [`LANES`] paths, one per lane, each seen from its
@@ -95,13 +95,13 @@ impl Bsdfs {
             b.n.set(i, n);
             b.r.set(i, reflection(wo, n));
             let shininess = hits.shininess[i];
-            b.exponent[i] = if shininess.is_finite() { shininess.max(0.0) } else { 0.0 };
+            b.exponent[i] = if shininess.is_finite() { max0(shininess) } else { 0.0 };
             let k_d = Color::new(hits.k_d[0][i], hits.k_d[1][i], hits.k_d[2][i]);
             let k_s = Color::new(hits.k_s[0][i], hits.k_s[1][i], hits.k_s[2][i]);
             b.k_d.set_color(i, k_d);
             b.k_s.set_color(i, k_s);
             for (k, w) in [k_d.mean(), k_s.mean()].into_iter().enumerate() {
-                weights[k][i] = if w.is_finite() { w.max(0.0) } else { 0.0 };
+                weights[k][i] = if w.is_finite() { max0(w) } else { 0.0 };
             }
         }
         b.ng = ng;
@@ -116,7 +116,7 @@ impl Bsdfs {
             b.reflect.set_color(i, s.reflect);
             b.transmit.set_color(i, s.transmit);
             for (k, w) in [s.reflect.mean(), s.transmit.mean()].into_iter().enumerate() {
-                weights[k + 2][i] = if w.is_finite() { w.max(0.0) } else { 0.0 };
+                weights[k + 2][i] = if w.is_finite() { max0(w) } else { 0.0 };
             }
         }
         for i in 0..LANES {
@@ -145,7 +145,7 @@ impl Bsdfs {
     /// max(0, cos θ) of `wi` against the shading normal, the cosine of the rendering equation.
     #[inline(always)]
     pub(crate) fn cos_theta(&self, wi: &V3) -> Lf {
-        dot(wi, &self.n).map(|c| c.max(0.0))
+        dot(wi, &self.n).map(max0)
     }
 
     /// The smooth part f(wo, wi) (the Dirac lobes are zero almost everywhere), in every lane.
@@ -178,7 +178,8 @@ impl Bsdfs {
         let mut pdf = [0.0; LANES];
         for i in 0..LANES {
             let above = (cn[i] > 0.0) & (cg[i] > 0.0);
-            pdf[i] = if above { self.p[0][i] * (cn[i].max(0.0) * FRAC_1_PI) } else { 0.0 };
+            // cn > 0 where it counts: max(cn, 0) is cn.
+            pdf[i] = if above { self.p[0][i] * (cn[i] * FRAC_1_PI) } else { 0.0 };
         }
         if self.glossy != 0 {
             let c = dot(&self.r, wi);

@@ -18,7 +18,7 @@ use rayon::prelude::*;
 
 use crate::accumulator::{Accumulator, Region};
 use crate::bsdf::Bsdfs;
-use crate::lanes::{Lf, V3, dot, mask_of, offset_origins, on};
+use crate::lanes::{Lf, V3, dot, mask_of, offset_origins, on, positive};
 use crate::sampling::power_heuristic;
 
 /// The most samples per pixel [`PathTracer::spp`] may ask for in one run.
@@ -443,7 +443,7 @@ impl Walker<'_> {
         }
         // Emission seen, weighted against light sampling unless the last bounce was Dirac.
         let emission = V3 { x: hits.emission[0], y: hits.emission[1], z: hits.emission[2] };
-        let emits = mask_of(|i| emission.color(i).max_component() > 0.0) & hit_mask;
+        let emits = mask_of(|i| positive(&emission, i)) & hit_mask;
         for i in (0..LANES).filter(|&i| on(emits, i)) {
             let weight = if on(paths.dirac, i) {
                 1.0
@@ -518,7 +518,8 @@ impl Walker<'_> {
         }
         ends |= mask_of(|i| {
             let b = paths.beta.color(i);
-            !b.is_finite() || b.max_component() <= 0.0
+            // Not finite, or nothing above zero (max_component() <= 0 for finite colours).
+            !b.is_finite() || !positive(&paths.beta, i)
         }) & going
             & !ends;
         if smooth != 0 {
@@ -594,12 +595,7 @@ impl Walker<'_> {
             let f = bsdf.eval(&wi);
             let pdf = bsdf.pdf(&wi);
             let cos = bsdf.cos_theta(&wi);
-            let lit = mask_of(|i| {
-                radiance.color(i).max_component() > 0.0
-                    && cos_e[i] > 0.0
-                    && f.color(i).max_component() > 0.0
-                    && d2[i] > 0.0
-            }) & sampled;
+            let lit = mask_of(|i| positive(&radiance, i) && cos_e[i] > 0.0 && positive(&f, i) && d2[i] > 0.0) & sampled;
             let origins = shadow_origins(point, ng, &target);
             for i in 0..LANES {
                 let p_light = pdf_area[i] * d2[i] / cos_e[i];

@@ -92,6 +92,22 @@ pub(crate) fn dot(a: &V3, b: &V3) -> Lf {
     r
 }
 
+/// `x.max(0.0)` as a select: NaN gives 0, as for `f32::max`, and −0 stays −0 (where
+/// `f32::max` may give either zero: compiled code returned its first argument, constant
+/// folding +0). `f32::max`'s NaN rule kept the lane loops that called it from vectorising:
+/// sixteen scalar compares and branches instead of one instruction.
+#[inline(always)]
+pub(crate) fn max0(x: f32) -> f32 {
+    if x >= 0.0 { x } else { 0.0 }
+}
+
+/// Lane `i` of `v` has a component above zero: `v.color(i).max_component() > 0.0` (NaN
+/// components never count), written as compares so that the lane loops vectorise.
+#[inline(always)]
+pub(crate) fn positive(v: &V3, i: usize) -> bool {
+    v.x[i] > 0.0 || v.y[i] > 0.0 || v.z[i] > 0.0
+}
+
 /// (sin 2πu, cos 2πu) for u in [0, 1), without a library call: u is reduced exactly to
 /// f ∈ [−1/8, 1/8] around the nearest quarter turn q/4, the sine and cosine of θ = 2πf come
 /// from their Taylor series to θ⁹ and θ¹⁰ (truncation below 2·10⁻⁹ for |θ| ≤ π/4), and the
@@ -109,7 +125,9 @@ pub(crate) fn sin_cos_turns(u: f32) -> (f32, f32) {
     // q ∈ {0, 1, 2, 3, 4} for u ∈ [0, 1); 4 is a whole turn, as 0. Quarter turn q maps
     // (s, c) to (s, c), (c, −s), (−s, −c), (−c, s): written as selects and exact sign flips,
     // which vectorise where a `match` would not.
-    let quarter = (q as i32) & 3;
+    // q as an integer by the bits of 1.5 · 2²³ + q (exact for |q| < 2²²), a conversion that
+    // vectorises where `as i32`'s saturation did not.
+    let quarter = ((q + 12_582_912.0).to_bits() as i32).wrapping_sub(0x4b40_0000) & 3;
     let swap = quarter & 1 != 0;
     let sin_sign = if quarter & 2 != 0 { -1.0 } else { 1.0 };
     let cos_sign = if (quarter + 1) & 2 != 0 { -1.0 } else { 1.0 };
@@ -156,7 +174,7 @@ pub(crate) fn offset_origins(p: &V3, n: &V3) -> V3 {
 #[inline(always)]
 pub(crate) fn around(axis: Vec3, cos_theta: f32, u: f32) -> Vec3 {
     let (t, b) = frame(axis);
-    let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+    let sin_theta = max0(1.0 - cos_theta * cos_theta).sqrt();
     let (s, c) = sin_cos_turns(u);
     let v = t * (sin_theta * c) + b * (sin_theta * s) + axis * cos_theta;
     let rcp = 1.0 / v.length();
@@ -166,12 +184,48 @@ pub(crate) fn around(axis: Vec3, cos_theta: f32, u: f32) -> Vec3 {
 /// `sampling::cosine_hemisphere` with [`sin_cos_turns`].
 #[inline(always)]
 pub(crate) fn cosine_hemisphere(n: Vec3, u1: f32, u2: f32) -> Vec3 {
-    around(n, (1.0 - u1).max(0.0).sqrt(), u2)
+    around(n, max0(1.0 - u1).sqrt(), u2)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_select_forms_are_the_library_maxima() {
+        let specials = [
+            f32::NAN,
+            -f32::NAN,
+            0.0,
+            -0.0,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            1.0e-40,
+            -1.0e-40,
+            0.25,
+            -3.5,
+            f32::MAX,
+            f32::MIN,
+        ];
+        for &x in &specials {
+            let (ours, lib) = (max0(x), std::hint::black_box(x).max(0.0));
+            // The sign of a zero maximum is unspecified for f32::max.
+            assert!(ours.to_bits() == lib.to_bits() || (x == 0.0 && ours == 0.0 && lib == 0.0), "max0({x})");
+            assert_eq!(ours.to_bits(), if x >= 0.0 { x.to_bits() } else { 0 }, "max0({x})");
+        }
+        let mut v = V3::ZERO;
+        let mut i = 0;
+        for &r in &specials {
+            for &g in &specials[..6] {
+                for &b in &specials[4..10] {
+                    v.set_color(i % LANES, Color::new(r, g, b));
+                    let expect = Color::new(r, g, b).max_component() > 0.0;
+                    assert_eq!(positive(&v, i % LANES), expect, "({r}, {g}, {b})");
+                    i += 1;
+                }
+            }
+        }
+    }
 
     #[test]
     fn sine_and_cosine_of_turns_match_the_library_to_a_few_ulps() {
