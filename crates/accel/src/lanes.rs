@@ -202,7 +202,10 @@ fn finish(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut Hit
         let lane = st.tri[i] as usize % 4;
         for (c, corner) in corners.iter_mut().enumerate() {
             for axis in 0..3 {
-                corner[axis][i] = p.v[c][axis].to_array()[lane];
+                // Through `AsRef`, one load from the packet (`to_array` copied the whole
+                // vector to the stack and read the lane back).
+                let coords: &[f32; 4] = p.v[c][axis].as_ref();
+                corner[axis][i] = coords[lane];
             }
         }
         out.prim_idx[i] = if hit { p.idx[lane] } else { out.prim_idx[i] };

@@ -125,9 +125,11 @@ impl Packet {
     /// Corner `corner` of the triangle in `lane`.
     #[inline(always)]
     pub(crate) fn corner(&self, corner: usize, lane: usize) -> Vec3 {
-        // By array index: glam's `Vec4` index is a match, which compiles to branches.
+        // By array index: glam's `Vec4` index is a match, which compiles to branches; through
+        // `AsRef`, so that the lane is one load (`to_array` copies the vector first).
         let [x, y, z] = &self.v[corner];
-        Vec3::new(x.to_array()[lane], y.to_array()[lane], z.to_array()[lane])
+        let (x, y, z): (&[f32; 4], &[f32; 4], &[f32; 4]) = (x.as_ref(), y.as_ref(), z.as_ref());
+        Vec3::new(x[lane], y[lane], z[lane])
     }
 }
 
