@@ -601,7 +601,8 @@ fn triangle(l: &LaneRays, tri: &[[f32; 3]; 3], t_far: &F, active: u16) -> (u16, 
     }
     let zeros = bits(|i| zero[i]) & active;
     if zeros != 0 {
-        redo_zeros(l, tri, zeros, &mut e);
+        // Out of line and by value, so that `e` stays in registers on the common path.
+        e = redo_zeros(l, tri, zeros, e);
     }
     let mut ok = [false; LANES];
     let mut ts = [0.0f32; LANES];
@@ -644,7 +645,7 @@ fn triangle(l: &LaneRays, tri: &[[f32; 3]; 3], t_far: &F, active: u16) -> (u16, 
 /// with the same operations).
 #[cold]
 #[inline(never)]
-fn redo_zeros(l: &LaneRays, tri: &[[f32; 3]; 3], zeros: u16, e: &mut [F; 6]) {
+fn redo_zeros(l: &LaneRays, tri: &[[f32; 3]; 3], zeros: u16, mut e: [F; 6]) -> [F; 6] {
     let mut bits = zeros;
     while bits != 0 {
         let i = bits.trailing_zeros() as usize;
@@ -662,6 +663,7 @@ fn redo_zeros(l: &LaneRays, tri: &[[f32; 3]; 3], zeros: u16, e: &mut [F; 6]) {
         e[1][i] = f(ax, cy, ay, cx);
         e[2][i] = f(bx, ay, by, ax);
     }
+    e
 }
 
 /// Tests the packets of a leaf for the lanes in `lanes`; with `ANY`, lanes with a hit join
