@@ -445,17 +445,11 @@ pub fn pack(b: &[bool; LANES]) -> u16 {
 /// the values of `RayData::new` and `WatertightRay::new`, computed with selects for all lanes
 /// at once (the same operations, so the same bits).
 #[inline(always)]
-fn prepare(rays: &RayLanes, active: u16, st: &mut LaneState) -> (LaneRays, u16) {
-    let mut l = LaneRays {
-        origin: rays.origin,
-        inv_dir: [[1.0; LANES]; 3],
-        inv_dir_exit: [[1.0; LANES]; 3],
-        t_min: rays.t_min,
-        k: [[0; LANES], [1; LANES], [2; LANES]],
-        k_is: [[[0; LANES]; 2]; 3],
-        perm_origin: [[0.0; LANES]; 3],
-        shear: [[0.0; LANES]; 3],
-    };
+fn prepare(rays: &RayLanes, active: u16, st: &mut LaneState, l: &mut LaneRays) -> u16 {
+    // Every field of every lane is written here, into the caller's `l` (built here and
+    // returned, the 1.8 kB struct was copied at the start of every query).
+    l.origin = rays.origin;
+    l.t_min = rays.t_min;
     let mut ok = [false; LANES];
     for i in 0..LANES {
         let o = [rays.origin[0][i], rays.origin[1][i], rays.origin[2][i]];
@@ -528,8 +522,7 @@ fn prepare(rays: &RayLanes, active: u16, st: &mut LaneState) -> (LaneRays, u16) 
             st.t_far[i] = t_max.min(f32::MAX);
         }
     }
-    let valid = pack(&ok) & active;
-    (l, valid)
+    pack(&ok) & active
 }
 
 /// Each lane's bound for box tests, as the single-ray traversal computes it.
@@ -850,7 +843,17 @@ fn kernel<const ANY: bool, const H: usize>(
     active: u16,
     st: &mut LaneState,
 ) {
-    let (l, valid) = prepare(rays, active, st);
+    let mut l = LaneRays {
+        origin: [[0.0; LANES]; 3],
+        inv_dir: [[0.0; LANES]; 3],
+        inv_dir_exit: [[0.0; LANES]; 3],
+        t_min: [0.0; LANES],
+        k: [[0; LANES]; 3],
+        k_is: [[[0; LANES]; 2]; 3],
+        perm_origin: [[0.0; LANES]; 3],
+        shear: [[0.0; LANES]; 3],
+    };
+    let valid = prepare(rays, active, st, &mut l);
     if valid == 0 || nodes.is_empty() {
         return;
     }
