@@ -15,7 +15,7 @@
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
-use std::sync::Mutex;
+use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 use illum_core::{Color, Image};
@@ -124,10 +124,21 @@ fn check_prerequisites() {
 struct Xvfb {
     child: Child,
     display: String,
+    /// Held while the server runs: one server at a time in this test binary. A fresh-clone CI
+    /// run failed once with "failed to open display ':0'" when the two tests ran their servers
+    /// in parallel (the sockets of two servers were left behind, as SIGKILL leaves them); the
+    /// cause is not established and four reruns passed, but one server at a time rules out
+    /// any race between two.
+    _one_at_a_time: MutexGuard<'static, ()>,
 }
+
+/// Serialises the tests' X servers ([`Xvfb::_one_at_a_time`]).
+static ONE_SERVER: Mutex<()> = Mutex::new(());
 
 impl Xvfb {
     fn start() -> Xvfb {
+        // A test that panicked while holding the lock leaves nothing behind that matters here.
+        let one_at_a_time = ONE_SERVER.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         // -displayfd 1: Xvfb picks a free display and writes its number to stdout when ready.
         let mut child = Command::new("Xvfb")
             .args(["-displayfd", "1", "-screen", "0", "320x240x24", "-nolisten", "tcp"])
@@ -140,7 +151,7 @@ impl Xvfb {
         BufReader::new(stdout).read_line(&mut line).expect("Xvfb reports its display");
         let n = line.trim();
         assert!(!n.is_empty() && n.chars().all(|c| c.is_ascii_digit()), "Xvfb reported display {line:?}");
-        Xvfb { child, display: format!(":{n}") }
+        Xvfb { child, display: format!(":{n}"), _one_at_a_time: one_at_a_time }
     }
 }
 
