@@ -117,10 +117,11 @@ fn main() {
     let mut scenes: Vec<(&str, Bvh, Vec<Ray>)> = Vec::new();
     if cornell_needed {
         let rays = random_rays(n_rays.unwrap_or(1 << 20), clo, chi, 0x1234_5678);
-        let (bounce, shadow) = path_rays(&Bvh::from_triangles(&cp, &ct), &rays, 0x9abc_def0);
-        scenes.push(("cornell", Bvh::from_triangles(&cp, &ct), rays));
-        scenes.push(("cornell-bounce", Bvh::from_triangles(&cp, &ct), bounce));
-        scenes.push(("cornell-shadow", Bvh::from_triangles(&cp, &ct), shadow));
+        let bvh = Bvh::from_triangles(&cp, &ct);
+        let (bounce, shadow) = path_rays(&bvh, &rays, 0x9abc_def0);
+        scenes.push(("cornell", bvh.clone(), rays));
+        scenes.push(("cornell-bounce", bvh.clone(), bounce));
+        scenes.push(("cornell-shadow", bvh, shadow));
     }
     if sphere_needed {
         let mesh = tetra_sphere(9);
