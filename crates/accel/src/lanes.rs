@@ -52,6 +52,8 @@
 
 #![allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
 
+use std::mem::MaybeUninit;
+
 use glam::Vec3;
 
 use crate::bvh::{Bvh, Nodes};
@@ -445,11 +447,21 @@ pub fn pack(b: &[bool; LANES]) -> u16 {
 /// the values of `RayData::new` and `WatertightRay::new`, computed with selects for all lanes
 /// at once (the same operations, so the same bits).
 #[inline(always)]
-fn prepare(rays: &RayLanes, active: u16, st: &mut LaneState, l: &mut LaneRays) -> u16 {
-    // Every field of every lane is written here, into the caller's `l` (built here and
-    // returned, the 1.8 kB struct was copied at the start of every query).
-    l.origin = rays.origin;
-    l.t_min = rays.t_min;
+fn prepare<'a>(
+    rays: &RayLanes,
+    active: u16,
+    st: &mut LaneState,
+    slot: &'a mut MaybeUninit<LaneRays>,
+) -> (&'a LaneRays, u16) {
+    // Computed in registers and written once into the caller's `slot`, which is never
+    // zeroed first (zeroing the 1.8 kB took 10 % of a shadow query; built and returned, the
+    // struct was copied at the start of every query).
+    let mut inv_dir = [[0.0f32; LANES]; 3];
+    let mut inv_dir_exit = [[0.0f32; LANES]; 3];
+    let mut ks = [[0u32; LANES]; 3];
+    let mut k_is = [[[0u32; LANES]; 2]; 3];
+    let mut perm_origin = [[0.0f32; LANES]; 3];
+    let mut shear = [[0.0f32; LANES]; 3];
     let mut ok = [false; LANES];
     for i in 0..LANES {
         let o = [rays.origin[0][i], rays.origin[1][i], rays.origin[2][i]];
@@ -469,8 +481,8 @@ fn prepare(rays: &RayLanes, active: u16, st: &mut LaneState, l: &mut LaneRays) -
         for axis in 0..3 {
             let safe = d[axis].abs().max(f32::MIN_POSITIVE).copysign(d[axis]);
             let inv = 1.0 / safe;
-            l.inv_dir[axis][i] = inv;
-            l.inv_dir_exit[axis][i] = inv * ROBUST_EXIT_RCP;
+            inv_dir[axis][i] = inv;
+            inv_dir_exit[axis][i] = inv * ROBUST_EXIT_RCP;
         }
         // As WatertightRay::new: z the largest |component|, x and y the next two in cyclic
         // order, swapped when d_z < 0.
@@ -509,20 +521,30 @@ fn prepare(rays: &RayLanes, active: u16, st: &mut LaneState, l: &mut LaneRays) -
         let (kx, ky) = if dz < 0.0 { (ky0, kx0) } else { (kx0, ky0) };
         let k = [kx, ky, kz];
         for j in 0..3 {
-            l.k[j][i] = k[j];
-            l.k_is[j][0][i] = if k[j] == 0 { u32::MAX } else { 0 };
-            l.k_is[j][1][i] = if k[j] == 1 { u32::MAX } else { 0 };
-            l.perm_origin[j][i] = pick(&o, k[j]);
+            ks[j][i] = k[j];
+            k_is[j][0][i] = if k[j] == 0 { u32::MAX } else { 0 };
+            k_is[j][1][i] = if k[j] == 1 { u32::MAX } else { 0 };
+            perm_origin[j][i] = pick(&o, k[j]);
         }
-        l.shear[0][i] = pick(&d, kx) / dz;
-        l.shear[1][i] = pick(&d, ky) / dz;
-        l.shear[2][i] = 1.0 / dz;
-        // Capped so that the empty slots of wide nodes (boxes at +∞) are never entered.
-        if ok[i] && active & (1 << i) != 0 {
-            st.t_far[i] = t_max.min(f32::MAX);
-        }
+        shear[0][i] = pick(&d, kx) / dz;
+        shear[1][i] = pick(&d, ky) / dz;
+        shear[2][i] = 1.0 / dz;
+        // Capped so that the empty slots of wide nodes (boxes at +∞) are never entered; a
+        // select, not a branch (t_max is no NaN where it is taken: t_min < t_max).
+        let capped = if t_max < f32::MAX { t_max } else { f32::MAX };
+        st.t_far[i] = if ok[i] & (active & (1 << i) != 0) { capped } else { st.t_far[i] };
     }
-    pack(&ok) & active
+    let l = slot.write(LaneRays {
+        origin: rays.origin,
+        inv_dir,
+        inv_dir_exit,
+        t_min: rays.t_min,
+        k: ks,
+        k_is,
+        perm_origin,
+        shear,
+    });
+    (l, pack(&ok) & active)
 }
 
 /// Each lane's bound for box tests, as the single-ray traversal computes it.
@@ -794,8 +816,10 @@ const INLINE_STACK: usize = 48;
 /// nearest hit has moved in front of a popped box only costs that box's tests, whose `t_far`
 /// bounds reject it, and the stack stays small enough to initialise on every query.
 struct LaneStack {
-    links: [Link; INLINE_STACK],
-    masks: [u16; INLINE_STACK],
+    /// Entries below the length are written (by `push`); the others are never read, so the
+    /// arrays are not zeroed at the start of every query.
+    links: [MaybeUninit<Link>; INLINE_STACK],
+    masks: [MaybeUninit<u16>; INLINE_STACK],
     spill: Vec<(Link, u16)>,
 }
 
@@ -803,8 +827,8 @@ impl LaneStack {
     #[inline(always)]
     fn push(&mut self, len: &mut usize, link: Link, mask: u16) {
         if *len < INLINE_STACK {
-            self.links[*len] = link;
-            self.masks[*len] = mask;
+            self.links[*len].write(link);
+            self.masks[*len].write(mask);
         } else {
             self.spill_push((link, mask));
         }
@@ -818,7 +842,16 @@ impl LaneStack {
             return None;
         }
         *len -= 1;
-        if *len < INLINE_STACK { Some((self.links[*len], self.masks[*len])) } else { Some(self.spill_pop()) }
+        if *len < INLINE_STACK {
+            // SAFETY: entry `len` lies below the length before this pop, so `push` wrote it
+            // (the length only grows by `push`, which writes the entry it counts).
+            #[allow(unsafe_code)]
+            unsafe {
+                Some((self.links[*len].assume_init(), self.masks[*len].assume_init()))
+            }
+        } else {
+            Some(self.spill_pop())
+        }
     }
 
     #[cold]
@@ -843,17 +876,8 @@ fn kernel<const ANY: bool, const H: usize>(
     active: u16,
     st: &mut LaneState,
 ) {
-    let mut l = LaneRays {
-        origin: [[0.0; LANES]; 3],
-        inv_dir: [[0.0; LANES]; 3],
-        inv_dir_exit: [[0.0; LANES]; 3],
-        t_min: [0.0; LANES],
-        k: [[0; LANES]; 3],
-        k_is: [[[0; LANES]; 2]; 3],
-        perm_origin: [[0.0; LANES]; 3],
-        shear: [[0.0; LANES]; 3],
-    };
-    let valid = prepare(rays, active, st, &mut l);
+    let mut slot = MaybeUninit::uninit();
+    let (l, valid) = prepare(rays, active, st, &mut slot);
     if valid == 0 || nodes.is_empty() {
         return;
     }
@@ -874,8 +898,11 @@ fn kernel<const ANY: bool, const H: usize>(
         return;
     }
     let mut done = 0u16;
-    let mut stack =
-        LaneStack { links: [Link { offset: 0, meta: 0 }; INLINE_STACK], masks: [0; INLINE_STACK], spill: Vec::new() };
+    let mut stack = LaneStack {
+        links: [MaybeUninit::uninit(); INLINE_STACK],
+        masks: [MaybeUninit::uninit(); INLINE_STACK],
+        spill: Vec::new(),
+    };
     let mut sp = 0;
     let mut node = 0usize;
     let mut mask = valid;
@@ -893,7 +920,7 @@ fn kernel<const ANY: bool, const H: usize>(
             if link == Link::EMPTY {
                 break;
             }
-            let m = enter(&l, &cull, &n.child_box(c), mask, &mut t[c % 8]);
+            let m = enter(l, &cull, &n.child_box(c), mask, &mut t[c % 8]);
             if m == 0 {
                 continue;
             }
@@ -946,7 +973,7 @@ fn kernel<const ANY: bool, const H: usize>(
                 continue;
             }
             if link.is_leaf() {
-                leaf_lanes::<ANY>(packets, link.packets(), &l, rays, lanes, st, &mut done);
+                leaf_lanes::<ANY>(packets, link.packets(), l, rays, lanes, st, &mut done);
                 if ANY && done == valid {
                     return;
                 }

@@ -1,5 +1,7 @@
 //! Ray traversal of a flattened BVH: iterative, with an explicit stack, nearest child first.
 
+use std::mem::MaybeUninit;
+
 use glam::{Vec3, Vec4};
 
 use crate::node::{Link, ROBUST_EXIT_RCP, WideNode};
@@ -24,24 +26,29 @@ const INLINE_STACK: usize = 32;
 /// read back as one wider load, which the store buffer cannot forward: a stall on every push).
 /// The length lives in a local of the traversal so that it stays in a register.
 struct Stack {
-    links: [Link; INLINE_STACK],
-    dists: [f32; INLINE_STACK],
+    /// Entries below the length are written (by `push`); the others are never read.
+    links: [MaybeUninit<Link>; INLINE_STACK],
+    dists: [MaybeUninit<f32>; INLINE_STACK],
     spill: Vec<(Link, f32)>,
 }
 
 impl Stack {
     #[inline(always)]
     fn new() -> Stack {
-        // All-zero entries, so that initialisation is a plain memset.
-        Stack { links: [Link { offset: 0, meta: 0 }; INLINE_STACK], dists: [0.0; INLINE_STACK], spill: Vec::new() }
+        // Not initialised: zeroing the inline entries cost every query a memset.
+        Stack {
+            links: [MaybeUninit::uninit(); INLINE_STACK],
+            dists: [MaybeUninit::uninit(); INLINE_STACK],
+            spill: Vec::new(),
+        }
     }
 
     #[inline(always)]
     fn push(&mut self, len: &mut usize, link: Link, t: f32) {
         debug_assert!(*len <= 7 * crate::build::MAX_DEPTH, "trees are at most MAX_DEPTH deep");
         if *len < INLINE_STACK {
-            self.links[*len] = link;
-            self.dists[*len] = t;
+            self.links[*len].write(link);
+            self.dists[*len].write(t);
         } else {
             self.spill_push((link, t));
         }
@@ -54,7 +61,16 @@ impl Stack {
             return None;
         }
         *len -= 1;
-        if *len < INLINE_STACK { Some((self.links[*len], self.dists[*len])) } else { self.spill_pop() }
+        if *len < INLINE_STACK {
+            // SAFETY: entry `len` lies below the length before this pop, so `push` wrote it
+            // (the length only grows by `push`, which writes the entry it counts).
+            #[allow(unsafe_code)]
+            unsafe {
+                Some((self.links[*len].assume_init(), self.dists[*len].assume_init()))
+            }
+        } else {
+            self.spill_pop()
+        }
     }
 
     #[cold]

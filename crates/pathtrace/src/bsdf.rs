@@ -12,7 +12,7 @@ use illum_lighting::Material;
 use illum_raytrace::optics::split;
 use illum_raytrace::{LANES, SurfaceLanes};
 
-use crate::lanes::{Lf, V3, cosine_hemisphere, dot, mask_of, max0, on};
+use crate::lanes::{Lf, V3, cosine_hemisphere, dot, lanes_of, mask_of, max0, on};
 use crate::sampling::{phong_lobe, phong_lobe_pdf};
 
 /// The scattering at the hits of up to [`LANES`] paths, one per lane, each seen from its
@@ -105,7 +105,7 @@ impl Bsdfs {
             }
         }
         b.ng = ng;
-        for i in (0..LANES).filter(|&i| on(hits.specular & mask, i)) {
+        for i in lanes_of(hits.specular & mask) {
             let m = material(hits.material[i]);
             let s = split(&m, wo.get(i), b.n.get(i), ng.get(i), on(hits.front, i), fresnel(&m));
             b.reflected.set(i, s.reflected);
@@ -161,7 +161,7 @@ impl Bsdfs {
         }
         if self.glossy != 0 {
             let c = dot(&self.r, wi);
-            for i in (0..LANES).filter(|&i| on(self.glossy, i) && cn[i] > 0.0 && cg[i] > 0.0 && c[i] > 0.0) {
+            for i in lanes_of(self.glossy).filter(|&i| cn[i] > 0.0 && cg[i] > 0.0 && c[i] > 0.0) {
                 let e = self.exponent[i];
                 let g = (e + 2.0) / TAU * c[i].powf(e);
                 f.set_color(i, f.color(i) + self.k_s.color(i) * g);
@@ -183,7 +183,7 @@ impl Bsdfs {
         }
         if self.glossy != 0 {
             let c = dot(&self.r, wi);
-            for i in (0..LANES).filter(|&i| on(self.glossy, i) && cn[i] > 0.0 && cg[i] > 0.0) {
+            for i in lanes_of(self.glossy).filter(|&i| cn[i] > 0.0 && cg[i] > 0.0) {
                 pdf[i] += self.p[1][i] * phong_lobe_pdf(c[i], self.exponent[i]);
             }
         }
@@ -204,7 +204,7 @@ impl Bsdfs {
         }
         let smooth = mask_of(|i| u_lobe[i] < pd[i] + ps[i]) & mask;
         let glossy = mask_of(|i| u_lobe[i] >= pd[i]) & smooth;
-        for i in (0..LANES).filter(|&i| on(glossy, i)) {
+        for i in lanes_of(glossy) {
             s.wi.set(i, phong_lobe(self.r.get(i), self.exponent[i], u1[i], u2[i]));
         }
         let mirror = mask_of(|i| u_lobe[i] < pd[i] + ps[i] + pr[i] || !on(self.has_transmitted, i)) & mask & !smooth;

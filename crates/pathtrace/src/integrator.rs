@@ -18,7 +18,7 @@ use rayon::prelude::*;
 
 use crate::accumulator::{Accumulator, Region};
 use crate::bsdf::Bsdfs;
-use crate::lanes::{Lf, V3, dot, mask_of, offset_origins, on, positive};
+use crate::lanes::{Lf, V3, dot, lanes_of, mask_of, offset_origins, on, positive};
 use crate::sampling::power_heuristic;
 
 /// The most samples per pixel [`PathTracer::spp`] may ask for in one run.
@@ -363,47 +363,74 @@ impl Walker<'_> {
         let mut eye = RayLanes::default();
         let mut first = 0usize;
         let mut made = 0usize;
-        let path = |p: usize| {
-            let (slot, s) = (p / n_samples, samples.start + (p % n_samples) as u32);
-            let x = xs.start + slot as u32;
-            (slot, s, x, u64::from(y) * w + u64::from(x))
-        };
+        // Each batched path's slot and random stream; the slot and sample of the next path to
+        // batch, advanced without divisions; the keys of the last pixel batched, which all its
+        // samples share.
+        let (mut batch_slot, mut batch_rng) = ([0u32; LANES], [0u64; LANES]);
+        let (mut slot_next, mut sample_next) = (0usize, 0usize);
+        let mut keys: Option<(usize, u64, u64)> = None;
         loop {
-            // Fill the idle lanes with the next paths of the row.
-            for i in 0..LANES {
-                if on(paths.live, i) || next == n_paths {
-                    continue;
-                }
+            // Fill the idle lanes with the next paths of the row, visiting only those lanes
+            // (a test of every lane's bit mispredicted on the random pattern of ended paths);
+            // the masks kept in registers and stored once.
+            let (mut live, mut dirac) = (paths.live, paths.dirac);
+            let mut idle = !live;
+            let mut started = 0u64;
+            while idle != 0 && next < n_paths {
+                let i = idle.trailing_zeros() as usize;
+                idle &= idle - 1;
                 if next >= first + made {
                     (first, made) = (next, (n_paths - next).min(LANES));
                     let (mut px, mut py) = ([0.0f32; LANES], [0.0f32; LANES]);
                     for k in 0..made {
-                        let (_, s, x, pixel) = path(next + k);
-                        let (jx, jy) = sobol_2d(s, pixel_scramble(self.opts.seed, pixel));
+                        let (slot, s) = (slot_next, samples.start + sample_next as u32);
+                        sample_next += 1;
+                        if sample_next == n_samples {
+                            (slot_next, sample_next) = (slot_next + 1, 0);
+                        }
+                        let x = xs.start + slot as u32;
+                        let (scramble, key) = match keys {
+                            Some((cached, scramble, key)) if cached == slot => (scramble, key),
+                            _ => {
+                                let pixel = u64::from(y) * w + u64::from(x);
+                                let seed = self.opts.seed;
+                                let (scramble, key) = (pixel_scramble(seed, pixel), SampleRng::pixel_key(seed, pixel));
+                                keys = Some((slot, scramble, key));
+                                (scramble, key)
+                            }
+                        };
+                        let (jx, jy) = sobol_2d(s, scramble);
                         (px[k], py[k]) = (x as f32 + jx, y as f32 + jy);
+                        batch_slot[k] = slot as u32;
+                        batch_rng[k] = SampleRng::of_pixel(key, u64::from(s)).counter();
                     }
                     rays.ray_lanes(&px, &py, &mut eye);
                 }
-                let (slot, s, _, pixel) = path(next);
-                let ray = eye.ray(next - first);
+                let k = next - first;
+                let ray = eye.ray(k);
                 next += 1;
-                paths.live |= 1 << i;
-                paths.slot[i] = slot as u32;
-                paths.rng[i] = SampleRng::new(self.opts.seed, pixel, u64::from(s)).counter();
+                live |= 1 << i;
+                dirac |= 1 << i;
+                started += 1;
+                paths.slot[i] = batch_slot[k];
+                paths.rng[i] = batch_rng[k];
                 paths.origin.set(i, ray.origin);
                 paths.direction.set(i, ray.direction);
                 paths.t_max[i] = ray.t_max;
                 paths.l.set(i, Vec3::ZERO);
                 paths.beta.set(i, Vec3::ONE);
-                paths.dirac |= 1 << i;
                 paths.depth[i] = 0;
-                stats.primary_rays += 1;
             }
+            (paths.live, paths.dirac) = (live, dirac);
+            stats.primary_rays += started;
             if paths.live == 0 {
                 break;
             }
             let ends = self.bounce(&mut paths, &mut hits, &mut shadows, stats);
-            for i in (0..LANES).filter(|&i| on(ends, i)) {
+            let mut bits = ends;
+            while bits != 0 {
+                let i = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
                 let sum = &mut sums[paths.slot[i] as usize];
                 for (acc, v) in sum.iter_mut().zip(paths.l.get(i).to_array()) {
                     *acc = acc.saturating_add(Accumulator::quantize(v));
@@ -438,13 +465,13 @@ impl Walker<'_> {
         let ng = V3 { x: hits.geometric_normal[0], y: hits.geometric_normal[1], z: hits.geometric_normal[2] };
         let mut ends = live & !hit_mask;
         let background = self.scene.render.background;
-        for i in (0..LANES).filter(|&i| on(ends, i)) {
+        for i in lanes_of(ends) {
             paths.l.set_color(i, paths.l.color(i) + paths.beta.color(i) * background);
         }
         // Emission seen, weighted against light sampling unless the last bounce was Dirac.
         let emission = V3 { x: hits.emission[0], y: hits.emission[1], z: hits.emission[2] };
         let emits = mask_of(|i| positive(&emission, i)) & hit_mask;
-        for i in (0..LANES).filter(|&i| on(emits, i)) {
+        for i in lanes_of(emits) {
             let weight = if on(paths.dirac, i) {
                 1.0
             } else {
@@ -605,7 +632,7 @@ impl Walker<'_> {
                 area.light.y[i] = f.y[i] * radiance.y[i] * k;
                 area.light.z[i] = f.z[i] * radiance.z[i] * k;
             }
-            for i in (0..LANES).filter(|&i| on(lit, i)) {
+            for i in lanes_of(lit) {
                 let o = origins.get(i);
                 area.rays.set(i, &Ray { origin: o, direction: target.get(i) - o, t_min: 0.0, t_max: 1.0 });
             }
@@ -616,7 +643,7 @@ impl Walker<'_> {
             let p = light.position;
             let mut wi = V3::ZERO;
             let mut e = V3::ZERO;
-            for i in (0..LANES).filter(|&i| on(smooth, i)) {
+            for i in lanes_of(smooth) {
                 let x = point.get(i);
                 let (w, attenuation) = if p.w == 0.0 {
                     (p.truncate().normalize_or_zero(), 1.0)
@@ -631,7 +658,7 @@ impl Walker<'_> {
             }
             let f = bsdf.eval(&wi);
             let cos = bsdf.cos_theta(&wi);
-            for i in (0..LANES).filter(|&i| on(smooth, i)) {
+            for i in lanes_of(smooth) {
                 let (w, e_i, f_i) = (wi.get(i), e.color(i), f.color(i));
                 if e_i.max_component() <= 0.0 || f_i.max_component() <= 0.0 || !w.is_finite() {
                     continue;

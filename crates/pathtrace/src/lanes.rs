@@ -71,6 +71,21 @@ pub(crate) fn on(mask: u16, i: usize) -> bool {
     mask & (1 << i) != 0
 }
 
+/// The lanes set in `mask`, in increasing order, by their bits (a test of every lane's bit
+/// mispredicts on the random masks of incoherent paths).
+#[inline(always)]
+pub(crate) fn lanes_of(mask: u16) -> impl Iterator<Item = usize> {
+    let mut bits = mask;
+    std::iter::from_fn(move || {
+        if bits == 0 {
+            return None;
+        }
+        let i = bits.trailing_zeros() as usize;
+        bits &= bits - 1;
+        Some(i)
+    })
+}
+
 /// The mask of the lanes for which `f(i)` holds (flags first, then packed by
 /// [`illum_accel::pack_lanes`]: a loop of shifts and ors compiles to a chain of shuffles).
 #[inline(always)]

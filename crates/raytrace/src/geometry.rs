@@ -478,7 +478,9 @@ impl Geometry {
         let mut hits = HitLanes::default();
         self.bvh.intersect_lanes_soa(rays, active, &mut hits);
         let found = hits.hit & active;
-        (out.hit, out.front, out.specular) = (0, 0, 0);
+        // Masks gathered in registers and stored once: or-ing each lane's bit into the struct
+        // made every lane's read wait for the previous lane's store (a store-forwarding stall).
+        let (mut hit_mask, mut front_mask, mut specular_mask) = (0u16, 0u16, 0u16);
         // Which side each ray meets: the geometric normal turned towards the ray.
         let mut front = [false; LANES];
         for i in 0..LANES {
@@ -551,10 +553,11 @@ impl Geometry {
             out.material[i] = 2 * object + u32::from(back_side);
             out.object[i] = object;
             out.triangle[i] = index;
-            out.hit |= 1 << i;
-            out.front |= u16::from(front[i]) << i;
-            out.specular |= u16::from(side.specular) << i;
+            hit_mask |= 1 << i;
+            front_mask |= u16::from(front[i]) << i;
+            specular_mask |= u16::from(side.specular) << i;
         }
+        (out.hit, out.front, out.specular) = (hit_mask, front_mask, specular_mask);
         if interpolate != 0 {
             // `interpolated`'s arithmetic, (w0·a + w1·b + w2·c).try_normalize() or the face
             // normal, written out per lane: the same operations in the same order.

@@ -31,7 +31,23 @@ impl SampleRng {
     /// `seed`.
     #[must_use]
     pub fn new(seed: u64, pixel: u64, sample: u64) -> SampleRng {
-        SampleRng { counter: mix64(mix64(mix64(seed) ^ pixel) ^ sample) }
+        SampleRng::of_pixel(SampleRng::pixel_key(seed, pixel), sample)
+    }
+
+    /// The part of the key shared by every sample of pixel `pixel` under `seed`, for code that
+    /// starts many samples of a pixel: `of_pixel(pixel_key(seed, pixel), sample)` is
+    /// `new(seed, pixel, sample)`.
+    #[must_use]
+    #[inline]
+    pub fn pixel_key(seed: u64, pixel: u64) -> u64 {
+        mix64(mix64(seed) ^ pixel)
+    }
+
+    /// The stream of sample `sample` of the pixel whose [`SampleRng::pixel_key`] is `key`.
+    #[must_use]
+    #[inline]
+    pub fn of_pixel(key: u64, sample: u64) -> SampleRng {
+        SampleRng { counter: mix64(key ^ sample) }
     }
 
     /// The counter: the stream continues with `mix64(counter + GAMMA)`, for code that draws
