@@ -6,13 +6,13 @@
 
 use std::f32::consts::{FRAC_1_PI, TAU};
 
-use illum_core::Color;
 use illum_core::vectors::reflection;
+use illum_core::{Color, Vec3};
 use illum_lighting::Material;
 use illum_raytrace::optics::split;
 use illum_raytrace::{LANES, SurfaceLanes};
 
-use crate::lanes::{Lf, V3, cosine_hemisphere, dot, lanes_of, mask_of, max0, on};
+use crate::lanes::{Lf, V3, cosine_hemisphere, dot, lanes_of, mask_of, max0, on, select};
 use crate::sampling::{phong_lobe, phong_lobe_pdf};
 
 /// The scattering at the hits of up to [`LANES`] paths, one per lane, each seen from its
@@ -90,7 +90,12 @@ impl Bsdfs {
         let mut weights = [[0.0f32; LANES]; 4];
         for i in 0..LANES {
             // A shading normal facing away from wo would flip the lobes: use the face instead.
-            let n = if facing[i] > 0.0 { ns.get(i) } else { ng.get(i) };
+            let shading = facing[i] > 0.0;
+            let n = Vec3::new(
+                select(shading, ns.x[i], ng.x[i]),
+                select(shading, ns.y[i], ng.y[i]),
+                select(shading, ns.z[i], ng.z[i]),
+            );
             let wo = wo.get(i);
             b.n.set(i, n);
             b.r.set(i, reflection(wo, n));
@@ -212,57 +217,33 @@ impl Bsdfs {
         let pdf = self.pdf(&s.wi);
         let f = self.eval(&s.wi);
         let cn = dot(&s.wi, &self.n);
+        // In three plain loops (one loop with the three divisions and the selects stayed
+        // scalar): the smooth weight f·cos θ/pdf, the Dirac weights k/p, then the choice.
+        let mut k = [0.0f32; LANES];
+        let (mut rm, mut rt) = ([0.0f32; LANES], [0.0f32; LANES]);
         for i in 0..LANES {
-            let k = cn[i] / pdf[i];
-            let (wx, wy, wz) = (f.x[i] * k, f.y[i] * k, f.z[i] * k);
-            let rm = 1.0 / self.p[2][i];
-            let rt = 1.0 / self.p[3][i];
-            let (mx, my, mz) = (self.reflect.x[i] * rm, self.reflect.y[i] * rm, self.reflect.z[i] * rm);
-            let (tx, ty, tz) = (self.transmit.x[i] * rt, self.transmit.y[i] * rt, self.transmit.z[i] * rt);
-            let is_m = on(mirror, i);
-            let is_t = on(transmitted, i);
-            s.weight.x[i] = if is_m {
-                mx
-            } else if is_t {
-                tx
-            } else {
-                wx
+            k[i] = cn[i] / pdf[i];
+            rm[i] = 1.0 / self.p[2][i];
+            rt[i] = 1.0 / self.p[3][i];
+        }
+        // The choice by bit masks (selects kept this loop scalar): all ones for the lobe taken.
+        let (mut take_m, mut take_t, mut take_w) = ([0u32; LANES], [0u32; LANES], [0u32; LANES]);
+        for i in 0..LANES {
+            let (m, t) = (on(mirror, i), on(transmitted, i));
+            take_m[i] = u32::from(m).wrapping_neg();
+            take_t[i] = u32::from(!m & t).wrapping_neg();
+            take_w[i] = u32::from(!m & !t).wrapping_neg();
+        }
+        for i in 0..LANES {
+            let pick = |m: f32, t: f32, w: f32| {
+                f32::from_bits((m.to_bits() & take_m[i]) | (t.to_bits() & take_t[i]) | (w.to_bits() & take_w[i]))
             };
-            s.weight.y[i] = if is_m {
-                my
-            } else if is_t {
-                ty
-            } else {
-                wy
-            };
-            s.weight.z[i] = if is_m {
-                mz
-            } else if is_t {
-                tz
-            } else {
-                wz
-            };
-            s.wi.x[i] = if is_m {
-                self.reflected.x[i]
-            } else if is_t {
-                self.transmitted.x[i]
-            } else {
-                s.wi.x[i]
-            };
-            s.wi.y[i] = if is_m {
-                self.reflected.y[i]
-            } else if is_t {
-                self.transmitted.y[i]
-            } else {
-                s.wi.y[i]
-            };
-            s.wi.z[i] = if is_m {
-                self.reflected.z[i]
-            } else if is_t {
-                self.transmitted.z[i]
-            } else {
-                s.wi.z[i]
-            };
+            s.weight.x[i] = pick(self.reflect.x[i] * rm[i], self.transmit.x[i] * rt[i], f.x[i] * k[i]);
+            s.weight.y[i] = pick(self.reflect.y[i] * rm[i], self.transmit.y[i] * rt[i], f.y[i] * k[i]);
+            s.weight.z[i] = pick(self.reflect.z[i] * rm[i], self.transmit.z[i] * rt[i], f.z[i] * k[i]);
+            s.wi.x[i] = pick(self.reflected.x[i], self.transmitted.x[i], s.wi.x[i]);
+            s.wi.y[i] = pick(self.reflected.y[i], self.transmitted.y[i], s.wi.y[i]);
+            s.wi.z[i] = pick(self.reflected.z[i], self.transmitted.z[i], s.wi.z[i]);
         }
         s.pdf = pdf;
         let smooth_ok = mask_of(|i| (pdf[i] > 0.0) & pdf[i].is_finite()) & smooth;

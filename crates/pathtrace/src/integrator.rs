@@ -18,7 +18,7 @@ use rayon::prelude::*;
 
 use crate::accumulator::{Accumulator, Region};
 use crate::bsdf::Bsdfs;
-use crate::lanes::{Lf, V3, dot, lanes_of, mask_of, offset_origins, on, positive};
+use crate::lanes::{Lf, V3, dot, lanes_of, mask_of, offset_origins, on, positive, select};
 use crate::sampling::power_heuristic;
 
 /// The most samples per pixel [`PathTracer::spp`] may ask for in one run.
@@ -606,8 +606,14 @@ impl Walker<'_> {
                 to_light.set(i, d);
                 let n = normal.get(i);
                 let lit = (-d).dot(n) > 0.0;
-                radiance.set(i, if lit { front.get(i) } else { back.get(i) });
-                side.set(i, if d.dot(n) < 0.0 { n } else { -n });
+                radiance.x[i] = select(lit, front.x[i], back.x[i]);
+                radiance.y[i] = select(lit, front.y[i], back.y[i]);
+                radiance.z[i] = select(lit, front.z[i], back.z[i]);
+                let towards = d.dot(n) < 0.0;
+                side.set(
+                    i,
+                    Vec3::new(select(towards, n.x, -n.x), select(towards, n.y, -n.y), select(towards, n.z, -n.z)),
+                );
             }
             let target = offset_origins(&on_light, &side);
             let d2 = dot(&to_light, &to_light);

@@ -86,6 +86,14 @@ pub(crate) fn lanes_of(mask: u16) -> impl Iterator<Item = usize> {
     })
 }
 
+/// `if take { a } else { b }` by bit masks: LLVM turned some select chains of lane loops
+/// into branches or address selects, which kept the loops scalar; the bit form vectorises.
+#[inline(always)]
+pub(crate) fn select(take: bool, a: f32, b: f32) -> f32 {
+    let m = u32::from(take).wrapping_neg();
+    f32::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
+}
+
 /// The mask of the lanes for which `f(i)` holds (flags first, then packed by
 /// [`illum_accel::pack_lanes`]: a loop of shifts and ors compiles to a chain of shuffles).
 #[inline(always)]
