@@ -4,10 +4,12 @@
 #
 #   scripts/bench-cornell-rays.sh [ROUNDS]
 #
-# The rays: crates/accel/benches/lanes.rs's three Cornell sets, written to files that
+# The rays: crates/accel/benches/lanes.rs's five Cornell sets, written to files that
 # bench/embree/embree_bench reads (`--write-rays`, `--rays`): `cornell` (origins uniform in the
 # box, directions uniform), `cornell-bounce` (from the hit points of those, cosine-weighted about
-# the normal: a diffuse bounce) and `cornell-shadow` (from the same points to the lamp, t_max 1).
+# the normal: a diffuse bounce), `cornell-shadow` (from the same points to the lamp, t_max 1), and
+# `cornell-pixel-bounce` / `cornell-pixel-shadow` (the same with the 16 rays of each packet from
+# one point, as a pixel's samples leave their first hit when traced together).
 # Each round runs illum's bench (one ray at a time and 16-ray packets) and Embree's (rtcIntersect1
 # and rtcIntersect16, which Mitsuba 3's LLVM variants call) on each set. Prints every round and
 # the medians of M rays/s with the ratios illum / Embree, packets to packets and single to
@@ -23,7 +25,7 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 "$bin" --only cornell-scalar-closest --write-rays "$dir" >/dev/null
 obj=crates/pathtrace/tests/data/cornell/cornell.obj
-sets=(cornell cornell-bounce cornell-shadow)
+sets=(cornell cornell-bounce cornell-shadow cornell-pixel-bounce cornell-pixel-shadow)
 echo "machine: $(nproc) cores, $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -n 1); load before: $(cut -d' ' -f1-3 /proc/loadavg)"
 declare -A v
 for r in $(seq "$rounds"); do

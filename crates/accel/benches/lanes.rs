@@ -7,6 +7,9 @@
 //! the hit points of the random rays (origins offset off the surface as the path tracer does)
 //! in cosine-weighted directions about the normal facing the incoming ray, and `cornell-shadow`,
 //! segments from those points to uniform points on the lamp (`t_max` 1, as shadow rays).
+//! `cornell-pixel-bounce` and `cornell-pixel-shadow` are the same kinds of rays with the 16 rays
+//! of each packet leaving one point, as the samples of one pixel do at its first hit when a
+//! renderer keeps them together (Mitsuba's LLVM variants trace a pixel's samples in one packet).
 //! `--write-rays DIR` writes every set to `DIR/<name>.rays` (little-endian f32 records: origin,
 //! direction, t_min, t_max) for `bench/embree/embree_bench --rays`, so that Embree traces the
 //! very same rays.
@@ -84,6 +87,18 @@ fn path_rays(bvh: &Bvh, rays: &[Ray], seed: u64) -> (Vec<Ray>, Vec<Ray>) {
     (bounce, shadow)
 }
 
+/// Like `path_rays`, with the 16 rays of each packet leaving one point: a pixel's samples
+/// traced together, as Mitsuba's LLVM variant traces them (one hit of every 16th ray of `rays`).
+fn pixel_rays(bvh: &Bvh, rays: &[Ray], seed: u64) -> (Vec<Ray>, Vec<Ray>) {
+    let (mut bounce, mut shadow) = (Vec::new(), Vec::new());
+    for (k, r) in rays.iter().step_by(LANES).enumerate() {
+        let (b, s) = path_rays(bvh, &[*r; LANES], seed ^ k as u64);
+        bounce.extend(b);
+        shadow.extend(s);
+    }
+    (bounce, shadow)
+}
+
 /// `rays` as little-endian f32 records (origin, direction, t_min, t_max).
 fn write_rays(path: &std::path::Path, rays: &[Ray]) {
     let mut bytes = Vec::with_capacity(rays.len() * 32);
@@ -119,9 +134,12 @@ fn main() {
         let rays = random_rays(n_rays.unwrap_or(1 << 20), clo, chi, 0x1234_5678);
         let bvh = Bvh::from_triangles(&cp, &ct);
         let (bounce, shadow) = path_rays(&bvh, &rays, 0x9abc_def0);
+        let (pixel_bounce, pixel_shadow) = pixel_rays(&bvh, &rays, 0x5555_aaaa);
         scenes.push(("cornell", bvh.clone(), rays));
         scenes.push(("cornell-bounce", bvh.clone(), bounce));
-        scenes.push(("cornell-shadow", bvh, shadow));
+        scenes.push(("cornell-shadow", bvh.clone(), shadow));
+        scenes.push(("cornell-pixel-bounce", bvh.clone(), pixel_bounce));
+        scenes.push(("cornell-pixel-shadow", bvh, pixel_shadow));
     }
     if sphere_needed {
         let mesh = tetra_sphere(9);
