@@ -195,8 +195,12 @@ impl Renderer for PathTracer {
 
 /// Paths traced together: [`LANES`] (16) paths walk in lockstep, one bounce at a time, in
 /// structure-of-arrays lanes, so that the rays of a bounce (and its shadow rays) go through
-/// the BVH as one packet and the shading maths runs in SIMD lanes. A lane whose path ends takes
-/// the next (pixel, sample) of its row at once, so the lanes stay full until the row runs out.
+/// the BVH as one packet and the shading maths runs in SIMD lanes. New paths start
+/// [`LANES`] at a time, consecutive (pixel, sample) pairs of the row, and take their first
+/// [`FRESH_BOUNCES`] bounces together: their rays leave nearly the same points, which the
+/// packet queries trace faster. The paths still walking then wait for a lane of the main
+/// packet, where a lane whose path ends takes the next waiting path at once, so the lanes stay
+/// full until the row runs out.
 ///
 /// Nothing a path computes depends on the lane it runs in or on the other paths: its random
 /// numbers come from (seed, pixel, sample), each lane's arithmetic is its own, and the packet
@@ -234,7 +238,60 @@ struct Paths {
     depth: [u32; LANES],
 }
 
+/// Bounces that new paths take together before they join other paths' lanes: two (the camera
+/// rays and the first hits' shadow rays and bounce rays, from nearly one point), 1.09 times as
+/// fast as one on the Cornell box (8 paired rounds, 7 above 1); three, 0.94 of two.
+const FRESH_BOUNCES: usize = 2;
+
+/// One path's state, out of its lane.
+#[derive(Clone, Copy, Debug)]
+struct Lane {
+    slot: u32,
+    rng: u64,
+    origin: Vec3,
+    direction: Vec3,
+    t_max: f32,
+    l: Vec3,
+    beta: Vec3,
+    last_pdf: f32,
+    dirac: bool,
+    depth: u32,
+}
+
 impl Paths {
+    /// The path in lane `i`.
+    #[inline(always)]
+    fn lane(&self, i: usize) -> Lane {
+        Lane {
+            slot: self.slot[i],
+            rng: self.rng[i],
+            origin: self.origin.get(i),
+            direction: self.direction.get(i),
+            t_max: self.t_max[i],
+            l: self.l.get(i),
+            beta: self.beta.get(i),
+            last_pdf: self.last_pdf[i],
+            dirac: on(self.dirac, i),
+            depth: self.depth[i],
+        }
+    }
+
+    /// Puts `lane` into lane `i`, which becomes live.
+    #[inline(always)]
+    fn put(&mut self, i: usize, lane: &Lane) {
+        self.slot[i] = lane.slot;
+        self.rng[i] = lane.rng;
+        self.origin.set(i, lane.origin);
+        self.direction.set(i, lane.direction);
+        self.t_max[i] = lane.t_max;
+        self.l.set(i, lane.l);
+        self.beta.set(i, lane.beta);
+        self.last_pdf[i] = lane.last_pdf;
+        self.dirac = (self.dirac & !(1 << i)) | (u16::from(lane.dirac) << i);
+        self.depth[i] = lane.depth;
+        self.live |= 1 << i;
+    }
+
     /// Uniforms in [0, 1) for the lanes of `mask`, each from its own stream (the top 24 bits
     /// of the next 64, as [`SampleRng::next_f32`]); other lanes' streams do not move.
     #[inline(always)]
@@ -355,32 +412,45 @@ impl Walker<'_> {
         let n_paths = xs.len() * n_samples;
         let mut sums = vec![[0u64; 3]; xs.len()];
         let mut paths = Paths::default();
+        // New paths take their first bounce together, a packet of consecutive (pixel, sample)
+        // pairs at a time (one pixel's samples at 16 spp): their camera rays, the shadow rays
+        // of their first hits and the rays leaving them start from nearly the same points, so
+        // the packet queries that serve them are cheap. The paths still walking then wait in
+        // `queue` for a lane of `paths`, where the walks go on among other paths.
+        let mut fresh = Paths::default();
+        let mut queue: Vec<Lane> = Vec::with_capacity(LANES);
         // One batch for the area-light sample, one per point, spot or distant light.
         let mut shadows = vec![Shadows::default(); 1 + self.scene.lights.len()];
         let mut hits = SurfaceLanes::default();
         let mut next = 0usize;
-        // The camera rays of paths `first..first + LANES`, made together (`ray_lanes`).
         let mut eye = RayLanes::default();
-        let mut first = 0usize;
-        let mut made = 0usize;
-        // Each batched path's slot and random stream; the slot and sample of the next path to
-        // batch, advanced without divisions; the keys of the last pixel batched, which all its
-        // samples share.
-        let (mut batch_slot, mut batch_rng) = ([0u32; LANES], [0u64; LANES]);
+        // The slot and sample of the next path, advanced without divisions; the keys of the
+        // last pixel started, which all its samples share.
         let (mut slot_next, mut sample_next) = (0usize, 0usize);
         let mut keys: Option<(usize, u64, u64)> = None;
+        let add = |sums: &mut Vec<[u64; 3]>, p: &Paths, ends: u16| {
+            let mut bits = ends;
+            while bits != 0 {
+                let i = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let sum = &mut sums[p.slot[i] as usize];
+                for (acc, v) in sum.iter_mut().zip(p.l.get(i).to_array()) {
+                    *acc = acc.saturating_add(Accumulator::quantize(v));
+                }
+            }
+        };
         loop {
-            // Fill the idle lanes with the next paths of the row, visiting only those lanes
-            // (a test of every lane's bit mispredicted on the random pattern of ended paths);
-            // the masks kept in registers and stored once.
-            let (mut live, mut dirac) = (paths.live, paths.dirac);
-            let mut idle = !live;
-            let mut started = 0u64;
-            while idle != 0 && next < n_paths {
-                let i = idle.trailing_zeros() as usize;
-                idle &= idle - 1;
-                if next >= first + made {
-                    (first, made) = (next, (n_paths - next).min(LANES));
+            // Fill the idle lanes from the queue (visiting only those lanes: a test of every
+            // lane's bit mispredicted on the random pattern of ended paths), refilling the queue
+            // with the first bounces of new paths.
+            let mut idle = !paths.live;
+            while idle != 0 {
+                let Some(lane) = queue.pop() else {
+                    if next == n_paths {
+                        break;
+                    }
+                    // The next paths' camera rays, all lanes at once.
+                    let made = (n_paths - next).min(LANES);
                     let (mut px, mut py) = ([0.0f32; LANES], [0.0f32; LANES]);
                     for k in 0..made {
                         let (slot, s) = (slot_next, samples.start + sample_next as u32);
@@ -401,41 +471,44 @@ impl Walker<'_> {
                         };
                         let (jx, jy) = sobol_2d(s, scramble);
                         (px[k], py[k]) = (x as f32 + jx, y as f32 + jy);
-                        batch_slot[k] = slot as u32;
-                        batch_rng[k] = SampleRng::of_pixel(key, u64::from(s)).counter();
+                        fresh.slot[k] = slot as u32;
+                        fresh.rng[k] = SampleRng::of_pixel(key, u64::from(s)).counter();
                     }
                     rays.ray_lanes(&px, &py, &mut eye);
-                }
-                let k = next - first;
-                let ray = eye.ray(k);
-                next += 1;
-                live |= 1 << i;
-                dirac |= 1 << i;
-                started += 1;
-                paths.slot[i] = batch_slot[k];
-                paths.rng[i] = batch_rng[k];
-                paths.origin.set(i, ray.origin);
-                paths.direction.set(i, ray.direction);
-                paths.t_max[i] = ray.t_max;
-                paths.l.set(i, Vec3::ZERO);
-                paths.beta.set(i, Vec3::ONE);
-                paths.depth[i] = 0;
+                    next += made;
+                    stats.primary_rays += made as u64;
+                    fresh.live = if made == LANES { u16::MAX } else { (1u16 << made) - 1 };
+                    fresh.dirac = fresh.live;
+                    [fresh.origin.x, fresh.origin.y, fresh.origin.z] = eye.origin;
+                    [fresh.direction.x, fresh.direction.y, fresh.direction.z] = eye.direction;
+                    fresh.t_max = eye.t_max;
+                    fresh.l = V3::ZERO;
+                    fresh.beta = V3 { x: [1.0; LANES], y: [1.0; LANES], z: [1.0; LANES] };
+                    fresh.depth = [0; LANES];
+                    for _ in 0..FRESH_BOUNCES {
+                        if fresh.live == 0 {
+                            break;
+                        }
+                        let ends = self.bounce(&mut fresh, &mut hits, &mut shadows, stats);
+                        add(&mut sums, &fresh, ends);
+                        fresh.live &= !ends;
+                    }
+                    // The walks going on, last lane first (popped in lane order).
+                    let going = fresh.live;
+                    for i in (0..LANES).rev().filter(|&i| on(going, i)) {
+                        queue.push(fresh.lane(i));
+                    }
+                    continue;
+                };
+                let i = idle.trailing_zeros() as usize;
+                idle &= idle - 1;
+                paths.put(i, &lane);
             }
-            (paths.live, paths.dirac) = (live, dirac);
-            stats.primary_rays += started;
             if paths.live == 0 {
                 break;
             }
             let ends = self.bounce(&mut paths, &mut hits, &mut shadows, stats);
-            let mut bits = ends;
-            while bits != 0 {
-                let i = bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                let sum = &mut sums[paths.slot[i] as usize];
-                for (acc, v) in sum.iter_mut().zip(paths.l.get(i).to_array()) {
-                    *acc = acc.saturating_add(Accumulator::quantize(v));
-                }
-            }
+            add(&mut sums, &paths, ends);
             paths.live &= !ends;
         }
         sums
