@@ -90,7 +90,7 @@ tmp=$(mktemp -d)
 
 start_xvfb() {
     # -displayfd lets Xvfb pick a free display itself and report its number when it is ready.
-    Xvfb -displayfd 3 -screen 0 1920x1080x24 -nolisten tcp 3>"$tmp/display" 2>"$tmp/xvfb.log" &
+    Xvfb -displayfd 3 -noreset -screen 0 1920x1080x24 -nolisten tcp 3>"$tmp/display" 2>"$tmp/xvfb.log" &
     xvfb_pid=$!
     for _ in $(seq 100); do
         if [ -s "$tmp/display" ]; then

@@ -124,11 +124,9 @@ fn check_prerequisites() {
 struct Xvfb {
     child: Child,
     display: String,
-    /// Held while the server runs: one server at a time in this test binary. A fresh-clone CI
-    /// run failed once with "failed to open display ':0'" when the two tests ran their servers
-    /// in parallel (the sockets of two servers were left behind, as SIGKILL leaves them); the
-    /// cause is not established and four reruns passed, but one server at a time rules out
-    /// any race between two.
+    /// Held while the server runs: one server at a time in this test binary (not needed since
+    /// `-noreset` fixed the flake below, but it keeps the two tests' servers from racing for a
+    /// display number).
     _one_at_a_time: MutexGuard<'static, ()>,
 }
 
@@ -140,8 +138,13 @@ impl Xvfb {
         // A test that panicked while holding the lock leaves nothing behind that matters here.
         let one_at_a_time = ONE_SERVER.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         // -displayfd 1: Xvfb picks a free display and writes its number to stdout when ready.
+        // -noreset: by default an X server resets when its last client disconnects, and a
+        // client connecting during the reset fails with "failed to open display" (about one
+        // connection in 300 with two clients at a time, measured; with -noreset none in 900).
+        // The test's programs connect one after another, two at a time, so without it a
+        // fresh-clone CI run failed now and then.
         let mut child = Command::new("Xvfb")
-            .args(["-displayfd", "1", "-screen", "0", "320x240x24", "-nolisten", "tcp"])
+            .args(["-displayfd", "1", "-noreset", "-screen", "0", "320x240x24", "-nolisten", "tcp"])
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
