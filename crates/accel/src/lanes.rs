@@ -317,6 +317,9 @@ struct LaneRays {
     perm_origin: [F; 3],
     /// The watertight shear of each lane.
     shear: [F; 3],
+    /// The permutation of every valid lane when they all share one (coherent rays), which
+    /// lets the triangle test permute a triangle's corners once instead of in every lane.
+    uniform: Option<[usize; 3]>,
 }
 
 /// What a query has found so far, per lane.
@@ -534,7 +537,16 @@ fn prepare<'a>(
         let capped = if t_max < f32::MAX { t_max } else { f32::MAX };
         st.t_far[i] = if ok[i] & (active & (1 << i) != 0) { capped } else { st.t_far[i] };
     }
+    let valid = pack(&ok) & active;
+    let uniform = if valid == 0 {
+        None
+    } else {
+        let f = valid.trailing_zeros() as usize;
+        let same = |j: usize| (0..LANES).all(|i| valid & (1 << i) == 0 || ks[j][i] == ks[j][f]);
+        (same(0) && same(1)).then(|| [ks[0][f] as usize, ks[1][f] as usize, ks[2][f] as usize])
+    };
     let l = slot.write(LaneRays {
+        uniform,
         origin: rays.origin,
         inv_dir,
         inv_dir_exit,
@@ -544,7 +556,7 @@ fn prepare<'a>(
         perm_origin,
         shear,
     });
-    (l, pack(&ok) & active)
+    (l, valid)
 }
 
 /// Each lane's bound for box tests, as the single-ray traversal computes it.
@@ -584,13 +596,17 @@ fn enter(l: &LaneRays, t_cull: &F, b: &[f32; 6], active: u16, t: &mut F) -> u16 
 /// `t_min ≤ t < t_far`, and their `t` and weights of the second and third corner. Per lane the
 /// operations of `WatertightRay::intersect_one`, in its order.
 #[inline(always)]
-fn triangle(l: &LaneRays, tri: &[[f32; 3]; 3], t_far: &F, active: u16) -> (u16, F, F, F) {
+fn triangle<const PERMUTED: bool>(l: &LaneRays, tri: &[[f32; 3]; 3], t_far: &F, active: u16) -> (u16, F, F, F) {
     // Corners relative to the origin in the lane's permuted frame, then sheared.
     let mut e = [[0.0f32; LANES]; 6];
     let mut zero = [false; LANES];
     for i in 0..LANES {
-        // Coordinate k of p by bitwise selects (as `p[k]`, the compiler would gather).
+        // Coordinate k of p by bitwise selects (as `p[k]`, the compiler would gather); with
+        // `PERMUTED`, `tri` is already in the permuted order every lane shares.
         let pick = |p: &[f32; 3], j: usize| {
+            if PERMUTED {
+                return p[j];
+            }
             let (is0, is1) = (l.k_is[j][0][i], l.k_is[j][1][i]);
             let (x, y, z) = (p[0].to_bits(), p[1].to_bits(), p[2].to_bits());
             f32::from_bits((x & is0) | (y & is1) | (z & !(is0 | is1)))
@@ -617,7 +633,7 @@ fn triangle(l: &LaneRays, tri: &[[f32; 3]; 3], t_far: &F, active: u16) -> (u16, 
     let zeros = bits(|i| zero[i]) & active;
     if zeros != 0 {
         // Out of line and by value, so that `e` stays in registers on the common path.
-        e = redo_zeros(l, tri, zeros, e);
+        e = redo_zeros::<PERMUTED>(l, tri, zeros, e);
     }
     let mut ok = [false; LANES];
     let mut ts = [0.0f32; LANES];
@@ -660,12 +676,13 @@ fn triangle(l: &LaneRays, tri: &[[f32; 3]; 3], t_far: &F, active: u16) -> (u16, 
 /// with the same operations).
 #[cold]
 #[inline(never)]
-fn redo_zeros(l: &LaneRays, tri: &[[f32; 3]; 3], zeros: u16, mut e: [F; 6]) -> [F; 6] {
+fn redo_zeros<const PERMUTED: bool>(l: &LaneRays, tri: &[[f32; 3]; 3], zeros: u16, mut e: [F; 6]) -> [F; 6] {
     let mut bits = zeros;
     while bits != 0 {
         let i = bits.trailing_zeros() as usize;
         bits &= bits - 1;
-        let k = [l.k[0][i] as usize, l.k[1][i] as usize, l.k[2][i] as usize];
+        // A permuted `tri` is already in the lane's order.
+        let k = if PERMUTED { [0, 1, 2] } else { [l.k[0][i] as usize, l.k[1][i] as usize, l.k[2][i] as usize] };
         let o = [l.perm_origin[0][i], l.perm_origin[1][i], l.perm_origin[2][i]];
         let rel = |p: &[f32; 3]| [p[k[0]] - o[0], p[k[1]] - o[1], p[k[2]] - o[2]];
         let (a, b, c) = (rel(&tri[0]), rel(&tri[1]), rel(&tri[2]));
@@ -770,7 +787,14 @@ fn leaf_lanes<const ANY: bool>(
                 continue;
             }
             let tri = [p.corner(0, j).to_array(), p.corner(1, j).to_array(), p.corner(2, j).to_array()];
-            let (m, t, u, v) = triangle(l, &tri, &st.t_far, lanes);
+            let (m, t, u, v) = match l.uniform {
+                // Every lane shares the permutation: the corners permuted once.
+                Some(k) => {
+                    let perm = |c: &[f32; 3]| [c[k[0] % 3], c[k[1] % 3], c[k[2] % 3]];
+                    triangle::<true>(l, &[perm(&tri[0]), perm(&tri[1]), perm(&tri[2])], &st.t_far, lanes)
+                }
+                None => triangle::<false>(l, &tri, &st.t_far, lanes),
+            };
             if m == 0 {
                 continue;
             }
@@ -1168,6 +1192,7 @@ impl Bvh {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::traverse::valid_ray;
     use crate::triangle::WatertightRay;
     use crate::{Branching, BuildOptions, BvhBuilder, Sphere};
     use glam::Mat4;
@@ -1359,14 +1384,42 @@ mod tests {
         true
     }
 
+    /// The watertight permutation a ray gets (its largest |component| and that one's sign), as
+    /// `prepare` chooses it.
+    fn permutation(ray: &Ray) -> (u32, bool) {
+        let d = ray.direction;
+        let (ax, ay, az) = (d.x.abs(), d.y.abs(), d.z.abs());
+        let kz = if ax > ay {
+            if ax > az { 0 } else { 2 }
+        } else if ay > az {
+            1
+        } else {
+            2
+        };
+        (kz, d[kz as usize] < 0.0)
+    }
+
     fn check_scene(scene: &Scene, name: &str, n_packets: usize, seed: u64) {
+        check_packets(scene, name, n_packets, seed, false);
+    }
+
+    /// Packets of `random_ray`s, or with `shared` of random rays that all get the first's
+    /// watertight permutation (invalid rays aside), as coherent rays do: the triangle test then
+    /// permutes each triangle once for all lanes.
+    fn check_packets(scene: &Scene, name: &str, n_packets: usize, seed: u64, shared: bool) {
         for branching in [Branching::Binary, Branching::Quad, Branching::Oct] {
             for max_leaf_size in [1, 4] {
                 let bvh = scene.builder.build(&BuildOptions { branching, max_leaf_size, ..BuildOptions::default() });
                 let mut rng = Rng(seed);
                 let (mut n_hits, mut n_ties, mut n_occluded) = (0, 0, 0);
                 for p in 0..n_packets {
-                    let rays: Vec<Ray> = (0..LANES).map(|_| random_ray(&mut rng, scene)).collect();
+                    let mut rays: Vec<Ray> = vec![random_ray(&mut rng, scene)];
+                    while rays.len() < LANES {
+                        let ray = random_ray(&mut rng, scene);
+                        if !shared || !valid_ray(&ray) || permutation(&ray) == permutation(&rays[0]) {
+                            rays.push(ray);
+                        }
+                    }
                     let lanes = RayLanes::from_rays(&rays);
                     // All lanes, then random masks (some with few lanes: the single-ray paths).
                     let active = match p % 4 {
@@ -1393,7 +1446,10 @@ mod tests {
                         assert_eq!(occluded & (1 << i) != 0, occ, "{name} {branching:?}: {ray:?}");
                     }
                 }
-                assert!(n_hits > n_packets * 3 && n_occluded > n_packets * 3, "{name}: {n_hits} {n_occluded}");
+                // Enough hits that the comparison means something (shared permutations
+                // favour rays along one axis, fewer of which hit).
+                let floor = n_packets * if shared { 1 } else { 3 };
+                assert!(n_hits > floor && n_occluded > floor, "{name}: {n_hits} {n_occluded}");
                 eprintln!(
                     "{name} {branching:?} leaf {max_leaf_size}: {n_hits} hits, {n_ties} ties on another primitive"
                 );
@@ -1404,6 +1460,12 @@ mod tests {
     #[test]
     fn lanes_match_single_rays_on_a_mixed_scene_for_every_layout() {
         check_scene(&mixed(), "mixed", 400, 1);
+    }
+
+    #[test]
+    fn lanes_match_single_rays_when_every_lane_shares_its_permutation() {
+        check_packets(&cornell(), "cornell", 300, 3, true);
+        check_packets(&mixed(), "mixed", 300, 4, true);
     }
 
     #[test]
