@@ -412,10 +412,10 @@ impl Walker<'_> {
         let n_paths = xs.len() * n_samples;
         let mut sums = vec![[0u64; 3]; xs.len()];
         let mut paths = Paths::default();
-        // New paths take their first bounce together, a packet of consecutive (pixel, sample)
-        // pairs at a time (one pixel's samples at 16 spp): their camera rays, the shadow rays
-        // of their first hits and the rays leaving them start from nearly the same points, so
-        // the packet queries that serve them are cheap. The paths still walking then wait in
+        // New paths take their first `FRESH_BOUNCES` bounces together, a packet of consecutive
+        // (pixel, sample) pairs at a time (one pixel's samples at 16 spp): their camera rays,
+        // the shadow rays of their first hits and the rays leaving them start from nearly the
+        // same points, so the packet queries that serve them are cheap. The paths still walking then wait in
         // `queue` for a lane of `paths`, where the walks go on among other paths.
         let mut fresh = Paths::default();
         let mut queue: Vec<Lane> = Vec::with_capacity(LANES);
