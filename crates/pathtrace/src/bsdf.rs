@@ -217,8 +217,9 @@ impl Bsdfs {
         let pdf = self.pdf(&s.wi);
         let f = self.eval(&s.wi);
         let cn = dot(&s.wi, &self.n);
-        // In three plain loops (one loop with the three divisions and the selects stayed
-        // scalar): the smooth weight f·cos θ/pdf, the Dirac weights k/p, then the choice.
+        // In two plain loops (one loop with the three divisions and if/else-if chains stayed
+        // scalar): the smooth weight f·cos θ/pdf and the Dirac weights k/p, then the choice by
+        // bit selects.
         let mut k = [0.0f32; LANES];
         let (mut rm, mut rt) = ([0.0f32; LANES], [0.0f32; LANES]);
         for i in 0..LANES {
@@ -226,18 +227,9 @@ impl Bsdfs {
             rm[i] = 1.0 / self.p[2][i];
             rt[i] = 1.0 / self.p[3][i];
         }
-        // The choice by bit masks (selects kept this loop scalar): all ones for the lobe taken.
-        let (mut take_m, mut take_t, mut take_w) = ([0u32; LANES], [0u32; LANES], [0u32; LANES]);
         for i in 0..LANES {
-            let (m, t) = (on(mirror, i), on(transmitted, i));
-            take_m[i] = u32::from(m).wrapping_neg();
-            take_t[i] = u32::from(!m & t).wrapping_neg();
-            take_w[i] = u32::from(!m & !t).wrapping_neg();
-        }
-        for i in 0..LANES {
-            let pick = |m: f32, t: f32, w: f32| {
-                f32::from_bits((m.to_bits() & take_m[i]) | (t.to_bits() & take_t[i]) | (w.to_bits() & take_w[i]))
-            };
+            let (is_m, is_t) = (on(mirror, i), on(transmitted, i));
+            let pick = |m: f32, t: f32, w: f32| select(is_m, m, select(is_t, t, w));
             s.weight.x[i] = pick(self.reflect.x[i] * rm[i], self.transmit.x[i] * rt[i], f.x[i] * k[i]);
             s.weight.y[i] = pick(self.reflect.y[i] * rm[i], self.transmit.y[i] * rt[i], f.y[i] * k[i]);
             s.weight.z[i] = pick(self.reflect.z[i] * rm[i], self.transmit.z[i] * rt[i], f.z[i] * k[i]);

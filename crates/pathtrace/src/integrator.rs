@@ -429,10 +429,7 @@ impl Walker<'_> {
         let (mut slot_next, mut sample_next) = (0usize, 0usize);
         let mut keys: Option<(usize, u64, u64)> = None;
         let add = |sums: &mut Vec<[u64; 3]>, p: &Paths, ends: u16| {
-            let mut bits = ends;
-            while bits != 0 {
-                let i = bits.trailing_zeros() as usize;
-                bits &= bits - 1;
+            for i in lanes_of(ends) {
                 let sum = &mut sums[p.slot[i] as usize];
                 for (acc, v) in sum.iter_mut().zip(p.l.get(i).to_array()) {
                     *acc = acc.saturating_add(Accumulator::quantize(v));
