@@ -368,7 +368,7 @@ impl Walker<'_> {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as above.
             Isa::Avx2 => unsafe { self.row_avx2(rays, y, xs, samples, stats) },
-            Isa::Base => self.row_lanes(rays, y, xs, samples, stats),
+            Isa::Base => self.row_lanes(Isa::Base, rays, y, xs, samples, stats),
         }
     }
 
@@ -382,7 +382,7 @@ impl Walker<'_> {
         samples: Range<u32>,
         stats: &mut TraceStats,
     ) -> Vec<[u64; 3]> {
-        self.row_lanes(rays, y, xs, samples, stats)
+        self.row_lanes(Isa::Avx512, rays, y, xs, samples, stats)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -395,12 +395,13 @@ impl Walker<'_> {
         samples: Range<u32>,
         stats: &mut TraceStats,
     ) -> Vec<[u64; 3]> {
-        self.row_lanes(rays, y, xs, samples, stats)
+        self.row_lanes(Isa::Avx2, rays, y, xs, samples, stats)
     }
 
     #[inline(always)]
     fn row_lanes(
         &self,
+        isa: Isa,
         rays: &CameraRays,
         y: u32,
         xs: Range<u32>,
@@ -486,7 +487,7 @@ impl Walker<'_> {
                         if fresh.live == 0 {
                             break;
                         }
-                        let ends = self.bounce(&mut fresh, &mut hits, &mut shadows, stats);
+                        let ends = self.bounce_with(isa, &mut fresh, &mut hits, &mut shadows, stats);
                         add(&mut sums, &fresh, ends);
                         fresh.live &= !ends;
                     }
@@ -504,11 +505,73 @@ impl Walker<'_> {
             if paths.live == 0 {
                 break;
             }
-            let ends = self.bounce(&mut paths, &mut hits, &mut shadows, stats);
+            let ends = self.bounce_with(isa, &mut paths, &mut hits, &mut shadows, stats);
             add(&mut sums, &paths, ends);
             paths.live &= !ends;
         }
         sums
+    }
+
+    /// [`Walker::bounce`] compiled for `isa` (which the CPU must have), one copy per
+    /// instruction set: inlined into the row loop at both of its calls, the bounce made that
+    /// loop 61 kB of code (twice the first-level instruction cache), 7 kB and one 27 kB bounce
+    /// now; no change of speed measured on the Cornell box.
+    #[allow(unsafe_code)]
+    #[inline(always)]
+    fn bounce_with(
+        &self,
+        isa: Isa,
+        paths: &mut Paths,
+        hits: &mut SurfaceLanes,
+        shadows: &mut [Shadows],
+        stats: &mut TraceStats,
+    ) -> u16 {
+        match isa {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `isa` came from `Isa::detect` or `Isa::available`: the CPU has it.
+            Isa::Avx512 => unsafe { self.bounce_avx512(paths, hits, shadows, stats) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above.
+            Isa::Avx2 => unsafe { self.bounce_avx2(paths, hits, shadows, stats) },
+            Isa::Base => self.bounce_base(paths, hits, shadows, stats),
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq")]
+    #[inline(never)]
+    fn bounce_avx512(
+        &self,
+        paths: &mut Paths,
+        hits: &mut SurfaceLanes,
+        shadows: &mut [Shadows],
+        stats: &mut TraceStats,
+    ) -> u16 {
+        self.bounce(paths, hits, shadows, stats)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    fn bounce_avx2(
+        &self,
+        paths: &mut Paths,
+        hits: &mut SurfaceLanes,
+        shadows: &mut [Shadows],
+        stats: &mut TraceStats,
+    ) -> u16 {
+        self.bounce(paths, hits, shadows, stats)
+    }
+
+    #[inline(never)]
+    fn bounce_base(
+        &self,
+        paths: &mut Paths,
+        hits: &mut SurfaceLanes,
+        shadows: &mut [Shadows],
+        stats: &mut TraceStats,
+    ) -> u16 {
+        self.bounce(paths, hits, shadows, stats)
     }
 
     /// One bounce of every live path: the closest hits of their rays, the emission seen there,
