@@ -13,9 +13,10 @@
 //! if its own slab tests entered every box above that leaf.
 //!
 //! **Primitives.** Each triangle of a leaf packet is tested against all the leaf's lanes: the
-//! triangle broadcast, each lane with its own axis permutation (chosen by selects), shear and
-//! range, and per lane the operations of the single-ray watertight test in the same order
-//! (exact zeros redone in f64 for the lanes that have them), so that every (ray, triangle)
+//! triangle broadcast, each lane with its own axis permutation (one permute instruction per
+//! coordinate with AVX-512 or AVX2, bitwise selects in the baseline), shear and range, and per
+//! lane the operations of the single-ray watertight test in the same order (exact zeros
+//! redone in f64 for the lanes that have them), so that every (ray, triangle)
 //! result is bit for bit the scalar one. The four triangles of a packet are all tested with the
 //! lane's distance bound from before the packet and the nearest kept (the lowest triangle on
 //! ties), as the single-ray leaf does. Spheres are tested lane by lane with the single-ray
@@ -596,25 +597,24 @@ fn enter(l: &LaneRays, t_cull: &F, b: &[f32; 6], active: u16, t: &mut F) -> u16 
 /// `t_min ≤ t < t_far`, and their `t` and weights of the second and third corner. Per lane the
 /// operations of `WatertightRay::intersect_one`, in its order.
 #[inline(always)]
-fn triangle<const PERMUTED: bool>(l: &LaneRays, tri: &[[f32; 3]; 3], t_far: &F, active: u16) -> (u16, F, F, F) {
+fn triangle<const PERMUTED: bool, const ISA: u8>(
+    l: &LaneRays,
+    tri: &[[f32; 3]; 3],
+    t_far: &F,
+    active: u16,
+) -> (u16, F, F, F) {
+    // The corners' coordinates in each lane's permuted order, `q[corner][j][lane]`; with
+    // `PERMUTED`, `tri` is already in the order every lane shares.
+    let q = if PERMUTED { [[[0.0; LANES]; 3]; 3] } else { permute::<ISA>(l, tri) };
     // Corners relative to the origin in the lane's permuted frame, then sheared.
     let mut e = [[0.0f32; LANES]; 6];
     let mut zero = [false; LANES];
     for i in 0..LANES {
-        // Coordinate k of p by bitwise selects (as `p[k]`, the compiler would gather); with
-        // `PERMUTED`, `tri` is already in the permuted order every lane shares.
-        let pick = |p: &[f32; 3], j: usize| {
-            if PERMUTED {
-                return p[j];
-            }
-            let (is0, is1) = (l.k_is[j][0][i], l.k_is[j][1][i]);
-            let (x, y, z) = (p[0].to_bits(), p[1].to_bits(), p[2].to_bits());
-            f32::from_bits((x & is0) | (y & is1) | (z & !(is0 | is1)))
+        let pick = |c: usize, j: usize| if PERMUTED { tri[c][j] } else { q[c][j][i] };
+        let rel = |c: usize| {
+            [pick(c, 0) - l.perm_origin[0][i], pick(c, 1) - l.perm_origin[1][i], pick(c, 2) - l.perm_origin[2][i]]
         };
-        let rel = |p: &[f32; 3]| {
-            [pick(p, 0) - l.perm_origin[0][i], pick(p, 1) - l.perm_origin[1][i], pick(p, 2) - l.perm_origin[2][i]]
-        };
-        let (a, b, c) = (rel(&tri[0]), rel(&tri[1]), rel(&tri[2]));
+        let (a, b, c) = (rel(0), rel(1), rel(2));
         let (sx, sy) = (l.shear[0][i], l.shear[1][i]);
         let (ax, ay) = (a[0] - sx * a[2], a[1] - sy * a[2]);
         let (bx, by) = (b[0] - sx * b[2], b[1] - sy * b[2]);
@@ -671,6 +671,67 @@ fn triangle<const PERMUTED: bool>(l: &LaneRays, tri: &[[f32; 3]; 3], t_far: &F, 
     (candidates & bits(|i| exact[i]), t, u, v)
 }
 
+/// [`triangle`]'s instruction sets: the baseline, AVX2 and AVX-512 (F).
+const BASE: u8 = 0;
+const AVX2: u8 = 1;
+const AVX512: u8 = 2;
+
+/// Coordinate `k[j][i]` of each corner of `tri` in lane `i`: `q[corner][j][i]`. With AVX-512
+/// one permute per coordinate (the corner's x, y, z as a table, each lane's index into it),
+/// with AVX2 two; in the baseline by bitwise selects (as `p[k]`, the compiler would gather).
+/// Moves, no arithmetic: the same bits every way.
+#[inline(always)]
+#[allow(unsafe_code)]
+fn permute<const ISA: u8>(l: &LaneRays, tri: &[[f32; 3]; 3]) -> [[F; 3]; 3] {
+    let mut q = [[[0.0f32; LANES]; 3]; 3];
+    #[cfg(target_arch = "x86_64")]
+    if ISA == AVX512 {
+        use std::arch::x86_64::{_mm512_loadu_si512, _mm512_permutexvar_ps, _mm512_set_ps, _mm512_storeu_ps};
+        // SAFETY: `AVX512` is instantiated only by the AVX-512 kernels, which run only on
+        // processors that have AVX-512 F (`Isa::detect`); the loads and stores cover exactly
+        // the 16 lanes of `l.k[j]` and `q[c][j]`.
+        unsafe {
+            let k = [0, 1, 2].map(|j| _mm512_loadu_si512(l.k[j].as_ptr().cast()));
+            for (c, p) in tri.iter().enumerate() {
+                let table =
+                    _mm512_set_ps(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, p[2], p[1], p[0]);
+                for j in 0..3 {
+                    _mm512_storeu_ps(q[c][j].as_mut_ptr(), _mm512_permutexvar_ps(k[j], table));
+                }
+            }
+        }
+        return q;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if ISA == AVX2 {
+        use std::arch::x86_64::{_mm256_loadu_si256, _mm256_permutevar8x32_ps, _mm256_set_ps, _mm256_storeu_ps};
+        // SAFETY: as above, for AVX2 (`Isa::detect`); each load and store covers 8 lanes of
+        // `l.k[j]` or `q[c][j]`, at lanes 0 and 8.
+        unsafe {
+            for (c, p) in tri.iter().enumerate() {
+                let table = _mm256_set_ps(0.0, 0.0, 0.0, 0.0, 0.0, p[2], p[1], p[0]);
+                for j in 0..3 {
+                    for half in [0, 8] {
+                        let k = _mm256_loadu_si256(l.k[j][half..].as_ptr().cast());
+                        _mm256_storeu_ps(q[c][j][half..].as_mut_ptr(), _mm256_permutevar8x32_ps(table, k));
+                    }
+                }
+            }
+        }
+        return q;
+    }
+    for (c, p) in tri.iter().enumerate() {
+        let (x, y, z) = (p[0].to_bits(), p[1].to_bits(), p[2].to_bits());
+        for j in 0..3 {
+            for i in 0..LANES {
+                let (is0, is1) = (l.k_is[j][0][i], l.k_is[j][1][i]);
+                q[c][j][i] = f32::from_bits((x & is0) | (y & is1) | (z & !(is0 | is1)));
+            }
+        }
+    }
+    q
+}
+
 /// The edge functions of the lanes in `zeros` (one of them exactly zero) redone in f64, where
 /// the products of two floats are exact, from the sheared corners (recomputed for those lanes
 /// with the same operations).
@@ -701,7 +762,7 @@ fn redo_zeros<const PERMUTED: bool>(l: &LaneRays, tri: &[[f32; 3]; 3], zeros: u1
 /// Tests the packets of a leaf for the lanes in `lanes`; with `ANY`, lanes with a hit join
 /// `done`.
 #[inline(always)]
-fn leaf_lanes<const ANY: bool>(
+fn leaf_lanes<const ANY: bool, const ISA: u8>(
     packets: &[Packet],
     range: std::ops::Range<usize>,
     l: &LaneRays,
@@ -791,9 +852,9 @@ fn leaf_lanes<const ANY: bool>(
                 // Every lane shares the permutation: the corners permuted once.
                 Some(k) => {
                     let perm = |c: &[f32; 3]| [c[k[0] % 3], c[k[1] % 3], c[k[2] % 3]];
-                    triangle::<true>(l, &[perm(&tri[0]), perm(&tri[1]), perm(&tri[2])], &st.t_far, lanes)
+                    triangle::<true, ISA>(l, &[perm(&tri[0]), perm(&tri[1]), perm(&tri[2])], &st.t_far, lanes)
                 }
-                None => triangle::<false>(l, &tri, &st.t_far, lanes),
+                None => triangle::<false, ISA>(l, &tri, &st.t_far, lanes),
             };
             if m == 0 {
                 continue;
@@ -893,7 +954,7 @@ impl LaneStack {
 
 /// The packet query over a 4·H-wide tree: fills `st` for the valid lanes of `active`.
 #[inline(always)]
-fn kernel<const ANY: bool, const H: usize>(
+fn kernel<const ANY: bool, const H: usize, const ISA: u8>(
     nodes: &[NodeWide<H>],
     packets: &[Packet],
     rays: &RayLanes,
@@ -997,7 +1058,7 @@ fn kernel<const ANY: bool, const H: usize>(
                 continue;
             }
             if link.is_leaf() {
-                leaf_lanes::<ANY>(packets, link.packets(), l, rays, lanes, st, &mut done);
+                leaf_lanes::<ANY, ISA>(packets, link.packets(), l, rays, lanes, st, &mut done);
                 if ANY && done == valid {
                     return;
                 }
@@ -1025,14 +1086,14 @@ macro_rules! variants {
             use super::*;
 
             #[inline(always)]
-            fn run<const H: usize>(
+            fn run<const H: usize, const ISA: u8>(
                 nodes: &[NodeWide<H>],
                 packets: &[Packet],
                 rays: &RayLanes,
                 active: u16,
                 st: &mut LaneState,
             ) {
-                kernel::<$any, H>(nodes, packets, rays, active, st)
+                kernel::<$any, H, ISA>(nodes, packets, rays, active, st)
             }
 
             #[cfg(target_arch = "x86_64")]
@@ -1044,7 +1105,7 @@ macro_rules! variants {
                 active: u16,
                 st: &mut LaneState,
             ) {
-                run::<H>(nodes, packets, rays, active, st)
+                run::<H, AVX512>(nodes, packets, rays, active, st)
             }
 
             #[cfg(target_arch = "x86_64")]
@@ -1056,7 +1117,7 @@ macro_rules! variants {
                 active: u16,
                 st: &mut LaneState,
             ) {
-                run::<H>(nodes, packets, rays, active, st)
+                run::<H, AVX2>(nodes, packets, rays, active, st)
             }
 
             #[inline(never)]
@@ -1067,7 +1128,7 @@ macro_rules! variants {
                 active: u16,
                 st: &mut LaneState,
             ) {
-                run::<H>(nodes, packets, rays, active, st)
+                run::<H, BASE>(nodes, packets, rays, active, st)
             }
         }
     };
