@@ -8,7 +8,7 @@ use std::f32::consts::PI;
 
 use illum_accel::{
     BuildOptions, BuildStats, Bvh, BvhBuilder, Hit, HitLanes, MemoryUsage, PrimKind, PrimOrigin, Ray, Sphere,
-    offset_ray_origin, pack_lanes,
+    offset_ray_origin,
 };
 pub use illum_accel::{LANES, RayLanes};
 use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
@@ -149,32 +149,6 @@ struct Emitters {
     /// triangle's unit front normal (zero for a sphere), so that sampling computes neither.
     prob: Vec<f32>,
     normal: Vec<Vec3>,
-    /// Per emitter, filled by [`Emitters::finish`]: what a packet's sample reads of it.
-    rows: Vec<EmitterRow>,
-}
-
-/// What [`Geometry::sample_emitter_lanes`] reads of one emitter, in one row, so that a lane's
-/// choice is a run of loads with no branch on the emitter's kind.
-#[derive(Clone, Copy, Debug, Default)]
-struct EmitterRow {
-    /// A triangle's corners, `corners[corner][axis]` (zero for a sphere).
-    corners: [[f32; 3]; 3],
-    /// A triangle's unit front normal.
-    normal: [f32; 3],
-    /// Radiance of the front and the back side.
-    front: [f32; 3],
-    back: [f32; 3],
-    /// A triangle's density per unit area, probability / area (the division `sample_emitter`
-    /// makes).
-    pdf_area: f32,
-    /// [`EmitterRow::TRIANGLE`], [`EmitterRow::SPHERE`], or 0 for an emitter never chosen
-    /// (probability zero or NaN).
-    kind: u32,
-}
-
-impl EmitterRow {
-    const TRIANGLE: u32 = 1;
-    const SPHERE: u32 = 2;
 }
 
 impl Emitters {
@@ -200,24 +174,6 @@ impl Emitters {
             .map(|e| match e.shape {
                 EmitterShape::Triangle([a, b, c]) => (b - a).cross(c - a).normalize_or_zero(),
                 EmitterShape::Sphere { .. } => Vec3::ZERO,
-            })
-            .collect();
-        self.rows = (0..self.list.len())
-            .map(|k| {
-                let (e, p) = (&self.list[k], self.prob[k]);
-                let usable = !(p.is_nan() || p <= 0.0);
-                let (corners, kind) = match e.shape {
-                    EmitterShape::Triangle(tri) => (tri.map(|c| c.to_array()), EmitterRow::TRIANGLE),
-                    EmitterShape::Sphere { .. } => ([[0.0; 3]; 3], EmitterRow::SPHERE),
-                };
-                EmitterRow {
-                    corners,
-                    normal: self.normal[k].to_array(),
-                    front: e.front.to_array(),
-                    back: e.back.to_array(),
-                    pdf_area: p / e.area,
-                    kind: if usable { kind } else { 0 },
-                }
             })
             .collect();
     }
@@ -343,51 +299,26 @@ enum Shading {
     General,
 }
 
-/// What a packet hit on an object reads, gathered once at build time: one row per object and
-/// way of meeting it ([`LaneRow::index`]), so that building a lane's hit is a run of loads.
+/// What a packet hit on one side of an object reads, gathered once at build time.
 #[derive(Clone, Copy, Debug)]
-struct LaneRow {
-    k_d: [f32; 3],
-    k_s: [f32; 3],
-    /// The emission seen (black for the back of a one-sided emitter).
-    emission: [f32; 3],
+struct LaneSide {
+    k_d: Color,
+    k_s: Color,
+    emission: Color,
     shininess: f32,
-    /// How the object's hits get their shading normal.
-    shading: Shading,
     /// The material reflects (k_r) or transmits (k_t).
     specular: bool,
-    /// The back side's material is the one met (two-sided lighting, met from behind).
-    back_side: bool,
 }
 
-impl LaneRow {
-    /// The three rows of an object: met from the front; from behind with two-sided lighting
-    /// (its back material); from behind with one-sided lighting (its front material, whose
-    /// emission does not leave by the back).
-    fn of(shading: Shading, front: &Material, back: &Material) -> [LaneRow; 3] {
-        let row = |m: &Material, emits: bool, back_side: bool| LaneRow {
-            k_d: m.k_d.to_array(),
-            k_s: m.k_s.to_array(),
-            emission: if emits { m.emission } else { Color::BLACK }.to_array(),
+impl LaneSide {
+    fn of(m: &Material) -> LaneSide {
+        LaneSide {
+            k_d: m.k_d,
+            k_s: m.k_s,
+            emission: m.emission,
             shininess: m.shininess,
-            shading,
             specular: m.mirror.max_component() > 0.0 || m.transmittance.max_component() > 0.0,
-            back_side,
-        };
-        [row(front, true, false), row(back, true, true), row(front, false, false)]
-    }
-
-    /// The row of `object` for a ray meeting its front (`front`) or back side.
-    #[inline(always)]
-    fn index(object: u32, front: bool, two_sided: bool) -> usize {
-        let way = if front {
-            0
-        } else if two_sided {
-            1
-        } else {
-            2
-        };
-        3 * object as usize + way
+        }
     }
 }
 
@@ -402,8 +333,8 @@ pub struct Geometry {
     object_of: Vec<u32>,
     /// Each object's first input primitive.
     first_prim: Vec<u32>,
-    /// Per object, its three [`LaneRow`]s.
-    lane_rows: Vec<LaneRow>,
+    /// Per object: how its hits are shaded, and its front and back sides' data.
+    lane_sides: Vec<(Shading, [LaneSide; 2])>,
 }
 
 impl Geometry {
@@ -491,9 +422,9 @@ impl Geometry {
             let n = if surface.sphere { 1 } else { surface.mesh.n_triangles() };
             object_of.extend(std::iter::repeat_n(object as u32, n));
         }
-        let lane_rows = surfaces
+        let lane_sides = surfaces
             .iter()
-            .flat_map(|s| {
+            .map(|s| {
                 let shading = if s.flat_uncoloured() {
                     Shading::Face
                 } else if s.mesh.colors.is_none() {
@@ -501,10 +432,10 @@ impl Geometry {
                 } else {
                     Shading::General
                 };
-                LaneRow::of(shading, &s.front, &s.back)
+                (shading, [LaneSide::of(&s.front), LaneSide::of(&s.back)])
             })
             .collect();
-        Geometry { bvh, surfaces, emitters, two_sided, object_of, first_prim, lane_rows }
+        Geometry { bvh, surfaces, emitters, two_sided, object_of, first_prim, lane_sides }
     }
 
     /// The BVH's build counts (excluded degenerate and non-finite triangles among them).
@@ -519,7 +450,7 @@ impl Geometry {
     pub fn memory(&self) -> MemoryUsage {
         let mut m = self.bvh.memory();
         m.other_bytes += (self.object_of.len() + self.first_prim.len()) * size_of::<u32>()
-            + self.lane_rows.len() * size_of::<LaneRow>();
+            + self.lane_sides.len() * size_of::<(Shading, [LaneSide; 2])>();
         m
     }
 
@@ -547,6 +478,9 @@ impl Geometry {
         let mut hits = HitLanes::default();
         self.bvh.intersect_lanes_soa(rays, active, &mut hits);
         let found = hits.hit & active;
+        // Masks gathered in registers and stored once: or-ing each lane's bit into the struct
+        // made every lane's read wait for the previous lane's store (a store-forwarding stall).
+        let (mut hit_mask, mut front_mask, mut specular_mask) = (0u16, 0u16, 0u16);
         // Which side each ray meets: the geometric normal turned towards the ray.
         let mut front = [false; LANES];
         for i in 0..LANES {
@@ -561,83 +495,67 @@ impl Geometry {
             }
             out.t[i] = hits.t[i];
         }
-        // Each lane's row, read without branches (lanes without a hit read primitive 0's,
-        // unused): object, triangle and the material's data.
-        let mut shading = [Shading::Face; LANES];
-        let mut specular = [false; LANES];
-        for i in 0..LANES {
-            let hit = found & (1 << i) != 0;
-            let prim = if hit { hits.prim_idx[i] } else { 0 };
-            let object = self.object_of.get(prim as usize).copied().unwrap_or(0);
-            let first = self.first_prim.get(object as usize).copied().unwrap_or(0);
-            let Some(row) = self.lane_rows.get(LaneRow::index(object, front[i], self.two_sided)) else { continue };
-            for c in 0..3 {
-                out.k_d[c][i] = row.k_d[c];
-                out.k_s[c][i] = row.k_s[c];
-                out.emission[c][i] = row.emission[c];
-            }
-            out.shininess[i] = row.shininess;
-            out.material[i] = 2 * object + u32::from(row.back_side);
-            out.object[i] = object;
-            out.triangle[i] = prim.wrapping_sub(first);
-            shading[i] = row.shading;
-            specular[i] = row.specular;
-        }
-        let mut smooth = [false; LANES];
-        let mut general = [false; LANES];
-        for i in 0..LANES {
-            smooth[i] = shading[i] == Shading::Smooth;
-            general[i] = shading[i] == Shading::General;
-        }
-        let (smooth, general) = (pack_lanes(&smooth) & found, pack_lanes(&general) & found);
-        // Masks packed from flags and stored once: or-ing each lane's bit into the struct made
-        // every lane's read wait for the previous lane's store (a store-forwarding stall).
-        let (hit_mask, front_mask, specular_mask) = (found, pack_lanes(&front) & found, pack_lanes(&specular) & found);
         // The vertex normals of the lanes whose shading normal interpolates them (smooth
         // meshes without vertex colours), `corner_normals[corner][axis][lane]`, interpolated
         // below for all lanes at once.
-        let interpolate = smooth;
+        let mut interpolate = 0u16;
         let mut corner_normals = [[[0.0f32; LANES]; 3]; 3];
-        let mut bits = smooth;
-        while bits != 0 {
-            let i = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            let surface = &self.surfaces[out.object[i] as usize];
-            let tri = surface.mesh.triangles[out.triangle[i] as usize];
-            for (corner, &v) in corner_normals.iter_mut().zip(&tri) {
-                let n = surface.normals[v as usize];
-                for axis in 0..3 {
-                    corner[axis][i] = n[axis];
-                }
-            }
-        }
-        // Vertex colours: whatever `interpolated` gives, lane by lane.
-        let mut bits = general;
+        let mut bits = found;
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;
             bits &= bits - 1;
             let prim = hits.prim_idx[i];
-            let surface = &self.surfaces[out.object[i] as usize];
+            let Some(&object) = self.object_of.get(prim as usize) else { continue };
+            let index = prim - self.first_prim[object as usize];
+            let (shading, sides) = &self.lane_sides[object as usize];
             let back_side = self.two_sided && !front[i];
-            let material = if back_side { &surface.back } else { &surface.front };
-            let Some(origin) = self.bvh.origin(prim) else { continue };
-            let hit = hits.get(i).expect("a hit lane");
-            let (interpolated, colors) = self.interpolated(surface, origin, &hit);
-            let k = if front[i] { 1.0 } else { -1.0 };
-            for axis in 0..3 {
-                out.shading_normal[axis][i] = k * interpolated[axis];
-            }
-            if let (Some(cm), Some(color)) = (surface.color_material, colors) {
-                let m = cm.apply(material, color);
-                let emission = if front[i] || self.two_sided { m.emission } else { Color::BLACK };
-                for (c, (d, (s, e))) in
-                    m.k_d.to_array().into_iter().zip(m.k_s.to_array().into_iter().zip(emission.to_array())).enumerate()
-                {
-                    out.k_d[c][i] = d;
-                    out.k_s[c][i] = s;
-                    out.emission[c][i] = e;
+            let side = &sides[usize::from(back_side)];
+            let (mut k_d, mut k_s, mut emission) = (side.k_d, side.k_s, side.emission);
+            match shading {
+                Shading::Face => {}
+                Shading::Smooth => {
+                    // Smooth with vertex normals (`interpolated`), interpolated below.
+                    let surface = &self.surfaces[object as usize];
+                    let tri = surface.mesh.triangles[index as usize];
+                    for (corner, &v) in corner_normals.iter_mut().zip(&tri) {
+                        let n = surface.normals[v as usize];
+                        for axis in 0..3 {
+                            corner[axis][i] = n[axis];
+                        }
+                    }
+                    interpolate |= 1 << i;
+                }
+                Shading::General => {
+                    let surface = &self.surfaces[object as usize];
+                    let material = if back_side { &surface.back } else { &surface.front };
+                    let Some(origin) = self.bvh.origin(prim) else { continue };
+                    let hit = hits.get(i).expect("a hit lane");
+                    let (interpolated, colors) = self.interpolated(surface, origin, &hit);
+                    let k = if front[i] { 1.0 } else { -1.0 };
+                    for axis in 0..3 {
+                        out.shading_normal[axis][i] = k * interpolated[axis];
+                    }
+                    if let (Some(cm), Some(color)) = (surface.color_material, colors) {
+                        let m = cm.apply(material, color);
+                        (k_d, k_s, emission) = (m.k_d, m.k_s, m.emission);
+                    }
                 }
             }
+            let emission = if front[i] || self.two_sided { emission } else { Color::BLACK };
+            for (c, (d, (s, e))) in
+                k_d.to_array().into_iter().zip(k_s.to_array().into_iter().zip(emission.to_array())).enumerate()
+            {
+                out.k_d[c][i] = d;
+                out.k_s[c][i] = s;
+                out.emission[c][i] = e;
+            }
+            out.shininess[i] = side.shininess;
+            out.material[i] = 2 * object + u32::from(back_side);
+            out.object[i] = object;
+            out.triangle[i] = index;
+            hit_mask |= 1 << i;
+            front_mask |= u16::from(front[i]) << i;
+            specular_mask |= u16::from(side.specular) << i;
         }
         (out.hit, out.front, out.specular) = (hit_mask, front_mask, specular_mask);
         if interpolate != 0 {
@@ -825,33 +743,42 @@ impl Geometry {
                 idx[i] = self.emitters.cdf.partition_point(|&c| c <= target[i]) as u32;
             }
         }
-        // Each lane's row, read without branches (`idx` is at most the last index).
-        let rows = &self.emitters.rows;
-        let last = rows.len() - 1;
+        let last = (list.len() - 1) as u32;
+        // The corners, normals and probabilities of the chosen triangles, lane by lane.
         let mut corners = [[[0.0f32; LANES]; 3]; 3];
-        let mut kind = [0u32; LANES];
-        for i in 0..LANES {
-            let r = &rows[(idx[i] as usize).min(last)];
-            for (corner, c) in corners.iter_mut().zip(&r.corners) {
-                for axis in 0..3 {
-                    corner[axis][i] = c[axis];
+        let mut prob = [0.0f32; LANES];
+        let mut area = [1.0f32; LANES];
+        let mut triangles = 0u16;
+        let mut spheres = 0u16;
+        for i in (0..LANES).filter(|&i| mask & (1 << i) != 0) {
+            let k = idx[i].min(last) as usize;
+            let p = self.emitters.probability(k);
+            if p.is_nan() || p <= 0.0 {
+                continue;
+            }
+            let e = &list[k];
+            match e.shape {
+                EmitterShape::Triangle(tri) => {
+                    for (corner, c) in corners.iter_mut().zip(tri) {
+                        for axis in 0..3 {
+                            corner[axis][i] = c[axis];
+                        }
+                    }
+                    let n = self.emitters.normal[k];
+                    for (c, (f, b)) in e.front.to_array().into_iter().zip(e.back.to_array()).enumerate() {
+                        out.front[c][i] = f;
+                        out.back[c][i] = b;
+                    }
+                    for axis in 0..3 {
+                        out.normal[axis][i] = n[axis];
+                    }
+                    prob[i] = p;
+                    area[i] = e.area;
+                    triangles |= 1 << i;
                 }
+                EmitterShape::Sphere { .. } => spheres |= 1 << i,
             }
-            for c in 0..3 {
-                out.normal[c][i] = r.normal[c];
-                out.front[c][i] = r.front[c];
-                out.back[c][i] = r.back[c];
-            }
-            out.pdf_area[i] = r.pdf_area;
-            kind[i] = r.kind;
         }
-        let mut is = [[false; LANES]; 2];
-        for i in 0..LANES {
-            is[0][i] = kind[i] == EmitterRow::TRIANGLE;
-            is[1][i] = kind[i] == EmitterRow::SPHERE;
-        }
-        let triangles = pack_lanes(&is[0]) & mask;
-        let spheres = pack_lanes(&is[1]) & mask;
         // The square-root map of `sample_emitter`, its operations in its order.
         let [a, b, c] = &corners;
         for i in 0..LANES {
@@ -861,6 +788,7 @@ impl Geometry {
                 let p = wa * a[axis][i] + wb * b[axis][i] + wc * c[axis][i];
                 out.point[axis][i] = if triangles & (1 << i) != 0 { p } else { out.point[axis][i] };
             }
+            out.pdf_area[i] = prob[i] / area[i];
         }
         out.sampled = triangles;
         for i in (0..LANES).filter(|&i| spheres & (1 << i) != 0) {
