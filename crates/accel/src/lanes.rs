@@ -447,6 +447,56 @@ pub fn pack(b: &[bool; LANES]) -> u16 {
     }
 }
 
+/// `table[idx[i]]` in every lane `i`, for indices below 16 (higher ones are taken modulo 16):
+/// a lookup in a table small enough for registers. With AVX-512 one permute instruction, with
+/// AVX2 two and a blend, in the baseline lane by lane; the same values every way. `isa` must
+/// come from [`Isa::detect`] or [`Isa::available`]; in code inlined into a function compiled
+/// for that instruction set (as the path tracer's bounce loop), the permutes are inlined.
+#[inline(always)]
+#[must_use]
+#[allow(unsafe_code)]
+pub fn lookup16(isa: Isa, table: &[f32; LANES], idx: &[u32; LANES]) -> [f32; LANES] {
+    let mut out = [0.0f32; LANES];
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => {
+            use std::arch::x86_64::{_mm512_loadu_ps, _mm512_loadu_si512, _mm512_permutexvar_ps, _mm512_storeu_ps};
+            // SAFETY: the processor has AVX-512 F (`isa` came from `Isa::detect` or
+            // `Isa::available`); the loads and the store cover exactly the 16 lanes of `table`,
+            // `idx` and `out`.
+            unsafe {
+                let v = _mm512_permutexvar_ps(_mm512_loadu_si512(idx.as_ptr().cast()), _mm512_loadu_ps(table.as_ptr()));
+                _mm512_storeu_ps(out.as_mut_ptr(), v);
+            }
+        }
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => {
+            use std::arch::x86_64::{
+                _mm256_blendv_ps, _mm256_castsi256_ps, _mm256_loadu_ps, _mm256_loadu_si256, _mm256_permutevar8x32_ps,
+                _mm256_slli_epi32, _mm256_storeu_ps,
+            };
+            // SAFETY: the processor has AVX2 (as above); each load and store covers 8 lanes,
+            // at lanes 0 and 8 of `table`, `idx` and `out`.
+            unsafe {
+                let (lo, hi) = (_mm256_loadu_ps(table.as_ptr()), _mm256_loadu_ps(table[8..].as_ptr()));
+                for half in [0, 8] {
+                    let k = _mm256_loadu_si256(idx[half..].as_ptr().cast());
+                    // Bit 3 of the index, moved into the sign bit, picks the upper half.
+                    let upper = _mm256_castsi256_ps(_mm256_slli_epi32::<28>(k));
+                    let v = _mm256_blendv_ps(_mm256_permutevar8x32_ps(lo, k), _mm256_permutevar8x32_ps(hi, k), upper);
+                    _mm256_storeu_ps(out[half..].as_mut_ptr(), v);
+                }
+            }
+        }
+        Isa::Base => {
+            for i in 0..LANES {
+                out[i] = table[idx[i] as usize % LANES];
+            }
+        }
+    }
+    out
+}
+
 /// The lanes of `rays` set in `active` that are valid rays, and their constants: per lane
 /// the values of `RayData::new` and `WatertightRay::new`, computed with selects for all lanes
 /// at once (the same operations, so the same bits).
@@ -1258,6 +1308,21 @@ mod tests {
     use crate::{Branching, BuildOptions, BvhBuilder, Sphere};
     use glam::Mat4;
     use illum_core::shapes::tetra_sphere;
+
+    #[test]
+    fn lookup16_reads_the_table_at_each_lane_s_index_with_every_instruction_set() {
+        let table: [f32; LANES] = std::array::from_fn(|k| (k as f32 + 0.5) * if k % 3 == 0 { -1.0 } else { 1.0 });
+        let mut rng = Rng(3);
+        for isa in Isa::available() {
+            for _ in 0..200 {
+                let idx: [u32; LANES] = std::array::from_fn(|_| (rng.bits() % 16) as u32);
+                let got = lookup16(isa, &table, &idx);
+                for i in 0..LANES {
+                    assert_eq!(got[i].to_bits(), table[idx[i] as usize].to_bits(), "{isa:?}, lane {i}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn pack_puts_flag_i_in_bit_i_for_every_mask() {

@@ -547,7 +547,7 @@ impl Walker<'_> {
         shadows: &mut [Shadows],
         stats: &mut TraceStats,
     ) -> u16 {
-        self.bounce(paths, hits, shadows, stats)
+        self.bounce(Isa::Avx512, paths, hits, shadows, stats)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -560,7 +560,7 @@ impl Walker<'_> {
         shadows: &mut [Shadows],
         stats: &mut TraceStats,
     ) -> u16 {
-        self.bounce(paths, hits, shadows, stats)
+        self.bounce(Isa::Avx2, paths, hits, shadows, stats)
     }
 
     #[inline(never)]
@@ -571,15 +571,17 @@ impl Walker<'_> {
         shadows: &mut [Shadows],
         stats: &mut TraceStats,
     ) -> u16 {
-        self.bounce(paths, hits, shadows, stats)
+        self.bounce(Isa::Base, paths, hits, shadows, stats)
     }
 
     /// One bounce of every live path: the closest hits of their rays, the emission seen there,
     /// next-event estimation with its shadow rays, and the next rays. Returns the lanes whose
-    /// walks ended (their radiance is complete).
+    /// walks ended (their radiance is complete). `isa` is the instruction set the caller is
+    /// compiled for, for the lookups that use its instructions ([`illum_accel::lookup16`]).
     #[inline(always)]
     fn bounce(
         &self,
+        isa: Isa,
         paths: &mut Paths,
         hits: &mut SurfaceLanes,
         shadows: &mut [Shadows],
@@ -634,7 +636,7 @@ impl Walker<'_> {
         let smooth = bsdf.smooth() & going;
         let direct_beta = paths.beta;
         if smooth != 0 {
-            self.direct(paths, &point, &ng, &bsdf, smooth, shadows);
+            self.direct(isa, paths, &point, &ng, &bsdf, smooth, shadows);
         }
         let u = paths.next_f32(going);
         let (u1, u2) = paths.next_2d(going);
@@ -714,14 +716,24 @@ impl Walker<'_> {
     /// sample of the area lights (weighted against BSDF sampling) in `shadows[0]`, and each
     /// point, spot and distant light in the next.
     #[inline(always)]
-    fn direct(&self, paths: &mut Paths, point: &V3, ng: &V3, bsdf: &Bsdfs, smooth: u16, shadows: &mut [Shadows]) {
+    #[allow(clippy::too_many_arguments, reason = "the bounce's state, passed apart as it is kept")]
+    fn direct(
+        &self,
+        isa: Isa,
+        paths: &mut Paths,
+        point: &V3,
+        ng: &V3,
+        bsdf: &Bsdfs,
+        smooth: u16,
+        shadows: &mut [Shadows],
+    ) {
         let u = paths.next_f32(smooth);
         let (u1, u2) = paths.next_2d(smooth);
         // The area-light sample: a point on an emitter per lane.
         let (area, rest) = shadows.split_first_mut().expect("the area-light batch");
         area.mask = 0;
         let mut e = EmitterLanes::default();
-        self.geometry.sample_emitter_lanes(&[point.x, point.y, point.z], &u, &u1, &u2, smooth, &mut e);
+        self.geometry.sample_emitter_lanes(isa, &[point.x, point.y, point.z], &u, &u1, &u2, smooth, &mut e);
         let sampled = e.sampled;
         let on_light = V3 { x: e.point[0], y: e.point[1], z: e.point[2] };
         let normal = V3 { x: e.normal[0], y: e.normal[1], z: e.normal[2] };

@@ -7,10 +7,10 @@ use std::sync::Arc;
 use std::f32::consts::PI;
 
 use illum_accel::{
-    BuildOptions, BuildStats, Bvh, BvhBuilder, Hit, HitLanes, MemoryUsage, PrimKind, PrimOrigin, Ray, Sphere,
-    offset_ray_origin,
+    BuildOptions, BuildStats, Bvh, BvhBuilder, Hit, HitLanes, MemoryUsage, PrimKind, PrimOrigin, Ray, Sphere, lookup16,
+    offset_ray_origin, pack_lanes,
 };
-pub use illum_accel::{LANES, RayLanes};
+pub use illum_accel::{Isa, LANES, RayLanes};
 use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
 use illum_lighting::{ColorMaterial, Material};
 use illum_scene::{Analytic, Scene, ShadingMode};
@@ -149,6 +149,28 @@ struct Emitters {
     /// triangle's unit front normal (zero for a sphere), so that sampling computes neither.
     prob: Vec<f32>,
     normal: Vec<Vec3>,
+    /// With at most [`LANES`] emitters, filled by [`Emitters::finish`]: what a packet's sample
+    /// reads of them, as tables that permutes look up.
+    tables: Option<Box<EmitterTables>>,
+}
+
+/// The data [`Geometry::sample_emitter_lanes`] reads of each of up to [`LANES`] emitters, one
+/// table per field, entry `k` for emitter `k` ([`lookup16`]): every lane's values at once,
+/// with no copy lane by lane (whose scalar stores the vector code after it reads back).
+#[derive(Clone, Debug, Default)]
+struct EmitterTables {
+    /// A triangle's corners, `corners[corner][axis][k]` (zero for a sphere).
+    corners: [[[f32; LANES]; 3]; 3],
+    /// A triangle's unit front normal.
+    normal: [[f32; LANES]; 3],
+    /// Radiance of the front and the back side, by channel.
+    front: [[f32; LANES]; 3],
+    back: [[f32; LANES]; 3],
+    /// A triangle's density per unit area: probability / area (as `sample_emitter` divides).
+    pdf_area: [f32; LANES],
+    /// 1 for a triangle that can be chosen, 2 for a sphere that can, 0 for an emitter never
+    /// chosen (probability zero or NaN).
+    kind: [f32; LANES],
 }
 
 impl Emitters {
@@ -176,11 +198,48 @@ impl Emitters {
                 EmitterShape::Sphere { .. } => Vec3::ZERO,
             })
             .collect();
+        self.tables = (self.list.len() <= LANES).then(|| {
+            let mut t = EmitterTables::default();
+            for (k, e) in self.list.iter().enumerate() {
+                let p = self.prob[k];
+                if p.is_nan() || p <= 0.0 {
+                    continue;
+                }
+                match e.shape {
+                    EmitterShape::Triangle(tri) => {
+                        for (corner, c) in t.corners.iter_mut().zip(tri) {
+                            for axis in 0..3 {
+                                corner[axis][k] = c[axis];
+                            }
+                        }
+                        t.pdf_area[k] = p / e.area;
+                        t.kind[k] = 1.0;
+                    }
+                    EmitterShape::Sphere { .. } => t.kind[k] = 2.0,
+                }
+                for c in 0..3 {
+                    t.normal[c][k] = self.normal[k][c];
+                    t.front[c][k] = e.front.to_array()[c];
+                    t.back[c][k] = e.back.to_array()[c];
+                }
+            }
+            Box::new(t)
+        });
     }
 
     fn probability(&self, idx: usize) -> f32 {
         self.prob[idx]
     }
+}
+
+/// The lanes where `f` holds, packed by [`pack_lanes`].
+#[inline(always)]
+fn mask_lanes(f: impl Fn(usize) -> bool) -> u16 {
+    let mut b = [false; LANES];
+    for (i, b) in b.iter_mut().enumerate() {
+        *b = f(i);
+    }
+    pack_lanes(&b)
 }
 
 /// The closest surfaces along the [`LANES`] rays of a packet, by lane, with what the path
@@ -708,11 +767,15 @@ impl Geometry {
     /// [`Geometry::sample_emitter`] for each lane of `mask`, from the lane's point `from` and
     /// uniforms, into `out`: per lane the same sample, bit for bit. The emitter choice (on
     /// lists of up to 64 emitters) and the point on a triangle are computed for all lanes at
-    /// once; spheres lane by lane.
+    /// once, and with up to [`LANES`] emitters what the lanes read of theirs too, by table
+    /// lookups with the instructions of `isa` ([`lookup16`]; `isa` must come from
+    /// [`Isa::detect`] or [`Isa::available`]); spheres lane by lane.
     #[allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
+    #[allow(clippy::too_many_arguments, reason = "a packet's inputs, lane arrays each")]
     #[inline(always)]
     pub fn sample_emitter_lanes(
         &self,
+        isa: Isa,
         from: &[[f32; LANES]; 3],
         u_pick: &[f32; LANES],
         u: &[f32; LANES],
@@ -744,13 +807,32 @@ impl Geometry {
             }
         }
         let last = (list.len() - 1) as u32;
-        // The corners, normals and probabilities of the chosen triangles, lane by lane.
+        // The corners, normals and probabilities of the chosen triangles: for every lane at
+        // once from the tables, or lane by lane.
         let mut corners = [[[0.0f32; LANES]; 3]; 3];
         let mut prob = [0.0f32; LANES];
         let mut area = [1.0f32; LANES];
         let mut triangles = 0u16;
         let mut spheres = 0u16;
-        for i in (0..LANES).filter(|&i| mask & (1 << i) != 0) {
+        let tables = self.emitters.tables.as_deref();
+        if let Some(t) = tables {
+            let idx = idx.map(|k| k.min(last));
+            for (corner, table) in corners.iter_mut().zip(&t.corners) {
+                for axis in 0..3 {
+                    corner[axis] = lookup16(isa, &table[axis], &idx);
+                }
+            }
+            for c in 0..3 {
+                out.normal[c] = lookup16(isa, &t.normal[c], &idx);
+                out.front[c] = lookup16(isa, &t.front[c], &idx);
+                out.back[c] = lookup16(isa, &t.back[c], &idx);
+            }
+            out.pdf_area = lookup16(isa, &t.pdf_area, &idx);
+            let kind = lookup16(isa, &t.kind, &idx);
+            triangles = mask_lanes(|i| kind[i] == 1.0) & mask;
+            spheres = mask_lanes(|i| kind[i] == 2.0) & mask;
+        }
+        for i in (0..LANES).filter(|&i| tables.is_none() && mask & (1 << i) != 0) {
             let k = idx[i].min(last) as usize;
             let p = self.emitters.probability(k);
             if p.is_nan() || p <= 0.0 {
@@ -788,7 +870,9 @@ impl Geometry {
                 let p = wa * a[axis][i] + wb * b[axis][i] + wc * c[axis][i];
                 out.point[axis][i] = if triangles & (1 << i) != 0 { p } else { out.point[axis][i] };
             }
-            out.pdf_area[i] = prob[i] / area[i];
+            if tables.is_none() {
+                out.pdf_area[i] = prob[i] / area[i];
+            }
         }
         out.sampled = triangles;
         for i in (0..LANES).filter(|&i| spheres & (1 << i) != 0) {
@@ -1131,22 +1215,27 @@ mod tests {
         ball.material = scene.materials.len();
         scene.materials.push(sphere.materials[0].clone());
         scene.objects.push(ball.clone());
-        let (triangles, spheres) = emitter_lanes_match(&Geometry::new(&scene));
-        assert!(triangles > 100 && spheres > 100, "{triangles} triangle and {spheres} sphere samples");
+        // Few emitters: the lanes read them from tables by permutes, with every instruction set.
+        let geo = Geometry::new(&scene);
+        assert!(geo.emitters.tables.is_some());
+        for isa in Isa::available() {
+            let (triangles, spheres) = emitter_lanes_match(&geo, isa);
+            assert!(triangles > 100 && spheres > 100, "{isa:?}: {triangles} triangle and {spheres} sphere samples");
+        }
         // The ball as its 256-triangle mesh as well: more emitters than the lanes count through,
-        // so each lane searches the cumulative sums.
+        // so each lane searches the cumulative sums and reads its emitter lane by lane.
         ball.analytic = None;
         ball.mesh = Arc::new(shapes::tetra_sphere(3));
         scene.objects.push(ball);
         let geo = Geometry::new(&scene);
-        assert!(geo.emitters.list.len() > 64);
-        let (triangles, spheres) = emitter_lanes_match(&geo);
+        assert!(geo.emitters.list.len() > 64 && geo.emitters.tables.is_none());
+        let (triangles, spheres) = emitter_lanes_match(&geo, Isa::detect());
         assert!(triangles > 100 && spheres > 50, "{triangles} triangle and {spheres} sphere samples");
     }
 
-    /// Checks [`Geometry::sample_emitter_lanes`] against [`Geometry::sample_emitter`] lane by
+    /// Checks [`Geometry::sample_emitter_lanes`] with `isa` against [`Geometry::sample_emitter`] lane by
     /// lane on random points and uniforms; the triangle and sphere samples it compared.
-    fn emitter_lanes_match(geo: &Geometry) -> (usize, usize) {
+    fn emitter_lanes_match(geo: &Geometry, isa: Isa) -> (usize, usize) {
         let mut seed = 1u32;
         let mut next = move || {
             seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
@@ -1164,7 +1253,7 @@ mod tests {
             }
             let mask = if round % 2 == 0 { u16::MAX } else { (next() * 65_536.0) as u16 };
             let mut lanes = EmitterLanes::default();
-            geo.sample_emitter_lanes(&from, &u_pick, &u, &v, mask, &mut lanes);
+            geo.sample_emitter_lanes(isa, &from, &u_pick, &u, &v, mask, &mut lanes);
             for i in 0..LANES {
                 let p = Vec3::new(from[0][i], from[1][i], from[2][i]);
                 let one = if mask & (1 << i) != 0 { geo.sample_emitter(p, u_pick[i], u[i], v[i]) } else { None };
