@@ -497,6 +497,58 @@ pub fn lookup16(isa: Isa, table: &[f32; LANES], idx: &[u32; LANES]) -> [f32; LAN
     out
 }
 
+/// `table[idx[i]]` in every lane `i` for a table of 32 entries (indices taken modulo 32), as
+/// [`lookup16`]: with AVX-512 one two-table permute, with AVX2 four permutes and three blends.
+#[inline(always)]
+#[must_use]
+#[allow(unsafe_code)]
+pub fn lookup32(isa: Isa, table: &[f32; 32], idx: &[u32; LANES]) -> [f32; LANES] {
+    let mut out = [0.0f32; LANES];
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => {
+            use std::arch::x86_64::{_mm512_loadu_ps, _mm512_loadu_si512, _mm512_permutex2var_ps, _mm512_storeu_ps};
+            // SAFETY: the processor has AVX-512 F (`isa` came from `Isa::detect` or
+            // `Isa::available`); the loads cover the two halves of `table` and the 16 lanes of
+            // `idx`, the store the 16 of `out`.
+            unsafe {
+                let (lo, hi) = (_mm512_loadu_ps(table.as_ptr()), _mm512_loadu_ps(table[16..].as_ptr()));
+                let v = _mm512_permutex2var_ps(lo, _mm512_loadu_si512(idx.as_ptr().cast()), hi);
+                _mm512_storeu_ps(out.as_mut_ptr(), v);
+            }
+        }
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => {
+            use std::arch::x86_64::{
+                _mm256_blendv_ps, _mm256_castsi256_ps, _mm256_loadu_ps, _mm256_loadu_si256, _mm256_permutevar8x32_ps,
+                _mm256_slli_epi32, _mm256_storeu_ps,
+            };
+            // SAFETY: the processor has AVX2 (as above); each load and store covers 8 lanes of
+            // `table` (at 0, 8, 16, 24), `idx` or `out` (at 0 and 8).
+            unsafe {
+                let t = [0, 8, 16, 24].map(|k| _mm256_loadu_ps(table[k..].as_ptr()));
+                for half in [0, 8] {
+                    let k = _mm256_loadu_si256(idx[half..].as_ptr().cast());
+                    // Bits 3 and 4 of the index, each moved into the sign bit, pick the eighth.
+                    let (b3, b4) = (
+                        _mm256_castsi256_ps(_mm256_slli_epi32::<28>(k)),
+                        _mm256_castsi256_ps(_mm256_slli_epi32::<27>(k)),
+                    );
+                    let p = t.map(|t| _mm256_permutevar8x32_ps(t, k));
+                    let v = _mm256_blendv_ps(_mm256_blendv_ps(p[0], p[1], b3), _mm256_blendv_ps(p[2], p[3], b3), b4);
+                    _mm256_storeu_ps(out[half..].as_mut_ptr(), v);
+                }
+            }
+        }
+        Isa::Base => {
+            for i in 0..LANES {
+                out[i] = table[idx[i] as usize % 32];
+            }
+        }
+    }
+    out
+}
+
 /// The lanes of `rays` set in `active` that are valid rays, and their constants: per lane
 /// the values of `RayData::new` and `WatertightRay::new`, computed with selects for all lanes
 /// at once (the same operations, so the same bits).
@@ -1317,6 +1369,21 @@ mod tests {
             for _ in 0..200 {
                 let idx: [u32; LANES] = std::array::from_fn(|_| (rng.bits() % 16) as u32);
                 let got = lookup16(isa, &table, &idx);
+                for i in 0..LANES {
+                    assert_eq!(got[i].to_bits(), table[idx[i] as usize].to_bits(), "{isa:?}, lane {i}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn lookup32_reads_the_table_at_each_lane_s_index_with_every_instruction_set() {
+        let table: [f32; 32] = std::array::from_fn(|k| (k as f32 + 0.25) * if k % 3 == 1 { -1.0 } else { 1.0 });
+        let mut rng = Rng(5);
+        for isa in Isa::available() {
+            for _ in 0..200 {
+                let idx: [u32; LANES] = std::array::from_fn(|_| (rng.bits() % 32) as u32);
+                let got = lookup32(isa, &table, &idx);
                 for i in 0..LANES {
                     assert_eq!(got[i].to_bits(), table[idx[i] as usize].to_bits(), "{isa:?}, lane {i}");
                 }

@@ -81,6 +81,6 @@ mod triangle;
 
 pub use build::{Branching, BuildOptions, MAX_BINS, MAX_LEAF_SIZE};
 pub use bvh::{BuildStats, Bvh, BvhBuilder, MemoryUsage, PrimKind, PrimOrigin};
-pub use lanes::{HitLanes, Isa, LANES, RayLanes, lookup16, pack as pack_lanes};
+pub use lanes::{HitLanes, Isa, LANES, RayLanes, lookup16, lookup32, pack as pack_lanes};
 pub use ray::{Hit, Ray, offset_ray_origin};
 pub use sphere::Sphere;

@@ -594,7 +594,7 @@ impl Walker<'_> {
             t_min: [0.0; LANES],
             t_max: paths.t_max,
         };
-        self.geometry.intersect_lanes(&packet, live, hits);
+        self.geometry.intersect_lanes(isa, &packet, live, hits);
         let hit_mask = hits.hit & live;
         let point = V3 { x: hits.point[0], y: hits.point[1], z: hits.point[2] };
         let ng = V3 { x: hits.geometric_normal[0], y: hits.geometric_normal[1], z: hits.geometric_normal[2] };

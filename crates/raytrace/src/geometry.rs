@@ -8,7 +8,7 @@ use std::f32::consts::PI;
 
 use illum_accel::{
     BuildOptions, BuildStats, Bvh, BvhBuilder, Hit, HitLanes, MemoryUsage, PrimKind, PrimOrigin, Ray, Sphere, lookup16,
-    offset_ray_origin, pack_lanes,
+    lookup32, offset_ray_origin, pack_lanes,
 };
 pub use illum_accel::{Isa, LANES, RayLanes};
 use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
@@ -381,6 +381,106 @@ impl LaneSide {
     }
 }
 
+/// Lane `i` of the front table at `prim[i]`, or of the back table where `back[i]` (read only
+/// with two-sided lighting). A function, not a closure: closures called this often were left
+/// out of line, outside the caller's instruction set.
+#[allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
+#[inline(always)]
+fn side_lookup(
+    isa: Isa,
+    front: &[f32; 32],
+    back_table: &[f32; 32],
+    two_sided: bool,
+    back: &[bool; LANES],
+    prim: &[u32; LANES],
+) -> [f32; LANES] {
+    let f = lookup32(isa, front, prim);
+    if !two_sided {
+        return f;
+    }
+    let b = lookup32(isa, back_table, prim);
+    let mut v = [0.0f32; LANES];
+    for i in 0..LANES {
+        v[i] = if back[i] { b[i] } else { f[i] };
+    }
+    v
+}
+
+/// What [`Geometry::intersect_lanes`] reads of each primitive of a scene of at most 32, one
+/// table of 32 entries per field (entry `p` for input primitive `p`), looked up for all lanes
+/// at once ([`lookup32`]) instead of lane by lane.
+#[derive(Clone, Debug)]
+struct HitTables {
+    /// The object and its triangle, as `u32` bits.
+    object: [f32; 32],
+    triangle: [f32; 32],
+    /// 0 for [`Shading::Face`], 1 for [`Shading::Smooth`], 2 for [`Shading::General`].
+    shading: [f32; 32],
+    /// A smooth triangle's vertex normals, `normals[corner][axis][p]`.
+    normals: [[[f32; 32]; 3]; 3],
+    /// Per side (front, back) of the object's material, by channel.
+    k_d: [[[f32; 32]; 3]; 2],
+    k_s: [[[f32; 32]; 3]; 2],
+    emission: [[[f32; 32]; 3]; 2],
+    shininess: [[f32; 32]; 2],
+    /// 1 where the side's material reflects or transmits.
+    specular: [[f32; 32]; 2],
+}
+
+impl HitTables {
+    fn of(
+        surfaces: &[Surface],
+        object_of: &[u32],
+        first_prim: &[u32],
+        sides: &[(Shading, [LaneSide; 2])],
+    ) -> Option<HitTables> {
+        if object_of.len() > 32 {
+            return None;
+        }
+        let mut t = HitTables {
+            object: [0.0; 32],
+            triangle: [0.0; 32],
+            shading: [0.0; 32],
+            normals: [[[0.0; 32]; 3]; 3],
+            k_d: [[[0.0; 32]; 3]; 2],
+            k_s: [[[0.0; 32]; 3]; 2],
+            emission: [[[0.0; 32]; 3]; 2],
+            shininess: [[0.0; 32]; 2],
+            specular: [[0.0; 32]; 2],
+        };
+        for (p, &object) in object_of.iter().enumerate() {
+            let index = p as u32 - first_prim[object as usize];
+            let (shading, lane_sides) = &sides[object as usize];
+            t.object[p] = f32::from_bits(object);
+            t.triangle[p] = f32::from_bits(index);
+            t.shading[p] = match shading {
+                Shading::Face => 0.0,
+                Shading::Smooth => 1.0,
+                Shading::General => 2.0,
+            };
+            if *shading == Shading::Smooth {
+                let surface = &surfaces[object as usize];
+                let tri = surface.mesh.triangles[index as usize];
+                for (corner, &v) in t.normals.iter_mut().zip(&tri) {
+                    for (axis, table) in corner.iter_mut().enumerate() {
+                        table[p] = surface.normals[v as usize][axis];
+                    }
+                }
+            }
+            for (side, ls) in lane_sides.iter().enumerate() {
+                for c in 0..3 {
+                    t.k_d[side][c][p] = ls.k_d.to_array()[c];
+                    t.k_s[side][c][p] = ls.k_s.to_array()[c];
+                    t.emission[side][c][p] = ls.emission.to_array()[c];
+                }
+                t.shininess[side][p] = ls.shininess;
+                t.specular[side][p] = if ls.specular { 1.0 } else { 0.0 };
+            }
+        }
+        Some(t)
+    }
+}
+
 /// The scene's triangles in one BVH with their shading data.
 #[derive(Clone, Debug)]
 pub struct Geometry {
@@ -394,6 +494,8 @@ pub struct Geometry {
     first_prim: Vec<u32>,
     /// Per object: how its hits are shaded, and its front and back sides' data.
     lane_sides: Vec<(Shading, [LaneSide; 2])>,
+    /// For scenes of at most 32 primitives.
+    hit_tables: Option<Box<HitTables>>,
 }
 
 impl Geometry {
@@ -481,7 +583,7 @@ impl Geometry {
             let n = if surface.sphere { 1 } else { surface.mesh.n_triangles() };
             object_of.extend(std::iter::repeat_n(object as u32, n));
         }
-        let lane_sides = surfaces
+        let lane_sides: Vec<(Shading, [LaneSide; 2])> = surfaces
             .iter()
             .map(|s| {
                 let shading = if s.flat_uncoloured() {
@@ -494,7 +596,8 @@ impl Geometry {
                 (shading, [LaneSide::of(&s.front), LaneSide::of(&s.back)])
             })
             .collect();
-        Geometry { bvh, surfaces, emitters, two_sided, object_of, first_prim, lane_sides }
+        let hit_tables = HitTables::of(&surfaces, &object_of, &first_prim, &lane_sides).map(Box::new);
+        Geometry { bvh, surfaces, emitters, two_sided, object_of, first_prim, lane_sides, hit_tables }
     }
 
     /// The BVH's build counts (excluded degenerate and non-finite triangles among them).
@@ -509,7 +612,8 @@ impl Geometry {
     pub fn memory(&self) -> MemoryUsage {
         let mut m = self.bvh.memory();
         m.other_bytes += (self.object_of.len() + self.first_prim.len()) * size_of::<u32>()
-            + self.lane_sides.len() * size_of::<(Shading, [LaneSide; 2])>();
+            + self.lane_sides.len() * size_of::<(Shading, [LaneSide; 2])>()
+            + self.hit_tables.as_ref().map_or(0, |_| size_of::<HitTables>());
         m
     }
 
@@ -528,10 +632,13 @@ impl Geometry {
     /// The closest surfaces along the rays of `rays` whose bit is set in `active` (bit `i` for
     /// lane `i`), by one packet query of the BVH ([`Bvh::intersect_lanes`]), into `out`: per
     /// lane what [`Geometry::intersect`] finds (the same hit, bit for bit), in the
-    /// structure-of-arrays form of [`SurfaceLanes`], without copying materials.
+    /// structure-of-arrays form of [`SurfaceLanes`], without copying materials. A scene of at
+    /// most 32 primitives has its per-primitive data looked up for all lanes at once, with the
+    /// instructions of `isa` ([`lookup32`]; `isa` must come from [`Isa::detect`] or
+    /// [`Isa::available`]).
     #[allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
     #[inline(always)]
-    pub fn intersect_lanes(&self, rays: &RayLanes, active: u16, out: &mut SurfaceLanes) {
+    pub fn intersect_lanes(&self, isa: Isa, rays: &RayLanes, active: u16, out: &mut SurfaceLanes) {
         // Inlined, so that a caller compiled for wider SIMD (the path tracer's bounce loop)
         // runs the lane loops below with its instructions.
         let mut hits = HitLanes::default();
@@ -559,7 +666,11 @@ impl Geometry {
         // below for all lanes at once.
         let mut interpolate = 0u16;
         let mut corner_normals = [[[0.0f32; LANES]; 3]; 3];
-        let mut bits = found;
+        if let Some(t) = self.hit_tables.as_deref() {
+            (hit_mask, front_mask, specular_mask, interpolate) =
+                self.table_hits(isa, t, &hits, found, &front, &mut corner_normals, out);
+        }
+        let mut bits = if self.hit_tables.is_some() { 0 } else { found };
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;
             bits &= bits - 1;
@@ -638,6 +749,96 @@ impl Geometry {
                 }
             }
         }
+    }
+
+    /// [`Geometry::intersect_lanes`]'s lanes read from the tables of a tiny scene: every lane's
+    /// object, material data and vertex normals looked up at once, then the lanes with vertex
+    /// colours one by one. Returns the hit, front, specular and interpolated-normal masks.
+    #[allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
+    #[allow(clippy::too_many_arguments, reason = "the lane state of intersect_lanes, passed apart")]
+    #[inline(always)]
+    fn table_hits(
+        &self,
+        isa: Isa,
+        t: &HitTables,
+        hits: &HitLanes,
+        found: u16,
+        front: &[bool; LANES],
+        corner_normals: &mut [[[f32; LANES]; 3]; 3],
+        out: &mut SurfaceLanes,
+    ) -> (u16, u16, u16, u16) {
+        let mut prim = [0u32; LANES];
+        for i in 0..LANES {
+            prim[i] = if found & (1 << i) != 0 { hits.prim_idx[i] % 32 } else { 0 };
+        }
+        let object = lookup32(isa, &t.object, &prim).map(f32::to_bits);
+        let triangle = lookup32(isa, &t.triangle, &prim).map(f32::to_bits);
+        let shading = lookup32(isa, &t.shading, &prim);
+        // The side met: the back material where two-sided lighting meets the back; the
+        // emission seen, none from behind a one-sided emitter.
+        let two_sided = self.two_sided;
+        let mut back = [false; LANES];
+        let mut dark = [false; LANES];
+        for i in 0..LANES {
+            back[i] = two_sided && !front[i];
+            dark[i] = !front[i] && !two_sided;
+        }
+        for c in 0..3 {
+            out.k_d[c] = side_lookup(isa, &t.k_d[0][c], &t.k_d[1][c], two_sided, &back, &prim);
+            out.k_s[c] = side_lookup(isa, &t.k_s[0][c], &t.k_s[1][c], two_sided, &back, &prim);
+            let e = side_lookup(isa, &t.emission[0][c], &t.emission[1][c], two_sided, &back, &prim);
+            for i in 0..LANES {
+                out.emission[c][i] = if dark[i] { 0.0 } else { e[i] };
+            }
+        }
+        out.shininess = side_lookup(isa, &t.shininess[0], &t.shininess[1], two_sided, &back, &prim);
+        let specular = side_lookup(isa, &t.specular[0], &t.specular[1], two_sided, &back, &prim);
+        for i in 0..LANES {
+            out.material[i] = 2 * object[i] + u32::from(back[i]);
+        }
+        out.object = object;
+        out.triangle = triangle;
+        let mut flags = [[false; LANES]; 3];
+        for i in 0..LANES {
+            flags[0][i] = shading[i] == 1.0;
+            flags[1][i] = shading[i] == 2.0;
+            flags[2][i] = specular[i] > 0.0;
+        }
+        let [smooth, general, specular] = flags.map(|f| pack_lanes(&f) & found);
+        if smooth != 0 {
+            for (corner, table) in corner_normals.iter_mut().zip(&t.normals) {
+                for axis in 0..3 {
+                    corner[axis] = lookup32(isa, &table[axis], &prim);
+                }
+            }
+        }
+        let mut hit_mask = found;
+        for i in (0..LANES).filter(|&i| general & (1 << i) != 0) {
+            let surface = &self.surfaces[object[i] as usize];
+            let material = if back[i] { &surface.back } else { &surface.front };
+            let Some(origin) = self.bvh.origin(hits.prim_idx[i]) else {
+                hit_mask &= !(1 << i);
+                continue;
+            };
+            let hit = hits.get(i).expect("a hit lane");
+            let (interpolated, colors) = self.interpolated(surface, origin, &hit);
+            let k = if front[i] { 1.0 } else { -1.0 };
+            for axis in 0..3 {
+                out.shading_normal[axis][i] = k * interpolated[axis];
+            }
+            if let (Some(cm), Some(color)) = (surface.color_material, colors) {
+                let m = cm.apply(material, color);
+                let emission = if dark[i] { Color::BLACK } else { m.emission };
+                for (c, (d, (s, e))) in
+                    m.k_d.to_array().into_iter().zip(m.k_s.to_array().into_iter().zip(emission.to_array())).enumerate()
+                {
+                    out.k_d[c][i] = d;
+                    out.k_s[c][i] = s;
+                    out.emission[c][i] = e;
+                }
+            }
+        }
+        (hit_mask, pack_lanes(front) & hit_mask, specular & hit_mask, smooth & hit_mask)
     }
 
     /// The material of a lane of [`SurfaceLanes`] (its `material` entry): the side hit, without
@@ -1159,10 +1360,14 @@ mod tests {
             seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
             (seed >> 8) as f32 / (1u32 << 24) as f32
         };
+        let mut tables = [0, 0];
         for (k, scene) in scenes.iter().enumerate() {
             let geo = Geometry::new(scene);
+            // Scenes of at most 32 primitives read their hits from tables, with every
+            // instruction set; the others lane by lane.
+            tables[usize::from(geo.hit_tables.is_some())] += 1;
             let (mut hits, mut smooth) = (0, 0);
-            for round in 0..300 {
+            for (round, isa) in (0..300).zip(Isa::available().into_iter().cycle()) {
                 let mut rays = RayLanes::default();
                 for i in 0..LANES {
                     // From around the scene towards a point near its middle.
@@ -1172,7 +1377,7 @@ mod tests {
                 }
                 let active = if round % 3 == 0 { (next() * 65_536.0) as u16 } else { u16::MAX };
                 let mut lanes = SurfaceLanes::default();
-                geo.intersect_lanes(&rays, active, &mut lanes);
+                geo.intersect_lanes(isa, &rays, active, &mut lanes);
                 for i in 0..LANES {
                     let one = if active & (1 << i) != 0 { geo.intersect(&rays.ray(i)) } else { None };
                     assert_eq!(lanes.hit & (1 << i) != 0, one.is_some(), "scene {k}, lane {i}");
@@ -1202,6 +1407,7 @@ mod tests {
                 assert!(smooth > 500, "the lecture sphere's normals are interpolated: {smooth}");
             }
         }
+        assert!(tables[0] > 0 && tables[1] > 0, "scenes with and without hit tables: {tables:?}");
     }
 
     #[test]
