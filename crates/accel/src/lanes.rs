@@ -1362,30 +1362,19 @@ mod tests {
     use illum_core::shapes::tetra_sphere;
 
     #[test]
-    fn lookup16_reads_the_table_at_each_lane_s_index_with_every_instruction_set() {
-        let table: [f32; LANES] = std::array::from_fn(|k| (k as f32 + 0.5) * if k % 3 == 0 { -1.0 } else { 1.0 });
-        let mut rng = Rng(3);
-        for isa in Isa::available() {
-            for _ in 0..200 {
-                let idx: [u32; LANES] = std::array::from_fn(|_| (rng.bits() % 16) as u32);
-                let got = lookup16(isa, &table, &idx);
-                for i in 0..LANES {
-                    assert_eq!(got[i].to_bits(), table[idx[i] as usize].to_bits(), "{isa:?}, lane {i}");
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn lookup32_reads_the_table_at_each_lane_s_index_with_every_instruction_set() {
+    fn lookups_read_the_table_at_each_lane_s_index_with_every_instruction_set() {
         let table: [f32; 32] = std::array::from_fn(|k| (k as f32 + 0.25) * if k % 3 == 1 { -1.0 } else { 1.0 });
+        let table16: &[f32; LANES] = table[..LANES].try_into().expect("16 entries");
         let mut rng = Rng(5);
         for isa in Isa::available() {
             for _ in 0..200 {
-                let idx: [u32; LANES] = std::array::from_fn(|_| (rng.bits() % 32) as u32);
-                let got = lookup32(isa, &table, &idx);
+                // Indices up to 63: both take them modulo their table's size.
+                let idx: [u32; LANES] = std::array::from_fn(|_| (rng.bits() % 64) as u32);
+                let (got, got16) = (lookup32(isa, &table, &idx), lookup16(isa, table16, &idx));
                 for i in 0..LANES {
-                    assert_eq!(got[i].to_bits(), table[idx[i] as usize].to_bits(), "{isa:?}, lane {i}");
+                    let k = idx[i] as usize;
+                    assert_eq!(got[i].to_bits(), table[k % 32].to_bits(), "lookup32, {isa:?}, lane {i}");
+                    assert_eq!(got16[i].to_bits(), table[k % 16].to_bits(), "lookup16, {isa:?}, lane {i}");
                 }
             }
         }

@@ -696,17 +696,12 @@ impl Geometry {
                     interpolate |= 1 << i;
                 }
                 Shading::General => {
-                    let surface = &self.surfaces[object as usize];
-                    let material = if back_side { &surface.back } else { &surface.front };
-                    let Some(origin) = self.bvh.origin(prim) else { continue };
                     let hit = hits.get(i).expect("a hit lane");
-                    let (interpolated, colors) = self.interpolated(surface, origin, &hit);
-                    let k = if front[i] { 1.0 } else { -1.0 };
+                    let Some((normal, coloured)) = self.coloured_hit(object, prim, &hit, front[i]) else { continue };
                     for axis in 0..3 {
-                        out.shading_normal[axis][i] = k * interpolated[axis];
+                        out.shading_normal[axis][i] = normal[axis];
                     }
-                    if let (Some(cm), Some(color)) = (surface.color_material, colors) {
-                        let m = cm.apply(material, color);
+                    if let Some(m) = coloured {
                         (k_d, k_s, emission) = (m.k_d, m.k_s, m.emission);
                     }
                 }
@@ -814,20 +809,15 @@ impl Geometry {
         }
         let mut hit_mask = found;
         for i in (0..LANES).filter(|&i| general & (1 << i) != 0) {
-            let surface = &self.surfaces[object[i] as usize];
-            let material = if back[i] { &surface.back } else { &surface.front };
-            let Some(origin) = self.bvh.origin(hits.prim_idx[i]) else {
+            let hit = hits.get(i).expect("a hit lane");
+            let Some((normal, coloured)) = self.coloured_hit(object[i], hits.prim_idx[i], &hit, front[i]) else {
                 hit_mask &= !(1 << i);
                 continue;
             };
-            let hit = hits.get(i).expect("a hit lane");
-            let (interpolated, colors) = self.interpolated(surface, origin, &hit);
-            let k = if front[i] { 1.0 } else { -1.0 };
             for axis in 0..3 {
-                out.shading_normal[axis][i] = k * interpolated[axis];
+                out.shading_normal[axis][i] = normal[axis];
             }
-            if let (Some(cm), Some(color)) = (surface.color_material, colors) {
-                let m = cm.apply(material, color);
+            if let Some(m) = coloured {
                 let emission = if dark[i] { Color::BLACK } else { m.emission };
                 for (c, (d, (s, e))) in
                     m.k_d.to_array().into_iter().zip(m.k_s.to_array().into_iter().zip(emission.to_array())).enumerate()
@@ -839,6 +829,23 @@ impl Geometry {
             }
         }
         (hit_mask, pack_lanes(front) & hit_mask, specular & hit_mask, smooth & hit_mask)
+    }
+
+    /// A packet hit on a vertex-coloured mesh ([`Shading::General`]) of `object`, primitive
+    /// `prim`, met from the front or not: its shading normal on the ray's side and, with colour
+    /// material, the material of the side met as [`Geometry::surface_hit`] makes them; `None`
+    /// for a primitive the BVH does not know.
+    fn coloured_hit(&self, object: u32, prim: u32, hit: &Hit, front: bool) -> Option<(Vec3, Option<Material>)> {
+        let surface = &self.surfaces[object as usize];
+        let material = if self.two_sided && !front { &surface.back } else { &surface.front };
+        let origin = self.bvh.origin(prim)?;
+        let (interpolated, colors) = self.interpolated(surface, origin, hit);
+        let k = if front { 1.0 } else { -1.0 };
+        let coloured = match (surface.color_material, colors) {
+            (Some(cm), Some(color)) => Some(cm.apply(material, color)),
+            _ => None,
+        };
+        Some((k * interpolated, coloured))
     }
 
     /// The material of a lane of [`SurfaceLanes`] (its `material` entry): the side hit, without
