@@ -454,66 +454,40 @@ pub fn pack(b: &[bool; LANES]) -> u16 {
 /// for that instruction set (as the path tracer's bounce loop), the permutes are inlined.
 #[inline(always)]
 #[must_use]
-#[allow(unsafe_code)]
 pub fn lookup16(isa: Isa, table: &[f32; LANES], idx: &[u32; LANES]) -> [f32; LANES] {
-    let mut out = [0.0f32; LANES];
-    match isa {
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => {
-            use std::arch::x86_64::{_mm512_loadu_ps, _mm512_loadu_si512, _mm512_permutexvar_ps, _mm512_storeu_ps};
-            // SAFETY: the processor has AVX-512 F (`isa` came from `Isa::detect` or
-            // `Isa::available`); the loads and the store cover exactly the 16 lanes of `table`,
-            // `idx` and `out`.
-            unsafe {
-                let v = _mm512_permutexvar_ps(_mm512_loadu_si512(idx.as_ptr().cast()), _mm512_loadu_ps(table.as_ptr()));
-                _mm512_storeu_ps(out.as_mut_ptr(), v);
-            }
-        }
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => {
-            use std::arch::x86_64::{
-                _mm256_blendv_ps, _mm256_castsi256_ps, _mm256_loadu_ps, _mm256_loadu_si256, _mm256_permutevar8x32_ps,
-                _mm256_slli_epi32, _mm256_storeu_ps,
-            };
-            // SAFETY: the processor has AVX2 (as above); each load and store covers 8 lanes,
-            // at lanes 0 and 8 of `table`, `idx` and `out`.
-            unsafe {
-                let (lo, hi) = (_mm256_loadu_ps(table.as_ptr()), _mm256_loadu_ps(table[8..].as_ptr()));
-                for half in [0, 8] {
-                    let k = _mm256_loadu_si256(idx[half..].as_ptr().cast());
-                    // Bit 3 of the index, moved into the sign bit, picks the upper half.
-                    let upper = _mm256_castsi256_ps(_mm256_slli_epi32::<28>(k));
-                    let v = _mm256_blendv_ps(_mm256_permutevar8x32_ps(lo, k), _mm256_permutevar8x32_ps(hi, k), upper);
-                    _mm256_storeu_ps(out[half..].as_mut_ptr(), v);
-                }
-            }
-        }
-        Isa::Base => {
-            for i in 0..LANES {
-                out[i] = table[idx[i] as usize % LANES];
-            }
-        }
-    }
-    out
+    lookup(isa, table, idx)
 }
 
 /// `table[idx[i]]` in every lane `i` for a table of 32 entries (indices taken modulo 32), as
 /// [`lookup16`]: with AVX-512 one two-table permute, with AVX2 four permutes and three blends.
 #[inline(always)]
 #[must_use]
-#[allow(unsafe_code)]
 pub fn lookup32(isa: Isa, table: &[f32; 32], idx: &[u32; LANES]) -> [f32; LANES] {
+    lookup(isa, table, idx)
+}
+
+/// [`lookup16`] and [`lookup32`]: `N` is 16 or 32.
+#[inline(always)]
+#[allow(unsafe_code)]
+fn lookup<const N: usize>(isa: Isa, table: &[f32; N], idx: &[u32; LANES]) -> [f32; LANES] {
+    const { assert!(N == 16 || N == 32, "tables of 16 or 32 entries") };
     let mut out = [0.0f32; LANES];
     match isa {
         #[cfg(target_arch = "x86_64")]
         Isa::Avx512 => {
-            use std::arch::x86_64::{_mm512_loadu_ps, _mm512_loadu_si512, _mm512_permutex2var_ps, _mm512_storeu_ps};
+            use std::arch::x86_64::{
+                _mm512_loadu_ps, _mm512_loadu_si512, _mm512_permutex2var_ps, _mm512_permutexvar_ps, _mm512_storeu_ps,
+            };
             // SAFETY: the processor has AVX-512 F (`isa` came from `Isa::detect` or
-            // `Isa::available`); the loads cover the two halves of `table` and the 16 lanes of
-            // `idx`, the store the 16 of `out`.
+            // `Isa::available`); the loads cover the 16 or 32 entries of `table` and the 16
+            // lanes of `idx`, the store the 16 of `out`.
             unsafe {
-                let (lo, hi) = (_mm512_loadu_ps(table.as_ptr()), _mm512_loadu_ps(table[16..].as_ptr()));
-                let v = _mm512_permutex2var_ps(lo, _mm512_loadu_si512(idx.as_ptr().cast()), hi);
+                let (k, lo) = (_mm512_loadu_si512(idx.as_ptr().cast()), _mm512_loadu_ps(table.as_ptr()));
+                let v = if N == 32 {
+                    _mm512_permutex2var_ps(lo, k, _mm512_loadu_ps(table[16..].as_ptr()))
+                } else {
+                    _mm512_permutexvar_ps(k, lo)
+                };
                 _mm512_storeu_ps(out.as_mut_ptr(), v);
             }
         }
@@ -523,26 +497,35 @@ pub fn lookup32(isa: Isa, table: &[f32; 32], idx: &[u32; LANES]) -> [f32; LANES]
                 _mm256_blendv_ps, _mm256_castsi256_ps, _mm256_loadu_ps, _mm256_loadu_si256, _mm256_permutevar8x32_ps,
                 _mm256_slli_epi32, _mm256_storeu_ps,
             };
-            // SAFETY: the processor has AVX2 (as above); each load and store covers 8 lanes of
-            // `table` (at 0, 8, 16, 24), `idx` or `out` (at 0 and 8).
+            // SAFETY: the processor has AVX2 (as above); each load and store covers 8 entries
+            // of `table` (at 0, 8, and for 32 entries 16, 24), `idx` or `out` (at 0 and 8).
             unsafe {
-                let t = [0, 8, 16, 24].map(|k| _mm256_loadu_ps(table[k..].as_ptr()));
+                let t = [
+                    _mm256_loadu_ps(table.as_ptr()),
+                    _mm256_loadu_ps(table[8..].as_ptr()),
+                    _mm256_loadu_ps(table[16 % N..].as_ptr()),
+                    _mm256_loadu_ps(table[24 % N..].as_ptr()),
+                ];
                 for half in [0, 8] {
                     let k = _mm256_loadu_si256(idx[half..].as_ptr().cast());
                     // Bits 3 and 4 of the index, each moved into the sign bit, pick the eighth.
-                    let (b3, b4) = (
-                        _mm256_castsi256_ps(_mm256_slli_epi32::<28>(k)),
-                        _mm256_castsi256_ps(_mm256_slli_epi32::<27>(k)),
-                    );
-                    let p = t.map(|t| _mm256_permutevar8x32_ps(t, k));
-                    let v = _mm256_blendv_ps(_mm256_blendv_ps(p[0], p[1], b3), _mm256_blendv_ps(p[2], p[3], b3), b4);
+                    let b3 = _mm256_castsi256_ps(_mm256_slli_epi32::<28>(k));
+                    let p0 = _mm256_permutevar8x32_ps(t[0], k);
+                    let p1 = _mm256_permutevar8x32_ps(t[1], k);
+                    let mut v = _mm256_blendv_ps(p0, p1, b3);
+                    if N == 32 {
+                        let b4 = _mm256_castsi256_ps(_mm256_slli_epi32::<27>(k));
+                        let p2 = _mm256_permutevar8x32_ps(t[2], k);
+                        let p3 = _mm256_permutevar8x32_ps(t[3], k);
+                        v = _mm256_blendv_ps(v, _mm256_blendv_ps(p2, p3, b3), b4);
+                    }
                     _mm256_storeu_ps(out[half..].as_mut_ptr(), v);
                 }
             }
         }
         Isa::Base => {
             for i in 0..LANES {
-                out[i] = table[idx[i] as usize % 32];
+                out[i] = table[idx[i] as usize % N];
             }
         }
     }
