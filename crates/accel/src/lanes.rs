@@ -628,8 +628,11 @@ fn prepare<'a>(
         None
     } else {
         let f = valid.trailing_zeros() as usize;
-        let same = |j: usize| (0..LANES).all(|i| valid & (1 << i) == 0 || ks[j][i] == ks[j][f]);
-        (same(0) && same(1)).then(|| [ks[0][f] as usize, ks[1][f] as usize, ks[2][f] as usize])
+        // Lanes whose first two axes differ from lane f's, by compares of all lanes (a
+        // short-circuiting `all` stayed a scalar loop of branches: 2.5 % of the query time).
+        let (k0, k1) = (ks[0][f], ks[1][f]);
+        let differ = bits(|i| (ks[0][i] != k0) | (ks[1][i] != k1)) & valid;
+        (differ == 0).then(|| [k0 as usize, k1 as usize, ks[2][f] as usize])
     };
     let l = slot.write(LaneRays {
         uniform,
