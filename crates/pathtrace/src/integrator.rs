@@ -7,7 +7,7 @@ use std::f32::consts::PI;
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use illum_accel::{Isa, Ray};
+use illum_accel::{Isa, Ray, lookup16, lookup32};
 use illum_core::{Image, Vec3};
 use illum_raytrace::rng::{GAMMA, SampleRng, mix64, pixel_scramble, sobol_2d};
 use illum_raytrace::{
@@ -243,53 +243,55 @@ struct Paths {
 /// fast as one on the Cornell box (8 paired rounds, 7 above 1); three, 0.94 of two.
 const FRESH_BOUNCES: usize = 2;
 
-/// One path's state, out of its lane.
-#[derive(Clone, Copy, Debug)]
-struct Lane {
-    slot: u32,
-    rng: u64,
-    origin: Vec3,
-    direction: Vec3,
-    t_max: f32,
-    l: Vec3,
-    beta: Vec3,
-    last_pdf: f32,
-    dirac: bool,
-    depth: u32,
-}
-
 impl Paths {
-    /// The path in lane `i`.
+    /// Moves the paths of lanes `src` of `from` into lanes `dst` of `self` (the same number of
+    /// each; the k-th lane of `src` into the k-th of `dst`), which become live. Each field is
+    /// moved for all lanes at once by one table lookup (a permute with AVX-512 and AVX2,
+    /// [`lookup16`]) and a select: written lane by lane, the scalar stores stalled the vector
+    /// loads of the bounce that reads them next. Moves, no arithmetic: the same bits.
     #[inline(always)]
-    fn lane(&self, i: usize) -> Lane {
-        Lane {
-            slot: self.slot[i],
-            rng: self.rng[i],
-            origin: self.origin.get(i),
-            direction: self.direction.get(i),
-            t_max: self.t_max[i],
-            l: self.l.get(i),
-            beta: self.beta.get(i),
-            last_pdf: self.last_pdf[i],
-            dirac: on(self.dirac, i),
-            depth: self.depth[i],
+    fn take(&mut self, isa: Isa, from: &Paths, src: u16, dst: u16) {
+        // The source lane of each destination lane (0 elsewhere).
+        let mut idx = [0u32; LANES];
+        let (mut s, mut d) = (src, dst);
+        while d != 0 && s != 0 {
+            idx[d.trailing_zeros() as usize] = s.trailing_zeros();
+            (s, d) = (s & (s - 1), d & (d - 1));
         }
-    }
-
-    /// Puts `lane` into lane `i`, which becomes live.
-    #[inline(always)]
-    fn put(&mut self, i: usize, lane: &Lane) {
-        self.slot[i] = lane.slot;
-        self.rng[i] = lane.rng;
-        self.origin.set(i, lane.origin);
-        self.direction.set(i, lane.direction);
-        self.t_max[i] = lane.t_max;
-        self.l.set(i, lane.l);
-        self.beta.set(i, lane.beta);
-        self.last_pdf[i] = lane.last_pdf;
-        self.dirac = (self.dirac & !(1 << i)) | (u16::from(lane.dirac) << i);
-        self.depth[i] = lane.depth;
-        self.live |= 1 << i;
+        move_f32(isa, &mut self.origin.x, &from.origin.x, &idx, dst);
+        move_f32(isa, &mut self.origin.y, &from.origin.y, &idx, dst);
+        move_f32(isa, &mut self.origin.z, &from.origin.z, &idx, dst);
+        move_f32(isa, &mut self.direction.x, &from.direction.x, &idx, dst);
+        move_f32(isa, &mut self.direction.y, &from.direction.y, &idx, dst);
+        move_f32(isa, &mut self.direction.z, &from.direction.z, &idx, dst);
+        move_f32(isa, &mut self.t_max, &from.t_max, &idx, dst);
+        move_f32(isa, &mut self.l.x, &from.l.x, &idx, dst);
+        move_f32(isa, &mut self.l.y, &from.l.y, &idx, dst);
+        move_f32(isa, &mut self.l.z, &from.l.z, &idx, dst);
+        move_f32(isa, &mut self.beta.x, &from.beta.x, &idx, dst);
+        move_f32(isa, &mut self.beta.y, &from.beta.y, &idx, dst);
+        move_f32(isa, &mut self.beta.z, &from.beta.z, &idx, dst);
+        move_f32(isa, &mut self.last_pdf, &from.last_pdf, &idx, dst);
+        move_u32(isa, &mut self.slot, &from.slot, &idx, dst);
+        move_u32(isa, &mut self.depth, &from.depth, &idx, dst);
+        // The streams, 64 bits a lane: their 32-bit halves looked up in the 32 halves of
+        // `from`, eight destination lanes at a time.
+        let halves = |rng: &[u64; LANES]| -> [f32; 2 * LANES] {
+            std::array::from_fn(|k| f32::from_bits((rng[k / 2] >> (32 * (k % 2))) as u32))
+        };
+        let table = halves(&from.rng);
+        for part in 0..2 {
+            let sub: [u32; LANES] = std::array::from_fn(|k| 2 * idx[8 * part + k / 2] + (k % 2) as u32);
+            let got = lookup32(isa, &table, &sub);
+            for k in 0..LANES / 2 {
+                let i = 8 * part + k;
+                let v = u64::from(got[2 * k].to_bits()) | (u64::from(got[2 * k + 1].to_bits()) << 32);
+                self.rng[i] = if on(dst, i) { v } else { self.rng[i] };
+            }
+        }
+        let dirac = mask_of(|i| (from.dirac >> (idx[i] % LANES as u32)) & 1 != 0);
+        self.dirac = (self.dirac & !dst) | (dirac & dst);
+        self.live |= dst;
     }
 
     /// Uniforms in [0, 1) for the lanes of `mask`, each from its own stream (the top 24 bits
@@ -318,6 +320,36 @@ impl Paths {
         }
         (a, b)
     }
+}
+
+/// `to[i] = from[idx[i]]` in the lanes of `mask`, by [`lookup16`].
+#[inline(always)]
+fn move_f32(isa: Isa, to: &mut Lf, from: &Lf, idx: &[u32; LANES], mask: u16) {
+    let got = lookup16(isa, from, idx);
+    for i in 0..LANES {
+        to[i] = if on(mask, i) { got[i] } else { to[i] };
+    }
+}
+
+/// [`move_f32`] for 32-bit integers (their bits moved as floats: permutes keep every bit).
+#[inline(always)]
+fn move_u32(isa: Isa, to: &mut [u32; LANES], from: &[u32; LANES], idx: &[u32; LANES], mask: u16) {
+    let got = lookup16(isa, &from.map(f32::from_bits), idx);
+    for i in 0..LANES {
+        to[i] = if on(mask, i) { got[i].to_bits() } else { to[i] };
+    }
+}
+
+/// The `n` lowest set bits of `mask`.
+#[inline(always)]
+fn lowest(mut mask: u16, n: u32) -> u16 {
+    let mut out = 0;
+    for _ in 0..n {
+        let bit = mask & mask.wrapping_neg();
+        out |= bit;
+        mask &= !bit;
+    }
+    out
 }
 
 /// The shadow rays of one light source (or of the area-light sample), one per lane of `mask`,
@@ -419,7 +451,8 @@ impl Walker<'_> {
         // same points, so the packet queries that serve them are cheap. The paths still walking then wait in
         // `queue` for a lane of `paths`, where the walks go on among other paths.
         let mut fresh = Paths::default();
-        let mut queue: Vec<Lane> = Vec::with_capacity(LANES);
+        // The lanes of `fresh` whose walks go on and wait for a lane of `paths`.
+        let mut waiting = 0u16;
         // One batch for the area-light sample, one per point, spot or distant light.
         let mut shadows = vec![Shadows::default(); 1 + self.scene.lights.len()];
         let mut hits = SurfaceLanes::default();
@@ -438,12 +471,11 @@ impl Walker<'_> {
             }
         };
         loop {
-            // Fill the idle lanes from the queue (visiting only those lanes: a test of every
-            // lane's bit mispredicted on the random pattern of ended paths), refilling the queue
-            // with the first bounces of new paths.
+            // Fill the idle lanes with the waiting paths (the lowest idle lanes take them in lane
+            // order), starting new paths when none wait.
             let mut idle = !paths.live;
             while idle != 0 {
-                let Some(lane) = queue.pop() else {
+                if waiting == 0 {
                     if next == n_paths {
                         break;
                     }
@@ -491,16 +523,13 @@ impl Walker<'_> {
                         add(&mut sums, &fresh, ends);
                         fresh.live &= !ends;
                     }
-                    // The walks going on, last lane first (popped in lane order).
-                    let going = fresh.live;
-                    for i in (0..LANES).rev().filter(|&i| on(going, i)) {
-                        queue.push(fresh.lane(i));
-                    }
+                    waiting = fresh.live;
                     continue;
-                };
-                let i = idle.trailing_zeros() as usize;
-                idle &= idle - 1;
-                paths.put(i, &lane);
+                }
+                let n = idle.count_ones().min(waiting.count_ones());
+                let (src, dst) = (lowest(waiting, n), lowest(idle, n));
+                paths.take(isa, &fresh, src, dst);
+                (waiting, idle) = (waiting & !src, idle & !dst);
             }
             if paths.live == 0 {
                 break;
