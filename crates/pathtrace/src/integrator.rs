@@ -448,10 +448,10 @@ impl Walker<'_> {
         // New paths take their first `FRESH_BOUNCES` bounces together, a packet of consecutive
         // (pixel, sample) pairs at a time (one pixel's samples at 16 spp): their camera rays,
         // the shadow rays of their first hits and the rays leaving them start from nearly the
-        // same points, so the packet queries that serve them are cheap. The paths still walking then wait in
-        // `queue` for a lane of `paths`, where the walks go on among other paths.
+        // same points, so the packet queries that serve them are cheap. The paths still walking
+        // then wait in their lanes of `fresh` (`waiting`) for a lane of `paths`, where the walks
+        // go on among other paths.
         let mut fresh = Paths::default();
-        // The lanes of `fresh` whose walks go on and wait for a lane of `paths`.
         let mut waiting = 0u16;
         // One batch for the area-light sample, one per point, spot or distant light.
         let mut shadows = vec![Shadows::default(); 1 + self.scene.lights.len()];
