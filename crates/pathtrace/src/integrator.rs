@@ -673,21 +673,22 @@ impl Walker<'_> {
         ends |= going & !s.valid;
         let going = going & s.valid;
         let origin = spawn_origins(&point, &ng, &s.wi);
+        // By selects in every lane (with a branch per lane, the stores were scalar, and the
+        // next bounce's vector loads of these fields waited for them).
         for i in 0..LANES {
-            if on(going, i) {
-                paths.beta.x[i] *= s.weight.x[i];
-                paths.beta.y[i] *= s.weight.y[i];
-                paths.beta.z[i] *= s.weight.z[i];
-                paths.last_pdf[i] = s.pdf[i];
-                paths.origin.x[i] = origin.x[i];
-                paths.origin.y[i] = origin.y[i];
-                paths.origin.z[i] = origin.z[i];
-                paths.direction.x[i] = s.wi.x[i];
-                paths.direction.y[i] = s.wi.y[i];
-                paths.direction.z[i] = s.wi.z[i];
-                paths.t_max[i] = f32::INFINITY;
-                paths.depth[i] += 1;
-            }
+            let g = on(going, i);
+            paths.beta.x[i] = select(g, paths.beta.x[i] * s.weight.x[i], paths.beta.x[i]);
+            paths.beta.y[i] = select(g, paths.beta.y[i] * s.weight.y[i], paths.beta.y[i]);
+            paths.beta.z[i] = select(g, paths.beta.z[i] * s.weight.z[i], paths.beta.z[i]);
+            paths.last_pdf[i] = select(g, s.pdf[i], paths.last_pdf[i]);
+            paths.origin.x[i] = select(g, origin.x[i], paths.origin.x[i]);
+            paths.origin.y[i] = select(g, origin.y[i], paths.origin.y[i]);
+            paths.origin.z[i] = select(g, origin.z[i], paths.origin.z[i]);
+            paths.direction.x[i] = select(g, s.wi.x[i], paths.direction.x[i]);
+            paths.direction.y[i] = select(g, s.wi.y[i], paths.direction.y[i]);
+            paths.direction.z[i] = select(g, s.wi.z[i], paths.direction.z[i]);
+            paths.t_max[i] = select(g, f32::INFINITY, paths.t_max[i]);
+            paths.depth[i] += u32::from(g);
         }
         paths.dirac = (paths.dirac & !going) | (s.dirac & going);
         stats.secondary_rays += u64::from(going.count_ones());
