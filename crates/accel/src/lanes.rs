@@ -85,6 +85,8 @@ type U = [u32; LANES];
 /// `(origin[0][i], origin[1][i], origin[2][i])`, direction likewise, and interval
 /// `[t_min[i], t_max[i])`, as in [`Ray`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+// 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
+#[repr(align(64))]
 pub struct RayLanes {
     /// Origins by axis: `origin[axis][lane]`.
     pub origin: [[f32; LANES]; 3],
@@ -136,6 +138,8 @@ impl RayLanes {
 /// fields of the [`Hit`] of ray `i` when bit `i` of `hit` is set; other lanes' entries are
 /// stale.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+// 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
+#[repr(align(64))]
 pub struct HitLanes {
     /// Lanes with a hit.
     pub hit: u16,
@@ -304,6 +308,9 @@ impl Isa {
 }
 
 /// Per-lane constants of a query.
+// 64-byte aligned, as every lane array in it (in declaration order, `uniform` last): one
+// AVX-512 register, never split across cache lines.
+#[repr(C, align(64))]
 struct LaneRays {
     origin: [F; 3],
     inv_dir: [F; 3],
@@ -324,6 +331,8 @@ struct LaneRays {
 }
 
 /// What a query has found so far, per lane.
+// 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
+#[repr(align(64))]
 struct LaneState {
     /// The nearest hit's `t` where `hit` has the lane, else the capped `t_max`.
     t_far: F,

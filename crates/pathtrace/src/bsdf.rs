@@ -33,6 +33,8 @@ use crate::sampling::{phong_lobe, phong_lobe_pdf};
 ///
 /// Lanes not in [`Bsdfs::new`]'s mask hold a black BSDF.
 #[derive(Clone, Copy, Debug, Default)]
+// 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
+#[repr(align(64))]
 pub(crate) struct Bsdfs {
     n: V3,
     ng: V3,
@@ -54,6 +56,8 @@ pub(crate) struct Bsdfs {
 
 /// Directions drawn from [`Bsdfs`].
 #[derive(Clone, Copy, Debug, Default)]
+// 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
+#[repr(align(64))]
 pub(crate) struct BsdfSamples {
     /// Lanes that drew a direction.
     pub(crate) valid: u16,

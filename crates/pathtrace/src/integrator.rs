@@ -215,6 +215,8 @@ struct Walker<'a> {
 
 /// The state of the paths in flight, one per lane.
 #[derive(Clone, Copy, Debug, Default)]
+// 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
+#[repr(align(64))]
 struct Paths {
     /// Lanes holding a path.
     live: u16,

@@ -20,6 +20,8 @@ pub(crate) type Lf = [f32; LANES];
 
 /// A 3-vector (or a colour, r g b) per lane, by component.
 #[derive(Clone, Copy, Debug, PartialEq)]
+// 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
+#[repr(align(64))]
 pub(crate) struct V3 {
     pub(crate) x: Lf,
     pub(crate) y: Lf,

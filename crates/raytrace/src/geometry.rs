@@ -158,6 +158,8 @@ struct Emitters {
 /// table per field, entry `k` for emitter `k` ([`lookup16`]): every lane's values at once,
 /// with no copy lane by lane (whose scalar stores the vector code after it reads back).
 #[derive(Clone, Debug, Default)]
+// 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
+#[repr(align(64))]
 struct EmitterTables {
     /// A triangle's corners, `corners[corner][axis][k]` (zero for a sphere).
     corners: [[[f32; LANES]; 3]; 3],
@@ -247,6 +249,8 @@ fn mask_lanes(f: impl Fn(usize) -> bool) -> u16 {
 /// structure-of-arrays form, the material's colours (colour material applied) and an index for
 /// the rest of it ([`Geometry::lane_material`]). Entries of lanes not in `hit` are stale.
 #[derive(Clone, Debug, Default)]
+// 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
+#[repr(align(64))]
 pub struct SurfaceLanes {
     /// Lanes whose ray hit something.
     pub hit: u16,
@@ -282,6 +286,8 @@ pub struct SurfaceLanes {
 /// ([`Geometry::sample_emitter_lanes`]): the fields of [`EmitterSample`] by lane, in
 /// structure-of-arrays form. Entries of lanes not in `sampled` are stale.
 #[derive(Clone, Debug, Default)]
+// 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
+#[repr(align(64))]
 pub struct EmitterLanes {
     /// Lanes that got a point.
     pub sampled: u16,
@@ -410,6 +416,8 @@ fn side_lookup(
 /// table of 32 entries per field (entry `p` for input primitive `p`), looked up for all lanes
 /// at once ([`lookup32`]) instead of lane by lane.
 #[derive(Clone, Debug)]
+// 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
+#[repr(align(64))]
 struct HitTables {
     /// The object and its triangle, as `u32` bits.
     object: [f32; 32],
