@@ -61,7 +61,7 @@ use crate::bvh::{Bvh, Nodes};
 use crate::node::{Link, NodeWide, ROBUST_EXIT_RCP, WideNode};
 use crate::ray::{Hit, Ray};
 use crate::sphere::intersect_sphere;
-use crate::traverse::{Closest, NO_PRIM, Packet, RayData, cull_bound, traverse_from};
+use crate::traverse::{Closest, NO_PRIM, Packet, RayData, SPHERE_BIT, cull_bound, traverse_from};
 use crate::triangle::{RANGE_SLACK, WatertightRay};
 
 /// Rays per packet query.
@@ -188,35 +188,21 @@ impl HitLanes {
 
 /// The [`HitLanes`] of what a query found, `st`, for the lanes of `active`: per lane the
 /// arithmetic of `Bvh::hit` (the face normal from the packet's corners, the point from the
-/// barycentrics), the corners gathered lane by lane and the rest computed for all lanes at
-/// once; spheres lane by lane.
+/// barycentrics), the corners gathered ([`gather_corners`]) and the rest computed for all
+/// lanes at once; spheres lane by lane.
 #[inline(always)]
-fn finish(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
+fn finish<const ISA: u8>(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
     let found = st.hit & active;
     if found == 0 || bvh.packets.is_empty() {
         out.hit &= !active;
         return;
     }
-    // The corners of every lane's triangle, read without branches (lanes without a hit read
-    // packet 0, and spheres their packet's data, both unused): per-lane branches on the hit,
-    // the sphere and glam's `Vec4` index (a match) mispredict on incoherent hits.
-    let mut corners = [[[0.0f32; LANES]; 3]; 3];
+    let (corners, idx) = gather_corners::<ISA>(&bvh.packets, found, st);
     let mut sphere = [false; LANES];
-    let last = bvh.packets.len() - 1;
     for i in 0..LANES {
         let hit = found & (1 << i) != 0;
-        let p = &bvh.packets[(if hit { st.packet[i] as usize } else { 0 }).min(last)];
-        let lane = st.tri[i] as usize % 4;
-        for (c, corner) in corners.iter_mut().enumerate() {
-            for axis in 0..3 {
-                // Through `AsRef`, one load from the packet (`to_array` copied the whole
-                // vector to the stack and read the lane back).
-                let coords: &[f32; 4] = p.v[c][axis].as_ref();
-                corner[axis][i] = coords[lane];
-            }
-        }
-        out.prim_idx[i] = if hit { p.idx[lane] } else { out.prim_idx[i] };
-        sphere[i] = p.is_sphere();
+        out.prim_idx[i] = if hit { idx[i] } else { out.prim_idx[i] };
+        sphere[i] = idx[i] & SPHERE_BIT != 0;
     }
     let spheres = pack(&sphere) & found;
     let [a, b, d] = &corners;
@@ -249,6 +235,110 @@ fn finish(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut Hit
         out.set(i, Some(bvh.hit(&rays.ray(i), c)));
     }
     out.hit = (out.hit & !active) | found;
+}
+
+// The gathers' layout: a packet's coordinates first, vector `3 c + axis` of four floats for
+// corner c's axis, 16 bytes each (`Packet` is `repr(C)`).
+const _: () = assert!(std::mem::offset_of!(Packet, v) == 0 && std::mem::size_of::<glam::Vec4>() == 16);
+
+/// The corners of the triangle each lane of `found` hit, `corners[corner][axis][lane]`, and
+/// its packet's index word (input index, sphere bit); other lanes hold zeros. With AVX-512
+/// and AVX2 by masked gathers, ten of 16 (or twice 8) lanes: lane by lane, the scalar stores
+/// stalled the vector loads of the arithmetic that follows. Moves only: the same bits.
+#[inline(always)]
+#[allow(unsafe_code)]
+fn gather_corners<const ISA: u8>(packets: &[Packet], found: u16, st: &LaneState) -> ([[F; 3]; 3], U) {
+    let mut corners = [[[0.0f32; LANES]; 3]; 3];
+    let mut idx = [0u32; LANES];
+    #[cfg(target_arch = "x86_64")]
+    {
+        // The byte offset of each lane's first coordinate, within i32 (the gathers' offsets) for
+        // trees of up to 13 million packets; larger ones read lane by lane.
+        let size = std::mem::size_of::<Packet>();
+        let fits = packets.len() <= i32::MAX as usize / size;
+        if fits && (ISA == AVX512 || ISA == AVX2) {
+            let mut offset = [0i32; LANES];
+            for i in 0..LANES {
+                let hit = found & (1 << i) != 0;
+                let p = if hit { st.packet[i] as usize } else { 0 };
+                offset[i] = (p * size + (st.tri[i] as usize % 4) * 4) as i32;
+            }
+            let base = packets.as_ptr().cast::<u8>();
+            // Where the index words lie in a packet, past its nine coordinate vectors.
+            let idx_at = std::mem::offset_of!(Packet, idx);
+            if ISA == AVX512 {
+                use std::arch::x86_64::{
+                    _mm512_loadu_si512, _mm512_mask_i32gather_ps, _mm512_setzero_ps, _mm512_storeu_ps,
+                };
+                // SAFETY: `AVX512` is instantiated only by the AVX-512 variants, which run only on
+                // processors that have AVX-512 F (`Isa::detect`). The gathers read only the lanes
+                // of `found`, each at `offset` (the lane's packet, a valid index: the query found
+                // it there, and its triangle slot below 4) plus a field's offset inside that
+                // `Packet`, so every read lies inside `packets`; the stores cover the 16 lanes of
+                // each output array.
+                unsafe {
+                    let off = _mm512_loadu_si512(offset.as_ptr().cast());
+                    for (c, corner) in corners.iter_mut().enumerate() {
+                        for (axis, out) in corner.iter_mut().enumerate() {
+                            let at = base.add((c * 3 + axis) * 16).cast::<f32>();
+                            let v = _mm512_mask_i32gather_ps::<1>(_mm512_setzero_ps(), found, off, at);
+                            _mm512_storeu_ps(out.as_mut_ptr(), v);
+                        }
+                    }
+                    let v =
+                        _mm512_mask_i32gather_ps::<1>(_mm512_setzero_ps(), found, off, base.add(idx_at).cast::<f32>());
+                    _mm512_storeu_ps(idx.as_mut_ptr().cast(), v);
+                }
+            } else {
+                use std::arch::x86_64::{
+                    _mm256_castsi256_ps, _mm256_loadu_si256, _mm256_mask_i32gather_ps, _mm256_setzero_ps,
+                    _mm256_storeu_ps,
+                };
+                // The lanes of `found` as all-ones words, the AVX2 gathers' mask.
+                let mut mask = [0u32; LANES];
+                for i in 0..LANES {
+                    mask[i] = if found & (1 << i) != 0 { u32::MAX } else { 0 };
+                }
+                // SAFETY: as above, for AVX2 (`Isa::detect`), eight lanes at a time (lanes 0 and
+                // 8 of each array): only the lanes of `found` are read, inside `packets`.
+                unsafe {
+                    for half in [0, 8] {
+                        let off = _mm256_loadu_si256(offset[half..].as_ptr().cast());
+                        let m = _mm256_castsi256_ps(_mm256_loadu_si256(mask[half..].as_ptr().cast()));
+                        for (c, corner) in corners.iter_mut().enumerate() {
+                            for (axis, out) in corner.iter_mut().enumerate() {
+                                let at = base.add((c * 3 + axis) * 16).cast::<f32>();
+                                let v = _mm256_mask_i32gather_ps::<1>(_mm256_setzero_ps(), at, off, m);
+                                _mm256_storeu_ps(out[half..].as_mut_ptr(), v);
+                            }
+                        }
+                        let at = base.add(idx_at).cast::<f32>();
+                        let v = _mm256_mask_i32gather_ps::<1>(_mm256_setzero_ps(), at, off, m);
+                        _mm256_storeu_ps(idx[half..].as_mut_ptr().cast(), v);
+                    }
+                }
+            }
+            return (corners, idx);
+        }
+    }
+    // Lane by lane, without branches (lanes without a hit read packet 0): per-lane branches
+    // on the hit and glam's `Vec4` index (a match) mispredict on incoherent hits.
+    let last = packets.len() - 1;
+    for i in 0..LANES {
+        let hit = found & (1 << i) != 0;
+        let p = &packets[(if hit { st.packet[i] as usize } else { 0 }).min(last)];
+        let lane = st.tri[i] as usize % 4;
+        for (c, corner) in corners.iter_mut().enumerate() {
+            for axis in 0..3 {
+                // Through `AsRef`, one load from the packet (`to_array` copied the whole
+                // vector to the stack and read the lane back).
+                let coords: &[f32; 4] = p.v[c][axis].as_ref();
+                corner[axis][i] = if hit { coords[lane] } else { 0.0 };
+            }
+        }
+        idx[i] = if hit { p.idx[lane] } else { 0 };
+    }
+    (corners, idx)
 }
 
 /// The instruction sets the lane code (here and in the path tracer's bounce loop) is compiled
@@ -1265,13 +1355,13 @@ fn dispatch<const ANY: bool, const H: usize>(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq")]
 fn finish_avx512(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
-    finish(bvh, rays, st, active, out);
+    finish::<AVX512>(bvh, rays, st, active, out);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn finish_avx2(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
-    finish(bvh, rays, st, active, out);
+    finish::<AVX2>(bvh, rays, st, active, out);
 }
 
 impl Bvh {
@@ -1329,7 +1419,7 @@ impl Bvh {
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2 => unsafe { finish_avx2(self, rays, &st, active, out) },
-            Isa::Base => finish(self, rays, &st, active, out),
+            Isa::Base => finish::<BASE>(self, rays, &st, active, out),
         }
     }
 
