@@ -144,7 +144,12 @@ impl<const H: usize> NodeWide<H> {
     #[inline(always)]
     pub(crate) fn child_box(&self, i: usize) -> [f32; 6] {
         let (h, lane) = ((i / 4) % H, i % 4);
-        std::array::from_fn(|plane| self.planes[h][plane][lane])
+        // Through `AsRef`, a load at the lane's offset: glam's `Vec4` index is a match, which
+        // compiled to a jump table, an indirect branch per child that mispredicted.
+        std::array::from_fn(|plane| {
+            let v: &[f32; 4] = self.planes[h][plane].as_ref();
+            v[lane]
+        })
     }
 
     #[cfg(test)]
