@@ -31,7 +31,7 @@ use crate::sampling::{phong_lobe, phong_lobe_pdf};
 /// cos^α about r for the Phong lobe. The two smooth lobes share directions, so the density of a
 /// direction is the mixture p_d·pdf_d + p_s·pdf_s.
 ///
-/// Lanes not in [`Bsdfs::new`]'s mask hold a black BSDF.
+/// Lanes not in [`Bsdfs::fill`]'s mask hold a black BSDF.
 #[derive(Clone, Copy, Debug, Default)]
 // 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
 #[repr(align(64))]
@@ -79,7 +79,7 @@ impl Bsdfs {
     /// `wo[i]` (= −ray direction); `fresnel(material)` chooses Schlick's weights for the Dirac
     /// lobes, of the lanes whose materials reflect or transmit, which `material(index)` finds
     /// ([`illum_raytrace::Geometry::lane_material`]).
-    #[inline(always)]
+    #[cfg(test)]
     pub(crate) fn new(
         hits: &SurfaceLanes,
         material: impl Fn(u32) -> Material,
@@ -88,6 +88,22 @@ impl Bsdfs {
         fresnel: impl Fn(&Material) -> bool,
     ) -> Bsdfs {
         let mut b = Bsdfs::default();
+        b.fill(hits, material, wo, mask, fresnel);
+        b
+    }
+
+    /// [`Bsdfs::new`] in place, every field written: built and returned, the 2.8 kB were
+    /// zeroed and then copied once more on every bounce.
+    #[inline(always)]
+    pub(crate) fn fill(
+        &mut self,
+        hits: &SurfaceLanes,
+        material: impl Fn(u32) -> Material,
+        wo: &V3,
+        mask: u16,
+        fresnel: impl Fn(&Material) -> bool,
+    ) {
+        let b = self;
         let ns = V3 { x: hits.shading_normal[0], y: hits.shading_normal[1], z: hits.shading_normal[2] };
         let ng = V3 { x: hits.geometric_normal[0], y: hits.geometric_normal[1], z: hits.geometric_normal[2] };
         let facing = dot(&ns, wo);
@@ -114,6 +130,9 @@ impl Bsdfs {
             }
         }
         b.ng = ng;
+        // The Dirac lobes' fields, zero but where the specular loop below sets them.
+        (b.reflect, b.transmit, b.reflected, b.transmitted) = (V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO);
+        b.has_transmitted = 0;
         for i in lanes_of(hits.specular & mask) {
             let m = material(hits.material[i]);
             let s = split(&m, wo.get(i), b.n.get(i), ng.get(i), on(hits.front, i), fresnel(&m));
@@ -136,7 +155,6 @@ impl Bsdfs {
             }
         }
         b.glossy = mask_of(|i| b.p[1][i] > 0.0);
-        b
     }
 
     /// Lanes that scatter nothing (a black or purely emissive surface): their paths end.

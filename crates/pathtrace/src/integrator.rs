@@ -458,6 +458,7 @@ impl Walker<'_> {
         // One batch for the area-light sample, one per point, spot or distant light.
         let mut shadows = vec![Shadows::default(); 1 + self.scene.lights.len()];
         let mut hits = SurfaceLanes::default();
+        let mut bsdf = Bsdfs::default();
         let mut next = 0usize;
         let mut eye = RayLanes::default();
         // The slot and sample of the next path, advanced without divisions; the keys of the
@@ -521,7 +522,7 @@ impl Walker<'_> {
                         if fresh.live == 0 {
                             break;
                         }
-                        let ends = self.bounce_with(isa, &mut fresh, &mut hits, &mut shadows, stats);
+                        let ends = self.bounce_with(isa, &mut fresh, &mut hits, &mut bsdf, &mut shadows, stats);
                         add(&mut sums, &fresh, ends);
                         fresh.live &= !ends;
                     }
@@ -536,7 +537,7 @@ impl Walker<'_> {
             if paths.live == 0 {
                 break;
             }
-            let ends = self.bounce_with(isa, &mut paths, &mut hits, &mut shadows, stats);
+            let ends = self.bounce_with(isa, &mut paths, &mut hits, &mut bsdf, &mut shadows, stats);
             add(&mut sums, &paths, ends);
             paths.live &= !ends;
         }
@@ -554,17 +555,18 @@ impl Walker<'_> {
         isa: Isa,
         paths: &mut Paths,
         hits: &mut SurfaceLanes,
+        bsdf: &mut Bsdfs,
         shadows: &mut [Shadows],
         stats: &mut TraceStats,
     ) -> u16 {
         match isa {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `isa` came from `Isa::detect` or `Isa::available`: the CPU has it.
-            Isa::Avx512 => unsafe { self.bounce_avx512(paths, hits, shadows, stats) },
+            Isa::Avx512 => unsafe { self.bounce_avx512(paths, hits, bsdf, shadows, stats) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as above.
-            Isa::Avx2 => unsafe { self.bounce_avx2(paths, hits, shadows, stats) },
-            Isa::Base => self.bounce_base(paths, hits, shadows, stats),
+            Isa::Avx2 => unsafe { self.bounce_avx2(paths, hits, bsdf, shadows, stats) },
+            Isa::Base => self.bounce_base(paths, hits, bsdf, shadows, stats),
         }
     }
 
@@ -575,10 +577,11 @@ impl Walker<'_> {
         &self,
         paths: &mut Paths,
         hits: &mut SurfaceLanes,
+        bsdf: &mut Bsdfs,
         shadows: &mut [Shadows],
         stats: &mut TraceStats,
     ) -> u16 {
-        self.bounce(Isa::Avx512, paths, hits, shadows, stats)
+        self.bounce(Isa::Avx512, paths, hits, bsdf, shadows, stats)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -588,10 +591,11 @@ impl Walker<'_> {
         &self,
         paths: &mut Paths,
         hits: &mut SurfaceLanes,
+        bsdf: &mut Bsdfs,
         shadows: &mut [Shadows],
         stats: &mut TraceStats,
     ) -> u16 {
-        self.bounce(Isa::Avx2, paths, hits, shadows, stats)
+        self.bounce(Isa::Avx2, paths, hits, bsdf, shadows, stats)
     }
 
     #[inline(never)]
@@ -599,10 +603,11 @@ impl Walker<'_> {
         &self,
         paths: &mut Paths,
         hits: &mut SurfaceLanes,
+        bsdf: &mut Bsdfs,
         shadows: &mut [Shadows],
         stats: &mut TraceStats,
     ) -> u16 {
-        self.bounce(Isa::Base, paths, hits, shadows, stats)
+        self.bounce(Isa::Base, paths, hits, bsdf, shadows, stats)
     }
 
     /// One bounce of every live path: the closest hits of their rays, the emission seen there,
@@ -615,6 +620,7 @@ impl Walker<'_> {
         isa: Isa,
         paths: &mut Paths,
         hits: &mut SurfaceLanes,
+        bsdf: &mut Bsdfs,
         shadows: &mut [Shadows],
         stats: &mut TraceStats,
     ) -> u16 {
@@ -659,15 +665,15 @@ impl Walker<'_> {
             wo.y[i] = -paths.direction.y[i];
             wo.z[i] = -paths.direction.z[i];
         }
-        let bsdf =
-            Bsdfs::new(hits, |i| *self.geometry.lane_material(i), &wo, going, |m| self.opts.fresnel.applies_to(m));
+        bsdf.fill(hits, |i| *self.geometry.lane_material(i), &wo, going, |m| self.opts.fresnel.applies_to(m));
+        let bsdf = &*bsdf;
         let black = bsdf.black();
         ends |= black & going;
         let going = going & !black;
         let smooth = bsdf.smooth() & going;
         let direct_beta = paths.beta;
         if smooth != 0 {
-            self.direct(isa, paths, &point, &ng, &bsdf, smooth, shadows);
+            self.direct(isa, paths, &point, &ng, bsdf, smooth, shadows);
         }
         let u = paths.next_f32(going);
         let (u1, u2) = paths.next_2d(going);
