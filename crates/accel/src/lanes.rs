@@ -1084,6 +1084,28 @@ const SPARSE_LEAF: u32 = 5;
 /// Stack entries kept inline; deeper ones spill to the heap.
 const INLINE_STACK: usize = 48;
 
+/// The smallest of `t` over the lanes of `m` (+∞ for none): with AVX-512 one masked
+/// reduction; otherwise by a tree of minima (a chain of sixteen dependent ones cost 7 % of the
+/// closest-hit query), which LLVM compiled for AVX-512 into pairs of lanes, each with its own
+/// mask moves (4.6 % of the Cornell render). Minima are exact, so every way gives the same key
+/// (but for the sign of a zero, which only orders two children entered at 0).
+#[inline(always)]
+#[allow(unsafe_code)]
+fn entry_key<const ISA: u8>(t: &F, m: u16) -> f32 {
+    #[cfg(target_arch = "x86_64")]
+    if ISA == AVX512 {
+        use std::arch::x86_64::{_mm512_loadu_ps, _mm512_mask_reduce_min_ps};
+        // SAFETY: `AVX512` is instantiated only by the AVX-512 kernels, which run only on
+        // processors that have AVX-512 F (`Isa::detect`); the load covers the 16 lanes of `t`.
+        return unsafe { _mm512_mask_reduce_min_ps(m, _mm512_loadu_ps(t.as_ptr())) };
+    }
+    let mut k16 = [f32::INFINITY; LANES];
+    for (i, (k, &ti)) in k16.iter_mut().zip(t).enumerate() {
+        *k = if m & (1 << i) != 0 { ti } else { f32::INFINITY };
+    }
+    min_lanes(&k16)
+}
+
 /// Pending children: link and the lanes that entered it. No entry distances: a lane whose
 /// nearest hit has moved in front of a popped box only costs that box's tests, whose `t_far`
 /// bounds reject it, and the stack stays small enough to initialise on every query.
@@ -1203,14 +1225,9 @@ fn kernel<const ANY: bool, const H: usize, const ISA: u8>(
                 count += 1;
                 continue;
             }
-            // The nearest entry among the lanes that entered, by a tree of minima (a chain of
-            // sixteen dependent ones cost 7 % of the closest-hit query); the key only orders
-            // the children, never decides a hit.
-            let mut k16 = [f32::INFINITY; LANES];
-            for (i, (k, &ti)) in k16.iter_mut().zip(&t[c % 8]).enumerate() {
-                *k = if m & (1 << i) != 0 { ti } else { f32::INFINITY };
-            }
-            let key = min_lanes(&k16);
+            // The nearest entry among the lanes that entered; the key only orders the
+            // children, never decides a hit.
+            let key = entry_key::<ISA>(&t[c % 8], m);
             keys[c % 8] = key;
             // Insertion by key, the lower child first on ties.
             let mut k = count;
