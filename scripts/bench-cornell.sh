@@ -44,8 +44,9 @@ bin=$(cargo bench -p illum-pathtrace --bench cornell --no-run --message-format=j
 python3 -c 'import mitsuba; print("mitsuba", mitsuba.__version__)' >&2
 declare -A rates ratios
 run_illum() {
-    line=$("$bin" --size "$size" --spp "$spp" --threads "$threads" --rr-depth "$rr_depth" --repeat 1 | tail -1)
-    echo "round=$r peer=illum ${line#round=0 }"
+    # Two renders, the second timed: a warm-up as Mitsuba gets one (scripts/mitsuba-cornell.py).
+    line=$("$bin" --size "$size" --spp "$spp" --threads "$threads" --rr-depth "$rr_depth" --repeat 2 | tail -1)
+    echo "round=$r peer=illum ${line#round=1 }"
     illum_rate=$(echo "$line" | sed -n 's/.*samples_per_second=\([0-9]*\).*/\1/p')
     rates[illum]+="$illum_rate "
 }
