@@ -242,8 +242,8 @@ fn finish<const ISA: u8>(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16
 const _: () = assert!(std::mem::offset_of!(Packet, v) == 0 && std::mem::size_of::<glam::Vec4>() == 16);
 
 /// The corners of the triangle each lane of `found` hit, `corners[corner][axis][lane]`, and
-/// its packet's index word (input index, sphere bit); other lanes hold zeros. With AVX-512
-/// and AVX2 by masked gathers, ten of 16 (or twice 8) lanes: lane by lane, the scalar stores
+/// its packet's index word (input index, sphere bit); other lanes hold zeros. With AVX-512 by
+/// ten masked gathers of 16 lanes (AVX2: twice ten of 8): read lane by lane, the scalar stores
 /// stalled the vector loads of the arithmetic that follows. Moves only: the same bits.
 #[inline(always)]
 #[allow(unsafe_code)]

@@ -75,10 +75,7 @@ pub(crate) struct BsdfSamples {
 }
 
 impl Bsdfs {
-    /// The scattering of each hit of `hits` in `mask` (which must be hit lanes) towards
-    /// `wo[i]` (= −ray direction); `fresnel(material)` chooses Schlick's weights for the Dirac
-    /// lobes, of the lanes whose materials reflect or transmit, which `material(index)` finds
-    /// ([`illum_raytrace::Geometry::lane_material`]).
+    /// [`Bsdfs::fill`] into a new value.
     #[cfg(test)]
     pub(crate) fn new(
         hits: &SurfaceLanes,
@@ -92,8 +89,11 @@ impl Bsdfs {
         b
     }
 
-    /// [`Bsdfs::new`] in place, every field written: built and returned, the 2.8 kB were
-    /// zeroed and then copied once more on every bounce.
+    /// The scattering of each hit of `hits` in `mask` (which must be hit lanes) towards
+    /// `wo[i]` (= −ray direction), written into `self`, every field (built and returned, the
+    /// 2.8 kB were zeroed and then copied once more on every bounce); `fresnel(material)`
+    /// chooses Schlick's weights for the Dirac lobes, of the lanes whose materials reflect or
+    /// transmit, which `material(index)` finds ([`illum_raytrace::Geometry::lane_material`]).
     #[inline(always)]
     pub(crate) fn fill(
         &mut self,
