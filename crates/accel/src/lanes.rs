@@ -860,7 +860,10 @@ fn triangle<const PERMUTED: bool, const ISA: u8>(
 
 /// [`triangle`]'s instruction sets: the baseline, AVX2 and AVX-512 (F).
 const BASE: u8 = 0;
+// Read only by x86-64 code (the wasm32 build of the lab has the baseline alone).
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 const AVX2: u8 = 1;
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 const AVX512: u8 = 2;
 
 /// Coordinate `k[j][i]` of each corner of `tri` in lane `i`: `q[corner][j][i]`. With AVX-512
