@@ -260,19 +260,11 @@ impl Paths {
             idx[d.trailing_zeros() as usize] = s.trailing_zeros();
             (s, d) = (s & (s - 1), d & (d - 1));
         }
-        move_f32(isa, &mut self.origin.x, &from.origin.x, &idx, dst);
-        move_f32(isa, &mut self.origin.y, &from.origin.y, &idx, dst);
-        move_f32(isa, &mut self.origin.z, &from.origin.z, &idx, dst);
-        move_f32(isa, &mut self.direction.x, &from.direction.x, &idx, dst);
-        move_f32(isa, &mut self.direction.y, &from.direction.y, &idx, dst);
-        move_f32(isa, &mut self.direction.z, &from.direction.z, &idx, dst);
+        move_v3(isa, &mut self.origin, &from.origin, &idx, dst);
+        move_v3(isa, &mut self.direction, &from.direction, &idx, dst);
         move_f32(isa, &mut self.t_max, &from.t_max, &idx, dst);
-        move_f32(isa, &mut self.l.x, &from.l.x, &idx, dst);
-        move_f32(isa, &mut self.l.y, &from.l.y, &idx, dst);
-        move_f32(isa, &mut self.l.z, &from.l.z, &idx, dst);
-        move_f32(isa, &mut self.beta.x, &from.beta.x, &idx, dst);
-        move_f32(isa, &mut self.beta.y, &from.beta.y, &idx, dst);
-        move_f32(isa, &mut self.beta.z, &from.beta.z, &idx, dst);
+        move_v3(isa, &mut self.l, &from.l, &idx, dst);
+        move_v3(isa, &mut self.beta, &from.beta, &idx, dst);
         move_f32(isa, &mut self.last_pdf, &from.last_pdf, &idx, dst);
         move_u32(isa, &mut self.slot, &from.slot, &idx, dst);
         move_u32(isa, &mut self.depth, &from.depth, &idx, dst);
@@ -331,6 +323,14 @@ fn move_f32(isa: Isa, to: &mut Lf, from: &Lf, idx: &[u32; LANES], mask: u16) {
     for i in 0..LANES {
         to[i] = if on(mask, i) { got[i] } else { to[i] };
     }
+}
+
+/// [`move_f32`] for each component of a [`V3`].
+#[inline(always)]
+fn move_v3(isa: Isa, to: &mut V3, from: &V3, idx: &[u32; LANES], mask: u16) {
+    move_f32(isa, &mut to.x, &from.x, idx, mask);
+    move_f32(isa, &mut to.y, &from.y, idx, mask);
+    move_f32(isa, &mut to.z, &from.z, idx, mask);
 }
 
 /// [`move_f32`] for 32-bit integers (their bits moved as floats: permutes keep every bit).
