@@ -1,0 +1,339 @@
+//! Vertex arrays and buffer objects (GL 1.5 §2.8-2.9): the client arrays, glArrayElement,
+//! glDrawArrays, glDrawElements and the ARB_vertex_buffer_object calls.
+
+use super::*;
+
+impl Context {
+    /// glEnableClientState / glDisableClientState.
+    pub fn client_state(&mut self, array: ClientArray, enabled: bool) {
+        if self.inside_begin() {
+            return;
+        }
+        match array {
+            ClientArray::Vertex => self.arrays.vertex.enabled = enabled,
+            ClientArray::Normal => self.arrays.normal.enabled = enabled,
+            ClientArray::Color => self.arrays.color.enabled = enabled,
+            ClientArray::TextureCoord => self.arrays.texcoord = enabled,
+            ClientArray::Index => self.arrays.index = enabled,
+            ClientArray::EdgeFlag => self.arrays.edge_flag = enabled,
+        }
+    }
+
+    pub(super) fn set_pointer(
+        &mut self,
+        which: ClientArray,
+        size: usize,
+        ty: DataType,
+        stride: i32,
+        pointer: usize,
+    ) -> GlResult {
+        if stride < 0 {
+            return Err(GlError::InvalidValue);
+        }
+        let spec = ArraySpec { size, ty, stride: stride as usize, pointer, buffer: self.array_buffer, enabled: false };
+        let target = match which {
+            ClientArray::Vertex => &mut self.arrays.vertex,
+            ClientArray::Normal => &mut self.arrays.normal,
+            _ => &mut self.arrays.color,
+        };
+        *target = ArraySpec { enabled: target.enabled, ..spec };
+        Ok(())
+    }
+
+    /// glVertexPointer: `pointer` is an offset into the bound GL_ARRAY_BUFFER, or a client
+    /// address when none is bound. Size 2, 3 or 4; types short, int, float, double.
+    pub fn vertex_pointer(&mut self, size: i32, ty: DataType, stride: i32, pointer: usize) {
+        if self.inside_begin() {
+            return;
+        }
+        let r = if !(2..=4).contains(&size) {
+            Err(GlError::InvalidValue)
+        } else if matches!(
+            ty,
+            DataType::Byte | DataType::UnsignedByte | DataType::UnsignedShort | DataType::UnsignedInt
+        ) {
+            Err(GlError::InvalidEnum)
+        } else {
+            self.set_pointer(ClientArray::Vertex, size as usize, ty, stride, pointer)
+        };
+        self.check(r);
+    }
+
+    /// glNormalPointer: types byte, short, int, float, double.
+    pub fn normal_pointer(&mut self, ty: DataType, stride: i32, pointer: usize) {
+        if self.inside_begin() {
+            return;
+        }
+        let r = if matches!(ty, DataType::UnsignedByte | DataType::UnsignedShort | DataType::UnsignedInt) {
+            Err(GlError::InvalidEnum)
+        } else {
+            self.set_pointer(ClientArray::Normal, 3, ty, stride, pointer)
+        };
+        self.check(r);
+    }
+
+    /// glColorPointer: size 3 or 4, any component type.
+    pub fn color_pointer(&mut self, size: i32, ty: DataType, stride: i32, pointer: usize) {
+        if self.inside_begin() {
+            return;
+        }
+        let r = if !(3..=4).contains(&size) {
+            Err(GlError::InvalidValue)
+        } else {
+            self.set_pointer(ClientArray::Color, size as usize, ty, stride, pointer)
+        };
+        self.check(r);
+    }
+
+    /// The enabled arrays' values of elements `first .. first + count`.
+    #[allow(clippy::type_complexity)]
+    pub(super) fn gather(
+        &self,
+        first: usize,
+        count: usize,
+        mem: &dyn ClientMemory,
+    ) -> GlResult<(Vec<[f32; 4]>, Option<Vec<[f32; 4]>>, Option<Vec<[f32; 4]>>)> {
+        let a = &self.arrays;
+        let positions = a.vertex.gather(first, count, false, &self.buffers, mem)?;
+        let normals = a.normal.enabled.then(|| a.normal.gather(first, count, true, &self.buffers, mem)).transpose()?;
+        let colors = a.color.enabled.then(|| a.color.gather(first, count, true, &self.buffers, mem)).transpose()?;
+        Ok((positions, normals, colors))
+    }
+
+    /// glArrayElement reading client memory through `mem`.
+    pub fn array_element_from(&mut self, i: i32, mem: &dyn ClientMemory) {
+        if i < 0 {
+            return self.record_error(GlError::InvalidValue);
+        }
+        let gathered = if self.arrays.vertex.enabled {
+            self.gather(i as usize, 1, mem)
+        } else {
+            let a = &self.arrays;
+            (|| {
+                let normals = a.normal.enabled.then(|| a.normal.gather(i as usize, 1, true, &self.buffers, mem));
+                let colors = a.color.enabled.then(|| a.color.gather(i as usize, 1, true, &self.buffers, mem));
+                Ok((Vec::new(), normals.transpose()?, colors.transpose()?))
+            })()
+        };
+        let Some((p, n, c)) = self.check(gathered) else { return };
+        if let Some(c) = c {
+            let c = c[0];
+            let a = if self.arrays.color.size == 4 { c[3] } else { 1.0 };
+            self.color(c[0], c[1], c[2], a);
+        }
+        if let Some(n) = n {
+            self.normal(n[0][0], n[0][1], n[0][2]);
+        }
+        if let Some(p) = p.first() {
+            let w = if self.arrays.vertex.size == 4 { p[3] } else { 1.0 };
+            let z = if self.arrays.vertex.size >= 3 { p[2] } else { 0.0 };
+            self.vertex(p[0], p[1], z, w);
+        }
+    }
+
+    /// glDrawArrays reading buffer objects only.
+    pub fn draw_arrays(&mut self, mode: Primitive, first: i32, count: i32) {
+        self.draw_arrays_from(mode, first, count, &NoClientMemory);
+    }
+
+    /// glDrawArrays reading client-side arrays through `mem`. GL_INVALID_VALUE for a negative
+    /// `first` or `count`; GL_INVALID_OPERATION between glBegin and glEnd.
+    pub fn draw_arrays_from(&mut self, mode: Primitive, first: i32, count: i32, mem: &dyn ClientMemory) {
+        if first < 0 || count < 0 {
+            return self.record_error(GlError::InvalidValue);
+        }
+        self.draw_elements_of(mode, first as usize, count as usize, None, mem);
+    }
+
+    /// glDrawElements reading buffer objects only.
+    pub fn draw_elements(&mut self, mode: Primitive, count: i32, ty: DataType, indices: usize) {
+        self.draw_elements_from(mode, count, ty, indices, &NoClientMemory);
+    }
+
+    /// glDrawElements: `indices` is an offset into the bound GL_ELEMENT_ARRAY_BUFFER or a client
+    /// address. Index types unsigned byte, short or int (GL_INVALID_ENUM otherwise).
+    pub fn draw_elements_from(
+        &mut self,
+        mode: Primitive,
+        count: i32,
+        ty: DataType,
+        indices: usize,
+        mem: &dyn ClientMemory,
+    ) {
+        if count < 0 {
+            return self.record_error(GlError::InvalidValue);
+        }
+        if !matches!(ty, DataType::UnsignedByte | DataType::UnsignedShort | DataType::UnsignedInt) {
+            return self.record_error(GlError::InvalidEnum);
+        }
+        let spec = ArraySpec { enabled: true, size: 1, ty, stride: 0, pointer: indices, buffer: self.element_buffer };
+        let read = spec.gather(0, count as usize, false, &self.buffers, mem);
+        let Some(raw) = self.check(read) else { return };
+        let idx: Vec<u32> = raw.iter().map(|v| v[0] as u32).collect();
+        let max = idx.iter().copied().max().map_or(0, |m| m as usize + 1);
+        self.draw_elements_of(mode, 0, max, Some(&idx), mem);
+    }
+
+    /// Draws the array elements `indices` (all in `first .. first + span`), or with `None` the
+    /// elements `first .. first + span` in order.
+    pub(super) fn draw_elements_of(
+        &mut self,
+        mode: Primitive,
+        first: usize,
+        span: usize,
+        indices: Option<&[u32]>,
+        mem: &dyn ClientMemory,
+    ) {
+        if self.inside_begin() {
+            return;
+        }
+        if !self.arrays.vertex.enabled || span == 0 || indices.is_some_and(<[u32]>::is_empty) {
+            return;
+        }
+        if self.compiling.is_some() && self.list_depth == 0 {
+            // Every element must be readable, checked once for the whole range: element by
+            // element, glDrawArrays(…, INT_MAX) over a small array took minutes to fail 2³¹
+            // times (a fuzz finding).
+            let a = self.arrays;
+            let readable = (|| {
+                a.vertex.view(first, span, false, &self.buffers, mem)?;
+                if a.normal.enabled {
+                    a.normal.view(first, span, true, &self.buffers, mem)?;
+                }
+                if a.color.enabled {
+                    a.color.view(first, span, true, &self.buffers, mem)?;
+                }
+                Ok(())
+            })();
+            if self.check(readable).is_none() {
+                return;
+            }
+            // Compiled as the commands it stands for, reading the arrays now (GL 2.1 §5.4).
+            self.begin(mode);
+            match indices {
+                Some(idx) => idx.iter().for_each(|&i| self.array_element_from(i as i32, mem)),
+                None => (first..first + span).for_each(|i| self.array_element_from(i as i32, mem)),
+            }
+            self.end();
+            return;
+        }
+        // The views below borrow the buffer objects while the draw needs the rest of `self`;
+        // the buffers are set aside for the draw (nothing in it touches them).
+        let buffers = std::mem::take(&mut self.buffers);
+        let a = self.arrays;
+        let views = (|| {
+            let positions = a.vertex.view(first, span, false, &buffers, mem)?;
+            let normals = a.normal.enabled.then(|| a.normal.view(first, span, true, &buffers, mem)).transpose()?;
+            let colors = a.color.enabled.then(|| a.color.view(first, span, true, &buffers, mem)).transpose()?;
+            Ok((positions, normals, colors))
+        })();
+        if let Some((positions, normals, colors)) = self.check(views) {
+            let relative: Option<Vec<u32>> = indices.map(|idx| idx.iter().map(|&i| i - first as u32).collect());
+            let source = ArraysSource {
+                positions,
+                position_size: a.vertex.size,
+                normals,
+                colors,
+                color_size: a.color.size,
+                indices: relative.as_deref(),
+                count: span,
+                normal: self.current_normal,
+                color: self.current_color,
+            };
+            let snapshots = [self.materials];
+            self.draw_source(mode, &source, &snapshots);
+        }
+        self.buffers = buffers;
+    }
+
+    /// glGenBuffers: `n` new buffer object names.
+    pub fn gen_buffers(&mut self, n: i32) -> Vec<u32> {
+        if n < 0 {
+            self.record_error(GlError::InvalidValue);
+            return Vec::new();
+        }
+        (0..n).map(|_| self.buffers.generate()).collect()
+    }
+
+    /// glBindBuffer; name 0 unbinds.
+    pub fn bind_buffer(&mut self, target: BufferTarget, name: u32) {
+        if self.inside_begin() {
+            return;
+        }
+        if name != 0 {
+            self.buffers.touch(name);
+        }
+        match target {
+            BufferTarget::Array => self.array_buffer = name,
+            BufferTarget::ElementArray => self.element_buffer = name,
+        }
+    }
+
+    pub(super) fn bound(&self, target: BufferTarget) -> u32 {
+        match target {
+            BufferTarget::Array => self.array_buffer,
+            BufferTarget::ElementArray => self.element_buffer,
+        }
+    }
+
+    /// glBufferData: replaces the bound buffer's contents (`None`: `size` zero bytes).
+    /// GL_INVALID_OPERATION with no buffer bound, GL_INVALID_VALUE for a negative size.
+    pub fn buffer_data(&mut self, target: BufferTarget, size: isize, data: Option<&[u8]>) {
+        if self.inside_begin() {
+            return;
+        }
+        if size < 0 {
+            return self.record_error(GlError::InvalidValue);
+        }
+        let name = self.bound(target);
+        let Some(buf) = self.buffers.data_mut(name).filter(|_| name != 0) else {
+            return self.record_error(GlError::InvalidOperation);
+        };
+        let size = size as usize;
+        let mut bytes = Vec::new();
+        if bytes.try_reserve_exact(size).is_err() {
+            return self.record_error(GlError::OutOfMemory);
+        }
+        if let Some(d) = data {
+            bytes.extend_from_slice(&d[..size.min(d.len())]);
+        }
+        bytes.resize(size, 0);
+        *buf = bytes;
+    }
+
+    /// glBufferSubData; GL_INVALID_VALUE when the range lies outside the buffer.
+    pub fn buffer_sub_data(&mut self, target: BufferTarget, offset: isize, data: &[u8]) {
+        if self.inside_begin() {
+            return;
+        }
+        let name = self.bound(target);
+        let Some(buf) = self.buffers.data_mut(name).filter(|_| name != 0) else {
+            return self.record_error(GlError::InvalidOperation);
+        };
+        let Some(range) = usize::try_from(offset).ok().and_then(|o| Some(o..o.checked_add(data.len())?)) else {
+            return self.record_error(GlError::InvalidValue);
+        };
+        match buf.get_mut(range) {
+            Some(dst) => dst.copy_from_slice(data),
+            None => self.record_error(GlError::InvalidValue),
+        }
+    }
+
+    /// glDeleteBuffers; bindings of deleted buffers revert to 0.
+    pub fn delete_buffers(&mut self, names: &[u32]) {
+        for &name in names.iter().filter(|&&n| n != 0) {
+            self.buffers.delete(name);
+            for b in [&mut self.array_buffer, &mut self.element_buffer] {
+                if *b == name {
+                    *b = 0;
+                }
+            }
+        }
+    }
+
+    /// glIsBuffer.
+    #[must_use]
+    pub fn is_buffer(&self, name: u32) -> bool {
+        name != 0 && self.buffers.exists(name)
+    }
+}

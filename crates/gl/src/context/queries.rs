@@ -1,0 +1,257 @@
+//! State and state requests (GL 1.5 §6): glEnable/glDisable, glPushAttrib/glPopAttrib,
+//! glGetString and glGet*.
+
+use super::*;
+
+impl Context {
+    /// glEnable. Enabling GL_COLOR_MATERIAL makes the tracked material parameters take the
+    /// current colour at once (GL 2.1 §2.14.3: they "always track the current color").
+    pub fn enable(&mut self, cap: Capability) {
+        if self.state_command(|| Command::Enable(cap)) {
+            let newly = self.enabled.insert(cap);
+            if newly && cap == Capability::ColorMaterial {
+                self.track_color();
+            }
+        }
+    }
+
+    /// glDisable.
+    pub fn disable(&mut self, cap: Capability) {
+        if self.state_command(|| Command::Disable(cap)) {
+            self.enabled.remove(&cap);
+        }
+    }
+
+    /// glIsEnabled.
+    pub fn is_enabled(&mut self, cap: Capability) -> bool {
+        if self.inside_begin() {
+            return false;
+        }
+        self.enabled.contains(&cap)
+    }
+
+    /// glPushAttrib: saves the attribute groups of `mask` ([`attrib`]); GL_STACK_OVERFLOW beyond
+    /// GL_MAX_ATTRIB_STACK_DEPTH.
+    pub fn push_attrib(&mut self, mask: u32) {
+        if !self.state_command(|| Command::PushAttrib(mask)) {
+            return;
+        }
+        if self.attrib_stack.len() >= MAX_ATTRIB_STACK_DEPTH {
+            return self.record_error(GlError::StackOverflow);
+        }
+        self.attrib_stack.push(Attribs {
+            mask,
+            enabled: self.enabled.clone(),
+            current_color: self.current_color,
+            current_normal: self.current_normal,
+            point_size: self.point_size,
+            line_width: self.line_width,
+            cull_face: self.cull_face,
+            front_face: self.front_face,
+            polygon_mode: self.polygon_mode,
+            lights: self.lights,
+            model_ambient: self.model_ambient,
+            local_viewer: self.local_viewer,
+            two_side: self.two_side,
+            separate_specular: self.separate_specular,
+            materials: self.materials,
+            color_material_face: self.color_material_face,
+            color_material_mode: self.color_material_mode,
+            shade_model: self.shade_model,
+            depth_func: self.depth_func,
+            depth_mask: self.depth_mask,
+            clear_depth: self.clear_depth,
+            viewport: self.viewport,
+            depth_range: self.depth_range,
+            matrix_mode: self.matrix_mode,
+            clear_color: self.clear_color,
+            list_base: self.list_base,
+        });
+    }
+
+    /// glPopAttrib: restores the groups saved by the matching glPushAttrib; GL_STACK_UNDERFLOW
+    /// on an empty stack.
+    pub fn pop_attrib(&mut self) {
+        if !self.state_command(|| Command::PopAttrib) {
+            return;
+        }
+        let Some(a) = self.attrib_stack.pop() else {
+            return self.record_error(GlError::StackUnderflow);
+        };
+        let has = |g: u32| a.mask & g != 0;
+        if has(attrib::CURRENT) {
+            self.current_color = a.current_color;
+            self.current_normal = a.current_normal;
+        }
+        if has(attrib::POINT) {
+            self.point_size = a.point_size;
+        }
+        if has(attrib::LINE) {
+            self.line_width = a.line_width;
+        }
+        if has(attrib::POLYGON) {
+            self.cull_face = a.cull_face;
+            self.front_face = a.front_face;
+            self.polygon_mode = a.polygon_mode;
+        }
+        if has(attrib::LIGHTING) {
+            self.lights = a.lights;
+            self.model_ambient = a.model_ambient;
+            self.local_viewer = a.local_viewer;
+            self.two_side = a.two_side;
+            self.separate_specular = a.separate_specular;
+            self.materials = a.materials;
+            self.color_material_face = a.color_material_face;
+            self.color_material_mode = a.color_material_mode;
+            self.shade_model = a.shade_model;
+        }
+        if has(attrib::DEPTH_BUFFER) {
+            self.depth_func = a.depth_func;
+            self.depth_mask = a.depth_mask;
+            self.clear_depth = a.clear_depth;
+        }
+        if has(attrib::VIEWPORT) {
+            self.viewport = a.viewport;
+            self.depth_range = a.depth_range;
+        }
+        if has(attrib::TRANSFORM) {
+            self.matrix_mode = a.matrix_mode;
+        }
+        if has(attrib::COLOR_BUFFER) {
+            self.clear_color = a.clear_color;
+        }
+        if has(attrib::LIST) {
+            self.list_base = a.list_base;
+        }
+        if has(attrib::ENABLE) {
+            self.enabled = a.enabled.clone();
+        }
+        let groups = [
+            attrib::POLYGON,
+            attrib::LIGHTING,
+            attrib::DEPTH_BUFFER,
+            attrib::TRANSFORM,
+            attrib::COLOR_BUFFER,
+            attrib::POINT,
+            attrib::LINE,
+        ];
+        for cap in groups.into_iter().filter(|&g| has(g)).flat_map(group_capabilities) {
+            if a.enabled.contains(cap) {
+                self.enabled.insert(*cap);
+            } else {
+                self.enabled.remove(cap);
+            }
+        }
+    }
+
+    /// glGetString's text.
+    #[must_use]
+    pub fn get_string(name: StringName) -> &'static str {
+        match name {
+            StringName::Vendor => "illum",
+            StringName::Renderer => "illum-gl (software, fixed function)",
+            StringName::Version => concat!("1.5 illum-gl ", env!("CARGO_PKG_VERSION")),
+            StringName::Extensions => {
+                "GL_EXT_separate_specular_color GL_EXT_rescale_normal GL_ARB_vertex_buffer_object"
+            }
+        }
+    }
+
+    /// glGet*v: the state named `pname`; GL_INVALID_ENUM for a name not listed here.
+    ///
+    /// Covers the matrices and stack depths, viewport and depth range, current colour and
+    /// normal, the lighting-model, colour-material, shading, culling, depth, clear, polygon-mode,
+    /// line and point state, display-list and buffer bindings, vertex-array descriptions, the
+    /// framebuffer's bit depths and limits, and every capability of [`Capability`] and
+    /// [`ClientArray`] as a flag.
+    pub fn get(&mut self, pname: u32) -> Result<StateValue, GlError> {
+        use ValueKind as K;
+        if self.begin.is_some() {
+            self.record_error(GlError::InvalidOperation);
+            return Err(GlError::InvalidOperation);
+        }
+        if let Some(cap) = Capability::from_gl(pname) {
+            return Ok(StateValue::new(K::Boolean, [f64::from(u8::from(self.enabled.contains(&cap)))]));
+        }
+        let b = |v: bool| f64::from(u8::from(v));
+        let ints = |v: &[i64]| StateValue::new(K::Integer, v.iter().map(|&x| x as f64));
+        let enums = |v: &[u32]| StateValue::new(K::Enum, v.iter().map(|&x| f64::from(x)));
+        let floats = |v: &[f32]| StateValue::new(K::Float, v.iter().map(|&x| f64::from(x)));
+        let norm = |v: &[f32]| StateValue::new(K::Normalized, v.iter().map(|&x| f64::from(x)));
+        let a = &self.arrays;
+        let v = match pname {
+            GL_VIEWPORT => {
+                let vp = self.viewport;
+                ints(&[vp.x.into(), vp.y.into(), vp.width.into(), vp.height.into()])
+            }
+            GL_DEPTH_RANGE => StateValue::new(K::Normalized, [self.depth_range.0, self.depth_range.1]),
+            GL_MODELVIEW_MATRIX => floats(&self.modelview.top().to_cols_array()),
+            GL_PROJECTION_MATRIX => floats(&self.projection.top().to_cols_array()),
+            GL_TEXTURE_MATRIX => floats(&self.texture.top().to_cols_array()),
+            GL_MATRIX_MODE => enums(&[self.matrix_mode.to_gl()]),
+            GL_MODELVIEW_STACK_DEPTH => ints(&[self.modelview.depth() as i64]),
+            GL_PROJECTION_STACK_DEPTH => ints(&[self.projection.depth() as i64]),
+            GL_TEXTURE_STACK_DEPTH => ints(&[self.texture.depth() as i64]),
+            GL_MAX_MODELVIEW_STACK_DEPTH => ints(&[self.modelview.max_depth() as i64]),
+            GL_MAX_PROJECTION_STACK_DEPTH => ints(&[self.projection.max_depth() as i64]),
+            GL_MAX_TEXTURE_STACK_DEPTH => ints(&[self.texture.max_depth() as i64]),
+            GL_MAX_LIGHTS => ints(&[MAX_LIGHTS as i64]),
+            GL_MAX_LIST_NESTING => ints(&[MAX_LIST_NESTING as i64]),
+            GL_MAX_VIEWPORT_DIMS => ints(&[MAX_VIEWPORT_DIM.into(), MAX_VIEWPORT_DIM.into()]),
+            GL_CURRENT_COLOR => norm(&self.current_color),
+            GL_CURRENT_NORMAL => floats(&self.current_normal.to_array()),
+            GL_SHADE_MODEL => enums(&[self.shade_model.to_gl()]),
+            GL_FRONT_FACE => enums(&[self.front_face.to_gl()]),
+            GL_CULL_FACE_MODE => enums(&[self.cull_face.to_gl()]),
+            GL_DEPTH_FUNC => enums(&[depth_func_to_gl(self.depth_func)]),
+            GL_DEPTH_WRITEMASK => StateValue::new(K::Boolean, [b(self.depth_mask)]),
+            GL_DEPTH_CLEAR_VALUE => StateValue::new(K::Normalized, [self.clear_depth]),
+            GL_COLOR_CLEAR_VALUE => norm(&self.clear_color),
+            GL_LIGHT_MODEL_AMBIENT => norm(&self.model_ambient),
+            GL_LIGHT_MODEL_LOCAL_VIEWER => StateValue::new(K::Boolean, [b(self.local_viewer)]),
+            GL_LIGHT_MODEL_TWO_SIDE => StateValue::new(K::Boolean, [b(self.two_side)]),
+            GL_LIGHT_MODEL_COLOR_CONTROL => {
+                enums(&[if self.separate_specular { GL_SEPARATE_SPECULAR_COLOR } else { GL_SINGLE_COLOR }])
+            }
+            GL_COLOR_MATERIAL_FACE => enums(&[self.color_material_face.to_gl()]),
+            GL_COLOR_MATERIAL_PARAMETER => enums(&[self.color_material_mode.to_gl()]),
+            GL_POLYGON_MODE => enums(&[self.polygon_mode[0].to_gl(), self.polygon_mode[1].to_gl()]),
+            GL_LINE_WIDTH => floats(&[self.line_width]),
+            GL_POINT_SIZE => floats(&[self.point_size]),
+            GL_LIST_INDEX => ints(&[self.compiling.as_ref().map_or(0, |c| i64::from(c.name))]),
+            GL_LIST_MODE => enums(&[self.compiling.as_ref().map_or(0, |c| c.mode.to_gl())]),
+            GL_LIST_BASE => ints(&[self.list_base.into()]),
+            GL_ATTRIB_STACK_DEPTH => ints(&[self.attrib_stack.len() as i64]),
+            GL_MAX_ATTRIB_STACK_DEPTH => ints(&[MAX_ATTRIB_STACK_DEPTH as i64]),
+            GL_RENDER_MODE => enums(&[self.render_mode.to_gl()]),
+            GL_FEEDBACK_BUFFER_SIZE => ints(&[self.feedback.as_ref().map_or(0, |f| f.capacity as i64)]),
+            GL_RED_BITS | GL_GREEN_BITS | GL_BLUE_BITS => ints(&[8]),
+            GL_ALPHA_BITS | GL_STENCIL_BITS => ints(&[0]),
+            GL_DEPTH_BITS => ints(&[24]),
+            GL_DOUBLEBUFFER => StateValue::new(K::Boolean, [b(self.double_buffered)]),
+            GL_PACK_ALIGNMENT => ints(&[self.pack_alignment as i64]),
+            GL_UNPACK_ALIGNMENT => ints(&[self.unpack_alignment as i64]),
+            GL_ARRAY_BUFFER_BINDING => ints(&[self.array_buffer.into()]),
+            GL_ELEMENT_ARRAY_BUFFER_BINDING => ints(&[self.element_buffer.into()]),
+            GL_VERTEX_ARRAY => StateValue::new(K::Boolean, [b(a.vertex.enabled)]),
+            GL_NORMAL_ARRAY => StateValue::new(K::Boolean, [b(a.normal.enabled)]),
+            GL_COLOR_ARRAY => StateValue::new(K::Boolean, [b(a.color.enabled)]),
+            GL_TEXTURE_COORD_ARRAY => StateValue::new(K::Boolean, [b(a.texcoord)]),
+            GL_INDEX_ARRAY => StateValue::new(K::Boolean, [b(a.index)]),
+            GL_EDGE_FLAG_ARRAY => StateValue::new(K::Boolean, [b(a.edge_flag)]),
+            GL_VERTEX_ARRAY_SIZE => ints(&[a.vertex.size as i64]),
+            GL_VERTEX_ARRAY_TYPE => enums(&[a.vertex.ty.to_gl()]),
+            GL_VERTEX_ARRAY_STRIDE => ints(&[a.vertex.stride as i64]),
+            GL_NORMAL_ARRAY_TYPE => enums(&[a.normal.ty.to_gl()]),
+            GL_NORMAL_ARRAY_STRIDE => ints(&[a.normal.stride as i64]),
+            GL_COLOR_ARRAY_SIZE => ints(&[a.color.size as i64]),
+            GL_COLOR_ARRAY_TYPE => enums(&[a.color.ty.to_gl()]),
+            GL_COLOR_ARRAY_STRIDE => ints(&[a.color.stride as i64]),
+            _ => {
+                self.record_error(GlError::InvalidEnum);
+                return Err(GlError::InvalidEnum);
+            }
+        };
+        Ok(v)
+    }
+}
