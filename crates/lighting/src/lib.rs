@@ -33,7 +33,7 @@ mod model;
 
 pub use batch::{DistantLighting, LANES};
 pub use lanes::{LaneLighting, Vec3Lanes};
-pub use light::{Attenuation, Light, LightKind, Spot};
+pub use light::{Attenuation, Incidence, Light, LightKind, Spot};
 pub use material::{ColorMaterial, Material};
 pub use model::{
     LightTerms, LightingModel, PreparedLight, Specular, Terms, Viewer, illuminate, illuminate_parts,

@@ -86,6 +86,37 @@ impl Spot {
     }
 }
 
+/// A light as one surface point receives it: the direction towards it and the two factors that
+/// scale its diffuse and specular terms (lecture 6.2-6.3; GL 2.1 §2.14.1's att_i and spot_i).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Incidence {
+    /// l, the unit vector from the point towards the light.
+    pub l: Vec3,
+    /// The distance to the light; `None` for a distant light.
+    pub distance: Option<f32>,
+    /// 1 / (a + b d + c d²), or 1 for a distant light.
+    pub attenuation: f32,
+    /// The spot factor (cos φ)^e, 0 outside the cone, 1 without a cone.
+    pub spot: f32,
+}
+
+impl Incidence {
+    /// The incidence of `light` along `l` at `distance` (`None`: a distant light).
+    #[must_use]
+    #[inline]
+    pub fn new(light: &Light, l: Vec3, distance: Option<f32>) -> Incidence {
+        let attenuation = distance.map_or(1.0, |d| light.attenuation.factor(d));
+        Incidence { l, distance, attenuation, spot: light.spot_factor(l) }
+    }
+
+    /// attenuation · spot: the share of the light's intensity that reaches the point.
+    #[must_use]
+    #[inline]
+    pub fn falloff(&self) -> f32 {
+        self.attenuation * self.spot
+    }
+}
+
 /// The lecture's four kinds of light source, less ambient (which is [`crate::LightingModel::ambient`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LightKind {
@@ -147,6 +178,47 @@ impl Light {
         Light { spot: Some(Spot::new(direction, cutoff, exponent)), ..Light::point(apex, color) }
     }
 
+    /// Where a point or spot light is (xyz / w); `None` for a distant light (w = 0).
+    #[must_use]
+    #[inline]
+    pub fn point_position(&self) -> Option<Vec3> {
+        let p = self.position;
+        (p.w != 0.0).then(|| p.truncate() / p.w)
+    }
+
+    /// The unit vector l from surface point `p` towards the light, and the distance d to it
+    /// (`None` for a distant light, which is at infinity). A distant light's l is its direction
+    /// normalised; a point light at `p` itself gives l = 0.
+    #[must_use]
+    #[inline]
+    pub fn direction_from(&self, p: Vec3) -> (Vec3, Option<f32>) {
+        match self.point_position() {
+            None => (self.position.truncate().normalize_or_zero(), None),
+            Some(q) => {
+                let to_light = q - p;
+                let d = to_light.length();
+                (to_light / d.max(f32::MIN_POSITIVE), Some(d))
+            }
+        }
+    }
+
+    /// The spot factor towards unit vector `l` (surface to light): (cos φ)^e with φ the angle
+    /// between −l and the cone's axis, 0 outside the cone, 1 without one.
+    #[must_use]
+    #[inline]
+    pub fn spot_factor(&self, l: Vec3) -> f32 {
+        self.spot.map_or(1.0, |s| s.factor(-l))
+    }
+
+    /// The light as surface point `p` receives it ([`Incidence`]): l, the distance
+    /// attenuation (1 for a distant light) and the spot factor.
+    #[must_use]
+    #[inline]
+    pub fn incidence(&self, p: Vec3) -> Incidence {
+        let (l, distance) = self.direction_from(p);
+        Incidence::new(self, l, distance)
+    }
+
     /// Which of the lecture's kinds this is.
     #[must_use]
     pub fn kind(&self) -> LightKind {
@@ -155,5 +227,35 @@ impl Light {
             (false, true) => LightKind::Spot,
             (false, false) => LightKind::Point,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn incidence_by_hand() {
+        // A point light 2 above the origin, 1 / (1 + 0.5 d + 0.25 d²) = 1/3 at d = 2.
+        let mut light = Light::point(Vec3::new(0.0, 0.0, 2.0), Color::WHITE);
+        light.attenuation = Attenuation { constant: 1.0, linear: 0.5, quadratic: 0.25 };
+        let i = light.incidence(Vec3::ZERO);
+        assert_eq!((i.l, i.distance, i.spot), (Vec3::Z, Some(2.0), 1.0));
+        assert!((i.attenuation - 1.0 / 3.0).abs() < 1e-7 && i.falloff() == i.attenuation);
+        // A distant light: its direction normalised, at no distance, never attenuated.
+        light.position = Vec4::new(0.0, 3.0, 4.0, 0.0);
+        let i = light.incidence(Vec3::new(100.0, 0.0, 0.0));
+        assert!(i.l.abs_diff_eq(Vec3::new(0.0, 0.6, 0.8), 1e-7));
+        assert_eq!((i.distance, i.attenuation), (None, 1.0));
+        assert_eq!(light.point_position(), None);
+        // A spotlight at (0, 0, 2) pointing down, 30° cone, exponent 2: at 20° off its axis the
+        // factor is cos² 20°, outside the cone 0.
+        let spot = Light::spot(Vec3::new(0.0, 0.0, 2.0), -Vec3::Z, 30f32.to_radians(), 2.0, Color::WHITE);
+        let at = |deg: f32| spot.incidence(Vec3::new(2.0 * deg.to_radians().tan(), 0.0, 0.0)).spot;
+        assert!((at(20.0) - 20f32.to_radians().cos().powi(2)).abs() < 1e-6);
+        assert_eq!(at(31.0), 0.0);
+        // A point light at the point itself: no direction, nothing finite lost.
+        let i = Light::point(Vec3::ONE, Color::WHITE).incidence(Vec3::ONE);
+        assert_eq!((i.l, i.distance), (Vec3::ZERO, Some(0.0)));
     }
 }

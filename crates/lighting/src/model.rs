@@ -4,7 +4,7 @@
 use illum_core::vectors::{halfway, reflection};
 use illum_core::{Color, Vec3};
 
-use crate::{Light, Material};
+use crate::{Incidence, Light, Material};
 
 /// The specular term.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -136,17 +136,10 @@ pub struct Terms {
 #[inline(always)]
 fn light_terms(p: Vec3, n: Vec3, v: Vec3, m: &Material, light: &PreparedLight, model: &LightingModel) -> LightTerms {
     let PreparedLight { light, distant_l, halfway: pre_h } = light;
-    let pos = light.position;
-    let (l, attenuation) = if let Some(l) = distant_l {
-        (*l, 1.0)
-    } else if pos.w == 0.0 {
-        (pos.truncate().normalize_or_zero(), 1.0)
-    } else {
-        let to_light = pos.truncate() / pos.w - p;
-        let d = to_light.length();
-        (to_light / d.max(f32::MIN_POSITIVE), light.attenuation.factor(d))
+    let Incidence { l, attenuation, spot, .. } = match distant_l {
+        Some(l) => Incidence::new(light, *l, None),
+        None => light.incidence(p),
     };
-    let spot = light.spot.map_or(1.0, |s| s.factor(-l));
     let scale = attenuation * spot;
     let ambient = m.k_a * light.ambient * if model.attenuate_ambient { scale } else { 1.0 };
     let l_dot_n = l.dot(n);
