@@ -12,7 +12,7 @@ use illum_accel::{
 };
 pub use illum_accel::{Isa, LANES, RayLanes};
 use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
-use illum_lighting::{ColorMaterial, Material};
+use illum_lighting::{ColorMaterial, Light, Material};
 use illum_scene::{Analytic, Scene, ShadingMode};
 
 /// Moves surface point `p` off its surface along the unit normal `n` (on the side the new ray
@@ -332,24 +332,77 @@ pub struct SurfaceHit {
     pub triangle: u32,
 }
 
-impl SurfaceHit {
-    /// A ray leaving the hit along `direction` (reflected, transmitted, or towards a distant
-    /// light), from [`offset_origin`] on the side it goes into.
+/// A point on a surface that rays leave from: the point and the surface's unit geometric
+/// normal there (either side). Each ray starts off the surface, at [`offset_origin`] on the side
+/// it goes into, so that it cannot meet the surface it leaves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The point on the surface.
+    pub point: Vec3,
+    /// The unit geometric normal, on either side.
+    pub normal: Vec3,
+}
+
+impl SurfacePoint {
+    /// A ray leaving the point along `direction` (reflected, transmitted, or towards a distant
+    /// light).
     #[must_use]
+    #[inline]
     pub fn spawn(&self, direction: Vec3) -> Ray {
-        let n = self.geometric_normal;
+        let n = self.normal;
         let n = if n.dot(direction) < 0.0 { -n } else { n };
         Ray::new(offset_origin(self.point, n), direction)
     }
 
-    /// A shadow ray from the hit to `target`, `t ∈ [0, 1)` covering the segment. A target on a
-    /// surface (a point sampled on an area light) must be offset first, with [`offset_origin`].
+    /// A shadow ray from the point to `target`, `t ∈ [0, 1)` covering the segment. A target on
+    /// a surface (a point sampled on an area light) must be offset first, with
+    /// [`offset_origin`].
     #[must_use]
+    #[inline]
     pub fn spawn_to(&self, target: Vec3) -> Ray {
-        let n = self.geometric_normal;
+        let n = self.normal;
         let n = if n.dot(target - self.point) < 0.0 { -n } else { n };
         let origin = offset_origin(self.point, n);
         Ray { origin, direction: target - origin, t_min: 0.0, t_max: 1.0 }
+    }
+
+    /// The shadow ray from the point towards `light`: to a point or spot light's position
+    /// ([`SurfacePoint::spawn_to`]), or along a distant light's direction
+    /// ([`SurfacePoint::spawn`]).
+    #[must_use]
+    #[inline]
+    pub fn shadow_ray(&self, light: &Light) -> Ray {
+        match light.point_position() {
+            Some(q) => self.spawn_to(q),
+            None => self.spawn(light.position.truncate().normalize_or_zero()),
+        }
+    }
+}
+
+impl SurfaceHit {
+    /// Where rays leave the hit from ([`SurfacePoint`]).
+    #[must_use]
+    #[inline]
+    pub fn surface_point(&self) -> SurfacePoint {
+        SurfacePoint { point: self.point, normal: self.geometric_normal }
+    }
+
+    /// [`SurfacePoint::spawn`] from the hit.
+    #[must_use]
+    pub fn spawn(&self, direction: Vec3) -> Ray {
+        self.surface_point().spawn(direction)
+    }
+
+    /// [`SurfacePoint::spawn_to`] from the hit.
+    #[must_use]
+    pub fn spawn_to(&self, target: Vec3) -> Ray {
+        self.surface_point().spawn_to(target)
+    }
+
+    /// [`SurfacePoint::shadow_ray`] from the hit.
+    #[must_use]
+    pub fn shadow_ray(&self, light: &Light) -> Ray {
+        self.surface_point().shadow_ray(light)
     }
 }
 

@@ -34,7 +34,8 @@ mod whitted;
 
 pub use camera::CameraRays;
 pub use geometry::{
-    Emitter, EmitterLanes, EmitterSample, Geometry, LANES, RayLanes, SurfaceHit, SurfaceLanes, offset_origin,
+    Emitter, EmitterLanes, EmitterSample, Geometry, LANES, RayLanes, SurfaceHit, SurfaceLanes, SurfacePoint,
+    offset_origin,
 };
 pub use optics::Fresnel;
 pub use whitted::{
