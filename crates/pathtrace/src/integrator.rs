@@ -1,5 +1,5 @@
-//! The path tracer proper: Kajiya's rendering equation estimated by random walks from the eye,
-//! with light sampled at every smooth bounce.
+//! The path tracer's fast form: the random walks of [`crate::reference`], sixteen at a time in
+//! SIMD lanes, with the rays of a bounce traced as packets.
 
 #![allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
 
@@ -11,7 +11,7 @@ use illum_accel::{Isa, Ray, lookup16, lookup32};
 use illum_core::{Image, Vec3};
 use illum_raytrace::rng::{GAMMA, SampleRng, mix64, pixel_scramble, sobol_2d};
 use illum_raytrace::{
-    CameraRays, EmitterLanes, Fresnel, Geometry, LANES, RayLanes, SurfaceLanes, TraceStats, offset_origin,
+    CameraRays, EmitterLanes, Fresnel, Geometry, LANES, RayLanes, SurfaceLanes, SurfacePoint, TraceStats,
 };
 use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
@@ -54,7 +54,7 @@ pub enum OptionsError {
 /// scrambled Sobol (0, 2)-sequence ([`sobol_2d`]), so that any 2^k first samples are stratified
 /// (edges against bright lamps converge far faster than with independent jitter), and walks: at every hit it adds the emission it sees, samples the light at smooth surfaces
 /// (next-event estimation), and continues in a direction drawn from the surface's
-/// [`Bsdf`](crate::Bsdf). Area lights (emissive triangles, chosen by power and sampled
+/// BSDF (`bsdf::Bsdf`). Area lights (emissive triangles, chosen by power and sampled
 /// uniformly by area) are sampled with multiple importance sampling against the BSDF, by the
 /// power heuristic (Veach and Guibas 1995); the scene's point, spot and distant lights, which
 /// no ray can hit, by light sampling alone. After `rr_depth` bounces Russian roulette ends a
@@ -204,8 +204,9 @@ impl Renderer for PathTracer {
 ///
 /// Nothing a path computes depends on the lane it runs in or on the other paths: its random
 /// numbers come from (seed, pixel, sample), each lane's arithmetic is its own, and the packet
-/// queries answer each lane as a lone ray would be answered. The image is the one paths traced
-/// one by one give, whatever the threads, tiles or sample ranges; and the same on every
+/// queries answer each lane as a lone ray would be answered. The image is the one the reference
+/// walker ([`crate::reference`], one path at a time) gives, bit for bit (tested on every example
+/// scene), whatever the threads, tiles or sample ranges; and the same on every
 /// machine, as the SIMD widths compute the same IEEE operations ([`crate::lanes`]).
 struct Walker<'a> {
     scene: &'a Scene,
@@ -828,22 +829,14 @@ impl Walker<'_> {
             area.mask = lit;
         }
         for (light, batch) in self.scene.lights.iter().zip(rest) {
+            // Lane by lane, as the reference's `direct_light`.
             batch.mask = 0;
-            let p = light.position;
             let mut wi = V3::ZERO;
             let mut e = V3::ZERO;
             for i in lanes_of(smooth) {
-                let x = point.get(i);
-                let (w, attenuation) = if p.w == 0.0 {
-                    (p.truncate().normalize_or_zero(), 1.0)
-                } else {
-                    let q = p.truncate() / p.w;
-                    let d = (q - x).length();
-                    ((q - x) / d, light.attenuation.factor(d))
-                };
-                let spot = light.spot.map_or(1.0, |s| s.factor(-w));
-                wi.set(i, w);
-                e.set_color(i, light.diffuse * (PI * attenuation * spot));
+                let incidence = light.incidence(point.get(i));
+                wi.set(i, incidence.l);
+                e.set_color(i, light.diffuse * (PI * incidence.falloff()));
             }
             let f = bsdf.eval(&wi);
             let cos = bsdf.cos_theta(&wi);
@@ -852,16 +845,8 @@ impl Walker<'_> {
                 if e_i.max_component() <= 0.0 || f_i.max_component() <= 0.0 || !w.is_finite() {
                     continue;
                 }
-                let x = point.get(i);
-                let n = ng.get(i);
-                let ray = if p.w == 0.0 {
-                    Ray::new(offset_origin(x, if n.dot(w) < 0.0 { -n } else { n }), w)
-                } else {
-                    let q = p.truncate() / p.w;
-                    let o = offset_origin(x, if n.dot(q - x) < 0.0 { -n } else { n });
-                    Ray { origin: o, direction: q - o, t_min: 0.0, t_max: 1.0 }
-                };
-                batch.rays.set(i, &ray);
+                let from = SurfacePoint { point: point.get(i), normal: ng.get(i) };
+                batch.rays.set(i, &from.shadow_ray(light));
                 batch.light.set_color(i, f_i * e_i * cos[i]);
                 batch.mask |= 1 << i;
             }
@@ -910,22 +895,37 @@ mod tests {
         (0..h).map(|y| walker.row_with(isa, &rays, y, 0..w, 0..6, &mut stats)).collect()
     }
 
-    #[test]
-    fn every_simd_width_traces_the_same_bits() {
+    /// Every path-traced example: the scenes of `scenes/` (the lecture's examples, the Cornell
+    /// box and Whitted's scene among them) and the Cornell boxes the path tracer is checked
+    /// against Mitsuba 3 with (Lambertian walls and an area light; a mirror and a glass ball).
+    fn scenes() -> Vec<std::path::PathBuf> {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        // Lambertian walls and an area light; a mirror and a glass ball; Phong spheres, a
-        // mirror, glass, a point light and a spotlight.
-        for file in [
-            "tests/data/cornell/cornell.toml",
-            "tests/data/cornell/cornell-spheres.toml",
-            "../../scenes/16_whitted.toml",
-        ] {
-            let mut scene = illum_scene::load(&root.join(file)).expect("the scene loads");
+        let mut files: Vec<_> = std::fs::read_dir(root.join("../../scenes"))
+            .expect("the scenes folder")
+            .map(|e| e.expect("a folder entry").path())
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        files.sort();
+        files.extend(["cornell.toml", "cornell-spheres.toml"].map(|f| root.join("tests/data/cornell").join(f)));
+        files
+    }
+
+    #[test]
+    fn the_lanes_trace_the_reference_bits_with_every_instruction_set() {
+        let scenes = scenes();
+        assert!(scenes.len() >= 18, "{scenes:?}");
+        for file in &scenes {
+            let mut scene = illum_scene::load(file).expect("the scene loads");
             (scene.render.width, scene.render.height) = (20, 16);
-            let base = image_sums(&scene, Isa::Base);
-            assert!(base.iter().flatten().any(|s| s.iter().any(|&v| v > 0)), "{file} is lit");
+            let geometry = Geometry::new(&scene);
+            let opts = PathTracer { spp: 6, seed: 5, ..PathTracer::default() };
+            let reference = opts.accumulate_reference(&scene, &geometry, Region::full(20, 16), 0..6);
+            let expect: Vec<Vec<[u64; 3]>> = (0..16).map(|y| (0..20).map(|x| reference.sums(x, y)).collect()).collect();
+            assert!(expect.iter().flatten().any(|s| s.iter().any(|&v| v > 0)), "{} is lit", file.display());
             for isa in Isa::available() {
-                assert!(image_sums(&scene, isa) == base, "{file}: {isa:?} differs from the baseline");
+                let lanes = image_sums(&scene, isa);
+                let differ = (0..16 * 20).filter(|&k| lanes[k / 20][k % 20] != expect[k / 20][k % 20]).count();
+                assert!(differ == 0, "{}: {isa:?} differs from the reference in {differ} pixels", file.display());
             }
         }
     }

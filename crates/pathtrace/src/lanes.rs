@@ -10,8 +10,6 @@
 
 #![allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
 
-use std::f32::consts::TAU;
-
 use illum_core::{Color, Vec3};
 use illum_raytrace::LANES;
 
@@ -133,39 +131,6 @@ pub(crate) fn positive(v: &V3, i: usize) -> bool {
     v.x[i] > 0.0 || v.y[i] > 0.0 || v.z[i] > 0.0
 }
 
-/// (sin 2πu, cos 2πu) for u in [0, 1), without a library call: u is reduced exactly to
-/// f ∈ [−1/8, 1/8] around the nearest quarter turn q/4, the sine and cosine of θ = 2πf come
-/// from their Taylor series to θ⁹ and θ¹⁰ (truncation below 2·10⁻⁹ for |θ| ≤ π/4), and the
-/// quarter turn swaps and negates them.
-#[inline(always)]
-pub(crate) fn sin_cos_turns(u: f32) -> (f32, f32) {
-    let q = (u * 4.0 + 0.5).floor();
-    // Exact: q/4 has few bits and u − q/4 is a difference of nearby floats (Sterbenz).
-    let f = u - q * 0.25;
-    let t = f * TAU;
-    let t2 = t * t;
-    let s = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362_880.0)))));
-    let c =
-        1.0 + t2 * (-0.5 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40_320.0 + t2 * (-1.0 / 3_628_800.0)))));
-    // q ∈ {0, 1, 2, 3, 4} for u ∈ [0, 1); 4 is a whole turn, as 0. Quarter turn q maps
-    // (s, c) to (s, c), (c, −s), (−s, −c), (−c, s): written as selects and exact sign flips,
-    // which vectorise where a `match` would not.
-    // q as an integer by the bits of 1.5 · 2²³ + q (exact for |q| < 2²²), a conversion that
-    // vectorises where `as i32`'s saturation did not.
-    let quarter = ((q + 12_582_912.0).to_bits() as i32).wrapping_sub(0x4b40_0000) & 3;
-    let swap = quarter & 1 != 0;
-    let sin_sign = if quarter & 2 != 0 { -1.0 } else { 1.0 };
-    let cos_sign = if (quarter + 1) & 2 != 0 { -1.0 } else { 1.0 };
-    let (a, b) = if swap { (c, s) } else { (s, c) };
-    (a * sin_sign, b * cos_sign)
-}
-
-/// An orthonormal basis (t, b) around unit `n` (Duff et al. 2017; `sampling::frame`).
-#[inline(always)]
-pub(crate) fn frame(n: Vec3) -> (Vec3, Vec3) {
-    crate::sampling::frame(n)
-}
-
 /// `illum_raytrace::offset_origin(p, n)` in every lane, written without branches so that it
 /// vectorises: each coordinate stepped 256·n_i ulps away from its surface (a fixed n_i/65536
 /// within 1/32 of zero), plus n · 2⁻¹⁶ max_i |p_i|. The same operations, so the same bits.
@@ -192,24 +157,6 @@ pub(crate) fn offset_origins(p: &V3, n: &V3) -> V3 {
         o.z[i] = step(pz, nz) + nz * extra;
     }
     o
-}
-
-/// The direction with cos θ = `cos_theta` about unit `axis` and azimuth 2πu, normalised (the
-/// axis itself if rounding left it unnormalisable).
-#[inline(always)]
-pub(crate) fn around(axis: Vec3, cos_theta: f32, u: f32) -> Vec3 {
-    let (t, b) = frame(axis);
-    let sin_theta = max0(1.0 - cos_theta * cos_theta).sqrt();
-    let (s, c) = sin_cos_turns(u);
-    let v = t * (sin_theta * c) + b * (sin_theta * s) + axis * cos_theta;
-    let rcp = 1.0 / v.length();
-    if rcp.is_finite() && rcp > 0.0 { v * rcp } else { axis }
-}
-
-/// `sampling::cosine_hemisphere` with [`sin_cos_turns`].
-#[inline(always)]
-pub(crate) fn cosine_hemisphere(n: Vec3, u1: f32, u2: f32) -> Vec3 {
-    around(n, max0(1.0 - u1).sqrt(), u2)
 }
 
 #[cfg(test)]
@@ -250,20 +197,5 @@ mod tests {
                 }
             }
         }
-    }
-
-    #[test]
-    fn sine_and_cosine_of_turns_match_the_library_to_a_few_ulps() {
-        let mut worst = 0.0f64;
-        for k in 0..(1 << 16) {
-            let u = k as f32 / 65536.0;
-            let (s, c) = sin_cos_turns(u);
-            let (es, ec) = (f64::from(u) * std::f64::consts::TAU).sin_cos();
-            worst = worst.max((f64::from(s) - es).abs()).max((f64::from(c) - ec).abs());
-        }
-        assert!(worst < 4e-7, "worst error {worst}");
-        assert_eq!(sin_cos_turns(0.0), (0.0, 1.0));
-        let (s, c) = sin_cos_turns(0.25);
-        assert!((s - 1.0).abs() < 1e-7 && c.abs() < 1e-7);
     }
 }

@@ -2,11 +2,15 @@
 //! truth against which illum's other methods are compared.
 //!
 //! **Design.** The scene is ray traced through `illum_raytrace::Geometry` (one BVH, the same
-//! hits, normals and materials as the Whitted tracer). [`Bsdf`] reads illum's `Material` as a
+//! hits, normals and materials as the Whitted tracer). `bsdf::Bsdf` reads illum's `Material` as a
 //! Lambertian lobe (k_d), a normalised Phong lobe (k_s, shininess), a mirror (k_r) and a
 //! dielectric (k_t, ior), with the Whitted tracer's weights for the last two; emission makes a
 //! triangle an area light. [`PathTracer`] walks paths from the eye with next-event estimation
 //! (area lights by multiple importance sampling, point lights directly) and Russian roulette.
+//! `reference` is that walk one path at a time, written as the rendering equation reads
+//! ([`PathTracer::accumulate_reference`]); the renderer runs it sixteen paths at a time in SIMD
+//! lanes (`integrator`), which give the reference's bits on every instruction set (tested on
+//! every example scene), so a change to the physics is made in the reference first.
 //! Random numbers are counter-based, keyed by (seed, pixel, sample); sums are fixed point
 //! ([`Accumulator`]), so the image depends on nothing but the scene, the seed and the sample
 //! count, and tiles or sample ranges rendered apart merge into the same bits.
@@ -27,6 +31,7 @@ mod bsdf;
 mod integrator;
 mod lanes;
 mod part;
+mod reference;
 pub mod sampling;
 
 pub use accumulator::{Accumulator, DecodeError, MAGIC, MAX_SAMPLE_VALUE, MergeError, Region};

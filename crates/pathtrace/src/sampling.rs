@@ -5,6 +5,8 @@ use std::f32::consts::{FRAC_1_PI, TAU};
 
 use illum_core::Vec3;
 
+use crate::lanes::max0;
+
 /// An orthonormal basis (t, b, n) around the unit vector `n`, without branches on the axis
 /// (Duff, Burgess, Christensen, Hery, Kensler, Liani and Villemin 2017, "Building an
 /// Orthonormal Basis, Revisited", JCGT 6(1)).
@@ -17,19 +19,54 @@ pub fn frame(n: Vec3) -> (Vec3, Vec3) {
     (Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x), Vec3::new(b, sign + n.y * n.y * a, -n.y))
 }
 
-/// The direction with polar angle cos θ = `cos_theta` about `axis` and azimuth 2π·`u`.
+/// (sin 2πu, cos 2πu) for u in [0, 1), without a library call: u is reduced exactly to
+/// f ∈ [−1/8, 1/8] around the nearest quarter turn q/4, the sine and cosine of θ = 2πf come
+/// from their Taylor series to θ⁹ and θ¹⁰ (truncation below 2·10⁻⁹ for |θ| ≤ π/4), and the
+/// quarter turn swaps and negates them.
+#[must_use]
+#[inline(always)]
+pub fn sin_cos_turns(u: f32) -> (f32, f32) {
+    let q = (u * 4.0 + 0.5).floor();
+    // Exact: q/4 has few bits and u − q/4 is a difference of nearby floats (Sterbenz).
+    let f = u - q * 0.25;
+    let t = f * TAU;
+    let t2 = t * t;
+    let s = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362_880.0)))));
+    let c =
+        1.0 + t2 * (-0.5 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40_320.0 + t2 * (-1.0 / 3_628_800.0)))));
+    // q ∈ {0, 1, 2, 3, 4} for u ∈ [0, 1); 4 is a whole turn, as 0. Quarter turn q maps
+    // (s, c) to (s, c), (c, −s), (−s, −c), (−c, s): written as selects and exact sign flips,
+    // which vectorise where a `match` would not.
+    // q as an integer by the bits of 1.5 · 2²³ + q (exact for |q| < 2²²), a conversion that
+    // vectorises where `as i32`'s saturation did not.
+    let quarter = ((q + 12_582_912.0).to_bits() as i32).wrapping_sub(0x4b40_0000) & 3;
+    let swap = quarter & 1 != 0;
+    let sin_sign = if quarter & 2 != 0 { -1.0 } else { 1.0 };
+    let cos_sign = if (quarter + 1) & 2 != 0 { -1.0 } else { 1.0 };
+    let (a, b) = if swap { (c, s) } else { (s, c) };
+    (a * sin_sign, b * cos_sign)
+}
+
+/// The direction with polar angle cos θ = `cos_theta` about unit `axis` and azimuth 2π·`u`,
+/// normalised (the axis itself where rounding left it unnormalisable). Written without library
+/// calls or branches ([`sin_cos_turns`], selects), so that the path tracer's lanes, which call it
+/// for each lane, run it as SIMD code.
+#[inline(always)]
 fn around(axis: Vec3, cos_theta: f32, u: f32) -> Vec3 {
     let (t, b) = frame(axis);
-    let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
-    let (s, c) = (TAU * u).sin_cos();
-    (t * (sin_theta * c) + b * (sin_theta * s) + axis * cos_theta).normalize_or(axis)
+    let sin_theta = max0(1.0 - cos_theta * cos_theta).sqrt();
+    let (s, c) = sin_cos_turns(u);
+    let v = t * (sin_theta * c) + b * (sin_theta * s) + axis * cos_theta;
+    let rcp = 1.0 / v.length();
+    if rcp.is_finite() && rcp > 0.0 { v * rcp } else { axis }
 }
 
 /// A direction on the hemisphere around `n` with density cos θ / π (Malley's method: a uniform
 /// point on the disc, cos θ = √(1 − u₁), lifted to the hemisphere).
 #[must_use]
+#[inline(always)]
 pub fn cosine_hemisphere(n: Vec3, u1: f32, u2: f32) -> Vec3 {
-    around(n, (1.0 - u1).max(0.0).sqrt(), u2)
+    around(n, max0(1.0 - u1).sqrt(), u2)
 }
 
 /// Density of [`cosine_hemisphere`] per unit solid angle: max(0, cos θ)/π.
@@ -132,5 +169,20 @@ mod tests {
         assert!((power_heuristic(3.0, 1.5) + power_heuristic(1.5, 3.0) - 1.0).abs() < 1e-6);
         assert_eq!(power_heuristic(f32::INFINITY, 1.0), 1.0);
         assert_eq!(power_heuristic(0.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn sine_and_cosine_of_turns_match_the_library_to_a_few_ulps() {
+        let mut worst = 0.0f64;
+        for k in 0..(1 << 16) {
+            let u = k as f32 / 65536.0;
+            let (s, c) = sin_cos_turns(u);
+            let (es, ec) = (f64::from(u) * std::f64::consts::TAU).sin_cos();
+            worst = worst.max((f64::from(s) - es).abs()).max((f64::from(c) - ec).abs());
+        }
+        assert!(worst < 4e-7, "worst error {worst}");
+        assert_eq!(sin_cos_turns(0.0), (0.0, 1.0));
+        let (s, c) = sin_cos_turns(0.25);
+        assert!((s - 1.0).abs() < 1e-7 && c.abs() < 1e-7);
     }
 }
