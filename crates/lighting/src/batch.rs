@@ -11,7 +11,7 @@
 use illum_core::{Color, Vec3};
 
 use crate::model::{PreparedLight, Specular, power, whole_exponent};
-use crate::{LightingModel, Material};
+use crate::{Incidence, LightingModel, Material};
 
 /// Points lit per call of [`DistantLighting::parts`].
 pub const LANES: usize = 8;
@@ -70,9 +70,7 @@ impl DistantLighting {
                 None if !specular => Vec3::ZERO,
                 None => return None,
             };
-            let attenuation = 1.0f32;
-            let spot = light.spot.map_or(1.0, |s| s.factor(-l));
-            let scale = attenuation * spot;
+            let scale = Incidence::new(light, l, None).falloff();
             let ambient = m.k_a * light.ambient * if model.attenuate_ambient { scale } else { 1.0 };
             terms.push(Term { l, h, ambient, kd_ld: m.k_d * light.diffuse, ks_ls, specular, scale });
         }

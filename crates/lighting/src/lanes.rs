@@ -15,7 +15,7 @@ use illum_core::{Color, Vec3};
 
 use crate::batch::{LANES, power_lanes};
 use crate::model::{PreparedLight, Specular, finish, whole_exponent};
-use crate::{Light, LightingModel, Material, Viewer};
+use crate::{Incidence, Light, LightingModel, Material, Viewer};
 
 type Lanes = [f32; LANES];
 
@@ -123,17 +123,14 @@ impl LaneLighting {
             .iter()
             .map(|prepared| {
                 let light = prepared.light;
-                let pos = light.position;
-                let source = match prepared.distant_l {
-                    Some(l) => Some(l),
-                    None if pos.w == 0.0 => Some(pos.truncate().normalize_or_zero()),
-                    None => None,
-                }
-                .map_or(Source::Local { position: pos.truncate() / pos.w }, |l| {
-                    let attenuation = 1.0f32;
-                    let spot = light.spot.map_or(1.0, |s| s.factor(-l));
-                    Source::Distant { l, scale: attenuation * spot, halfway: prepared.halfway }
-                });
+                let source = match light.point_position() {
+                    Some(position) => Source::Local { position },
+                    None => {
+                        let l = prepared.distant_l.unwrap_or_else(|| light.direction_from(Vec3::ZERO).0);
+                        let scale = Incidence::new(&light, l, None).falloff();
+                        Source::Distant { l, scale, halfway: prepared.halfway }
+                    }
+                };
                 let ks_ls = m.k_s * light.specular;
                 Term {
                     light,

@@ -123,21 +123,8 @@ impl Pass<'_> {
             return Color::BLACK;
         }
         let specular_only = Material { k_a: Color::BLACK, k_d: Color::BLACK, emission: Color::BLACK, ..*m };
-        let lights: Vec<Light> = self
-            .scene
-            .lights
-            .iter()
-            .filter(|light| {
-                let p = light.position;
-                let ray = if p.w == 0.0 {
-                    hit.spawn(p.truncate().normalize_or_zero())
-                } else {
-                    hit.spawn_to(p.truncate() / p.w)
-                };
-                !self.geometry.occluded(&ray)
-            })
-            .copied()
-            .collect();
+        let lights: Vec<Light> =
+            self.scene.lights.iter().filter(|light| !self.geometry.occluded(&hit.shadow_ray(light))).copied().collect();
         illuminate(hit.point, hit.lit_normal, &specular_only, &lights, &self.scene.lighting, viewer)
     }
 }

@@ -328,7 +328,7 @@ impl Tracer<'_> {
         work.lights.clear();
         for light in &scene.lights {
             let reach = if self.opts.shadows && self.matters(hit, light) {
-                self.transmission(self.shadow_ray(hit, light), work)
+                self.transmission(hit.shadow_ray(light), work)
             } else {
                 Color::WHITE
             };
@@ -348,16 +348,8 @@ impl Tracer<'_> {
     /// or behind the surface where the model allows no highlight, its terms are zero and no
     /// shadow ray is needed.
     fn matters(&self, hit: &SurfaceHit, light: &Light) -> bool {
-        let p = light.position;
-        let l = if p.w == 0.0 { p.truncate() } else { p.truncate() / p.w - hit.point }.normalize_or_zero();
-        let spot = light.spot.map_or(1.0, |s| s.factor(-l));
-        spot > 0.0 && (l.dot(hit.lit_normal) > 0.0 || !self.scene.lighting.specular_needs_lit)
-    }
-
-    /// The shadow ray from `hit` to `light`.
-    fn shadow_ray(&self, hit: &SurfaceHit, light: &Light) -> Ray {
-        let p = light.position;
-        if p.w == 0.0 { hit.spawn(p.truncate().normalize_or_zero()) } else { hit.spawn_to(p.truncate() / p.w) }
+        let incidence = light.incidence(hit.point);
+        incidence.spot > 0.0 && (incidence.l.dot(hit.lit_normal) > 0.0 || !self.scene.lighting.specular_needs_lit)
     }
 
     /// The fraction of light that gets through along the shadow ray `ray`: white when nothing is
