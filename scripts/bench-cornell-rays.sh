@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Ray queries in the Cornell box: illum-accel against Embree 3 on the very same rays, one
-# thread, interleaved round by round (docs/performance.md, "Cornell box: the queries alone").
+# thread, interleaved round by round (docs/performance.md, "Ray casting"; the table in docs/performance-log.md).
 #
 #   scripts/bench-cornell-rays.sh [ROUNDS]
 #

@@ -29,7 +29,7 @@ if command -v rustup >/dev/null && ! rustup target list --installed | grep -qx w
 fi
 
 # WebAssembly SIMD (in every current browser) lets glam use 128-bit vectors: Phong shading is
-# about 1.3-1.6 times as fast (docs/performance.md). Only the wasm32 target gets the flag.
+# about 1.3-1.6 times as fast (docs/performance-log.md, "The lab"). Only the wasm32 target gets the flag.
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="-C target-feature=+simd128"
 cargo build -p illum-lab --target wasm32-unknown-unknown --release --locked
 rm -rf "$out.tmp"
