@@ -105,24 +105,10 @@ impl Default for GlutState {
 }
 
 thread_local! {
-    static CURRENT: RefCell<Option<Context>> = const { RefCell::new(None) };
     static GLUT: RefCell<GlutState> = RefCell::new(GlutState::default());
 }
 
-/// Runs `f` on the current context; `R::default()` when there is none or when called from
-/// inside another call on it (a GL command without a current context does nothing).
-pub fn with_current<R: Default>(f: impl FnOnce(&mut Context) -> R) -> R {
-    CURRENT.with(|c| match c.try_borrow_mut() {
-        Ok(mut guard) => guard.as_mut().map(f).unwrap_or_default(),
-        Err(_) => R::default(),
-    })
-}
-
-/// Makes `ctx` the current context of this thread (what GLUT does for its window), returning
-/// the previous one.
-pub fn make_current(ctx: Option<Context>) -> Option<Context> {
-    CURRENT.with(|c| c.try_borrow_mut().map(|mut g| std::mem::replace(&mut *g, ctx)).unwrap_or(None))
-}
+pub use crate::current::{make_current, with_current};
 
 fn with_glut<R: Default>(f: impl FnOnce(&mut GlutState) -> R) -> R {
     GLUT.with(|g| g.try_borrow_mut().map(|mut s| f(&mut s)).unwrap_or_default())

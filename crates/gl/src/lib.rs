@@ -58,6 +58,7 @@ mod assembly;
 mod capi;
 pub mod consts;
 mod context;
+pub mod current;
 pub mod enums;
 mod error;
 pub mod glut;
@@ -69,6 +70,8 @@ pub mod shapes;
 pub mod tools;
 
 pub use arrays::{ClientMemory, NoClientMemory};
+pub use context::buffers::{ALPHA_BITS, COLOR_BITS, DEPTH_BITS, STENCIL_BITS, SurfaceBuffers};
+pub use context::shared::SharedObjects;
 pub use context::{
     ClearBuffers, Context, MAX_ATTRIB_STACK_DEPTH, MAX_LIST_NESTING, MAX_MATRIX_STACK_DEPTH, MAX_TEXTURE_STACK_DEPTH,
     MAX_VIEWPORT_DIM, StateValue, ValueKind, attrib,

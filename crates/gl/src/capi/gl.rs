@@ -828,10 +828,10 @@ entry! {
     fn glClearAccum(_r: f32, _g: f32, _b: f32, _a: f32) {}
     /// glClearIndex (accepted).
     fn glClearIndex(_c: f32) {}
-    /// glDrawBuffer (accepted; one colour buffer).
-    fn glDrawBuffer(_mode: u32) {}
-    /// glReadBuffer (accepted).
-    fn glReadBuffer(_mode: u32) {}
+    /// glDrawBuffer.
+    fn glDrawBuffer(mode: u32) { with_current(|c| c.draw_buffer(mode)) }
+    /// glReadBuffer.
+    fn glReadBuffer(mode: u32) { with_current(|c| c.read_buffer(mode)) }
     /// glFogf (accepted).
     fn glFogf(_p: u32, _v: f32) {}
     /// glFogi (accepted).

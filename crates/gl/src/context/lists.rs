@@ -18,10 +18,11 @@ impl Context {
             return 0;
         }
         let range = range as u32;
+        let mut ns = self.shared.lock();
         let mut first = 1u32;
         loop {
             let Some(last) = first.checked_add(range - 1) else { return 0 };
-            if let Some((&used, _)) = self.lists.range(first..=last).next_back() {
+            if let Some((&used, _)) = ns.lists.range(first..=last).next_back() {
                 first = match used.checked_add(1) {
                     Some(next) => next,
                     None => return 0,
@@ -29,7 +30,7 @@ impl Context {
                 continue;
             }
             // The reserved range with the largest start <= last is the only one that can overlap.
-            if let Some((_, &end)) = self.reserved.range(..=last).next_back()
+            if let Some((_, &end)) = ns.reserved.range(..=last).next_back()
                 && end >= first
             {
                 first = match end.checked_add(1) {
@@ -38,7 +39,7 @@ impl Context {
                 };
                 continue;
             }
-            self.reserved.insert(first, last);
+            ns.reserved.insert(first, last);
             return first;
         }
     }
@@ -64,7 +65,8 @@ impl Context {
         }
         match self.compiling.take() {
             Some(c) => {
-                self.lists.insert(c.name, Arc::from(crate::lists::fuse(c.commands)));
+                let commands: Arc<[Command]> = Arc::from(crate::lists::fuse(c.commands));
+                self.shared.lock().lists.insert(c.name, commands);
             }
             None => self.record_error(GlError::InvalidOperation),
         }
@@ -79,7 +81,7 @@ impl Context {
         if self.list_depth >= MAX_LIST_NESTING {
             return;
         }
-        let Some(commands) = self.lists.get(&name).cloned() else { return };
+        let Some(commands) = self.shared.lock().lists.get(&name).cloned() else { return };
         self.list_depth += 1;
         for c in commands.iter() {
             c.execute(self);
@@ -146,12 +148,13 @@ impl Context {
             return;
         }
         let last = first.saturating_add(range as u32 - 1);
-        let defined: Vec<u32> = self.lists.range(first..=last).map(|(&name, _)| name).collect();
+        let mut ns = self.shared.lock();
+        let defined: Vec<u32> = ns.lists.range(first..=last).map(|(&name, _)| name).collect();
         for name in defined {
-            self.lists.remove(&name);
+            ns.lists.remove(&name);
         }
         // Cut [first, last] out of the reserved ranges, keeping what lies either side.
-        let overlapping: Vec<(u32, u32)> = self
+        let overlapping: Vec<(u32, u32)> = ns
             .reserved
             .range(..=last)
             .rev()
@@ -159,21 +162,23 @@ impl Context {
             .map(|(&start, &end)| (start, end))
             .collect();
         for (start, end) in overlapping {
-            self.reserved.remove(&start);
+            ns.reserved.remove(&start);
             if start < first {
-                self.reserved.insert(start, first - 1);
+                ns.reserved.insert(start, first - 1);
             }
             if end > last {
-                self.reserved.insert(last + 1, end);
+                ns.reserved.insert(last + 1, end);
             }
         }
     }
 
     /// glIsList: a list defined by glNewList, or a name glGenLists reserved (an empty list).
     pub fn is_list(&mut self, name: u32) -> bool {
-        !self.inside_begin()
-            && (self.lists.contains_key(&name)
-                || self.reserved.range(..=name).next_back().is_some_and(|(_, &end)| end >= name))
+        if self.inside_begin() {
+            return false;
+        }
+        let ns = self.shared.lock();
+        ns.lists.contains_key(&name) || ns.reserved.range(..=name).next_back().is_some_and(|(_, &end)| end >= name)
     }
 
     /// Reports primitives to the feedback buffer instead of drawing them (GL 2.1 §5.3): window

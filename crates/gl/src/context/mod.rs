@@ -14,15 +14,17 @@
 //! itself and what every command shares (errors, list capture).
 
 mod arrays;
+pub(crate) mod buffers;
 mod fragment;
 mod lighting;
 mod lists;
 mod pixels;
 mod queries;
 mod rasterization;
+pub(crate) mod shared;
 mod vertex;
 
-use std::collections::{BTreeMap, HashSet};
+use std::collections::HashSet;
 use std::sync::Arc;
 
 use illum_core::color::to_unorm8;
@@ -164,6 +166,8 @@ pub struct Context {
     fb: Framebuffer,
     error: Option<GlError>,
     double_buffered: bool,
+    /// The drawable's other colour buffers and glDrawBuffer/glReadBuffer.
+    colour: buffers::ColourBuffers,
 
     matrix_mode: MatrixMode,
     modelview: MatrixStack,
@@ -201,11 +205,8 @@ pub struct Context {
     vertices: Vec<VertexIn>,
     snapshots: Vec<[MaterialState; 2]>,
 
-    lists: BTreeMap<u32, Arc<[Command]>>,
-    /// Names glGenLists reserved, as disjoint inclusive ranges `first -> last`: each name is an
-    /// empty list until glNewList defines it (then it is in `lists` too). Ranges, not one entry
-    /// per name, so that glGenLists(INT_MAX) costs nothing (a fuzz finding).
-    reserved: BTreeMap<u32, u32>,
+    /// Display lists and reserved list names, shared with the contexts made to share them.
+    shared: shared::SharedObjects,
     compiling: Option<Compiling>,
     list_base: u32,
     list_depth: usize,
@@ -353,6 +354,7 @@ impl Context {
             fb: Framebuffer::new(width, height, Color::BLACK),
             error: None,
             double_buffered: false,
+            colour: buffers::ColourBuffers::new(false),
             matrix_mode: MatrixMode::Modelview,
             modelview: MatrixStack::new(MAX_MATRIX_STACK_DEPTH),
             projection: MatrixStack::new(MAX_MATRIX_STACK_DEPTH),
@@ -383,8 +385,7 @@ impl Context {
             begin: None,
             vertices: Vec::new(),
             snapshots: Vec::new(),
-            lists: BTreeMap::new(),
-            reserved: BTreeMap::new(),
+            shared: shared::SharedObjects::default(),
             compiling: None,
             list_base: 0,
             list_depth: 0,
@@ -426,11 +427,15 @@ impl Context {
         self.pending.flush(&mut self.fb);
         let (width, height) = (width.clamp(1, MAX_VIEWPORT_DIM), height.clamp(1, MAX_VIEWPORT_DIM));
         self.fb = Framebuffer::new(width, height, Color::BLACK);
+        self.colour.resized();
     }
 
-    /// Marks the framebuffer as double-buffered (what GL_DOUBLEBUFFER reports).
+    /// Makes the context's drawables double-buffered or not (what GL_DOUBLEBUFFER reports; the
+    /// draw and read buffers start as GL_BACK or GL_FRONT accordingly).
     pub fn set_double_buffered(&mut self, double: bool) {
+        self.pending.flush(&mut self.fb);
         self.double_buffered = double;
+        self.colour = buffers::ColourBuffers::new(double);
     }
 
     /// glGetError: the first error recorded since the last call, and clears it.

@@ -59,16 +59,18 @@ impl Context {
         };
         self.pending.flush(&mut self.fb);
         let mut out = vec![0u8; len];
+        let (fb_width, fb_height) = (self.fb.width, self.fb.height);
+        let (colour, depth) = self.read_planes();
         let n_comp = components(format);
         let row_bytes = if height > 0 { len / height as usize } else { 0 };
         for j in 0..height.max(0) {
             for i in 0..width.max(0) {
                 let (px, py) = (x + i, y + j);
-                if px < 0 || py < 0 || px >= self.fb.width as i32 || py >= self.fb.height as i32 {
+                if px < 0 || py < 0 || px >= fb_width as i32 || py >= fb_height as i32 {
                     continue;
                 }
-                let idx = py as usize * self.fb.width as usize + px as usize;
-                let c = self.fb.color[idx];
+                let idx = py as usize * fb_width as usize + px as usize;
+                let c = colour[idx];
                 let q = |v: f32| f32::from(to_unorm8(v)) / 255.0;
                 let (r, g, b) = (q(c.r), q(c.g), q(c.b));
                 let values: [f32; 4] = match format {
@@ -82,7 +84,7 @@ impl Context {
                     PixelFormat::Bgra => [b, g, r, 1.0],
                     PixelFormat::Luminance => [(r + g + b).min(1.0), 0.0, 0.0, 0.0],
                     PixelFormat::LuminanceAlpha => [(r + g + b).min(1.0), 1.0, 0.0, 0.0],
-                    PixelFormat::DepthComponent => [self.fb.depth[idx], 0.0, 0.0, 0.0],
+                    PixelFormat::DepthComponent => [depth[idx], 0.0, 0.0, 0.0],
                 };
                 let at = j as usize * row_bytes + i as usize * n_comp * ty.size();
                 for (c, v) in values.iter().take(n_comp).enumerate() {

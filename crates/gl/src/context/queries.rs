@@ -225,10 +225,13 @@ impl Context {
             GL_MAX_ATTRIB_STACK_DEPTH => ints(&[MAX_ATTRIB_STACK_DEPTH as i64]),
             GL_RENDER_MODE => enums(&[self.render_mode.to_gl()]),
             GL_FEEDBACK_BUFFER_SIZE => ints(&[self.feedback.as_ref().map_or(0, |f| f.capacity as i64)]),
-            GL_RED_BITS | GL_GREEN_BITS | GL_BLUE_BITS => ints(&[8]),
-            GL_ALPHA_BITS | GL_STENCIL_BITS => ints(&[0]),
+            GL_RED_BITS | GL_GREEN_BITS | GL_BLUE_BITS => ints(&[i64::from(buffers::COLOR_BITS)]),
+            GL_ALPHA_BITS => ints(&[i64::from(buffers::ALPHA_BITS)]),
+            GL_STENCIL_BITS => ints(&[i64::from(buffers::STENCIL_BITS)]),
             GL_DEPTH_BITS => ints(&[24]),
             GL_DOUBLEBUFFER => StateValue::new(K::Boolean, [b(self.double_buffered)]),
+            0x0C01 => enums(&[self.colour.draw]), // GL_DRAW_BUFFER
+            0x0C02 => enums(&[self.colour.read]), // GL_READ_BUFFER
             GL_PACK_ALIGNMENT => ints(&[self.pack_alignment as i64]),
             GL_UNPACK_ALIGNMENT => ints(&[self.unpack_alignment as i64]),
             GL_ARRAY_BUFFER_BINDING => ints(&[self.array_buffer.into()]),
