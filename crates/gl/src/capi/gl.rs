@@ -9,7 +9,7 @@ use super::{RawMemory, invalid_enum, read, read_n, typed, write};
 use crate::arrays::{norm_signed, norm_unsigned};
 use crate::consts::*;
 use crate::enums::*;
-use crate::glut::{notice_flush, with_current};
+use crate::glut::with_current;
 use crate::{ClearBuffers, GlError, LightId};
 
 /// Declares safe entry points (no pointer arguments).
@@ -344,12 +344,12 @@ entry! {
     /// glFlush: also completes a single-buffered GLUT frame.
     fn glFlush() {
         with_current(|c| c.flush());
-        notice_flush();
+        super::flushed();
     }
     /// glFinish: also completes a single-buffered GLUT frame.
     fn glFinish() {
         with_current(|c| c.finish());
-        notice_flush();
+        super::flushed();
     }
     /// glGetError.
     fn glGetError() -> u32 { with_current(|c| c.get_error().map_or(GL_NO_ERROR, GlError::code)) }

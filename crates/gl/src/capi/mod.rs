@@ -15,6 +15,8 @@
 mod gl;
 mod glu;
 mod glut;
+mod glx;
+mod x11;
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -30,7 +32,7 @@ pub(crate) trait Fallback {
 macro_rules! fallback_zero {
     ($($t:ty),*) => { $(impl Fallback for $t { fn fallback() -> $t { <$t>::default() } })* };
 }
-fallback_zero!((), u8, i32, u32, f32, f64, isize);
+fallback_zero!((), u8, i32, u32, u64, f32, f64, isize);
 
 impl<T> Fallback for *const T {
     fn fallback() -> *const T {
@@ -47,6 +49,13 @@ impl<T> Fallback for *mut T {
 /// Runs an entry point's body, turning a panic into the fallback value.
 pub(crate) fn guard<R: Fallback>(body: impl FnOnce() -> R) -> R {
     catch_unwind(AssertUnwindSafe(body)).unwrap_or_else(|_| R::fallback())
+}
+
+/// After glFlush and glFinish: the window systems show a front buffer that was drawn into, and
+/// GLUT completes a single-buffered frame.
+pub(crate) fn flushed() {
+    crate::glut::notice_flush();
+    glx::flushed();
 }
 
 /// Records GL_INVALID_ENUM on the current context.

@@ -190,6 +190,12 @@ impl Context {
         self.colour.in_fb = p;
     }
 
+    /// Whether drawing goes into the front buffer (so that glFlush shows it).
+    #[must_use]
+    pub fn draws_front(&self) -> bool {
+        self.colour.in_fb == Plane::Front
+    }
+
     /// glDrawBuffer.
     pub fn draw_buffer(&mut self, mode: u32) {
         if !self.state_command(|| Command::DrawBuffer(mode)) {
