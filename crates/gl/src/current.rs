@@ -117,16 +117,20 @@ thread_local! {
 /// inside another call on it (a GL command without a current context does nothing).
 #[inline]
 pub fn with_current<R: Default>(f: impl FnOnce(&mut Context) -> R) -> R {
-    CURRENT.with(|c| match c.try_borrow_mut() {
-        Ok(mut guard) => {
-            let slot = &mut *guard;
-            if slot.stale {
-                revalidate(slot);
+    // try_with: at process exit, after this thread's storage is gone, atexit handlers may
+    // still call GL; they find no context.
+    CURRENT
+        .try_with(|c| match c.try_borrow_mut() {
+            Ok(mut guard) => {
+                let slot = &mut *guard;
+                if slot.stale {
+                    revalidate(slot);
+                }
+                slot.ctx.as_mut().map(f).unwrap_or_default()
             }
-            slot.ctx.as_mut().map(f).unwrap_or_default()
-        }
-        Err(_) => R::default(),
-    })
+            Err(_) => R::default(),
+        })
+        .unwrap_or_default()
 }
 
 #[cold]
@@ -147,13 +151,15 @@ fn revalidate(slot: &mut Slot) {
 /// returning the previous private one. A context of the registry current on this thread is
 /// released first.
 pub fn make_current(ctx: Option<Context>) -> Option<Context> {
-    CURRENT.with(|c| {
-        let Ok(mut slot) = c.try_borrow_mut() else { return None };
-        if slot.id.is_some() {
-            release_slot(&mut slot);
-        }
-        std::mem::replace(&mut slot.ctx, ctx)
-    })
+    CURRENT
+        .try_with(|c| {
+            let Ok(mut slot) = c.try_borrow_mut() else { return None };
+            if slot.id.is_some() {
+                release_slot(&mut slot);
+            }
+            std::mem::replace(&mut slot.ctx, ctx)
+        })
+        .unwrap_or(None)
 }
 
 /// Moves the slot's registry context (and its drawable's buffers) back into the registry.
@@ -299,7 +305,7 @@ pub fn surface_size(id: SurfaceId) -> Option<(u32, u32)> {
 /// This thread's current context of the registry and its drawable.
 #[must_use]
 pub fn current() -> (Option<ContextId>, Option<SurfaceId>) {
-    CURRENT.with(|c| c.try_borrow().map(|s| (s.id, s.surface)).unwrap_or((None, None)))
+    CURRENT.try_with(|c| c.try_borrow().map(|s| (s.id, s.surface)).unwrap_or((None, None))).unwrap_or((None, None))
 }
 
 /// Makes context `id` current on this thread with drawable `surface` (or none: a context
@@ -314,7 +320,7 @@ pub fn make_context_current(
     surface: Option<SurfaceId>,
     revalidate: Option<Revalidate>,
 ) -> Result<(), WinsysError> {
-    CURRENT.with(|c| {
+    let r = CURRENT.try_with(|c| {
         let Ok(mut slot) = c.try_borrow_mut() else { return Err(WinsysError::BadAccess) };
         let Some(id) = id else {
             release_slot(&mut slot);
@@ -370,12 +376,15 @@ pub fn make_context_current(
         // The window may have changed since the drawable's buffers were last sized.
         slot.stale = revalidate.is_some();
         Ok(())
-    })
+    });
+    // After this thread's storage is gone (at exit) nothing can be current: releasing is all
+    // that is left to do, and it has been done.
+    r.unwrap_or(if id.is_none() { Ok(()) } else { Err(WinsysError::BadAccess) })
 }
 
 /// Marks this thread's drawable as possibly resized (after a swap); see the module docs.
 pub fn mark_stale() {
-    CURRENT.with(|c| {
+    let _ = CURRENT.try_with(|c| {
         if let Ok(mut s) = c.try_borrow_mut() {
             s.stale = s.revalidate.is_some();
         }
@@ -387,15 +396,18 @@ pub fn mark_stale() {
 /// use on another thread.
 pub fn with_surface<R>(id: SurfaceId, f: impl FnOnce(SurfaceAccess<'_>) -> R) -> Option<R> {
     let mut f = Some(f);
-    let here = CURRENT.with(|c| {
-        let mut slot = c.try_borrow_mut().ok()?;
-        if slot.surface != Some(id) {
-            return None;
-        }
-        let ctx = slot.ctx.as_mut()?;
-        let f = f.take()?;
-        Some(f(SurfaceAccess::Context(ctx)))
-    });
+    let here = CURRENT
+        .try_with(|c| {
+            let mut slot = c.try_borrow_mut().ok()?;
+            if slot.surface != Some(id) {
+                return None;
+            }
+            let ctx = slot.ctx.as_mut()?;
+            let f = f.take()?;
+            Some(f(SurfaceAccess::Context(ctx)))
+        })
+        .ok()
+        .flatten();
     if here.is_some() {
         return here;
     }

@@ -111,7 +111,7 @@ thread_local! {
 pub use crate::current::{make_current, with_current};
 
 fn with_glut<R: Default>(f: impl FnOnce(&mut GlutState) -> R) -> R {
-    GLUT.with(|g| g.try_borrow_mut().map(|mut s| f(&mut s)).unwrap_or_default())
+    GLUT.try_with(|g| g.try_borrow_mut().map(|mut s| f(&mut s)).unwrap_or_default()).unwrap_or_default()
 }
 
 /// The window size ILLUM_SIZE asks for, if it is set and well formed.

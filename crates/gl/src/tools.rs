@@ -12,11 +12,17 @@ use std::{fs, io};
 pub const LIBRARY_FILE: &str = "libillum_gl.so";
 
 /// The names the library is installed under: Mesa's and freeglut's (Debian 12's freeglut is
-/// `libglut.so.3.12`), GLVND's `libOpenGL.so.0`, and the unversioned names a linker looks for.
-pub const LIBRARY_NAMES: [&str; 8] = [
+/// `libglut.so.3.12`), GLVND's `libOpenGL.so.0`, EGL's and OSMesa's, and the unversioned names
+/// a linker looks for. (The glvnd vendor names, `libGLX_illum.so.0` and `libEGL_illum.so.0`,
+/// live in a folder of their own: see scripts/install-illum-gl.sh.)
+pub const LIBRARY_NAMES: [&str; 12] = [
     "libGL.so.1",
     "libGL.so",
     "libOpenGL.so.0",
+    "libEGL.so.1",
+    "libEGL.so",
+    "libOSMesa.so.8",
+    "libOSMesa.so",
     "libGLU.so.1",
     "libGLU.so",
     "libglut.so.3",

@@ -61,7 +61,6 @@ mod req {
     pub(super) const SWAP_BUFFERS: u8 = 11;
     pub(super) const CREATE_GLX_PIXMAP: u8 = 13;
     pub(super) const DESTROY_GLX_PIXMAP: u8 = 15;
-    pub(super) const QUERY_CONTEXT: u8 = 25;
     pub(super) const MAKE_CONTEXT_CURRENT: u8 = 26;
     pub(super) const CREATE_PBUFFER: u8 = 27;
     pub(super) const DESTROY_PBUFFER: u8 = 28;
@@ -289,6 +288,16 @@ fn state() -> MutexGuard<'static, State> {
 thread_local! {
     /// The display and drawables of this thread's current GLX context.
     static CURRENT: Cell<(usize, Xid, Xid)> = const { Cell::new((0, 0, 0)) };
+}
+
+/// This thread's current display and drawables (zeros once the thread's storage is gone, at
+/// exit, when atexit handlers may still call in).
+fn cur() -> (usize, Xid, Xid) {
+    CURRENT.try_with(Cell::get).unwrap_or_default()
+}
+
+fn set_cur(v: (usize, Xid, Xid)) {
+    let _ = CURRENT.try_with(|c| c.set(v));
 }
 
 /// The configs of a screen, made at the first request.
@@ -565,7 +574,7 @@ unsafe fn show(x: &X, dpy: *mut Display, xid: Xid, swap: bool) {
 /// After glFlush or glFinish: a front buffer drawn into is shown (single-buffered windows,
 /// pixmaps, or glDrawBuffer(GL_FRONT)).
 pub(crate) fn flushed() {
-    let (dpy, draw, _) = CURRENT.with(Cell::get);
+    let (dpy, draw, _) = cur();
     if dpy == 0 || draw == 0 {
         return;
     }
@@ -588,7 +597,7 @@ unsafe fn make_current(x: &X, dpy: *mut Display, draw: Xid, read: Xid, ctx: GlxC
             return FALSE;
         }
         let _ = current::make_context_current(None, None, None);
-        CURRENT.with(|c| c.set((0, 0, 0)));
+        set_cur((0, 0, 0));
         return TRUE;
     }
     let id = context_id(ctx);
@@ -619,7 +628,7 @@ unsafe fn make_current(x: &X, dpy: *mut Display, draw: Xid, read: Xid, ctx: GlxC
     };
     match current::make_context_current(Some(id), Some(surface), Some(revalidate)) {
         Ok(()) => {
-            CURRENT.with(|c| c.set((dpy as usize, draw, read)));
+            set_cur((dpy as usize, draw, read));
             TRUE
         }
         Err(e) => {
@@ -844,6 +853,7 @@ glx! {
                 return ptr::null_mut();
             }
             let mut requests = pairs(attribs);
+            if std::env::var_os("ILLUM_GLX_TRACE").is_some() { eprintln!("glXChooseFBConfig {requests:x?}"); }
             // GLX 1.4 Table 3.4's defaults that differ from "don't care".
             for (a, v) in [(GLX_RENDER_TYPE, GLX_RGBA_BIT), (GLX_DRAWABLE_TYPE, GLX_WINDOW_BIT)] {
                 if !requests.iter().any(|&(b, _)| b == a) {
@@ -1028,16 +1038,16 @@ glx! {
     /// glXGetCurrentContext.
     fn glXGetCurrentContext() -> GlxContext {
         match current::current().0 {
-            Some(id) if CURRENT.with(Cell::get).0 != 0 => id as usize as GlxContext,
+            Some(id) if cur().0 != 0 => id as usize as GlxContext,
             _ => ptr::null_mut(),
         }
     }
     /// glXGetCurrentDrawable.
-    fn glXGetCurrentDrawable() -> Xid { CURRENT.with(Cell::get).1 }
+    fn glXGetCurrentDrawable() -> Xid { cur().1 }
     /// glXGetCurrentReadDrawable.
-    fn glXGetCurrentReadDrawable() -> Xid { CURRENT.with(Cell::get).2 }
+    fn glXGetCurrentReadDrawable() -> Xid { cur().2 }
     /// glXGetCurrentDisplay.
-    fn glXGetCurrentDisplay() -> *mut Display { CURRENT.with(Cell::get).0 as *mut Display }
+    fn glXGetCurrentDisplay() -> *mut Display { cur().0 as *mut Display }
     /// glXSwapBuffers: the back buffer becomes the front and is put into the window.
     fn glXSwapBuffers(dpy: *mut Display, drawable: Xid) -> () {
         with_x((), |x| unsafe {
@@ -1050,7 +1060,7 @@ glx! {
                 return;
             }
             show(x, dpy, drawable, true);
-            if CURRENT.with(Cell::get).1 == drawable {
+            if cur().1 == drawable {
                 current::mark_stale();
             }
         })

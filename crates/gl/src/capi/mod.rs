@@ -12,6 +12,7 @@
 
 #![allow(unsafe_code)]
 
+mod egl;
 mod gl;
 mod glu;
 mod glut;

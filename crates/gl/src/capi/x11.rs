@@ -381,18 +381,6 @@ pub(crate) fn convert(fb: &Framebuffer, out: &mut [u32]) {
     }
 }
 
-/// `XDisplayString` of a display, for messages.
-///
-/// # Safety
-/// `dpy` is an open display.
-pub(crate) unsafe fn display_name(x: &X, dpy: *mut Display) -> String {
-    // SAFETY: Xlib returns the display's own NUL-terminated name.
-    unsafe {
-        let s = (x.xlib.XDisplayString)(dpy);
-        if s.is_null() { String::new() } else { std::ffi::CStr::from_ptr(s).to_string_lossy().into_owned() }
-    }
-}
-
 /// The id of a screen's default visual.
 ///
 /// # Safety
