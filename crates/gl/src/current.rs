@@ -10,9 +10,10 @@
 //! drawable destroyed while current stays until no context draws into it (GLX 1.4 §3.3.7 and
 //! §3.3.5, EGL 1.5 §3.7.3). A thread that exits with a context current releases it.
 //!
-//! After a swap the window system may have resized the window; the thread's slot then holds a
-//! `stale` flag, and the next GL call first asks the window system (a hook it registered) for
-//! the drawable's size, as Mesa's drivers revalidate a drawable at the first draw after a swap.
+//! After a swap (and at glViewport) the window may have been resized; the thread's slot then
+//! holds a `stale` flag, and the next GL call first asks the window system (a hook it
+//! registered) for the drawable's size, as Mesa's drivers revalidate a drawable after a swap
+//! and at glViewport.
 
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -382,7 +383,8 @@ pub fn make_context_current(
     r.unwrap_or(if id.is_none() { Ok(()) } else { Err(WinsysError::BadAccess) })
 }
 
-/// Marks this thread's drawable as possibly resized (after a swap); see the module docs.
+/// Marks this thread's drawable as possibly resized (after a swap, and at glViewport); see the
+/// module docs.
 pub fn mark_stale() {
     let _ = CURRENT.try_with(|c| {
         if let Ok(mut s) = c.try_borrow_mut() {

@@ -247,8 +247,12 @@ entry! {
     fn glOrtho(l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) { with_current(|c| c.ortho(l, r, b, t, n, f)) }
     /// glFrustum.
     fn glFrustum(l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) { with_current(|c| c.frustum(l, r, b, t, n, f)) }
-    /// glViewport.
-    fn glViewport(x: i32, y: i32, w: i32, h: i32) { with_current(|c| c.viewport(x, y, w, h)) }
+    /// glViewport: also makes the window system check the window's size first (as Mesa's
+    /// drivers do), since programs call it when their window was resized.
+    fn glViewport(x: i32, y: i32, w: i32, h: i32) {
+        crate::current::mark_stale();
+        with_current(|c| c.viewport(x, y, w, h))
+    }
     /// glDepthRange.
     fn glDepthRange(n: f64, f: f64) { with_current(|c| c.depth_range(n, f)) }
     /// glShadeModel.

@@ -17,6 +17,7 @@ mod gl;
 mod glu;
 mod glut;
 mod glx;
+mod osmesa;
 mod x11;
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -57,6 +58,7 @@ pub(crate) fn guard<R: Fallback>(body: impl FnOnce() -> R) -> R {
 pub(crate) fn flushed() {
     crate::glut::notice_flush();
     glx::flushed();
+    osmesa::flushed();
 }
 
 /// Records GL_INVALID_ENUM on the current context.

@@ -68,6 +68,11 @@ impl SurfaceBuffers {
         self.front.as_ref().unwrap_or(&self.main)
     }
 
+    /// The front colour buffer, to load (OSMesa's buffer holds the first contents).
+    pub fn shown_mut(&mut self) -> &mut Framebuffer {
+        self.front.as_mut().unwrap_or(&mut self.main)
+    }
+
     /// glXSwapBuffers on buffers no context holds: the back buffer's colours become the front's
     /// (the back keeps its contents, which GLX leaves undefined).
     pub fn swap(&mut self) {

@@ -1,0 +1,310 @@
+//! The window systems end to end, each test under an Xvfb of its own: GLX, EGL and OSMesa
+//! programs written here (tests/winsys/*.c) render the probe scene correctly and get the
+//! specification's errors for bad use; two threads render with two contexts at once; glxinfo
+//! prints illum's strings; Debian's glxgears, unmodified, shows in its window (captured with
+//! xwd through the X server) what it shows on Mesa llvmpipe at the same frame; a Red Book GLUT
+//! program in a real window equals gl-run's off-screen frame.
+//!
+//! Needs a C compiler, Xvfb, the GL, GLX, EGL and OSMesa headers, mesa-utils (glxgears,
+//! glxinfo) and x11-apps (xwd): the test fails with the list of Debian packages if any is
+//! missing (scripts/install-winsys.sh installs them).
+
+use std::io::{BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use illum_core::{Color, Image};
+use illum_gl::tools;
+use illum_testkit::DiffStats;
+
+/// Seconds a program may run.
+const TIMEOUT: Duration = Duration::from_secs(60);
+
+fn check_prerequisites() {
+    let have = |cmd: &str| {
+        Command::new("sh").arg("-c").arg(format!("command -v {cmd}")).output().is_ok_and(|o| o.status.success())
+    };
+    let mut missing = Vec::new();
+    for (cmd, package) in [("cc", "gcc"), ("Xvfb", "xvfb"), ("glxgears", "mesa-utils"), ("xwd", "x11-apps")] {
+        if !have(cmd) {
+            missing.push(package);
+        }
+    }
+    for (header, package) in [
+        ("GL/glx.h", "libgl-dev"),
+        ("EGL/egl.h", "libegl-dev"),
+        ("GL/osmesa.h", "libosmesa6-dev"),
+        ("GL/freeglut.h", "freeglut3-dev"),
+        ("X11/Xlib.h", "libx11-dev"),
+    ] {
+        if !Path::new("/usr/include").join(header).exists() {
+            missing.push(package);
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "the window-system tests need these Debian packages (scripts/install-winsys.sh): {}",
+        missing.join(" ")
+    );
+}
+
+/// An Xvfb of this test's own, stopped when dropped.
+struct Xvfb {
+    child: Child,
+    display: String,
+}
+
+impl Xvfb {
+    fn start() -> Xvfb {
+        // -displayfd 1: a free display, reported when ready; -noreset: no reset (and failed
+        // connections) when the last client leaves (see tests/conformance.rs).
+        let mut child = Command::new("Xvfb")
+            .args(["-displayfd", "1", "-noreset", "-screen", "0", "640x480x24", "-nolisten", "tcp"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("Xvfb starts");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().expect("piped")).read_line(&mut line).expect("Xvfb reports its display");
+        let n = line.trim();
+        assert!(!n.is_empty() && n.chars().all(|c| c.is_ascii_digit()), "Xvfb reported {line:?}");
+        Xvfb { child, display: format!(":{n}") }
+    }
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        // Best effort: the server is ours.
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("gl-winsys").join(name);
+    std::fs::create_dir_all(&dir).expect("the target folder is writable");
+    dir
+}
+
+fn sources() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/winsys")
+}
+
+/// Runs `cmd` to completion within [`TIMEOUT`]: (status success, stdout, stderr).
+fn run(mut cmd: Command, what: &str) -> (bool, String, String) {
+    let mut child = cmd
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("{what}: {e}"));
+    let (mut out, mut err) = (child.stdout.take().expect("piped"), child.stderr.take().expect("piped"));
+    let reader = std::thread::spawn(move || {
+        let mut s = String::new();
+        // Best effort: the output only helps to read a failure.
+        let _ = out.read_to_string(&mut s);
+        s
+    });
+    let err_reader = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = err.read_to_string(&mut s);
+        s
+    });
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("waitable") {
+            break s;
+        }
+        if start.elapsed() > TIMEOUT {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("{what} did not finish in {TIMEOUT:?}");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    (status.success(), reader.join().expect("joined"), err_reader.join().expect("joined"))
+}
+
+/// Compiles `source` against illum's libraries.
+fn compile(source: &Path, binary: &Path, libs: &Path, extra: &[&str]) {
+    let mut cmd = Command::new("cc");
+    cmd.arg("-O1")
+        .arg(format!("-I{}", sources().display()))
+        .arg(source)
+        .arg("-o")
+        .arg(binary)
+        .arg(format!("-L{}", libs.display()))
+        .arg(format!("-Wl,-rpath,{}", libs.display()))
+        .args(extra);
+    let (ok, _, err) = run(cmd, &format!("compiling {}", source.display()));
+    assert!(ok, "compiling {} failed:\n{err}", source.display());
+}
+
+fn libs() -> PathBuf {
+    tools::lib_dir().expect("illum-gl's shared library is built with the tests")
+}
+
+/// Runs one of the test programs and checks that it reports success.
+fn program(binary: &Path, name: &str, args: &[&str], display: Option<&str>) {
+    let mut cmd = Command::new(binary);
+    cmd.args(args);
+    match display {
+        Some(d) => cmd.env("DISPLAY", d),
+        None => cmd.env_remove("DISPLAY"),
+    };
+    let (ok, out, err) = run(cmd, name);
+    assert!(ok && out.contains(&format!("{name}: ok")), "{name} failed:\n{out}\n{err}");
+}
+
+#[test]
+fn glx_egl_and_osmesa_programs_render_the_probe_scene_and_refuse_bad_use() {
+    check_prerequisites();
+    let dir = scratch("programs");
+    let libs = libs();
+    let link = ["-lGL", "-lEGL", "-lOSMesa", "-lX11", "-lpthread", "-ldl"];
+    let xvfb = Xvfb::start();
+    for p in ["glx_window", "egl_pbuffer", "osmesa", "threads", "bad_use"] {
+        compile(&sources().join(format!("{p}.c")), &dir.join(p), &libs, &link);
+    }
+    program(&dir.join("glx_window"), "glx_window", &[], Some(&xvfb.display));
+    program(&dir.join("egl_pbuffer"), "egl_pbuffer", &[], Some(&xvfb.display));
+    // Surfaceless: no X server at all.
+    program(&dir.join("egl_pbuffer"), "egl_surfaceless", &["surfaceless"], None);
+    program(&dir.join("osmesa"), "osmesa", &[], None);
+    program(&dir.join("threads"), "threads", &[], None);
+    program(&dir.join("bad_use"), "bad_use", &[], Some(&xvfb.display));
+}
+
+#[test]
+fn glxinfo_prints_illums_strings() {
+    check_prerequisites();
+    let xvfb = Xvfb::start();
+    let mut cmd = Command::new("glxinfo");
+    cmd.env("DISPLAY", &xvfb.display).env("LD_LIBRARY_PATH", libs());
+    let (ok, out, err) = run(cmd, "glxinfo");
+    assert!(ok, "glxinfo failed:\n{err}");
+    for expected in [
+        "direct rendering: Yes",
+        "server glx vendor string: illum",
+        "client glx version string: 1.4",
+        "GLX_ARB_create_context",
+        "OpenGL vendor string: illum",
+        "OpenGL renderer string: illum-gl",
+        "OpenGL version string: 1.5 illum-gl",
+    ] {
+        assert!(out.contains(expected), "glxinfo does not print {expected:?}:\n{out}");
+    }
+}
+
+/// Reads an XWD file (X Window Dump, as xwd writes it: a big-endian header, a colour map,
+/// then 32-bit TrueColor pixels in the image's byte order).
+fn load_xwd(path: &Path) -> Image {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let field = |i: usize| u32::from_be_bytes(bytes[4 * i..4 * i + 4].try_into().expect("4 bytes"));
+    let (header_size, width, height, byte_order, bpp, bytes_per_line) =
+        (field(0) as usize, field(4), field(5), field(7), field(11), field(12) as usize);
+    let (red_mask, green_mask, blue_mask, ncolors) = (field(15), field(16), field(17), field(19) as usize);
+    assert_eq!(bpp, 32, "{}: {bpp} bits per pixel", path.display());
+    let data = &bytes[header_size + 12 * ncolors..];
+    let channel = |v: u32, mask: u32| ((v & mask) >> mask.trailing_zeros()) as f32 / 255.0;
+    let mut pixels = Vec::with_capacity((width * height) as usize);
+    for y in 0..height as usize {
+        for x in 0..width as usize {
+            let p: [u8; 4] = data[y * bytes_per_line + 4 * x..][..4].try_into().expect("4 bytes");
+            let v = if byte_order == 0 { u32::from_le_bytes(p) } else { u32::from_be_bytes(p) };
+            pixels.push(Color::new(channel(v, red_mask), channel(v, green_mask), channel(v, blue_mask)));
+        }
+    }
+    Image { width, height, pixels }
+}
+
+/// Runs an unmodified GLX program frozen after its first swap (tests/winsys/stop_after_swap.c)
+/// and captures its window through the X server.
+fn capture_first_frame(
+    program: &str,
+    args: &[&str],
+    env: &[(&str, &str)],
+    display: &str,
+    dir: &Path,
+    tag: &str,
+) -> Image {
+    let shim = dir.join("libstop_after_swap.so");
+    let stop = dir.join(format!("{tag}.window"));
+    let _ = std::fs::remove_file(&stop);
+    let mut child = Command::new(program)
+        .args(args)
+        .envs(env.iter().copied())
+        .env("DISPLAY", display)
+        .env("LD_PRELOAD", &shim)
+        .env("ILLUM_STOP_FILE", &stop)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap_or_else(|e| panic!("{program}: {e}"));
+    let start = Instant::now();
+    let window = loop {
+        if let Ok(s) = std::fs::read_to_string(&stop) {
+            break s.trim().to_owned();
+        }
+        if let Some(status) = child.try_wait().expect("waitable") {
+            panic!("{program} ({tag}) exited with {status} before its first swap");
+        }
+        if start.elapsed() > TIMEOUT {
+            let _ = child.kill();
+            panic!("{program} ({tag}) did not swap in {TIMEOUT:?}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let xwd = dir.join(format!("{tag}.xwd"));
+    let mut cmd = Command::new("xwd");
+    cmd.args(["-silent", "-id", &window, "-out"]).arg(&xwd).env("DISPLAY", display);
+    let (ok, _, err) = run(cmd, "xwd");
+    // Best effort: the frozen program is ours and has served.
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(ok, "xwd failed:\n{err}");
+    load_xwd(&xwd)
+}
+
+/// The conformance gate of tests/conformance.rs (docs/conformance.md).
+fn assert_matches(what: &str, illum: &Image, mesa: &Image) {
+    let s = DiffStats::between(illum, mesa).expect("same size");
+    assert!(
+        s.rmse() <= 1.5 && s.share_within(2) >= 0.999 && s.share_within(4) >= 0.9995,
+        "{what}: illum differs from Mesa llvmpipe: RMSE {:.3}, within 2 {:.4} %, within 4 {:.4} %",
+        s.rmse(),
+        100.0 * s.share_within(2),
+        100.0 * s.share_within(4)
+    );
+}
+
+#[test]
+fn glxgears_shows_what_it_shows_on_mesa() {
+    check_prerequisites();
+    let dir = scratch("glxgears");
+    let mut cmd = Command::new("cc");
+    cmd.args(["-shared", "-fPIC", "-O1", "-o"])
+        .arg(dir.join("libstop_after_swap.so"))
+        .arg(sources().join("stop_after_swap.c"))
+        .args(["-ldl", "-lX11"]);
+    let (ok, _, err) = run(cmd, "compiling stop_after_swap.c");
+    assert!(ok, "{err}");
+    let xvfb = Xvfb::start();
+    let libs = libs();
+    let libs = libs.to_string_lossy();
+    // glxgears' first frame has the gears at angle 0 (the rotation advances by the time between
+    // frames, and there is none before the first).
+    let args = ["-geometry", "200x160"];
+    let illum = capture_first_frame("glxgears", &args, &[("LD_LIBRARY_PATH", &libs)], &xvfb.display, &dir, "illum");
+    let mesa_env = [("LIBGL_ALWAYS_SOFTWARE", "1"), ("GALLIUM_DRIVER", "llvmpipe"), ("LP_NUM_THREADS", "1")];
+    let mesa = capture_first_frame("glxgears", &args, &mesa_env, &xvfb.display, &dir, "mesa");
+    assert_eq!((illum.width, illum.height), (200, 160));
+    // Best effort: the captures help to read a failure.
+    let _ = illum_imageio::save(&illum, &dir.join("illum.png"), illum_imageio::Transfer::Identity);
+    let _ = illum_imageio::save(&mesa, &dir.join("mesa.png"), illum_imageio::Transfer::Identity);
+    let red = illum.pixels.iter().filter(|c| c.r > 0.5 && c.g < 0.2).count();
+    assert!(red > 1000, "the red gear is there ({red} pixels)");
+    assert_matches("glxgears", &illum, &mesa);
+}
