@@ -9,7 +9,7 @@ use super::{RawMemory, invalid_enum, read, read_n, typed, write};
 use crate::arrays::{norm_signed, norm_unsigned};
 use crate::consts::*;
 use crate::enums::*;
-use crate::glut::{notice_flush, with_current};
+use crate::glut::with_current;
 use crate::{ClearBuffers, GlError, LightId};
 
 /// Declares safe entry points (no pointer arguments).
@@ -247,8 +247,12 @@ entry! {
     fn glOrtho(l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) { with_current(|c| c.ortho(l, r, b, t, n, f)) }
     /// glFrustum.
     fn glFrustum(l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) { with_current(|c| c.frustum(l, r, b, t, n, f)) }
-    /// glViewport.
-    fn glViewport(x: i32, y: i32, w: i32, h: i32) { with_current(|c| c.viewport(x, y, w, h)) }
+    /// glViewport: also makes the window system check the window's size first (as Mesa's
+    /// drivers do), since programs call it when their window was resized.
+    fn glViewport(x: i32, y: i32, w: i32, h: i32) {
+        crate::current::mark_stale();
+        with_current(|c| c.viewport(x, y, w, h))
+    }
     /// glDepthRange.
     fn glDepthRange(n: f64, f: f64) { with_current(|c| c.depth_range(n, f)) }
     /// glShadeModel.
@@ -344,12 +348,12 @@ entry! {
     /// glFlush: also completes a single-buffered GLUT frame.
     fn glFlush() {
         with_current(|c| c.flush());
-        notice_flush();
+        super::flushed();
     }
     /// glFinish: also completes a single-buffered GLUT frame.
     fn glFinish() {
         with_current(|c| c.finish());
-        notice_flush();
+        super::flushed();
     }
     /// glGetError.
     fn glGetError() -> u32 { with_current(|c| c.get_error().map_or(GL_NO_ERROR, GlError::code)) }
@@ -828,10 +832,10 @@ entry! {
     fn glClearAccum(_r: f32, _g: f32, _b: f32, _a: f32) {}
     /// glClearIndex (accepted).
     fn glClearIndex(_c: f32) {}
-    /// glDrawBuffer (accepted; one colour buffer).
-    fn glDrawBuffer(_mode: u32) {}
-    /// glReadBuffer (accepted).
-    fn glReadBuffer(_mode: u32) {}
+    /// glDrawBuffer.
+    fn glDrawBuffer(mode: u32) { with_current(|c| c.draw_buffer(mode)) }
+    /// glReadBuffer.
+    fn glReadBuffer(mode: u32) { with_current(|c| c.read_buffer(mode)) }
     /// glFogf (accepted).
     fn glFogf(_p: u32, _v: f32) {}
     /// glFogi (accepted).
