@@ -35,7 +35,7 @@ shift || true
 targets=("$@")
 # Inputs per target for --ci: about 45 s each at the rates of round 2 in docs/reliability.md.
 declare -A ci_runs=([scene_toml]=200000 [scene_obj]=70000 [mtl]=200000 [newell]=1200000 [png]=100000 [gl_calls]=200000
-    [illumpart]=1000000 [radiosity_solution]=300000)
+    [illumpart]=1000000 [radiosity_solution]=300000 [scene_ply]=100000)
 if [ ${#targets[@]} -eq 0 ]; then
     mapfile -t targets < <(sed -n 's/^name = "\(.*\)"$/\1/p' fuzz/Cargo.toml | grep -v '^illum-fuzz$')
 fi

@@ -1,5 +1,5 @@
 //! Fuzz entry points for illum-scene's parsers: the TOML scene loader, the OBJ reader with its
-//! MTL libraries, the MTL parser alone and Newell's patch format.
+//! MTL libraries, the MTL parser alone, Newell's patch format and the PLY reader.
 //!
 //! Shared by the cargo-fuzz targets (`fuzz/fuzz_targets/`, nightly) and by the stable test
 //! `crates/scene/tests/regressions.rs`, which replays the committed corpus `fuzz/corpus/` through
@@ -87,5 +87,14 @@ pub fn newell(data: &[u8]) {
         let mesh = bezier_patches(&patches, 2, true);
         assert!(mesh.positions.iter().all(|p| p.is_finite()));
         assert!(mesh.triangles.iter().flatten().all(|&i| (i as usize) < mesh.positions.len()));
+    }
+}
+
+/// A PLY model from bytes, loaded as `illum render m/a.ply` would (ASCII or binary by its header).
+pub fn scene_ply(data: &[u8]) {
+    let mut files = MemoryFiles::new();
+    files.insert("m/a.ply", data);
+    if let Ok((scene, _)) = load_from(Path::new("m/a.ply"), &files) {
+        check_scene(&scene);
     }
 }

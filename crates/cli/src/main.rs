@@ -146,9 +146,9 @@ fn load(path: &Path) -> Result<Scene> {
     Ok(scene)
 }
 
-/// Is `path` an OBJ model (whose camera the loader framed for the default image size)?
+/// Is `path` an OBJ or PLY model (whose camera the loader framed for the default image size)?
 fn is_model(path: &Path) -> bool {
-    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj"))
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj") || e.eq_ignore_ascii_case("ply"))
 }
 
 /// Applies the options shared by `render` and `sheet`, and the image size, to `scene`.

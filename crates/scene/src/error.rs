@@ -4,30 +4,70 @@ use std::fmt;
 use std::path::PathBuf;
 
 /// A place in an input file: `file:line`, or `file:line:column` where the column is known
-/// (TOML values). Lines and columns count from 1.
+/// (TOML values), a byte offset in a binary file (`file, byte N`: binary PLY, GLB), or a JSON
+/// pointer into a glTF document (`file#/meshes/3/primitives/0/indices`, RFC 6901's URI fragment
+/// form). Lines, columns count from 1; byte offsets from 0.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Location {
     /// The file name as given to the loader (for messages only).
     pub file: String,
-    /// Line number, from 1.
-    pub line: u32,
-    /// Column in characters, from 1, where known.
-    pub column: Option<u32>,
+    /// Where in the file.
+    pub place: Place,
+}
+
+/// Where in a file a [`Location`] points.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Place {
+    /// A line of a text file, from 1, and the column in characters, from 1, where known.
+    Line {
+        /// Line number, from 1.
+        line: u32,
+        /// Column in characters, from 1, where known.
+        column: Option<u32>,
+    },
+    /// A byte offset, from 0, in a binary file.
+    Byte(u64),
+    /// A JSON pointer (RFC 6901) into a JSON document: `/meshes/3/primitives/0/indices`, or
+    /// empty for the whole document.
+    Pointer(String),
 }
 
 impl Location {
     /// `file:line`.
     #[must_use]
     pub fn line(file: &str, line: u32) -> Location {
-        Location { file: file.to_owned(), line, column: None }
+        Location { file: file.to_owned(), place: Place::Line { line, column: None } }
+    }
+
+    /// `file, byte offset`.
+    #[must_use]
+    pub fn byte(file: &str, offset: u64) -> Location {
+        Location { file: file.to_owned(), place: Place::Byte(offset) }
+    }
+
+    /// `file#pointer`, a JSON pointer such as `/meshes/3/primitives/0/indices`.
+    #[must_use]
+    pub fn pointer(file: &str, pointer: impl Into<String>) -> Location {
+        Location { file: file.to_owned(), place: Place::Pointer(pointer.into()) }
+    }
+
+    /// The line number, for a place in a text file.
+    #[must_use]
+    pub fn line_number(&self) -> Option<u32> {
+        match self.place {
+            Place::Line { line, .. } => Some(line),
+            _ => None,
+        }
     }
 }
 
 impl fmt::Display for Location {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.column {
-            Some(col) => write!(f, "{}:{}:{}", self.file, self.line, col),
-            None => write!(f, "{}:{}", self.file, self.line),
+        match &self.place {
+            Place::Line { line, column: Some(col) } => write!(f, "{}:{line}:{col}", self.file),
+            Place::Line { line, column: None } => write!(f, "{}:{line}", self.file),
+            Place::Byte(offset) => write!(f, "{}, byte {offset}", self.file),
+            Place::Pointer(p) => write!(f, "{}#{p}", self.file),
         }
     }
 }
@@ -49,7 +89,7 @@ pub enum SceneError {
         source: std::io::Error,
     },
     /// The file's extension names no format the loader knows.
-    #[error("{}: unknown scene format (expected .toml or .obj)", .path.display())]
+    #[error("{}: unknown scene format (expected .toml, .obj or .ply)", .path.display())]
     UnknownFormat {
         /// The file.
         path: PathBuf,
@@ -172,7 +212,7 @@ impl LineIndex {
         let start = self.starts[line - 1];
         // The column counts characters; a span never starts inside a character.
         let column = text.get(start..offset).map_or(1, |s| s.chars().count() + 1);
-        Location { file: file.to_owned(), line: line as u32, column: Some(column as u32) }
+        Location { file: file.to_owned(), place: Place::Line { line: line as u32, column: Some(column as u32) } }
     }
 }
 
@@ -183,8 +223,10 @@ mod tests {
     #[test]
     fn location_displays_as_file_line_and_column() {
         assert_eq!(Location::line("a.obj", 3).to_string(), "a.obj:3");
-        let at = Location { file: "s.toml".into(), line: 2, column: Some(7) };
+        let at = Location { file: "s.toml".into(), place: Place::Line { line: 2, column: Some(7) } };
         assert_eq!(at.to_string(), "s.toml:2:7");
+        assert_eq!(Location::byte("b.ply", 1234).to_string(), "b.ply, byte 1234");
+        assert_eq!(Location::pointer("m.gltf", "/meshes/0").to_string(), "m.gltf#/meshes/0");
     }
 
     #[test]

@@ -18,10 +18,11 @@ mod model;
 pub mod mtl;
 pub mod obj;
 pub mod patches;
+pub mod ply;
 mod render;
 
 pub use camera::{Camera, Projection};
-pub use error::{Location, SceneError, Warning};
+pub use error::{Location, Place, SceneError, Warning};
 pub use load::{
     DEFAULT_VIEW_FROM, FileSource, Fs, MAX_COORDINATE, MAX_INPUT_BYTES, MAX_SHININESS, MAX_SPOT_EXPONENT,
     MAX_TRIANGLES, MaterialSource, MemoryFiles, default_view_from, load, load_from, load_from_with_sources, load_str,

@@ -21,6 +21,7 @@ use crate::file::{
     ModelName, ObjectFile, RenderFile, RotateFile, S, ScaleFile, SceneFile, ShadingName, ShapeName, SpecularName,
 };
 use crate::obj::{self, NormalSource, ObjOptions};
+use crate::ply;
 use crate::{
     Analytic, Camera, FlatNormal, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, NamedMaterial, Object, Projection, RenderSettings,
     Scene, ShadingMode, patches,
@@ -205,6 +206,10 @@ pub fn load_from_with_sources(
     let name = path.display().to_string();
     let base_dir = path.parent().unwrap_or(Path::new(""));
     let mut warnings = Vec::new();
+    if format == Format::Ply {
+        let scene = ply_scene(&bytes, &name, &mut warnings)?;
+        return Ok((scene, warnings, vec![MaterialSource::Scene]));
+    }
     let text = decode_text(&bytes, &name, format == Format::Obj, &mut warnings)?;
     let (scene, sources) = match format {
         Format::Toml => toml_scene(&text, &name, Some(base_dir), files, &mut warnings)?,
@@ -214,6 +219,7 @@ pub fn load_from_with_sources(
             let sources = vec![MaterialSource::Mtl { object: 0 }; scene.materials.len()];
             (scene, sources)
         }
+        Format::Ply => unreachable!("read as bytes above"),
     };
     Ok((scene, warnings, sources))
 }
@@ -242,6 +248,7 @@ pub fn load_str(text: &str, name: &str, base_dir: Option<&Path>) -> Result<(Scen
     let scene = match format {
         Format::Toml => toml_scene(text, name, base_dir, &Fs, &mut warnings)?.0,
         Format::Obj => obj_scene(text, name, base_dir, &Fs, &mut warnings)?,
+        Format::Ply => ply_scene(text.as_bytes(), name, &mut warnings)?,
     };
     Ok((scene, warnings))
 }
@@ -250,6 +257,7 @@ pub fn load_str(text: &str, name: &str, base_dir: Option<&Path>) -> Result<(Scen
 enum Format {
     Toml,
     Obj,
+    Ply,
 }
 
 impl Format {
@@ -258,6 +266,7 @@ impl Format {
         match ext.as_deref() {
             Some("toml") => Ok(Format::Toml),
             Some("obj") => Ok(Format::Obj),
+            Some("ply") => Ok(Format::Ply),
             _ => Err(SceneError::UnknownFormat { path: path.to_owned() }),
         }
     }
@@ -355,16 +364,30 @@ fn obj_scene(
     if model.parts.is_empty() {
         return Err(SceneError::Empty { at: Location::line(name, 1), message: "no faces to draw".into() });
     }
-    let objects = model
-        .parts
+    let parts = model.parts.into_iter().map(|part| (part.name, part.mesh, part.material)).collect();
+    Ok(model_scene(parts, model.materials))
+}
+
+/// A PLY mesh as a scene: one object of the default material, framed and lit as an OBJ model.
+fn ply_scene(bytes: &[u8], name: &str, warnings: &mut Vec<Warning>) -> Result<Scene, SceneError> {
+    let model = ply::read_ply(bytes, name, &ObjOptions::default(), MAX_TRIANGLES, warnings)?;
+    let stem = Path::new(name).file_stem().and_then(|s| s.to_str()).unwrap_or("model").to_owned();
+    let material = NamedMaterial { name: obj::DEFAULT_MATERIAL.into(), material: Material::default() };
+    Ok(model_scene(vec![(stem, model.mesh, 0)], vec![material]))
+}
+
+/// A model file's meshes (name, mesh, material index) as a scene, with the framing camera and
+/// default lights; vertex colours, where a mesh has them, are its ambient and diffuse colours.
+fn model_scene(parts: Vec<(String, Mesh, usize)>, materials: Vec<NamedMaterial>) -> Scene {
+    let objects = parts
         .into_iter()
-        .map(|part| {
-            let color_material = part.mesh.colors.as_ref().map(|_| ColorMaterial::AmbientAndDiffuse);
+        .map(|(name, mesh, material)| {
+            let color_material = mesh.colors.as_ref().map(|_| ColorMaterial::AmbientAndDiffuse);
             Object {
-                name: part.name,
-                mesh: Arc::new(part.mesh),
+                name,
+                mesh: Arc::new(mesh),
                 transform: Mat4::IDENTITY,
-                material: part.material,
+                material,
                 back_material: None,
                 shading: None,
                 color_material,
@@ -385,14 +408,14 @@ fn obj_scene(
         lights: Vec::new(),
         // MTL's illum 2 highlight is Blinn's (n·h)^Ns (mtl-illum.md).
         lighting: LightingModel::lecture_blinn(),
-        materials: model.materials,
+        materials,
         objects,
         render,
     };
     let from = default_view_from(&scene.objects);
     scene.camera = Scene::framing_camera(scene.bounds(), from, aspect(&render));
     scene.lights = Scene::default_lights(&scene.camera);
-    Ok(scene)
+    scene
 }
 
 fn aspect(render: &RenderSettings) -> f32 {
@@ -859,7 +882,11 @@ impl Validator<'_> {
                 let at = self.at(file);
                 let (path, bytes) = read_referenced(self.files, self.base_dir, file.get_ref(), &at)?;
                 let mesh_name = path.display().to_string();
-                let text = decode_text(&bytes, &mesh_name, true, self.warnings)?;
+                // By extension: `.ply` is PLY, anything else is read as OBJ (as it always was).
+                let kind = match Format::of(&path) {
+                    Ok(Format::Ply) => Format::Ply,
+                    _ => Format::Obj,
+                };
                 let normals = match o.smooth.as_ref().map(|b| *b.get_ref()) {
                     None => NormalSource::File,
                     Some(false) => NormalSource::Flat,
@@ -872,20 +899,30 @@ impl Validator<'_> {
                     None => ObjOptions::default().crease_angle,
                 };
                 let options = ObjOptions { normals, crease_angle };
-                let base = path.parent().map(Path::to_owned);
                 let budget = MAX_TRIANGLES - self.n_triangles;
-                let model =
-                    obj::read_obj(&text, &mesh_name, base.as_deref(), self.files, &options, budget, self.warnings)?;
-                if model.parts.is_empty() {
-                    return Err(SceneError::Empty { at, message: format!("{mesh_name} has no faces to draw") });
-                }
-                let mtl_index = self.mtl_materials(idx, s, &mesh_name, model.materials, materials, by_name)?;
-                let n_parts = model.parts.len();
-                for part in model.parts {
-                    let part_name = if n_parts == 1 { name.clone() } else { format!("{name}/{}", part.name) };
-                    let m = material.or_else(|| mtl_index.get(part.material).copied());
-                    self.add_triangles(s, part.mesh.n_triangles() as u128)?;
-                    parts.push((part_name, part.mesh, m));
+                if kind == Format::Ply {
+                    if let Some(t) = &o.materials {
+                        return Err(self.invalid(t, format!("{mesh_name} has no materials to replace; use `material`")));
+                    }
+                    let model = ply::read_ply(&bytes, &mesh_name, &options, budget, self.warnings)?;
+                    self.add_triangles(s, model.mesh.n_triangles() as u128)?;
+                    parts.push((name.clone(), model.mesh, material));
+                } else {
+                    let text = decode_text(&bytes, &mesh_name, true, self.warnings)?;
+                    let base = path.parent().map(Path::to_owned);
+                    let model =
+                        obj::read_obj(&text, &mesh_name, base.as_deref(), self.files, &options, budget, self.warnings)?;
+                    if model.parts.is_empty() {
+                        return Err(SceneError::Empty { at, message: format!("{mesh_name} has no faces to draw") });
+                    }
+                    let mtl_index = self.mtl_materials(idx, s, &mesh_name, model.materials, materials, by_name)?;
+                    let n_parts = model.parts.len();
+                    for part in model.parts {
+                        let part_name = if n_parts == 1 { name.clone() } else { format!("{name}/{}", part.name) };
+                        let m = material.or_else(|| mtl_index.get(part.material).copied());
+                        self.add_triangles(s, part.mesh.n_triangles() as u128)?;
+                        parts.push((part_name, part.mesh, m));
+                    }
                 }
             }
             _ => {

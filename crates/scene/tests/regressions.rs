@@ -37,6 +37,11 @@ fn the_newell_corpus_parses_without_panicking() {
     replay("newell", entries::newell);
 }
 
+#[test]
+fn the_ply_corpus_loads_without_panicking() {
+    replay("scene_ply", entries::scene_ply);
+}
+
 fn error(text: &str) -> String {
     match load_str(text, "s.toml", None) {
         Ok((scene, _)) => panic!("loaded {} triangles from\n{text}", scene.n_triangles()),

@@ -401,7 +401,7 @@ fn file_level_errors() {
     assert!(matches!(err, SceneError::Io { .. }));
     assert_eq!(err.to_string(), "cannot read /nonexistent/scene.toml");
     let err = load(Path::new("scene.yaml")).unwrap_err();
-    assert_eq!(err.to_string(), "scene.yaml: unknown scene format (expected .toml or .obj)");
+    assert_eq!(err.to_string(), "scene.yaml: unknown scene format (expected .toml, .obj or .ply)");
     // Errors in a referenced mesh name the mesh file and its line.
     let mut files = MemoryFiles::new();
     files.insert("s/scene.toml", "[[object]]\nshape = \"mesh\"\nfile = \"m/bad.obj\"\n");
