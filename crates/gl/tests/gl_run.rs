@@ -86,3 +86,36 @@ fn compile_errors_and_failing_programs_are_reported() {
     let err = gl_run(&GlRun { program: quiet, output: out.clone(), ..GlRun::default() }).expect_err("draws nothing");
     assert!(matches!(err, ToolError::NoFrame { .. }), "{err}");
 }
+
+#[test]
+fn issue_28_window_sizes_over_the_limits_are_errors_that_name_them() {
+    let dir = scratch("window_limits");
+    let huge = dir.join("huge.c");
+    std::fs::write(
+        &huge,
+        "#include <GL/glut.h>\nstatic void d(void) { glClear(GL_COLOR_BUFFER_BIT); glFlush(); }\n\
+         int main(int c, char **v) { glutInit(&c, v); glutInitWindowSize(100000, 100000);\n\
+         glutCreateWindow(\"huge\"); glutDisplayFunc(d); glutMainLoop(); return 0; }\n",
+    )
+    .expect("writable");
+    let out = dir.join("huge.png");
+    let err = gl_run(&GlRun { program: huge, output: out.clone(), ..GlRun::default() }).expect_err("too large");
+    let msg = err.to_string();
+    assert!(msg.contains("100000x100000") && msg.contains("GL_MAX_VIEWPORT_DIMS (16384x16384)"), "{msg}");
+    assert!(!out.exists(), "no frame written");
+    // ILLUM_SIZE (gl-run --size) over the pixel limit, and malformed, are errors too.
+    let c01 = programs().join("c01_defaults.c");
+    let err = run("c01_defaults.c", &out, Some((16384, 8192)), None).expect_err("too many pixels");
+    assert!(err.to_string().contains("ILLUM_SIZE=16384x8192") && err.to_string().contains("67108864"), "{err}");
+    let libs = lib_dir().expect("built");
+    let binary = dir.join("c01");
+    illum_gl::tools::compile(&c01, &binary, &libs, &[format!("-I{}", programs().display())]).expect("compiles");
+    let o = std::process::Command::new(&binary)
+        .env("ILLUM_SIZE", "640by480")
+        .env("ILLUM_OUTPUT", dir.join("c01.png"))
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("ILLUM_SIZE=\"640by480\" is not WIDTHxHEIGHT"), "{stderr}");
+}

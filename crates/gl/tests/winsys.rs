@@ -204,7 +204,7 @@ fn load_xwd(path: &Path) -> Image {
     let field = |i: usize| u32::from_be_bytes(bytes[4 * i..4 * i + 4].try_into().expect("4 bytes"));
     let (header_size, width, height, byte_order, bpp, bytes_per_line) =
         (field(0) as usize, field(4), field(5), field(7), field(11), field(12) as usize);
-    let (red_mask, green_mask, blue_mask, ncolors) = (field(15), field(16), field(17), field(19) as usize);
+    let (red_mask, green_mask, blue_mask, ncolors) = (field(14), field(15), field(16), field(19) as usize);
     assert_eq!(bpp, 32, "{}: {bpp} bits per pixel", path.display());
     let data = &bytes[header_size + 12 * ncolors..];
     let channel = |v: u32, mask: u32| ((v & mask) >> mask.trailing_zeros()) as f32 / 255.0;
@@ -307,4 +307,137 @@ fn glxgears_shows_what_it_shows_on_mesa() {
     let red = illum.pixels.iter().filter(|c| c.r > 0.5 && c.g < 0.2).count();
     assert!(red > 1000, "the red gear is there ({red} pixels)");
     assert_matches("glxgears", &illum, &mesa);
+}
+
+/// Captures the window named `name` once its contents have settled (two captures alike, not
+/// all black).
+fn capture_settled(name: &str, display: &str, dir: &Path) -> Image {
+    let xwd = dir.join(format!("{name}.xwd"));
+    let start = Instant::now();
+    let mut last: Option<Image> = None;
+    loop {
+        let mut cmd = Command::new("xwd");
+        cmd.args(["-silent", "-name", name, "-out"]).arg(&xwd).env("DISPLAY", display);
+        let (ok, _, _) = run(cmd, "xwd");
+        if ok {
+            let image = load_xwd(&xwd);
+            let lit = image.pixels.iter().any(|c| c.r + c.g + c.b > 0.0);
+            if lit && last.as_ref() == Some(&image) {
+                return image;
+            }
+            last = Some(image);
+        }
+        assert!(start.elapsed() < TIMEOUT, "the window {name} did not show a settled frame in {TIMEOUT:?}");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+#[test]
+fn a_red_book_program_in_a_real_window_shows_gl_runs_frame() {
+    check_prerequisites();
+    let dir = scratch("glut-window");
+    let libs = libs();
+    let programs = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/programs");
+    let binary = dir.join("material_grid");
+    compile(
+        &programs.join("material_grid.c"),
+        &binary,
+        &libs,
+        &[&format!("-I{}", programs.display()), "-lglut", "-lGLU", "-lGL", "-lm"],
+    );
+    // Off screen, as gl-run runs it.
+    let png = dir.join("offscreen.png");
+    let opts = tools::GlRun { program: binary.clone(), output: png.clone(), ..tools::GlRun::default() };
+    tools::gl_run(&opts).expect("gl-run draws the frame");
+    let offscreen = illum_imageio::load_png(&png, illum_imageio::Transfer::Identity).expect("a PNG");
+    // On screen: DISPLAY set, ILLUM_OUTPUT not.
+    let xvfb = Xvfb::start();
+    let mut child = Command::new(&binary)
+        .env("DISPLAY", &xvfb.display)
+        .env_remove("ILLUM_OUTPUT")
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the program starts");
+    let shown = capture_settled("material_grid", &xvfb.display, &dir);
+    // Best effort: the program waits for events forever; it is ours.
+    let _ = child.kill();
+    let _ = child.wait();
+    assert_eq!((shown.width, shown.height), (offscreen.width, offscreen.height));
+    let s = DiffStats::between(&shown, &offscreen).expect("same size");
+    assert_eq!(s.max_diff(), 0, "the window shows exactly the off-screen frame (RMSE {:.3})", s.rmse());
+}
+
+#[test]
+fn the_glut_event_loop_calls_the_callbacks_as_freeglut_does() {
+    check_prerequisites();
+    let dir = scratch("glut-events");
+    let libs = libs();
+    compile(&sources().join("glut_events.c"), &dir.join("glut_events"), &libs, &["-lglut", "-lGL"]);
+    let mut cmd = Command::new("cc");
+    cmd.arg(sources().join("send_events.c")).arg("-o").arg(dir.join("send_events")).arg("-lX11");
+    let (ok, _, err) = run(cmd, "compiling send_events.c");
+    assert!(ok, "{err}");
+    let xvfb = Xvfb::start();
+    let mut child = Command::new(dir.join("glut_events"))
+        .env("DISPLAY", &xvfb.display)
+        .env_remove("ILLUM_OUTPUT")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the program starts");
+    let mut out = BufReader::new(child.stdout.take().expect("piped"));
+    let mut lines = Vec::new();
+    loop {
+        let mut line = String::new();
+        assert!(out.read_line(&mut line).expect("readable") > 0, "the program ended early: {lines:?}");
+        let first_display = line.starts_with("display");
+        lines.push(line.trim().to_owned());
+        if first_display {
+            break;
+        }
+    }
+    let mut cmd = Command::new(dir.join("send_events"));
+    cmd.arg("glut_events").env("DISPLAY", &xvfb.display);
+    let (ok, _, err) = run(cmd, "send_events");
+    assert!(ok, "send_events failed: {err}");
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("waitable") {
+            break s;
+        }
+        if start.elapsed() > TIMEOUT {
+            let _ = child.kill();
+            panic!("glut_events did not end at 'q'");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let mut rest = String::new();
+    out.read_to_string(&mut rest).expect("readable");
+    lines.extend(rest.lines().map(str::to_owned));
+    assert!(status.success(), "glut_events: {status}\n{lines:#?}");
+    let has = |l: &str| lines.iter().any(|x| x == l);
+    for expected in [
+        "reshape 120 90 0 0",
+        "display 120 90 0 0",
+        "menu_created 1 0 0 0",
+        "timer 7 1 0 0",
+        "keyboard 65 5 6 1", // 'A' with GLUT_ACTIVE_SHIFT
+        "keyboard_up 97 5 6 0",
+        "special 1 5 6 0", // GLUT_KEY_F1
+        "mouse 0 0 10 11", // left, GLUT_DOWN
+        "motion 12 13 0 0",
+        "mouse 0 1 12 13", // left, GLUT_UP
+        "passive 14 15 0 0",
+        "entry 1 0 0 0", // GLUT_ENTERED
+        "menu 1 1 0 0",  // the right button's menu: its first entry, with the menu current
+        "reshape 100 70 0 0",
+        "display 100 70 0 0",
+        "keyboard 113 5 6 0",
+    ] {
+        assert!(has(expected), "no {expected:?} among the callbacks:\n{lines:#?}");
+    }
+    assert!(!lines.iter().any(|l| l.starts_with("mouse 2")), "the right button opened the menu instead: {lines:#?}");
 }

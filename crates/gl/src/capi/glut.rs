@@ -1,10 +1,13 @@
-//! The GLUT entry points: window and callbacks over [`crate::glut`], the solids of
-//! [`crate::shapes`], and no-ops for what an off-screen window has no use for (input callbacks,
-//! menus, cursors, fonts).
+//! The GLUT entry points: window, callbacks and menus over [`crate::glut`] (on screen through
+//! [`super::glut_x11`]), the solids of [`crate::shapes`], and documented no-ops for what is not
+//! implemented (cursor shapes, overlays, fonts: text is not drawn).
 
 use std::ffi::{CStr, c_char, c_int, c_uchar, c_void};
 
-use crate::glut::{self, ReshapeCallback, TimerCallback, VoidCallback, with_current};
+use crate::glut::{
+    self, KeyCallback, MenuItem, MotionCallback, MouseCallback, Request, ReshapeCallback, SpecialCallback,
+    StateCallback, TimerCallback, VoidCallback, with_current,
+};
 use crate::shapes;
 
 /// Declares safe entry points.
@@ -32,13 +35,6 @@ unsafe fn text(s: *const c_char) -> String {
     unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned()
 }
 
-/// Callbacks an off-screen window never calls (keyboard, mouse and the like).
-type KeyCallback = extern "C" fn(c_uchar, c_int, c_int);
-type SpecialCallback = extern "C" fn(c_int, c_int, c_int);
-type MouseCallback = extern "C" fn(c_int, c_int, c_int, c_int);
-type MotionCallback = extern "C" fn(c_int, c_int);
-type StateCallback = extern "C" fn(c_int);
-
 entry! {
     /// glutInitDisplayMode.
     fn glutInitDisplayMode(mode: u32) { glut::init_display_mode(mode) }
@@ -54,34 +50,36 @@ entry! {
     fn glutIdleFunc(f: Option<VoidCallback>) { glut::idle_func(f) }
     /// glutTimerFunc (virtual time).
     fn glutTimerFunc(ms: u32, f: Option<TimerCallback>, value: c_int) { glut::timer_func(ms, f, value) }
-    /// glutKeyboardFunc (accepted; there is no keyboard).
-    fn glutKeyboardFunc(_f: Option<KeyCallback>) {}
-    /// glutKeyboardUpFunc (accepted).
-    fn glutKeyboardUpFunc(_f: Option<KeyCallback>) {}
-    /// glutSpecialFunc (accepted).
-    fn glutSpecialFunc(_f: Option<SpecialCallback>) {}
-    /// glutSpecialUpFunc (accepted).
-    fn glutSpecialUpFunc(_f: Option<SpecialCallback>) {}
-    /// glutMouseFunc (accepted; there is no mouse).
-    fn glutMouseFunc(_f: Option<MouseCallback>) {}
-    /// glutMouseWheelFunc (accepted).
-    fn glutMouseWheelFunc(_f: Option<MouseCallback>) {}
-    /// glutMotionFunc (accepted).
-    fn glutMotionFunc(_f: Option<MotionCallback>) {}
-    /// glutPassiveMotionFunc (accepted).
-    fn glutPassiveMotionFunc(_f: Option<MotionCallback>) {}
-    /// glutEntryFunc (accepted).
-    fn glutEntryFunc(_f: Option<StateCallback>) {}
-    /// glutVisibilityFunc (accepted; the window counts as always visible).
-    fn glutVisibilityFunc(_f: Option<StateCallback>) {}
-    /// glutWindowStatusFunc (accepted).
-    fn glutWindowStatusFunc(_f: Option<StateCallback>) {}
-    /// glutCloseFunc (accepted).
-    fn glutCloseFunc(_f: Option<VoidCallback>) {}
-    /// glutWMCloseFunc (accepted).
-    fn glutWMCloseFunc(_f: Option<VoidCallback>) {}
-    /// glutMenuStatusFunc (accepted).
-    fn glutMenuStatusFunc(_f: Option<MouseCallback>) {}
+    /// glutKeyboardFunc (called on screen).
+    fn glutKeyboardFunc(f: Option<KeyCallback>) { glut::set_input(|i| i.keyboard = f) }
+    /// glutKeyboardUpFunc.
+    fn glutKeyboardUpFunc(f: Option<KeyCallback>) { glut::set_input(|i| i.keyboard_up = f) }
+    /// glutSpecialFunc.
+    fn glutSpecialFunc(f: Option<SpecialCallback>) { glut::set_input(|i| i.special = f) }
+    /// glutSpecialUpFunc.
+    fn glutSpecialUpFunc(f: Option<SpecialCallback>) { glut::set_input(|i| i.special_up = f) }
+    /// glutMouseFunc.
+    fn glutMouseFunc(f: Option<MouseCallback>) { glut::set_input(|i| i.mouse = f) }
+    /// glutMouseWheelFunc (freeglut).
+    fn glutMouseWheelFunc(f: Option<MouseCallback>) { glut::set_input(|i| i.wheel = f) }
+    /// glutMotionFunc.
+    fn glutMotionFunc(f: Option<MotionCallback>) { glut::set_input(|i| i.motion = f) }
+    /// glutPassiveMotionFunc.
+    fn glutPassiveMotionFunc(f: Option<MotionCallback>) { glut::set_input(|i| i.passive = f) }
+    /// glutEntryFunc.
+    fn glutEntryFunc(f: Option<StateCallback>) { glut::set_input(|i| i.entry = f) }
+    /// glutVisibilityFunc.
+    fn glutVisibilityFunc(f: Option<StateCallback>) { glut::set_input(|i| i.visibility = f) }
+    /// glutWindowStatusFunc.
+    fn glutWindowStatusFunc(f: Option<StateCallback>) { glut::set_input(|i| i.status = f) }
+    /// glutCloseFunc (freeglut).
+    fn glutCloseFunc(f: Option<VoidCallback>) { glut::set_input(|i| i.close = f) }
+    /// glutWMCloseFunc (freeglut).
+    fn glutWMCloseFunc(f: Option<VoidCallback>) { glut::set_input(|i| i.close = f) }
+    /// glutMenuStatusFunc.
+    fn glutMenuStatusFunc(f: Option<SpecialCallback>) { glut::set_input(|i| i.menu_status = f) }
+    /// glutMenuStateFunc (GLUT 3.7's, without the position).
+    fn glutMenuStateFunc(f: Option<StateCallback>) { menu_state_func(f) }
     /// glutMainLoop: see [`crate::glut::main_loop`].
     fn glutMainLoop() { glut::main_loop() }
     /// glutMainLoopEvent (freeglut).
@@ -98,8 +96,8 @@ entry! {
     fn glutGet(what: u32) -> c_int { glut::get(what).unwrap_or(0) }
     /// glutDeviceGet: no devices.
     fn glutDeviceGet(_what: u32) -> c_int { 0 }
-    /// glutGetModifiers: none.
-    fn glutGetModifiers() -> c_int { 0 }
+    /// glutGetModifiers: shift, control and alt during an input callback.
+    fn glutGetModifiers() -> c_int { glut::get_modifiers() }
     /// glutLayerGet: no overlays.
     fn glutLayerGet(_what: u32) -> c_int { 0 }
     /// glutSetOption (accepted).
@@ -108,48 +106,53 @@ entry! {
     fn glutGetWindow() -> c_int { i32::from(glut::get(glut::GLUT_WINDOW_WIDTH).unwrap_or(0) > 0) }
     /// glutSetWindow (accepted; one framebuffer).
     fn glutSetWindow(_window: c_int) {}
-    /// glutDestroyWindow (accepted).
-    fn glutDestroyWindow(_window: c_int) {}
+    /// glutDestroyWindow: on screen the window closes and the program ends (the last window,
+    /// as with freeglut's GLUT_ACTION_EXIT).
+    fn glutDestroyWindow(_window: c_int) { glut::window_request(Request::Destroy) }
     /// glutReshapeWindow.
     fn glutReshapeWindow(w: c_int, h: c_int) { glut::reshape_window(w, h) }
-    /// glutPositionWindow (accepted).
-    fn glutPositionWindow(_x: c_int, _y: c_int) {}
-    /// glutFullScreen (accepted; the window keeps its size).
-    fn glutFullScreen() {}
-    /// glutShowWindow (accepted).
-    fn glutShowWindow() {}
-    /// glutHideWindow (accepted).
-    fn glutHideWindow() {}
-    /// glutIconifyWindow (accepted).
-    fn glutIconifyWindow() {}
+    /// glutPositionWindow (on screen).
+    fn glutPositionWindow(x: c_int, y: c_int) { glut::window_request(Request::Move(x, y)) }
+    /// glutFullScreen (on screen; off screen the window keeps its size).
+    fn glutFullScreen() { glut::window_request(Request::FullScreen) }
+    /// glutShowWindow (on screen).
+    fn glutShowWindow() { glut::window_request(Request::Show) }
+    /// glutHideWindow (on screen).
+    fn glutHideWindow() { glut::window_request(Request::Hide) }
+    /// glutIconifyWindow (on screen).
+    fn glutIconifyWindow() { glut::window_request(Request::Iconify) }
     /// glutPopWindow (accepted).
     fn glutPopWindow() {}
     /// glutPushWindow (accepted).
     fn glutPushWindow() {}
     /// glutSetCursor (accepted).
     fn glutSetCursor(_cursor: c_int) {}
-    /// glutWarpPointer (accepted).
-    fn glutWarpPointer(_x: c_int, _y: c_int) {}
+    /// glutWarpPointer (on screen).
+    fn glutWarpPointer(x: c_int, y: c_int) { glut::window_request(Request::Warp(x, y)) }
     /// glutIgnoreKeyRepeat (accepted).
     fn glutIgnoreKeyRepeat(_ignore: c_int) {}
     /// glutSetKeyRepeat (accepted).
     fn glutSetKeyRepeat(_mode: c_int) {}
-    /// glutCreateMenu (accepted; menus never open): a menu number.
-    fn glutCreateMenu(_f: Option<StateCallback>) -> c_int { 1 }
-    /// glutDestroyMenu (accepted).
-    fn glutDestroyMenu(_menu: c_int) {}
-    /// glutSetMenu (accepted).
-    fn glutSetMenu(_menu: c_int) {}
+    /// glutCreateMenu: a menu number (menus open on screen; off screen they never do).
+    fn glutCreateMenu(f: Option<StateCallback>) -> c_int { glut::create_menu(f) }
+    /// glutDestroyMenu.
+    fn glutDestroyMenu(menu: c_int) { glut::destroy_menu(menu) }
+    /// glutSetMenu.
+    fn glutSetMenu(menu: c_int) { glut::set_menu(menu) }
     /// glutGetMenu.
-    fn glutGetMenu() -> c_int { 0 }
-    /// glutAddSubMenu (accepted).
-    fn glutAddSubMenu(_label: *const c_char, _menu: c_int) {}
-    /// glutAddMenuEntry (accepted).
-    fn glutAddMenuEntry(_label: *const c_char, _value: c_int) {}
-    /// glutAttachMenu (accepted).
-    fn glutAttachMenu(_button: c_int) {}
-    /// glutDetachMenu (accepted).
-    fn glutDetachMenu(_button: c_int) {}
+    fn glutGetMenu() -> c_int { glut::get_menu() }
+    /// glutAttachMenu.
+    fn glutAttachMenu(button: c_int) { glut::attach_menu(button, true) }
+    /// glutDetachMenu.
+    fn glutDetachMenu(button: c_int) { glut::attach_menu(button, false) }
+    /// glutRemoveMenuItem (1-based).
+    fn glutRemoveMenuItem(item: c_int) {
+        glut::edit_menu(|items| {
+            if item >= 1 && (item as usize) <= items.len() {
+                items.remove(item as usize - 1);
+            }
+        })
+    }
     /// glutInitDisplayString (accepted; use glutInitDisplayMode).
     fn glutInitDisplayString(_s: *const c_char) {}
     /// glutSetIconTitle (accepted).
@@ -204,12 +207,92 @@ entry! {
     fn glutWireTeapot(size: f64) { with_current(|c| shapes::wire_teapot(c, size)) }
 }
 
-/// glutInit: the arguments are left as they are (no X options to remove).
+/// glutInit: the arguments are left as they are (X options such as -display are not taken
+/// from them; DISPLAY is); GLUT's clock starts.
 ///
 /// # Safety
 /// `argc` and `argv` are NULL or what `main` received.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn glutInit(_argc: *mut c_int, _argv: *mut *mut c_char) {}
+pub unsafe extern "C" fn glutInit(_argc: *mut c_int, _argv: *mut *mut c_char) {
+    super::guard(|| {
+        super::glut_x11::register();
+        glut::init();
+    })
+}
+
+static MENU_STATE: std::sync::Mutex<Option<StateCallback>> = std::sync::Mutex::new(None);
+
+extern "C" fn menu_state_shim(status: c_int, _x: c_int, _y: c_int) {
+    let f = *MENU_STATE.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    if let Some(f) = f {
+        f(status);
+    }
+}
+
+fn menu_state_func(f: Option<StateCallback>) {
+    *MENU_STATE.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = f;
+    glut::set_input(|i| i.menu_status = f.map(|_| menu_state_shim as SpecialCallback));
+}
+
+/// glutAddMenuEntry.
+///
+/// # Safety
+/// `label` is NULL or a NUL-terminated string.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn glutAddMenuEntry(label: *const c_char, value: c_int) {
+    super::guard(move || {
+        // SAFETY: the caller passes NULL or a NUL-terminated string.
+        let label = unsafe { text(label) };
+        glut::edit_menu(|items| items.push(MenuItem::Entry(label, value)));
+    })
+}
+
+/// glutAddSubMenu.
+///
+/// # Safety
+/// `label` is NULL or a NUL-terminated string.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn glutAddSubMenu(label: *const c_char, menu: c_int) {
+    super::guard(move || {
+        // SAFETY: as above.
+        let label = unsafe { text(label) };
+        glut::edit_menu(|items| items.push(MenuItem::Sub(label, menu)));
+    })
+}
+
+/// glutChangeToMenuEntry (1-based).
+///
+/// # Safety
+/// `label` is NULL or a NUL-terminated string.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn glutChangeToMenuEntry(item: c_int, label: *const c_char, value: c_int) {
+    super::guard(move || {
+        // SAFETY: as above.
+        let label = unsafe { text(label) };
+        glut::edit_menu(|items| {
+            if let Some(slot) = items.get_mut((item as usize).wrapping_sub(1)) {
+                *slot = MenuItem::Entry(label, value);
+            }
+        });
+    })
+}
+
+/// glutChangeToSubMenu (1-based).
+///
+/// # Safety
+/// `label` is NULL or a NUL-terminated string.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn glutChangeToSubMenu(item: c_int, label: *const c_char, menu: c_int) {
+    super::guard(move || {
+        // SAFETY: as above.
+        let label = unsafe { text(label) };
+        glut::edit_menu(|items| {
+            if let Some(slot) = items.get_mut((item as usize).wrapping_sub(1)) {
+                *slot = MenuItem::Sub(label, menu);
+            }
+        });
+    })
+}
 
 /// glutCreateWindow: the window's title names the output file by default.
 ///
@@ -220,6 +303,7 @@ pub unsafe extern "C" fn glutCreateWindow(title: *const c_char) -> c_int {
     super::guard(move || {
         // SAFETY: the caller passes NULL or a NUL-terminated string.
         let title = unsafe { text(title) };
+        super::glut_x11::register();
         glut::create_window(&title)
     })
 }

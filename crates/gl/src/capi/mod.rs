@@ -16,6 +16,7 @@ mod egl;
 mod gl;
 mod glu;
 mod glut;
+mod glut_x11;
 mod glx;
 mod osmesa;
 mod x11;
