@@ -383,6 +383,45 @@ pub fn make_context_current(
     r.unwrap_or(if id.is_none() { Ok(()) } else { Err(WinsysError::BadAccess) })
 }
 
+/// glXCopyContext: copies the attribute groups of `mask` (glPushAttrib's bits) from context
+/// `src` (current on this thread or on none) to `dst` (current on no thread).
+///
+/// # Errors
+/// BadContext for a context that is none; BadAccess when `dst` is current, or `src` current on
+/// another thread.
+pub fn copy_context(src: ContextId, dst: ContextId, mask: u32) -> Result<(), WinsysError> {
+    let here = current().0;
+    let me = std::thread::current().id();
+    let mut target = with_registry(|reg| {
+        let s = reg.contexts.get(&src).filter(|e| !e.destroyed).ok_or(WinsysError::BadContext)?;
+        if s.thread.is_some_and(|t| t != me) {
+            return Err(WinsysError::BadAccess);
+        }
+        let d = reg.contexts.get_mut(&dst).filter(|e| !e.destroyed).ok_or(WinsysError::BadContext)?;
+        d.ctx.take().ok_or(WinsysError::BadAccess)
+    })?;
+    let mut copy = |from: &mut Context| from.copy_attribs_to(&mut target, mask);
+    if here == Some(src) {
+        with_current(copy);
+    } else {
+        let mut from = with_registry(|reg| reg.contexts.get_mut(&src).and_then(|e| e.ctx.take()));
+        if let Some(f) = from.as_mut() {
+            copy(f);
+        }
+        with_registry(|reg| {
+            if let (Some(e), Some(f)) = (reg.contexts.get_mut(&src), from) {
+                e.ctx = Some(f);
+            }
+        });
+    }
+    with_registry(|reg| {
+        if let Some(e) = reg.contexts.get_mut(&dst) {
+            e.ctx = Some(target);
+        }
+    });
+    Ok(())
+}
+
 /// Marks this thread's drawable as possibly resized (after a swap, and at glViewport); see the
 /// module docs.
 pub fn mark_stale() {

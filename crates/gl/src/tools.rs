@@ -33,6 +33,13 @@ pub const LIBRARY_NAMES: [&str; 12] = [
 /// The folder beside the library that holds its names.
 const LINK_DIR: &str = "illum-gl-lib";
 
+/// The subfolder of the library folder for libglvnd: the vendor names `libGLX_illum.so.0` and
+/// `libEGL_illum.so.0`, and the EGL vendor file `illum.json` (kept apart, so that putting it on
+/// LD_LIBRARY_PATH does not replace the system's libGL.so.1 and libEGL.so.1).
+pub const GLVND_DIR: &str = "glvnd";
+/// libglvnd's vendor names of the library.
+pub const GLVND_NAMES: [&str; 2] = ["libGLX_illum.so.0", "libEGL_illum.so.0"];
+
 /// What can go wrong in `gl-libdir` and `gl-run`.
 #[derive(Debug, thiserror::Error)]
 pub enum ToolError {
@@ -222,19 +229,42 @@ fn link_names(dir: &Path, target: &Path) -> Result<PathBuf, ToolError> {
     let err = |source| ToolError::LinkDir { path: dir.to_path_buf(), source };
     fs::create_dir_all(dir).map_err(err)?;
     for name in LIBRARY_NAMES {
-        let link = dir.join(name);
-        if fs::read_link(&link).is_ok_and(|t| t == target) {
-            continue;
-        }
-        let temp = dir.join(format!(".{name}.{}.{}", std::process::id(), next_serial()));
-        std::os::unix::fs::symlink(target, &temp).map_err(err)?;
-        fs::rename(&temp, &link).map_err(|e| {
-            // Best effort: the temporary link is useless once the rename failed.
-            let _ = fs::remove_file(&temp);
-            err(e)
-        })?;
+        link_atomically(dir, name, target).map_err(err)?;
+    }
+    // The glvnd folder: the same file under the vendor names, one level further down.
+    let glvnd = dir.join(GLVND_DIR);
+    let up = Path::new("..").join(target);
+    let target_up = if target.is_absolute() { target.to_path_buf() } else { up };
+    fs::create_dir_all(&glvnd).map_err(err)?;
+    for name in GLVND_NAMES {
+        link_atomically(&glvnd, name, &target_up).map_err(err)?;
+    }
+    let absolute = glvnd.canonicalize().unwrap_or_else(|_| glvnd.clone()).join(GLVND_NAMES[1]);
+    let json = format!(
+        "{{\n    \"file_format_version\": \"1.0.0\",\n    \"ICD\": {{ \"library_path\": \"{}\" }}\n}}\n",
+        absolute.display()
+    );
+    let path = glvnd.join("illum.json");
+    if fs::read_to_string(&path).ok().as_deref() != Some(json.as_str()) {
+        let temp = glvnd.join(format!(".illum.json.{}.{}", std::process::id(), next_serial()));
+        fs::write(&temp, json).and_then(|()| fs::rename(&temp, &path)).map_err(err)?;
     }
     Ok(dir.to_path_buf())
+}
+
+/// Makes `dir/name` a symbolic link to `target`, replacing another atomically (concurrent
+/// callers agree); a link already right is kept.
+fn link_atomically(dir: &Path, name: &str, target: &Path) -> io::Result<()> {
+    let link = dir.join(name);
+    if fs::read_link(&link).is_ok_and(|t| t == target) {
+        return Ok(());
+    }
+    let temp = dir.join(format!(".{name}.{}.{}", std::process::id(), next_serial()));
+    std::os::unix::fs::symlink(target, &temp)?;
+    fs::rename(&temp, &link).inspect_err(|_| {
+        // Best effort: the temporary link is useless once the rename failed.
+        let _ = fs::remove_file(&temp);
+    })
 }
 
 fn next_serial() -> u64 {
@@ -367,7 +397,12 @@ mod tests {
         for name in LIBRARY_NAMES {
             assert_eq!(fs::read(links.join(name)).expect("resolves"), b"not really a library");
         }
-        assert_eq!(fs::read_dir(&links).expect("listable").count(), LIBRARY_NAMES.len());
+        for name in GLVND_NAMES {
+            assert_eq!(fs::read(links.join(GLVND_DIR).join(name)).expect("resolves"), b"not really a library");
+        }
+        let json = fs::read_to_string(links.join(GLVND_DIR).join("illum.json")).expect("written");
+        assert!(json.contains("\"library_path\"") && json.contains("/glvnd/libEGL_illum.so.0"), "{json}");
+        assert_eq!(fs::read_dir(&links).expect("listable").count(), LIBRARY_NAMES.len() + 1, "the names and glvnd/");
         let _ = fs::remove_dir_all(&dir);
     }
 

@@ -441,3 +441,36 @@ fn the_glut_event_loop_calls_the_callbacks_as_freeglut_does() {
     }
     assert!(!lines.iter().any(|l| l.starts_with("mouse 2")), "the right button opened the menu instead: {lines:#?}");
 }
+
+#[test]
+fn glvnd_dispatches_glx_and_egl_programs_to_illum_beside_mesa() {
+    check_prerequisites();
+    let dir = scratch("glvnd");
+    let vendor = libs().join(tools::GLVND_DIR);
+    let xvfb = Xvfb::start();
+    // GLX: the system's glxinfo through glvnd's libGL, with illum picked as the vendor.
+    let mut cmd = Command::new("glxinfo");
+    cmd.env("DISPLAY", &xvfb.display).env("__GLX_VENDOR_LIBRARY_NAME", "illum").env("LD_LIBRARY_PATH", &vendor);
+    let (ok, out, err) = run(cmd, "glxinfo through glvnd");
+    assert!(ok, "glxinfo through glvnd failed:\n{err}");
+    assert!(out.contains("OpenGL vendor string: illum"), "glvnd did not dispatch to illum:\n{out}");
+    assert!(out.contains("client glx vendor string: illum"), "{out}");
+    // EGL: a program linked against the system's libEGL and libGL (glvnd), illum named by the
+    // vendor file.
+    let binary = dir.join("egl_pbuffer_glvnd");
+    let mut cmd = Command::new("cc");
+    cmd.arg(format!("-I{}", sources().display()))
+        .arg(sources().join("egl_pbuffer.c"))
+        .arg("-o")
+        .arg(&binary)
+        .args(["-lEGL", "-lGL"]);
+    let (ok, _, err) = run(cmd, "compiling egl_pbuffer.c against the system's libEGL");
+    assert!(ok, "{err}");
+    let mut cmd = Command::new(&binary);
+    cmd.args(["surfaceless", "glvnd"])
+        .env_remove("DISPLAY")
+        .env("__EGL_VENDOR_LIBRARY_FILENAMES", vendor.join("illum.json"));
+    let (ok, out, err) = run(cmd, "egl_pbuffer through glvnd");
+    // The program checks that GL_VERSION is illum's 1.5.
+    assert!(ok && out.contains("egl_surfaceless: ok"), "EGL through glvnd:\n{out}\n{err}");
+}

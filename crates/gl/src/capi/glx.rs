@@ -436,15 +436,36 @@ fn with_x<R>(fallback: R, body: impl FnOnce(&'static X) -> R) -> R {
     }
 }
 
+/// Addresses of this library that GLXContext handles point into: libglvnd wants every handle
+/// to be an address of its vendor's (never an index), unique in the process. The bytes are
+/// never read or written (zero-fill pages that stay unmapped in practice).
+static HANDLE_SPACE: [u8; 1 << 20] = [0; 1 << 20];
+
+fn handle_base() -> usize {
+    HANDLE_SPACE.as_ptr() as usize
+}
+
+/// The handle of context `id`.
+fn context_handle(id: ContextId) -> GlxContext {
+    (handle_base() + (id as usize % HANDLE_SPACE.len())) as GlxContext
+}
+
+/// The context a handle names (0 for none of ours).
 fn context_id(ctx: GlxContext) -> ContextId {
-    ctx as usize as ContextId
+    let a = ctx as usize;
+    let base = handle_base();
+    if a < base || a >= base + HANDLE_SPACE.len() {
+        return 0;
+    }
+    let offset = (a - base) as ContextId;
+    state().contexts.keys().copied().find(|&id| id % HANDLE_SPACE.len() as ContextId == offset).unwrap_or(0)
 }
 
 /// Creates a context for `config` (GLX 1.4 §3.3.7); reports and returns NULL on failure.
 unsafe fn create_context(x: &X, dpy: *mut Display, config: &FbConfig, share: GlxContext, minor: u8) -> GlxContext {
     let share = (!share.is_null()).then(|| context_id(share));
     if let Some(s) = share
-        && !state().contexts.contains_key(&s)
+        && (s == 0 || !state().contexts.contains_key(&s))
     {
         // SAFETY: the caller passes an open display.
         unsafe { report(x, dpy, Failure::Glx(GlxErr::BadContext), minor, s as Xid) };
@@ -453,7 +474,7 @@ unsafe fn create_context(x: &X, dpy: *mut Display, config: &FbConfig, share: Glx
     match current::create_context(config.double, share) {
         Ok(id) => {
             state().contexts.insert(id, ContextInfo { dpy: dpy as usize, screen: config.screen, config: config.id });
-            id as usize as GlxContext
+            context_handle(id)
         }
         Err(e) => {
             // SAFETY: as above.
@@ -1016,10 +1037,21 @@ glx! {
             }
         })
     }
+    /// glXCopyContext: the attribute groups of `mask` (glPushAttrib's bits) from `src` to
+    /// `dst` (GLX 1.4 §3.3.7; BadAccess when `dst` is current).
+    fn glXCopyContext(dpy: *mut Display, src: GlxContext, dst: GlxContext, mask: c_ulong) -> () {
+        with_x((), |x| unsafe {
+            let (s, d) = (context_id(src), context_id(dst));
+            if let Err(e) = current::copy_context(s, d, mask as u32) {
+                report(x, dpy, failure(e), 10, 0); // X_GLXCopyContext
+            }
+        })
+    }
     /// glXIsDirect: every context renders in the application's process.
     fn glXIsDirect(dpy: *mut Display, ctx: GlxContext) -> Bool {
         with_x(FALSE, |x| unsafe {
-            if state().contexts.contains_key(&context_id(ctx)) {
+            let id = context_id(ctx);
+            if state().contexts.contains_key(&id) {
                 TRUE
             } else {
                 report(x, dpy, Failure::Glx(GlxErr::BadContext), 6, context_id(ctx) as Xid);
@@ -1038,7 +1070,7 @@ glx! {
     /// glXGetCurrentContext.
     fn glXGetCurrentContext() -> GlxContext {
         match current::current().0 {
-            Some(id) if cur().0 != 0 => id as usize as GlxContext,
+            Some(id) if cur().0 != 0 => context_handle(id),
             _ => ptr::null_mut(),
         }
     }
@@ -1227,7 +1259,8 @@ glx! {
     }
     /// glXQueryContext: GLX_FBCONFIG_ID, GLX_RENDER_TYPE, GLX_SCREEN.
     fn glXQueryContext(dpy: *mut Display, ctx: GlxContext, attribute: c_int, value: *mut c_int) -> c_int {
-        let info = state().contexts.get(&context_id(ctx)).map(|c| (c.config, c.screen, c.dpy));
+        let id = context_id(ctx);
+        let info = state().contexts.get(&id).map(|c| (c.config, c.screen, c.dpy));
         let Some((config, screen, _)) = info else { return 5 }; // GLX_BAD_CONTEXT
         let _ = dpy;
         let v = match attribute {

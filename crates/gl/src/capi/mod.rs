@@ -17,6 +17,7 @@ mod gl;
 mod glu;
 mod glut;
 mod glut_x11;
+mod glvnd;
 mod glx;
 mod osmesa;
 mod x11;

@@ -313,6 +313,19 @@ impl Context {
         old
     }
 
+    /// glXCopyContext's copy: the attribute groups of `mask` (glPushAttrib's bits) become
+    /// `dst`'s, through the attribute stack (so they copy exactly what glPopAttrib restores).
+    pub fn copy_attribs_to(&mut self, dst: &mut Context, mask: u32) {
+        self.pending.flush(&mut self.fb);
+        let (saved_error, saved_dst_error) = (self.error.take(), dst.error.take());
+        self.push_attrib(mask);
+        if let Some(a) = self.attrib_stack.pop() {
+            dst.attrib_stack.push(a);
+            dst.pop_attrib();
+        }
+        (self.error, dst.error) = (saved_error, saved_dst_error);
+    }
+
     /// A context's viewport and scissor start as its first drawable's size (GLX 1.4 §3.3.7);
     /// `first_time` is whether this is the first time it is made current.
     pub fn surface_bound(&mut self, first_time: bool) {

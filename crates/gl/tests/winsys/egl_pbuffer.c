@@ -1,6 +1,8 @@
 /* egl_pbuffer.c: EGL on the default display (X11 when DISPLAY is set, else surfaceless) and,
  * with the argument "surfaceless", on the surfaceless platform: a pbuffer, an OpenGL context,
- * the probe scene. */
+ * the probe scene. A second argument "glvnd" says that libglvnd's libEGL and libGL stand in
+ * between: eglBindAPI is then libEGL's own (it accepts OpenGL ES without asking the vendor),
+ * and glVertex3f is libGL's dispatch function, not illum's. */
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include "probe.h"
@@ -8,6 +10,7 @@
 int main(int argc, char **argv)
 {
     int surfaceless = argc > 1 && strcmp(argv[1], "surfaceless") == 0;
+    int glvnd = argc > 2 && strcmp(argv[2], "glvnd") == 0;
     const char *name = surfaceless ? "egl_surfaceless" : "egl_pbuffer";
     EGLDisplay dpy;
     if (surfaceless) {
@@ -21,7 +24,7 @@ int main(int argc, char **argv)
     EGLint major = 0, minor = 0;
     CHECK(eglInitialize(dpy, &major, &minor) && major == 1 && minor == 5, "EGL 1.5, got %d.%d", major, minor);
     CHECK(strcmp(eglQueryString(dpy, EGL_CLIENT_APIS), "OpenGL") == 0, "client APIs");
-    CHECK(!eglBindAPI(EGL_OPENGL_ES_API) && eglGetError() == EGL_BAD_PARAMETER, "no OpenGL ES");
+    CHECK(glvnd || (!eglBindAPI(EGL_OPENGL_ES_API) && eglGetError() == EGL_BAD_PARAMETER), "no OpenGL ES");
     CHECK(eglBindAPI(EGL_OPENGL_API), "eglBindAPI(EGL_OPENGL_API)");
     const EGLint attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_RED_SIZE,
                               8, EGL_DEPTH_SIZE, 24, EGL_NONE};
@@ -44,7 +47,7 @@ int main(int argc, char **argv)
     CHECK(eglSwapBuffers(dpy, pb), "a pbuffer swap does nothing");
     check_scene("after eglSwapBuffers", 48, 36);
     void (*vertex)(GLfloat, GLfloat, GLfloat) = (void (*)(GLfloat, GLfloat, GLfloat))eglGetProcAddress("glVertex3f");
-    CHECK(vertex == glVertex3f, "eglGetProcAddress(glVertex3f)");
+    CHECK(vertex != NULL && (glvnd || vertex == glVertex3f), "eglGetProcAddress(glVertex3f)");
     CHECK(eglGetProcAddress("eglNoSuchFunction") == NULL, "unknown names are NULL");
     CHECK(eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT), "released");
     CHECK(eglDestroyContext(dpy, ctx) && eglDestroySurface(dpy, pb), "destroyed");
