@@ -16,6 +16,8 @@ mod egl;
 mod gl;
 mod glu;
 mod glut;
+mod glut_x11;
+mod glvnd;
 mod glx;
 mod osmesa;
 mod x11;
