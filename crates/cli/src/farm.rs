@@ -147,7 +147,7 @@ pub fn parse_spp_range(s: &str) -> Result<Range<u32>, String> {
 /// (a part or an image), the checkpoint (a part) and the preview (an image).
 pub fn check_outputs(args: &FarmArgs, output: &Path) -> Result<()> {
     if is_part(output) {
-        crate::check_dir(output)?;
+        crate::check_writable(output)?;
     } else {
         if let Some(flag) = args.part_only() {
             bail!(
@@ -161,7 +161,7 @@ pub fn check_outputs(args: &FarmArgs, output: &Path) -> Result<()> {
         if !is_part(c) {
             bail!("--checkpoint {}: a checkpoint is a part file; name it FILE.{PART_EXTENSION}", c.display());
         }
-        crate::check_dir(c)?;
+        crate::check_writable(c)?;
     }
     if let Some(p) = &args.preview {
         crate::check_output(p).with_context(|| format!("--preview {}", p.display()))?;
@@ -246,14 +246,14 @@ pub fn render_path(
         done = pass.end;
         if let Some(p) = &args.preview {
             let image = image_of(&total, region, scene);
-            signals::while_writing(|| illum_imageio::save(&image, p, transfer))?;
+            signals::save_image(&image, p, transfer)?;
         }
         if let Some(c) = &args.checkpoint {
-            let part = Part { header: header(done), accumulator: total.clone() };
+            let bytes = part_bytes(&Part { header: header(done), accumulator: total.clone() });
             // The note changes under the same lock, so an interrupt never reports a checkpoint
             // other than the one on disk.
             signals::while_writing(|| {
-                write_part(&part, c)?;
+                illum_imageio::write_file(c, &bytes)?;
                 signals::set_note(format!("{} holds samples {}..{done}", c.display(), samples.start));
                 anyhow::Ok(())
             })?;
@@ -263,12 +263,11 @@ pub fn render_path(
     bar.finish();
     match output {
         Some(output) if is_part(output) => {
-            let part = Part { header: header(samples.end), accumulator: total };
-            signals::while_writing(|| write_part(&part, output))?;
+            signals::write_bytes(output, &part_bytes(&Part { header: header(samples.end), accumulator: total }))?;
         }
         Some(output) => {
             let image = image_of(&total, region, scene);
-            signals::while_writing(|| illum_imageio::save(&image, output, transfer))?;
+            signals::save_image(&image, output, transfer)?;
         }
         None => {}
     }
@@ -298,7 +297,7 @@ pub fn render_whitted(
     bar.finish();
     let transfer = if srgb { Transfer::Srgb } else { Transfer::Identity };
     if let Some(output) = output {
-        signals::while_writing(|| illum_imageio::save(&image, output, transfer))?;
+        signals::save_image(&image, output, transfer)?;
     }
     if args.stats {
         let spp = whitted.clamped().samples_per_side.pow(2);
@@ -324,12 +323,12 @@ fn image_of(acc: &Accumulator, region: Region, scene: &Scene) -> Image {
     image
 }
 
-/// Writes `part` to `path` atomically.
-fn write_part(part: &Part, path: &Path) -> Result<()> {
-    let mut bytes = Vec::new();
+/// The bytes of `part`'s file, encoded in memory (so that only their write holds off an
+/// interrupt).
+pub fn part_bytes(part: &Part) -> Vec<u8> {
+    let mut bytes = Vec::with_capacity(512 + 16 + 28 * part.accumulator.counts().len());
     part.encode(&mut bytes).expect("encoding into memory cannot fail");
-    illum_imageio::write_file(path, &bytes)?;
-    Ok(())
+    bytes
 }
 
 /// Reads the part file at `path`, naming it in every error.

@@ -4,8 +4,9 @@
 //! `run` follows the data flow of STYLE.md: check the arguments that need no file (size,
 //! output format, thread count) so that a typo fails at once, load and validate the scene
 //! (`illum_scene::load`), apply the command-line overrides, render in a rayon pool of the
-//! requested size, encode and write the image atomically (`illum_imageio::save`, which an
-//! interrupt lets finish: `signals`), and print a one-line summary on stderr. `main` prints any
+//! requested size, encode the image in memory and write it atomically (`signals::save_image`,
+//! whose write an interrupt lets finish), and print a one-line summary on stderr. Every command
+//! checks that its outputs can be written before it does any work. `main` prints any
 //! error as `error: ` and its chain of causes and exits with status 2; clap's own usage errors
 //! exit with 2 as well.
 
@@ -110,20 +111,18 @@ fn gl_run(args: &GlRunArgs, quiet: bool) -> Result<()> {
     Ok(())
 }
 
-/// Checks that `output` can be written as far as it can be known before rendering: a known
-/// extension and an existing directory.
+/// Checks that the image `output` can be written, as far as it can be known before rendering: a
+/// known extension and [`check_writable`].
 fn check_output(output: &Path) -> Result<Format> {
     let format = Format::from_path(output)?;
-    check_dir(output)?;
+    check_writable(output)?;
     Ok(format)
 }
 
-/// Checks that the directory `output` would be written in exists.
-fn check_dir(output: &Path) -> Result<()> {
-    let dir = output.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    if !dir.is_dir() {
-        bail!("{}: the directory {} does not exist", output.display(), dir.display());
-    }
+/// Checks that a file can be written at `output`: its directory exists and takes a new file,
+/// and `output` is not a directory (`illum_imageio::check_writable`).
+fn check_writable(output: &Path) -> Result<()> {
+    illum_imageio::check_writable(output)?;
     Ok(())
 }
 
@@ -257,7 +256,7 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let seconds = start.elapsed().as_secs_f64();
     bar.finish();
     let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
-    signals::while_writing(|| illum_imageio::save(&image, output, transfer))?;
+    signals::save_image(&image, output, transfer)?;
     if !quiet {
         report((image.width, image.height), method, &scene, seconds, &pool, Some(output));
     }
@@ -373,6 +372,7 @@ fn path_tracer(args: &RenderArgs) -> Result<PathTracer> {
 
 /// `illum radiosity`.
 fn solve_radiosity(args: &RadiosityArgs, quiet: bool) -> Result<()> {
+    check_writable(&args.output)?;
     let pool = thread_pool(args.threads)?;
     let scene = load(&args.scene)?;
     radiosity::install_stop()?;
@@ -381,7 +381,9 @@ fn solve_radiosity(args: &RadiosityArgs, quiet: bool) -> Result<()> {
     let (solution, interrupted) =
         pool.install(|| radiosity::solve_interruptible(&scene, args.elements.map(|n| n as usize), args.solver, &bar))?;
     bar.finish();
-    solution.save(&args.output)?;
+    // The interrupt handler only raises the stop flag, so a second interrupt cannot cut this
+    // write short.
+    illum_imageio::write_file(&args.output, &solution.to_bytes())?;
     if interrupted {
         eprintln!(
             "illum: interrupted; wrote the solution so far: {} -> {}",
@@ -435,7 +437,7 @@ fn render_sheet(args: &SheetArgs, quiet: bool) -> Result<()> {
     let title = format!("{name}: {}", plural(scene.n_triangles(), "triangle"));
     let image = layout.compose(&title, &panels);
     let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
-    signals::while_writing(|| illum_imageio::save(&image, &args.output, transfer))?;
+    signals::save_image(&image, &args.output, transfer)?;
     if !quiet {
         eprintln!(
             "rendered sheet {}x{} of {} panels {width}x{height}, {}, {} in {seconds:.2} s ({}) -> {}",

@@ -32,7 +32,7 @@ pub struct MergeArgs {
 pub fn merge(args: &MergeArgs, quiet: bool) -> Result<()> {
     let part_out = is_part(&args.output);
     if part_out {
-        crate::check_dir(&args.output)?;
+        crate::check_writable(&args.output)?;
     } else {
         crate::check_output(&args.output)?;
     }
@@ -49,15 +49,13 @@ pub fn merge(args: &MergeArgs, quiet: bool) -> Result<()> {
         let first = first.expect("a finished assembly had parts");
         let header =
             PartHeader { region: Region::full(acc.width(), acc.height()), samples: 0..spp, tile: None, ..first };
-        let part = Part { header, accumulator: acc.clone() };
-        let mut bytes = Vec::new();
-        part.encode(&mut bytes).expect("encoding into memory cannot fail");
-        signals::while_writing(|| illum_imageio::write_file(&args.output, &bytes))?;
+        let bytes = crate::farm::part_bytes(&Part { header, accumulator: acc.clone() });
+        signals::write_bytes(&args.output, &bytes)?;
     } else {
         // Every pixel holds samples (`finish` checked), so the colour for empty ones is unused.
         let image = acc.to_image(Color::BLACK);
         let transfer = if args.srgb { Transfer::Srgb } else { Transfer::Identity };
-        signals::while_writing(|| illum_imageio::save(&image, &args.output, transfer))?;
+        signals::save_image(&image, &args.output, transfer)?;
     }
     if !quiet {
         eprintln!(

@@ -4,20 +4,85 @@
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use anyhow::{Context, Result};
-use illum_radiosity::{RadiosityOptions, Solution, Solver};
+use anyhow::{Context, Result, bail};
+use illum_radiosity::{MAX_ELEMENTS, MeshOptions, RadiosityOptions, Solution, Solver, min_elements};
 use illum_scene::{Progress, Scene};
+
+use crate::info::plural;
 
 /// Elements the mesh is cut into when `--elements` is not given.
 pub const DEFAULT_ELEMENTS: usize = 2000;
 
-/// The options for `scene` with about `elements` elements before refinement and `solver`.
-fn options(scene: &Scene, elements: Option<usize>, solver: Option<Solver>) -> RadiosityOptions {
-    let mut options = RadiosityOptions::for_scene(scene, elements.unwrap_or(DEFAULT_ELEMENTS));
+/// The reflectance radiosity gives a k_d channel of 1 (valid in scenes, and common in MTL files
+/// as `Kd 1 1 1`): B = E + ρFB converges only for ρ < 1 in a closed scene.
+pub const REFLECTANCE_FOR_ONE: f32 = 0.99;
+
+/// Up to this many triangles, a refusal for too many elements counts them exactly.
+const EXACT_COUNT_TRIANGLES: usize = 1 << 20;
+
+/// The options for `scene` with about `elements` elements before refinement and `solver`,
+/// checked against the number of elements that will actually be solved: a scene whose
+/// triangles alone make more elements than asked for (or than [`MAX_ELEMENTS`]) is refused
+/// before any meshing or form factor (they cost about elements × patches), with what to do.
+/// Reflectances of 1 become [`REFLECTANCE_FOR_ONE`], with a warning naming the material.
+fn options(scene: &Scene, elements: Option<usize>, solver: Option<Solver>) -> Result<RadiosityOptions> {
+    let asked = elements.unwrap_or(DEFAULT_ELEMENTS);
+    let what = match elements {
+        Some(n) => format!("--elements {n}"),
+        None => format!("the default of {DEFAULT_ELEMENTS} (--elements)"),
+    };
+    let refuse = |at_least: u64| -> Result<()> {
+        let fix = if at_least <= MAX_ELEMENTS as u64 {
+            format!("pass --elements {at_least} or more (form factors cost about elements × patches), or use")
+        } else {
+            format!("that is over radiosity's limit of {MAX_ELEMENTS}: use")
+        };
+        bail!(
+            "radiosity: the scene's {} make at least {at_least} elements (every triangle, or pair of triangles \
+             forming a quad, is one or more), more than {what}; {fix} a model with fewer triangles",
+            plural(scene.n_triangles(), "triangle")
+        )
+    };
+    // A bound that costs nothing first; the exact count (which takes time and memory in
+    // proportion to the triangles) where the bound passes, or where it is cheap enough to say
+    // exactly how many elements to ask for.
+    let at_least = min_elements(scene);
+    if at_least > MAX_ELEMENTS as u64 || (at_least > asked as u64 && scene.n_triangles() > EXACT_COUNT_TRIANGLES) {
+        refuse(at_least)?;
+    }
+    let (mut mesh, count) = MeshOptions::for_scene_counted(scene, asked);
+    if count > asked as u64 {
+        refuse(count)?;
+    }
+    mesh.clamp_reflectance = Some(REFLECTANCE_FOR_ONE);
+    warn_reflectance_one(scene);
+    let mut options = RadiosityOptions::with_mesh(mesh);
     if let Some(solver) = solver {
         options.solve.solver = solver;
     }
-    options
+    Ok(options)
+}
+
+/// Warns, once per material, of k_d channels of 1 that radiosity takes as
+/// [`REFLECTANCE_FOR_ONE`].
+fn warn_reflectance_one(scene: &Scene) {
+    let mut warned = vec![false; scene.materials.len()];
+    for object in &scene.objects {
+        let m = &scene.materials[object.material];
+        let k_d = m.material.k_d;
+        let channels: Vec<&str> =
+            [("red", k_d.r), ("green", k_d.g), ("blue", k_d.b)].iter().filter(|c| c.1 >= 1.0).map(|c| c.0).collect();
+        if channels.is_empty() || std::mem::replace(&mut warned[object.material], true) {
+            continue;
+        }
+        eprintln!(
+            "warning: radiosity: material `{}` (object `{}`) has k_d 1 in {}; the solve needs a reflectance \
+             below 1 to converge and uses {REFLECTANCE_FOR_ONE} there",
+            m.name,
+            object.name,
+            channels.join(", ")
+        );
+    }
 }
 
 /// Solves `scene` with about `elements` elements before refinement.
@@ -27,7 +92,7 @@ pub fn solve(
     solver: Option<Solver>,
     progress: &dyn Progress,
 ) -> Result<Solution> {
-    Ok(illum_radiosity::solve(scene, &options(scene, elements, solver), progress)?)
+    Ok(illum_radiosity::solve(scene, &options(scene, elements, solver)?, progress)?)
 }
 
 /// Raised by Ctrl-C (SIGINT), SIGTERM or SIGHUP during `illum radiosity`: the solver stops
@@ -47,7 +112,7 @@ pub fn solve_interruptible(
     solver: Option<Solver>,
     progress: &dyn Progress,
 ) -> Result<(Solution, bool)> {
-    let options = options(scene, elements, solver);
+    let options = options(scene, elements, solver)?;
     match illum_radiosity::solve_until(scene, &options, progress, &STOP) {
         Ok(solution) => Ok((solution, STOP.load(Ordering::SeqCst))),
         // Stopped before there was anything to write: an interrupt all the same (status 130).

@@ -3,16 +3,21 @@
 //!
 //! Rendering writes nothing, so stopping there loses nothing: the handler exits with status
 //! [`INTERRUPTED`] (128 + SIGINT, the shell's convention) while the workers are still running.
-//! The output is written by `illum_imageio::save` (a temporary file beside it, synced, then
-//! renamed over it); [`while_writing`] holds a lock for that time, and the handler takes the same
-//! lock before it exits, so an interrupt that arrives during the write lets the write finish
-//! (a few milliseconds) and leaves neither a temporary file nor a half-written image. SIGKILL
-//! cannot be caught: it can leave a temporary file only if it lands inside that write, and such a
-//! file has a name of its own (`.NAME.PID.N.tmp`, docs/reliability.md), never the output's.
+//! An output is encoded in memory first ([`save_image`]; encoding writes nothing either), then
+//! its bytes are written by `illum_imageio::write_file` (a temporary file beside it, synced, then
+//! renamed over it); [`while_writing`] holds a lock for that write alone, and the handler takes
+//! the same lock before it exits, so an interrupt that arrives during the write lets the write
+//! finish (the write window: milliseconds, docs/reliability.md) and leaves neither a temporary
+//! file nor a half-written image. SIGKILL cannot be caught: it can leave a temporary file only if
+//! it lands inside that window; such a file has a name of its own (`.NAME.PID.N.tmp`), never the
+//! output's, and the next write of the same output removes it.
 
+use std::path::Path;
 use std::sync::{Mutex, PoisonError};
 
 use anyhow::{Context, Result};
+use illum_core::Image;
+use illum_imageio::Transfer;
 
 /// The exit status after an interrupt: 128 + 2 (SIGINT), as shells report a process that
 /// SIGINT ended.
@@ -50,6 +55,19 @@ pub fn set_note(note: String) {
 pub fn while_writing<T>(write: impl FnOnce() -> T) -> T {
     let _writing = WRITING.lock().unwrap_or_else(PoisonError::into_inner);
     write()
+}
+
+/// Writes `bytes` to `path` atomically; an interrupt waits for the write.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
+    while_writing(|| illum_imageio::write_file(path, bytes))?;
+    Ok(())
+}
+
+/// Encodes `image` in memory for `path` (PNG or EXR by its extension), then writes it
+/// atomically; an interrupt during the encoding ends the process at once, one during the write
+/// waits for it.
+pub fn save_image(image: &Image, path: &Path, transfer: Transfer) -> Result<()> {
+    write_bytes(path, &illum_imageio::encode(image, path, transfer)?)
 }
 
 #[cfg(test)]

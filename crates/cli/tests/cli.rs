@@ -294,7 +294,7 @@ fn radiosity_solves_once_and_renders_the_saved_solution() {
     )
     .expect("scratch is writable");
     let solution = dir.join("lamp.rad");
-    let o = illum(&["radiosity", s(&scene), "-o", s(&solution), "--elements", "64"]);
+    let o = illum(&["radiosity", s(&scene), "-o", s(&solution), "--elements", "200"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = dir.join("lamp.png");
     let o = illum(&["render", s(&scene), "--radiosity-solution", s(&solution), "-o", s(&out), "--size", "32x32"]);
@@ -332,7 +332,7 @@ fn radiosity_solves_once_and_renders_the_saved_solution() {
     // --solver reaches both the saved solution and the render (the lab's worker shoots, as
     // `--solver progressive` does).
     let shot = dir.join("shot.rad");
-    let o = illum(&["radiosity", s(&scene), "-o", s(&shot), "--elements", "64", "--solver", "progressive"]);
+    let o = illum(&["radiosity", s(&scene), "-o", s(&shot), "--elements", "200", "--solver", "progressive"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let render = |args: &[&str], png: &Path| {
         let mut all = vec!["render", s(&scene), "-o", s(png), "--size", "32x32"];
@@ -342,9 +342,10 @@ fn radiosity_solves_once_and_renders_the_saved_solution() {
         fs::read(png).expect("the PNG")
     };
     let saved = render(&["--radiosity-solution", s(&shot)], &dir.join("saved.png"));
-    let direct = render(&["--shading", "radiosity", "--elements", "64", "--solver", "progressive"], &dir.join("d.png"));
+    let direct =
+        render(&["--shading", "radiosity", "--elements", "200", "--solver", "progressive"], &dir.join("d.png"));
     assert_eq!(saved, direct, "the same solver gives the same image");
-    let gauss_seidel = render(&["--shading", "radiosity", "--elements", "64"], &dir.join("gs.png"));
+    let gauss_seidel = render(&["--shading", "radiosity", "--elements", "200"], &dir.join("gs.png"));
     assert_ne!(direct, gauss_seidel, "progressive refinement stops at another 1 % residual than Gauss-Seidel");
     assert_fails(
         &illum(&["render", s(&scene), "--shading", "phong", "--solver", "jacobi", "-o", s(&out)]),

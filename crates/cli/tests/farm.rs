@@ -90,6 +90,36 @@ fn tiles_regions_and_sample_ranges_merge_into_the_single_runs_bytes() {
 }
 
 #[test]
+fn issue_28_exr_files_over_many_blocks_are_the_same_bytes_on_every_run_and_merge() {
+    // 150 × 100 is more than one 64 × 64 tile of the exr crate's default, whose parallel writer
+    // put tiles in the file in the order its threads finished: 30 identical renders gave 7
+    // distinct files. Scan lines in increasing order give one.
+    let dir = scratch("exr-bytes");
+    let p = |name: &str| dir.join(name);
+    let render = |out: &Path, more: &[&str]| {
+        let mut args = vec!["render", CORNELL, "--shading", "path", "--size", "150x100", "--spp", "1", "-o", s(out)];
+        args.extend_from_slice(more);
+        ok(&args);
+        fs::read(out).unwrap()
+    };
+    let single = render(&p("single.exr"), &[]);
+    for run in 0..4 {
+        let threads = ["1", "2"][run % 2];
+        assert!(render(&p("again.exr"), &["--threads", threads]) == single, "run {run} gave other bytes");
+    }
+    for i in 0..3 {
+        render(&p(&format!("t{i}.illumpart")), &["--tile", &format!("{i}/3")]);
+    }
+    for order in [["t2", "t0", "t1"], ["t0", "t1", "t2"]] {
+        let parts = order.map(|n| p(&format!("{n}.illumpart")));
+        let mut args = vec!["merge"];
+        args.extend(parts.iter().map(|x| s(x)));
+        ok(&[&args[..], &["-o", s(&p("merged.exr"))]].concat());
+        assert!(fs::read(p("merged.exr")).unwrap() == single, "the merge of {order:?} is the single run's bytes");
+    }
+}
+
+#[test]
 fn bad_parts_are_named_and_write_nothing() {
     let dir = scratch("bad-parts");
     let p = |name: &str| dir.join(name);
@@ -151,7 +181,7 @@ fn bad_parts_are_named_and_write_nothing() {
     merge(&["t0", "t1", "t0"], &["t0.illumpart overlaps ", "/t0.illumpart: both hold samples 0..2"]);
     merge(&["t1"], &["parts are missing: pixel (0, 0) lacks samples 0..2 of 0..2; tiles of 2 not complete: 0"]);
     merge(&["t0", "notes"], &["notes.illumpart: not a valid part file", "no `illum-part 1` first line"]);
-    merge(&["t0", "short"], &["short.illumpart: not a valid part file", "ends before"]);
+    merge(&["t0", "short"], &["short.illumpart: not a valid part file", "the data ends after"]);
     merge(&["t0", "absent"], &["cannot read", "absent.illumpart"]);
     fails(&["merge", s(&p("t0.illumpart")), "-o", s(&p("out.jpg"))], &["out.jpg", ".png or .exr"]);
     // An extra sample range that leaves a hole: samples 2..3 of one band only.

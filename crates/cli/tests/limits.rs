@@ -148,3 +148,62 @@ fn depth_samples_and_elements_just_over_their_limits() {
         assert_refused(&dir, "e.toml", emitter, &args, &["--elements", &needle]);
     }
 }
+
+/// Runs `illum args` under a cap on its address space (`ulimit -v`, in KiB): an input that made
+/// illum allocate what it merely announces aborts under the cap instead of failing cleanly.
+fn capped(kib: u64, args: &[&str]) -> Output {
+    Command::new("sh")
+        .arg("-c")
+        .arg(format!("ulimit -v {kib} && exec \"$0\" \"$@\""))
+        .arg(env!("CARGO_BIN_EXE_illum"))
+        .args(args)
+        .output()
+        .expect("sh runs")
+}
+
+/// 1 GiB of address space: far more than these commands need, less than the 1.88 GB a header
+/// can announce.
+const CAP_KIB: u64 = 1 << 20;
+
+#[test]
+fn issue_28_a_short_part_claiming_a_huge_region_is_refused_without_taking_its_memory() {
+    // 250 bytes whose header says 8192 × 8192 pixels (1.88 GB of payload): it allocated that much
+    // before reading, and aborted under a memory cap.
+    let dir = scratch("short-part");
+    let part =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/illumpart/issue-28-short-part-huge-region");
+    assert_eq!(fs::metadata(&part).unwrap().len(), 250);
+    let out = dir.join("out.exr");
+    let o = capped(CAP_KIB, &["merge", part.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("not a valid part file: the data ends after 138 of its 1879048208 bytes"), "{err}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn issue_28_a_radiosity_solution_is_read_only_as_far_as_its_header_allows() {
+    // /dev/zero never ends: it was read until memory ran out.
+    let dir = scratch("solution-dev-zero");
+    let scene = dir.join("cube.toml");
+    fs::write(&scene, "[[object]]\nshape = \"cube\"\n").unwrap();
+    let out = dir.join("out.png");
+    let run = |solution: &str| {
+        capped(
+            CAP_KIB,
+            &["render", scene.to_str().unwrap(), "--radiosity-solution", solution, "-o", out.to_str().unwrap()],
+        )
+    };
+    let o = run("/dev/zero");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("/dev/zero: byte 0: not an illum radiosity solution"), "{err}");
+    // A 44-byte header announcing 2²⁸ vertices (10 GB): refused by the file's length.
+    let header = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fuzz/corpus/radiosity_solution/issue-28-header-announcing-the-most-vertices");
+    let o = run(header.to_str().unwrap());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("announces 268435456 vertices") && err.ends_with("but the file has 44\n"), "{err}");
+    assert!(!out.exists());
+}

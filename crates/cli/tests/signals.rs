@@ -182,7 +182,9 @@ fn sigint_during_a_radiosity_solve_writes_the_solution_so_far() {
     }
     assert!(seen.starts_with("illum: element rows"), "{seen}");
     send(&child, "INT");
-    let status = wait_at_most(&mut child, Duration::from_secs(120));
+    // Refinement's form factors stop within a fraction of a second too (issue 28); the limit
+    // allows for a loaded machine.
+    let status = wait_at_most(&mut child, Duration::from_secs(10));
     let rest = std::io::read_to_string(stderr).unwrap();
     assert_eq!(status.code(), Some(130), "{status}, stderr: {seen}{rest}");
     assert!(rest.contains("wrote the solution so far"), "{rest}");
@@ -199,4 +201,54 @@ fn sigint_during_a_radiosity_solve_writes_the_solution_so_far() {
         .unwrap();
     assert!(o.status.success(), "the partial solution renders: {}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(names(&dir), ["partial.illumrad", "partial.png"], "no temporary file");
+}
+
+#[test]
+fn issue_28_radiosity_form_factors_stop_within_a_second_of_an_interrupt() {
+    // The Cornell box at 20,000 elements on one thread: its form factors alone take tens of
+    // seconds. SIGINT, SIGTERM and SIGHUP a second into them must end the process promptly,
+    // with status 130, writing nothing (no solution exists yet) and leaving the output as it was.
+    for signal in ["INT", "TERM", "HUP"] {
+        let dir = scratch(&format!("radiosity-form-factors-{signal}"));
+        let out = dir.join("solution.illumrad");
+        fs::write(&out, b"precious").unwrap();
+        let mut child = start_radiosity(&out, "20000");
+        let mut stderr = std::io::BufReader::new(child.stderr.take().unwrap());
+        let mut line = String::new();
+        std::io::BufRead::read_line(&mut stderr, &mut line).unwrap();
+        assert!(line.starts_with("illum: element rows"), "SIG{signal}: {line}");
+        sleep(Duration::from_secs(1));
+        assert!(child.try_wait().unwrap().is_none(), "SIG{signal}: the form factors ended within a second");
+        let sent = Instant::now();
+        send(&child, signal);
+        let status = wait_at_most(&mut child, Duration::from_secs(20));
+        let latency = sent.elapsed();
+        let rest = std::io::read_to_string(stderr).unwrap();
+        assert_eq!(status.code(), Some(130), "SIG{signal}: {status}, stderr: {line}{rest}");
+        assert!(rest.contains("before a solution existed (computing form factors); nothing was written"), "{rest}");
+        // A second, as the issue asks, with room for a loaded two-core machine: before the fix
+        // the process went on for the whole stage (31.7 s on a level-6 sphere).
+        assert!(latency < Duration::from_secs(3), "SIG{signal}: ended {latency:?} after the signal");
+        assert_eq!(fs::read(&out).unwrap(), b"precious", "SIG{signal}");
+        assert_eq!(names(&dir), ["solution.illumrad"], "SIG{signal}: no temporary file");
+    }
+}
+
+#[test]
+fn issue_28_a_stale_temporary_file_of_a_killed_writer_is_removed_by_the_next_render() {
+    // A SIGKILL inside the write window leaves `.NAME.PID.N.tmp`; once its process is gone and
+    // the file has not been written for illum_imageio::STALE_AFTER, the next write of the same
+    // output removes it. A process id past the kernel's largest (pid_max ≤ 2²²) never runs.
+    let dir = scratch("stale");
+    let scene = dir.join("small.toml");
+    fs::write(&scene, "[[object]]\nshape = \"cube\"\n[render]\nwidth = 16\nheight = 16\n").unwrap();
+    let out = dir.join("out.png");
+    let stale = dir.join(".out.png.4194305.0.tmp");
+    fs::write(&stale, b"half a png").unwrap();
+    let old = std::time::SystemTime::now() - illum_imageio::STALE_AFTER - Duration::from_secs(1);
+    fs::File::options().write(true).open(&stale).unwrap().set_modified(old).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_illum")).arg("-q").arg("render").arg(&scene).arg("-o").arg(&out).output();
+    let o = o.unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(names(&dir), ["out.png", "small.toml"]);
 }

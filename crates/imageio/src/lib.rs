@@ -3,9 +3,12 @@
 //! An [`Image`] is linear RGB f32. [`save`] picks the format by the file's extension: `.png`
 //! is 8-bit RGB through a [`Transfer`] ([`Transfer::Identity`], GL's framebuffer rounding, by
 //! default; [`Transfer::Srgb`] for the global methods), `.exr` keeps the f32 values unchanged.
-//! [`Format::from_path`] lets a caller reject an unknown extension before it spends time
-//! rendering. Every write is atomic: the file appears complete or not at all, and a failed write
-//! leaves an existing file as it was. Errors name the path. [`font`] draws labels.
+//! [`Format::from_path`] and [`check_writable`] let a caller reject an unknown extension or an
+//! output that cannot be written before it spends time rendering. Every write is atomic: the
+//! image is encoded in memory ([`encode`]), then the bytes are written to a temporary file beside
+//! the target, synced and renamed over it ([`write_file`]), so the file appears complete or not
+//! at all, a failed write leaves an existing file as it was, and the temporary file lives only
+//! for the write itself. Errors name the path. [`font`] draws labels.
 //!
 //! ```
 //! use illum_core::{Color, Image};
@@ -29,6 +32,7 @@ use std::path::{Path, PathBuf};
 
 use illum_core::Image;
 
+pub use crate::atomic::{STALE_AFTER, check_writable, remove_stale_temps};
 pub use crate::openexr::encode_exr;
 pub use crate::png::{MAX_DECODE_PIXELS, Transfer, decode_png, encode_png, to_rgb8};
 pub use font::draw_text;
@@ -64,6 +68,20 @@ pub enum ImageError {
     #[error("{}: unknown image format; the file name must end in .png or .exr", .path.display())]
     UnknownFormat {
         /// The offending path.
+        path: PathBuf,
+    },
+    /// The directory the file would be written in does not exist.
+    #[error("{}: the directory {} does not exist", .path.display(), .dir.display())]
+    NoDirectory {
+        /// The target path.
+        path: PathBuf,
+        /// Its directory.
+        dir: PathBuf,
+    },
+    /// The target is a directory.
+    #[error("{}: is a directory, not a file", .path.display())]
+    IsADirectory {
+        /// The target path.
         path: PathBuf,
     },
     /// The temporary file beside the target could not be created (missing or read-only directory).
@@ -102,14 +120,14 @@ pub enum ImageError {
         #[source]
         source: ::png::EncodingError,
     },
-    /// The OpenEXR encoder failed.
-    #[error("cannot encode {} as OpenEXR", .path.display())]
+    /// The OpenEXR encoder failed. Its error is kept as text: the exr crate's I/O error repeats
+    /// its cause in its own message, and encoding goes to memory, so it has no I/O error to give.
+    #[error("cannot encode {} as OpenEXR: {message}", .path.display())]
     EncodeExr {
         /// The target path.
         path: PathBuf,
-        /// The encoder's error.
-        #[source]
-        source: exr::error::Error,
+        /// The encoder's message.
+        message: String,
     },
     /// The file could not be opened.
     #[error("cannot read {}", .path.display())]
@@ -131,33 +149,50 @@ pub enum ImageError {
     },
 }
 
+/// Encodes `image` in memory in the format of `path`'s extension: PNG (through `transfer`) or
+/// EXR (unchanged f32, `transfer` ignored). `path` names the file in errors; nothing is written.
+///
+/// # Errors
+/// An unknown extension, or the encoder's error (an empty image).
+pub fn encode(image: &Image, path: &Path, transfer: Transfer) -> Result<Vec<u8>, ImageError> {
+    // About the size of the result, so that the buffer rarely grows: 3 bytes a pixel for PNG
+    // (compression makes it smaller), 12 and the offset table for EXR.
+    let n_pixels = image.pixels.len();
+    match Format::from_path(path)? {
+        Format::Png => {
+            let mut bytes = Vec::with_capacity(n_pixels * 3 + 1024);
+            encode_png(image, transfer, &mut bytes)
+                .map_err(|source| ImageError::EncodePng { path: path.to_owned(), source })?;
+            Ok(bytes)
+        }
+        Format::Exr => {
+            let mut bytes = std::io::Cursor::new(Vec::with_capacity(n_pixels * 12 + image.height as usize * 16 + 1024));
+            encode_exr(image, &mut bytes)
+                .map_err(|e| ImageError::EncodeExr { path: path.to_owned(), message: e.to_string() })?;
+            Ok(bytes.into_inner())
+        }
+    }
+}
+
 /// Writes `image` to `path` atomically, as PNG (through `transfer`) or EXR (unchanged f32,
-/// `transfer` ignored) by the extension.
+/// `transfer` ignored) by the extension: [`encode`], then [`write_file`].
 ///
 /// # Errors
 /// An unknown extension (before anything is written), or a failure to create, encode, write or
 /// rename the file; in every case an existing file at `path` is left untouched.
 pub fn save(image: &Image, path: &Path, transfer: Transfer) -> Result<(), ImageError> {
-    match Format::from_path(path)? {
-        Format::Png => atomic::write_atomic(path, |w| {
-            encode_png(image, transfer, w).map_err(|source| ImageError::EncodePng { path: path.to_owned(), source })
-        }),
-        Format::Exr => atomic::write_atomic(path, |w| {
-            encode_exr(image, w).map_err(|source| ImageError::EncodeExr { path: path.to_owned(), source })
-        }),
-    }
+    write_file(path, &encode(image, path, transfer)?)
 }
 
-/// Writes `bytes` to `path` atomically, like [`save`] (for files other than images that the
-/// command line writes, such as render-farm parts).
+/// Writes `bytes` to `path` atomically: a temporary file beside it (`.NAME.PID.N.tmp`),
+/// written, synced and renamed over `path`. Stale temporary files that killed writers left for
+/// `path` are removed first ([`remove_stale_temps`]).
 ///
 /// # Errors
-/// A failure to create, write or rename the file; an existing file at `path` is left untouched.
+/// A failure to create, write or rename the file, or `path` is a directory; an existing file at
+/// `path` is left untouched.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
-    use std::io::Write as _;
-    atomic::write_atomic(path, |w| {
-        w.write_all(bytes).map_err(|source| ImageError::Write { path: path.to_owned(), source })
-    })
+    atomic::write_atomic(path, bytes)
 }
 
 /// Reads the PNG at `path` through `transfer` (see [`decode_png`]).
@@ -216,6 +251,7 @@ mod tests {
             let err = save(&Image::new(0, 0, Color::BLACK), &path, Transfer::Identity).unwrap_err();
             assert!(matches!(err, ImageError::EncodePng { .. } | ImageError::EncodeExr { .. }), "{err:?}");
             assert!(err.to_string().contains(name), "{err}");
+            assert!(std::error::Error::source(&err).is_none_or(|s| !err.to_string().contains(&s.to_string())));
             assert_eq!(fs::read(&path).unwrap(), b"precious");
         }
         let mut left: Vec<_> = fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();

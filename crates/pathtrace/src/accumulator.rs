@@ -269,15 +269,19 @@ impl Accumulator {
         {
             return Err(DecodeError::Size { width, height });
         }
-        let mut acc = Accumulator::new(width, height);
+        // The pixels are collected as they are read, not allocated from the header first: a
+        // short input that claims a large image fails when it ends, having taken only what it
+        // held (issue 28).
+        let n = width as usize * height as usize;
+        let (mut sums, mut counts) = (Vec::new(), Vec::new());
         let mut pixel = [0u8; 28];
-        for i in 0..acc.counts.len() {
+        for _ in 0..n {
             r.read_exact(&mut pixel)?;
             let u64_at = |k: usize| u64::from_le_bytes(pixel[k..k + 8].try_into().expect("8 bytes"));
-            acc.sums[i] = [u64_at(0), u64_at(8), u64_at(16)];
-            acc.counts[i] = u32::from_le_bytes(pixel[24..28].try_into().expect("4 bytes"));
+            sums.push([u64_at(0), u64_at(8), u64_at(16)]);
+            counts.push(u32::from_le_bytes(pixel[24..28].try_into().expect("4 bytes")));
         }
-        Ok(acc)
+        Ok(Accumulator { width, height, sums, counts })
     }
 
     /// The mean of each pixel's samples: the image. Pixels without samples are `empty`.

@@ -304,9 +304,14 @@ impl Part {
                 ),
             });
         }
-        let mut payload = vec![0u8; expected as usize];
-        r.read_exact(&mut payload)
-            .map_err(|_| PartError::Payload(format!("the data ends before its {expected} bytes")))?;
+        // Read what is there, up to the announced length, rather than allocate that length
+        // first: a short file claiming a huge region must not make the reader take gigabytes
+        // (issue 28). The buffer grows with the bytes that arrive.
+        let mut payload = Vec::new();
+        (&mut r).take(expected).read_to_end(&mut payload)?;
+        if payload.len() as u64 != expected {
+            return Err(PartError::Payload(format!("the data ends after {} of its {expected} bytes", payload.len())));
+        }
         let mut hash = Fnv1a::default();
         hash.update(&payload);
         if hash.finish() != p[1] {
@@ -547,7 +552,7 @@ mod tests {
         assert!(err(b"\x89PNG\r\n\x1a\n\0\0\xff").contains("not an illum part"));
         assert_eq!(err(b"illum-part 1\nsize 6 4"), "header line 2: the line is cut off or longer than 256 bytes");
         assert_eq!(err(b"illum-part 1\nsize \xff\n"), "header line 2: the line is not text");
-        assert!(err(&good[..good.len() - 1]).contains("ends before"));
+        assert!(err(&good[..good.len() - 1]).contains("the data ends after 71 of its 72 bytes"));
         let mut longer = good.clone();
         longer.push(0);
         assert!(err(&longer).contains("bytes follow"));
@@ -575,6 +580,27 @@ mod tests {
             edit("region 1 1 3 2", "region 1 1 3 3").contains("payload of 72 bytes; a region of 4 pixels takes 128")
         );
         assert!(edit("size 6 4\n", "size 6 4\ntile 0 2\n").contains("tile 0/2 of a 6x4 image is not the region"));
+    }
+
+    #[test]
+    fn issue_28_a_short_part_claiming_a_huge_region_is_refused_for_its_length() {
+        // 8192 × 8192 pixels announce 1.88 GB of payload; the file holds 40 bytes of it.
+        let header = format!(
+            "{PART_MAGIC}\nsize 8192 8192\nregion 0 0 8192 8192\nsamples 0 1\nseed 0\ndepth 5\n\
+             fingerprint 0\npayload {} 0\n\n",
+            16 + 28 * 8192u64 * 8192
+        );
+        let mut b = header.into_bytes();
+        b.extend_from_slice(&[0; 40]);
+        assert_eq!(
+            Part::decode(b.as_slice()).expect_err("short").to_string(),
+            "the data ends after 40 of its 1879048208 bytes"
+        );
+        // The accumulator's own decoder: a header claiming 8192 × 8192 on 16 bytes.
+        let mut acc = b"illumac1".to_vec();
+        acc.extend_from_slice(&8192u32.to_le_bytes());
+        acc.extend_from_slice(&8192u32.to_le_bytes());
+        assert!(Accumulator::decode(acc.as_slice()).is_err());
     }
 
     #[test]

@@ -17,7 +17,7 @@ pub enum RadiosityError {
     /// iteration B = E + ρFB would not converge.
     #[error(
         "material `{material}` (object `{object}`): k_d {channel} = {value} but radiosity needs reflectance \
-         ρ < 1 in every channel; lower k_d, or clamp it with the clamp_reflectance option"
+         ρ < 1 in every channel; lower k_d below 1 in the scene or in its MTL file (Kd)"
     )]
     ReflectanceNotBelowOne {
         /// The material's name.
@@ -46,7 +46,10 @@ pub enum RadiosityError {
         expected: &'static str,
     },
     /// The mesh would exceed [`crate::MAX_ELEMENTS`] elements.
-    #[error("meshing would make {n} elements, more than the limit of {limit}; raise element_size or patch_size")]
+    #[error(
+        "meshing would make {n} elements, more than the limit of {limit}; ask for fewer (larger) patches and \
+         elements, or use a model with fewer triangles"
+    )]
     TooManyElements {
         /// Elements requested.
         n: u64,

@@ -17,6 +17,8 @@
 //! point of p (a half-space is convex). A pair with no such surface is *clear*: its elements
 //! take the unoccluded form factor, with no rays and, for the exact polygon estimator, no cells.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use illum_accel::Bvh;
 use illum_core::Vec3;
 use illum_core::mesh::Bounds;
@@ -108,6 +110,9 @@ pub struct FormFactors {
     /// the test would cost too much (or for the hemicube).
     clear: Vec<u64>,
 }
+
+/// How many form factors a worker computes between two looks at the stop flag.
+const STOP_CHECK_PATCHES: usize = 256;
 
 /// The most (patch pairs × surfaces) the shaft test is run for (about a second).
 const MAX_SHAFT_TESTS: u64 = 400_000_000;
@@ -303,23 +308,32 @@ impl FormFactors {
     /// Element `e`'s row: F from its centre to every patch it sees.
     #[must_use]
     pub fn row(&self, mesh: &RadiosityMesh, e: usize) -> Row {
+        self.row_until(mesh, e, &AtomicBool::new(false)).expect("never stopped")
+    }
+
+    /// [`FormFactors::row`], given up (`None`) once `stop` is raised: it is looked at every
+    /// [`STOP_CHECK_PATCHES`] patches, so that even a row over a huge mesh ends promptly.
+    fn row_until(&self, mesh: &RadiosityMesh, e: usize, stop: &AtomicBool) -> Option<Row> {
         let el = &mesh.elements[e];
         match &self.engine {
             Engine::Hemicube(cube) => {
                 let mut dense = vec![0f32; mesh.patches.len()];
                 cube.accumulate(el.center, el.normal, &self.patches, &mut dense);
-                dense.iter().enumerate().filter(|(_, f)| **f > 0.0).map(|(p, &f)| (p as u32, f)).collect()
+                Some(dense.iter().enumerate().filter(|(_, f)| **f > 0.0).map(|(p, &f)| (p as u32, f)).collect())
             }
             Engine::RayCast(rc) => {
                 let mut scratch = Vec::new();
                 let mut row = Vec::new();
                 for p_idx in 0..mesh.patches.len() {
+                    if p_idx % STOP_CHECK_PATCHES == 0 && stop.load(Ordering::Relaxed) {
+                        return None;
+                    }
                     let f = self.ray_cast(mesh, rc, e, p_idx, &mut scratch);
                     if f > 0.0 {
                         row.push((p_idx as u32, f));
                     }
                 }
-                row
+                Some(row)
             }
         }
     }
@@ -327,10 +341,27 @@ impl FormFactors {
     /// The rows of `elements`, in parallel.
     #[must_use]
     pub fn rows(&self, mesh: &RadiosityMesh, elements: &[usize], progress: &dyn illum_scene::Progress) -> Vec<Row> {
+        self.rows_until(mesh, elements, progress, &AtomicBool::new(false)).expect("never stopped")
+    }
+
+    /// [`FormFactors::rows`], or `None` as soon as `stop` is raised (each worker looks at it
+    /// before every row and within rows, so that an interrupt ends the form factors within a
+    /// fraction of a second, whatever the mesh: issue 28).
+    #[must_use]
+    pub fn rows_until(
+        &self,
+        mesh: &RadiosityMesh,
+        elements: &[usize],
+        progress: &dyn illum_scene::Progress,
+        stop: &AtomicBool,
+    ) -> Option<Vec<Row>> {
         elements
             .par_iter()
             .map(|&e| {
-                let r = self.row(mesh, e);
+                if stop.load(Ordering::Relaxed) {
+                    return None;
+                }
+                let r = self.row_until(mesh, e, stop);
                 progress.advance(1);
                 r
             })
@@ -340,6 +371,12 @@ impl FormFactors {
     /// The column of shooting patch `s`: F from every element's centre to `s`.
     #[must_use]
     pub fn column(&self, mesh: &RadiosityMesh, s: usize) -> Vec<f32> {
+        self.column_until(mesh, s, &AtomicBool::new(false)).expect("never stopped")
+    }
+
+    /// [`FormFactors::column`], or `None` as soon as `stop` is raised.
+    #[must_use]
+    pub fn column_until(&self, mesh: &RadiosityMesh, s: usize, stop: &AtomicBool) -> Option<Vec<f32>> {
         let shooter = &mesh.patches[s];
         match &self.engine {
             Engine::Hemicube(cube) => {
@@ -347,11 +384,16 @@ impl FormFactors {
                 let mut f_se = vec![0f32; mesh.elements.len()];
                 cube.accumulate(shooter.center, shooter.normal, &items, &mut f_se);
                 // Reciprocity, A_s F_se = A_e F_es.
-                f_se.iter().zip(&mesh.elements).map(|(&f, e)| f * shooter.area / e.area).collect()
+                Some(f_se.iter().zip(&mesh.elements).map(|(&f, e)| f * shooter.area / e.area).collect())
             }
             Engine::RayCast(rc) => (0..mesh.elements.len())
                 .into_par_iter()
-                .map_init(Vec::new, |scratch, e| self.ray_cast(mesh, rc, e, s, scratch))
+                .map_init(Vec::new, |scratch, e| {
+                    if e % STOP_CHECK_PATCHES == 0 && stop.load(Ordering::Relaxed) {
+                        return None;
+                    }
+                    Some(self.ray_cast(mesh, rc, e, s, scratch))
+                })
                 .collect(),
         }
     }

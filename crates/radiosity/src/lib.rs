@@ -12,8 +12,9 @@
 //! Chen, Wallace and Greenberg 1988) without storing any matrix. [`refine`] splits elements where
 //! radiosity changes fast and computes only their form factors. [`display`] averages element
 //! radiosities to the vertices and triangulates around T-vertices; the result is a
-//! [`Solution`], view-independent, which [`solution`] saves to a small binary file and
-//! [`SolutionRenderer`] draws through the rasterizer with Gouraud interpolation.
+//! [`Solution`], view-independent, which [`solution`] encodes as a small binary file (written
+//! by the command line, atomically) and [`SolutionRenderer`] draws through the rasterizer with
+//! Gouraud interpolation.
 //! [`HybridRenderer`] is the two-pass method: the solution for the diffuse part, ray tracing
 //! (illum-raytrace's geometry and optics) for mirror reflection, refraction and highlights.
 //!
@@ -76,7 +77,7 @@ pub use display::DisplayMesh;
 pub use error::RadiosityError;
 pub use formfactor::{FormFactorMethod, FormFactors};
 pub use hybrid::HybridRenderer;
-pub use mesh::{MAX_ELEMENTS, MeshOptions, RadiosityMesh};
+pub use mesh::{MAX_ELEMENTS, MeshOptions, RadiosityMesh, min_elements};
 pub use raycast::{PointToArea, RayCast};
 pub use refine::RefineOptions;
 pub use render::SolutionRenderer;
@@ -105,8 +106,15 @@ impl RadiosityOptions {
     /// Gauss–Seidel to a residual of 1 %, refinement of two levels at threshold 0.5.
     #[must_use]
     pub fn for_scene(scene: &Scene, n_elements: usize) -> RadiosityOptions {
+        RadiosityOptions::with_mesh(MeshOptions::for_scene(scene, n_elements))
+    }
+
+    /// The defaults of [`RadiosityOptions::for_scene`] with the mesh options `mesh` (from
+    /// [`MeshOptions::for_scene_counted`], say).
+    #[must_use]
+    pub fn with_mesh(mesh: MeshOptions) -> RadiosityOptions {
         RadiosityOptions {
-            mesh: MeshOptions::for_scene(scene, n_elements),
+            mesh,
             form_factors: FormFactorMethod::default(),
             solve: SolveOptions::default(),
             refine: Some(RefineOptions::default()),
@@ -299,7 +307,7 @@ pub fn solve_elements(
         && !stop.load(std::sync::atomic::Ordering::Relaxed)
     {
         let near = options.solve.near_field && solution.solver != Solver::Progressive;
-        n_split = refine::refine(&mut mesh, &ff, &mut solution, r, near, progress);
+        n_split = refine::refine_until(&mut mesh, &ff, &mut solution, r, near, progress, stop);
     }
     Ok(Solved { mesh, solution, n_split })
 }

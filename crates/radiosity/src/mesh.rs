@@ -49,7 +49,8 @@ pub struct MeshOptions {
     /// which leaves the plane of the two triangles that shadow rays and the hemicube see.
     pub quad_tolerance_deg: f32,
     /// Reflectances (k_d) of 1 or more are an error ([`RadiosityError::ReflectanceNotBelowOne`])
-    /// unless this clamps every channel to at most the given value, in (0, 1).
+    /// unless this gives the value, in (0, 1), that such a channel takes instead (channels below
+    /// 1 keep theirs).
     pub clamp_reflectance: Option<f32>,
 }
 
@@ -66,6 +67,15 @@ impl MeshOptions {
     /// below (or the smallest count there is, one element per patch).
     #[must_use]
     pub fn for_scene(scene: &Scene, n_elements: usize) -> MeshOptions {
+        MeshOptions::for_scene_counted(scene, n_elements).0
+    }
+
+    /// [`MeshOptions::for_scene`] and the number of elements those options will mesh `scene`
+    /// into before refinement: at most `n_elements` where the scene allows it, more when its
+    /// triangles alone make more (each becomes at least one element), which a front end should
+    /// refuse rather than spend hours on (issue 28).
+    #[must_use]
+    pub fn for_scene_counted(scene: &Scene, n_elements: usize) -> (MeshOptions, u64) {
         let b = scene.bounds();
         let diagonal = if b.is_empty() { 1.0 } else { (b.max - b.min).length().max(1e-6) };
         let base = MeshOptions { patch_size: diagonal / 12.0, element_size: diagonal / 12.0, ..MeshOptions::default() };
@@ -85,14 +95,16 @@ impl MeshOptions {
         };
         // The count falls as the size grows: find the smallest size whose count is ≤ n.
         let (mut lo, mut hi) = ((diagonal * 1e-5).ln(), base.patch_size.ln());
-        if count(hi.exp()) > n_elements as u64 {
-            return base;
+        let coarsest = count(hi.exp());
+        if coarsest > n_elements as u64 {
+            return (base, coarsest);
         }
         for _ in 0..40 {
             let mid = 0.5 * (lo + hi);
             if count(mid.exp()) > n_elements as u64 { lo = mid } else { hi = mid }
         }
-        MeshOptions { element_size: hi.exp(), ..base }
+        let options = MeshOptions { element_size: hi.exp(), ..base };
+        (options, count(options.element_size))
     }
 
     fn check(&self) -> Result<(), RadiosityError> {
@@ -622,6 +634,21 @@ impl RadiosityMesh {
     }
 }
 
+/// The fewest elements any options can mesh `scene` into, found without meshing (no memory taken
+/// beyond a few words): every triangle of non-zero area becomes part of a primitive of one or
+/// two triangles, and every primitive at least one element, so it is the number of such
+/// triangles halved, rounded up. A front end checks it before [`MeshOptions::for_scene`], whose
+/// exact count takes time and memory in proportion to the triangles.
+#[must_use]
+pub fn min_elements(scene: &Scene) -> u64 {
+    let mut good = 0u64;
+    for object in &scene.objects {
+        let at = |v: u32| object.transform.transform_point3(object.mesh.positions[v as usize]);
+        good += object.mesh.triangles.iter().filter(|t| !degenerate(t.map(at))).count() as u64;
+    }
+    good.div_ceil(2)
+}
+
 /// An object's positions in world space and its triangles, wound so that a mirroring
 /// transform keeps the front where it was (as illum_core's `Mesh::transform` does).
 fn world_triangles(object: &illum_scene::Object) -> (Vec<Vec3>, Vec<[u32; 3]>) {
@@ -633,7 +660,8 @@ fn world_triangles(object: &illum_scene::Object) -> (Vec<Vec3>, Vec<[u32; 3]>) {
 
 fn reflectance(k_d: Color, clamp: Option<f32>, names: impl Fn() -> (String, String)) -> Result<Color, RadiosityError> {
     if let Some(c) = clamp {
-        return Ok(Color::new(k_d.r.min(c), k_d.g.min(c), k_d.b.min(c)));
+        let at_most = |v: f32| if v >= 1.0 { c } else { v };
+        return Ok(Color::new(at_most(k_d.r), at_most(k_d.g), at_most(k_d.b)));
     }
     for (channel, value) in [("red", k_d.r), ("green", k_d.g), ("blue", k_d.b)] {
         if value >= 1.0 {
@@ -912,9 +940,11 @@ mod tests {
         let scene = scene_of(vec![(shapes::plane(1), white)]);
         let err = RadiosityMesh::from_scene(&scene, &MeshOptions::default()).unwrap_err().to_string();
         assert!(err.contains("material `m0`") && err.contains("k_d green = 1"), "{err}");
-        let clamped = MeshOptions { clamp_reflectance: Some(0.9), ..MeshOptions::default() };
+        assert!(err.ends_with("lower k_d below 1 in the scene or in its MTL file (Kd)"), "{err}");
+        let clamped = MeshOptions { clamp_reflectance: Some(0.4), ..MeshOptions::default() };
         let m = RadiosityMesh::from_scene(&scene, &clamped).unwrap();
-        assert_eq!(m.surfaces[0].rho, Color::new(0.5, 0.9, 0.5));
+        // Only the channel of 1 changes.
+        assert_eq!(m.surfaces[0].rho, Color::new(0.5, 0.4, 0.5));
         for bad in [
             MeshOptions { patch_size: 0.0, ..MeshOptions::default() },
             MeshOptions { element_size: f32::NAN, ..MeshOptions::default() },
@@ -929,7 +959,8 @@ mod tests {
         let err = RadiosityMesh::from_scene(&grey, &tiny).unwrap_err().to_string();
         assert_eq!(
             err,
-            "meshing would make 400000000 elements, more than the limit of 4194304; raise element_size or patch_size"
+            "meshing would make 400000000 elements, more than the limit of 4194304; \
+             ask for fewer (larger) patches and elements, or use a model with fewer triangles"
         );
     }
 

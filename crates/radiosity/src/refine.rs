@@ -10,6 +10,8 @@
 //! |B − E| of the scene; emitters are not split (they are uniform). So the test picks out shadow
 //! boundaries and the lit edges next to them, not the smooth gradients of a wall.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use illum_core::Color;
 use illum_scene::Progress;
 
@@ -84,8 +86,26 @@ pub fn refine(
     near_field: bool,
     progress: &dyn Progress,
 ) -> usize {
+    refine_until(mesh, ff, solution, options, near_field, progress, &AtomicBool::new(false))
+}
+
+/// [`refine`], stopping promptly once `stop` is raised: no further level is started, and the
+/// children of a level being computed keep their parent's radiosity (so the solution stays
+/// whole, as refined as it got).
+pub fn refine_until(
+    mesh: &mut RadiosityMesh,
+    ff: &FormFactors,
+    solution: &mut ElementSolution,
+    options: &RefineOptions,
+    near_field: bool,
+    progress: &dyn Progress,
+    stop: &AtomicBool,
+) -> usize {
     let mut n_split = 0;
     for level in 0..options.max_levels {
+        if stop.load(Ordering::Relaxed) {
+            break;
+        }
         let values = &solution.element_radiosity;
         let at_vertex = corner_averages(mesh, values);
         let (mut reflected, mut area) = (0f64, 0f64);
@@ -117,20 +137,34 @@ pub fn refine(
             break;
         }
         let mut children = Vec::with_capacity(candidates.len() * 4);
+        let mut parent_value = Vec::with_capacity(candidates.len() * 4);
         for &e in candidates {
             children.extend(mesh.split(e));
+            parent_value.extend([solution.element_radiosity[e]; 4]);
         }
         n_split += candidates.len();
         progress.start(children.len() as u64, "refined element rows");
-        let rows = ff.rows(mesh, &children, progress);
         solution.element_radiosity.resize(mesh.elements.len(), Color::BLACK);
+        let Some(rows) = ff.rows_until(mesh, &children, progress, stop) else {
+            for (&e, &v) in children.iter().zip(&parent_value) {
+                solution.element_radiosity[e] = v;
+            }
+            break;
+        };
         solution.form_factors += (children.len() * mesh.patches.len()) as u64;
         for (&e, row) in children.iter().zip(&rows) {
             solution.element_radiosity[e] = gather(mesh, e, row, &solution.patch_radiosity);
         }
         if near_field {
-            let values =
-                near_field_gather(mesh, ff, &children, &rows, &solution.element_radiosity, &solution.patch_radiosity);
+            let values = near_field_gather(
+                mesh,
+                ff,
+                &children,
+                &rows,
+                &solution.element_radiosity,
+                &solution.patch_radiosity,
+                stop,
+            );
             for (&e, v) in children.iter().zip(values) {
                 solution.element_radiosity[e] = v;
             }

@@ -41,7 +41,13 @@ pub const MAGIC: &[u8; 8] = b"ILLUMRAD";
 pub const FORMAT_VERSION: u32 = 1;
 /// The most vertices or triangles a file may announce.
 pub const MAX_FILE_ITEMS: u32 = 1 << 28;
-const HEADER: usize = 44;
+/// The header's length in bytes.
+pub const HEADER_BYTES: usize = 44;
+const HEADER: usize = HEADER_BYTES;
+/// The longest file the format allows: the header and [`MAX_FILE_ITEMS`] vertices and
+/// triangles. [`Solution::load`] reads no more than a file's header announces, and so never
+/// more than this.
+pub const MAX_FILE_BYTES: u64 = HEADER as u64 + MAX_FILE_ITEMS as u64 * (24 + 16);
 
 /// How a solution was reached.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -212,30 +218,67 @@ impl Solution {
         })
     }
 
-    /// Writes the solution to `path`.
-    ///
-    /// # Errors
-    /// [`RadiosityError::Io`] naming the file.
-    pub fn save(&self, path: &Path) -> Result<(), RadiosityError> {
-        std::fs::write(path, self.to_bytes()).map_err(|source| RadiosityError::Io {
-            action: "write",
-            path: path.to_path_buf(),
-            source,
-        })
+    /// The length in bytes of a file whose header is `header` (at least [`HEADER_BYTES`]
+    /// bytes), from its counts; `None` unless the header is one this version reads (then
+    /// [`Solution::from_bytes`] says why).
+    #[must_use]
+    pub fn file_len(header: &[u8]) -> Option<u64> {
+        if header.len() < HEADER || &header[..MAGIC.len()] != MAGIC {
+            return None;
+        }
+        let u32_at = |o: usize| u32::from_le_bytes(header[o..o + 4].try_into().expect("four bytes"));
+        let (n_v, n_t) = (u32_at(36), u32_at(40));
+        (u32_at(8) == FORMAT_VERSION && n_v <= MAX_FILE_ITEMS && n_t <= MAX_FILE_ITEMS)
+            .then(|| HEADER as u64 + u64::from(n_v) * 24 + u64::from(n_t) * 16)
     }
 
-    /// Reads a solution from `path`.
+    /// Reads a solution from `path`, bounded by the format's own limits: the header first, then
+    /// exactly the bytes its counts imply (and one more, to see whether the file goes on), never
+    /// more than [`MAX_FILE_BYTES`]; a regular file's length is checked against the header
+    /// before the rest is read, and the buffer grows only with the bytes that arrive (a pipe or
+    /// a device such as /dev/zero cannot make it allocate what it merely announces).
     ///
     /// # Errors
     /// [`RadiosityError::Io`] or [`RadiosityError::BadSolution`], naming the file.
     pub fn load(path: &Path) -> Result<Solution, RadiosityError> {
-        let bytes = std::fs::read(path).map_err(|source| RadiosityError::Io {
-            action: "read",
-            path: path.to_path_buf(),
-            source,
-        })?;
+        use std::io::Read as _;
+        let io = |source| RadiosityError::Io { action: "read", path: path.to_path_buf(), source };
+        let file = std::fs::File::open(path).map_err(io)?;
+        let regular_len = file.metadata().ok().filter(std::fs::Metadata::is_file).map(|m| m.len());
+        let mut bytes = Vec::with_capacity(HEADER);
+        let mut reader = file.take(HEADER as u64);
+        reader.read_to_end(&mut bytes).map_err(io)?;
+        let Some(expected) = Solution::file_len(&bytes) else {
+            // Not a header this version reads: from_bytes names the problem.
+            return Solution::from_bytes(&bytes, path).and_then(|_| unreachable_header(path));
+        };
+        if let Some(len) = regular_len
+            && len != expected
+        {
+            return Err(RadiosityError::BadSolution {
+                path: path.to_path_buf(),
+                offset: len.min(expected),
+                message: format!(
+                    "the header announces {} vertices and {} triangles, {expected} bytes in all, but the file has {len}",
+                    u32::from_le_bytes(bytes[36..40].try_into().expect("four bytes")),
+                    u32::from_le_bytes(bytes[40..44].try_into().expect("four bytes")),
+                ),
+            });
+        }
+        let mut reader = reader.into_inner().take(expected + 1 - HEADER as u64);
+        reader.read_to_end(&mut bytes).map_err(io)?;
         Solution::from_bytes(&bytes, path)
     }
+}
+
+/// [`Solution::file_len`] refused a header that [`Solution::from_bytes`] accepted: they check
+/// the same things, so this is a bug, reported rather than trusted.
+fn unreachable_header(path: &Path) -> Result<Solution, RadiosityError> {
+    Err(RadiosityError::BadSolution {
+        path: path.to_path_buf(),
+        offset: 0,
+        message: "the header is inconsistent (a bug in illum's reader)".into(),
+    })
 }
 
 #[cfg(test)]
@@ -304,6 +347,38 @@ mod tests {
         let mut b = good;
         b[44..48].copy_from_slice(&f32::INFINITY.to_le_bytes());
         assert!(err(&b).contains("byte 44: vertex 0: position"));
+    }
+
+    #[test]
+    fn issue_28_loading_reads_no_more_than_the_header_announces() {
+        let dir = std::env::temp_dir().join(format!("illum-solution-load-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let good = sample().to_bytes();
+        let path = dir.join("good.illumrad");
+        std::fs::write(&path, &good).unwrap();
+        assert_eq!(Solution::load(&path).unwrap(), sample());
+        // A header announcing the most vertices the format allows, on a 44-byte file: refused by
+        // the file's length before anything else is read.
+        let mut huge = good[..44].to_vec();
+        huge[36..40].copy_from_slice(&MAX_FILE_ITEMS.to_le_bytes());
+        std::fs::write(&path, &huge).unwrap();
+        let err = Solution::load(&path).unwrap_err().to_string();
+        assert!(err.contains("byte 44: the header announces 268435456 vertices and 1 triangles"), "{err}");
+        assert!(err.ends_with("but the file has 44"), "{err}");
+        // A device that never ends: not a solution after 8 bytes.
+        #[cfg(unix)]
+        assert_eq!(
+            Solution::load(Path::new("/dev/zero")).unwrap_err().to_string(),
+            "/dev/zero: byte 0: not an illum radiosity solution (the file does not start with `ILLUMRAD`)"
+        );
+        // Truncated, or with bytes after: the length check names both sizes.
+        std::fs::write(&path, &good[..good.len() - 3]).unwrap();
+        assert!(Solution::load(&path).unwrap_err().to_string().contains("132 bytes in all, but the file has 129"));
+        std::fs::write(&path, &good[..30]).unwrap();
+        assert!(
+            Solution::load(&path).unwrap_err().to_string().contains("byte 30: the file ends inside its 44-byte header")
+        );
+        std::fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]

@@ -177,6 +177,9 @@ fn is_near(mesh: &RadiosityMesh, e: usize, q: usize) -> bool {
 /// `rows[e]` when `elements` is every element): links to near patches go to their elements'
 /// radiosities `values`, the rest to the patches' `patch_radiosity`. Returns the new values of
 /// `elements`, in order; without element links (the hemicube) the plain gather.
+///
+/// Once `stop` is raised, the elements not yet done keep their plain gather (`values`), so that
+/// an interrupt leaves a whole solution without the near-field correction of the rest.
 pub(crate) fn near_field(
     mesh: &RadiosityMesh,
     ff: &FormFactors,
@@ -184,6 +187,7 @@ pub(crate) fn near_field(
     rows: &[Row],
     values: &[Color],
     patch_radiosity: &[Color],
+    stop: &AtomicBool,
 ) -> Vec<Color> {
     let mut elements_of = vec![Vec::new(); mesh.patches.len()];
     for (e, el) in mesh.elements.iter().enumerate() {
@@ -193,6 +197,9 @@ pub(crate) fn near_field(
         .par_iter()
         .zip(rows.par_iter())
         .map(|(&e, row)| {
+            if stop.load(Ordering::Relaxed) {
+                return values[e];
+            }
             let s = mesh.element_surface(e);
             let mut sum = Color::BLACK;
             for &(q, f) in row {
@@ -255,10 +262,9 @@ fn solve_full(
     let start = Instant::now();
     progress.start(n_e as u64, "element rows");
     let all: Vec<usize> = (0..n_e).collect();
-    let rows = ff.rows(mesh, &all, progress);
-    if stop.load(Ordering::Relaxed) {
+    let Some(rows) = ff.rows_until(mesh, &all, progress, stop) else {
         return Err(RadiosityError::Interrupted { stage: "computing form factors" });
-    }
+    };
     let patch_rows = patch_rows(mesh, &rows);
     let form_factor_seconds = start.elapsed().as_secs_f64();
     let start = Instant::now();
@@ -298,7 +304,7 @@ fn solve_full(
     let mut element_radiosity: Vec<Color> = (0..n_e).into_par_iter().map(|e| gather(mesh, e, &rows[e], &b)).collect();
     if options.near_field {
         let all: Vec<usize> = (0..n_e).collect();
-        let refined = near_field(mesh, ff, &all, &rows, &element_radiosity, &b);
+        let refined = near_field(mesh, ff, &all, &rows, &element_radiosity, &b, stop);
         element_radiosity = refined;
     }
     Ok(ElementSolution {
@@ -328,7 +334,9 @@ fn solve_progressive(
     progress.start(STEPS, "‰ of the way to the residual (log scale)");
     let mut reported = 0;
     while !shooting.converged_or_spent() && !stop.load(Ordering::Relaxed) {
-        shooting.shoot(mesh, ff);
+        if !shooting.shoot_until(mesh, ff, stop) {
+            break;
+        }
         let done = ((f64::from(shooting.residual).ln() / f64::from(options.tolerance).ln()).clamp(0.0, 1.0)
             * STEPS as f64) as u64;
         if done > reported {
@@ -421,6 +429,12 @@ impl Shooting {
     /// The patch with the most unshot power shoots it to every element (`ff` for `mesh`, the
     /// mesh it was started on). Shoots even when converged; see [`Shooting::converged_or_spent`].
     pub fn shoot(&mut self, mesh: &RadiosityMesh, ff: &FormFactors) {
+        self.shoot_until(mesh, ff, &AtomicBool::new(false));
+    }
+
+    /// [`Shooting::shoot`], given up before the shot changes anything once `stop` is raised
+    /// (while its column of form factors is computed); true if the shot was made.
+    pub fn shoot_until(&mut self, mesh: &RadiosityMesh, ff: &FormFactors, stop: &AtomicBool) -> bool {
         let unshot = &mut self.unshot;
         let s = (0..mesh.patches.len())
             .max_by(|&i, &j| {
@@ -428,11 +442,12 @@ impl Shooting {
                 w(i).total_cmp(&w(j))
             })
             .expect("a mesh has patches");
+        let t = Instant::now();
+        let column = ff.column_until(mesh, s, stop);
+        self.form_factor_seconds += t.elapsed().as_secs_f64();
+        let Some(column) = column else { return false };
         let shot = unshot[s];
         unshot[s] = Color::BLACK;
-        let t = Instant::now();
-        let column = ff.column(mesh, s);
-        self.form_factor_seconds += t.elapsed().as_secs_f64();
         for (e, &f) in column.iter().enumerate() {
             if f > 0.0 {
                 let gain = self.rho_e[e] * shot * f;
@@ -445,6 +460,7 @@ impl Shooting {
         }
         self.iterations += 1;
         self.residual = self.residual_now(mesh);
+        true
     }
 
     /// The solution so far, with the ambient term if the options ask for it.
