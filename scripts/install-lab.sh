@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Installs what the shading lab's build and browser tests need (docs/lab.md): the
-# wasm32-unknown-unknown target, wasm-bindgen-cli at exactly the wasm-bindgen version in
-# Cargo.lock, Debian's chromium, and the pinned playwright-core (crates/lab/browser's
-# package-lock.json). Idempotent and quick when all is present; fails loudly otherwise.
+# wasm32-unknown-unknown target (the `illum` binary's build script compiles the lab for it, so
+# this runs before the first build), Debian's chromium,
+# and the pinned playwright-core (crates/lab/browser's package-lock.json). No wasm-bindgen: the
+# lab's JavaScript glue is hand-written (crates/lab/web/illum_lab.js). Idempotent and quick when
+# all is present; fails loudly otherwise.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,18 +18,6 @@ if command -v rustup >/dev/null; then
 else
     rustc --print target-list >/dev/null
     echo "install-lab: no rustup; assuming the wasm32-unknown-unknown standard library is installed" >&2
-fi
-
-want=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
-[ -n "$want" ] || fail "no wasm-bindgen in Cargo.lock"
-have=$(command -v wasm-bindgen >/dev/null && wasm-bindgen --version | awk '{ print $2 }' || true)
-if [ "$have" != "$want" ]; then
-    echo "install-lab: installing wasm-bindgen-cli $want (found: ${have:-none}); this compiles for several minutes"
-    # Its own lock file first; if the registry lacks a version it pins, let cargo resolve the
-    # rest (the CLI's version, the one that must match, is fixed either way).
-    cargo install wasm-bindgen-cli --version "=$want" --locked \
-        || cargo install wasm-bindgen-cli --version "=$want"
-    [ "$(wasm-bindgen --version | awk '{ print $2 }')" = "$want" ] || fail "wasm-bindgen is not $want after installing"
 fi
 
 if ! command -v chromium >/dev/null; then
@@ -45,4 +35,4 @@ if [ "$installed" != "$lock_version" ]; then
     echo "install-lab: installing playwright-core $lock_version (npm ci; no browser is downloaded)"
     (cd crates/lab/browser && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund)
 fi
-echo "install-lab: wasm32 target, wasm-bindgen $want, $(chromium --version 2>/dev/null | head -1), playwright-core $lock_version"
+echo "install-lab: wasm32 target, $(chromium --version 2>/dev/null | head -1), playwright-core $lock_version"

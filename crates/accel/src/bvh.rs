@@ -4,8 +4,8 @@
 use std::time::Duration;
 
 use glam::{Mat4, Vec3, Vec3A};
+use illum_core::clock::Instant;
 use rayon::prelude::*;
-use web_time::Instant;
 
 use crate::build::{
     Aabb, Branching, BuildNode, BuildOptions, BuildPrim, MAX_BINS, MAX_LEAF_SIZE, bounds_of_par, build_node,

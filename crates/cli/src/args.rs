@@ -54,8 +54,8 @@ pub enum Command {
     /// Reassemble the parts of a path-traced render (tiles, regions, sample ranges) into the
     /// image one run gives, bit for bit.
     Merge(crate::merge::MergeArgs),
-    /// Serve the shading lab (the browser page, built by scripts/build-lab.sh) on 127.0.0.1 and
-    /// print its address.
+    /// Serve the shading lab (the browser page, built into illum) on 127.0.0.1 and print its
+    /// address.
     Lab(LabArgs),
 }
 
@@ -68,10 +68,13 @@ pub struct LabArgs {
     /// The address to listen on. Anything but loopback exposes the lab to the network.
     #[arg(long, value_name = "ADDR", default_value = "127.0.0.1")]
     pub bind: std::net::IpAddr,
-    /// The folder of built lab files [default: `lab` beside the executable's folder, i.e.
-    /// target/lab, where scripts/build-lab.sh writes].
+    /// Serve a folder of built lab files (as `--save` writes them) instead of the lab built into
+    /// illum.
     #[arg(long, value_name = "DIR")]
     pub root: Option<PathBuf>,
+    /// Write the lab's files (page, wasm, scenes) into DIR for any static web server, and exit.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["root", "port", "bind"])]
+    pub save: Option<PathBuf>,
 }
 
 /// `illum radiosity`.

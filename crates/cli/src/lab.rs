@@ -1,11 +1,13 @@
-//! `illum lab`: serves the shading lab's static files (built by scripts/build-lab.sh) over HTTP.
+//! `illum lab`: serves the shading lab's static files over HTTP, from memory (the page built
+//! into the binary, `lab_site`) or from a folder (`--root`).
 //!
 //! A small HTTP/1.1 server on std alone: the lab is a handful of static files, and a server
 //! crate would bring an async runtime for that. It binds to 127.0.0.1 unless told otherwise,
 //! answers GET and HEAD only, one request per connection, reads at most [`MAX_REQUEST_HEAD`]
-//! bytes of request head and accepts no body, and serves only regular files below its root:
-//! the path is percent-decoded, any `..`, backslash, NUL or hidden (`.name`) segment is refused,
-//! and the resolved file must still lie under the canonical root (no escape through symlinks).
+//! bytes of request head and accepts no body, and serves only its own files: the path is
+//! percent-decoded, any `..`, backslash, NUL or hidden (`.name`) segment is refused, and a file
+//! of a folder must be a regular file still under the canonical root (no escape through
+//! symlinks).
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{IpAddr, SocketAddr, TcpListener, TcpStream};
@@ -23,23 +25,38 @@ pub const MAX_CONNECTIONS: usize = 64;
 /// The largest file served (the lab's wasm is about 1.5 MB).
 pub const MAX_FILE_BYTES: u64 = 256 << 20;
 
-/// Where `illum lab` looks for the built files without `--root`: `lab` beside the folder of
-/// the executable (`target/lab` for `target/release/illum`), where scripts/build-lab.sh writes.
-pub fn default_root() -> Result<PathBuf> {
-    let exe = std::env::current_exe().context("cannot find the illum executable's folder")?;
-    let dir = exe.parent().and_then(Path::parent).context("the illum executable has no parent folder")?;
-    Ok(dir.join("lab"))
+/// Where the served files come from.
+#[derive(Debug)]
+pub enum Root {
+    /// A folder of built lab files (`--root`).
+    Dir(PathBuf),
+    /// Files by path, in memory (the page built into the binary).
+    Memory(&'static [(&'static str, &'static [u8])]),
+}
+
+/// A file to answer with.
+#[derive(Debug)]
+enum Body {
+    File(PathBuf),
+    Bytes(&'static [u8]),
 }
 
 /// Binds `bind:port` and serves `root` until the process ends; `ready` gets the bound address.
-pub fn serve(root: &Path, bind: IpAddr, port: u16, ready: impl FnOnce(SocketAddr)) -> Result<()> {
-    if !root.join("index.html").is_file() || !root.join("pkg").is_dir() {
-        bail!(
-            "{}: no built lab here (index.html and pkg/ are missing); run scripts/build-lab.sh first, or pass --root",
-            root.display()
-        );
-    }
-    let root = Arc::new(root.canonicalize().with_context(|| format!("cannot resolve {}", root.display()))?);
+pub fn serve(root: Root, bind: IpAddr, port: u16, ready: impl FnOnce(SocketAddr)) -> Result<()> {
+    let root = match root {
+        Root::Dir(dir) => {
+            if !dir.join("index.html").is_file() || !dir.join("illum_lab.wasm").is_file() {
+                bail!(
+                    "{}: no built lab here (index.html and illum_lab.wasm are missing); `illum lab` without \
+                     --root serves the lab built into illum, and `illum lab --save DIR` writes it to a folder",
+                    dir.display()
+                );
+            }
+            Root::Dir(dir.canonicalize().with_context(|| format!("cannot resolve {}", dir.display()))?)
+        }
+        files @ Root::Memory(_) => files,
+    };
+    let root = Arc::new(root);
     let listener = TcpListener::bind((bind, port)).with_context(|| format!("cannot listen on {bind}:{port}"))?;
     ready(listener.local_addr()?);
     let active = Arc::new(AtomicUsize::new(0));
@@ -104,31 +121,40 @@ fn read_head(stream: &mut impl Read) -> Result<Request, (u16, &'static str)> {
     Ok(Request { method: method.to_owned(), target: target.to_owned(), body })
 }
 
-/// The file below `root` that `target` names, or the status to answer.
-fn resolve(root: &Path, target: &str) -> Result<PathBuf, (u16, &'static str)> {
+/// The file of `root` that `target` names, or the status to answer.
+fn resolve(root: &Root, target: &str) -> Result<(String, Body), (u16, &'static str)> {
     let path = target.split(['?', '#']).next().unwrap_or("");
     if !path.starts_with('/') {
         return Err((400, "the path must start with /"));
     }
     let decoded = percent_decode(path).ok_or((400, "bad percent-encoding"))?;
-    let mut file = root.to_path_buf();
+    let mut segments = Vec::new();
     for segment in decoded.split('/').filter(|s| !s.is_empty()) {
         if segment.starts_with('.') || segment.contains(['\\', '\0', ':']) {
             return Err((403, "forbidden path"));
         }
-        file.push(segment);
+        segments.push(segment);
     }
-    if decoded.ends_with('/') || file == root {
-        file.push("index.html");
+    if decoded.ends_with('/') || segments.is_empty() {
+        segments.push("index.html");
     }
-    let canonical = file.canonicalize().map_err(|_| (404, "not found"))?;
-    if !canonical.starts_with(root) {
-        return Err((403, "forbidden path"));
+    let name = segments.join("/");
+    match root {
+        Root::Memory(files) => {
+            let bytes = files.iter().find(|(n, _)| *n == name).ok_or((404, "not found"))?.1;
+            Ok((name, Body::Bytes(bytes)))
+        }
+        Root::Dir(dir) => {
+            let canonical = dir.join(&name).canonicalize().map_err(|_| (404, "not found"))?;
+            if !canonical.starts_with(dir) {
+                return Err((403, "forbidden path"));
+            }
+            if !canonical.is_file() {
+                return Err((404, "not found"));
+            }
+            Ok((name, Body::File(canonical)))
+        }
     }
-    if !canonical.is_file() {
-        return Err((404, "not found"));
-    }
-    Ok(canonical)
 }
 
 fn percent_decode(s: &str) -> Option<String> {
@@ -160,7 +186,7 @@ fn content_type(path: &Path) -> &'static str {
     }
 }
 
-fn handle(mut stream: TcpStream, root: &Path) -> std::io::Result<()> {
+fn handle(mut stream: TcpStream, root: &Root) -> std::io::Result<()> {
     stream.set_read_timeout(Some(Duration::from_secs(10)))?;
     stream.set_write_timeout(Some(Duration::from_secs(30)))?;
     let request = match read_head(&mut stream) {
@@ -173,22 +199,30 @@ fn handle(mut stream: TcpStream, root: &Path) -> std::io::Result<()> {
     if request.body {
         return respond_error(&mut stream, 413, "no request body is accepted");
     }
-    let file = match resolve(root, &request.target) {
+    let (name, body) = match resolve(root, &request.target) {
         Ok(f) => f,
         Err((status, why)) => return respond_error(&mut stream, status, why),
     };
-    let len = std::fs::metadata(&file)?.len();
+    let len = match &body {
+        Body::File(file) => std::fs::metadata(file)?.len(),
+        Body::Bytes(bytes) => bytes.len() as u64,
+    };
     if len > MAX_FILE_BYTES {
         return respond_error(&mut stream, 500, "file too large to serve");
     }
     let head = format!(
         "HTTP/1.1 200 OK\r\nContent-Type: {}\r\nContent-Length: {len}\r\nCache-Control: no-store\r\n\
          X-Content-Type-Options: nosniff\r\nConnection: close\r\n\r\n",
-        content_type(&file)
+        content_type(Path::new(&name))
     );
     stream.write_all(head.as_bytes())?;
     if request.method == "GET" {
-        std::io::copy(&mut std::fs::File::open(&file)?.take(len), &mut stream)?;
+        match body {
+            Body::File(file) => {
+                std::io::copy(&mut std::fs::File::open(&file)?.take(len), &mut stream)?;
+            }
+            Body::Bytes(bytes) => stream.write_all(bytes)?,
+        }
     }
     stream.flush()
 }
@@ -234,12 +268,20 @@ mod tests {
         dir.canonicalize().unwrap()
     }
 
+    fn file(r: Result<(String, Body), (u16, &'static str)>) -> PathBuf {
+        match r.unwrap().1 {
+            Body::File(f) => f,
+            Body::Bytes(_) => panic!("a folder's root answers with files"),
+        }
+    }
+
     #[test]
     fn paths_resolve_below_the_root_only() {
-        let root = root();
-        assert_eq!(resolve(&root, "/").unwrap(), root.join("index.html"));
-        assert_eq!(resolve(&root, "/pkg/a.wasm?v=1").unwrap(), root.join("pkg/a.wasm"));
-        assert_eq!(resolve(&root, "/pkg/%61.wasm").unwrap(), root.join("pkg/a.wasm"));
+        let dir = root();
+        let root = Root::Dir(dir.clone());
+        assert_eq!(file(resolve(&root, "/")), dir.join("index.html"));
+        assert_eq!(file(resolve(&root, "/pkg/a.wasm?v=1")), dir.join("pkg/a.wasm"));
+        assert_eq!(file(resolve(&root, "/pkg/%61.wasm")), dir.join("pkg/a.wasm"));
         for bad in ["/../etc/passwd", "/pkg/../../x", "/%2e%2e/x", "/%2E%2E%2Fx", "/.secret", "/pkg\\..\\x", "/a%00b"] {
             assert_eq!(resolve(&root, bad).unwrap_err().0, 403, "{bad}");
         }
@@ -247,6 +289,23 @@ mod tests {
         assert_eq!(resolve(&root, "/pkg").unwrap_err().0, 404, "a folder is not a file");
         assert_eq!(resolve(&root, "http://x/").unwrap_err().0, 400);
         assert_eq!(resolve(&root, "/%zz").unwrap_err().0, 400);
+    }
+
+    #[test]
+    fn paths_in_memory_resolve_to_their_files_only() {
+        let root = Root::Memory(&[("index.html", b"<html>"), ("scenes/a.toml", b"[camera]")]);
+        let bytes = |target| match resolve(&root, target) {
+            Ok((name, Body::Bytes(b))) => (name, b),
+            _ => panic!("{target} is not in memory"),
+        };
+        assert_eq!(bytes("/"), ("index.html".to_owned(), &b"<html>"[..]));
+        assert_eq!(bytes("/scenes/%61.toml?x"), ("scenes/a.toml".to_owned(), &b"[camera]"[..]));
+        for bad in ["/../index.html", "/scenes/../index.html", "/%2e%2e/index.html", "/.secret"] {
+            assert_eq!(resolve(&root, bad).unwrap_err().0, 403, "{bad}");
+        }
+        for missing in ["/scenes", "/scenes/", "/b.toml", "//scenes//a.toml/x"] {
+            assert_eq!(resolve(&root, missing).unwrap_err().0, 404, "{missing}");
+        }
     }
 
     #[test]

@@ -14,6 +14,7 @@ mod args;
 mod farm;
 mod info;
 mod lab;
+mod lab_site;
 mod merge;
 mod progress;
 mod radiosity;
@@ -67,13 +68,23 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Radiosity(args) => solve_radiosity(&args, cli.quiet),
         Command::Lab(args) => {
-            let root = match args.root {
-                Some(r) => r,
-                None => lab::default_root()?,
+            if let Some(dir) = &args.save {
+                let (n, bytes) = lab_site::save(dir)?;
+                println!(
+                    "illum lab: wrote {n} files ({:.1} MB) to {}; any static web server can serve them \
+                     (.wasm as application/wasm)",
+                    bytes as f64 / 1e6,
+                    dir.display()
+                );
+                return Ok(());
+            }
+            let (root, what) = match args.root {
+                Some(dir) => (lab::Root::Dir(dir.clone()), dir.display().to_string()),
+                None => (lab::Root::Memory(lab_site::built_in()?), "the lab built into illum".to_owned()),
             };
-            lab::serve(&root, args.bind, args.port, |addr| {
+            lab::serve(root, args.bind, args.port, |addr| {
                 use std::io::Write;
-                println!("illum lab: serving {} at http://{addr}/ (Ctrl-C stops it)", root.display());
+                println!("illum lab: serving {what} at http://{addr}/ (Ctrl-C stops it)");
                 let _ = std::io::stdout().flush();
             })
         }

@@ -1,9 +1,9 @@
-//! `illum lab` as a process: it serves its root on loopback, refuses what is not its own files,
-//! caps requests, and says how to build the lab when the root is empty.
+//! `illum lab` as a process: it serves the lab built into it, or a folder, on loopback, refuses
+//! what is not its own files, caps requests, and says how to get the lab when it has none.
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 
 struct Server {
@@ -20,16 +20,21 @@ impl Drop for Server {
 
 fn root(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("illum-lab-server-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(dir.join("pkg")).unwrap();
+    std::fs::create_dir_all(dir.join("scenes")).unwrap();
     std::fs::write(dir.join("index.html"), "<!doctype html><title>lab</title>").unwrap();
-    std::fs::write(dir.join("pkg/illum_lab_bg.wasm"), b"\0asm\x01\0\0\0").unwrap();
+    std::fs::write(dir.join("illum_lab.wasm"), b"\0asm\x01\0\0\0").unwrap();
     dir
 }
 
-fn start(root: &PathBuf) -> Server {
+fn start(root: &Path) -> Server {
+    start_with(&["--root".as_ref(), root.as_os_str()])
+}
+
+/// `illum lab --port 0 ARGS`, once it has printed its address.
+fn start_with(args: &[&std::ffi::OsStr]) -> Server {
     let mut child = Command::new(env!("CARGO_BIN_EXE_illum"))
-        .args(["lab", "--port", "0", "--root"])
-        .arg(root)
+        .args(["lab", "--port", "0"])
+        .args(args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -64,12 +69,12 @@ fn serves_its_files_with_their_types_and_refuses_the_rest() {
     let (status, answer) = raw(&server, b"GET / HTTP/1.1\r\nHost: x\r\n\r\n");
     assert_eq!(status, "HTTP/1.1 200 OK");
     assert!(answer.contains("Content-Type: text/html") && answer.ends_with("<title>lab</title>"), "{answer}");
-    let (status, answer) = raw(&server, b"HEAD /pkg/illum_lab_bg.wasm HTTP/1.1\r\n\r\n");
+    let (status, answer) = raw(&server, b"HEAD /illum_lab.wasm HTTP/1.1\r\n\r\n");
     assert_eq!(status, "HTTP/1.1 200 OK");
     assert!(answer.contains("Content-Type: application/wasm") && answer.ends_with("\r\n\r\n"), "{answer}");
     let outside = format!("/../outside-{}.txt", std::process::id());
     let encoded = format!("/%2e%2e/outside-{}.txt", std::process::id());
-    for path in [outside.as_str(), encoded.as_str(), "/pkg/..%2f..%2fx", "/.git/config"] {
+    for path in [outside.as_str(), encoded.as_str(), "/scenes/..%2f..%2fx", "/.git/config"] {
         let (status, answer) = raw(&server, format!("GET {path} HTTP/1.1\r\n\r\n").as_bytes());
         assert_eq!(status, "HTTP/1.1 403 Forbidden", "{path}");
         assert!(!answer.contains("secret"));
@@ -93,6 +98,58 @@ fn an_unbuilt_root_is_an_error_that_says_how_to_build_it() {
         Command::new(env!("CARGO_BIN_EXE_illum")).args(["lab", "--port", "0", "--root"]).arg(&dir).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("no built lab here") && err.contains("scripts/build-lab.sh"), "{err}");
+    assert!(err.contains("no built lab here") && err.contains("illum lab --save DIR"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The body of a 200 answer to `GET path`.
+fn get(server: &Server, path: &str) -> Vec<u8> {
+    let mut s = TcpStream::connect(("127.0.0.1", server.port)).unwrap();
+    s.write_all(format!("GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n").as_bytes()).unwrap();
+    let mut answer = Vec::new();
+    s.read_to_end(&mut answer).unwrap();
+    let end = answer.windows(4).position(|w| w == b"\r\n\r\n").expect("a whole head") + 4;
+    let head = String::from_utf8_lossy(&answer[..end]);
+    assert!(head.starts_with("HTTP/1.1 200 OK\r\n"), "{path}: {head}");
+    answer[end..].to_vec()
+}
+
+#[test]
+fn the_lab_built_in_is_served_from_memory_and_saved_as_the_same_files() {
+    // With the wasm32 target installed when illum was built (scripts/test.sh installs it), the
+    // page is in the binary; without it, `illum lab` refuses and says how to get it. The browser
+    // suite (scripts/test-lab.sh) fails in the second case, so CI always checks the first.
+    let dir = std::env::temp_dir().join(format!("illum-lab-saved-{}", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_illum")).args(["lab", "--save"]).arg(&dir).output().unwrap();
+    if !out.status.success() {
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("built without the lab") && err.contains("rustup target add wasm32-unknown-unknown"),
+            "{err}"
+        );
+        let out = Command::new(env!("CARGO_BIN_EXE_illum")).args(["lab", "--port", "0"]).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "no lab: `illum lab` must not serve nothing");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("built without the lab"));
+        return;
+    }
+    let server = start_with(&[]);
+    let web = concat!(env!("CARGO_MANIFEST_DIR"), "/../lab/web");
+    for (path, file) in [("/", "index.html"), ("/lab.js", "lab.js"), ("/illum_lab.js", "illum_lab.js")] {
+        assert_eq!(get(&server, path), std::fs::read(format!("{web}/{file}")).unwrap(), "{path}");
+    }
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/15_cornell_box.obj");
+    assert_eq!(get(&server, "/scenes/15_cornell_box.obj"), std::fs::read(scene).unwrap());
+    let wasm = get(&server, "/illum_lab.wasm");
+    assert_eq!(&wasm[..4], b"\0asm");
+    for name in ["index.html", "illum_lab.wasm", "worker.js", "scenes/16_checker.mtl", "assets/bunny/bunny.obj"] {
+        let saved = std::fs::read(dir.join(name)).unwrap_or_else(|e| panic!("{name} was not saved: {e}"));
+        assert_eq!(saved, get(&server, &format!("/{name}")), "{name}");
+    }
+    drop(server);
+    // A folder that --save wrote is a root --root serves.
+    let server = start(&dir);
+    assert_eq!(get(&server, "/illum_lab.wasm"), wasm);
+    drop(server);
     let _ = std::fs::remove_dir_all(&dir);
 }

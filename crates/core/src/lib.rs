@@ -14,6 +14,7 @@
 //! assert!((r - Vec3::new(-1.0, 1.0, 0.0).normalize()).length() < 1e-6);
 //! ```
 
+pub mod clock;
 pub mod color;
 pub mod image;
 pub mod mesh;

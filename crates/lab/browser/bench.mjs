@@ -3,15 +3,15 @@
 // that each frame is a full render (WebLab.render) and upload to the canvas (putImageData), as
 // the page draws its frames.
 //
-//   ILLUM=target/debug/illum ILLUM_LAB_ROOT=target/lab node bench.mjs [FRAMES]
+//   ILLUM=target/debug/illum node bench.mjs [FRAMES]    (ILLUM_LAB_ROOT=DIR: serve a folder instead)
 //
 // Prints frames per second per mode (the median of 5 runs of FRAMES frames) and fails if either
 // is under 30.
 
-import { env, launch, openLab, startServer } from './harness.mjs';
+import { env, labRoot, launch, openLab, startServer } from './harness.mjs';
 
 const frames = Number(process.argv[2] || 60);
-const { url, server } = await startServer(env('ILLUM'), env('ILLUM_LAB_ROOT'));
+const { url, server } = await startServer(env('ILLUM'), labRoot());
 const browser = await launch();
 const errors = [];
 const page = await openLab(browser, url, errors);

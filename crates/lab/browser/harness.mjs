@@ -20,16 +20,24 @@ export function chromiumPath() {
   }
 }
 
-// Starts `illum lab --port 0 --root ROOT`; resolves to { url, server } once it prints its address.
-export function startServer(illum, root) {
+// The folder of lab files to serve instead of the lab built into illum, if any
+// (ILLUM_LAB_ROOT, as `illum lab --save DIR` writes it).
+export function labRoot() {
+  return process.env.ILLUM_LAB_ROOT || null;
+}
+
+// Starts `illum lab --port 0` (with `--root ROOT` if a root is given); resolves to
+// { url, server, serving } once it prints its address, `serving` being what it says it serves.
+export function startServer(illum, root = null) {
   return new Promise((resolve, reject) => {
-    const server = spawn(illum, ['lab', '--port', '0', '--root', root], { stdio: ['ignore', 'pipe', 'pipe'] });
+    const args = ['lab', '--port', '0', ...(root ? ['--root', root] : [])];
+    const server = spawn(illum, args, { stdio: ['ignore', 'pipe', 'pipe'] });
     let out = '';
     let err = '';
     server.stdout.on('data', (d) => {
       out += d;
-      const m = out.match(/at (http:\/\/127\.0\.0\.1:\d+\/)/);
-      if (m) resolve({ url: m[1], server });
+      const m = out.match(/serving (.*) at (http:\/\/127\.0\.0\.1:\d+\/)/);
+      if (m) resolve({ url: m[2], server, serving: m[1] });
     });
     server.stderr.on('data', (d) => { err += d; });
     server.on('exit', (code) => reject(new Error(`illum lab exited with ${code}: ${err}${out}`)));

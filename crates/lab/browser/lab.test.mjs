@@ -1,23 +1,39 @@
-// The lab in a real browser (Debian's chromium via playwright-core): every mode, the controls,
-// the per-pixel readout, split view, orbit, presets, dropped files good and bad, exports, and
-// the canvas against `illum render` of the exported scene (same code: within 1/255).
+// The lab in a real browser (Debian's chromium via playwright-core): the page and wasm served
+// are those built into illum, every mode, the controls, the per-pixel readout, split view,
+// orbit, presets, dropped files good and bad, exports, and the canvas against `illum render` of
+// the exported scene (same code: within 1/255).
 //
-//   ILLUM=target/debug/illum ILLUM_LAB_ROOT=target/lab node lab.test.mjs
+//   ILLUM=target/debug/illum ILLUM_LAB_WASM=target/lab-wasm/wasm32-unknown-unknown/release/illum_lab.wasm \
+//     node lab.test.mjs
+//
+// (scripts/test-lab.sh sets both: ILLUM_LAB_WASM is the wasm the binary's build script built and
+// embedded. With ILLUM_LAB_ROOT=DIR the suite serves that folder instead, `illum lab --root DIR`,
+// and checks the page against the folder's files.)
 //
 // Exits 1 on any failure; nothing is skipped.
 
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync, rmSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, writeFileSync, rmSync } from 'node:fs';
 import net from 'node:net';
 import { tmpdir } from 'node:os';
-import { join } from 'node:path';
-import { decodePng, env, launch, openLab, startServer } from './harness.mjs';
+import { dirname, join } from 'node:path';
+import { decodePng, env, labRoot, launch, openLab, startServer } from './harness.mjs';
 
 const illum = env('ILLUM');
-const root = env('ILLUM_LAB_ROOT');
+const root = labRoot();
 const work = mkdtempSync(join(tmpdir(), 'illum-lab-test-'));
-const { url, server } = await startServer(illum, root);
+const { url, server, serving } = await startServer(illum, root);
+// The presets' files as the server serves them, for `illum render` of scenes exported beside
+// them (their meshes are named relative to the scene file).
+const site = join(work, 'site');
+for (const path of ['scenes/13_bunny.toml', 'assets/bunny/bunny.obj', 'scenes/15_cornell_box.toml', 'scenes/15_cornell_box.obj',
+  'scenes/15_cornell_box.mtl', 'scenes/16_whitted.toml', 'scenes/16_checker.obj', 'scenes/16_checker.mtl']) {
+  const r = await fetch(`${url}${path}`);
+  if (!r.ok) throw new Error(`the lab's server does not serve ${path}: HTTP ${r.status}`);
+  mkdirSync(dirname(join(site, path)), { recursive: true });
+  writeFileSync(join(site, path), Buffer.from(await r.arrayBuffer()));
+}
 const browser = await launch();
 const errors = [];
 const page = await openLab(browser, url, errors);
@@ -43,7 +59,7 @@ const canvasPixels = async () => {
 };
 const errorText = () => page.evaluate(() => (document.getElementById('error').hidden ? '' : document.getElementById('error').textContent));
 
-// Renders the page's exported scene with the CLI (written into `dir` of the lab root when it
+// Renders the page's exported scene with the CLI (written into `dir`, the mirror of the served files, when it
 // names files relative to its own folder) and returns the largest channel difference.
 async function compareWithCli(label, dir = work, args = [], stats = null) {
   if (stats === null) await frame();
@@ -86,6 +102,28 @@ async function clickMode(mode) {
   await page.click(`#modes button[data-mode="${mode}"]`);
   await frame();
 }
+
+await test('the page and the wasm served are the ones built into illum', async () => {
+  const served = async (path) => Buffer.from(await (await fetch(`${url}${path}`)).arrayBuffer());
+  const wasm = await served('illum_lab.wasm');
+  if (root) {
+    assert.equal(serving, root);
+    for (const f of ['illum_lab.wasm', 'index.html', 'lab.js', 'illum_lab.js', 'worker.js', 'lab.css']) {
+      assert.ok(readFileSync(join(root, f)).equals(await served(f)), `${f} differs from ${join(root, f)}`);
+    }
+  } else {
+    assert.equal(serving, 'the lab built into illum');
+    const built = env('ILLUM_LAB_WASM');
+    assert.ok(readFileSync(built).equals(wasm), `the served wasm (${wasm.length} bytes) is not ${built}`);
+    for (const f of ['index.html', 'lab.js', 'illum_lab.js', 'worker.js', 'lab.css']) {
+      const source = new URL(`../web/${f}`, import.meta.url);
+      assert.ok(readFileSync(source).equals(await served(f)), `the served ${f} is not crates/lab/web/${f}`);
+    }
+  }
+  // The hand-written ABI: one import (the clock), none of wasm-bindgen's.
+  const imports = WebAssembly.Module.imports(new WebAssembly.Module(wasm));
+  assert.deepEqual(imports, [{ module: 'illum', name: 'now_ms', kind: 'function' }]);
+});
 
 await test('the page starts with the lecture sphere and no errors', async () => {
   const status = await page.textContent('#status');
@@ -244,10 +282,10 @@ await test('orbiting with the mouse turns the camera; the export still matches',
 await test('the bunny, the Cornell box, Whitted\'s spheres and the sphere levels load and match the CLI', async () => {
   await page.selectOption('#scene', 'bunny');
   await page.waitForFunction(() => document.getElementById('status').textContent.includes('13_bunny'));
-  await compareWithCli('bunny', join(root, 'scenes'));
+  await compareWithCli('bunny', join(site, 'scenes'));
   await page.selectOption('#scene', 'cornell');
   await page.waitForFunction(() => document.getElementById('status').textContent.includes('15_cornell_box'));
-  const cornell = await compareWithCli('cornell', join(root, 'scenes'));
+  const cornell = await compareWithCli('cornell', join(site, 'scenes'));
   // An MTL material edited on the page is exported under a new name and mapped onto the mesh.
   const red = await page.$eval('#material-idx', (el) => [...el.options].find((o) => o.text === 'red').value);
   await page.selectOption('#material-idx', red);
@@ -258,11 +296,11 @@ await test('the bunny, the Cornell box, Whitted\'s spheres and the sphere levels
   assert.match(await page.textContent('#mtl-note'), /red → red_lab/);
   const text = await page.evaluate(() => window.illumLab.lab.export_scene());
   assert.match(text, /\[material\."red_lab"\]/);
-  assert.notDeepEqual(await compareWithCli('cornell-red-edited', join(root, 'scenes')), cornell);
+  assert.notDeepEqual(await compareWithCli('cornell-red-edited', join(site, 'scenes')), cornell);
   // Whitted's scene: its checkerboard is an OBJ beside it; the rasterizer shows the spheres' meshes.
   await page.selectOption('#scene', 'whitted');
   await page.waitForFunction(() => document.getElementById('status').textContent.includes('16_whitted'));
-  await compareWithCli('whitted', join(root, 'scenes'));
+  await compareWithCli('whitted', join(site, 'scenes'));
   await page.selectOption('#scene', 'sphere');
   await page.waitForFunction(() => document.getElementById('status').textContent.includes('01_lecture_sphere'));
   await page.$eval('#level', (el) => { el.value = '6'; el.dispatchEvent(new Event('change')); });
@@ -353,13 +391,13 @@ await test('ray tracing, path tracing, radiosity and the hybrid run in the worke
   console.log(`     radiosity: ${frames} frames, ${await page.textContent('#progress')}`);
   assert.ok(frames >= 3, `radiosity showed ${frames} frames (at least two before the last)`);
   assert.match(await page.textContent('#progress'), /radiosity: \d+ shots, refined, done .*--shading radiosity --solver progressive --srgb/);
-  await compareWithCli('radiosity', join(root, 'scenes'), ['--shading', 'radiosity', '--solver', 'progressive', '--srgb'], 0);
+  await compareWithCli('radiosity', join(site, 'scenes'), ['--shading', 'radiosity', '--solver', 'progressive', '--srgb'], 0);
   await page.focus('#canvas');
   await page.keyboard.press('h');
   await page.waitForFunction(() => document.getElementById('canvas').dataset.jobDone !== 'false', null, { timeout: 120000 });
   assert.equal(await page.getAttribute('#canvas', 'data-job-done'), 'true', await errorText());
   assert.match(await page.textContent('#progress'), /radiosity \+ ray tracing: .*--shading hybrid --solver progressive --srgb/);
-  await compareWithCli('hybrid', join(root, 'scenes'), ['--shading', 'hybrid', '--solver', 'progressive', '--srgb'], 0);
+  await compareWithCli('hybrid', join(site, 'scenes'), ['--shading', 'hybrid', '--solver', 'progressive', '--srgb'], 0);
   await page.fill('#spp', '16');
   await clickMode('gouraud');
   await page.selectOption('#size', '512');
@@ -403,7 +441,7 @@ await test('the server is on loopback, serves only its files and caps requests',
   assert.equal(await rawRequest('POST / HTTP/1.1\r\nContent-Length: 3\r\n\r\nabc'), 'HTTP/1.1 405 Method Not Allowed');
   assert.equal(await rawRequest('GET / HTTP/1.1\r\nContent-Length: 3\r\n\r\nabc'), 'HTTP/1.1 413 Content Too Large');
   assert.equal(await rawRequest(`GET / HTTP/1.1\r\nX: ${'a'.repeat(9000)}\r\n\r\n`), 'HTTP/1.1 431 Request Header Fields Too Large');
-  const wasm = await fetch(`${url}pkg/illum_lab_bg.wasm`);
+  const wasm = await fetch(`${url}illum_lab.wasm`);
   assert.equal(wasm.headers.get('content-type'), 'application/wasm');
 });
 

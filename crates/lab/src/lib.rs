@@ -5,9 +5,10 @@
 //! `illum_raster::render_into` as `illum render`, so the page shows the command line's pixels;
 //! [`Lab::readout`] evaluates the illumination equation at one pixel, term by term, exactly as
 //! the rasterizer did there; [`Lab::export_scene`] writes the edited scene in illum's scene
-//! format, which `illum render` renders to the same image. Compiled to WebAssembly
-//! (`scripts/build-lab.sh`), [`wasm::WebLab`] is its JavaScript face; natively it is an ordinary
-//! library, which is how its tests run. Single-threaded in the browser: rayon, which the
+//! format, which `illum render` renders to the same image. Compiled to WebAssembly (by the
+//! `illum` binary's build script, which embeds the page), [`web::WebLab`] and [`web::WebJob`]
+//! are what the page sees, exported to JavaScript by the small hand-written ABI of `abi`
+//! (docs/lab.md); natively it is an ordinary library, which is how its tests run. Single-threaded in the browser: rayon, which the
 //! rasterizer uses, runs on the calling thread where threads are unsupported.
 //!
 //! ```
@@ -20,11 +21,12 @@
 //! assert_eq!(readout.displayed, readout.total_rgb8());
 //! ```
 
+pub mod abi;
 mod export;
 mod files;
 pub mod progressive;
 mod readout;
-pub mod wasm;
+pub mod web;
 
 use illum_core::color::to_unorm8;
 use illum_core::{Color, Mat3, Vec3};

@@ -2,7 +2,7 @@
 //! refusals.
 
 use super::*;
-use crate::wasm::{WebLab, light_from_numbers, light_numbers};
+use crate::web::{WebLab, light_from_numbers, light_numbers};
 use illum_scene::MemoryFiles;
 
 /// What `illum render` of `text` (a scene file) stores in its PNG, as RGBA top row first.
@@ -160,7 +160,8 @@ fn the_level_control_rebuilds_the_sphere_and_keeps_the_edits() {
 #[test]
 fn a_malformed_file_gives_the_loaders_message_and_changes_nothing() {
     // WebLab::load keeps the current lab when Lab::load fails; its errors become JavaScript
-    // errors, which only exist in the browser (lab/tests/lab.spec.mjs drops a bad file there).
+    // errors in web/illum_lab.js (abi's tests check the message crosses; the browser suite,
+    // crates/lab/browser/lab.test.mjs, drops a bad file on the page).
     let mut web = WebLab::new();
     let before = web.export_scene();
     web.stage("bad.toml", b"[camera]\n".to_vec()).unwrap();

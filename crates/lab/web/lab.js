@@ -1,7 +1,7 @@
 // The lab page: wires the controls to illum-lab's WebLab (WebAssembly) and draws its frames.
 // All shading happens in Rust; this file only moves numbers between the DOM and WebLab.
 
-import init, { WebLab } from './pkg/illum_lab.js';
+import init, { WebLab } from './illum_lab.js';
 
 const $ = (id) => document.getElementById(id);
 const canvas = $('canvas');
@@ -10,7 +10,7 @@ const ctx = canvas.getContext('2d');
 // The lab's limits, stated to the user before a file is read (crates/lab: MAX_FILE_BYTES).
 const MAX_FILE_BYTES = 64 << 20;
 
-// Presets: the files each one needs, fetched from this server (scripts/build-lab.sh copies them).
+// Presets: the files each one needs, fetched from this server (`illum lab` embeds them).
 const PRESETS = {
   sphere: ['scenes/01_lecture_sphere.toml'],
   teapot: ['scenes/12_teapot.toml'],

@@ -2,7 +2,7 @@
 // WebAssembly instance, so that the page never freezes, and posts every step's image. A new job
 // supersedes the running one between steps.
 
-import init, { WebJob } from './pkg/illum_lab.js';
+import init, { WebJob } from './illum_lab.js';
 
 const ready = init();
 let current = 0;

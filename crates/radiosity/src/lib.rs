@@ -209,7 +209,7 @@ impl SolveSteps {
         if let Some(shooting) = &mut self.shooting
             && !shooting.converged_or_spent()
         {
-            let start = web_time::Instant::now();
+            let start = illum_core::clock::Instant::now();
             loop {
                 shooting.shoot(&self.mesh, &self.ff);
                 if shooting.converged_or_spent() || start.elapsed() >= budget {

@@ -34,8 +34,8 @@
 //! since the unshot power falls about geometrically. All three stop early, with the current
 //! solution, when the stop flag is raised between iterations.
 
+use illum_core::clock::Instant;
 use std::sync::atomic::{AtomicBool, Ordering};
-use web_time::Instant;
 
 use illum_core::Color;
 use illum_scene::Progress;

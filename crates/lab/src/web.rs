@@ -1,5 +1,7 @@
-//! The JavaScript face of the lab (wasm-bindgen): plain numbers, strings and byte arrays in
-//! and out, errors as JavaScript `Error`s carrying the loader's message (file and line).
+//! The lab as the page sees it: [`WebLab`] and [`WebJob`], whose methods take and return plain
+//! numbers, strings and byte arrays, and fail with a [`LabError`] whose message names file and
+//! line. The `abi` module exports them to JavaScript over handles and byte buffers;
+//! web/illum_lab.js gives the page the same classes back, the errors as JavaScript `Error`s.
 //!
 //! Lights and materials cross as flat arrays of numbers, laid out as [`LIGHT_FIELDS`] and
 //! [`MATERIAL_FIELDS`] say; web/lab.js names them once.
@@ -7,7 +9,6 @@
 use illum_core::{Color, Vec3, Vec4};
 use illum_lighting::{Attenuation, Light, Material, Spot};
 use illum_scene::ShadingMode;
-use wasm_bindgen::prelude::*;
 
 use crate::{Lab, LabError, LabFiles};
 
@@ -19,12 +20,6 @@ pub const LIGHT_FIELDS: usize = 21;
 /// The layout of a material as numbers: k_a r g b, k_d r g b, k_s r g b, shininess, emission
 /// r g b.
 pub const MATERIAL_FIELDS: usize = 13;
-
-impl From<LabError> for JsValue {
-    fn from(e: LabError) -> JsValue {
-        JsError::new(&e.to_string()).into()
-    }
-}
 
 fn color(v: &[f32]) -> Color {
     Color::new(v[0], v[1], v[2])
@@ -117,7 +112,6 @@ fn mode(name: &str) -> Result<Option<ShadingMode>, LabError> {
 }
 
 /// The lab as the page sees it: the current lab, and files staged for the next load.
-#[wasm_bindgen]
 pub struct WebLab {
     lab: Lab,
     staged: LabFiles,
@@ -129,10 +123,8 @@ impl Default for WebLab {
     }
 }
 
-#[wasm_bindgen]
 impl WebLab {
     /// The lab on the lecture sphere.
-    #[wasm_bindgen(constructor)]
     #[must_use]
     pub fn new() -> WebLab {
         WebLab { lab: Lab::lecture_sphere(), staged: LabFiles::new() }
@@ -142,8 +134,8 @@ impl WebLab {
     ///
     /// # Errors
     /// A file over the size limit.
-    pub fn stage(&mut self, name: &str, bytes: Vec<u8>) -> Result<(), JsValue> {
-        Ok(self.staged.insert(name, bytes)?)
+    pub fn stage(&mut self, name: &str, bytes: Vec<u8>) -> Result<(), LabError> {
+        self.staged.insert(name, bytes)
     }
 
     /// Forgets the staged files.
@@ -156,7 +148,7 @@ impl WebLab {
     ///
     /// # Errors
     /// The loader's message, naming file and line.
-    pub fn load(&mut self, main: &str) -> Result<String, JsValue> {
+    pub fn load(&mut self, main: &str) -> Result<String, LabError> {
         let files = std::mem::take(&mut self.staged);
         let main = if main.is_empty() {
             files
@@ -185,7 +177,7 @@ impl WebLab {
     ///
     /// # Errors
     /// An unknown name.
-    pub fn set_mode(&mut self, name: &str) -> Result<(), JsValue> {
+    pub fn set_mode(&mut self, name: &str) -> Result<(), LabError> {
         self.lab.set_mode(mode(name)?);
         Ok(())
     }
@@ -194,7 +186,7 @@ impl WebLab {
     ///
     /// # Errors
     /// An unknown mode.
-    pub fn set_split(&mut self, right: &str, divider: u32) -> Result<(), JsValue> {
+    pub fn set_split(&mut self, right: &str, divider: u32) -> Result<(), LabError> {
         let split = if right.is_empty() { None } else { Some((mode(right)?.unwrap_or(ShadingMode::Phong), divider)) };
         self.lab.set_split(split);
         Ok(())
@@ -204,8 +196,8 @@ impl WebLab {
     ///
     /// # Errors
     /// An unknown name.
-    pub fn set_model(&mut self, name: &str) -> Result<(), JsValue> {
-        Ok(self.lab.set_model(name)?)
+    pub fn set_model(&mut self, name: &str) -> Result<(), LabError> {
+        self.lab.set_model(name)
     }
 
     /// The lighting model's preset name, or an empty string for a mix of its own.
@@ -222,8 +214,8 @@ impl WebLab {
     ///
     /// # Errors
     /// A negative value.
-    pub fn set_global_ambient(&mut self, r: f32, g: f32, b: f32) -> Result<(), JsValue> {
-        Ok(self.lab.set_global_ambient(Color::new(r, g, b))?)
+    pub fn set_global_ambient(&mut self, r: f32, g: f32, b: f32) -> Result<(), LabError> {
+        self.lab.set_global_ambient(Color::new(r, g, b))
     }
 
     /// The number of lights.
@@ -240,17 +232,17 @@ impl WebLab {
     ///
     /// # Errors
     /// A value out of range, or a ninth light.
-    pub fn set_light(&mut self, idx: u32, numbers: Vec<f32>) -> Result<(), JsValue> {
-        let light = light_from_numbers(&numbers)?;
-        Ok(self.lab.set_light(idx as usize, light)?)
+    pub fn set_light(&mut self, idx: u32, numbers: &[f32]) -> Result<(), LabError> {
+        let light = light_from_numbers(numbers)?;
+        self.lab.set_light(idx as usize, light)
     }
 
     /// Removes light `idx`.
     ///
     /// # Errors
     /// No such light.
-    pub fn remove_light(&mut self, idx: u32) -> Result<(), JsValue> {
-        Ok(self.lab.remove_light(idx as usize)?)
+    pub fn remove_light(&mut self, idx: u32) -> Result<(), LabError> {
+        self.lab.remove_light(idx as usize)
     }
 
     /// The material names, one a line.
@@ -267,9 +259,9 @@ impl WebLab {
     ///
     /// # Errors
     /// A value out of range.
-    pub fn set_material(&mut self, idx: u32, v: Vec<f32>) -> Result<(), JsValue> {
+    pub fn set_material(&mut self, idx: u32, v: &[f32]) -> Result<(), LabError> {
         if v.len() != MATERIAL_FIELDS {
-            return Err(LabError::Invalid(format!("a material has {MATERIAL_FIELDS} numbers, got {}", v.len())).into());
+            return Err(LabError::Invalid(format!("a material has {MATERIAL_FIELDS} numbers, got {}", v.len())));
         }
         let m = Material {
             k_a: color(&v[0..3]),
@@ -279,23 +271,23 @@ impl WebLab {
             emission: color(&v[10..13]),
             ..Material::default()
         };
-        Ok(self.lab.set_material(idx as usize, m)?)
+        self.lab.set_material(idx as usize, m)
     }
 
     /// Sets the sphere subdivision level.
     ///
     /// # Errors
     /// A level over the limit, or no sphere.
-    pub fn set_level(&mut self, level: u32) -> Result<(), JsValue> {
-        Ok(self.lab.set_level(level)?)
+    pub fn set_level(&mut self, level: u32) -> Result<(), LabError> {
+        self.lab.set_level(level)
     }
 
     /// Sets the image size.
     ///
     /// # Errors
     /// A side over the limit.
-    pub fn set_size(&mut self, width: u32, height: u32) -> Result<(), JsValue> {
-        Ok(self.lab.set_size(width, height)?)
+    pub fn set_size(&mut self, width: u32, height: u32) -> Result<(), LabError> {
+        self.lab.set_size(width, height)
     }
 
     /// Turns the camera (radians) and zooms.
@@ -323,15 +315,10 @@ impl WebLab {
         self.lab.size().1
     }
 
-    /// The frame as RGBA bytes, top row first (a copy; see [`WebLab::rgba_ptr`]).
-    pub fn rgba(&self) -> Vec<u8> {
-        self.lab.rgba().to_vec()
-    }
-
-    /// Where the frame's RGBA bytes start in the module's memory: the page views them in place
-    /// (`width · height · 4` bytes, valid until the next call into the lab) instead of copying.
-    pub fn rgba_ptr(&self) -> *const u8 {
-        self.lab.rgba().as_ptr()
+    /// The frame as RGBA bytes, top row first.
+    #[must_use]
+    pub fn rgba(&self) -> &[u8] {
+        self.lab.rgba()
     }
 
     /// The readout at pixel (`x`, `y`) from the top left, as JSON, or an empty string.
@@ -356,10 +343,6 @@ impl WebLab {
         let stem = std::path::Path::new(&name).file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned());
         format!("{stem}-lab.toml")
     }
-}
-
-#[wasm_bindgen]
-impl WebLab {
     /// The name the exported scene takes among the source files (the main file's, or the
     /// model's with `.toml`), so that its relative paths resolve.
     pub fn export_path(&self) -> String {
@@ -380,7 +363,6 @@ impl WebLab {
 
 /// A global-method job for the lab's worker (web/worker.js): files staged, then started, then
 /// stepped until done.
-#[wasm_bindgen]
 pub struct WebJob {
     files: LabFiles,
     job: Option<crate::progressive::Progressive>,
@@ -392,10 +374,8 @@ impl Default for WebJob {
     }
 }
 
-#[wasm_bindgen]
 impl WebJob {
     /// No files, no job.
-    #[wasm_bindgen(constructor)]
     #[must_use]
     pub fn new() -> WebJob {
         WebJob { files: LabFiles::new(), job: None }
@@ -405,15 +385,15 @@ impl WebJob {
     ///
     /// # Errors
     /// A file over the size limit.
-    pub fn stage(&mut self, name: &str, bytes: Vec<u8>) -> Result<(), JsValue> {
-        Ok(self.files.insert(name, bytes)?)
+    pub fn stage(&mut self, name: &str, bytes: Vec<u8>) -> Result<(), LabError> {
+        self.files.insert(name, bytes)
     }
 
     /// Loads `main` for `method` (`raytrace`, `path`, `radiosity`, `hybrid`) with `spp` path samples.
     ///
     /// # Errors
     /// The loader's error or a bad option.
-    pub fn start(&mut self, main: &str, method: &str, spp: u32) -> Result<(), JsValue> {
+    pub fn start(&mut self, main: &str, method: &str, spp: u32) -> Result<(), LabError> {
         let method = crate::progressive::Method::from_name(method)?;
         self.job = Some(crate::progressive::Progressive::new(&self.files, main, method, spp)?);
         Ok(())
@@ -423,14 +403,15 @@ impl WebJob {
     ///
     /// # Errors
     /// Not started, or the method's error.
-    pub fn step(&mut self) -> Result<bool, JsValue> {
+    pub fn step(&mut self) -> Result<bool, LabError> {
         let job = self.job.as_mut().ok_or_else(|| LabError::Invalid("no job started".into()))?;
-        Ok(job.step()?)
+        job.step()
     }
 
-    /// The image so far, RGBA, sRGB-encoded.
-    pub fn rgba(&self) -> Vec<u8> {
-        self.job.as_ref().map(|j| j.rgba().to_vec()).unwrap_or_default()
+    /// The image so far, RGBA, sRGB-encoded (empty before [`WebJob::start`]).
+    #[must_use]
+    pub fn rgba(&self) -> &[u8] {
+        self.job.as_ref().map_or(&[], |j| j.rgba())
     }
 
     /// Width of the image.
