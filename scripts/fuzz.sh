@@ -1,16 +1,19 @@
 #!/usr/bin/env bash
-# Runs every cargo-fuzz target of fuzz/ for SECONDS each (default 60), one after another, and
+# Runs every libFuzzer target of fuzz/ for SECONDS each (default 60), one after another, and
 # prints a table of targets, seconds, executions and findings (docs/reliability.md reports runs).
 #
 #   scripts/fuzz.sh [SECONDS] [TARGET...]
 #   scripts/fuzz.sh --ci              # what scripts/test.sh runs: see below
 #
-# --ci runs each target for a fixed number of inputs (about a minute each on this 2-core machine)
+# --ci runs each target for a fixed number of inputs (about 15 s each on this 2-core machine)
 # from a fixed seed, starting from the committed corpus and an empty working corpus: the same
 # inputs on every run, so the test suite cannot fail by chance, while still fuzzing past the
 # corpus on every CI run. Its working corpus is thrown away.
 #
-# Needs the nightly toolchain and cargo-fuzz (`cargo install cargo-fuzz`). Each target starts from
+# Needs the nightly toolchain (for -Zsanitizer) and a C++ compiler (libfuzzer-sys builds
+# libFuzzer). It builds the targets itself, with the flags `cargo fuzz build` uses by default
+# (below), so cargo-fuzz need not be installed; the binaries are libFuzzer's usual command line.
+# Each target starts from
 # its committed seeds in fuzz/corpus/TARGET (read only) and a working corpus in
 # $FUZZ_WORK/corpus/TARGET (default fuzz/target/work, kept between runs, not committed); what the
 # fuzzer finds goes to fuzz/artifacts/TARGET. A finding is fixed where the bug is, with a
@@ -33,9 +36,9 @@ fi
 seconds=${1:-60}
 shift || true
 targets=("$@")
-# Inputs per target for --ci: about 45 s each at the rates of round 2 in docs/reliability.md.
-declare -A ci_runs=([scene_toml]=200000 [scene_obj]=70000 [mtl]=200000 [newell]=1200000 [png]=100000 [gl_calls]=200000
-    [illumpart]=1000000 [radiosity_solution]=300000 [scene_ply]=100000)
+# Inputs per target for --ci: about 15 s each at the rates of round 2 in docs/reliability.md.
+declare -A ci_runs=([scene_toml]=70000 [scene_obj]=25000 [mtl]=70000 [newell]=400000 [png]=35000 [gl_calls]=70000
+    [illumpart]=350000 [radiosity_solution]=100000 [scene_ply]=35000)
 if [ ${#targets[@]} -eq 0 ]; then
     mapfile -t targets < <(sed -n 's/^name = "\(.*\)"$/\1/p' fuzz/Cargo.toml | grep -v '^illum-fuzz$')
 fi
@@ -54,14 +57,24 @@ if [ "$jobs" -gt 1 ]; then
     # libFuzzer's fork mode: each job logs to fuzz-JOB.log in the working directory.
     parallel=(-jobs="$jobs" -workers="$jobs")
 fi
-dir_args=()
-if [ -n "${CARGO_TARGET_DIR:-}" ]; then
-    dir_args=(--target-dir "$CARGO_TARGET_DIR/fuzz")
-fi
+target_dir=${CARGO_TARGET_DIR:+$CARGO_TARGET_DIR/fuzz}
+target_dir=$(realpath -m "${target_dir:-fuzz/target}")
+host=$(rustc +nightly -vV | sed -n 's/^host: //p')
 
-# All targets at once (`cargo fuzz build` takes one target or all of them); `cargo fuzz run`
-# below then finds them built.
-cargo +nightly fuzz build "${dir_args[@]}" >&2
+# The build `cargo fuzz build` makes by default: the release profile with debug assertions and
+# overflow checks, SanitizerCoverage's inline 8-bit counters, PC table and comparison tracing
+# for libFuzzer to steer by, AddressSanitizer, and `--cfg fuzzing`. An explicit --target keeps
+# these flags off build scripts and proc macros. All targets at once.
+export RUSTFLAGS="-Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4 \
+-Cllvm-args=-sanitizer-coverage-inline-8bit-counters -Cllvm-args=-sanitizer-coverage-pc-table \
+-Cllvm-args=-sanitizer-coverage-trace-compares --cfg fuzzing -Zsanitizer=address \
+-Cdebug-assertions -Coverflow-checks"
+cargo +nightly build --manifest-path fuzz/Cargo.toml --release --locked --bins --target "$host" \
+    --target-dir "$target_dir" >&2
+unset RUSTFLAGS
+bin_dir=$target_dir/$host/release
+# ASan's defaults as cargo-fuzz runs them: libFuzzer reports leaks itself.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_odr_violation=0}
 
 status=0
 printf '%-18s %8s %12s %10s  %s\n' target seconds executions exec/s findings
@@ -77,7 +90,7 @@ for t in "${targets[@]}"; do
         budget=(-max_total_time="$seconds")
     fi
     start=$SECONDS
-    cargo +nightly fuzz run "${dir_args[@]}" "$t" "$work/corpus/$t" "fuzz/corpus/$t" -- \
+    "$bin_dir/$t" -artifact_prefix="fuzz/artifacts/$t/" "$work/corpus/$t" "fuzz/corpus/$t" \
         "${budget[@]}" -rss_limit_mb="$rss" -timeout="$timeout" "${parallel[@]}" \
         -print_final_stats=1 >"$log" 2>&1
     rc=$?

@@ -9,7 +9,7 @@
 # cap of $PIGLIT_MEMORY_KB (ulimit -v, default 4 GiB: Mesa itself takes 23 GB on some abusive
 # programs, issue 28). Tests piglit marks concurrent run $jobs at a time (default: the number
 # of CPUs), the rest one after another. illum runs with LD_LIBRARY_PATH set to its library
-# folder (links to the debug build of `cargo build -p illum-gl`), so piglit's util library and
+# folder (links to the debug build of illum-gl), so piglit's util library and
 # waffle load illum's libGL.so.1.
 #
 # It prints both pass counts and writes target/piglit/{mesa,illum}.tsv and
@@ -44,13 +44,12 @@ out=$repo/target/piglit
 rm -rf "$out"
 mkdir -p "$out/logs/mesa" "$out/logs/illum"
 
-cargo build -q -p illum-gl
+# The test suite's own build (the same packages and features): nothing is compiled again after
+# `cargo test --workspace` (scripts/test.sh).
+cargo test -q --workspace --locked --no-run >&2
 target=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')
-libdir=$out/lib
-mkdir -p "$libdir"
-for name in libGL.so.1 libEGL.so.1 libGLU.so.1 libglut.so.3; do
-    ln -sf "$target/debug/libillum_gl.so" "$libdir/$name"
-done
+# The folder of illum's library under all its names (libGL.so.1, libEGL.so.1, ...).
+libdir=$("$target/debug/illum" gl-libdir)
 
 # The test list: name, whether it may run concurrently, and its command line.
 python3 - "$piglit/tests/opengl.xml.gz" "$only" > "$out/tests.tsv" <<'EOF'
@@ -75,6 +74,11 @@ xvfb_pid=$!
 trap 'kill $xvfb_pid 2>/dev/null || true' EXIT
 for _ in $(seq 100); do [ -s "$xvfb_fd" ] && break; sleep 0.1; done
 display=":$(head -1 "$xvfb_fd")"
+
+# That the illum runs get illum: if the loader found Mesa instead (a missing library), every
+# count would be Mesa's, silently.
+vendor=$(DISPLAY=$display LD_LIBRARY_PATH=$libdir glxinfo -B 2>&1 | sed -n 's/^OpenGL vendor string: //p')
+[ "$vendor" = illum ] || { echo "piglit.sh: with LD_LIBRARY_PATH=$libdir, glxinfo reports the vendor '$vendor', not illum" >&2; exit 1; }
 
 # One test on one GL: writes "NAME<TAB>RESULT<TAB>REASON" to stdout.
 run_one() {

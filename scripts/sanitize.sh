@@ -25,8 +25,10 @@ for tool in valgrind cc; do
     command -v "$tool" >/dev/null || { echo "sanitize.sh: $tool is not installed" >&2; exit 2; }
 done
 
-# The debug build: line numbers in valgrind's reports, debug assertions on.
-cargo build -q -p illum-gl -p illum >&2
+# The debug build: line numbers in valgrind's reports, debug assertions on. Built by the test
+# suite's own command (the same packages and features), so that after `cargo test --workspace`
+# (scripts/test.sh) nothing is compiled again.
+cargo test -q --workspace --locked --no-run >&2
 libs=$("$target/debug/illum" gl-libdir)
 work=$target/sanitize
 rm -rf "$work"
