@@ -9,6 +9,7 @@
 //! glxinfo) and x11-apps (xwd): the test fails with the list of Debian packages if any is
 //! missing (scripts/install-winsys.sh installs them).
 
+use std::fs;
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -448,9 +449,46 @@ fn glvnd_dispatches_glx_and_egl_programs_to_illum_beside_mesa() {
     let dir = scratch("glvnd");
     let vendor = libs().join(tools::GLVND_DIR);
     let xvfb = Xvfb::start();
+    glvnd_glx_and_egl(&dir, &vendor, &vendor.join("illum.json"), &xvfb.display);
+}
+
+/// What scripts/install-illum-gl.sh installs serves both ways of picking illum: LD_LIBRARY_PATH
+/// to its folder (illum alone), and glvnd's vendor names beside Mesa.
+#[test]
+fn the_install_script_lays_out_both_ways_to_run_on_illum() {
+    check_prerequisites();
+    let dir = scratch("install");
+    let prefix = dir.join("prefix");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/install-illum-gl.sh");
+    let mut cmd = Command::new(&script);
+    cmd.arg("--lib").arg(libs().join("libGL.so.1").canonicalize().expect("the library")).arg(&prefix);
+    let (ok, out, err) = run(cmd, "install-illum-gl.sh");
+    assert!(ok, "install-illum-gl.sh failed:\n{out}\n{err}");
+    let installed = prefix.join("lib/illum-gl");
+    // Copied, not linked: the install outlives the build.
+    let meta = fs::symlink_metadata(installed.join("libillum_gl.so")).expect("the library was installed");
+    assert!(meta.file_type().is_file(), "{meta:?}");
+    for name in tools::LIBRARY_NAMES {
+        let target = fs::canonicalize(installed.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(target, installed.join("libillum_gl.so").canonicalize().unwrap(), "{name}");
+    }
+    let xvfb = Xvfb::start();
+    // illum alone: glxinfo, which links the system's libGL, loads illum's from the folder.
+    let mut cmd = Command::new("glxinfo");
+    cmd.arg("-B").env("DISPLAY", &xvfb.display).env("LD_LIBRARY_PATH", &installed);
+    let (ok, out, err) = run(cmd, "glxinfo on the installed folder");
+    assert!(ok && out.contains("OpenGL vendor string: illum"), "{out}\n{err}");
+    let json = prefix.join("share/glvnd/egl_vendor.d/50_illum.json");
+    glvnd_glx_and_egl(&dir, &installed.join("glvnd"), &json, &xvfb.display);
+}
+
+/// glvnd's libGL and libEGL (the system's) dispatch a GLX program (glxinfo) and an EGL program
+/// to illum, picked by vendor name (`vendor` is the folder of libGLX_illum.so.0) and by the EGL
+/// vendor file `json`.
+fn glvnd_glx_and_egl(dir: &Path, vendor: &Path, json: &Path, display: &str) {
     // GLX: the system's glxinfo through glvnd's libGL, with illum picked as the vendor.
     let mut cmd = Command::new("glxinfo");
-    cmd.env("DISPLAY", &xvfb.display).env("__GLX_VENDOR_LIBRARY_NAME", "illum").env("LD_LIBRARY_PATH", &vendor);
+    cmd.env("DISPLAY", display).env("__GLX_VENDOR_LIBRARY_NAME", "illum").env("LD_LIBRARY_PATH", vendor);
     let (ok, out, err) = run(cmd, "glxinfo through glvnd");
     assert!(ok, "glxinfo through glvnd failed:\n{err}");
     assert!(out.contains("OpenGL vendor string: illum"), "glvnd did not dispatch to illum:\n{out}");
@@ -467,9 +505,7 @@ fn glvnd_dispatches_glx_and_egl_programs_to_illum_beside_mesa() {
     let (ok, _, err) = run(cmd, "compiling egl_pbuffer.c against the system's libEGL");
     assert!(ok, "{err}");
     let mut cmd = Command::new(&binary);
-    cmd.args(["surfaceless", "glvnd"])
-        .env_remove("DISPLAY")
-        .env("__EGL_VENDOR_LIBRARY_FILENAMES", vendor.join("illum.json"));
+    cmd.args(["surfaceless", "glvnd"]).env_remove("DISPLAY").env("__EGL_VENDOR_LIBRARY_FILENAMES", json);
     let (ok, out, err) = run(cmd, "egl_pbuffer through glvnd");
     // The program checks that GL_VERSION is illum's 1.5.
     assert!(ok && out.contains("egl_surfaceless: ok"), "EGL through glvnd:\n{out}\n{err}");
