@@ -588,7 +588,7 @@ impl<S: Shader> BandContext<'_, S> {
         let y_base = (band as u32 * BAND_ROWS) as i32;
         let rows = color.len() / self.width;
         let y_top = y_base + rows as i32 - 1;
-        VISIBLE.with_borrow_mut(|visible| {
+        let mut run = |visible: &mut Vec<u32>| {
             visible.clear();
             visible.resize(color.len(), NONE);
             // Visibility: the last fragment passing the depth test wins, as without blending.
@@ -605,7 +605,13 @@ impl<S: Shader> BandContext<'_, S> {
             if span.0 <= span.1 {
                 self.shade(visible, y_base, color, span);
             }
-        });
+        };
+        // A thread that is exiting has lost its buffer, yet may still draw: a GL context made
+        // current on it flushes its last commands when the thread's current-context slot is
+        // dropped (piglit's longprim, at the end of main). It then gets a buffer of its own.
+        if VISIBLE.try_with(|v| run(&mut v.borrow_mut())).is_err() {
+            run(&mut Vec::new());
+        }
     }
 
     #[allow(clippy::too_many_arguments)]
