@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Runs piglit's OpenGL 1.x tests (the "opengl" profile's `spec@!opengl 1.0` … `1.5` groups,
-# 373 tests) on Mesa llvmpipe and on illum, under one Xvfb, and compares them:
+# Runs piglit's OpenGL 1.x tests on Mesa llvmpipe and on illum, under one Xvfb, and compares
+# them. The tests: the "opengl" profile's `spec@!opengl 1.0` … `1.5` groups, and the groups of
+# the extensions that GL 1.2-1.5 took into the core (GL 1.5 specification, appendices C-F:
+# arb_texture_cube_map, ext_fog_coord, arb_vertex_buffer_object, ...; EXTENSION_GROUPS below).
 #
 #   scripts/piglit.sh [--update-docs] [--jobs N] [--only REGEX]
 #
@@ -55,11 +57,23 @@ libdir=$("$target/debug/illum" gl-libdir)
 python3 - "$piglit/tests/opengl.xml.gz" "$only" > "$out/tests.tsv" <<'EOF'
 import ast, gzip, re, sys
 import xml.etree.ElementTree as ET
+# The extensions of GL 1.2-1.5's core (GL 1.5 specification, appendices C-F) that piglit's opengl
+# profile has a group for.
+EXTENSION_GROUPS = [
+    'arb_texture_cube_map', 'arb_multisample', 'arb_texture_env_combine', 'ext_texture_env_combine',
+    'arb_texture_env_crossbar', 'arb_texture_env_dot3', 'arb_texture_border_clamp',
+    'arb_point_parameters', 'arb_depth_texture', 'arb_shadow', 'arb_window_pos', 'ext_fog_coord',
+    'ext_secondary_color', 'ext_blend_color', 'ext_blend_minmax', 'ext_blend_subtract',
+    'ext_blend_func_separate', 'arb_texture_mirrored_repeat', 'ext_texture_lod_bias',
+    'ext_stencil_wrap', 'ext_multi_draw_arrays', 'sgis_generate_mipmap', 'arb_vertex_buffer_object',
+    'arb_occlusion_query', 'ext_shadow_funcs',
+]
+group = re.compile(r'spec@(!opengl 1\.[0-5]|' + '|'.join(EXTENSION_GROUPS) + ')@')
 root = ET.fromstring(gzip.open(sys.argv[1]).read())
 only = re.compile(sys.argv[2]) if sys.argv[2] else None
 for t in root:
     name = t.get('name')
-    if not re.match(r'spec@!opengl 1\.[0-5]@', name) or (only and not only.search(name)):
+    if not group.match(name) or (only and not only.search(name)):
         continue
     opts = {o.get('name'): o.get('value') for o in t}
     cmd = ast.literal_eval(opts['command'])
@@ -137,7 +151,10 @@ mesa, illum = load('mesa'), load('illum')
 count = lambda r: collections.Counter(v[0] for v in r.values())
 cm, ci = count(mesa), count(illum)
 lines = []
-lines.append(f"piglit {len(mesa)} tests of `spec@!opengl 1.0` … `1.5` (scripts/piglit.sh, Xvfb, `-auto -fbo`): "
+groups = collections.Counter(n.split('@')[1] for n in mesa)
+lines.append(f"piglit {len(mesa)} tests: `spec@!opengl 1.0` … `1.5` ({sum(v for k, v in groups.items() if k.startswith('!opengl'))}) "
+             f"and {sum(v for k, v in groups.items() if not k.startswith('!opengl'))} of the core extensions' groups "
+             f"(scripts/piglit.sh, Xvfb, `-auto -fbo`): "
              f"Mesa llvmpipe passes {cm['pass']}, illum passes {ci['pass']} (floor {floor}).")
 lines.append('')
 lines.append('| result | llvmpipe | illum |')
@@ -152,7 +169,7 @@ lines.append('')
 lines.append('| test | illum | reason |')
 lines.append('|---|---|---|')
 for n, m, i in diff:
-    lines.append(f"| {n.split('@', 2)[2]} ({n.split('@')[1][1:]}) | {i[0]} | {i[1].replace('|', ' ')} |")
+    lines.append(f"| {n.split('@', 2)[2]} ({n.split('@')[1].lstrip('!')}) | {i[0]} | {i[1].replace('|', ' ')} |")
 lines.append('')
 if extra:
     lines.append(f"Tests illum passes and llvmpipe does not: {', '.join(e.split('@', 2)[2] for e in extra)}.")
