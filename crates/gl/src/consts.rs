@@ -126,6 +126,14 @@ pub const GL_LUMINANCE: u32 = 0x1909;
 pub const GL_LUMINANCE_ALPHA: u32 = 0x190A;
 pub const GL_MATRIX_MODE: u32 = 0xBA0;
 pub const GL_MAX_ATTRIB_STACK_DEPTH: u32 = 0xD35;
+/// glGet: the depth of the client attribute stack.
+pub const GL_CLIENT_ATTRIB_STACK_DEPTH: u32 = 0xBB1;
+/// glGet: the client attribute stack's maximum depth.
+pub const GL_MAX_CLIENT_ATTRIB_STACK_DEPTH: u32 = 0xD3B;
+/// glPushClientAttrib: the pixel-store state.
+pub const GL_CLIENT_PIXEL_STORE_BIT: u32 = 0x1;
+/// glPushClientAttrib: the vertex array state.
+pub const GL_CLIENT_VERTEX_ARRAY_BIT: u32 = 0x2;
 pub const GL_MAX_LIGHTS: u32 = 0xD31;
 pub const GL_MAX_LIST_NESTING: u32 = 0xB31;
 pub const GL_MAX_MODELVIEW_STACK_DEPTH: u32 = 0xD36;

@@ -60,6 +60,7 @@ const PROGRAMS: &[Program] = &[
     program("c17_provoking_polygons"),
     lines("c17_provoking_lines"),
     program("c18_range_errors"),
+    program("c19_client_state_errors"),
     Program { name: "sphere_flat", source: "sphere", cc_args: &["-DSHADE=GL_FLAT"], ..program("") },
     Program { name: "sphere_smooth", source: "sphere", cc_args: &["-DSHADE=GL_SMOOTH"], ..program("") },
     program("lit_sphere"),

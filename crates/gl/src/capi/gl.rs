@@ -736,13 +736,24 @@ entry_ptr! {
     }
     /// glDeleteBuffers.
     fn glDeleteBuffers(n: i32, buffers: *const u32) {
+        if n < 0 {
+            return with_current(|c| c.record_error(GlError::InvalidValue));
+        }
         // SAFETY: the caller passes NULL or `n` names.
-        let names = unsafe { read_n(buffers, n.max(0) as usize) };
+        let names = unsafe { read_n(buffers, n as usize) };
         with_current(|c| c.delete_buffers(&names));
     }
     /// glBufferData.
-    fn glBufferData(target: u32, size: isize, data: *const c_void, _usage: u32) {
+    /// `usage` is a hint illum has no use for, but it must be one of GL's nine
+    /// (GL_{STREAM,STATIC,DYNAMIC}_{DRAW,READ,COPY}): another is GL_INVALID_ENUM.
+    fn glBufferData(target: u32, size: isize, data: *const c_void, usage: u32) {
         let Some(t) = typed(target, BufferTarget::from_gl) else { return };
+        if size < 0 {
+            return with_current(|c| c.record_error(GlError::InvalidValue));
+        }
+        if !matches!(usage, 0x88E0..=0x88E2 | 0x88E4..=0x88E6 | 0x88E8..=0x88EA) {
+            return invalid_enum();
+        }
         let bytes = (!data.is_null() && size > 0).then(|| {
             // SAFETY: the caller passes NULL or `size` readable bytes.
             unsafe { std::slice::from_raw_parts(data.cast::<u8>(), size as usize) }
@@ -814,8 +825,13 @@ entry! {
     fn glBlendFunc(_s: u32, _d: u32) {}
     /// glPolygonOffset (accepted; no offset is applied).
     fn glPolygonOffset(_factor: f32, _units: f32) {}
-    /// glScissor (accepted; no scissor test).
-    fn glScissor(_x: i32, _y: i32, _w: i32, _h: i32) {}
+    /// glScissor: GL_INVALID_VALUE for a negative width or height (the scissor test itself is
+    /// not applied: docs/conformance.md).
+    fn glScissor(_x: i32, _y: i32, w: i32, h: i32) {
+        if w < 0 || h < 0 {
+            with_current(|c| c.record_error(GlError::InvalidValue));
+        }
+    }
     /// glLineStipple (accepted; lines are solid).
     fn glLineStipple(_factor: i32, _pattern: u16) {}
     /// glAlphaFunc (accepted; no alpha test).
@@ -876,10 +892,10 @@ entry! {
     fn glPushAttrib(mask: u32) { with_current(|c| c.push_attrib(mask)) }
     /// glPopAttrib.
     fn glPopAttrib() { with_current(|c| c.pop_attrib()) }
-    /// glPushClientAttrib (accepted).
-    fn glPushClientAttrib(_mask: u32) {}
-    /// glPopClientAttrib (accepted).
-    fn glPopClientAttrib() {}
+    /// glPushClientAttrib.
+    fn glPushClientAttrib(mask: u32) { with_current(|c| c.push_client_attrib(mask)) }
+    /// glPopClientAttrib.
+    fn glPopClientAttrib() { with_current(|c| c.pop_client_attrib()) }
     /// glIndexi (accepted; RGBA mode only).
     fn glIndexi(_c: i32) {}
     /// glIsTexture.

@@ -222,10 +222,23 @@ pub struct Context {
     render_mode: RenderMode,
     feedback: Option<Feedback>,
     attrib_stack: Vec<Attribs>,
+    client_attrib_stack: Vec<ClientAttribs>,
 }
 
 /// GL_MAX_ATTRIB_STACK_DEPTH.
 pub const MAX_ATTRIB_STACK_DEPTH: usize = 16;
+/// GL_MAX_CLIENT_ATTRIB_STACK_DEPTH.
+pub const MAX_CLIENT_ATTRIB_STACK_DEPTH: usize = 16;
+
+/// What glPushClientAttrib saved: the client state groups of its mask (GL 1.5 §6.1.14, Table 6.7
+/// and the vertex array tables).
+#[derive(Clone, Debug)]
+struct ClientAttribs {
+    /// GL_CLIENT_VERTEX_ARRAY_BIT: the arrays, their enables and the buffer bindings.
+    arrays: Option<(ClientArrays, u32, u32)>,
+    /// GL_CLIENT_PIXEL_STORE_BIT: the pack and unpack alignments.
+    pixel_store: Option<(usize, usize)>,
+}
 
 /// The attribute groups of glPushAttrib (GL 2.1 Table 6.3 and following) that this context
 /// keeps. Other bits of a mask are accepted and have nothing to save.
@@ -406,6 +419,7 @@ impl Context {
             render_mode: RenderMode::Render,
             feedback: None,
             attrib_stack: Vec::new(),
+            client_attrib_stack: Vec::new(),
         }
     }
 

@@ -69,6 +69,47 @@ impl Context {
         });
     }
 
+    /// glPushClientAttrib: saves the client state groups of `mask` (GL_CLIENT_VERTEX_ARRAY_BIT,
+    /// GL_CLIENT_PIXEL_STORE_BIT; other bits have nothing to save); GL_STACK_OVERFLOW beyond
+    /// GL_MAX_CLIENT_ATTRIB_STACK_DEPTH. Client state: executed at once, never compiled into a
+    /// display list (GL 1.5 §5.4).
+    pub fn push_client_attrib(&mut self, mask: u32) {
+        if self.inside_begin() {
+            return;
+        }
+        if self.client_attrib_stack.len() >= MAX_CLIENT_ATTRIB_STACK_DEPTH {
+            return self.record_error(GlError::StackOverflow);
+        }
+        let arrays = (mask & GL_CLIENT_VERTEX_ARRAY_BIT != 0).then_some((self.arrays, self.array_buffer, self.element_buffer));
+        let pixel_store = (mask & GL_CLIENT_PIXEL_STORE_BIT != 0).then_some((self.pack_alignment, self.unpack_alignment));
+        self.client_attrib_stack.push(ClientAttribs { arrays, pixel_store });
+    }
+
+    /// glPopClientAttrib: restores what the matching glPushClientAttrib saved;
+    /// GL_STACK_UNDERFLOW on an empty stack. A buffer deleted meanwhile is not bound again (as
+    /// glDeleteBuffers unbinds it, GL 1.5 §2.9).
+    pub fn pop_client_attrib(&mut self) {
+        if self.inside_begin() {
+            return;
+        }
+        let Some(saved) = self.client_attrib_stack.pop() else {
+            return self.record_error(GlError::StackUnderflow);
+        };
+        if let Some((mut arrays, array_buffer, element_buffer)) = saved.arrays {
+            let live = |b: u32| if b != 0 && !self.buffers.exists(b) { 0 } else { b };
+            for spec in [&mut arrays.vertex, &mut arrays.normal, &mut arrays.color] {
+                spec.buffer = live(spec.buffer);
+            }
+            self.array_buffer = live(array_buffer);
+            self.element_buffer = live(element_buffer);
+            self.arrays = arrays;
+        }
+        if let Some((pack, unpack)) = saved.pixel_store {
+            self.pack_alignment = pack;
+            self.unpack_alignment = unpack;
+        }
+    }
+
     /// glPopAttrib: restores the groups saved by the matching glPushAttrib; GL_STACK_UNDERFLOW
     /// on an empty stack.
     pub fn pop_attrib(&mut self) {
@@ -223,6 +264,8 @@ impl Context {
             GL_LIST_BASE => ints(&[self.list_base.into()]),
             GL_ATTRIB_STACK_DEPTH => ints(&[self.attrib_stack.len() as i64]),
             GL_MAX_ATTRIB_STACK_DEPTH => ints(&[MAX_ATTRIB_STACK_DEPTH as i64]),
+            GL_CLIENT_ATTRIB_STACK_DEPTH => ints(&[self.client_attrib_stack.len() as i64]),
+            GL_MAX_CLIENT_ATTRIB_STACK_DEPTH => ints(&[MAX_CLIENT_ATTRIB_STACK_DEPTH as i64]),
             GL_RENDER_MODE => enums(&[self.render_mode.to_gl()]),
             GL_FEEDBACK_BUFFER_SIZE => ints(&[self.feedback.as_ref().map_or(0, |f| f.capacity as i64)]),
             GL_RED_BITS | GL_GREEN_BITS | GL_BLUE_BITS => ints(&[i64::from(buffers::COLOR_BITS)]),

@@ -142,10 +142,12 @@ impl Context {
         self.viewport = Viewport { x, y, width: clamp(width), height: clamp(height) };
     }
 
-    /// glDepthRange; both values clamped to [0, 1].
+    /// glDepthRange; both values clamped to [0, 1], NaN to 0 (as Mesa stores it: GL leaves NaN
+    /// undefined, and a NaN depth range would make every fragment's depth NaN).
     pub fn depth_range(&mut self, near: f64, far: f64) {
         if self.state_command(|| Command::DepthRange(near, far)) {
-            self.depth_range = (near.clamp(0.0, 1.0), far.clamp(0.0, 1.0));
+            let clamp = |v: f64| if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
+            self.depth_range = (clamp(near), clamp(far));
         }
     }
 
