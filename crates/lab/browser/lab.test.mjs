@@ -431,16 +431,18 @@ function rawRequest(text) {
   });
 }
 
-await test('the server is on loopback, serves only its files and caps requests', async () => {
+await test('the server is on loopback, answers only its own Host, serves only its files and caps requests', async () => {
   assert.match(url, /^http:\/\/127\.0\.0\.1:/);
-  assert.equal(await rawRequest('GET /index.html HTTP/1.1\r\nHost: x\r\n\r\n'), 'HTTP/1.1 200 OK');
+  assert.equal(await rawRequest('GET /index.html HTTP/1.1\r\nHost: localhost\r\n\r\n'), 'HTTP/1.1 200 OK');
   for (const path of ['/../Cargo.toml', '/%2e%2e/%2e%2e/etc/passwd', '/scenes/..%2f..%2fCargo.toml', '/.hidden']) {
-    assert.equal(await rawRequest(`GET ${path} HTTP/1.1\r\n\r\n`), 'HTTP/1.1 403 Forbidden', path);
+    assert.equal(await rawRequest(`GET ${path} HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n`), 'HTTP/1.1 403 Forbidden', path);
   }
-  assert.equal(await rawRequest('GET /nothing.js HTTP/1.1\r\n\r\n'), 'HTTP/1.1 404 Not Found');
-  assert.equal(await rawRequest('POST / HTTP/1.1\r\nContent-Length: 3\r\n\r\nabc'), 'HTTP/1.1 405 Method Not Allowed');
-  assert.equal(await rawRequest('GET / HTTP/1.1\r\nContent-Length: 3\r\n\r\nabc'), 'HTTP/1.1 413 Content Too Large');
+  assert.equal(await rawRequest('GET /nothing.js HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n'), 'HTTP/1.1 404 Not Found');
+  assert.equal(await rawRequest('POST / HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 3\r\n\r\nabc'), 'HTTP/1.1 405 Method Not Allowed');
+  assert.equal(await rawRequest('GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 3\r\n\r\nabc'), 'HTTP/1.1 413 Content Too Large');
   assert.equal(await rawRequest(`GET / HTTP/1.1\r\nX: ${'a'.repeat(9000)}\r\n\r\n`), 'HTTP/1.1 431 Request Header Fields Too Large');
+  // DNS rebinding: another site's name pointed at 127.0.0.1 comes as its own Host.
+  assert.equal(await rawRequest('GET / HTTP/1.1\r\nHost: evil.example\r\n\r\n'), 'HTTP/1.1 403 Forbidden');
   const wasm = await fetch(`${url}illum_lab.wasm`);
   assert.equal(wasm.headers.get('content-type'), 'application/wasm');
 });
