@@ -253,8 +253,11 @@ fn classify(idx: u32, s: &Source) -> Result<BuildPrim, Exclusion> {
             if !(a.is_finite() && b.is_finite() && c.is_finite()) {
                 return Err(Exclusion::NonFinite);
             }
-            let area2 = (b - a).cross(c - a).length_squared();
-            if area2 == 0.0 || !area2.is_finite() {
+            // Zero area is a zero cross product; its squared length would overflow for edges
+            // over about 4e9 and call such a triangle degenerate (issue 28: scenes larger than
+            // about 2^31 units rendered black).
+            let n = (b - a).cross(c - a);
+            if n == Vec3::ZERO || !n.is_finite() {
                 return Err(Exclusion::Degenerate);
             }
             let (a, b, c) = (Vec3A::from(a), Vec3A::from(b), Vec3A::from(c));
@@ -391,7 +394,7 @@ impl Bvh {
             Hit { t: c.t, prim_idx: p.idx[0] & !SPHERE_BIT, u, v, normal, point }
         } else {
             let (a, b, d) = (p.corner(0, lane), p.corner(1, lane), p.corner(2, lane));
-            let normal = (b - a).cross(d - a).normalize_or_zero();
+            let normal = illum_core::normals::unit_or_zero((b - a).cross(d - a));
             let point = (1.0 - c.u - c.v) * a + c.u * b + c.v * d;
             Hit { t: c.t, prim_idx: p.idx[lane], u: c.u, v: c.v, normal, point }
         }

@@ -216,7 +216,12 @@ fn finish<const ISA: u8>(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16
         let nz = e1x * e2y - e2x * e1y;
         let rcp = 1.0 / (nx * nx + ny * ny + nz * nz).sqrt();
         let ok = rcp.is_finite() && rcp > 0.0;
-        let n = [if ok { nx * rcp } else { 0.0 }, if ok { ny * rcp } else { 0.0 }, if ok { nz * rcp } else { 0.0 }];
+        let mut n = [if ok { nx * rcp } else { 0.0 }, if ok { ny * rcp } else { 0.0 }, if ok { nz * rcp } else { 0.0 }];
+        if !ok {
+            // Overflowed or underflowed squares (a triangle of edges over about 4e9): as
+            // `Bvh::hit` finishes it.
+            n = illum_core::normals::unit_or_zero(Vec3::new(nx, ny, nz)).to_array();
+        }
         let (u, v) = (st.u[i], st.v[i]);
         let w = 1.0 - u - v;
         // Lanes outside `found` keep what they held.
@@ -823,6 +828,7 @@ fn triangle<const PERMUTED: bool, const ISA: u8>(
         e = redo_zeros::<PERMUTED>(l, tri, zeros, e);
     }
     let mut ok = [false; LANES];
+    let mut wide = [false; LANES];
     let mut ts = [0.0f32; LANES];
     let mut dets = [0.0f32; LANES];
     for i in 0..LANES {
@@ -837,11 +843,17 @@ fn triangle<const PERMUTED: bool, const ISA: u8>(
         let in_up = t_scaled >= lo && t_scaled < hi;
         let in_down = t_scaled <= lo && t_scaled > hi;
         let in_range = if det_positive { in_up } else { in_down };
-        ok[i] = !(negative && positive) && det != 0.0 && in_range;
+        // Overflowed (coordinates beyond about 1e12): ends in double precision, below.
+        wide[i] = !t_scaled.is_finite();
+        ok[i] = !(negative && positive) && det != 0.0 && in_range && !wide[i];
         ts[i] = t_scaled;
         dets[i] = det;
     }
     let candidates = bits(|i| ok[i]) & active;
+    let wide = bits(|i| wide[i]) & active;
+    if wide != 0 {
+        return finish_wide(l, &e, t_far, candidates, wide, &ts, &dets);
+    }
     if candidates == 0 {
         return (0, [0.0; LANES], [0.0; LANES], [0.0; LANES]);
     }
@@ -856,6 +868,43 @@ fn triangle<const PERMUTED: bool, const ISA: u8>(
         exact[i] = t[i] >= l.t_min[i] && t[i] < t_far[i];
     }
     (candidates & bits(|i| exact[i]), t, u, v)
+}
+
+/// The end of [`triangle`] when some lanes' scaled distance overflowed: the others as there,
+/// those in double precision ([`crate::triangle::finish_wide`], as the one-ray tests do).
+#[cold]
+#[inline(never)]
+fn finish_wide(
+    l: &LaneRays,
+    e: &[[f32; LANES]; 6],
+    t_far: &F,
+    candidates: u16,
+    wide: u16,
+    ts: &F,
+    dets: &F,
+) -> (u16, F, F, F) {
+    let (mut t, mut u, mut v) = ([0.0f32; LANES], [0.0f32; LANES], [0.0f32; LANES]);
+    let mut mask = 0u16;
+    for i in 0..LANES {
+        if candidates & (1 << i) != 0 {
+            let rcp = 1.0 / dets[i];
+            t[i] = ts[i] * rcp;
+            u[i] = e[1][i] * rcp;
+            v[i] = e[2][i] * rcp;
+            if t[i] >= l.t_min[i] && t[i] < t_far[i] {
+                mask |= 1 << i;
+            }
+        } else if wide & (1 << i) != 0 {
+            let z = [e[3][i], e[4][i], e[5][i]];
+            if let Some(h) =
+                crate::triangle::finish_wide(e[0][i], e[1][i], e[2][i], l.shear[2][i], z, l.t_min[i], t_far[i])
+            {
+                mask |= 1 << i;
+                (t[i], u[i], v[i]) = (h.t, h.u, h.v);
+            }
+        }
+    }
+    (mask, t, u, v)
 }
 
 /// [`triangle`]'s instruction sets: the baseline, AVX2 and AVX-512 (F).
@@ -1783,6 +1832,33 @@ mod tests {
             }
         }
         assert!(n_hits > 1000, "{n_hits}");
+    }
+
+    /// Scenes of 1e13 units, where the triangle test's scaled distance overflows f32 and ends
+    /// in double precision (issue 28): the lanes still give the single rays' bits.
+    #[test]
+    fn lanes_match_single_rays_on_a_sphere_mesh_of_1e13_units() {
+        let mut s = Scene::new();
+        let m = tetra_sphere(3);
+        s.mesh(&m.positions, &m.triangles, Mat4::from_scale(Vec3::splat(1e13)));
+        let bvh = s.builder.build(&BuildOptions::default());
+        assert_eq!(bvh.stats().n_excluded(), 0, "no triangle is taken for degenerate");
+        let mut rng = Rng(9);
+        let mut n_hits = 0;
+        for _ in 0..100 {
+            let rays: Vec<Ray> = (0..LANES).map(|_| random_ray(&mut rng, &s)).collect();
+            let lanes = RayLanes::from_rays(&rays);
+            let mut out = [None; LANES];
+            bvh.intersect_lanes(&lanes, u16::MAX, &mut out);
+            let occluded = bvh.occluded_lanes(&lanes, u16::MAX);
+            for (i, ray) in rays.iter().enumerate() {
+                let expect = bvh.intersect(ray);
+                n_hits += usize::from(expect.is_some());
+                same(&s, ray, &out[i], &expect);
+                assert_eq!(occluded & (1 << i) != 0, bvh.occluded(ray), "{ray:?}");
+            }
+        }
+        assert!(n_hits > 300, "{n_hits}");
     }
 
     #[test]

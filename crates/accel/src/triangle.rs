@@ -14,6 +14,11 @@
 //! The BVH tests four triangles at once ([`WatertightRay::intersect4`], one per SIMD lane) with
 //! the same operations in the same order as the one-triangle test, so each lane's result is bit
 //! for bit the scalar one and the argument above holds lane by lane.
+//!
+//! The edge functions are products of two coordinates (relative to the ray's origin), finite in
+//! f32 for any scene the loaders accept (±10¹⁵); the scaled distance `t · det` is a product of
+//! three, which overflows f32 once coordinates pass about 10¹². A lane where it is not finite
+//! ends in double precision instead ([`finish_wide`]), in every form of the test alike.
 
 use glam::{Vec3, Vec4};
 
@@ -51,12 +56,35 @@ pub(crate) struct Hits4 {
 }
 
 /// A hit on a triangle: `t`, and the weights of its second and third vertex.
-#[cfg(test)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct TriangleHit {
     pub(crate) t: f32,
     pub(crate) u: f32,
     pub(crate) v: f32,
+}
+
+/// The end of the test for a triangle whose scaled distance `t · det` overflowed f32, in double
+/// precision: the edge functions `u, v, w` (finite, zeros already redone), the corners' z in the
+/// permuted frame (`z`, before scaling by `sz`), and the range `t_min ≤ t < t_max`. The same
+/// decisions as the f32 test, on the same edge functions: signs, `det ≠ 0`, then `t` rounded to
+/// f32 in range. Cold: only scenes beyond about 10¹² units get here.
+#[cold]
+#[inline(never)]
+pub(crate) fn finish_wide(u: f32, v: f32, w: f32, sz: f32, z: [f32; 3], t_min: f32, t_max: f32) -> Option<TriangleHit> {
+    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        return None;
+    }
+    let (u, v, w, sz) = (f64::from(u), f64::from(v), f64::from(w), f64::from(sz));
+    let det = u + v + w;
+    if det == 0.0 {
+        return None;
+    }
+    let t_scaled = u * (sz * f64::from(z[0])) + v * (sz * f64::from(z[1])) + w * (sz * f64::from(z[2]));
+    let t = (t_scaled / det) as f32;
+    if !(t >= t_min && t < t_max) {
+        return None;
+    }
+    Some(TriangleHit { t, u: (v / det) as f32, v: (w / det) as f32 })
 }
 
 impl WatertightRay {
@@ -130,15 +158,34 @@ impl WatertightRay {
         let in_up = t_scaled.cmpge(lo) & t_scaled.cmplt(hi);
         let in_down = t_scaled.cmple(lo) & t_scaled.cmpgt(hi);
         let in_range = (det_positive & in_up) | (!det_positive & in_down);
-        let candidates = (!(negative & positive) & det.cmpne(zero) & in_range).bitmask() & valid;
-        if candidates == 0 {
+        // Not finite (overflowed, or ∞ − ∞): those lanes end in double precision.
+        let wide = (!t_scaled.abs().cmplt(Vec4::INFINITY)).bitmask() & valid;
+        let candidates = (!(negative & positive) & det.cmpne(zero) & in_range).bitmask() & valid & !wide;
+        if candidates == 0 && wide == 0 {
             return Hits4 { mask: 0, t: zero, u: zero, v: zero };
         }
         let rcp = Vec4::ONE / det;
         let t = t_scaled * rcp;
         // The division may round t just outside the range.
         let exact = t.cmpge(Vec4::splat(t_min)) & t.cmplt(Vec4::splat(t_max));
-        Hits4 { mask: candidates & exact.bitmask(), t, u: w_v * rcp, v: w * rcp }
+        let hits = Hits4 { mask: candidates & exact.bitmask(), t, u: w_v * rcp, v: w * rcp };
+        if wide == 0 { hits } else { self.finish_wide4(hits, wide, [u, w_v, w], [a[2], b[2], c[2]], t_min, t_max) }
+    }
+
+    /// [`finish_wide`] on the lanes set in `wide`, merged into `hits`.
+    #[cold]
+    #[inline(never)]
+    fn finish_wide4(&self, mut hits: Hits4, wide: u32, e: [Vec4; 3], z: [Vec4; 3], t_min: f32, t_max: f32) -> Hits4 {
+        let sz = self.shear[2].x;
+        let (mut t, mut u, mut v) = (hits.t.to_array(), hits.u.to_array(), hits.v.to_array());
+        for lane in (0..4).filter(|l| wide & (1 << l) != 0) {
+            let hit = finish_wide(e[0][lane], e[1][lane], e[2][lane], sz, [z[0][lane], z[1][lane], z[2][lane]], t_min, t_max);
+            if let Some(h) = hit {
+                hits.mask |= 1 << lane;
+                (t[lane], u[lane], v[lane]) = (h.t, h.u, h.v);
+            }
+        }
+        Hits4 { mask: hits.mask, t: Vec4::from_array(t), u: Vec4::from_array(u), v: Vec4::from_array(v) }
     }
 
     /// The one-triangle test of the paper, written out plainly: the reference that
@@ -162,6 +209,10 @@ impl WatertightRay {
             v = f(ax, cy, ay, cx);
             w = f(bx, ay, by, ax);
         }
+        let t_scaled = u * (sz * a[2]) + v * (sz * b[2]) + w * (sz * c[2]);
+        if !t_scaled.is_finite() {
+            return finish_wide(u, v, w, sz, [a[2], b[2], c[2]], t_min, t_max);
+        }
         if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
             return None;
         }
@@ -169,7 +220,6 @@ impl WatertightRay {
         if det == 0.0 {
             return None;
         }
-        let t_scaled = u * (sz * a[2]) + v * (sz * b[2]) + w * (sz * c[2]);
         let hi = t_max * RANGE_SLACK;
         let in_range = if det > 0.0 {
             t_scaled >= t_min * det && t_scaled < hi * det
@@ -256,6 +306,27 @@ mod tests {
         }
     }
 
+    /// Issue 28: beyond about 1e12 units `t · det` overflows f32; the hit is still found, at the
+    /// analytic distance, by the one-triangle test and by the four-lane one alike.
+    #[test]
+    fn triangles_far_beyond_1e12_units_are_hit_where_they_are() {
+        for scale in [1e-6f32, 1.0, 2.2e9, 1e12, 1e14, 1e15] {
+            let tri = [[-scale, -scale, 0.0], [scale, -scale, 0.0], [0.0, scale, 0.0]];
+            let origin = Vec3::new(0.0, 0.0, 3.0 * scale);
+            let r = WatertightRay::new(origin, Vec3::new(0.0, 0.0, -1.0));
+            let one = r.intersect_one(&tri, 0.0, f32::MAX).unwrap_or_else(|| panic!("missed at {scale}"));
+            assert!((one.t / (3.0 * scale) - 1.0).abs() < 1e-6, "{scale}: t = {}", one.t);
+            assert!((one.u - 0.25).abs() < 1e-6 && (one.v - 0.5).abs() < 1e-6, "{scale}: {one:?}");
+            let v: [[Vec4; 3]; 3] = std::array::from_fn(|c| std::array::from_fn(|a| Vec4::splat(tri[c][a])));
+            let h = r.intersect4(&v, 0b1111, 0.0, f32::MAX);
+            assert_eq!(h.mask, 0b1111, "{scale}");
+            assert_eq!((h.t[2].to_bits(), h.u[2].to_bits()), (one.t.to_bits(), one.u.to_bits()), "{scale}");
+            // And a ray beside it still misses.
+            let beside = WatertightRay::new(Vec3::new(2.0 * scale, 0.0, 3.0 * scale), Vec3::new(0.0, 0.0, -1.0));
+            assert!(beside.intersect_one(&tri, 0.0, f32::MAX).is_none(), "{scale}");
+        }
+    }
+
     proptest! {
         #[test]
         fn four_lanes_agree_with_the_one_triangle_test_bit_for_bit(
@@ -263,11 +334,15 @@ mod tests {
             o in proptest::array::uniform3(-3.0f32..3.0),
             d in proptest::array::uniform3(-1.0f32..1.0),
             snap in 0u32..16,
+            scale in 0usize..4,
         ) {
+            // Scenes of 1e12 and 1e14 units make the scaled distance overflow (the wide path),
+            // in some lanes or all.
+            let scale = [1.0f32, 1e6, 1e12, 1e14][scale];
             // Snapping some coordinates to a grid makes exact zeros (the f64 path) common.
-            let c: Vec<f32> = corners.iter().map(|&x| if snap & 1 == 0 { (x * 4.0).round() / 4.0 } else { x }).collect();
+            let c: Vec<f32> = corners.iter().map(|&x| scale * if snap & 1 == 0 { (x * 4.0).round() / 4.0 } else { x }).collect();
             let tris: Vec<[[f32; 3]; 3]> = c.chunks(9).map(|t| [[t[0], t[1], t[2]], [t[3], t[4], t[5]], [t[6], t[7], t[8]]]).collect();
-            let origin = Vec3::from_array(o).round() * if snap & 2 == 0 { 1.0 } else { 0.37 };
+            let origin = Vec3::from_array(o).round() * scale * if snap & 2 == 0 { 1.0 } else { 0.37 };
             let dir = Vec3::from_array(d);
             prop_assume!(dir.length() > 1e-3);
             let r = WatertightRay::new(origin, dir);
@@ -275,9 +350,9 @@ mod tests {
                 Vec4::from_array(std::array::from_fn(|lane| tris[lane][corner][axis]))
             }));
             let valid = snap >> 2 | 1;
-            let h = r.intersect4(&v, valid, 0.0, 100.0);
+            let h = r.intersect4(&v, valid, 0.0, 100.0 * scale);
             for (lane, tri) in tris.iter().enumerate() {
-                let one = if valid & (1 << lane) != 0 { r.intersect_one(tri, 0.0, 100.0) } else { None };
+                let one = if valid & (1 << lane) != 0 { r.intersect_one(tri, 0.0, 100.0 * scale) } else { None };
                 prop_assert_eq!(h.mask & (1 << lane) != 0, one.is_some(), "lane {}", lane);
                 if let Some(one) = one {
                     prop_assert_eq!((h.t[lane].to_bits(), h.u[lane].to_bits(), h.v[lane].to_bits()),

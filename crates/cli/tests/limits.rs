@@ -207,3 +207,49 @@ fn issue_28_a_radiosity_solution_is_read_only_as_far_as_its_header_allows() {
     assert!(err.contains("announces 268435456 vertices") && err.ends_with("but the file has 44\n"), "{err}");
     assert!(!out.exists());
 }
+
+/// Issue 28: the ray tracers rendered black once a scene passed about 2.15e9 units (a triangle's
+/// squared cross product overflowed f32 and the BVH dropped it as degenerate), though the loader
+/// accepts coordinates to 1e15. An emitting cube seen from 5 times its size covers the same
+/// pixels in the rasterizer, the ray tracer and the path tracer at every scale from 1e-6 to 1e12.
+#[test]
+fn the_ray_tracers_see_a_scene_at_every_scale_from_1e_minus_6_to_1e12() {
+    let dir = scratch("scales");
+    for scale in [1e-6f64, 1.0, 1e3, 2.1e9, 2.2e9, 1e11, 1e12] {
+        let scene = dir.join("cube.toml");
+        fs::write(
+            &scene,
+            format!(
+                "[camera]\neye = [{:e}, {:e}, {:e}]\ntarget = [0, 0, 0]\nfov = 40\nnear = {:e}\nfar = {:e}\n\n\
+                 [material.glow]\nk_a = 0\nk_d = 0\nemission = [1, 1, 1]\n\n\
+                 [[object]]\nshape = \"cube\"\nmaterial = \"glow\"\nscale = {:e}\n",
+                2.0 * scale,
+                3.0 * scale,
+                4.0 * scale,
+                scale,
+                20.0 * scale,
+                scale
+            ),
+        )
+        .unwrap();
+        let mut lit = Vec::new();
+        for (method, extra) in [("gouraud", &[][..]), ("raytrace", &[][..]), ("path", &["--spp", "16"][..])] {
+            let out = dir.join(format!("{method}.png"));
+            let o = Command::new(env!("CARGO_BIN_EXE_illum"))
+                .args(["render", scene.to_str().unwrap(), "--shading", method, "--size", "24x24", "-q", "-o"])
+                .arg(&out)
+                .args(extra)
+                .output()
+                .unwrap();
+            assert!(o.status.success(), "{scale} {method}: {}", String::from_utf8_lossy(&o.stderr));
+            let image = illum_imageio::load_png(&out, illum_imageio::Transfer::Identity).unwrap();
+            let n = (0..24).flat_map(|y| (0..24).map(move |x| (x, y))).filter(|&(x, y)| image.get(x, y).g > 0.5).count();
+            lit.push(n);
+        }
+        assert!(lit[0] > 50, "{scale}: the rasterizer sees {} pixels", lit[0]);
+        // The same pixel centres are inside the cube's silhouette, up to a few edge pixels; the
+        // path tracer's 16 jittered samples a pixel put an edge pixel over half by coverage.
+        assert!(lit[1].abs_diff(lit[0]) <= 4, "{scale}: raytrace sees {} pixels, the rasterizer {}", lit[1], lit[0]);
+        assert!(lit[2].abs_diff(lit[0]) <= lit[0] / 10, "{scale}: path sees {} pixels, the rasterizer {}", lit[2], lit[0]);
+    }
+}

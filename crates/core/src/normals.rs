@@ -48,8 +48,54 @@ pub fn parametric_normal(p: impl Fn(f32, f32) -> Vec3, u: f32, v: f32, step: f32
     dp_du.cross(dp_dv)
 }
 
+/// `n` as a unit vector, or zero when `n` is zero or not finite: glam's `normalize_or_zero`,
+/// with the same bits wherever that gives a unit vector, but without its overflow and underflow.
+/// The squared length of a cross product of edges longer than about 4·10⁹ (a scene at the
+/// loader's ±10¹⁵) is above `f32::MAX`, which made such normals zero (issue 28); there, and
+/// where the squares underflow, `n` is first divided by its largest component.
+#[must_use]
+pub fn unit_or_zero(n: Vec3) -> Vec3 {
+    let direct = n.normalize_or_zero();
+    if direct != Vec3::ZERO || !n.is_finite() {
+        return direct;
+    }
+    let largest = n.abs().max_element();
+    if largest > 0.0 { (n / largest).normalize_or_zero() } else { Vec3::ZERO }
+}
+
+/// The length of `n`, computed in double precision so that it does not overflow where `n`'s
+/// components are finite (see [`unit_or_zero`]); `f32::INFINITY` only for a length above
+/// `f32::MAX`.
+#[must_use]
+pub fn length_wide(n: Vec3) -> f32 {
+    n.as_dvec3().length() as f32
+}
+
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn unit_normals_and_lengths_of_huge_cross_products_do_not_overflow() {
+        // Edges of 4e9: the cross product's components are 1.6e19, its squared length 2.6e38
+        // per component, over f32::MAX in sum.
+        let (a, b, c) = (Vec3::ZERO, Vec3::new(4e9, 0.0, 0.0), Vec3::new(4e9, 4e9, 4e9));
+        let n = polygon_normal(&[a, b, c]);
+        assert!(n.length_squared().is_infinite(), "the case this guards against");
+        let u = unit_or_zero(n);
+        assert!((u - Vec3::new(0.0, -1.0, 1.0).normalize()).length() < 1e-6, "{u}");
+        assert!((length_wide(n) - 1.6e19 * 2f32.sqrt()).abs() < 1e13, "{}", length_wide(n));
+        // At the loader's largest coordinates, 1e15: components 1e30, still a unit vector.
+        let big = Vec3::new(1e30, 1e30, 0.0);
+        assert!((unit_or_zero(big) - Vec3::new(1.0, 1.0, 0.0).normalize()).length() < 1e-6);
+        assert_eq!(unit_or_zero(Vec3::ZERO), Vec3::ZERO);
+        assert_eq!(unit_or_zero(Vec3::new(f32::NAN, 1.0, 0.0)), Vec3::ZERO);
+        assert_eq!(unit_or_zero(Vec3::new(f32::INFINITY, 1.0, 0.0)), Vec3::ZERO);
+        // Ordinary vectors as glam gives them, bit for bit; tiny ones too.
+        let v = Vec3::new(0.3, -2.0, 5.0);
+        assert_eq!(unit_or_zero(v).to_array().map(f32::to_bits), v.normalize().to_array().map(f32::to_bits));
+        assert!((unit_or_zero(Vec3::new(1e-30, 0.0, 1e-30)) - Vec3::new(1.0, 0.0, 1.0).normalize()).length() < 1e-6);
+    }
+
     use super::*;
 
     #[test]

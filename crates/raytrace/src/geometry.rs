@@ -196,7 +196,7 @@ impl Emitters {
             .list
             .iter()
             .map(|e| match e.shape {
-                EmitterShape::Triangle([a, b, c]) => (b - a).cross(c - a).normalize_or_zero(),
+                EmitterShape::Triangle([a, b, c]) => illum_core::normals::unit_or_zero((b - a).cross(c - a)),
                 EmitterShape::Sphere { .. } => Vec3::ZERO,
             })
             .collect();
@@ -614,7 +614,7 @@ impl Geometry {
                 for t in 0..mesh.n_triangles() {
                     let corners = mesh.corners(t).map(|p| object.transform.transform_point3(p));
                     let cross = (corners[1] - corners[0]).cross(corners[2] - corners[0]);
-                    let area = 0.5 * cross.length();
+                    let area = 0.5 * illum_core::normals::length_wide(cross);
                     let ok = area.is_finite() && area > 0.0 && corners.iter().all(|c| c.is_finite());
                     emitters.push(Emitter {
                         shape: EmitterShape::Triangle(corners),
