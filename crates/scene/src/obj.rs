@@ -128,10 +128,12 @@ struct Parsed {
     corners: Vec<Corner>,
     faces: Vec<Face>,
     parts: Vec<PartKey>,
-    /// (material name, line of its first `usemtl`)
-    usemtl: Vec<(String, u32)>,
-    /// (file name, line)
+    /// Material name → line of its first `usemtl` (a map: a file may name 40,000 materials).
+    usemtl: HashMap<String, u32>,
+    /// (file name, line of its first `mtllib`), each file once: exporters repeat `mtllib` lines,
+    /// and a library named ten times is read once.
     mtllibs: Vec<(String, u32)>,
+    mtllib_names: std::collections::HashSet<String>,
 }
 
 struct Parser<'a> {
@@ -353,8 +355,8 @@ impl<'a> Parser<'a> {
                 };
             }
             "usemtl" => {
-                if !self.out.usemtl.iter().any(|(n, _)| n == rest) {
-                    self.out.usemtl.push((rest.to_owned(), line));
+                if !self.out.usemtl.contains_key(rest) {
+                    self.out.usemtl.insert(rest.to_owned(), line);
                 }
                 self.material = Some(rest.to_owned());
                 self.current_part = None;
@@ -364,7 +366,11 @@ impl<'a> Parser<'a> {
                 if names.is_empty() {
                     return Err(self.syntax(line, "`mtllib` names no file"));
                 }
-                self.out.mtllibs.extend(names.into_iter().map(|n| (n, line)));
+                for name in names {
+                    if self.out.mtllib_names.insert(name.clone()) {
+                        self.out.mtllibs.push((name, line));
+                    }
+                }
             }
             k => self.ignore(k, line),
         }
@@ -481,6 +487,35 @@ fn split_escaped(rest: &str) -> Vec<String> {
     names
 }
 
+/// Warnings of one kind that a file can give thousands of times (200,000 materials defined
+/// again, 40,000 undefined ones): the first [`Repeated::SHOWN`] in full, then one that counts
+/// the rest.
+#[derive(Default)]
+struct Repeated {
+    shown: usize,
+    more: usize,
+}
+
+impl Repeated {
+    const SHOWN: usize = 5;
+
+    fn note(&mut self, warnings: &mut Vec<Warning>, warning: Warning) {
+        if self.shown < Self::SHOWN {
+            self.shown += 1;
+            warnings.push(warning);
+        } else {
+            self.more += 1;
+        }
+    }
+
+    /// The count of the rest, `N more WHAT`, at `at`.
+    fn finish(self, warnings: &mut Vec<Warning>, at: Location, what: &str) {
+        if self.more > 0 {
+            warnings.push(Warning { at, message: format!("{} more {what}", self.more) });
+        }
+    }
+}
+
 /// Materials by name from the `mtllib` files; the first definition of a name wins.
 fn load_libraries(
     parsed: &Parsed,
@@ -490,6 +525,7 @@ fn load_libraries(
     warnings: &mut Vec<Warning>,
 ) -> Result<HashMap<String, (Material, Vec<Warning>)>, SceneError> {
     let mut library: HashMap<String, (Material, Location, Vec<Warning>)> = HashMap::new();
+    let mut read_paths = std::collections::HashSet::new();
     for (name, line) in &parsed.mtllibs {
         let at = Location::line(file, *line);
         let Some(base) = base_dir else {
@@ -518,12 +554,16 @@ fn load_libraries(
                 continue;
             }
         };
+        if !read_paths.insert(path.clone()) {
+            continue; // the same file under another name
+        }
         let mtl_name = path.display().to_string();
         let text = decode_text(&bytes, &mtl_name, true, warnings)?;
+        let mut again = Repeated::default();
         for m in mtl::parse_mtl(&text, &mtl_name, warnings)? {
             let here = Location::line(&mtl_name, m.line);
             match library.get(&m.name) {
-                Some((_, first, _)) => warnings.push(Warning {
+                Some((_, first, _)) => again.note(warnings, Warning {
                     at: here,
                     message: format!("material `{}` is already defined at {first}; this definition is ignored", m.name),
                 }),
@@ -532,6 +572,11 @@ fn load_libraries(
                 }
             }
         }
+        again.finish(
+            warnings,
+            Location::line(&mtl_name, 1),
+            "materials of this file are already defined; those definitions are ignored",
+        );
     }
     Ok(library.into_iter().map(|(k, (m, _, notes))| (k, (m, notes))).collect())
 }
@@ -775,6 +820,7 @@ fn build(
         }
         v
     };
+    let mut undefined = Repeated::default();
     for (key, _) in parsed.parts.iter().zip(&has_faces).filter(|(_, h)| **h) {
         let name = key.material.as_deref();
         let idx = match material_of.get(&name) {
@@ -788,9 +834,9 @@ fn build(
                     }
                     None => {
                         if let Some(n) = name {
-                            let line = parsed.usemtl.iter().find(|(u, _)| u == n).map_or(1, |(_, l)| *l);
+                            let line = parsed.usemtl.get(n).copied().unwrap_or(1);
                             let why = if parsed.mtllibs.is_empty() { " (the file has no mtllib)" } else { "" };
-                            warnings.push(Warning {
+                            undefined.note(warnings, Warning {
                                 at: Location::line(file, line),
                                 message: format!("material `{n}` is not defined{why}; using the default material"),
                             });
@@ -804,6 +850,7 @@ fn build(
         };
         part_material.push(idx);
     }
+    undefined.finish(warnings, Location::line(file, 1), "materials are not defined either; they use the default material");
 
     let colors = parsed.has_colors;
     let mut part_faces: Vec<Vec<&Face>> = vec![Vec::new(); parsed.parts.len()];
@@ -1062,6 +1109,47 @@ mod tests {
             let err = read(text).unwrap_err().to_string();
             assert!(err.starts_with(want), "{err:?} should start with {want:?}");
         }
+    }
+
+    /// Issue 28: `mtllib` repeated 2,000 times re-read and re-parsed the library each time, with
+    /// a warning per material per read; 40,000 `usemtl` names took seconds in a linear scan.
+    #[test]
+    fn a_library_named_again_is_read_once_and_repeated_warnings_are_counted() {
+        struct Counting(MemoryFiles, std::cell::Cell<usize>);
+        impl FileSource for Counting {
+            fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+                self.1.set(self.1.get() + 1);
+                self.0.read(path)
+            }
+        }
+        let mut mtl = String::new();
+        for i in 0..20 {
+            mtl.push_str(&format!("newmtl m{}\nKd 0.5 0.5 0.5\n", i % 10));
+        }
+        let mut files = MemoryFiles::new();
+        files.insert("d/m.mtl", mtl);
+        let files = Counting(files, std::cell::Cell::new(0));
+        let mut obj = "mtllib m.mtl\n".repeat(2000);
+        obj.push_str("v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+        for i in 0..12 {
+            obj.push_str(&format!("usemtl u{i}\nf 1 2 3\n"));
+        }
+        let mut warnings = Vec::new();
+        let model =
+            read_obj(&obj, "t.obj", Some(Path::new("d")), &files, &ObjOptions::default(), 1000, &mut warnings).unwrap();
+        assert_eq!(files.1.get(), 1, "the library was read {} times", files.1.get());
+        let messages: Vec<String> = warnings.iter().map(|w| format!("{}: {}", w.at, w.message)).collect();
+        // m0..m9 defined twice: 5 in full, then the count of the other 5.
+        let again: Vec<&String> = messages.iter().filter(|m| m.contains("already defined")).collect();
+        assert_eq!(again.len(), 6, "{messages:#?}");
+        assert!(again[0].starts_with("d/m.mtl:21: material `m0` is already defined at d/m.mtl:1"), "{}", again[0]);
+        assert_eq!(again[5], "d/m.mtl:1: 5 more materials of this file are already defined; those definitions are ignored");
+        // u0..u11 undefined: 5 named with their line, then the count.
+        let undefined: Vec<&String> = messages.iter().filter(|m| m.contains("not defined")).collect();
+        assert_eq!(undefined.len(), 6, "{messages:#?}");
+        assert_eq!(undefined[0], "t.obj:2004: material `u0` is not defined; using the default material");
+        assert_eq!(undefined[5], "t.obj:1: 7 more materials are not defined either; they use the default material");
+        assert_eq!(model.parts.len(), 12);
     }
 
     #[test]
