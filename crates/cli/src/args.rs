@@ -332,11 +332,15 @@ pub fn parse_size(s: &str) -> Result<Size, String> {
     let bad = || format!("`{s}` is not a size; expected WIDTHxHEIGHT, e.g. 512x512");
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
     let side = |t: &str| {
-        // u64 first, so that a huge number reports the limit rather than "not a number".
         if t.is_empty() || !t.bytes().all(|b| b.is_ascii_digit()) {
             return Err(bad());
         }
-        Ok(t.parse::<u64>().unwrap_or(u64::MAX).min(u64::from(u32::MAX)) as u32)
+        // A number too large for any type is still a number: it is over the limit, said in the
+        // user's own digits.
+        match t.parse::<u32>() {
+            Ok(v) if v <= MAX_IMAGE_SIDE => Ok(v),
+            _ => Err(format!("{s}: a side is over the limit of {MAX_IMAGE_SIDE} pixels")),
+        }
     };
     Size { width: side(w)?, height: side(h)? }.check()
 }
@@ -377,7 +381,10 @@ mod tests {
         }
         assert!(parse_size("0x5").unwrap_err().contains("at least 1"));
         assert!(parse_size("16385x1").unwrap_err().contains("limit of 16384 pixels"));
-        assert!(parse_size("99999999999999999999x1").unwrap_err().contains("limit of 16384"));
+        // The user's digits, not a saturated u32 (issue 28: 99999999999x1 read as 4294967295x1).
+        assert_eq!(parse_size("99999999999x1").unwrap_err(), "99999999999x1: a side is over the limit of 16384 pixels");
+        assert!(parse_size("99999999999999999999x1").unwrap_err().starts_with("99999999999999999999x1: a side"));
+        assert!(parse_size("1x4294967296").unwrap_err().starts_with("1x4294967296: a side"));
         assert!(parse_size("16384x16384").unwrap_err().contains("over the limit of 67108864"));
         assert_eq!(parse_size("16384x4096"), Ok(Size { width: 16384, height: 4096 }));
     }

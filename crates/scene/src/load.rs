@@ -94,23 +94,19 @@ impl FileSource for Fs {
     /// pipes and devices).
     fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
         use std::io::Read;
-        let too_large = |what: String| {
-            std::io::Error::new(
-                std::io::ErrorKind::FileTooLarge,
-                format!(
-                    "{what}, over the limit of {MAX_INPUT_BYTES} bytes (1 GiB, illum_scene::MAX_INPUT_BYTES) for an input file"
-                ),
-            )
-        };
+        let limit = format!("over the limit of {MAX_INPUT_BYTES} bytes (1 GiB, illum_scene::MAX_INPUT_BYTES) for an input file");
+        let too_large = |message: String| std::io::Error::new(std::io::ErrorKind::FileTooLarge, message);
         let file = std::fs::File::open(path)?;
         let len = file.metadata()?.len();
         if len > MAX_INPUT_BYTES {
-            return Err(too_large(format!("{len} bytes")));
+            return Err(too_large(format!("{len} bytes, {limit}")));
         }
         let mut bytes = Vec::with_capacity(len as usize);
         file.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes)?;
         if bytes.len() as u64 > MAX_INPUT_BYTES {
-            return Err(too_large("more than that".into()));
+            return Err(too_large(format!(
+                "it states no length (a pipe or a device) and gave more than {MAX_INPUT_BYTES} bytes, {limit}"
+            )));
         }
         Ok(bytes)
     }
@@ -1233,5 +1229,25 @@ fn shading_mode(s: ShadingName) -> ShadingMode {
         ShadingName::Gouraud => ShadingMode::Gouraud,
         ShadingName::Phong => ShadingMode::Phong,
         ShadingName::Mixed => ShadingMode::Mixed,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A device of no stated length is read one byte past the limit, and the message says so
+    /// in words (issue 28: it read "more than that, over the limit").
+    #[test]
+    fn a_file_of_no_stated_length_over_the_limit_is_refused_in_words() {
+        let err = Fs.read(Path::new("/dev/zero")).unwrap_err();
+        assert_eq!(err.kind(), std::io::ErrorKind::FileTooLarge);
+        assert_eq!(
+            err.to_string(),
+            format!(
+                "it states no length (a pipe or a device) and gave more than {MAX_INPUT_BYTES} bytes, over the limit \
+                 of {MAX_INPUT_BYTES} bytes (1 GiB, illum_scene::MAX_INPUT_BYTES) for an input file"
+            )
+        );
     }
 }
