@@ -106,10 +106,9 @@ fn gl_run(args: &GlRunArgs, quiet: bool) -> Result<()> {
         frame: args.frame,
         cc_args: args.cc_args.clone(),
         program_args: Vec::new(),
-        inherit_stdio: false,
+        // Streamed, not captured: a program may print hundreds of megabytes (issue 28).
+        inherit_stdio: true,
     })?;
-    print!("{}", outcome.stdout);
-    eprint!("{}", outcome.stderr);
     if !quiet {
         eprintln!(
             "ran {}{} in {:.2} s -> {}",

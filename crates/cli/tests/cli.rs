@@ -261,6 +261,58 @@ fn gl_run_reports_a_program_that_does_not_compile_with_the_compilers_message() {
     assert!(!dir.join("frame.png").exists());
 }
 
+/// gl-run passes the program's output on as it comes (issue 28: it held all of it in memory until
+/// the program ended, 394 MB for 200 MB printed). The program prints a line, then waits for the
+/// test to have read that line through illum before it draws.
+#[test]
+fn gl_run_streams_the_programs_output_as_it_runs() {
+    use std::io::{BufRead, BufReader};
+    let dir = scratch("gl-run-stream");
+    let src = dir.join("chatty.c");
+    let flag = dir.join("flag");
+    fs::write(
+        &src,
+        r#"#include <GL/glut.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
+static void display(void) { glClear(GL_COLOR_BUFFER_BIT); glutSwapBuffers(); }
+int main(int argc, char **argv) {
+    printf("waiting for the flag\n");
+    fflush(stdout);
+    for (int i = 0; i < 600 && access(getenv("CHATTY_FLAG"), F_OK) != 0; i++) usleep(50000);
+    printf(access(getenv("CHATTY_FLAG"), F_OK) == 0 ? "flag seen\n" : "no flag\n");
+    glutInit(&argc, argv);
+    glutInitDisplayMode(GLUT_RGB | GLUT_DOUBLE);
+    glutCreateWindow("chatty");
+    glutDisplayFunc(display);
+    glutMainLoop();
+    return 0;
+}
+"#,
+    )
+    .expect("scratch is writable");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_illum"))
+        .args(["gl-run", s(&src), "-o", s(&dir.join("frame.png"))])
+        .env("CHATTY_FLAG", &flag)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("illum runs");
+    let mut lines = BufReader::new(child.stdout.take().expect("piped"));
+    let mut first = String::new();
+    lines.read_line(&mut first).expect("a line");
+    assert_eq!(first, "waiting for the flag\n");
+    // Read while the program still runs: only now does it go on.
+    fs::write(&flag, "").expect("scratch is writable");
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut lines, &mut rest).expect("the rest");
+    let status = child.wait().expect("illum ends");
+    assert!(status.success(), "illum gl-run failed");
+    assert_eq!(rest, "flag seen\n");
+    assert!(dir.join("frame.png").exists());
+}
+
 #[test]
 fn ray_and_path_tracing_render_the_sphere_and_check_their_options() {
     let dir = scratch("global");

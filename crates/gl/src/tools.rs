@@ -140,7 +140,9 @@ pub struct GlRun {
     pub cc_args: Vec<String>,
     /// Arguments for the program itself.
     pub program_args: Vec<String>,
-    /// Let the program print to this process's stdout and stderr instead of capturing them.
+    /// Let the program print to this process's stdout and stderr as it runs instead of capturing
+    /// them (what `illum gl-run` does: a program may print without end, and nothing of it is
+    /// held in memory).
     pub inherit_stdio: bool,
 }
 
@@ -357,7 +359,8 @@ fn run_in(opts: &GlRun, libs: &Path, scratch: &Path) -> Result<GlRunOutcome, Too
         None => cmd.env_remove("ILLUM_FRAME"),
     };
     let (status, stdout, stderr) = if opts.inherit_stdio {
-        let status = cmd.status().map_err(|source| ToolError::Run { path: binary.clone(), source })?;
+        let status =
+            cmd.stdin(Stdio::null()).status().map_err(|source| ToolError::Run { path: binary.clone(), source })?;
         (status, String::new(), String::new())
     } else {
         let out =
