@@ -27,8 +27,10 @@ use crate::{
     Scene, ShadingMode, patches,
 };
 
-/// The most triangles a scene may hold, over all objects (about 2.4 GB of indices and
-/// vertices in the worst case). Checked before a shape or mesh is built.
+/// The most triangles a scene may hold, over all objects. Checked before a shape or mesh is
+/// built. Peak memory, measured (docs/reliability.md, "Limits"): about 68 bytes a triangle for
+/// the rasterizer and 325 for the ray-based backends (mesh, BVH and its build), so 3.4 GB and
+/// 16 GB at this limit: the most that the ray backends fit in, with room, on a 24 GB machine.
 pub const MAX_TRIANGLES: u64 = 50_000_000;
 /// The largest input file (scene, OBJ or MTL) the loaders read from the file system: 1 GiB,
 /// checked before the file is read. The largest real models are a few hundred MB of OBJ text.
