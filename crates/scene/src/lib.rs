@@ -20,6 +20,7 @@ pub mod obj;
 pub mod patches;
 pub mod ply;
 mod render;
+pub mod triangulate;
 
 pub use camera::{Camera, Projection};
 pub use error::{Location, Place, SceneError, Warning};

@@ -12,6 +12,8 @@ use illum_core::normals::polygon_normal;
 use illum_core::{Color, Mesh, Vec3};
 use illum_lighting::Material;
 
+pub use crate::triangulate::triangulate;
+
 use crate::error::{Location, SceneError, Warning};
 use crate::load::{FileSource, MAX_COORDINATE, MAX_TRIANGLES, decode_text, read_referenced};
 use crate::{NamedMaterial, mtl};
@@ -579,85 +581,6 @@ fn load_libraries(
         );
     }
     Ok(library.into_iter().map(|(k, (m, _, notes))| (k, (m, notes))).collect())
-}
-
-/// Indices into `polygon` of the n − 2 triangles of a simple polygon (convex or concave,
-/// possibly with a hole joined to the outside by a bridge of repeated vertices), by ear clipping
-/// in the polygon's plane; counter-clockwise polygons give counter-clockwise triangles.
-///
-/// Fans (0, i, i+1) are only right for convex polygons. Here each step cuts off an "ear": three
-/// consecutive corners turning the polygon's way with no other corner inside them (Meisters
-/// 1975: every simple polygon with more than three corners has two). Collinear corners give
-/// zero-area ears, which callers drop. The plane is the one of the Newell normal, and the
-/// projection drops its largest component.
-#[must_use]
-pub fn triangulate(polygon: &[Vec3]) -> Vec<[usize; 3]> {
-    let n = polygon.len();
-    if n < 3 {
-        return Vec::new();
-    }
-    if n == 3 {
-        return vec![[0, 1, 2]];
-    }
-    let normal = polygon_normal(polygon);
-    let axis = normal.abs().max_position();
-    let (u_axis, v_axis) = match axis {
-        0 => (1, 2),
-        1 => (2, 0),
-        _ => (0, 1),
-    };
-    // Projected so that the polygon winds counter-clockwise in (u, v).
-    let flip = normal[axis] < 0.0;
-    let pts: Vec<[f64; 2]> = polygon
-        .iter()
-        .map(|p| {
-            let (u, v) = (f64::from(p[u_axis]), f64::from(p[v_axis]));
-            if flip { [v, u] } else { [u, v] }
-        })
-        .collect();
-    let scale = pts.iter().fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs())).max(f64::MIN_POSITIVE);
-    let eps = 1e-12 * scale * scale;
-    let orient = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-    let mut ring: Vec<usize> = (0..n).collect();
-    let mut triangles = Vec::with_capacity(n - 2);
-    let mut start = 0;
-    while ring.len() > 3 {
-        let m = ring.len();
-        let corner = |k: usize| (ring[(k + m - 1) % m], ring[k % m], ring[(k + 1) % m]);
-        let is_ear = |k: usize| {
-            let (a, b, c) = corner(k);
-            let (pa, pb, pc) = (pts[a], pts[b], pts[c]);
-            if orient(pa, pb, pc) <= eps {
-                return false;
-            }
-            ring.iter().all(|&q| {
-                let pq = pts[q];
-                // Repeated corners (a bridge to a hole) coincide with the ear's own corners.
-                if q == a || q == b || q == c || pq == pa || pq == pb || pq == pc {
-                    return true;
-                }
-                !(orient(pa, pb, pq) >= 0.0 && orient(pb, pc, pq) >= 0.0 && orient(pc, pa, pq) >= 0.0)
-            })
-        };
-        let found = (0..m).map(|i| (start + i) % m).find(|&k| is_ear(k));
-        // Without a proper ear (collinear corners, or a polygon that is not simple) cut off a
-        // flat corner, or failing that the most convex one, so that the loop always ends.
-        let k = found.unwrap_or_else(|| {
-            let turn = |k: usize| {
-                let (a, b, c) = corner(k);
-                orient(pts[a], pts[b], pts[c])
-            };
-            (0..m)
-                .find(|&k| turn(k).abs() <= eps)
-                .unwrap_or_else(|| (0..m).max_by(|&x, &y| turn(x).total_cmp(&turn(y))).unwrap_or(0))
-        });
-        let (a, b, c) = corner(k);
-        triangles.push([a, b, c]);
-        ring.remove(k % m);
-        start = k % ring.len();
-    }
-    triangles.push([ring[0], ring[1], ring[2]]);
-    triangles
 }
 
 /// True for a triangle of (almost) no area: twice its area is below 10⁻⁶ of its longest edge
