@@ -688,15 +688,48 @@ impl Group {
             around.dedup();
         }
         let cos_crease = crease.map(f32::cos);
+        // The sum at a corner is that of the faces around its position whose normal is within
+        // the crease angle of its own face's: a sum over all the faces around, for each corner
+        // around. Where every pair of those faces is within the angle (nearly always), it is the
+        // same sum, in the same order, for every corner, computed once: 100,000 triangles fanned
+        // around one vertex took 58 s (issue 28, item 8). Otherwise the sums are memoised by the
+        // corner's own normal.
+        let uniform: Vec<Option<Vec3>> = faces_at
+            .iter()
+            .map(|around| {
+                let normals = around.iter().map(|&f| self.face_normal[f as usize]);
+                let total: Vec3 = normals.clone().sum();
+                let Some(c) = cos_crease else { return Some(total) };
+                let mean = total.try_normalize()?;
+                let mut cos_max_angle = 1.0f32;
+                for n in normals {
+                    if n == Vec3::ZERO {
+                        return None;
+                    }
+                    cos_max_angle = cos_max_angle.min(n.dot(mean));
+                }
+                // Any two normals are within twice the largest angle to the mean; cos 2θ with
+                // a margin far above the dot products' rounding.
+                let cos_pair = 2.0 * cos_max_angle * cos_max_angle - 1.0;
+                (cos_max_angle > 0.0 && cos_pair >= c + 1e-4).then_some(total)
+            })
+            .collect();
+        let mut memo: HashMap<(u32, [u32; 3]), Vec3> = HashMap::new();
         let mut out: Builder<(u32, [u32; 3])> = Builder::new(colors);
         let index: Vec<u32> = (0..self.corner_v.len())
             .map(|i| {
                 let (id, own) = (canon[i], self.face_normal[self.corner_face[i] as usize]);
-                let sum: Vec3 = faces_at[id as usize]
-                    .iter()
-                    .map(|&f| self.face_normal[f as usize])
-                    .filter(|nf| cos_crease.is_none_or(|c| own == Vec3::ZERO || nf.dot(own) >= c))
-                    .sum();
+                let sum_around = || -> Vec3 {
+                    faces_at[id as usize]
+                        .iter()
+                        .map(|&f| self.face_normal[f as usize])
+                        .filter(|nf| cos_crease.is_none_or(|c| own == Vec3::ZERO || nf.dot(own) >= c))
+                        .sum()
+                };
+                let sum = match uniform[id as usize] {
+                    Some(total) => total,
+                    None => *memo.entry((id, own.to_array().map(f32::to_bits))).or_insert_with(sum_around),
+                };
                 let n = sum.try_normalize().or(own.try_normalize()).unwrap_or(Vec3::Z);
                 // Without a crease every corner at a position shares one vertex.
                 let key = if crease.is_some() { n.to_array().map(f32::to_bits) } else { [0; 3] };
@@ -1083,6 +1116,47 @@ mod tests {
         }
         let err = read(&text).unwrap_err().to_string();
         assert_eq!(err, "t.obj:1004: more than 1000 triangles: over the limit of 50000000 a scene may hold");
+    }
+
+    /// The hub of a fan: its normal at each corner as the corner-by-corner sum gives it, whether
+    /// every pair of faces is within the crease angle (one sum for all) or not (sums memoised by
+    /// the corner's own normal); issue 28: 100,000 faces around one vertex took 58 s.
+    #[test]
+    fn a_fan_around_one_vertex_gets_the_per_corner_sums() {
+        for wave in [0.05f32, 2.0] {
+            let n = 900;
+            let mut text = "v 0 0 0\n".to_owned();
+            for i in 0..=n {
+                let a = std::f32::consts::TAU * i as f32 / (n + 1) as f32;
+                text.push_str(&format!("v {} {} {}\n", a.cos(), a.sin(), wave * (5.0 * a).sin()));
+            }
+            for i in 0..n {
+                text.push_str(&format!("f 1 {} {}\n", i + 2, i + 3));
+            }
+            let (m, _) = read(&text).unwrap();
+            let mesh = &m.parts[0].mesh;
+            let faces: Vec<Vec3> = (0..mesh.n_triangles()).map(|t| unit_normal(mesh.face_normal(t)).unwrap()).collect();
+            let cos = 60f32.to_radians().cos();
+            let mut hub_vertices = std::collections::BTreeSet::new();
+            for (t, tri) in mesh.triangles.iter().enumerate() {
+                for &v in tri {
+                    if mesh.positions[v as usize] != Vec3::ZERO {
+                        continue;
+                    }
+                    hub_vertices.insert(v);
+                    let own = faces[t];
+                    let sum: Vec3 = faces.iter().copied().filter(|nf| nf.dot(own) >= cos).sum();
+                    let want = sum.try_normalize().unwrap();
+                    assert!(mesh.normals[v as usize].abs_diff_eq(want, 1e-5), "wave {wave}, face {t}");
+                }
+            }
+            // The gentle fan shares one hub vertex; the steep one splits where faces part.
+            if wave < 1.0 {
+                assert_eq!(hub_vertices.len(), 1);
+            } else {
+                assert!(hub_vertices.len() > 1, "{}", hub_vertices.len());
+            }
+        }
     }
 
     #[test]
