@@ -715,6 +715,7 @@ impl Group {
             })
             .collect();
         let mut memo: HashMap<(u32, [u32; 3]), Vec3> = HashMap::new();
+        let mut trees: HashMap<u32, NormalTree> = HashMap::new();
         let mut out: Builder<(u32, [u32; 3])> = Builder::new(colors);
         let index: Vec<u32> = (0..self.corner_v.len())
             .map(|i| {
@@ -726,9 +727,15 @@ impl Group {
                         .filter(|nf| cos_crease.is_none_or(|c| own == Vec3::ZERO || nf.dot(own) >= c))
                         .sum()
                 };
-                let sum = match uniform[id as usize] {
-                    Some(total) => total,
-                    None => *memo.entry((id, own.to_array().map(f32::to_bits))).or_insert_with(sum_around),
+                let sum = match (uniform[id as usize], cos_crease) {
+                    (Some(total), _) => total,
+                    (None, Some(c)) if own != Vec3::ZERO && faces_at[id as usize].len() > NormalTree::LEAF * 8 => {
+                        let tree = trees.entry(id).or_insert_with(|| {
+                            NormalTree::new(faces_at[id as usize].iter().map(|&f| self.face_normal[f as usize]).collect())
+                        });
+                        *memo.entry((id, own.to_array().map(f32::to_bits))).or_insert_with(|| tree.sum_within(own, c))
+                    }
+                    (None, _) => *memo.entry((id, own.to_array().map(f32::to_bits))).or_insert_with(sum_around),
                 };
                 let n = sum.try_normalize().or(own.try_normalize()).unwrap_or(Vec3::Z);
                 // Without a crease every corner at a position shares one vertex.
@@ -739,6 +746,86 @@ impl Group {
             .collect();
         out.mesh.triangles = self.triangles.iter().map(|t| t.map(|c| index[c as usize])).collect();
         out.mesh
+    }
+}
+
+/// The face normals around one position, in a k-d tree whose nodes know their sum, for the sum
+/// of those within the crease angle of a corner's own normal (`n · own ≥ cos θ`) without looking
+/// at each: a node wholly inside that half-space adds its sum, one wholly outside nothing, by
+/// the bounds of `n · own` over its box (with a margin far above rounding; the normals in
+/// between are tested one by one, as the plain sum tests them). Used where many faces meet at a
+/// position and spread beyond the angle: 100,000 faces of a steep fan around one vertex. The
+/// sum is the plain one's up to the order of addition (a few ulps), and the same on every run.
+struct NormalTree {
+    normals: Vec<Vec3>,
+    /// Depth first: an inner node's left child follows it, `right` names the other.
+    nodes: Vec<NormalNode>,
+}
+
+#[derive(Clone, Copy)]
+struct NormalNode {
+    lo: Vec3,
+    hi: Vec3,
+    sum: Vec3,
+    range: (u32, u32),
+    leaf: bool,
+    right: u32,
+}
+
+impl NormalTree {
+    const LEAF: usize = 8;
+    /// The margin on `n · own` within which a node is opened rather than decided whole.
+    const MARGIN: f32 = 1e-4;
+
+    fn new(mut normals: Vec<Vec3>) -> NormalTree {
+        let mut nodes = Vec::new();
+        let n = normals.len();
+        Self::build(&mut normals, 0, n, &mut nodes);
+        NormalTree { normals, nodes }
+    }
+
+    /// Builds the node of `normals[start..end]`, depth first; its index.
+    fn build(normals: &mut [Vec3], start: usize, end: usize, nodes: &mut Vec<NormalNode>) -> usize {
+        let part = &normals[start..end];
+        let (lo, hi) = part.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(l, h), &p| (l.min(p), h.max(p)));
+        let sum: Vec3 = part.iter().copied().sum();
+        let k = nodes.len();
+        nodes.push(NormalNode { lo, hi, sum, range: (start as u32, end as u32), leaf: true, right: 0 });
+        if end - start > Self::LEAF {
+            let axis = (hi - lo).max_position();
+            // Stable, so that equal coordinates keep the file's order: the same tree every run.
+            normals[start..end].sort_by(|a, b| a[axis].total_cmp(&b[axis]));
+            let mid = start + (end - start) / 2;
+            nodes[k].leaf = false;
+            Self::build(normals, start, mid, nodes);
+            let right = Self::build(normals, mid, end, nodes);
+            nodes[k].right = right as u32;
+        }
+        k
+    }
+
+    /// Σ n over the normals with `n · own ≥ c`.
+    fn sum_within(&self, own: Vec3, c: f32) -> Vec3 {
+        let mut sum = Vec3::ZERO;
+        let mut stack = vec![0usize];
+        while let Some(k) = stack.pop() {
+            let node = self.nodes[k];
+            let (a, b) = (own * node.lo, own * node.hi);
+            let (low, high) = (a.min(b).element_sum(), a.max(b).element_sum());
+            if high < c - Self::MARGIN {
+                continue;
+            }
+            if low >= c + Self::MARGIN {
+                sum += node.sum;
+            } else if node.leaf {
+                let (s, e) = node.range;
+                sum += self.normals[s as usize..e as usize].iter().copied().filter(|n| n.dot(own) >= c).sum::<Vec3>();
+            } else {
+                stack.push(node.right as usize);
+                stack.push(k + 1);
+            }
+        }
+        sum
     }
 }
 
@@ -1119,8 +1206,8 @@ mod tests {
     }
 
     /// The hub of a fan: its normal at each corner as the corner-by-corner sum gives it, whether
-    /// every pair of faces is within the crease angle (one sum for all) or not (sums memoised by
-    /// the corner's own normal); issue 28: 100,000 faces around one vertex took 58 s.
+    /// every pair of faces is within the crease angle (one sum for all) or not (the normal tree's
+    /// sums); issue 28: 100,000 faces around one vertex took 58 s.
     #[test]
     fn a_fan_around_one_vertex_gets_the_per_corner_sums() {
         for wave in [0.05f32, 2.0] {
