@@ -134,3 +134,27 @@ fn issue_28_radiosity_output_is_atomic() {
     assert!(err.contains(&format!("error: cannot write {}/old.illumrad: No space left on device", s(&disk))), "{err}");
     assert!(out.contains("unchanged\nfill\nold.illumrad\n"), "the old solution and no temporary file: {out}");
 }
+
+/// Issue 28, item 19: an EXR that does not fit names the file and the cause once (it repeated
+/// the cause), and leaves nothing behind.
+#[test]
+fn issue_28_a_failed_exr_write_says_its_cause_once() {
+    let dir = scratch("exr-full");
+    let disk = dir.join("disk");
+    fs::create_dir(&disk).unwrap();
+    let sphere = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/01_lecture_sphere.toml");
+    let script = format!(
+        "set -e; mount -t tmpfs -o size=64k tmpfs '{disk}'; set +e; \
+         '{illum}' -q render '{sphere}' --size 256x256 -o '{disk}/x.exr'; echo \"status $?\"; ls -A '{disk}'",
+        disk = s(&disk),
+        illum = env!("CARGO_BIN_EXE_illum"),
+    );
+    let o = in_mount_namespace(&script);
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert_eq!(out, "status 2\n", "no file is left: {out}\nstderr: {err}");
+    assert_eq!(
+        err.trim_end(),
+        format!("error: cannot write {}/x.exr: No space left on device (os error 28)", s(&disk)),
+        "the cause once"
+    );
+}
