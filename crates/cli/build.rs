@@ -35,9 +35,7 @@ fn main() {
     let workspace = manifest.join("../..").canonicalize().expect("the workspace root exists");
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     // (A path that does not exist would make cargo run this script on every build.)
-    for input in
-        ["crates/lab/web", "scenes", "assets/bunny/bunny.obj", "Cargo.toml", "Cargo.lock"]
-    {
+    for input in ["crates/lab/web", "scenes", "assets/bunny/bunny.obj", "Cargo.toml", "Cargo.lock"] {
         if workspace.join(input).exists() {
             println!("cargo:rerun-if-changed={}", workspace.join(input).display());
         }

@@ -179,7 +179,8 @@ impl WatertightRay {
         let sz = self.shear[2].x;
         let (mut t, mut u, mut v) = (hits.t.to_array(), hits.u.to_array(), hits.v.to_array());
         for lane in (0..4).filter(|l| wide & (1 << l) != 0) {
-            let hit = finish_wide(e[0][lane], e[1][lane], e[2][lane], sz, [z[0][lane], z[1][lane], z[2][lane]], t_min, t_max);
+            let hit =
+                finish_wide(e[0][lane], e[1][lane], e[2][lane], sz, [z[0][lane], z[1][lane], z[2][lane]], t_min, t_max);
             if let Some(h) = hit {
                 hits.mask |= 1 << lane;
                 (t[lane], u[lane], v[lane]) = (h.t, h.u, h.v);

@@ -40,8 +40,9 @@ pub enum Command {
     /// Compile an OpenGL 1.x / GLUT program (or take a built one), run it against illum's
     /// libGL, libGLU and libglut, and write the frame it draws.
     GlRun(GlRunArgs),
-    /// Print the folder holding illum's libGL.so.1, libGLU.so.1 and libglut.so.3, for
-    /// LD_LIBRARY_PATH (a program run so writes its frame to $ILLUM_OUTPUT and exits).
+    /// Print the folder holding illum's GL library under its names (libGL.so.1, libEGL.so.1,
+    /// libOSMesa.so.8, libGLU.so.1, libglut.so.3; glvnd/ has libglvnd's vendor names), for
+    /// LD_LIBRARY_PATH: GLUT programs then open windows on $DISPLAY, or write a frame to $ILLUM_OUTPUT.
     GlLibdir,
     /// Solve a scene's diffuse interreflection by radiosity once and save the view-independent
     /// solution, for `illum render --radiosity-solution`.

@@ -81,7 +81,10 @@ fn serves_its_files_with_their_types_and_refuses_the_rest() {
     }
     assert_eq!(raw(&server, b"GET /missing HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n").0, "HTTP/1.1 404 Not Found");
     assert_eq!(raw(&server, b"DELETE / HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n").0, "HTTP/1.1 405 Method Not Allowed");
-    assert_eq!(raw(&server, b"GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 4\r\n\r\nbody").0, "HTTP/1.1 413 Content Too Large");
+    assert_eq!(
+        raw(&server, b"GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 4\r\n\r\nbody").0,
+        "HTTP/1.1 413 Content Too Large"
+    );
     let huge = format!("GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nX: {}\r\n\r\n", "a".repeat(10_000));
     assert_eq!(raw(&server, huge.as_bytes()).0, "HTTP/1.1 431 Request Header Fields Too Large");
     assert_eq!(raw(&server, b"garbage\r\n\r\n").0, "HTTP/1.1 400 Bad Request");

@@ -243,13 +243,19 @@ fn the_ray_tracers_see_a_scene_at_every_scale_from_1e_minus_6_to_1e12() {
                 .unwrap();
             assert!(o.status.success(), "{scale} {method}: {}", String::from_utf8_lossy(&o.stderr));
             let image = illum_imageio::load_png(&out, illum_imageio::Transfer::Identity).unwrap();
-            let n = (0..24).flat_map(|y| (0..24).map(move |x| (x, y))).filter(|&(x, y)| image.get(x, y).g > 0.5).count();
+            let n =
+                (0..24).flat_map(|y| (0..24).map(move |x| (x, y))).filter(|&(x, y)| image.get(x, y).g > 0.5).count();
             lit.push(n);
         }
         assert!(lit[0] > 50, "{scale}: the rasterizer sees {} pixels", lit[0]);
         // The same pixel centres are inside the cube's silhouette, up to a few edge pixels; the
         // path tracer's 16 jittered samples a pixel put an edge pixel over half by coverage.
         assert!(lit[1].abs_diff(lit[0]) <= 4, "{scale}: raytrace sees {} pixels, the rasterizer {}", lit[1], lit[0]);
-        assert!(lit[2].abs_diff(lit[0]) <= lit[0] / 10, "{scale}: path sees {} pixels, the rasterizer {}", lit[2], lit[0]);
+        assert!(
+            lit[2].abs_diff(lit[0]) <= lit[0] / 10,
+            "{scale}: path sees {} pixels, the rasterizer {}",
+            lit[2],
+            lit[0]
+        );
     }
 }

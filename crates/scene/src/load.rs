@@ -96,7 +96,9 @@ impl FileSource for Fs {
     /// pipes and devices).
     fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
         use std::io::Read;
-        let limit = format!("over the limit of {MAX_INPUT_BYTES} bytes (1 GiB, illum_scene::MAX_INPUT_BYTES) for an input file");
+        let limit = format!(
+            "over the limit of {MAX_INPUT_BYTES} bytes (1 GiB, illum_scene::MAX_INPUT_BYTES) for an input file"
+        );
         let too_large = |message: String| std::io::Error::new(std::io::ErrorKind::FileTooLarge, message);
         let file = std::fs::File::open(path)?;
         let len = file.metadata()?.len();

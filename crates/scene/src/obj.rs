@@ -565,10 +565,16 @@ fn load_libraries(
         for m in mtl::parse_mtl(&text, &mtl_name, warnings)? {
             let here = Location::line(&mtl_name, m.line);
             match library.get(&m.name) {
-                Some((_, first, _)) => again.note(warnings, Warning {
-                    at: here,
-                    message: format!("material `{}` is already defined at {first}; this definition is ignored", m.name),
-                }),
+                Some((_, first, _)) => again.note(
+                    warnings,
+                    Warning {
+                        at: here,
+                        message: format!(
+                            "material `{}` is already defined at {first}; this definition is ignored",
+                            m.name
+                        ),
+                    },
+                ),
                 None => {
                     library.insert(m.name, (m.material, here, m.notes));
                 }
@@ -731,7 +737,9 @@ impl Group {
                     (Some(total), _) => total,
                     (None, Some(c)) if own != Vec3::ZERO && faces_at[id as usize].len() > NormalTree::LEAF * 8 => {
                         let tree = trees.entry(id).or_insert_with(|| {
-                            NormalTree::new(faces_at[id as usize].iter().map(|&f| self.face_normal[f as usize]).collect())
+                            NormalTree::new(
+                                faces_at[id as usize].iter().map(|&f| self.face_normal[f as usize]).collect(),
+                            )
                         });
                         *memo.entry((id, own.to_array().map(f32::to_bits))).or_insert_with(|| tree.sum_within(own, c))
                     }
@@ -879,10 +887,13 @@ fn build(
                         if let Some(n) = name {
                             let line = parsed.usemtl.get(n).copied().unwrap_or(1);
                             let why = if parsed.mtllibs.is_empty() { " (the file has no mtllib)" } else { "" };
-                            undefined.note(warnings, Warning {
-                                at: Location::line(file, line),
-                                message: format!("material `{n}` is not defined{why}; using the default material"),
-                            });
+                            undefined.note(
+                                warnings,
+                                Warning {
+                                    at: Location::line(file, line),
+                                    message: format!("material `{n}` is not defined{why}; using the default material"),
+                                },
+                            );
                         }
                         default_material(&mut materials)
                     }
@@ -893,7 +904,11 @@ fn build(
         };
         part_material.push(idx);
     }
-    undefined.finish(warnings, Location::line(file, 1), "materials are not defined either; they use the default material");
+    undefined.finish(
+        warnings,
+        Location::line(file, 1),
+        "materials are not defined either; they use the default material",
+    );
 
     let colors = parsed.has_colors;
     let mut part_faces: Vec<Vec<&Face>> = vec![Vec::new(); parsed.parts.len()];
@@ -1186,7 +1201,10 @@ mod tests {
         let again: Vec<&String> = messages.iter().filter(|m| m.contains("already defined")).collect();
         assert_eq!(again.len(), 6, "{messages:#?}");
         assert!(again[0].starts_with("d/m.mtl:21: material `m0` is already defined at d/m.mtl:1"), "{}", again[0]);
-        assert_eq!(again[5], "d/m.mtl:1: 5 more materials of this file are already defined; those definitions are ignored");
+        assert_eq!(
+            again[5],
+            "d/m.mtl:1: 5 more materials of this file are already defined; those definitions are ignored"
+        );
         // u0..u11 undefined: 5 named with their line, then the count.
         let undefined: Vec<&String> = messages.iter().filter(|m| m.contains("not defined")).collect();
         assert_eq!(undefined.len(), 6, "{messages:#?}");

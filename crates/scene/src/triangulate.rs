@@ -436,10 +436,8 @@ mod tests {
             .iter()
             .map(|&(x, y)| Vec3::new(x as f32, y as f32, 0.0))
             .collect();
-        let bowtie: Vec<Vec3> = [(0, 0), (2, 2), (2, 0), (0, 2), (1, 5)]
-            .iter()
-            .map(|&(x, y)| Vec3::new(x as f32, y as f32, 0.0))
-            .collect();
+        let bowtie: Vec<Vec3> =
+            [(0, 0), (2, 2), (2, 0), (0, 2), (1, 5)].iter().map(|&(x, y)| Vec3::new(x as f32, y as f32, 0.0)).collect();
         for polygon in [sq, holed, bowtie] {
             assert_eq!(triangulate(&polygon), reference(&polygon), "{polygon:?}");
         }

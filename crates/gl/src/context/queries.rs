@@ -80,8 +80,10 @@ impl Context {
         if self.client_attrib_stack.len() >= MAX_CLIENT_ATTRIB_STACK_DEPTH {
             return self.record_error(GlError::StackOverflow);
         }
-        let arrays = (mask & GL_CLIENT_VERTEX_ARRAY_BIT != 0).then_some((self.arrays, self.array_buffer, self.element_buffer));
-        let pixel_store = (mask & GL_CLIENT_PIXEL_STORE_BIT != 0).then_some((self.pack_alignment, self.unpack_alignment));
+        let arrays =
+            (mask & GL_CLIENT_VERTEX_ARRAY_BIT != 0).then_some((self.arrays, self.array_buffer, self.element_buffer));
+        let pixel_store =
+            (mask & GL_CLIENT_PIXEL_STORE_BIT != 0).then_some((self.pack_alignment, self.unpack_alignment));
         self.client_attrib_stack.push(ClientAttribs { arrays, pixel_store });
     }
 
