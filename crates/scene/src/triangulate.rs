@@ -492,6 +492,16 @@ mod tests {
             radii in prop::collection::vec(0.05f32..1.0, 60),
             tilt in 0.0f32..3.0,
         ) {
+            // Corners sorted by angle around the origin make a simple (star-shaped) polygon only
+            // when no gap between consecutive angles reaches π; otherwise an edge can cross
+            // another (a case proptest found: both methods then give n − 2 triangles, not the
+            // same ones, as the next test allows).
+            let mut sorted = angles.clone();
+            sorted.sort_by(f32::total_cmp);
+            sorted.dedup();
+            let wrap = std::f32::consts::TAU - sorted[sorted.len() - 1] + sorted[0];
+            let widest = sorted.windows(2).map(|w| w[1] - w[0]).fold(wrap, f32::max);
+            prop_assume!(widest < std::f32::consts::PI - 1e-3);
             let polygon = random_star(&angles, &radii, tilt);
             prop_assume!(polygon.len() >= 3);
             prop_assert_eq!(triangulate(&polygon), reference(&polygon));
