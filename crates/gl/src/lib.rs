@@ -68,6 +68,7 @@ pub mod matrix;
 mod render;
 pub mod shapes;
 pub mod tools;
+pub mod unimplemented;
 
 pub use arrays::{ClientMemory, NoClientMemory};
 pub use context::buffers::{ALPHA_BITS, COLOR_BITS, DEPTH_BITS, STENCIL_BITS, SurfaceBuffers};

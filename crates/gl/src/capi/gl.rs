@@ -707,7 +707,7 @@ entry_ptr! {
         }
     }
     /// glTexCoordPointer (accepted; there is no texturing).
-    fn glTexCoordPointer(_size: i32, _ty: u32, _stride: i32, _pointer: *const c_void) {}
+    fn glTexCoordPointer(_size: i32, _ty: u32, _stride: i32, _pointer: *const c_void) { crate::unimplemented::warn("texturing", "glTexCoordPointer") }
     /// glDrawArrays from client memory or buffer objects.
     fn glDrawArrays(mode: u32, first: i32, count: i32) {
         if let Some(m) = typed(mode, Primitive::from_gl) {
@@ -772,6 +772,7 @@ entry_ptr! {
     }
     /// glGenTextures: names, though nothing is textured.
     fn glGenTextures(n: i32, textures: *mut u32) {
+        crate::unimplemented::warn("texturing", "glGenTextures");
         let names: Vec<u32> = (1..=n.max(0) as u32).collect();
         // SAFETY: the caller passes NULL or room for `n` names.
         unsafe { write(textures, &names) };
@@ -779,33 +780,33 @@ entry_ptr! {
     /// glDeleteTextures (no-op).
     fn glDeleteTextures(_n: i32, _textures: *const u32) {}
     /// glTexImage2D (no-op: no texturing).
-    fn glTexImage2D(_t: u32, _l: i32, _i: i32, _w: i32, _h: i32, _b: i32, _f: u32, _ty: u32, _p: *const c_void) {}
+    fn glTexImage2D(_t: u32, _l: i32, _i: i32, _w: i32, _h: i32, _b: i32, _f: u32, _ty: u32, _p: *const c_void) { crate::unimplemented::warn("texturing", "glTexImage2D") }
     /// glTexImage1D (no-op).
-    fn glTexImage1D(_t: u32, _l: i32, _i: i32, _w: i32, _b: i32, _f: u32, _ty: u32, _p: *const c_void) {}
+    fn glTexImage1D(_t: u32, _l: i32, _i: i32, _w: i32, _b: i32, _f: u32, _ty: u32, _p: *const c_void) { crate::unimplemented::warn("texturing", "glTexImage1D") }
     /// glTexSubImage2D (no-op).
-    fn glTexSubImage2D(_t: u32, _l: i32, _x: i32, _y: i32, _w: i32, _h: i32, _f: u32, _ty: u32, _p: *const c_void) {}
+    fn glTexSubImage2D(_t: u32, _l: i32, _x: i32, _y: i32, _w: i32, _h: i32, _f: u32, _ty: u32, _p: *const c_void) { crate::unimplemented::warn("texturing", "glTexSubImage2D") }
     /// glTexParameterfv (no-op).
-    fn glTexParameterfv(_t: u32, _p: u32, _v: *const f32) {}
+    fn glTexParameterfv(_t: u32, _p: u32, _v: *const f32) { crate::unimplemented::warn("texturing", "glTexParameterfv") }
     /// glTexParameteriv (no-op).
-    fn glTexParameteriv(_t: u32, _p: u32, _v: *const i32) {}
+    fn glTexParameteriv(_t: u32, _p: u32, _v: *const i32) { crate::unimplemented::warn("texturing", "glTexParameteriv") }
     /// glTexEnvfv (no-op).
-    fn glTexEnvfv(_t: u32, _p: u32, _v: *const f32) {}
+    fn glTexEnvfv(_t: u32, _p: u32, _v: *const f32) { crate::unimplemented::warn("texturing", "glTexEnvfv") }
     /// glTexEnviv (no-op).
-    fn glTexEnviv(_t: u32, _p: u32, _v: *const i32) {}
+    fn glTexEnviv(_t: u32, _p: u32, _v: *const i32) { crate::unimplemented::warn("texturing", "glTexEnviv") }
     /// glTexCoord2fv (no-op).
-    fn glTexCoord2fv(_v: *const f32) {}
+    fn glTexCoord2fv(_v: *const f32) { crate::unimplemented::warn("texturing", "glTexCoord2fv") }
     /// glTexCoord2dv (no-op).
-    fn glTexCoord2dv(_v: *const f64) {}
+    fn glTexCoord2dv(_v: *const f64) { crate::unimplemented::warn("texturing", "glTexCoord2dv") }
     /// glFogfv (no-op: no fog).
-    fn glFogfv(_p: u32, _v: *const f32) {}
+    fn glFogfv(_p: u32, _v: *const f32) { crate::unimplemented::warn("fog", "glFogfv") }
     /// glFogiv (no-op).
-    fn glFogiv(_p: u32, _v: *const i32) {}
+    fn glFogiv(_p: u32, _v: *const i32) { crate::unimplemented::warn("fog", "glFogiv") }
     /// glPolygonStipple (no-op).
-    fn glPolygonStipple(_mask: *const u8) {}
+    fn glPolygonStipple(_mask: *const u8) { crate::unimplemented::warn("line and polygon stipple", "glPolygonStipple") }
     /// glBitmap (no-op: no raster position drawing).
-    fn glBitmap(_w: i32, _h: i32, _xo: f32, _yo: f32, _xm: f32, _ym: f32, _b: *const u8) {}
+    fn glBitmap(_w: i32, _h: i32, _xo: f32, _yo: f32, _xm: f32, _ym: f32, _b: *const u8) { crate::unimplemented::warn("bitmaps and pixel drawing", "glBitmap") }
     /// glDrawPixels (no-op).
-    fn glDrawPixels(_w: i32, _h: i32, _f: u32, _ty: u32, _p: *const c_void) {}
+    fn glDrawPixels(_w: i32, _h: i32, _f: u32, _ty: u32, _p: *const c_void) { crate::unimplemented::warn("bitmaps and pixel drawing", "glDrawPixels") }
     /// glEdgeFlagv (no-op: every edge is drawn).
     fn glEdgeFlagv(_flag: *const u8) {}
     /// glFeedbackBuffer: the values are copied to `buffer` when feedback mode ends.
@@ -819,12 +820,16 @@ entry_ptr! {
 entry! {
     /// glHint (accepted; one quality only).
     fn glHint(_target: u32, _mode: u32) {}
-    /// glColorMask (accepted; every channel is written).
-    fn glColorMask(_r: u8, _g: u8, _b: u8, _a: u8) {}
+    /// glColorMask (accepted; every channel is written: a mask that is not all true warns).
+    fn glColorMask(r: u8, g: u8, b: u8, a: u8) {
+        if r == 0 || g == 0 || b == 0 || a == 0 {
+            crate::unimplemented::warn("colour masks", "glColorMask")
+        }
+    }
     /// glBlendFunc (accepted; no blending).
-    fn glBlendFunc(_s: u32, _d: u32) {}
+    fn glBlendFunc(_s: u32, _d: u32) { crate::unimplemented::warn("blending", "glBlendFunc") }
     /// glPolygonOffset (accepted; no offset is applied).
-    fn glPolygonOffset(_factor: f32, _units: f32) {}
+    fn glPolygonOffset(_factor: f32, _units: f32) { crate::unimplemented::warn("polygon offset", "glPolygonOffset") }
     /// glScissor: GL_INVALID_VALUE for a negative width or height (the scissor test itself is
     /// not applied: docs/conformance.md).
     fn glScissor(_x: i32, _y: i32, w: i32, h: i32) {
@@ -833,19 +838,19 @@ entry! {
         }
     }
     /// glLineStipple (accepted; lines are solid).
-    fn glLineStipple(_factor: i32, _pattern: u16) {}
+    fn glLineStipple(_factor: i32, _pattern: u16) { crate::unimplemented::warn("line and polygon stipple", "glLineStipple") }
     /// glAlphaFunc (accepted; no alpha test).
-    fn glAlphaFunc(_func: u32, _reference: f32) {}
+    fn glAlphaFunc(_func: u32, _reference: f32) { crate::unimplemented::warn("the alpha test", "glAlphaFunc") }
     /// glStencilFunc (accepted; no stencil buffer).
-    fn glStencilFunc(_func: u32, _reference: i32, _mask: u32) {}
+    fn glStencilFunc(_func: u32, _reference: i32, _mask: u32) { crate::unimplemented::warn("the stencil test", "glStencilFunc") }
     /// glStencilOp (accepted).
-    fn glStencilOp(_fail: u32, _zfail: u32, _zpass: u32) {}
+    fn glStencilOp(_fail: u32, _zfail: u32, _zpass: u32) { crate::unimplemented::warn("the stencil test", "glStencilOp") }
     /// glStencilMask (accepted).
-    fn glStencilMask(_mask: u32) {}
+    fn glStencilMask(_mask: u32) { crate::unimplemented::warn("the stencil test", "glStencilMask") }
     /// glClearStencil (accepted).
-    fn glClearStencil(_s: i32) {}
+    fn glClearStencil(_s: i32) { crate::unimplemented::warn("the stencil test", "glClearStencil") }
     /// glClearAccum (accepted).
-    fn glClearAccum(_r: f32, _g: f32, _b: f32, _a: f32) {}
+    fn glClearAccum(_r: f32, _g: f32, _b: f32, _a: f32) { crate::unimplemented::warn("the accumulation buffer", "glClearAccum") }
     /// glClearIndex (accepted).
     fn glClearIndex(_c: f32) {}
     /// glDrawBuffer.
@@ -853,41 +858,45 @@ entry! {
     /// glReadBuffer.
     fn glReadBuffer(mode: u32) { with_current(|c| c.read_buffer(mode)) }
     /// glFogf (accepted).
-    fn glFogf(_p: u32, _v: f32) {}
+    fn glFogf(_p: u32, _v: f32) { crate::unimplemented::warn("fog", "glFogf") }
     /// glFogi (accepted).
-    fn glFogi(_p: u32, _v: i32) {}
+    fn glFogi(_p: u32, _v: i32) { crate::unimplemented::warn("fog", "glFogi") }
     /// glTexParameteri (accepted).
-    fn glTexParameteri(_t: u32, _p: u32, _v: i32) {}
+    fn glTexParameteri(_t: u32, _p: u32, _v: i32) { crate::unimplemented::warn("texturing", "glTexParameteri") }
     /// glTexParameterf (accepted).
-    fn glTexParameterf(_t: u32, _p: u32, _v: f32) {}
+    fn glTexParameterf(_t: u32, _p: u32, _v: f32) { crate::unimplemented::warn("texturing", "glTexParameterf") }
     /// glTexEnvi (accepted).
-    fn glTexEnvi(_t: u32, _p: u32, _v: i32) {}
+    fn glTexEnvi(_t: u32, _p: u32, _v: i32) { crate::unimplemented::warn("texturing", "glTexEnvi") }
     /// glTexEnvf (accepted).
-    fn glTexEnvf(_t: u32, _p: u32, _v: f32) {}
+    fn glTexEnvf(_t: u32, _p: u32, _v: f32) { crate::unimplemented::warn("texturing", "glTexEnvf") }
     /// glBindTexture (accepted).
-    fn glBindTexture(_t: u32, _texture: u32) {}
+    fn glBindTexture(_t: u32, _texture: u32) { crate::unimplemented::warn("texturing", "glBindTexture") }
     /// glTexCoord1f (accepted).
-    fn glTexCoord1f(_s: f32) {}
+    fn glTexCoord1f(_s: f32) { crate::unimplemented::warn("texturing", "glTexCoord1f") }
     /// glTexCoord2f (accepted).
-    fn glTexCoord2f(_s: f32, _t: f32) {}
+    fn glTexCoord2f(_s: f32, _t: f32) { crate::unimplemented::warn("texturing", "glTexCoord2f") }
     /// glTexCoord2d (accepted).
-    fn glTexCoord2d(_s: f64, _t: f64) {}
+    fn glTexCoord2d(_s: f64, _t: f64) { crate::unimplemented::warn("texturing", "glTexCoord2d") }
     /// glTexCoord2i (accepted).
-    fn glTexCoord2i(_s: i32, _t: i32) {}
+    fn glTexCoord2i(_s: i32, _t: i32) { crate::unimplemented::warn("texturing", "glTexCoord2i") }
     /// glTexCoord3f (accepted).
-    fn glTexCoord3f(_s: f32, _t: f32, _r: f32) {}
+    fn glTexCoord3f(_s: f32, _t: f32, _r: f32) { crate::unimplemented::warn("texturing", "glTexCoord3f") }
     /// glTexCoord4f (accepted).
-    fn glTexCoord4f(_s: f32, _t: f32, _r: f32, _q: f32) {}
+    fn glTexCoord4f(_s: f32, _t: f32, _r: f32, _q: f32) { crate::unimplemented::warn("texturing", "glTexCoord4f") }
     /// glEdgeFlag (accepted; every edge is drawn).
-    fn glEdgeFlag(_flag: u8) {}
+    fn glEdgeFlag(flag: u8) {
+        if flag == 0 {
+            crate::unimplemented::warn("edge flags", "glEdgeFlag(GL_FALSE)")
+        }
+    }
     /// glRasterPos2f (accepted; bitmaps and pixel drawing are not implemented).
-    fn glRasterPos2f(_x: f32, _y: f32) {}
+    fn glRasterPos2f(_x: f32, _y: f32) { crate::unimplemented::warn("bitmaps and pixel drawing", "glRasterPos2f") }
     /// glRasterPos2i (accepted).
-    fn glRasterPos2i(_x: i32, _y: i32) {}
+    fn glRasterPos2i(_x: i32, _y: i32) { crate::unimplemented::warn("bitmaps and pixel drawing", "glRasterPos2i") }
     /// glRasterPos3f (accepted).
-    fn glRasterPos3f(_x: f32, _y: f32, _z: f32) {}
+    fn glRasterPos3f(_x: f32, _y: f32, _z: f32) { crate::unimplemented::warn("bitmaps and pixel drawing", "glRasterPos3f") }
     /// glPixelZoom (accepted).
-    fn glPixelZoom(_x: f32, _y: f32) {}
+    fn glPixelZoom(_x: f32, _y: f32) { crate::unimplemented::warn("bitmaps and pixel drawing", "glPixelZoom") }
     /// glPushAttrib.
     fn glPushAttrib(mask: u32) { with_current(|c| c.push_attrib(mask)) }
     /// glPopAttrib.

@@ -7,6 +7,9 @@ impl Context {
     /// glEnable. Enabling GL_COLOR_MATERIAL makes the tracked material parameters take the
     /// current colour at once (GL 2.1 §2.14.3: they "always track the current color").
     pub fn enable(&mut self, cap: Capability) {
+        if let Some(feature) = crate::unimplemented::feature_of(cap) {
+            crate::unimplemented::warn(feature, &format!("glEnable({cap:?})"));
+        }
         if self.state_command(|| Command::Enable(cap)) {
             let newly = self.enabled.insert(cap);
             if newly && cap == Capability::ColorMaterial {

@@ -1,0 +1,65 @@
+//! Warnings for what illum-gl accepts but does not implement yet (docs/conformance.md, "What is
+//! not implemented"): texturing, blending, fog, the alpha, stencil and scissor tests, polygon
+//! offset, stipple, smooth primitives, bitmaps and pixel drawing, accumulation. A program that
+//! uses one links and runs, and its calls set GL's state, but the image is drawn without the
+//! feature; so the first use of each feature in a process says so on stderr, naming it, rather
+//! than drawing something else in silence. `ILLUM_GL_QUIET=1` silences these warnings.
+
+use std::collections::BTreeSet;
+use std::sync::Mutex;
+
+static WARNED: Mutex<BTreeSet<&'static str>> = Mutex::new(BTreeSet::new());
+
+/// The warning for `feature`, used first by `call`.
+#[must_use]
+pub fn message(feature: &str, call: &str) -> String {
+    format!(
+        "illum-gl: {feature} is not implemented yet: {call} changes nothing in the image (docs/conformance.md, \
+         \"What is not implemented\"; ILLUM_GL_QUIET=1 silences this)"
+    )
+}
+
+/// Says once per process, on stderr, that `feature` (first used by `call`) is not implemented.
+pub fn warn(feature: &'static str, call: &str) {
+    let first = WARNED.lock().map(|mut w| w.insert(feature)).unwrap_or(false);
+    if first && std::env::var_os("ILLUM_GL_QUIET").is_none_or(|v| v.is_empty() || v == "0") {
+        eprintln!("{}", message(feature, call));
+    }
+}
+
+/// The feature a capability belongs to, for those glEnable records without drawing them.
+#[must_use]
+pub fn feature_of(cap: crate::Capability) -> Option<&'static str> {
+    use crate::Capability as C;
+    Some(match cap {
+        C::Blend => "blending",
+        C::Fog => "fog",
+        C::Texture1D | C::Texture2D => "texturing",
+        C::LineSmooth | C::PointSmooth | C::PolygonSmooth => "antialiased points, lines and polygons",
+        C::PolygonOffsetFill | C::PolygonOffsetLine | C::PolygonOffsetPoint => "polygon offset",
+        C::ScissorTest => "the scissor test",
+        C::StencilTest => "the stencil test",
+        C::AlphaTest => "the alpha test",
+        C::LineStipple | C::PolygonStipple => "line and polygon stipple",
+        C::AutoNormal => "evaluators (GL_AUTO_NORMAL)",
+        C::ColorLogicOp => "logic operations",
+        _ => return None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_warning_names_the_feature_the_call_and_where_to_read_more() {
+        assert_eq!(
+            message("texturing", "glTexImage2D"),
+            "illum-gl: texturing is not implemented yet: glTexImage2D changes nothing in the image \
+             (docs/conformance.md, \"What is not implemented\"; ILLUM_GL_QUIET=1 silences this)"
+        );
+        assert_eq!(feature_of(crate::Capability::Texture2D), Some("texturing"));
+        assert_eq!(feature_of(crate::Capability::Lighting), None);
+        assert_eq!(feature_of(crate::Capability::Dither), None, "no dithering is right for 8 bits");
+    }
+}
