@@ -851,10 +851,7 @@ fn triangle<const PERMUTED: bool, const ISA: u8>(
     }
     let candidates = bits(|i| ok[i]) & active;
     let wide = bits(|i| wide[i]) & active;
-    if wide != 0 {
-        return finish_wide(l, &e, t_far, candidates, wide, &ts, &dets);
-    }
-    if candidates == 0 {
+    if candidates == 0 && wide == 0 {
         return (0, [0.0; LANES], [0.0; LANES], [0.0; LANES]);
     }
     let (mut t, mut u, mut v) = ([0.0f32; LANES], [0.0f32; LANES], [0.0f32; LANES]);
@@ -867,44 +864,26 @@ fn triangle<const PERMUTED: bool, const ISA: u8>(
         // The division may round t just outside the range.
         exact[i] = t[i] >= l.t_min[i] && t[i] < t_far[i];
     }
-    (candidates & bits(|i| exact[i]), t, u, v)
+    let mut hits = (candidates & bits(|i| exact[i]), t, u, v);
+    if wide != 0 {
+        finish_wide(l, &e, t_far, wide, &mut hits);
+    }
+    hits
 }
 
-/// The end of [`triangle`] when some lanes' scaled distance overflowed: the others as there,
-/// those in double precision ([`crate::triangle::finish_wide`], as the one-ray tests do).
+/// The lanes of [`triangle`] whose scaled distance overflowed, in double precision
+/// ([`crate::triangle::finish_wide`], as the one-ray tests do), merged into `hits`.
 #[cold]
 #[inline(never)]
-fn finish_wide(
-    l: &LaneRays,
-    e: &[[f32; LANES]; 6],
-    t_far: &F,
-    candidates: u16,
-    wide: u16,
-    ts: &F,
-    dets: &F,
-) -> (u16, F, F, F) {
-    let (mut t, mut u, mut v) = ([0.0f32; LANES], [0.0f32; LANES], [0.0f32; LANES]);
-    let mut mask = 0u16;
-    for i in 0..LANES {
-        if candidates & (1 << i) != 0 {
-            let rcp = 1.0 / dets[i];
-            t[i] = ts[i] * rcp;
-            u[i] = e[1][i] * rcp;
-            v[i] = e[2][i] * rcp;
-            if t[i] >= l.t_min[i] && t[i] < t_far[i] {
-                mask |= 1 << i;
-            }
-        } else if wide & (1 << i) != 0 {
-            let z = [e[3][i], e[4][i], e[5][i]];
-            if let Some(h) =
-                crate::triangle::finish_wide(e[0][i], e[1][i], e[2][i], l.shear[2][i], z, l.t_min[i], t_far[i])
-            {
-                mask |= 1 << i;
-                (t[i], u[i], v[i]) = (h.t, h.u, h.v);
-            }
+fn finish_wide(l: &LaneRays, e: &[[f32; LANES]; 6], t_far: &F, wide: u16, hits: &mut (u16, F, F, F)) {
+    for i in (0..LANES).filter(|&i| wide & (1 << i) != 0) {
+        let z = [e[3][i], e[4][i], e[5][i]];
+        if let Some(h) = crate::triangle::finish_wide(e[0][i], e[1][i], e[2][i], l.shear[2][i], z, l.t_min[i], t_far[i])
+        {
+            hits.0 |= 1 << i;
+            (hits.1[i], hits.2[i], hits.3[i]) = (h.t, h.u, h.v);
         }
     }
-    (mask, t, u, v)
 }
 
 /// [`triangle`]'s instruction sets: the baseline, AVX2 and AVX-512 (F).
@@ -1809,16 +1788,17 @@ mod tests {
         check_scene(&cornell(), "cornell", 400, 2);
     }
 
-    #[test]
-    fn lanes_match_single_rays_on_a_fine_sphere_mesh() {
-        // Deeper trees: the subtrees handed to the single-ray traversal.
+    /// Packets of random rays at a tetrahedron sphere of `level` scaled by `scale`: every lane's
+    /// hit and occlusion are the single ray's, and more than `min_hits` rays hit.
+    fn check_sphere_mesh(level: u32, scale: f32, seed: u64, packets: usize, min_hits: usize) {
         let mut s = Scene::new();
-        let m = tetra_sphere(6);
-        s.mesh(&m.positions, &m.triangles, Mat4::IDENTITY);
+        let m = tetra_sphere(level);
+        s.mesh(&m.positions, &m.triangles, Mat4::from_scale(Vec3::splat(scale)));
         let bvh = s.builder.build(&BuildOptions::default());
-        let mut rng = Rng(5);
+        assert_eq!(bvh.stats().n_excluded(), 0, "no triangle is taken for degenerate");
+        let mut rng = Rng(seed);
         let mut n_hits = 0;
-        for _ in 0..300 {
+        for _ in 0..packets {
             let rays: Vec<Ray> = (0..LANES).map(|_| random_ray(&mut rng, &s)).collect();
             let lanes = RayLanes::from_rays(&rays);
             let mut out = [None; LANES];
@@ -1831,34 +1811,20 @@ mod tests {
                 assert_eq!(occluded & (1 << i) != 0, bvh.occluded(ray), "{ray:?}");
             }
         }
-        assert!(n_hits > 1000, "{n_hits}");
+        assert!(n_hits > min_hits, "{n_hits}");
+    }
+
+    #[test]
+    fn lanes_match_single_rays_on_a_fine_sphere_mesh() {
+        // Deeper trees: the subtrees handed to the single-ray traversal.
+        check_sphere_mesh(6, 1.0, 5, 300, 1000);
     }
 
     /// Scenes of 1e13 units, where the triangle test's scaled distance overflows f32 and ends
     /// in double precision (issue 28): the lanes still give the single rays' bits.
     #[test]
     fn lanes_match_single_rays_on_a_sphere_mesh_of_1e13_units() {
-        let mut s = Scene::new();
-        let m = tetra_sphere(3);
-        s.mesh(&m.positions, &m.triangles, Mat4::from_scale(Vec3::splat(1e13)));
-        let bvh = s.builder.build(&BuildOptions::default());
-        assert_eq!(bvh.stats().n_excluded(), 0, "no triangle is taken for degenerate");
-        let mut rng = Rng(9);
-        let mut n_hits = 0;
-        for _ in 0..100 {
-            let rays: Vec<Ray> = (0..LANES).map(|_| random_ray(&mut rng, &s)).collect();
-            let lanes = RayLanes::from_rays(&rays);
-            let mut out = [None; LANES];
-            bvh.intersect_lanes(&lanes, u16::MAX, &mut out);
-            let occluded = bvh.occluded_lanes(&lanes, u16::MAX);
-            for (i, ray) in rays.iter().enumerate() {
-                let expect = bvh.intersect(ray);
-                n_hits += usize::from(expect.is_some());
-                same(&s, ray, &out[i], &expect);
-                assert_eq!(occluded & (1 << i) != 0, bvh.occluded(ray), "{ray:?}");
-            }
-        }
-        assert!(n_hits > 300, "{n_hits}");
+        check_sphere_mesh(3, 1e13, 9, 100, 300);
     }
 
     #[test]
