@@ -199,6 +199,12 @@ pub(crate) struct ArraysSource<'a> {
     pub(crate) count: usize,
     pub(crate) normal: illum_core::Vec3,
     pub(crate) color: [f32; 4],
+    /// The secondary colour and fog coordinate arrays (GL 1.4), where enabled.
+    pub(crate) secondaries: Option<View<'a>>,
+    pub(crate) fog_coords: Option<View<'a>>,
+    /// The current secondary colour and fog coordinate, for vertices without those arrays.
+    pub(crate) secondary: [f32; 3],
+    pub(crate) fog: f32,
 }
 
 impl crate::render::VertexSource for ArraysSource<'_> {
@@ -213,7 +219,8 @@ impl crate::render::VertexSource for ArraysSource<'_> {
     ) -> &'s [crate::render::VertexIn] {
         scratch.clear();
         scratch.reserve(range.len());
-        if self.indices.is_none() && self.colors.is_none() && self.position_size == 3 {
+        let plain = self.secondaries.is_none() && self.fog_coords.is_none();
+        if self.indices.is_none() && self.colors.is_none() && self.position_size == 3 && plain {
             // The common case: float positions and normals, no colours, no indices.
             let positions = self.positions.float3(range.clone());
             let normals = self.normals.as_ref().map(|v| v.float3(range.clone()));
@@ -223,6 +230,8 @@ impl crate::render::VertexSource for ArraysSource<'_> {
                     normal: illum_core::Vec3::from_array(n),
                     color: self.color,
                     material: 0,
+                    secondary: self.secondary,
+                    fog: self.fog,
                 }));
                 return scratch;
             }
@@ -241,7 +250,12 @@ impl crate::render::VertexSource for ArraysSource<'_> {
                 let c = v.get(e);
                 [c[0], c[1], c[2], if self.color_size == 4 { c[3] } else { 1.0 }]
             });
-            scratch.push(crate::render::VertexIn { obj, normal, color, material: 0 });
+            let secondary = self.secondaries.map_or(self.secondary, |v| {
+                let c = v.get(e);
+                [c[0], c[1], c[2]]
+            });
+            let fog = self.fog_coords.map_or(self.fog, |v| v.get(e)[0]);
+            scratch.push(crate::render::VertexIn { obj, normal, color, material: 0, secondary, fog });
         }
         scratch
     }

@@ -3,6 +3,7 @@
 //! GL_INVALID_ENUM) and `to_gl` (for glGet).
 
 use illum_lighting::ColorMaterial;
+use illum_raster::fragment::{BlendEquation, BlendFactor, FogMode, LogicOp, StencilOp};
 use illum_raster::pipeline::DepthFunc;
 
 use crate::consts::*;
@@ -78,9 +79,9 @@ gl_enum! {
 gl_enum! {
     /// A capability switched by glEnable/glDisable and read by glIsEnabled.
     ///
-    /// The capabilities from `Blend` on are accepted and remembered so that programs which set
-    /// them run, but they change nothing in the image (blending, fog, textures, stipple, smoothing,
-    /// polygon offset, scissor, stencil and alpha tests are not implemented; docs/conformance.md).
+    /// Those marked "remembered only" are accepted and kept, and a draw with one of them on
+    /// says on stderr (once) that the feature is not built and records GL_INVALID_OPERATION
+    /// (docs/conformance.md lists them).
     pub enum Capability {
         /// GL_LIGHTING.
         Lighting = GL_LIGHTING,
@@ -110,11 +111,11 @@ gl_enum! {
         DepthTest = GL_DEPTH_TEST,
         /// GL_CULL_FACE.
         CullFace = GL_CULL_FACE,
-        /// GL_BLEND (remembered only).
+        /// GL_BLEND.
         Blend = GL_BLEND,
-        /// GL_DITHER (remembered only; on by default, and an 8-bit framebuffer is not dithered).
+        /// GL_DITHER (on by default; at 8 bits per channel nothing is dithered, as in llvmpipe).
         Dither = GL_DITHER,
-        /// GL_FOG (remembered only).
+        /// GL_FOG.
         Fog = GL_FOG,
         /// GL_TEXTURE_1D (remembered only).
         Texture1D = GL_TEXTURE_1D,
@@ -132,11 +133,11 @@ gl_enum! {
         PolygonOffsetLine = GL_POLYGON_OFFSET_LINE,
         /// GL_POLYGON_OFFSET_POINT (remembered only).
         PolygonOffsetPoint = GL_POLYGON_OFFSET_POINT,
-        /// GL_SCISSOR_TEST (remembered only).
+        /// GL_SCISSOR_TEST.
         ScissorTest = GL_SCISSOR_TEST,
-        /// GL_STENCIL_TEST (remembered only).
+        /// GL_STENCIL_TEST.
         StencilTest = GL_STENCIL_TEST,
-        /// GL_ALPHA_TEST (remembered only).
+        /// GL_ALPHA_TEST.
         AlphaTest = GL_ALPHA_TEST,
         /// GL_LINE_STIPPLE (remembered only).
         LineStipple = GL_LINE_STIPPLE,
@@ -144,13 +145,22 @@ gl_enum! {
         PolygonStipple = GL_POLYGON_STIPPLE,
         /// GL_AUTO_NORMAL (remembered only).
         AutoNormal = GL_AUTO_NORMAL,
-        /// GL_COLOR_SUM (remembered only: with lighting on GL adds the secondary colour anyway,
-        /// and without lighting there is no secondary colour here).
+        /// GL_COLOR_SUM (GL 1.4): adds the secondary colour of unlit vertices (with lighting on,
+        /// GL adds the lit secondary colour whatever this says).
         ColorSum = GL_COLOR_SUM,
-        /// GL_COLOR_LOGIC_OP (remembered only).
+        /// GL_COLOR_LOGIC_OP.
         ColorLogicOp = GL_COLOR_LOGIC_OP,
-        /// GL_MULTISAMPLE (remembered only; on by default, and there is one sample per pixel).
+        /// GL_INDEX_LOGIC_OP (colour-index mode only; nothing to do in RGBA mode).
+        IndexLogicOp = GL_INDEX_LOGIC_OP,
+        /// GL_MULTISAMPLE (on by default; with no multisample buffer, GL_SAMPLE_BUFFERS 0, it
+        /// changes nothing, as GL 1.5 §3.2.1 says).
         Multisample = GL_MULTISAMPLE,
+        /// GL_SAMPLE_ALPHA_TO_COVERAGE (nothing to do without a multisample buffer, §4.1.3).
+        SampleAlphaToCoverage = GL_SAMPLE_ALPHA_TO_COVERAGE,
+        /// GL_SAMPLE_ALPHA_TO_ONE (likewise).
+        SampleAlphaToOne = GL_SAMPLE_ALPHA_TO_ONE,
+        /// GL_SAMPLE_COVERAGE (likewise).
+        SampleCoverage = GL_SAMPLE_COVERAGE,
     }
 }
 
@@ -178,6 +188,10 @@ gl_enum! {
         Index = GL_INDEX_ARRAY,
         /// GL_EDGE_FLAG_ARRAY (remembered only).
         EdgeFlag = GL_EDGE_FLAG_ARRAY,
+        /// GL_SECONDARY_COLOR_ARRAY (GL 1.4).
+        SecondaryColor = GL_SECONDARY_COLOR_ARRAY,
+        /// GL_FOG_COORD_ARRAY (GL 1.4).
+        FogCoord = GL_FOG_COORD_ARRAY,
     }
 }
 
@@ -421,6 +435,8 @@ gl_enum! {
         LuminanceAlpha = GL_LUMINANCE_ALPHA,
         /// GL_DEPTH_COMPONENT.
         DepthComponent = GL_DEPTH_COMPONENT,
+        /// GL_STENCIL_INDEX.
+        StencilIndex = GL_STENCIL_INDEX,
     }
 }
 
@@ -507,6 +523,166 @@ pub fn depth_func_to_gl(func: DepthFunc) -> u32 {
     }
 }
 
+/// Declares `from_gl` and `to_gl` functions for an enum of another crate.
+macro_rules! gl_map {
+    ($(#[$meta:meta])* $ty:ident, $from:ident, $to:ident { $($variant:ident = $value:path),+ $(,)? }) => {
+        $(#[$meta])*
+        #[must_use]
+        pub fn $from(value: u32) -> Option<$ty> {
+            match value {
+                $($value => Some($ty::$variant),)+
+                _ => None,
+            }
+        }
+
+        /// The GL enumerant.
+        #[must_use]
+        pub fn $to(v: $ty) -> u32 {
+            match v {
+                $($ty::$variant => $value),+
+            }
+        }
+    };
+}
+
+gl_map! {
+    /// A blend factor for a GL enumerant (glBlendFunc, glBlendFuncSeparate).
+    BlendFactor, blend_factor_from_gl, blend_factor_to_gl {
+        Zero = GL_ZERO,
+        One = GL_ONE,
+        SrcColor = GL_SRC_COLOR,
+        OneMinusSrcColor = GL_ONE_MINUS_SRC_COLOR,
+        DstColor = GL_DST_COLOR,
+        OneMinusDstColor = GL_ONE_MINUS_DST_COLOR,
+        SrcAlpha = GL_SRC_ALPHA,
+        OneMinusSrcAlpha = GL_ONE_MINUS_SRC_ALPHA,
+        DstAlpha = GL_DST_ALPHA,
+        OneMinusDstAlpha = GL_ONE_MINUS_DST_ALPHA,
+        ConstantColor = GL_CONSTANT_COLOR,
+        OneMinusConstantColor = GL_ONE_MINUS_CONSTANT_COLOR,
+        ConstantAlpha = GL_CONSTANT_ALPHA,
+        OneMinusConstantAlpha = GL_ONE_MINUS_CONSTANT_ALPHA,
+        SrcAlphaSaturate = GL_SRC_ALPHA_SATURATE,
+    }
+}
+
+gl_map! {
+    /// A blend equation for a GL enumerant (glBlendEquation).
+    BlendEquation, blend_equation_from_gl, blend_equation_to_gl {
+        Add = GL_FUNC_ADD,
+        Subtract = GL_FUNC_SUBTRACT,
+        ReverseSubtract = GL_FUNC_REVERSE_SUBTRACT,
+        Min = GL_MIN,
+        Max = GL_MAX,
+    }
+}
+
+gl_map! {
+    /// A stencil operation for a GL enumerant (glStencilOp).
+    StencilOp, stencil_op_from_gl, stencil_op_to_gl {
+        Keep = GL_KEEP,
+        Zero = GL_ZERO,
+        Replace = GL_REPLACE,
+        Incr = GL_INCR,
+        Decr = GL_DECR,
+        Invert = GL_INVERT,
+        IncrWrap = GL_INCR_WRAP,
+        DecrWrap = GL_DECR_WRAP,
+    }
+}
+
+gl_map! {
+    /// A logic operation for a GL enumerant (glLogicOp).
+    LogicOp, logic_op_from_gl, logic_op_to_gl {
+        Clear = GL_CLEAR,
+        And = GL_AND,
+        AndReverse = GL_AND_REVERSE,
+        Copy = GL_COPY,
+        AndInverted = GL_AND_INVERTED,
+        Noop = GL_NOOP,
+        Xor = GL_XOR,
+        Or = GL_OR,
+        Nor = GL_NOR,
+        Equiv = GL_EQUIV,
+        Invert = GL_INVERT,
+        OrReverse = GL_OR_REVERSE,
+        CopyInverted = GL_COPY_INVERTED,
+        OrInverted = GL_OR_INVERTED,
+        Nand = GL_NAND,
+        Set = GL_SET,
+    }
+}
+
+gl_map! {
+    /// A fog equation for a GL enumerant (glFog's GL_FOG_MODE, GL 1.5 §3.10).
+    FogMode, fog_mode_from_gl, fog_mode_to_gl {
+        Linear = GL_LINEAR,
+        Exp = GL_EXP,
+        Exp2 = GL_EXP2,
+    }
+}
+
+gl_enum! {
+    /// glFog's GL_FOG_COORD_SRC (GL 1.4): where the fog coordinate c comes from.
+    pub enum FogCoordSource {
+        /// GL_FOG_COORD: the vertices' fog coordinates (glFogCoord, the fog coordinate array).
+        FogCoord = GL_FOG_COORD,
+        /// GL_FRAGMENT_DEPTH: the eye-space distance (the default).
+        FragmentDepth = GL_FRAGMENT_DEPTH,
+    }
+}
+
+gl_enum! {
+    /// glHint's targets (GL 1.5 §5.6).
+    pub enum HintTarget {
+        /// GL_PERSPECTIVE_CORRECTION_HINT.
+        PerspectiveCorrection = GL_PERSPECTIVE_CORRECTION_HINT,
+        /// GL_POINT_SMOOTH_HINT.
+        PointSmooth = GL_POINT_SMOOTH_HINT,
+        /// GL_LINE_SMOOTH_HINT.
+        LineSmooth = GL_LINE_SMOOTH_HINT,
+        /// GL_POLYGON_SMOOTH_HINT.
+        PolygonSmooth = GL_POLYGON_SMOOTH_HINT,
+        /// GL_FOG_HINT.
+        Fog = GL_FOG_HINT,
+        /// GL_GENERATE_MIPMAP_HINT (GL 1.4).
+        GenerateMipmap = GL_GENERATE_MIPMAP_HINT,
+        /// GL_TEXTURE_COMPRESSION_HINT (GL 1.3).
+        TextureCompression = GL_TEXTURE_COMPRESSION_HINT,
+    }
+}
+
+impl HintTarget {
+    /// Every target, in the order of [`HintTarget::index`].
+    pub const ALL: [HintTarget; 7] = [
+        HintTarget::PerspectiveCorrection,
+        HintTarget::PointSmooth,
+        HintTarget::LineSmooth,
+        HintTarget::PolygonSmooth,
+        HintTarget::Fog,
+        HintTarget::GenerateMipmap,
+        HintTarget::TextureCompression,
+    ];
+
+    /// The target's slot in a table of hints.
+    #[must_use]
+    pub fn index(self) -> usize {
+        HintTarget::ALL.iter().position(|&t| t == self).unwrap_or(0)
+    }
+}
+
+gl_enum! {
+    /// glHint's modes.
+    pub enum HintMode {
+        /// GL_DONT_CARE (every hint's initial value).
+        DontCare = GL_DONT_CARE,
+        /// GL_FASTEST.
+        Fastest = GL_FASTEST,
+        /// GL_NICEST.
+        Nicest = GL_NICEST,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -524,5 +700,14 @@ mod tests {
         for v in GL_NEVER..=GL_ALWAYS {
             assert_eq!(depth_func_from_gl(v).map(depth_func_to_gl), Some(v));
         }
+        for v in GL_CLEAR..=GL_SET {
+            assert_eq!(logic_op_from_gl(v).map(logic_op_to_gl), Some(v));
+        }
+        for v in [GL_ZERO, GL_ONE, GL_SRC_ALPHA_SATURATE, GL_ONE_MINUS_CONSTANT_ALPHA] {
+            assert_eq!(blend_factor_from_gl(v).map(blend_factor_to_gl), Some(v));
+        }
+        assert_eq!(blend_factor_from_gl(0x309), None);
+        assert_eq!(stencil_op_from_gl(GL_INCR_WRAP), Some(StencilOp::IncrWrap));
+        assert_eq!(blend_equation_from_gl(0x8009), None, "GL_BLEND_EQUATION is a query, not a mode");
     }
 }

@@ -46,6 +46,18 @@ impl GlError {
 /// A command's outcome: `Err` is recorded for glGetError by the context.
 pub(crate) type GlResult<T = ()> = Result<T, GlError>;
 
+/// Says on stderr, once per feature and process, that a program used `feature`, which is not
+/// built (the command also records GL's error for it): never wrong in silence.
+pub(crate) fn not_built(feature: &'static str) {
+    use std::collections::HashSet;
+    use std::sync::Mutex;
+    static SAID: Mutex<Option<HashSet<&'static str>>> = Mutex::new(None);
+    let mut said = SAID.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    if said.get_or_insert_with(HashSet::new).insert(feature) {
+        eprintln!("illum-gl: {feature} is not implemented; the call records a GL error and changes nothing");
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

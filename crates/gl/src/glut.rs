@@ -21,7 +21,7 @@ use std::path::PathBuf;
 use illum_core::Image;
 use illum_imageio::Transfer;
 
-use crate::Context;
+use crate::{Context, Visual};
 
 /// A GLUT callback without arguments (display, idle).
 pub type VoidCallback = extern "C" fn();
@@ -32,6 +32,10 @@ pub type TimerCallback = extern "C" fn(c_int);
 
 /// GLUT_DOUBLE.
 pub const GLUT_DOUBLE: u32 = 0x0002;
+/// glutInitDisplayMode's GLUT_ALPHA: an alpha buffer.
+pub const GLUT_ALPHA: u32 = 0x0008;
+/// glutInitDisplayMode's GLUT_STENCIL: a stencil buffer.
+pub const GLUT_STENCIL: u32 = 0x0020;
 /// GLUT_WINDOW_WIDTH.
 pub const GLUT_WINDOW_WIDTH: u32 = 0x0066;
 /// GLUT_WINDOW_HEIGHT.
@@ -179,9 +183,12 @@ pub fn init_window_position(x: i32, y: i32) {
 /// glutCreateWindow: the first call creates the window's context and makes it current; later
 /// calls return new window numbers that share it (one framebuffer only).
 pub fn create_window(title: &str) -> i32 {
-    let (size, double, existing) = with_glut(|g| {
+    let (size, visual, existing) = with_glut(|g| {
         let size = size_override().unwrap_or(g.init_size);
-        (size, g.display_mode & GLUT_DOUBLE != 0, g.window.as_ref().map(|w| w.n_windows))
+        let m = g.display_mode;
+        let visual =
+            Visual { double: m & GLUT_DOUBLE != 0, alpha: m & GLUT_ALPHA != 0, stencil: m & GLUT_STENCIL != 0 };
+        (size, visual, g.window.as_ref().map(|w| w.n_windows))
     });
     if let Some(n) = existing {
         return with_glut(|g| {
@@ -190,9 +197,7 @@ pub fn create_window(title: &str) -> i32 {
             w.n_windows
         });
     }
-    let mut ctx = Context::new(size.0 as u32, size.1 as u32);
-    ctx.set_double_buffered(double);
-    make_current(Some(ctx));
+    make_current(Some(Context::with_visual(size.0 as u32, size.1 as u32, visual)));
     with_glut(|g| {
         g.window = Some(Window {
             title: title.to_owned(),

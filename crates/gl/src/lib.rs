@@ -35,7 +35,7 @@
 //! gl.enable(Capability::DepthTest);
 //! gl.shade_model(ShadeModel::Flat);
 //! gl.material(Face::Front, MaterialParam::Diffuse, &[1.0, 0.0, 0.0, 1.0]);
-//! gl.clear(ClearBuffers { color: true, depth: true });
+//! gl.clear(ClearBuffers { color: true, depth: true, stencil: false });
 //! gl.begin(Primitive::Triangles);
 //! gl.normal(0.0, 0.0, 1.0);
 //! gl.vertex(-1.0, -1.0, 0.0, 1.0);
@@ -70,13 +70,16 @@ pub mod tools;
 
 pub use arrays::{ClientMemory, NoClientMemory};
 pub use context::{
-    ClearBuffers, Context, MAX_ATTRIB_STACK_DEPTH, MAX_LIST_NESTING, MAX_MATRIX_STACK_DEPTH, MAX_TEXTURE_STACK_DEPTH,
-    MAX_VIEWPORT_DIM, StateValue, ValueKind, attrib,
+    ClearBuffers, Context, FogParam, MAX_ATTRIB_STACK_DEPTH, MAX_CLIENT_ATTRIB_STACK_DEPTH, MAX_LIST_NESTING,
+    MAX_MATRIX_STACK_DEPTH, MAX_TEXTURE_STACK_DEPTH, MAX_VIEWPORT_DIM, StateValue, ValueKind, Visual, attrib,
+    client_attrib,
 };
 pub use enums::{
-    BufferTarget, Capability, ClientArray, ColorMaterialMode, DataType, Face, FrontFace, LightModelParam, LightParam,
-    ListMode, MaterialParam, MatrixMode, PixelFormat, PolygonMode, Primitive, ShadeModel, StringName,
+    BufferTarget, Capability, ClientArray, ColorMaterialMode, DataType, Face, FogCoordSource, FrontFace, HintMode,
+    HintTarget, LightModelParam, LightParam, ListMode, MaterialParam, MatrixMode, PixelFormat, PolygonMode, Primitive,
+    ShadeModel, StringName,
 };
 pub use error::GlError;
+pub use illum_raster::fragment::{BlendEquation, BlendFactor, LogicOp, StencilOp};
 pub use illum_raster::pipeline::DepthFunc;
 pub use lighting::{LightId, MAX_EXPONENT, MAX_LIGHTS};

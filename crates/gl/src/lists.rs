@@ -11,12 +11,13 @@ use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
 use illum_core::{Mat4, Vec3, Vec4};
+use illum_raster::fragment::{BlendEquation, BlendFactor, LogicOp, StencilOp};
 use illum_raster::pipeline::DepthFunc;
 
 use crate::context::{ClearBuffers, Context};
 use crate::enums::{
-    Capability, ColorMaterialMode, Face, FrontFace, LightModelParam, LightParam, MaterialParam, MatrixMode,
-    PolygonMode, Primitive, ShadeModel,
+    Capability, ColorMaterialMode, Face, FrontFace, HintMode, HintTarget, LightModelParam, LightParam, MaterialParam,
+    MatrixMode, PolygonMode, Primitive, ShadeModel,
 };
 use crate::lighting::LightId;
 
@@ -62,6 +63,26 @@ pub(crate) enum Command {
     ListBase(u32),
     PushAttrib(u32),
     PopAttrib,
+    ClearStencil(i32),
+    ClearIndex(f32),
+    ClearAccum([f32; 4]),
+    Scissor(i32, i32, i32, i32),
+    AlphaFunc(DepthFunc, f32),
+    StencilFunc(DepthFunc, i32, u32),
+    StencilOp(StencilOp, StencilOp, StencilOp),
+    StencilMask(u32),
+    BlendFuncSeparate([BlendFactor; 4]),
+    BlendEquationSeparate(BlendEquation, BlendEquation),
+    BlendColor([f32; 4]),
+    LogicOp(LogicOp),
+    ColorMask([bool; 4]),
+    IndexMask(u32),
+    SampleCoverage(f32, bool),
+    /// glFog's name and its values (one, or four for GL_FOG_COLOR).
+    Fog(u32, [f32; 4]),
+    FogCoord(f32),
+    SecondaryColor([f32; 3]),
+    Hint(HintTarget, HintMode),
     /// A glBegin … glEnd holding only vertices, normals and colours, replayed in one piece.
     Run(VertexRun),
 }
@@ -210,6 +231,28 @@ impl Command {
             Command::ListBase(b) => ctx.list_base(b),
             Command::PushAttrib(m) => ctx.push_attrib(m),
             Command::PopAttrib => ctx.pop_attrib(),
+            Command::ClearStencil(v) => ctx.clear_stencil(v),
+            Command::ClearIndex(v) => ctx.clear_index(v),
+            Command::ClearAccum([r, g, b, a]) => ctx.clear_accum(r, g, b, a),
+            Command::Scissor(x, y, w, h) => ctx.scissor(x, y, w, h),
+            Command::AlphaFunc(f, r) => ctx.alpha_func(f, r),
+            Command::StencilFunc(f, r, m) => ctx.stencil_func(f, r, m),
+            Command::StencilOp(a, b, c) => ctx.stencil_op(a, b, c),
+            Command::StencilMask(m) => ctx.stencil_mask(m),
+            Command::BlendFuncSeparate([a, b, c, d]) => ctx.blend_func_separate(a, b, c, d),
+            Command::BlendEquationSeparate(a, b) => ctx.blend_equation_separate(a, b),
+            Command::BlendColor([r, g, b, a]) => ctx.blend_color(r, g, b, a),
+            Command::LogicOp(op) => ctx.logic_op(op),
+            Command::ColorMask([r, g, b, a]) => ctx.color_mask(r, g, b, a),
+            Command::IndexMask(m) => ctx.index_mask(m),
+            Command::SampleCoverage(v, i) => ctx.sample_coverage(v, i),
+            Command::Fog(pname, v) => {
+                let n = if pname == crate::consts::GL_FOG_COLOR { 4 } else { 1 };
+                ctx.fog(pname, crate::context::FogParam::Float(&v[..n]));
+            }
+            Command::FogCoord(c) => ctx.fog_coord(c),
+            Command::SecondaryColor([r, g, b]) => ctx.secondary_color(r, g, b),
+            Command::Hint(t, m) => ctx.hint(t, m),
             Command::Run(ref run) => ctx.replay_run(run),
         }
     }

@@ -16,9 +16,12 @@ use illum_core::{Color, Mat3, Mat4, Vec3, Vec4};
 use illum_lighting::{
     ColorMaterial, DistantLighting, LANES, LightingModel, Material, PreparedLight, Viewer, illuminate_parts_prepared,
 };
-use illum_raster::Framebuffer;
-use illum_raster::line::draw_line;
-use illum_raster::pipeline::{Batch, DrawState, Shader, draw_triangles};
+use illum_raster::Rgba8Framebuffer;
+use illum_raster::fragment::{Fog, to_unorm8};
+use illum_raster::line::for_each_line_fragment;
+use illum_raster::pipeline::{
+    Batch, DrawState, Fragment, FragmentShader, Shader, draw_triangles_forward, draw_triangles_rgba8, process_fragment,
+};
 use rayon::prelude::*;
 
 /// Vertices processed per parallel task.
@@ -35,6 +38,19 @@ pub(crate) struct VertexIn {
     pub(crate) color: [f32; 4],
     /// Index of the material snapshot current at the call.
     pub(crate) material: u32,
+    /// The current secondary colour at the call (glSecondaryColor, GL 1.4).
+    pub(crate) secondary: [f32; 3],
+    /// The current fog coordinate at the call (glFogCoord, GL 1.4).
+    pub(crate) fog: f32,
+}
+
+impl VertexIn {
+    #[cfg(test)]
+    /// A vertex with the given position, normal, colour and material, and GL's initial
+    /// secondary colour (black) and fog coordinate (0).
+    pub(crate) fn new(obj: Vec4, normal: Vec3, color: [f32; 4], material: u32) -> VertexIn {
+        VertexIn { obj, normal, color, material, secondary: [0.0; 3], fog: 0.0 }
+    }
 }
 
 /// Where a draw's vertices come from: the vertices of a glBegin/glEnd, or array elements
@@ -67,7 +83,7 @@ struct Scratch {
 #[derive(Default)]
 struct VertexCache {
     filled: Vec<bool>,
-    keys: Vec<[u32; 12]>,
+    keys: Vec<[u32; KEY]>,
     clip: Vec<Vec4>,
     colors: Vec<f32>,
     /// For [`VertexStage::run_unique`]: the vertex's index among the distinct ones.
@@ -87,65 +103,121 @@ pub(crate) struct Unique {
 /// Slots of [`VertexCache`] (a power of two).
 const CACHE_SLOTS: usize = 1024;
 
+/// Words of a [`VertexCache`] key.
+const KEY: usize = 16;
+
 impl VertexCache {
     fn reset(&mut self, k: usize) {
         self.filled.clear();
         self.filled.resize(CACHE_SLOTS, false);
-        self.keys.resize(CACHE_SLOTS, [0; 12]);
+        self.keys.resize(CACHE_SLOTS, [0; KEY]);
         self.clip.resize(CACHE_SLOTS, Vec4::ZERO);
         self.colors.resize(CACHE_SLOTS * k, 0.0);
         self.index.resize(CACHE_SLOTS, 0);
     }
 
     #[inline]
-    fn key(v: &VertexIn) -> [u32; 12] {
+    fn key(v: &VertexIn) -> [u32; KEY] {
         let o = v.obj.to_array().map(f32::to_bits);
         let n = v.normal.to_array().map(f32::to_bits);
         let c = v.color.map(f32::to_bits);
-        [o[0], o[1], o[2], o[3], n[0], n[1], n[2], c[0], c[1], c[2], c[3], v.material]
+        let s = v.secondary.map(f32::to_bits);
+        [
+            o[0],
+            o[1],
+            o[2],
+            o[3],
+            n[0],
+            n[1],
+            n[2],
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            v.material,
+            s[0],
+            s[1],
+            s[2],
+            v.fog.to_bits(),
+        ]
     }
 
     /// The slot of a key: a hash of the position alone (the whole key is compared on a hit).
     #[inline]
-    fn slot(key: &[u32; 12]) -> usize {
+    fn slot(key: &[u32; KEY]) -> usize {
         let h = key[..3].iter().fold(0x811c_9dc5u32, |h, &w| (h ^ w).wrapping_mul(0x9e37_79b1));
         (h >> (32 - CACHE_SLOTS.trailing_zeros())) as usize
     }
 
     /// Key equality without a call to memcmp.
     #[inline]
-    fn same(a: &[u32; 12], b: &[u32; 12]) -> bool {
+    fn same(a: &[u32; KEY], b: &[u32; KEY]) -> bool {
         a.iter().zip(b).fold(0, |acc, (x, y)| acc | (x ^ y)) == 0
     }
 }
 
-/// What a vertex's colour varyings hold.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// What a vertex's varyings hold, in this order: per side (front, then back with two-sided
+/// lighting) the primary colour (RGB, or RGBA where `alpha`) and the secondary colour (RGB,
+/// where `separate`); then the fog coordinate (where `fog`); then 4 texture coordinates
+/// (s, t, r, q) per texture unit in use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(crate) struct Layout {
-    /// Primary and secondary colour (GL_SEPARATE_SPECULAR_COLOR with lighting on).
+    /// A secondary colour: the specular sum with GL_SEPARATE_SPECULAR_COLOR and lighting on,
+    /// the current secondary colour with GL_COLOR_SUM and lighting off (GL 1.5 §3.9).
     pub(crate) separate: bool,
     /// Front and back colours (two-sided lighting on).
     pub(crate) two_sided: bool,
+    /// The primary colour's alpha (the forward path's draws carry it).
+    pub(crate) alpha: bool,
+    /// The fog coordinate (GL_FOG on).
+    pub(crate) fog: bool,
+    /// Texture units whose coordinates are interpolated.
+    pub(crate) tex_units: u8,
 }
 
 impl Layout {
+    /// The colour layout of a deferred draw: RGB colours only.
+    pub(crate) fn colors(separate: bool, two_sided: bool) -> Layout {
+        Layout { separate, two_sided, alpha: false, fog: false, tex_units: 0 }
+    }
+
+    /// Floats of a side's primary colour.
+    pub(crate) fn primary_floats(self) -> usize {
+        if self.alpha { 4 } else { 3 }
+    }
+
     /// Floats per side.
     pub(crate) fn side_floats(self) -> usize {
-        if self.separate { 6 } else { 3 }
+        self.primary_floats() + if self.separate { 3 } else { 0 }
+    }
+
+    /// Floats of the colours of both sides.
+    pub(crate) fn color_floats(self) -> usize {
+        self.side_floats() * if self.two_sided { 2 } else { 1 }
+    }
+
+    /// Where the fog coordinate is.
+    pub(crate) fn fog_offset(self) -> usize {
+        self.color_floats()
+    }
+
+    /// Where texture unit `unit`'s (s, t, r, q) are.
+    pub(crate) fn tex_offset(self, unit: usize) -> usize {
+        self.color_floats() + usize::from(self.fog) + 4 * unit
     }
 
     /// Floats per vertex.
     pub(crate) fn floats(self) -> usize {
-        self.side_floats() * if self.two_sided { 2 } else { 1 }
+        self.tex_offset(usize::from(self.tex_units))
     }
 
     /// The fragment colour from a vertex's (or an interpolated) varyings: the chosen side's
     /// primary colour plus its secondary colour, clamped (the colour sum, GL 2.1 §3.9), as an
-    /// 8-bit colour buffer stores it ([`unorm8`]).
+    /// 8-bit colour buffer stores it (alpha 255: the deferred path's colour buffer keeps none).
     #[inline]
-    pub(crate) fn color(self, front: bool, v: &[f32]) -> Color {
+    pub(crate) fn color(self, front: bool, v: &[f32]) -> [u8; 4] {
         let c = self.color_sum(front, v);
-        Color::new(unorm8(c.r), unorm8(c.g), unorm8(c.b))
+        [to_unorm8(c.r), to_unorm8(c.g), to_unorm8(c.b), 255]
     }
 
     /// [`Layout::color`] before the colour buffer's rounding: what feedback mode reports.
@@ -153,23 +225,25 @@ impl Layout {
     pub(crate) fn color_sum(self, front: bool, v: &[f32]) -> Color {
         let o = if self.two_sided && !front { self.side_floats() } else { 0 };
         let c = Color::new(v[o], v[o + 1], v[o + 2]);
-        if self.separate { (c + Color::new(v[o + 3], v[o + 4], v[o + 5])).clamp01() } else { c }
+        if self.separate {
+            let s = o + self.primary_floats();
+            (c + Color::new(v[s], v[s + 1], v[s + 2])).clamp01()
+        } else {
+            c
+        }
     }
-}
 
-/// A colour component as an 8-bit UNORM colour buffer holds it: c·255 in single precision,
-/// rounded to the nearest integer with ties to even, divided by 255 again. GL says only
-/// "rounded to nearest" (GL 2.1 §2.14.9); ties to even in single precision is what llvmpipe does
-/// (its clear colour 0.3 is stored as 76, not 77), so images agree with Mesa's at ties.
-/// `illum_core::color::to_unorm8` turns the result back into exactly that integer.
-#[inline]
-pub(crate) fn unorm8(c: f32) -> f32 {
-    // Adding and subtracting 2^23 rounds a value in [0, 2^23) to an integer, ties to even
-    // (IEEE 754's default rounding), without a call to rintf on CPUs lacking SSE4.1's roundss.
-    // Multiplying by 1/255 instead of dividing may move the result by an ulp, which
-    // to_unorm8's x·255 + 0.5 does not notice.
-    const SHIFT: f32 = 8_388_608.0;
-    ((c.clamp(0.0, 1.0) * 255.0 + SHIFT) - SHIFT) * (1.0 / 255.0)
+    /// The chosen side's primary RGBA and secondary RGB (zero where there is none), as the
+    /// forward path's fragment shader reads them (alpha 1 where the layout has none).
+    #[inline]
+    pub(crate) fn sides(self, front: bool, v: &[f32]) -> ([f32; 4], [f32; 3]) {
+        let o = if self.two_sided && !front { self.side_floats() } else { 0 };
+        let a = if self.alpha { v[o + 3] } else { 1.0 };
+        let primary = [v[o], v[o + 1], v[o + 2], a];
+        let s = o + self.primary_floats();
+        let secondary = if self.separate { [v[s], v[s + 1], v[s + 2]] } else { [0.0; 3] };
+        (primary, secondary)
+    }
 }
 
 /// Everything lighting needs for one draw, in eye space.
@@ -221,6 +295,9 @@ pub(crate) struct VertexStage<'a> {
     pub(crate) normalize: bool,
     pub(crate) lighting: Option<Lighting<'a>>,
     pub(crate) layout: Layout,
+    /// With fog on: the fog coordinate is the eye-space distance |z_e| (GL_FRAGMENT_DEPTH, as
+    /// Mesa approximates it) rather than the vertex's glFogCoord.
+    pub(crate) fog_from_depth: bool,
 }
 
 impl VertexStage<'_> {
@@ -318,11 +395,44 @@ impl VertexStage<'_> {
         match &self.lighting {
             None => {
                 for (&i, col) in firsts.iter().zip(out.colors.chunks_exact_mut(k)) {
-                    let c = verts[i as usize].color;
-                    col[..3].copy_from_slice(&Color::new(c[0], c[1], c[2]).clamp01().to_array());
+                    self.unlit(&verts[i as usize], col);
                 }
             }
             Some(lit) => self.light_many(lit, verts, firsts, &mut out.colors),
+        }
+        if self.layout.floats() > self.layout.color_floats() {
+            for (&i, col) in firsts.iter().zip(out.colors.chunks_exact_mut(k)) {
+                self.extras(&verts[i as usize], col);
+            }
+        }
+    }
+
+    /// An unlit vertex's colour varyings: the current colour (and secondary colour), clamped
+    /// (GL 2.1 §2.14.6).
+    #[inline]
+    fn unlit(&self, v: &VertexIn, out: &mut [f32]) {
+        let c = v.color;
+        out[..3].copy_from_slice(&Color::new(c[0], c[1], c[2]).clamp01().to_array());
+        if self.layout.alpha {
+            out[3] = c[3].clamp(0.0, 1.0);
+        }
+        if self.layout.separate {
+            let o = self.layout.primary_floats();
+            out[o..o + 3].copy_from_slice(&Color::from_array(v.secondary).clamp01().to_array());
+        }
+    }
+
+    /// The varyings after the colours: the fog coordinate and the texture coordinates.
+    #[inline]
+    fn extras(&self, v: &VertexIn, out: &mut [f32]) {
+        if self.layout.fog {
+            out[self.layout.fog_offset()] = if self.fog_from_depth {
+                // Mesa's GL_EYE_PLANE_ABSOLUTE_NV, the specification's allowed approximation of
+                // the eye distance (GL 1.5 §3.10): |z_e| of the eye-space position.
+                (self.modelview * v.obj).z.abs()
+            } else {
+                v.fog
+            };
         }
     }
 
@@ -351,14 +461,16 @@ impl VertexStage<'_> {
                     for (j, &i) in group.iter().enumerate() {
                         let v = &verts[i as usize];
                         let n = if side == 0 { n[j] } else { -n[j] };
-                        let (base, spec) = self.light_side(lit, v, n, side);
-                        self.store(&mut out[j * k + o..], base, spec);
+                        let (base, spec, alpha) = self.light_side(lit, v, n, side);
+                        self.store(&mut out[j * k + o..], base, spec, alpha);
                     }
                     continue;
                 };
+                // Batched only where colour material leaves the side's material alone.
+                let alpha = lit.materials[material as usize][side].alpha;
                 let (base, spec) = if side == 0 { fast.parts(&n) } else { fast.parts(&n.map(|n| -n)) };
                 for j in 0..LANES {
-                    self.store(&mut out[j * k + o..], base[j], spec[j]);
+                    self.store(&mut out[j * k + o..], base[j], spec[j], alpha);
                 }
             }
         }
@@ -384,12 +496,10 @@ impl VertexStage<'_> {
             }
             *c = self.mvp * v.obj;
             match &self.lighting {
-                None => {
-                    let col = Color::new(v.color[0], v.color[1], v.color[2]).clamp01();
-                    out[..3].copy_from_slice(&col.to_array());
-                }
+                None => self.unlit(v, out),
                 Some(lit) => self.light(lit, v, out),
             }
+            self.extras(v, out);
             cache.filled[slot] = true;
             cache.keys[slot] = key;
             cache.clip[slot] = *c;
@@ -424,9 +534,9 @@ impl VertexStage<'_> {
     }
 
     /// The primary and specular sums of one side of a vertex with eye-space normal `n` (already
-    /// flipped for the back).
+    /// flipped for the back), and the side's alpha (its material's diffuse alpha, §2.14.1).
     #[inline]
-    fn light_side(&self, lit: &Lighting<'_>, v: &VertexIn, n: Vec3, side: usize) -> (Color, Color) {
+    fn light_side(&self, lit: &Lighting<'_>, v: &VertexIn, n: Vec3, side: usize) -> (Color, Color, f32) {
         let eye = self.modelview * v.obj;
         // VP_pli uses V/V.w (§2.14.1); w = 0 is undefined in GL and left unscaled here.
         let p = if eye.w != 0.0 && eye.w != 1.0 { eye.truncate() / eye.w } else { eye.truncate() };
@@ -440,17 +550,22 @@ impl VertexStage<'_> {
                 m.alpha = v.color[3];
             }
         }
-        illuminate_parts_prepared(p, n, &m, lit.lights, &lit.model, &lit.viewer)
+        let (base, spec) = illuminate_parts_prepared(p, n, &m, lit.lights, &lit.model, &lit.viewer);
+        (base, spec, m.alpha)
     }
 
     /// One side's clamped colour varyings at the start of `out`.
     #[inline]
-    fn store(&self, out: &mut [f32], base: Color, spec: Color) {
+    fn store(&self, out: &mut [f32], base: Color, spec: Color, alpha: f32) {
         if self.layout.separate {
             out[..3].copy_from_slice(&base.clamp01().to_array());
-            out[3..6].copy_from_slice(&spec.clamp01().to_array());
+            let o = self.layout.primary_floats();
+            out[o..o + 3].copy_from_slice(&spec.clamp01().to_array());
         } else {
             out[..3].copy_from_slice(&(base + spec).clamp01().to_array());
+        }
+        if self.layout.alpha {
+            out[3] = alpha.clamp(0.0, 1.0);
         }
     }
 
@@ -462,18 +577,38 @@ impl VertexStage<'_> {
         for side in 0..sides {
             // The back of a two-sided surface is lit with the flipped normal (§2.14.1).
             let n = if side == 0 { n } else { -n };
-            let (base, spec) = self.light_side(lit, v, n, side);
-            self.store(&mut out[side * self.layout.side_floats()..], base, spec);
+            let (base, spec, alpha) = self.light_side(lit, v, n, side);
+            self.store(&mut out[side * self.layout.side_floats()..], base, spec, alpha);
         }
     }
 }
 
+/// What the fragment shader does after interpolation, in GL 1.5's order (§3.8-3.10): texturing,
+/// the colour sum (where the layout has a secondary colour), fog.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct FragmentStage {
+    /// Fog, or `None` when GL_FOG is off.
+    pub(crate) fog: Option<Fog>,
+}
+
+/// The texturing stage the fragment shader calls between the interpolated colour and the
+/// colour sum (GL 1.5 §3.8.13): the texture environments of the units in use, in order. The
+/// texture coordinates of unit `u` are `frag.varyings[layout.tex_offset(u)..][..4]`.
+pub(crate) trait TextureStage: Sync + std::fmt::Debug {
+    /// The textured colour of a fragment whose primary colour (RGBA) is `color`.
+    fn apply(&self, frag: &Fragment<'_>, layout: Layout, color: [f32; 4]) -> [f32; 4];
+}
+
 /// What must be equal for two primitives to share a batch.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 struct BatchKey {
     state: DrawState,
     layout: Layout,
     flat: bool,
+    stage: FragmentStage,
+    /// The forward path (every fragment shaded and taken through the per-fragment
+    /// operations), not the deferred one.
+    forward: bool,
 }
 
 /// Triangles waiting to be drawn.
@@ -483,7 +618,7 @@ pub(crate) struct Pending {
     clip: Vec<Vec4>,
     colors: Vec<f32>,
     triangles: Vec<[u32; 3]>,
-    /// Flat shading: the colour varyings of each triangle's provoking vertex.
+    /// Flat shading: the varyings of each triangle's provoking vertex.
     flat_colors: Vec<f32>,
 }
 
@@ -491,9 +626,9 @@ struct SmoothShader {
     layout: Layout,
 }
 
-impl Shader for SmoothShader {
+impl Shader<[u8; 4]> for SmoothShader {
     #[inline]
-    fn shade(&self, _tri_idx: u32, front_facing: bool, varyings: &[f32]) -> Color {
+    fn shade(&self, _tri_idx: u32, front_facing: bool, varyings: &[f32]) -> [u8; 4] {
         self.layout.color(front_facing, varyings)
     }
 }
@@ -502,10 +637,10 @@ impl Shader for SmoothShader {
 /// colour buffer stores it, with nothing to choose.
 struct SingleColorShader;
 
-impl Shader for SingleColorShader {
+impl Shader<[u8; 4]> for SingleColorShader {
     #[inline]
-    fn shade(&self, _tri_idx: u32, _front_facing: bool, v: &[f32]) -> Color {
-        Color::new(unorm8(v[0]), unorm8(v[1]), unorm8(v[2]))
+    fn shade(&self, _tri_idx: u32, _front_facing: bool, v: &[f32]) -> [u8; 4] {
+        [to_unorm8(v[0]), to_unorm8(v[1]), to_unorm8(v[2]), 255]
     }
 }
 
@@ -514,23 +649,72 @@ struct FlatShader<'a> {
     table: &'a [f32],
 }
 
-impl Shader for FlatShader<'_> {
+impl Shader<[u8; 4]> for FlatShader<'_> {
     #[inline]
-    fn shade(&self, tri_idx: u32, front_facing: bool, _varyings: &[f32]) -> Color {
+    fn shade(&self, tri_idx: u32, front_facing: bool, _varyings: &[f32]) -> [u8; 4] {
         let k = self.layout.floats();
         let o = tri_idx as usize * k;
         self.layout.color(front_facing, &self.table[o..o + k])
     }
 }
 
+/// The forward path's fragment shader: the chosen side's colours (interpolated, or the
+/// provoking vertex's in flat shading), texturing, the colour sum, fog.
+pub(crate) struct ForwardShader<'a> {
+    pub(crate) layout: Layout,
+    /// Flat shading: per primitive, the provoking vertex's varyings (whose colours are used).
+    pub(crate) flat: Option<&'a [f32]>,
+    pub(crate) stage: &'a FragmentStage,
+    pub(crate) texture: Option<&'a dyn TextureStage>,
+}
+
+impl FragmentShader for ForwardShader<'_> {
+    #[inline]
+    fn shade(&self, frag: &Fragment<'_>) -> [f32; 4] {
+        let layout = self.layout;
+        let colors = match self.flat {
+            Some(table) => {
+                let k = layout.floats();
+                &table[frag.prim as usize * k..(frag.prim as usize + 1) * k]
+            }
+            None => frag.varyings,
+        };
+        let (mut c, secondary) = layout.sides(frag.front, colors);
+        if let Some(texture) = self.texture {
+            c = texture.apply(frag, layout, c);
+        }
+        if layout.separate {
+            // The colour sum (§3.9): the secondary colour's RGB added, clamped.
+            for ch in 0..3 {
+                c[ch] = (c[ch] + secondary[ch]).clamp(0.0, 1.0);
+            }
+        }
+        if let Some(fog) = &self.stage.fog {
+            let [r, g, b] = fog.apply([c[0], c[1], c[2]], frag.varyings[layout.fog_offset()]);
+            c = [r, g, b, c[3]];
+        }
+        c
+    }
+}
+
 impl Pending {
     /// Makes room for a primitive drawn under `state`; draws what is pending first if it was
-    /// collected under other state.
-    pub(crate) fn prepare(&mut self, fb: &mut Framebuffer, state: DrawState, layout: Layout, flat: bool) {
-        let key = BatchKey { state, layout, flat };
-        if self.key != Some(key) {
+    /// collected under other state. `forward`: the draw takes the forward path.
+    pub(crate) fn prepare(
+        &mut self,
+        fb: &mut Rgba8Framebuffer,
+        state: DrawState,
+        layout: Layout,
+        flat: bool,
+        stage: &FragmentStage,
+        forward: bool,
+    ) {
+        let same = self.key.as_ref().is_some_and(|k| {
+            k.state == state && k.layout == layout && k.flat == flat && k.forward == forward && k.stage == *stage
+        });
+        if !same {
             self.flush(fb);
-            self.key = Some(key);
+            self.key = Some(BatchKey { state, layout, flat, stage: stage.clone(), forward });
         }
     }
 
@@ -543,10 +727,10 @@ impl Pending {
     }
 
     /// Appends a triangle of vertices returned by [`Pending::add_vertices`]; in flat shading
-    /// `provoking` holds the colour varyings it takes.
+    /// `provoking` holds the varyings it takes its colours from.
     pub(crate) fn add_triangle(&mut self, tri: [u32; 3], provoking: &[f32]) {
         self.triangles.push(tri);
-        if self.key.is_some_and(|k| k.flat) {
+        if self.key.as_ref().is_some_and(|k| k.flat) {
             self.flat_colors.extend_from_slice(provoking);
         }
     }
@@ -554,7 +738,7 @@ impl Pending {
     /// Appends a triangle whose flat colour is that of pending vertex `provoking`.
     pub(crate) fn add_triangle_provoked(&mut self, tri: [u32; 3], provoking: u32) {
         self.triangles.push(tri);
-        if let Some(key) = self.key.filter(|k| k.flat) {
+        if let Some(key) = self.key.as_ref().filter(|k| k.flat) {
             let k = key.layout.floats();
             let o = provoking as usize * k;
             self.flat_colors.extend_from_slice(&self.colors[o..o + k]);
@@ -562,24 +746,41 @@ impl Pending {
     }
 
     /// Draws everything pending.
-    pub(crate) fn flush(&mut self, fb: &mut Framebuffer) {
-        if let Some(key) = self.key
+    pub(crate) fn flush(&mut self, fb: &mut Rgba8Framebuffer) {
+        if let Some(key) = &self.key
             && !self.triangles.is_empty()
         {
-            let stride = if key.flat { 0 } else { key.layout.floats() };
-            let batch = Batch {
-                clip: &self.clip,
-                varyings: if key.flat { &[] } else { &self.colors },
-                stride,
-                triangles: &self.triangles,
-            };
-            if key.flat {
-                draw_triangles(fb, &key.state, &batch, &FlatShader { layout: key.layout, table: &self.flat_colors });
+            if key.forward {
+                // Every varying is interpolated, the colours too in flat shading (where the
+                // shader takes them from the table instead).
+                let batch = Batch {
+                    clip: &self.clip,
+                    varyings: &self.colors,
+                    stride: key.layout.floats(),
+                    triangles: &self.triangles,
+                };
+                let shader = ForwardShader {
+                    layout: key.layout,
+                    flat: key.flat.then_some(&self.flat_colors[..]),
+                    stage: &key.stage,
+                    texture: None,
+                };
+                draw_triangles_forward(fb, &key.state, &batch, &shader);
             } else {
-                if key.layout == (Layout { separate: false, two_sided: false }) {
-                    draw_triangles(fb, &key.state, &batch, &SingleColorShader);
+                let stride = if key.flat { 0 } else { key.layout.floats() };
+                let batch = Batch {
+                    clip: &self.clip,
+                    varyings: if key.flat { &[] } else { &self.colors },
+                    stride,
+                    triangles: &self.triangles,
+                };
+                if key.flat {
+                    let shader = FlatShader { layout: key.layout, table: &self.flat_colors };
+                    draw_triangles_rgba8(fb, &key.state, &batch, &shader);
+                } else if key.layout == Layout::colors(false, false) {
+                    draw_triangles_rgba8(fb, &key.state, &batch, &SingleColorShader);
                 } else {
-                    draw_triangles(fb, &key.state, &batch, &SmoothShader { layout: key.layout });
+                    draw_triangles_rgba8(fb, &key.state, &batch, &SmoothShader { layout: key.layout });
                 }
             }
         }
@@ -590,25 +791,34 @@ impl Pending {
     }
 }
 
-/// Draws one segment with colours `ca` and `cb` (varyings of `layout`, front side), or the
-/// constant `flat` colour.
+/// Draws one segment through the per-fragment operations: its ends' varyings (of `shader`'s
+/// layout, front side) interpolated, or in flat shading the provoking vertex's colours.
 pub(crate) fn line(
-    fb: &mut Framebuffer,
+    fb: &mut Rgba8Framebuffer,
     state: &DrawState,
-    layout: Layout,
-    (a, ca): (Vec4, &[f32]),
-    (b, cb): (Vec4, &[f32]),
-    flat: Option<Color>,
+    shader: &ForwardShader<'_>,
+    (a, va): (Vec4, &[f32]),
+    (b, vb): (Vec4, &[f32]),
+    prim: u32,
 ) {
-    match flat {
-        Some(c) => draw_line(fb, state, (a, &[]), (b, &[]), &|_| c),
-        None => draw_line(fb, state, (a, ca), (b, cb), &|v| layout.color(true, v)),
-    }
+    let Some(bounds) = state.bounds(fb.width, fb.height) else { return };
+    let (w, h) = (fb.width, fb.height);
+    for_each_line_fragment(w, h, state, (a, va), (b, vb), |x, y, z, vary| {
+        process_fragment(fb, state, bounds, &Fragment::new(x, y, z, true, prim, vary), shader);
+    });
 }
 
 /// Rasterizes a point of size 1: the fragment whose square contains the window position
-/// (GL 2.1 §3.3), if the point lies in the view volume; depth-tested like any fragment.
-pub(crate) fn point(fb: &mut Framebuffer, state: &DrawState, clip: Vec4, color: Color) {
+/// (GL 2.1 §3.3), if the point lies in the view volume; taken through the per-fragment
+/// operations like any fragment.
+pub(crate) fn point(
+    fb: &mut Rgba8Framebuffer,
+    state: &DrawState,
+    shader: &ForwardShader<'_>,
+    clip: Vec4,
+    v: &[f32],
+    prim: u32,
+) {
     if clip.w.is_nan() || clip.w <= 0.0 || clip.x.abs() > clip.w || clip.y.abs() > clip.w || clip.z.abs() > clip.w {
         return;
     }
@@ -618,36 +828,14 @@ pub(crate) fn point(fb: &mut Framebuffer, state: &DrawState, clip: Vec4, color: 
     let y = ((clip.y * inv_w + 1.0) * 0.5 * vp.height as f32 + vp.y as f32).floor();
     let (n, f) = state.depth_range;
     let z = ((clip.z * inv_w * (f - n) + (n + f)) * 0.5).clamp(0.0, 1.0);
-    let Some((x0, y0, x1, y1)) = vp.pixel_bounds(fb.width, fb.height) else { return };
+    let Some(bounds) = state.bounds(fb.width, fb.height) else { return };
+    let (x0, y0, x1, y1) = bounds;
     let inside_x = x >= x0 as f32 && x <= x1 as f32;
     let inside_y = y >= y0 as f32 && y <= y1 as f32;
     if !inside_x || !inside_y {
         return;
     }
-    let idx = y as usize * fb.width as usize + x as usize;
-    if let Some(func) = state.depth_test {
-        if !depth_passes(func, z, fb.depth[idx]) {
-            return;
-        }
-        if state.depth_write {
-            fb.depth[idx] = z;
-        }
-    }
-    fb.color[idx] = color;
-}
-
-fn depth_passes(func: illum_raster::pipeline::DepthFunc, z: f32, stored: f32) -> bool {
-    use illum_raster::pipeline::DepthFunc as F;
-    match func {
-        F::Never => false,
-        F::Less => z < stored,
-        F::Equal => z == stored,
-        F::LessEqual => z <= stored,
-        F::Greater => z > stored,
-        F::NotEqual => z != stored,
-        F::GreaterEqual => z >= stored,
-        F::Always => true,
-    }
+    process_fragment(fb, state, bounds, &Fragment::new(x as i32, y as i32, z, true, prim, v), shader);
 }
 
 /// The signed area of a polygon in window coordinates (GL 2.1 §2.14.1, the facing test), from
@@ -672,6 +860,7 @@ pub(crate) fn window_area(state: &DrawState, clip: &[Vec4]) -> f32 {
 mod tests {
     use super::*;
     use illum_lighting::LightingModel;
+    use illum_raster::Buffers;
 
     fn stage(layout: Layout, lighting: Option<Lighting<'_>>) -> VertexStage<'_> {
         VertexStage {
@@ -682,20 +871,41 @@ mod tests {
             normalize: false,
             lighting,
             layout,
+            fog_from_depth: true,
         }
     }
 
     fn vertex(color: [f32; 4]) -> VertexIn {
-        VertexIn { obj: Vec4::new(0.0, 0.0, 0.0, 1.0), normal: Vec3::Z, color, material: 0 }
+        VertexIn::new(Vec4::new(0.0, 0.0, 0.0, 1.0), Vec3::Z, color, 0)
     }
 
     #[test]
     fn unlit_colours_are_clamped_per_vertex() {
-        let s = stage(Layout { separate: false, two_sided: false }, None);
+        let s = stage(Layout::colors(false, false), None);
         let (mut clip, mut col) = (vec![Vec4::ZERO; 1], vec![0.0; 3]);
         s.run(&[vertex([1.5, -0.5, 0.25, 1.0])][..], &mut clip, &mut col);
         assert_eq!(col, [1.0, 0.0, 0.25]);
         assert_eq!(clip[0], Vec4::new(0.0, 0.0, 0.0, 1.0));
+    }
+
+    #[test]
+    fn the_forward_layout_carries_alpha_the_secondary_colour_and_the_fog_coordinate() {
+        let layout = Layout { separate: true, two_sided: false, alpha: true, fog: true, tex_units: 0 };
+        assert_eq!((layout.side_floats(), layout.fog_offset(), layout.floats()), (7, 7, 8));
+        assert_eq!(layout.tex_offset(1), 12);
+        let mut s = stage(layout, None);
+        s.modelview = Mat4::from_translation(Vec3::new(0.0, 0.0, -3.0));
+        let mut v = VertexIn::new(Vec4::new(0.0, 0.0, 1.0, 1.0), Vec3::Z, [0.5, 0.5, 0.5, 2.0], 0);
+        v.secondary = [0.25, 0.0, -1.0];
+        v.fog = 9.0;
+        let (mut clip, mut col) = (vec![Vec4::ZERO; 1], vec![0.0; 8]);
+        s.run(&[v][..], &mut clip, &mut col);
+        assert_eq!(col, [0.5, 0.5, 0.5, 1.0, 0.25, 0.0, 0.0, 2.0], "alpha clamped; fog |z_e| = 2");
+        s.fog_from_depth = false;
+        s.run(&[v][..], &mut clip, &mut col);
+        assert_eq!(col[7], 9.0, "glFogCoord's value");
+        let (primary, secondary) = layout.sides(true, &col);
+        assert_eq!((primary, secondary), ([0.5, 0.5, 0.5, 1.0], [0.25, 0.0, 0.0]));
     }
 
     #[test]
@@ -708,7 +918,8 @@ mod tests {
             &LightingModel::opengl(),
             &viewer,
         );
-        let materials = [[Material::default(); 2]];
+        let mut materials = [[Material::default(); 2]];
+        materials[0][1].alpha = 0.25;
         let lit = Lighting {
             lights: &lights,
             model: LightingModel::opengl(),
@@ -717,35 +928,34 @@ mod tests {
             color_material: None,
             batched: &[],
         };
-        let layout = Layout { separate: false, two_sided: true };
+        let layout = Layout::colors(false, true);
         let s = stage(layout, Some(lit));
         let (mut clip, mut col) = (vec![Vec4::ZERO; 1], vec![0.0; 6]);
         s.run(&[vertex([1.0; 4])][..], &mut clip, &mut col);
         assert!((col[0] - 0.84).abs() < 1e-6);
         // The back is lit with −n: only the ambient term 0.04 survives.
         assert!((col[3] - 0.04).abs() < 1e-6);
-        assert_eq!(layout.color(false, &col).r, unorm8(0.04));
+        assert_eq!(layout.color(false, &col)[0], to_unorm8(0.04));
+        // With alpha: each side's material's diffuse alpha.
+        let lit = Lighting {
+            lights: &lights,
+            model: LightingModel::opengl(),
+            viewer,
+            materials: &materials,
+            color_material: None,
+            batched: &[],
+        };
+        let s = stage(Layout { alpha: true, ..layout }, Some(lit));
+        let mut col = vec![0.0; 8];
+        s.run(&[vertex([1.0; 4])][..], &mut clip, &mut col);
+        assert_eq!((col[3], col[7]), (1.0, 0.25));
     }
 
     #[test]
     fn separate_specular_sums_after_clamping_each_part() {
-        let layout = Layout { separate: true, two_sided: false };
+        let layout = Layout::colors(true, false);
         let v = [0.9, 0.5, 0.0, 0.4, 0.2, 0.1];
-        assert_eq!(layout.color(true, &v), Color::new(1.0, unorm8(0.7), unorm8(0.1)));
-    }
-
-    #[test]
-    fn the_colour_buffer_rounds_ties_to_even_like_llvmpipe() {
-        use illum_core::color::to_unorm8;
-        // 0.3·255 = 76.5 in single precision: llvmpipe stores 76.
-        assert_eq!(to_unorm8(unorm8(0.3)), 76);
-        assert_eq!(to_unorm8(unorm8(1.5 / 255.0)), 2);
-        assert_eq!(to_unorm8(unorm8(0.25 / 255.0 + 0.5)), 128);
-        for i in 0..=255u8 {
-            assert_eq!(to_unorm8(unorm8(f32::from(i) / 255.0)), i);
-        }
-        assert_eq!(unorm8(-1.0), 0.0);
-        assert_eq!(unorm8(7.0), 1.0);
+        assert_eq!(layout.color(true, &v), [255, to_unorm8(0.7), to_unorm8(0.1), 255]);
     }
 
     #[test]
@@ -759,13 +969,17 @@ mod tests {
 
     #[test]
     fn a_point_lands_in_the_pixel_containing_it() {
-        let mut fb = Framebuffer::new(4, 4, Color::BLACK);
+        let mut fb = Rgba8Framebuffer::new(4, 4, Buffers::default());
         let state = DrawState { depth_test: None, ..DrawState::new(4, 4) };
+        let stage = FragmentStage::default();
+        let layout = Layout { alpha: true, ..Layout::colors(false, false) };
+        let shader = ForwardShader { layout, flat: None, stage: &stage, texture: None };
+        let white = [1.0; 4];
         // Window (2.5, 1.25) → pixel (2, 1).
-        point(&mut fb, &state, Vec4::new(0.25, -0.375, 0.0, 1.0), Color::WHITE);
-        assert_eq!(fb.pixel(2, 1), Color::WHITE);
-        assert_eq!(fb.color.iter().filter(|c| **c == Color::WHITE).count(), 1);
-        point(&mut fb, &state, Vec4::new(2.0, 0.0, 0.0, 1.0), Color::WHITE);
-        assert_eq!(fb.color.iter().filter(|c| **c == Color::WHITE).count(), 1, "outside the view volume");
+        point(&mut fb, &state, &shader, Vec4::new(0.25, -0.375, 0.0, 1.0), &white, 0);
+        assert_eq!(fb.pixel(2, 1), [255; 4]);
+        assert_eq!(fb.color.iter().filter(|c| **c == [255; 4]).count(), 1);
+        point(&mut fb, &state, &shader, Vec4::new(2.0, 0.0, 0.0, 1.0), &white, 1);
+        assert_eq!(fb.color.iter().filter(|c| **c == [255; 4]).count(), 1, "outside the view volume");
     }
 }

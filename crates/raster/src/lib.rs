@@ -22,12 +22,13 @@
 //! ```
 
 mod clip;
+pub mod fragment;
 mod framebuffer;
 pub mod line;
 pub mod pipeline;
 mod render;
 
-pub use framebuffer::Framebuffer;
+pub use framebuffer::{Buffers, Framebuffer, Rgba8Framebuffer};
 pub use render::render_into;
 
 use illum_core::Image;

@@ -5,7 +5,7 @@
 use illum_core::{Color, Vec4};
 
 use crate::framebuffer::Framebuffer;
-use crate::pipeline::{DrawState, MAX_VARYINGS};
+use crate::pipeline::{DrawState, MAX_FORWARD_VARYINGS};
 
 /// Clips segment a→b (with its parameter range) against near/far and the guard band. Returns the
 /// parameters (t0, t1) of the visible part.
@@ -35,7 +35,7 @@ fn clip_segment(a: Vec4, b: Vec4) -> Option<(f32, f32)> {
 }
 
 /// Draws the segment between clip positions `a` and `b` carrying `va` and `vb` varyings; `shade`
-/// turns interpolated varyings into a colour.
+/// turns interpolated varyings into a colour. Fragments are depth-tested before they are shaded.
 pub fn draw_line(
     fb: &mut Framebuffer,
     state: &DrawState,
@@ -43,12 +43,39 @@ pub fn draw_line(
     (b, vb): (Vec4, &[f32]),
     shade: &dyn Fn(&[f32]) -> Color,
 ) {
+    let width = fb.width as usize;
+    for_each_line_fragment(fb.width, fb.height, state, (a, va), (b, vb), |x, y, z, vary| {
+        let idx = y as usize * width + x as usize;
+        if let Some(f) = state.depth_test {
+            if !f.passes(z, fb.depth[idx]) {
+                return;
+            }
+            if state.depth_write {
+                fb.depth[idx] = z;
+            }
+        }
+        fb.color[idx] = shade(vary);
+    });
+}
+
+/// Calls `f(x, y, z, varyings)` for each fragment of the segment between clip positions `a` and
+/// `b` (varyings `va`, `vb`, at most [`MAX_FORWARD_VARYINGS`]) inside `state`'s bounds (viewport
+/// and scissor) of a `width` × `height` framebuffer, in order along the segment; `z` is window
+/// depth clamped to [0, 1] and the varyings are perspective-correct.
+pub fn for_each_line_fragment(
+    width: u32,
+    height: u32,
+    state: &DrawState,
+    (a, va): (Vec4, &[f32]),
+    (b, vb): (Vec4, &[f32]),
+    mut f: impl FnMut(i32, i32, f32, &[f32]),
+) {
     let Some((t0, t1)) = clip_segment(a, b) else { return };
     let (ca, cb) = (a + t0 * (b - a), a + t1 * (b - a));
     if ca.w <= 0.0 || cb.w <= 0.0 {
         return;
     }
-    let n = va.len().min(MAX_VARYINGS);
+    let n = va.len().min(MAX_FORWARD_VARYINGS);
     let vp = &state.viewport;
     let to_window = |c: Vec4| {
         let inv_w = 1.0 / c.w;
@@ -73,13 +100,13 @@ pub fn draw_line(
     }
     // Pixel centres c + ½ with major coordinate in [a, b) (direction of travel).
     let (lo, hi) = if len > 0.0 { (major_a, major_b) } else { (major_b, major_a) };
-    let Some((x0, y0, x1, y1)) = vp.pixel_bounds(fb.width, fb.height) else { return };
+    let Some((x0, y0, x1, y1)) = state.bounds(width, height) else { return };
     let (x_lim, y_lim) = ((x0, x1), (y0, y1));
     // Only the columns (rows) inside the framebuffer: the others are skipped below anyway.
     let major_lim = if x_major { x_lim } else { y_lim };
     let first = ((lo - 0.5).ceil() as i64).max(major_lim.0.into());
     let last = ((hi - 0.5).ceil() as i64 - 1).min(major_lim.1.into());
-    let mut vary = [0f32; MAX_VARYINGS];
+    let mut vary = [0f32; MAX_FORWARD_VARYINGS];
     for m in first..=last {
         let centre = m as f32 + 0.5;
         let s = (centre - major_a) / len; // screen-space parameter along the clipped segment
@@ -91,16 +118,7 @@ pub fn draw_line(
         if px < x_lim.0 as i64 || px > x_lim.1 as i64 || py < y_lim.0 as i64 || py > y_lim.1 as i64 {
             continue;
         }
-        let idx = py as usize * fb.width as usize + px as usize;
         let z = (za + s * (zb - za)).clamp(0.0, 1.0);
-        if let Some(f) = state.depth_test {
-            if !f.passes(z, fb.depth[idx]) {
-                continue;
-            }
-            if state.depth_write {
-                fb.depth[idx] = z;
-            }
-        }
         // Perspective-correct varyings: interpolate v/w and 1/w linearly in screen space, and
         // map the clipped parameter range back onto the original segment.
         let iw = wa + s * (wb - wa);
@@ -109,7 +127,7 @@ pub fn draw_line(
         for k in 0..n {
             vary[k] = va[k] + t * (vb[k] - va[k]);
         }
-        fb.color[idx] = shade(&vary[..n]);
+        f(px as i32, py as i32, z, &vary[..n]);
     }
 }
 

@@ -16,8 +16,13 @@
 use illum_core::{Color, Vec4};
 use rayon::prelude::*;
 
+mod forward;
+
+pub use forward::{Fragment, FragmentShader, MAX_FORWARD_VARYINGS, draw_triangles_forward, process_fragment};
+
 use crate::clip::{ClipVertex, GUARD, clip_polygon, outcode};
-use crate::framebuffer::Framebuffer;
+use crate::fragment::FragmentOps;
+use crate::framebuffer::{Framebuffer, Rgba8Framebuffer};
 
 /// Bits of sub-pixel precision of snapped vertex positions (llvmpipe uses 8).
 pub const SUBPIXEL_BITS: u32 = 8;
@@ -34,8 +39,8 @@ const VERTEX_CHUNK: usize = 8192;
 /// Pixels shaded together along a row (see [`Shader::shade_lanes`]).
 pub const LANES: usize = 8;
 
-/// A depth comparison (glDepthFunc).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// A comparison (glDepthFunc; also glAlphaFunc's and glStencilFunc's).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum DepthFunc {
     /// Never passes.
     Never,
@@ -58,6 +63,23 @@ pub enum DepthFunc {
 impl DepthFunc {
     #[inline]
     pub(crate) fn passes(self, incoming: f32, stored: f32) -> bool {
+        match self {
+            DepthFunc::Never => false,
+            DepthFunc::Less => incoming < stored,
+            DepthFunc::Equal => incoming == stored,
+            DepthFunc::LessEqual => incoming <= stored,
+            DepthFunc::Greater => incoming > stored,
+            DepthFunc::NotEqual => incoming != stored,
+            DepthFunc::GreaterEqual => incoming >= stored,
+            DepthFunc::Always => true,
+        }
+    }
+
+    /// The comparison of `incoming` with `stored` (or, for the alpha and stencil tests, the
+    /// reference value), in any ordered type.
+    #[inline]
+    #[must_use]
+    pub fn compare<T: PartialOrd>(self, incoming: T, stored: T) -> bool {
         match self {
             DepthFunc::Never => false,
             DepthFunc::Less => incoming < stored,
@@ -113,6 +135,19 @@ impl Viewport {
     }
 }
 
+/// The scissor rectangle (glScissor): lower-left corner and size in pixels, window y up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Scissor {
+    /// Left edge.
+    pub x: i32,
+    /// Bottom edge.
+    pub y: i32,
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+}
+
 /// Fixed-function state a draw call reads.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DrawState {
@@ -128,6 +163,11 @@ pub struct DrawState {
     pub cull: Cull,
     /// glFrontFace(GL_CCW) when true (GL's default), GL_CW when false.
     pub front_ccw: bool,
+    /// The scissor test, or `None` when disabled.
+    pub scissor: Option<Scissor>,
+    /// The other per-fragment operations (read by the forward path only: the deferred path is
+    /// for draws whose [`FragmentOps::is_plain`] holds).
+    pub ops: FragmentOps,
 }
 
 impl DrawState {
@@ -141,7 +181,22 @@ impl DrawState {
             depth_write: true,
             cull: Cull::None,
             front_ccw: true,
+            scissor: None,
+            ops: FragmentOps::default(),
         }
+    }
+
+    /// The pixels of a `width` × `height` framebuffer that fragments may reach: inside the
+    /// viewport (which bounds rasterization) and the scissor rectangle, as inclusive bounds
+    /// (x0, y0, x1, y1); `None` when there are none.
+    #[must_use]
+    pub fn bounds(&self, width: u32, height: u32) -> Option<(i32, i32, i32, i32)> {
+        let (x0, y0, x1, y1) = self.viewport.pixel_bounds(width, height)?;
+        let Some(s) = self.scissor else { return Some((x0, y0, x1, y1)) };
+        let (sx0, sy0, sx1, sy1) =
+            Viewport { x: s.x, y: s.y, width: s.width, height: s.height }.pixel_bounds(width, height)?;
+        let b = (x0.max(sx0), y0.max(sy0), x1.min(sx1), y1.min(sy1));
+        (b.0 <= b.2 && b.1 <= b.3).then_some(b)
     }
 }
 
@@ -158,12 +213,18 @@ pub struct Batch<'a> {
     pub triangles: &'a [[u32; 3]],
 }
 
-/// Computes the colour of a visible fragment.
-pub trait Shader: Sync {
+/// What a colour buffer stores per pixel: [`Color`] for the scene renderer's float buffer,
+/// `[u8; 4]` for an [`Rgba8Framebuffer`].
+pub trait Pixel: Copy + Default + Send + Sync {}
+
+impl<T: Copy + Default + Send + Sync> Pixel for T {}
+
+/// Computes the colour of a visible fragment as the colour buffer stores it (`P`).
+pub trait Shader<P: Pixel = Color>: Sync {
     /// The colour of a fragment of triangle `tri_idx` (index into the batch's triangles) whose
     /// varyings, interpolated perspective-correctly, are `varyings`; `front_facing` follows the
     /// triangle's window-space winding and glFrontFace.
-    fn shade(&self, tri_idx: u32, front_facing: bool, varyings: &[f32]) -> Color;
+    fn shade(&self, tri_idx: u32, front_facing: bool, varyings: &[f32]) -> P;
 
     /// Whether the pipeline should gather fragments into lanes for [`Shader::shade_lanes`]
     /// (worth it where shading a lane costs much less than shading its fragments one by one).
@@ -179,7 +240,7 @@ pub trait Shader: Sync {
         tri_idx: &[u32; LANES],
         front_facing: &[bool; LANES],
         varyings: &[[f32; LANES]],
-        out: &mut [Color],
+        out: &mut [P],
     ) {
         let mut vary = [0f32; MAX_VARYINGS];
         for (j, out) in out.iter_mut().enumerate() {
@@ -215,8 +276,8 @@ impl Lanes {
 
     /// Shades the gathered fragments into `color` and empties the lanes.
     #[inline(always)]
-    fn flush<S: Shader>(&mut self, shader: &S, stride: usize, color: &mut [Color]) {
-        let mut out = [Color::BLACK; LANES];
+    fn flush<P: Pixel, S: Shader<P>>(&mut self, shader: &S, stride: usize, color: &mut [P]) {
+        let mut out = [P::default(); LANES];
         shader.shade_lanes(&self.tri_idx, &self.front, &self.varyings[..stride], &mut out[..self.len]);
         for (&at, &c) in self.at.iter().zip(&out).take(self.len) {
             color[at] = c;
@@ -522,12 +583,38 @@ fn for_each_covered(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32, i32
     for_each_covered_row(cov, ya, yb, |y, xa, xb| (xa..=xb).for_each(|x| f(x, y)));
 }
 
-/// Draws `batch` into `fb` with `shader`, under `state`.
+/// Draws `batch` into `fb` with `shader`, under `state` (the deferred path: the depth test, then
+/// one shading call per visible pixel; `state.ops` is not read).
 pub fn draw_triangles<S: Shader>(fb: &mut Framebuffer, state: &DrawState, batch: &Batch<'_>, shader: &S) {
-    assert!(batch.stride <= MAX_VARYINGS, "at most {MAX_VARYINGS} varyings per vertex");
+    draw_deferred(fb.width, fb.height, &mut fb.color, &mut fb.depth, state, batch, shader);
+}
+
+/// [`draw_triangles`] into an 8-bit framebuffer: the shader gives the stored RGBA (alpha 255
+/// where the framebuffer keeps none). For draws whose per-fragment operations are plain
+/// ([`FragmentOps::is_plain`]); the others take [`draw_triangles_forward`].
+pub fn draw_triangles_rgba8<S: Shader<[u8; 4]>>(
+    fb: &mut Rgba8Framebuffer,
+    state: &DrawState,
+    batch: &Batch<'_>,
+    shader: &S,
+) {
+    draw_deferred(fb.width, fb.height, &mut fb.color, &mut fb.depth, state, batch, shader);
+}
+
+/// Projects the batch's vertices and sets up its triangles, a pass of at most
+/// [`DRAW_CHUNKS`] chunks at a time, calling `draw` with each pass's chunks.
+fn for_each_pass(
+    width: u32,
+    height: u32,
+    state: &DrawState,
+    batch: &Batch<'_>,
+    max_stride: usize,
+    mut draw: impl FnMut(&[SetupChunk]),
+) {
+    assert!(batch.stride <= max_stride, "at most {max_stride} varyings per vertex");
     let vp = &state.viewport;
-    let Some(bounds) = vp.pixel_bounds(fb.width, fb.height) else { return };
-    let n_bands = fb.height.div_ceil(BAND_ROWS) as usize;
+    let Some(bounds) = state.bounds(width, height) else { return };
+    let n_bands = height.div_ceil(BAND_ROWS) as usize;
     let mut projected = vec![Projected::default(); batch.clip.len()];
     projected.par_chunks_mut(VERTEX_CHUNK).enumerate().for_each(|(k, out)| {
         for (i, p) in out.iter_mut().enumerate() {
@@ -536,8 +623,6 @@ pub fn draw_triangles<S: Shader>(fb: &mut Framebuffer, state: &DrawState, batch:
     });
     // Passes of at most DRAW_CHUNKS chunks, one after the other: the same as one pass, since
     // triangles are drawn in submission order either way.
-    let width = fb.width as usize;
-    let band_px = BAND_ROWS as usize * width;
     let n = batch.triangles.len();
     for pass in (0..n).step_by(DRAW_CHUNKS * SETUP_CHUNK) {
         let end = (pass + DRAW_CHUNKS * SETUP_CHUNK).min(n);
@@ -546,13 +631,28 @@ pub fn draw_triangles<S: Shader>(fb: &mut Framebuffer, state: &DrawState, batch:
             .step_by(SETUP_CHUNK)
             .map(|first| setup_chunk(batch, &projected, first, end, state, bounds, n_bands))
             .collect();
-        let ctx = BandContext { chunks: &chunks, batch, state, shader, width };
-        fb.color
+        draw(&chunks);
+    }
+}
+
+fn draw_deferred<P: Pixel, S: Shader<P>>(
+    width: u32,
+    height: u32,
+    color: &mut [P],
+    depth: &mut [f32],
+    state: &DrawState,
+    batch: &Batch<'_>,
+    shader: &S,
+) {
+    let band_px = BAND_ROWS as usize * width as usize;
+    for_each_pass(width, height, state, batch, MAX_VARYINGS, |chunks| {
+        let ctx = BandContext { chunks, batch, state, shader, width: width as usize };
+        color
             .par_chunks_mut(band_px)
-            .zip(fb.depth.par_chunks_mut(band_px))
+            .zip(depth.par_chunks_mut(band_px))
             .enumerate()
             .for_each(|(band, (color, depth))| ctx.band(band, color, depth));
-    }
+    });
 }
 
 struct BandContext<'a, S> {
@@ -580,8 +680,11 @@ const ID_BITS: u32 = 16;
 /// Chunks per pass of [`draw_triangles`] (ids below [`NONE`]).
 const DRAW_CHUNKS: usize = (1 << (32 - ID_BITS)) - 1;
 
-impl<S: Shader> BandContext<'_, S> {
-    fn band(&self, band: usize, color: &mut [Color], depth: &mut [f32]) {
+impl<S> BandContext<'_, S> {
+    fn band<P: Pixel>(&self, band: usize, color: &mut [P], depth: &mut [f32])
+    where
+        S: Shader<P>,
+    {
         if self.chunks.iter().all(|c| c.bins[band].is_empty()) {
             return;
         }
@@ -676,29 +779,35 @@ impl<S: Shader> BandContext<'_, S> {
     }
 
     /// Shades the visible pixels of columns `span.0..=span.1` (the band's covered extent).
-    fn shade(&self, visible: &[u32], y_base: i32, color: &mut [Color], span: (usize, usize)) {
-        if S::LANES {
+    fn shade<P: Pixel>(&self, visible: &[u32], y_base: i32, color: &mut [P], span: (usize, usize))
+    where
+        S: Shader<P>,
+    {
+        if <S as Shader<P>>::LANES {
             match self.batch.stride {
-                6 => self.shade_gathered::<6>(visible, y_base, color, span),
-                9 => self.shade_gathered::<9>(visible, y_base, color, span),
-                _ => self.shade_gathered::<MAX_VARYINGS>(visible, y_base, color, span),
+                6 => self.shade_gathered::<6, P>(visible, y_base, color, span),
+                9 => self.shade_gathered::<9, P>(visible, y_base, color, span),
+                _ => self.shade_gathered::<MAX_VARYINGS, P>(visible, y_base, color, span),
             }
             return;
         }
         // The interpolation loop is specialised for the strides the renderers use.
         match self.batch.stride {
-            0 => self.shade_n::<0>(visible, y_base, color, span),
-            3 => self.shade_n::<3>(visible, y_base, color, span),
-            6 => self.shade_n::<6>(visible, y_base, color, span),
-            9 => self.shade_n::<9>(visible, y_base, color, span),
-            _ => self.shade_n::<MAX_VARYINGS>(visible, y_base, color, span),
+            0 => self.shade_n::<0, P>(visible, y_base, color, span),
+            3 => self.shade_n::<3, P>(visible, y_base, color, span),
+            6 => self.shade_n::<6, P>(visible, y_base, color, span),
+            9 => self.shade_n::<9, P>(visible, y_base, color, span),
+            _ => self.shade_n::<MAX_VARYINGS, P>(visible, y_base, color, span),
         }
     }
 
     /// Shades the visible pixels with `N` varyings (or the batch's stride when `N` is
     /// [`MAX_VARYINGS`]).
     #[inline(always)]
-    fn shade_n<const N: usize>(&self, visible: &[u32], y_base: i32, color: &mut [Color], span: (usize, usize)) {
+    fn shade_n<const N: usize, P: Pixel>(&self, visible: &[u32], y_base: i32, color: &mut [P], span: (usize, usize))
+    where
+        S: Shader<P>,
+    {
         let stride = if N == MAX_VARYINGS { self.batch.stride } else { N };
         let mut vary = [0f32; MAX_VARYINGS];
         let mut last = NONE;
@@ -781,13 +890,21 @@ impl<S: Shader> BandContext<'_, S> {
     }
 }
 
-impl<S: Shader> BandContext<'_, S> {
+impl<S> BandContext<'_, S> {
     /// [`BandContext::shade_n`] for shaders of lanes: the same interpolation, pixel by pixel, of
     /// every visible pixel in row order, gathered [`LANES`] at a time across runs, triangles and
     /// rows for [`Shader::shade_lanes`], so that lanes are full even where triangles cover only
     /// a few pixels of a row.
     #[inline(always)]
-    fn shade_gathered<const N: usize>(&self, visible: &[u32], y_base: i32, color: &mut [Color], span: (usize, usize)) {
+    fn shade_gathered<const N: usize, P: Pixel>(
+        &self,
+        visible: &[u32],
+        y_base: i32,
+        color: &mut [P],
+        span: (usize, usize),
+    ) where
+        S: Shader<P>,
+    {
         let stride = if N == MAX_VARYINGS { self.batch.stride } else { N };
         let mut lanes = Lanes::new();
         let mut last = NONE;

@@ -12,36 +12,6 @@ use crate::enums::*;
 use crate::glut::{notice_flush, with_current};
 use crate::{ClearBuffers, GlError, LightId};
 
-/// Declares safe entry points (no pointer arguments).
-macro_rules! entry {
-    ($($(#[$m:meta])* fn $name:ident($($a:ident: $t:ty),* $(,)?) $(-> $r:ty)? $body:block)*) => {
-        $(
-            $(#[$m])*
-            #[unsafe(no_mangle)]
-            pub extern "C" fn $name($($a: $t),*) $(-> $r)? {
-                super::guard(move || $body)
-            }
-        )*
-    };
-}
-
-/// Declares entry points that read or write through pointer arguments.
-macro_rules! entry_ptr {
-    ($($(#[$m:meta])* fn $name:ident($($a:ident: $t:ty),* $(,)?) $(-> $r:ty)? $body:block)*) => {
-        $(
-            $(#[$m])*
-            ///
-            /// # Safety
-            /// Each pointer argument is NULL or points to the values the GL command reads or
-            /// writes (their number is fixed by the command and its arguments).
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn $name($($a: $t),*) $(-> $r)? {
-                super::guard(move || $body)
-            }
-        )*
-    };
-}
-
 /// A colour or normal component of a C type, converted as GL 2.1 Table 2.9 says (integers
 /// normalised to [0, 1] or [−1, 1]).
 trait Component: Copy {
@@ -391,6 +361,12 @@ entry! {
     fn glRecti(x1: i32, y1: i32, x2: i32, y2: i32) { rect(x1 as f32, y1 as f32, x2 as f32, y2 as f32) }
     /// glRects.
     fn glRects(x1: i16, y1: i16, x2: i16, y2: i16) { rect(x1.into(), y1.into(), x2.into(), y2.into()) }
+}
+
+/// A command whose feature is not built: GL_INVALID_OPERATION, and a line on stderr (once).
+fn not_built(what: &'static str) {
+    crate::error::not_built(what);
+    with_current(|c| c.record_error(GlError::InvalidOperation));
 }
 
 fn rect(x1: f32, y1: f32, x2: f32, y2: f32) {
@@ -781,16 +757,16 @@ entry_ptr! {
     fn glTexCoord2fv(_v: *const f32) {}
     /// glTexCoord2dv (no-op).
     fn glTexCoord2dv(_v: *const f64) {}
-    /// glFogfv (no-op: no fog).
-    fn glFogfv(_p: u32, _v: *const f32) {}
-    /// glFogiv (no-op).
-    fn glFogiv(_p: u32, _v: *const i32) {}
     /// glPolygonStipple (no-op).
     fn glPolygonStipple(_mask: *const u8) {}
-    /// glBitmap (no-op: no raster position drawing).
-    fn glBitmap(_w: i32, _h: i32, _xo: f32, _yo: f32, _xm: f32, _ym: f32, _b: *const u8) {}
-    /// glDrawPixels (no-op).
-    fn glDrawPixels(_w: i32, _h: i32, _f: u32, _ty: u32, _p: *const c_void) {}
+    /// glBitmap: not implemented; records GL_INVALID_OPERATION and says so once on stderr.
+    fn glBitmap(_w: i32, _h: i32, _xo: f32, _yo: f32, _xm: f32, _ym: f32, _b: *const u8) {
+        not_built("glBitmap (bitmaps at the raster position)")
+    }
+    /// glDrawPixels: not implemented; records GL_INVALID_OPERATION and says so once on stderr.
+    fn glDrawPixels(_w: i32, _h: i32, _f: u32, _ty: u32, _p: *const c_void) {
+        not_built("glDrawPixels (the pixel path)")
+    }
     /// glEdgeFlagv (no-op: every edge is drawn).
     fn glEdgeFlagv(_flag: *const u8) {}
     /// glFeedbackBuffer: the values are copied to `buffer` when feedback mode ends.
@@ -802,40 +778,14 @@ entry_ptr! {
 }
 
 entry! {
-    /// glHint (accepted; one quality only).
-    fn glHint(_target: u32, _mode: u32) {}
-    /// glColorMask (accepted; every channel is written).
-    fn glColorMask(_r: u8, _g: u8, _b: u8, _a: u8) {}
-    /// glBlendFunc (accepted; no blending).
-    fn glBlendFunc(_s: u32, _d: u32) {}
     /// glPolygonOffset (accepted; no offset is applied).
     fn glPolygonOffset(_factor: f32, _units: f32) {}
-    /// glScissor (accepted; no scissor test).
-    fn glScissor(_x: i32, _y: i32, _w: i32, _h: i32) {}
     /// glLineStipple (accepted; lines are solid).
     fn glLineStipple(_factor: i32, _pattern: u16) {}
-    /// glAlphaFunc (accepted; no alpha test).
-    fn glAlphaFunc(_func: u32, _reference: f32) {}
-    /// glStencilFunc (accepted; no stencil buffer).
-    fn glStencilFunc(_func: u32, _reference: i32, _mask: u32) {}
-    /// glStencilOp (accepted).
-    fn glStencilOp(_fail: u32, _zfail: u32, _zpass: u32) {}
-    /// glStencilMask (accepted).
-    fn glStencilMask(_mask: u32) {}
-    /// glClearStencil (accepted).
-    fn glClearStencil(_s: i32) {}
-    /// glClearAccum (accepted).
-    fn glClearAccum(_r: f32, _g: f32, _b: f32, _a: f32) {}
-    /// glClearIndex (accepted).
-    fn glClearIndex(_c: f32) {}
     /// glDrawBuffer (accepted; one colour buffer).
     fn glDrawBuffer(_mode: u32) {}
     /// glReadBuffer (accepted).
     fn glReadBuffer(_mode: u32) {}
-    /// glFogf (accepted).
-    fn glFogf(_p: u32, _v: f32) {}
-    /// glFogi (accepted).
-    fn glFogi(_p: u32, _v: i32) {}
     /// glTexParameteri (accepted).
     fn glTexParameteri(_t: u32, _p: u32, _v: i32) {}
     /// glTexParameterf (accepted).
@@ -872,10 +822,6 @@ entry! {
     fn glPushAttrib(mask: u32) { with_current(|c| c.push_attrib(mask)) }
     /// glPopAttrib.
     fn glPopAttrib() { with_current(|c| c.pop_attrib()) }
-    /// glPushClientAttrib (accepted).
-    fn glPushClientAttrib(_mask: u32) {}
-    /// glPopClientAttrib (accepted).
-    fn glPopClientAttrib() {}
     /// glIndexi (accepted; RGBA mode only).
     fn glIndexi(_c: i32) {}
     /// glIsTexture.

@@ -12,6 +12,37 @@
 
 #![allow(unsafe_code)]
 
+/// Declares safe entry points (no pointer arguments).
+macro_rules! entry {
+    ($($(#[$m:meta])* fn $name:ident($($a:ident: $t:ty),* $(,)?) $(-> $r:ty)? $body:block)*) => {
+        $(
+            $(#[$m])*
+            #[unsafe(no_mangle)]
+            pub extern "C" fn $name($($a: $t),*) $(-> $r)? {
+                super::guard(move || $body)
+            }
+        )*
+    };
+}
+
+/// Declares entry points that read or write through pointer arguments.
+macro_rules! entry_ptr {
+    ($($(#[$m:meta])* fn $name:ident($($a:ident: $t:ty),* $(,)?) $(-> $r:ty)? $body:block)*) => {
+        $(
+            $(#[$m])*
+            ///
+            /// # Safety
+            /// Each pointer argument is NULL or points to the values the GL command reads or
+            /// writes (their number is fixed by the command and its arguments).
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn $name($($a: $t),*) $(-> $r)? {
+                super::guard(move || $body)
+            }
+        )*
+    };
+}
+
+mod fragment;
 mod gl;
 mod glu;
 mod glut;

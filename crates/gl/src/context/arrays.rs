@@ -16,6 +16,8 @@ impl Context {
             ClientArray::TextureCoord => self.arrays.texcoord = enabled,
             ClientArray::Index => self.arrays.index = enabled,
             ClientArray::EdgeFlag => self.arrays.edge_flag = enabled,
+            ClientArray::SecondaryColor => self.arrays.secondary.enabled = enabled,
+            ClientArray::FogCoord => self.arrays.fog.enabled = enabled,
         }
     }
 
@@ -34,6 +36,8 @@ impl Context {
         let target = match which {
             ClientArray::Vertex => &mut self.arrays.vertex,
             ClientArray::Normal => &mut self.arrays.normal,
+            ClientArray::SecondaryColor => &mut self.arrays.secondary,
+            ClientArray::FogCoord => &mut self.arrays.fog,
             _ => &mut self.arrays.color,
         };
         *target = ArraySpec { enabled: target.enabled, ..spec };
@@ -85,46 +89,70 @@ impl Context {
         self.check(r);
     }
 
-    /// The enabled arrays' values of elements `first .. first + count`.
-    #[allow(clippy::type_complexity)]
-    pub(super) fn gather(
-        &self,
-        first: usize,
-        count: usize,
-        mem: &dyn ClientMemory,
-    ) -> GlResult<(Vec<[f32; 4]>, Option<Vec<[f32; 4]>>, Option<Vec<[f32; 4]>>)> {
-        let a = &self.arrays;
-        let positions = a.vertex.gather(first, count, false, &self.buffers, mem)?;
-        let normals = a.normal.enabled.then(|| a.normal.gather(first, count, true, &self.buffers, mem)).transpose()?;
-        let colors = a.color.enabled.then(|| a.color.gather(first, count, true, &self.buffers, mem)).transpose()?;
-        Ok((positions, normals, colors))
+    /// glSecondaryColorPointer (GL 1.4): size 3, any component type.
+    pub fn secondary_color_pointer(&mut self, size: i32, ty: DataType, stride: i32, pointer: usize) {
+        if self.inside_begin() {
+            return;
+        }
+        let r = if size != 3 {
+            Err(GlError::InvalidValue)
+        } else {
+            self.set_pointer(ClientArray::SecondaryColor, 3, ty, stride, pointer)
+        };
+        self.check(r);
     }
 
-    /// glArrayElement reading client memory through `mem`.
+    /// glFogCoordPointer (GL 1.4): types float and double.
+    pub fn fog_coord_pointer(&mut self, ty: DataType, stride: i32, pointer: usize) {
+        if self.inside_begin() {
+            return;
+        }
+        let r = if !matches!(ty, DataType::Float | DataType::Double) {
+            Err(GlError::InvalidEnum)
+        } else {
+            self.set_pointer(ClientArray::FogCoord, 1, ty, stride, pointer)
+        };
+        self.check(r);
+    }
+
+    /// glArrayElement reading client memory through `mem`: each enabled array's element `i`
+    /// as the glColor, glSecondaryColor, glFogCoord, glNormal and (last) glVertex it stands
+    /// for.
     pub fn array_element_from(&mut self, i: i32, mem: &dyn ClientMemory) {
         if i < 0 {
             return self.record_error(GlError::InvalidValue);
         }
-        let gathered = if self.arrays.vertex.enabled {
-            self.gather(i as usize, 1, mem)
-        } else {
-            let a = &self.arrays;
-            (|| {
-                let normals = a.normal.enabled.then(|| a.normal.gather(i as usize, 1, true, &self.buffers, mem));
-                let colors = a.color.enabled.then(|| a.color.gather(i as usize, 1, true, &self.buffers, mem));
-                Ok((Vec::new(), normals.transpose()?, colors.transpose()?))
-            })()
+        let a = self.arrays;
+        let one = |spec: &ArraySpec, normalized: bool| -> GlResult<Option<[f32; 4]>> {
+            if !spec.enabled {
+                return Ok(None);
+            }
+            Ok(spec.gather(i as usize, 1, normalized, &self.buffers, mem)?.first().copied())
         };
-        let Some((p, n, c)) = self.check(gathered) else { return };
+        let gathered = (|| {
+            Ok((
+                one(&a.vertex, false)?,
+                one(&a.normal, true)?,
+                one(&a.color, true)?,
+                one(&a.secondary, true)?,
+                one(&a.fog, false)?,
+            ))
+        })();
+        let Some((p, n, c, sc, fc)) = self.check(gathered) else { return };
+        if let Some(s) = sc {
+            self.secondary_color(s[0], s[1], s[2]);
+        }
+        if let Some(f) = fc {
+            self.fog_coord(f[0]);
+        }
         if let Some(c) = c {
-            let c = c[0];
             let a = if self.arrays.color.size == 4 { c[3] } else { 1.0 };
             self.color(c[0], c[1], c[2], a);
         }
         if let Some(n) = n {
-            self.normal(n[0][0], n[0][1], n[0][2]);
+            self.normal(n[0], n[1], n[2]);
         }
-        if let Some(p) = p.first() {
+        if let Some(p) = p {
             let w = if self.arrays.vertex.size == 4 { p[3] } else { 1.0 };
             let z = if self.arrays.vertex.size >= 3 { p[2] } else { 0.0 };
             self.vertex(p[0], p[1], z, w);
@@ -203,6 +231,12 @@ impl Context {
                 if a.color.enabled {
                     a.color.view(first, span, true, &self.buffers, mem)?;
                 }
+                if a.secondary.enabled {
+                    a.secondary.view(first, span, true, &self.buffers, mem)?;
+                }
+                if a.fog.enabled {
+                    a.fog.view(first, span, false, &self.buffers, mem)?;
+                }
                 Ok(())
             })();
             if self.check(readable).is_none() {
@@ -225,9 +259,12 @@ impl Context {
             let positions = a.vertex.view(first, span, false, &buffers, mem)?;
             let normals = a.normal.enabled.then(|| a.normal.view(first, span, true, &buffers, mem)).transpose()?;
             let colors = a.color.enabled.then(|| a.color.view(first, span, true, &buffers, mem)).transpose()?;
-            Ok((positions, normals, colors))
+            let secondary =
+                a.secondary.enabled.then(|| a.secondary.view(first, span, true, &buffers, mem)).transpose()?;
+            let fog = a.fog.enabled.then(|| a.fog.view(first, span, false, &buffers, mem)).transpose()?;
+            Ok((positions, normals, colors, secondary, fog))
         })();
-        if let Some((positions, normals, colors)) = self.check(views) {
+        if let Some((positions, normals, colors, secondary, fog)) = self.check(views) {
             let relative: Option<Vec<u32>> = indices.map(|idx| idx.iter().map(|&i| i - first as u32).collect());
             let source = ArraysSource {
                 positions,
@@ -239,6 +276,10 @@ impl Context {
                 count: span,
                 normal: self.current_normal,
                 color: self.current_color,
+                secondaries: secondary,
+                fog_coords: fog,
+                secondary: self.current_secondary,
+                fog: self.current_fog_coord,
             };
             let snapshots = [self.materials];
             self.draw_source(mode, &source, &snapshots);

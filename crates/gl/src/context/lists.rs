@@ -106,7 +106,13 @@ impl Context {
             }
             return self.end();
         }
-        let source = RunSource { run, normal: self.current_normal, color: self.current_color };
+        let source = RunSource {
+            run,
+            normal: self.current_normal,
+            color: self.current_color,
+            secondary: self.current_secondary,
+            fog: self.current_fog_coord,
+        };
         if let Some(n) = run.last_normal {
             self.current_normal = n;
         }
@@ -345,6 +351,8 @@ struct RunSource<'a> {
     run: &'a VertexRun,
     normal: Vec3,
     color: [f32; 4],
+    secondary: [f32; 3],
+    fog: f32,
 }
 
 impl VertexSource for RunSource<'_> {
@@ -359,6 +367,8 @@ impl VertexSource for RunSource<'_> {
             normal: v.normal.unwrap_or(self.normal),
             color: v.color.unwrap_or(self.color),
             material: 0,
+            secondary: self.secondary,
+            fog: self.fog,
         }));
         scratch
     }

@@ -25,11 +25,11 @@ mod vertex;
 use std::collections::{BTreeMap, HashSet};
 use std::sync::Arc;
 
-use illum_core::color::to_unorm8;
-use illum_core::{Color, Image, Mat4, Vec3, Vec4, transforms};
+use illum_core::{Image, Mat4, Vec3, Vec4, transforms};
 use illum_lighting::{LightingModel, Material, Viewer, prepare_lights};
-use illum_raster::Framebuffer;
-use illum_raster::pipeline::{Cull, DepthFunc, DrawState, Viewport};
+use illum_raster::fragment::to_unorm8;
+use illum_raster::pipeline::{Cull, DepthFunc, DrawState, Scissor, Viewport};
+use illum_raster::{Buffers as FbBuffers, Rgba8Framebuffer};
 
 use crate::arrays::{ArraySpec, ArraysSource, Buffers, ClientMemory, NoClientMemory};
 use crate::assembly::{self, Kind};
@@ -39,7 +39,10 @@ use crate::error::{GlError, GlResult};
 use crate::lighting::{LightId, LightState, MAX_LIGHTS, MaterialState};
 use crate::lists::{Command, VertexRun};
 use crate::matrix::{self, MatrixStack};
-use crate::render::{self, Layout, Lighting, Pending, VertexIn, VertexSource, VertexStage};
+use crate::render::{self, FragmentStage, Layout, Lighting, Pending, VertexIn, VertexSource, VertexStage};
+
+pub use fragment::FogParam;
+use fragment::FragmentState;
 
 /// GL_MAX_MODELVIEW_STACK_DEPTH and GL_MAX_PROJECTION_STACK_DEPTH (Mesa's values).
 pub const MAX_MATRIX_STACK_DEPTH: usize = 32;
@@ -57,17 +60,34 @@ pub struct ClearBuffers {
     pub color: bool,
     /// GL_DEPTH_BUFFER_BIT.
     pub depth: bool,
+    /// GL_STENCIL_BUFFER_BIT (nothing to clear without a stencil buffer).
+    pub stencil: bool,
 }
 
 impl ClearBuffers {
-    /// The buffers of a glClear mask; GL_STENCIL_BUFFER_BIT and GL_ACCUM_BUFFER_BIT are accepted
-    /// (there are no such buffers). `None` for other bits (GL_INVALID_VALUE).
+    /// The buffers of a glClear mask; GL_ACCUM_BUFFER_BIT is accepted (there is no
+    /// accumulation buffer, GL_ACCUM_RED_BITS 0). `None` for other bits (GL_INVALID_VALUE).
     #[must_use]
     pub fn from_gl(mask: u32) -> Option<ClearBuffers> {
         let known = GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT | GL_ACCUM_BUFFER_BIT;
-        (mask & !known == 0)
-            .then_some(ClearBuffers { color: mask & GL_COLOR_BUFFER_BIT != 0, depth: mask & GL_DEPTH_BUFFER_BIT != 0 })
+        (mask & !known == 0).then_some(ClearBuffers {
+            color: mask & GL_COLOR_BUFFER_BIT != 0,
+            depth: mask & GL_DEPTH_BUFFER_BIT != 0,
+            stencil: mask & GL_STENCIL_BUFFER_BIT != 0,
+        })
     }
+}
+
+/// The buffers a context's window has besides 8-bit red, green, blue and a depth buffer (GL's
+/// visual, as glutInitDisplayMode or glXChooseVisual pick it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Visual {
+    /// Front and back buffers (GL_DOUBLEBUFFER).
+    pub double: bool,
+    /// 8 alpha bits (GL_ALPHA_BITS 8; otherwise 0, and alpha reads as 1).
+    pub alpha: bool,
+    /// An 8-bit stencil buffer (GL_STENCIL_BITS 8; otherwise 0).
+    pub stencil: bool,
 }
 
 /// How glGet converts a state value to the type asked for (GL 2.1 §6.1.2).
@@ -133,6 +153,8 @@ struct ClientArrays {
     vertex: ArraySpec,
     normal: ArraySpec,
     color: ArraySpec,
+    secondary: ArraySpec,
+    fog: ArraySpec,
     /// Enable flags of the arrays that are remembered only.
     texcoord: bool,
     index: bool,
@@ -147,7 +169,7 @@ struct ClientArrays {
 /// gl.enable(Capability::Lighting);
 /// gl.enable(Capability::Light0);
 /// gl.light(LightId::LIGHT0, LightParam::Position, &[0.0, 0.0, 1.0, 0.0]);
-/// gl.clear(ClearBuffers { color: true, depth: true });
+/// gl.clear(ClearBuffers { color: true, depth: true, stencil: false });
 /// gl.begin(Primitive::Quads);
 /// gl.normal(0.0, 0.0, 1.0);
 /// for (x, y) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
@@ -161,7 +183,7 @@ struct ClientArrays {
 /// ```
 #[derive(Debug)]
 pub struct Context {
-    fb: Framebuffer,
+    fb: Rgba8Framebuffer,
     error: Option<GlError>,
     double_buffered: bool,
 
@@ -195,6 +217,10 @@ pub struct Context {
 
     current_color: [f32; 4],
     current_normal: Vec3,
+    current_secondary: [f32; 3],
+    current_fog_coord: f32,
+    /// Per-fragment operations, fog, masks, clear values and hints.
+    frag: FragmentState,
 
     /// The primitive between glBegin and glEnd, its vertices and their material snapshots.
     begin: Option<Primitive>,
@@ -221,10 +247,34 @@ pub struct Context {
     render_mode: RenderMode,
     feedback: Option<Feedback>,
     attrib_stack: Vec<Attribs>,
+    client_attrib_stack: Vec<ClientAttribs>,
 }
 
 /// GL_MAX_ATTRIB_STACK_DEPTH.
 pub const MAX_ATTRIB_STACK_DEPTH: usize = 16;
+
+/// GL_MAX_CLIENT_ATTRIB_STACK_DEPTH (Mesa's value).
+pub const MAX_CLIENT_ATTRIB_STACK_DEPTH: usize = 16;
+
+/// The groups of glPushClientAttrib (GL 1.5 Table 6.8 and following).
+pub mod client_attrib {
+    /// GL_CLIENT_PIXEL_STORE_BIT: the pixel-store modes.
+    pub const PIXEL_STORE: u32 = 0x0000_0001;
+    /// GL_CLIENT_VERTEX_ARRAY_BIT: the vertex arrays (enables, pointers) and the buffer
+    /// bindings of GL_ARRAY_BUFFER and GL_ELEMENT_ARRAY_BUFFER.
+    pub const VERTEX_ARRAY: u32 = 0x0000_0002;
+}
+
+/// What glPushClientAttrib saved.
+#[derive(Clone, Copy, Debug)]
+struct ClientAttribs {
+    mask: u32,
+    arrays: ClientArrays,
+    array_buffer: u32,
+    element_buffer: u32,
+    pack_alignment: usize,
+    unpack_alignment: usize,
+}
 
 /// The attribute groups of glPushAttrib (GL 2.1 Table 6.3 and following) that this context
 /// keeps. Other bits of a mask are accepted and have nothing to save.
@@ -247,11 +297,24 @@ pub mod attrib {
     pub const TRANSFORM: u32 = 0x0000_1000;
     /// GL_ENABLE_BIT: every capability.
     pub const ENABLE: u32 = 0x0000_2000;
-    /// GL_COLOR_BUFFER_BIT: clear colour (and the enables of blending, dithering, logic op and
-    /// the alpha test).
+    /// GL_COLOR_BUFFER_BIT: the alpha test, blending, dithering, the logic op, the colour and
+    /// index write masks and clear values (and their enables).
     pub const COLOR_BUFFER: u32 = 0x0000_4000;
     /// GL_LIST_BIT: list base.
     pub const LIST: u32 = 0x0002_0000;
+    /// GL_FOG_BIT: fog's parameters (and GL_FOG).
+    pub const FOG: u32 = 0x0000_0080;
+    /// GL_ACCUM_BUFFER_BIT: the accumulation clear value.
+    pub const ACCUM_BUFFER: u32 = 0x0000_0200;
+    /// GL_STENCIL_BUFFER_BIT: the stencil test's function, operations, masks and clear value
+    /// (and GL_STENCIL_TEST).
+    pub const STENCIL_BUFFER: u32 = 0x0000_0400;
+    /// GL_HINT_BIT: every hint.
+    pub const HINT: u32 = 0x0000_8000;
+    /// GL_SCISSOR_BIT: the scissor box (and GL_SCISSOR_TEST).
+    pub const SCISSOR: u32 = 0x0008_0000;
+    /// GL_MULTISAMPLE_BIT: the sample coverage value and invert (and the multisample enables).
+    pub const MULTISAMPLE: u32 = 0x2000_0000;
 }
 
 /// What glPushAttrib saved.
@@ -283,6 +346,9 @@ struct Attribs {
     matrix_mode: MatrixMode,
     clear_color: [f32; 4],
     list_base: u32,
+    current_secondary: [f32; 3],
+    current_fog_coord: f32,
+    frag: FragmentState,
 }
 
 /// The capabilities each attribute group saves besides GL_ENABLE_BIT.
@@ -311,7 +377,11 @@ fn group_capabilities(group: u32) -> &'static [Capability] {
         ],
         attrib::DEPTH_BUFFER => &[C::DepthTest],
         attrib::TRANSFORM => &[C::Normalize, C::RescaleNormal],
-        attrib::COLOR_BUFFER => &[C::Blend, C::Dither, C::ColorLogicOp, C::AlphaTest],
+        attrib::COLOR_BUFFER => &[C::Blend, C::Dither, C::ColorLogicOp, C::IndexLogicOp, C::AlphaTest],
+        attrib::STENCIL_BUFFER => &[C::StencilTest],
+        attrib::FOG => &[C::Fog],
+        attrib::SCISSOR => &[C::ScissorTest],
+        attrib::MULTISAMPLE => &[C::Multisample, C::SampleAlphaToCoverage, C::SampleAlphaToOne, C::SampleCoverage],
         attrib::POINT => &[C::PointSmooth],
         attrib::LINE => &[C::LineSmooth, C::LineStipple],
         _ => &[],
@@ -345,14 +415,20 @@ impl Context {
     /// the viewport covering it, as when a context is first made current on a window.
     #[must_use]
     pub fn new(width: u32, height: u32) -> Context {
+        Context::with_visual(width, height, Visual::default())
+    }
+
+    /// [`Context::new`] for a window with the buffers of `visual`.
+    #[must_use]
+    pub fn with_visual(width: u32, height: u32, visual: Visual) -> Context {
         let (width, height) = (width.clamp(1, MAX_VIEWPORT_DIM), height.clamp(1, MAX_VIEWPORT_DIM));
         let mut enabled = HashSet::new();
         enabled.insert(Capability::Dither);
         enabled.insert(Capability::Multisample);
         Context {
-            fb: Framebuffer::new(width, height, Color::BLACK),
+            fb: Rgba8Framebuffer::new(width, height, FbBuffers { alpha: visual.alpha, stencil: visual.stencil }),
             error: None,
-            double_buffered: false,
+            double_buffered: visual.double,
             matrix_mode: MatrixMode::Modelview,
             modelview: MatrixStack::new(MAX_MATRIX_STACK_DEPTH),
             projection: MatrixStack::new(MAX_MATRIX_STACK_DEPTH),
@@ -380,6 +456,9 @@ impl Context {
             point_size: 1.0,
             current_color: [1.0; 4],
             current_normal: Vec3::Z,
+            current_secondary: [0.0; 3],
+            current_fog_coord: 0.0,
+            frag: FragmentState::new(width, height),
             begin: None,
             vertices: Vec::new(),
             snapshots: Vec::new(),
@@ -392,6 +471,8 @@ impl Context {
                 vertex: ArraySpec::new(4),
                 normal: ArraySpec::new(3),
                 color: ArraySpec::new(4),
+                secondary: ArraySpec::new(3),
+                fog: ArraySpec::new(1),
                 texcoord: false,
                 index: false,
                 edge_flag: false,
@@ -405,6 +486,7 @@ impl Context {
             render_mode: RenderMode::Render,
             feedback: None,
             attrib_stack: Vec::new(),
+            client_attrib_stack: Vec::new(),
         }
     }
 
@@ -425,7 +507,20 @@ impl Context {
     pub fn resize(&mut self, width: u32, height: u32) {
         self.pending.flush(&mut self.fb);
         let (width, height) = (width.clamp(1, MAX_VIEWPORT_DIM), height.clamp(1, MAX_VIEWPORT_DIM));
-        self.fb = Framebuffer::new(width, height, Color::BLACK);
+        self.fb = Rgba8Framebuffer::new(width, height, self.fb.buffers());
+    }
+
+    /// The colour buffer after drawing everything pending: 8-bit RGBA, bottom row first (alpha
+    /// 255 throughout without an alpha buffer), with its width and height.
+    pub fn color_rgba8(&mut self) -> (&[[u8; 4]], u32, u32) {
+        self.pending.flush(&mut self.fb);
+        (&self.fb.color, self.fb.width, self.fb.height)
+    }
+
+    /// The buffers the window has.
+    #[must_use]
+    pub fn visual(&self) -> Visual {
+        Visual { double: self.double_buffered, alpha: self.fb.alpha, stencil: !self.fb.stencil.is_empty() }
     }
 
     /// Marks the framebuffer as double-buffered (what GL_DOUBLEBUFFER reports).
@@ -768,7 +863,7 @@ mod tests {
         arrays.draw_arrays(Primitive::Triangles, 0, 3);
         arrays.end_list();
         assert_eq!(arrays.get_error(), None);
-        arrays.clear(ClearBuffers { color: true, depth: true });
+        arrays.clear(ClearBuffers { color: true, depth: true, stencil: false });
         arrays.call_list(list);
         assert_eq!(arrays.image(), immediate.image(), "the valid draw was compiled, the bad one not");
     }
@@ -777,7 +872,7 @@ mod tests {
     fn read_pixels_packs_rows_to_the_alignment() {
         let mut gl = Context::new(3, 2);
         gl.clear_color(1.0, 0.5, 0.0, 1.0);
-        gl.clear(ClearBuffers { color: true, depth: false });
+        gl.clear(ClearBuffers { color: true, ..ClearBuffers::default() });
         let rgb = gl.read_pixels(0, 0, 3, 2, PixelFormat::Rgb, DataType::UnsignedByte);
         assert_eq!(rgb.len(), 2 * 12, "9 bytes a row padded to 12");
         assert_eq!(rgb[..3], [255, 128, 0]);

@@ -38,9 +38,10 @@ impl Context {
         Some(row.div_ceil(a) * a * height as usize)
     }
 
-    /// glReadPixels: the framebuffer's values (as an 8-bit-per-channel buffer stores them) in
-    /// the rectangle with lower-left corner (x, y), bottom row first. Pixels outside the window
-    /// read as 0. There is no alpha buffer, so alpha reads as 1.
+    /// glReadPixels: the framebuffer's values (8 bits per channel) in the rectangle with
+    /// lower-left corner (x, y), bottom row first. Pixels outside the window read as 0. Without
+    /// an alpha buffer alpha reads as 1; GL_STENCIL_INDEX reads the stencil buffer
+    /// (GL_INVALID_OPERATION without one), as an unsigned integer value (unnormalised).
     pub fn read_pixels(
         &mut self,
         x: i32,
@@ -57,6 +58,10 @@ impl Context {
             self.record_error(if width < 0 || height < 0 { GlError::InvalidValue } else { GlError::InvalidEnum });
             return Vec::new();
         };
+        if format == PixelFormat::StencilIndex && self.fb.stencil.is_empty() {
+            self.record_error(GlError::InvalidOperation);
+            return Vec::new();
+        }
         self.pending.flush(&mut self.fb);
         let mut out = vec![0u8; len];
         let n_comp = components(format);
@@ -68,23 +73,26 @@ impl Context {
                     continue;
                 }
                 let idx = py as usize * self.fb.width as usize + px as usize;
-                let c = self.fb.color[idx];
-                let q = |v: f32| f32::from(to_unorm8(v)) / 255.0;
-                let (r, g, b) = (q(c.r), q(c.g), q(c.b));
+                let at = j as usize * row_bytes + i as usize * n_comp * ty.size();
+                if format == PixelFormat::StencilIndex {
+                    encode_index(ty, self.fb.stencil[idx], &mut out[at..at + ty.size()]);
+                    continue;
+                }
+                let [r, g, b, a] = self.fb.color[idx].map(|v| f32::from(v) / 255.0);
                 let values: [f32; 4] = match format {
                     PixelFormat::Red => [r, 0.0, 0.0, 0.0],
                     PixelFormat::Green => [g, 0.0, 0.0, 0.0],
                     PixelFormat::Blue => [b, 0.0, 0.0, 0.0],
-                    PixelFormat::Alpha => [1.0, 0.0, 0.0, 0.0],
+                    PixelFormat::Alpha => [a, 0.0, 0.0, 0.0],
                     PixelFormat::Rgb => [r, g, b, 0.0],
-                    PixelFormat::Rgba => [r, g, b, 1.0],
+                    PixelFormat::Rgba => [r, g, b, a],
                     PixelFormat::Bgr => [b, g, r, 0.0],
-                    PixelFormat::Bgra => [b, g, r, 1.0],
+                    PixelFormat::Bgra => [b, g, r, a],
                     PixelFormat::Luminance => [(r + g + b).min(1.0), 0.0, 0.0, 0.0],
-                    PixelFormat::LuminanceAlpha => [(r + g + b).min(1.0), 1.0, 0.0, 0.0],
+                    PixelFormat::LuminanceAlpha => [(r + g + b).min(1.0), a, 0.0, 0.0],
                     PixelFormat::DepthComponent => [self.fb.depth[idx], 0.0, 0.0, 0.0],
+                    PixelFormat::StencilIndex => unreachable!("read above"),
                 };
-                let at = j as usize * row_bytes + i as usize * n_comp * ty.size();
                 for (c, v) in values.iter().take(n_comp).enumerate() {
                     encode(ty, *v, &mut out[at + c * ty.size()..at + (c + 1) * ty.size()]);
                 }
@@ -101,6 +109,18 @@ fn components(format: PixelFormat) -> usize {
         PixelFormat::Rgba | PixelFormat::Bgra => 4,
         PixelFormat::LuminanceAlpha => 2,
         _ => 1,
+    }
+}
+
+/// Writes the stencil index `s` as one component of type `ty`: an integer, unscaled (GL 1.5
+/// §4.3.2: indices are not normalised); as a float for the float types.
+fn encode_index(ty: DataType, s: u8, out: &mut [u8]) {
+    match ty {
+        DataType::UnsignedByte | DataType::Byte => out[0] = s,
+        DataType::UnsignedShort | DataType::Short => out.copy_from_slice(&u16::from(s).to_ne_bytes()),
+        DataType::UnsignedInt | DataType::Int => out.copy_from_slice(&u32::from(s).to_ne_bytes()),
+        DataType::Float => out.copy_from_slice(&f32::from(s).to_ne_bytes()),
+        DataType::Double => out.copy_from_slice(&f64::from(s).to_ne_bytes()),
     }
 }
 

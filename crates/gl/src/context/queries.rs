@@ -6,8 +6,16 @@ use super::*;
 impl Context {
     /// glEnable. Enabling GL_COLOR_MATERIAL makes the tracked material parameters take the
     /// current colour at once (GL 2.1 §2.14.3: they "always track the current color").
+    ///
+    /// A capability whose feature is not built ([`not_built`]) is refused with
+    /// GL_INVALID_ENUM, as an enumerant the implementation does not know, and a line on stderr
+    /// (once per capability and process) says so: nothing is drawn as if it were on.
     pub fn enable(&mut self, cap: Capability) {
         if self.state_command(|| Command::Enable(cap)) {
+            if let Some(what) = not_built(cap) {
+                crate::error::not_built(what);
+                return self.record_error(GlError::InvalidEnum);
+            }
             let newly = self.enabled.insert(cap);
             if newly && cap == Capability::ColorMaterial {
                 self.track_color();
@@ -18,6 +26,10 @@ impl Context {
     /// glDisable.
     pub fn disable(&mut self, cap: Capability) {
         if self.state_command(|| Command::Disable(cap)) {
+            if not_built(cap).is_some() {
+                // Never on: nothing to do, and not an error (disabling what is off).
+                return;
+            }
             self.enabled.remove(&cap);
         }
     }
@@ -66,6 +78,9 @@ impl Context {
             matrix_mode: self.matrix_mode,
             clear_color: self.clear_color,
             list_base: self.list_base,
+            current_secondary: self.current_secondary,
+            current_fog_coord: self.current_fog_coord,
+            frag: self.frag,
         });
     }
 
@@ -82,6 +97,8 @@ impl Context {
         if has(attrib::CURRENT) {
             self.current_color = a.current_color;
             self.current_normal = a.current_normal;
+            self.current_secondary = a.current_secondary;
+            self.current_fog_coord = a.current_fog_coord;
         }
         if has(attrib::POINT) {
             self.point_size = a.point_size;
@@ -110,6 +127,41 @@ impl Context {
             self.depth_mask = a.depth_mask;
             self.clear_depth = a.clear_depth;
         }
+        let (f, saved) = (&mut self.frag, &a.frag);
+        if has(attrib::COLOR_BUFFER) {
+            (f.alpha_func, f.alpha_ref) = (saved.alpha_func, saved.alpha_ref);
+            (f.blend_src_rgb, f.blend_dst_rgb) = (saved.blend_src_rgb, saved.blend_dst_rgb);
+            (f.blend_src_alpha, f.blend_dst_alpha) = (saved.blend_src_alpha, saved.blend_dst_alpha);
+            (f.blend_eq_rgb, f.blend_eq_alpha) = (saved.blend_eq_rgb, saved.blend_eq_alpha);
+            f.blend_color = saved.blend_color;
+            f.logic_op = saved.logic_op;
+            (f.color_mask, f.index_mask) = (saved.color_mask, saved.index_mask);
+            f.clear_index = saved.clear_index;
+        }
+        if has(attrib::STENCIL_BUFFER) {
+            (f.stencil_func, f.stencil_ref, f.stencil_value_mask) =
+                (saved.stencil_func, saved.stencil_ref, saved.stencil_value_mask);
+            (f.stencil_fail, f.stencil_depth_fail, f.stencil_depth_pass) =
+                (saved.stencil_fail, saved.stencil_depth_fail, saved.stencil_depth_pass);
+            (f.stencil_write_mask, f.clear_stencil) = (saved.stencil_write_mask, saved.clear_stencil);
+        }
+        if has(attrib::FOG) {
+            (f.fog_mode, f.fog_density, f.fog_start, f.fog_end) =
+                (saved.fog_mode, saved.fog_density, saved.fog_start, saved.fog_end);
+            (f.fog_color, f.fog_index, f.fog_coord_src) = (saved.fog_color, saved.fog_index, saved.fog_coord_src);
+        }
+        if has(attrib::SCISSOR) {
+            f.scissor = saved.scissor;
+        }
+        if has(attrib::HINT) {
+            f.hints = saved.hints;
+        }
+        if has(attrib::ACCUM_BUFFER) {
+            f.clear_accum = saved.clear_accum;
+        }
+        if has(attrib::MULTISAMPLE) {
+            f.sample_coverage = saved.sample_coverage;
+        }
         if has(attrib::VIEWPORT) {
             self.viewport = a.viewport;
             self.depth_range = a.depth_range;
@@ -134,6 +186,10 @@ impl Context {
             attrib::COLOR_BUFFER,
             attrib::POINT,
             attrib::LINE,
+            attrib::STENCIL_BUFFER,
+            attrib::FOG,
+            attrib::SCISSOR,
+            attrib::MULTISAMPLE,
         ];
         for cap in groups.into_iter().filter(|&g| has(g)).flat_map(group_capabilities) {
             if a.enabled.contains(cap) {
@@ -144,16 +200,58 @@ impl Context {
         }
     }
 
-    /// glGetString's text.
+    /// glPushClientAttrib: saves the client groups of `mask` ([`client_attrib`]);
+    /// GL_STACK_OVERFLOW beyond GL_MAX_CLIENT_ATTRIB_STACK_DEPTH. Executed at once, never
+    /// compiled into a display list (GL 1.5 §5.4).
+    pub fn push_client_attrib(&mut self, mask: u32) {
+        if self.inside_begin() {
+            return;
+        }
+        if self.client_attrib_stack.len() >= MAX_CLIENT_ATTRIB_STACK_DEPTH {
+            return self.record_error(GlError::StackOverflow);
+        }
+        self.client_attrib_stack.push(ClientAttribs {
+            mask,
+            arrays: self.arrays,
+            array_buffer: self.array_buffer,
+            element_buffer: self.element_buffer,
+            pack_alignment: self.pack_alignment,
+            unpack_alignment: self.unpack_alignment,
+        });
+    }
+
+    /// glPopClientAttrib: restores the client groups the matching glPushClientAttrib saved;
+    /// GL_STACK_UNDERFLOW on an empty stack.
+    pub fn pop_client_attrib(&mut self) {
+        if self.inside_begin() {
+            return;
+        }
+        let Some(a) = self.client_attrib_stack.pop() else {
+            return self.record_error(GlError::StackUnderflow);
+        };
+        if a.mask & client_attrib::VERTEX_ARRAY != 0 {
+            self.arrays = a.arrays;
+            // A buffer deleted since the push is not brought back: its binding reverts to 0
+            // (GL 1.5 §2.9: deleting a bound buffer unbinds it).
+            let live = |b: &Buffers, n: u32| if n == 0 || b.exists(n) { n } else { 0 };
+            self.array_buffer = live(&self.buffers, a.array_buffer);
+            self.element_buffer = live(&self.buffers, a.element_buffer);
+        }
+        if a.mask & client_attrib::PIXEL_STORE != 0 {
+            self.pack_alignment = a.pack_alignment;
+            self.unpack_alignment = a.unpack_alignment;
+        }
+    }
+
+    /// glGetString's text. GL_EXTENSIONS names only extensions whose every part works here:
+    /// those of GL 1.2-1.5's core that programs still test for by name.
     #[must_use]
     pub fn get_string(name: StringName) -> &'static str {
         match name {
             StringName::Vendor => "illum",
             StringName::Renderer => "illum-gl (software, fixed function)",
             StringName::Version => concat!("1.5 illum-gl ", env!("CARGO_PKG_VERSION")),
-            StringName::Extensions => {
-                "GL_EXT_separate_specular_color GL_EXT_rescale_normal GL_ARB_vertex_buffer_object"
-            }
+            StringName::Extensions => EXTENSIONS,
         }
     }
 
@@ -179,6 +277,7 @@ impl Context {
         let floats = |v: &[f32]| StateValue::new(K::Float, v.iter().map(|&x| f64::from(x)));
         let norm = |v: &[f32]| StateValue::new(K::Normalized, v.iter().map(|&x| f64::from(x)));
         let a = &self.arrays;
+        let f = &self.frag;
         let v = match pname {
             GL_VIEWPORT => {
                 let vp = self.viewport;
@@ -226,8 +325,61 @@ impl Context {
             GL_RENDER_MODE => enums(&[self.render_mode.to_gl()]),
             GL_FEEDBACK_BUFFER_SIZE => ints(&[self.feedback.as_ref().map_or(0, |f| f.capacity as i64)]),
             GL_RED_BITS | GL_GREEN_BITS | GL_BLUE_BITS => ints(&[8]),
-            GL_ALPHA_BITS | GL_STENCIL_BITS => ints(&[0]),
+            GL_ALPHA_BITS => ints(&[if self.fb.alpha { 8 } else { 0 }]),
+            GL_STENCIL_BITS => ints(&[if self.fb.stencil.is_empty() { 0 } else { 8 }]),
             GL_DEPTH_BITS => ints(&[24]),
+            GL_ACCUM_RED_BITS | GL_ACCUM_GREEN_BITS | GL_ACCUM_BLUE_BITS | GL_ACCUM_ALPHA_BITS => ints(&[0]),
+            GL_INDEX_BITS | GL_AUX_BUFFERS | GL_SAMPLE_BUFFERS | GL_SAMPLES => ints(&[0]),
+            GL_SUBPIXEL_BITS => ints(&[i64::from(illum_raster::pipeline::SUBPIXEL_BITS)]),
+            GL_RGBA_MODE => StateValue::new(K::Boolean, [1.0]),
+            GL_INDEX_MODE | GL_STEREO => StateValue::new(K::Boolean, [0.0]),
+            GL_CLIENT_ATTRIB_STACK_DEPTH => ints(&[self.client_attrib_stack.len() as i64]),
+            GL_MAX_CLIENT_ATTRIB_STACK_DEPTH => ints(&[MAX_CLIENT_ATTRIB_STACK_DEPTH as i64]),
+            GL_CURRENT_SECONDARY_COLOR => {
+                let [r, g, b] = self.current_secondary;
+                norm(&[r, g, b, 1.0])
+            }
+            GL_CURRENT_FOG_COORD => floats(&[self.current_fog_coord]),
+            GL_SCISSOR_BOX => {
+                let (x, y, w, h) = f.scissor;
+                ints(&[x.into(), y.into(), w.into(), h.into()])
+            }
+            GL_ALPHA_TEST_FUNC => enums(&[depth_func_to_gl(f.alpha_func)]),
+            GL_ALPHA_TEST_REF => norm(&[f.alpha_ref]),
+            GL_STENCIL_FUNC => enums(&[depth_func_to_gl(f.stencil_func)]),
+            GL_STENCIL_REF => ints(&[self.stencil_ref_clamped().into()]),
+            // Masks as GLint, as Mesa returns them (the initial all-ones mask reads as −1).
+            GL_STENCIL_VALUE_MASK => ints(&[i64::from(f.stencil_value_mask as i32)]),
+            GL_STENCIL_WRITEMASK => ints(&[i64::from(f.stencil_write_mask as i32)]),
+            GL_STENCIL_FAIL => enums(&[stencil_op_to_gl(f.stencil_fail)]),
+            GL_STENCIL_PASS_DEPTH_FAIL => enums(&[stencil_op_to_gl(f.stencil_depth_fail)]),
+            GL_STENCIL_PASS_DEPTH_PASS => enums(&[stencil_op_to_gl(f.stencil_depth_pass)]),
+            GL_STENCIL_CLEAR_VALUE => ints(&[f.clear_stencil.into()]),
+            GL_BLEND_SRC | GL_BLEND_SRC_RGB => enums(&[blend_factor_to_gl(f.blend_src_rgb)]),
+            GL_BLEND_DST | GL_BLEND_DST_RGB => enums(&[blend_factor_to_gl(f.blend_dst_rgb)]),
+            GL_BLEND_SRC_ALPHA => enums(&[blend_factor_to_gl(f.blend_src_alpha)]),
+            GL_BLEND_DST_ALPHA => enums(&[blend_factor_to_gl(f.blend_dst_alpha)]),
+            GL_BLEND_EQUATION => enums(&[blend_equation_to_gl(f.blend_eq_rgb)]),
+            GL_BLEND_EQUATION_ALPHA => enums(&[blend_equation_to_gl(f.blend_eq_alpha)]),
+            GL_BLEND_COLOR => norm(&f.blend_color),
+            GL_LOGIC_OP_MODE => enums(&[logic_op_to_gl(f.logic_op)]),
+            GL_COLOR_WRITEMASK => StateValue::new(K::Boolean, f.color_mask.map(b)),
+            GL_INDEX_WRITEMASK => ints(&[i64::from(f.index_mask as i32)]),
+            GL_INDEX_CLEAR_VALUE => floats(&[f.clear_index]),
+            GL_ACCUM_CLEAR_VALUE => norm(&f.clear_accum),
+            GL_FOG_MODE => enums(&[fog_mode_to_gl(f.fog_mode)]),
+            GL_FOG_DENSITY => floats(&[f.fog_density]),
+            GL_FOG_START => floats(&[f.fog_start]),
+            GL_FOG_END => floats(&[f.fog_end]),
+            GL_FOG_INDEX => floats(&[f.fog_index]),
+            GL_FOG_COLOR => norm(&f.fog_color),
+            GL_FOG_COORD_SRC => enums(&[f.fog_coord_src.to_gl()]),
+            GL_SAMPLE_COVERAGE_VALUE => floats(&[f.sample_coverage.0]),
+            GL_SAMPLE_COVERAGE_INVERT => StateValue::new(K::Boolean, [b(f.sample_coverage.1)]),
+            hint if HintTarget::from_gl(hint).is_some() => {
+                let t = HintTarget::from_gl(hint).unwrap_or(HintTarget::Fog);
+                enums(&[f.hints[t.index()].to_gl()])
+            }
             GL_DOUBLEBUFFER => StateValue::new(K::Boolean, [b(self.double_buffered)]),
             GL_PACK_ALIGNMENT => ints(&[self.pack_alignment as i64]),
             GL_UNPACK_ALIGNMENT => ints(&[self.unpack_alignment as i64]),
@@ -254,4 +406,26 @@ impl Context {
         };
         Ok(v)
     }
+}
+
+/// GL_EXTENSIONS (see [`Context::get_string`]).
+pub const EXTENSIONS: &str = "GL_EXT_separate_specular_color GL_EXT_rescale_normal GL_ARB_vertex_buffer_object \
+GL_EXT_blend_color GL_EXT_blend_minmax GL_EXT_blend_subtract GL_EXT_blend_func_separate \
+GL_EXT_blend_equation_separate GL_EXT_blend_logic_op GL_NV_blend_square GL_EXT_stencil_wrap \
+GL_EXT_fog_coord GL_EXT_secondary_color";
+
+/// The capabilities of features that are not built, each with what it would do; glEnable
+/// refuses them (GL_INVALID_ENUM and a line on stderr).
+fn not_built(cap: Capability) -> Option<&'static str> {
+    use Capability as C;
+    Some(match cap {
+        C::LineSmooth => "GL_LINE_SMOOTH (antialiased lines)",
+        C::PointSmooth => "GL_POINT_SMOOTH (antialiased points)",
+        C::PolygonSmooth => "GL_POLYGON_SMOOTH (antialiased polygons)",
+        C::PolygonOffsetFill | C::PolygonOffsetLine | C::PolygonOffsetPoint => "polygon offset (glPolygonOffset)",
+        C::LineStipple => "GL_LINE_STIPPLE (stippled lines)",
+        C::PolygonStipple => "GL_POLYGON_STIPPLE (stippled polygons)",
+        C::AutoNormal => "GL_AUTO_NORMAL (evaluators)",
+        _ => return None,
+    })
 }

@@ -63,6 +63,10 @@ impl Context {
         } else {
             Cull::None
         };
+        let scissor = self.enabled.contains(&Capability::ScissorTest).then(|| {
+            let (x, y, w, h) = self.frag.scissor;
+            Scissor { x, y, width: w as u32, height: h as u32 }
+        });
         DrawState {
             viewport: self.viewport,
             depth_range: (self.depth_range.0 as f32, self.depth_range.1 as f32),
@@ -70,43 +74,70 @@ impl Context {
             depth_write: self.depth_mask,
             cull,
             front_ccw: self.front_face == FrontFace::Ccw,
+            scissor,
+            ops: self.fragment_ops(),
         }
+    }
+
+    /// Whether draws take the forward path: per-fragment operations that read the framebuffer
+    /// or discard fragments, an alpha buffer (whose values the deferred path does not compute),
+    /// or a fragment stage beyond the colour (fog).
+    pub(super) fn forward_path(&self) -> bool {
+        !self.fragment_ops().is_plain(self.fb.alpha) || self.enabled.contains(&Capability::Fog)
     }
 
     /// Assembles processed vertices into points, lines, or polygons under a polygon mode other
     /// than GL_FILL, and draws them (filled polygons go straight into the batch, see
-    /// `draw_source`).
-    pub(super) fn rasterize(&mut self, mode: Primitive, layout: Layout, clip: &[Vec4], colors: &[f32]) {
+    /// `draw_source`). Points and lines always go through the per-fragment operations.
+    pub(super) fn rasterize(
+        &mut self,
+        mode: Primitive,
+        layout: Layout,
+        stage: &FragmentStage,
+        forward: bool,
+        clip: &[Vec4],
+        colors: &[f32],
+    ) {
         let n = clip.len();
         let k = layout.floats();
         let flat = self.shade_model == ShadeModel::Flat;
         let state = self.draw_state();
         let of = |i: usize| &colors[i * k..(i + 1) * k];
+        let shader = render::ForwardShader { layout, flat: None, stage, texture: None };
         match assembly::kind(mode) {
             Kind::Points => {
                 self.pending.flush(&mut self.fb);
                 for (i, &c) in clip.iter().enumerate() {
-                    render::point(&mut self.fb, &state, c, layout.color(true, of(i)));
+                    render::point(&mut self.fb, &state, &shader, c, of(i), i as u32);
                 }
             }
             Kind::Lines => {
                 self.pending.flush(&mut self.fb);
                 let fb = &mut self.fb;
+                let mut prim = 0;
                 assembly::for_each_segment(mode, n, |[a, b], provoking| {
-                    let flat_color = flat.then(|| layout.color(true, of(provoking)));
-                    render::line(fb, &state, layout, (clip[a], of(a)), (clip[b], of(b)), flat_color);
+                    let (va, vb) = if flat {
+                        (flat_varyings(layout, of(provoking), of(a)), flat_varyings(layout, of(provoking), of(b)))
+                    } else {
+                        (of(a).to_vec(), of(b).to_vec())
+                    };
+                    render::line(fb, &state, &shader, (clip[a], &va), (clip[b], &vb), prim);
+                    prim += 1;
                 });
             }
-            Kind::Polygons => self.rasterize_polygon_modes(mode, layout, flat, state, clip, colors),
+            Kind::Polygons => self.rasterize_polygon_modes(mode, layout, stage, forward, flat, state, clip, colors),
         }
     }
 
     /// Polygons under glPolygonMode other than GL_FILL on both faces: each polygon's facing picks
     /// its mode; culled polygons are dropped; lines and points take the side's colours.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn rasterize_polygon_modes(
         &mut self,
         mode: Primitive,
         layout: Layout,
+        stage: &FragmentStage,
+        forward: bool,
         flat: bool,
         state: DrawState,
         clip: &[Vec4],
@@ -117,9 +148,13 @@ impl Context {
         let mut polygons: Vec<(Vec<usize>, usize)> = Vec::new();
         assembly::for_each_polygon(mode, clip.len(), |p, v| polygons.push((p.to_vec(), v)));
         let line_state = DrawState { cull: Cull::None, ..state };
+        // The front side's layout, for lines and points of either face: a back face's colours
+        // are moved to the front slot.
+        let one_side = Layout { two_sided: false, ..layout };
+        let shader = render::ForwardShader { layout: one_side, flat: None, stage, texture: None };
         // Where the vertices start in the pending batch, once they are there.
         let mut base: Option<u32> = None;
-        for (polygon, provoking) in polygons {
+        for (prim, (polygon, provoking)) in polygons.into_iter().enumerate() {
             let corners: Vec<Vec4> = polygon.iter().map(|&i| clip[i]).collect();
             let front = (render::window_area(&state, &corners) > 0.0) == state.front_ccw;
             let culled = match state.cull {
@@ -131,10 +166,19 @@ impl Context {
             if culled {
                 continue;
             }
-            let side_color = |i: usize| layout.color(front, of(i));
+            // A vertex's varyings for a line or point of this face: its side's colours (the
+            // provoking vertex's in flat shading), then the rest.
+            let side = |i: usize| -> Vec<f32> {
+                let c = of(if flat { provoking } else { i });
+                let s = layout.side_floats();
+                let o = if layout.two_sided && !front { s } else { 0 };
+                let mut v = c[o..o + s].to_vec();
+                v.extend_from_slice(&of(i)[layout.color_floats()..]);
+                v
+            };
             match self.polygon_mode[usize::from(!front)] {
                 PolygonMode::Fill => {
-                    self.pending.prepare(&mut self.fb, state, layout, flat);
+                    self.pending.prepare(&mut self.fb, state, layout, flat, stage, forward);
                     let b = *base.get_or_insert_with(|| self.pending.add_vertices(clip, colors));
                     assembly::for_each_triangle_of(&polygon, |t| {
                         self.pending.add_triangle(t.map(|i| b + i as u32), of(provoking));
@@ -143,28 +187,28 @@ impl Context {
                 PolygonMode::Line => {
                     self.pending.flush(&mut self.fb);
                     base = None;
-                    // The varyings of a back face's side, moved to the front slot for the line.
-                    let side = |i: usize| -> Vec<f32> {
-                        let v = of(i);
-                        if layout.two_sided && !front { v[layout.side_floats()..].to_vec() } else { v.to_vec() }
-                    };
-                    let one_side = Layout { two_sided: false, ..layout };
                     for e in 0..polygon.len() {
                         let (a, b) = (polygon[e], polygon[(e + 1) % polygon.len()]);
-                        let flat_color = flat.then(|| side_color(provoking));
                         let (va, vb) = (side(a), side(b));
-                        render::line(&mut self.fb, &line_state, one_side, (clip[a], &va), (clip[b], &vb), flat_color);
+                        render::line(&mut self.fb, &line_state, &shader, (clip[a], &va), (clip[b], &vb), prim as u32);
                     }
                 }
                 PolygonMode::Point => {
                     self.pending.flush(&mut self.fb);
                     base = None;
                     for &i in &polygon {
-                        let c = if flat { side_color(provoking) } else { side_color(i) };
-                        render::point(&mut self.fb, &line_state, clip[i], c);
+                        render::point(&mut self.fb, &line_state, &shader, clip[i], &side(i), prim as u32);
                     }
                 }
             }
         }
     }
+}
+
+/// A line end's varyings in flat shading: the provoking vertex's colours, the end's own rest.
+fn flat_varyings(layout: Layout, provoking: &[f32], end: &[f32]) -> Vec<f32> {
+    let n = layout.color_floats();
+    let mut v = provoking[..n].to_vec();
+    v.extend_from_slice(&end[n..]);
+    v
 }

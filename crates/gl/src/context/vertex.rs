@@ -188,7 +188,14 @@ impl Context {
             return;
         }
         let material = (self.snapshots.len() - 1) as u32;
-        self.vertices.push(VertexIn { obj, normal: self.current_normal, color: self.current_color, material });
+        self.vertices.push(VertexIn {
+            obj,
+            normal: self.current_normal,
+            color: self.current_color,
+            material,
+            secondary: self.current_secondary,
+            fog: self.current_fog_coord,
+        });
     }
 
     /// glNormal3f: the current normal.
@@ -238,7 +245,13 @@ impl Context {
             return;
         }
         let lit = self.enabled.contains(&Capability::Lighting);
-        let layout = Layout { separate: lit && self.separate_specular, two_sided: lit && self.two_side };
+        // GL 1.5 §3.9: with lighting on the colour sum is always applied (the secondary colour
+        // is the separate specular sum, or none); off, it is GL_COLOR_SUM's choice.
+        let color_sum = if lit { self.separate_specular } else { self.enabled.contains(&Capability::ColorSum) };
+        let forward = self.forward_path();
+        let fog = forward && self.enabled.contains(&Capability::Fog);
+        let layout = Layout { separate: color_sum, two_sided: lit && self.two_side, alpha: forward, fog, tex_units: 0 };
+        let frag_stage = FragmentStage { fog: self.fog_stage() };
         let model = LightingModel {
             ambient: crate::lighting::rgb(self.model_ambient),
             local_viewer: self.local_viewer,
@@ -274,6 +287,7 @@ impl Context {
                 batched: &batched,
             }),
             layout,
+            fog_from_depth: self.frag.fog_coord_src == FogCoordSource::FragmentDepth,
         };
         let k = layout.floats();
         let fill = assembly::kind(mode) == Kind::Polygons && self.polygon_mode == [PolygonMode::Fill; 2];
@@ -281,7 +295,7 @@ impl Context {
             // The common case: lit vertices go straight into the pending batch.
             let flat = self.shade_model == ShadeModel::Flat;
             let state = self.draw_state();
-            self.pending.prepare(&mut self.fb, state, layout, flat);
+            self.pending.prepare(&mut self.fb, state, layout, flat, &frag_stage, forward);
             let unique = if indices.is_some() { stage.run_each(source) } else { stage.run_unique(source) };
             let base = self.pending.add_vertices(&unique.clip, &unique.colors);
             let remap = |i: usize| base + indices.map_or_else(|| unique.remap[i], |idx| idx[i]);
@@ -304,7 +318,7 @@ impl Context {
         let mut colors = vec![0.0f32; n * k];
         stage.run(source, &mut clip, &mut colors);
         match self.render_mode {
-            RenderMode::Render => self.rasterize(mode, layout, &clip, &colors),
+            RenderMode::Render => self.rasterize(mode, layout, &frag_stage, forward, &clip, &colors),
             RenderMode::Feedback => {
                 let mut scratch = Vec::new();
                 let alphas: Vec<f32> = source.chunk(0..n, &mut scratch).iter().map(|v| stage.alpha(v)).collect();

@@ -1,0 +1,648 @@
+//! The forward path: every fragment of every triangle is shaded and taken through the
+//! per-fragment operations ([`crate::fragment`]) in primitive order, as GL describes it. The
+//! deferred path of [`super`] shades only the last visible fragment of each pixel, which is
+//! equivalent only when nothing reads the framebuffer or discards fragments; draws with
+//! blending, the alpha or stencil test, a logic op, a colour mask, an alpha buffer, fog or
+//! textures come here.
+//!
+//! Triangles are set up and binned exactly as for the deferred path; each band of rows is one
+//! task, its triangles in submission order, so the image does not depend on the number of
+//! threads. Within a triangle's row run the operations follow [`crate::fragment::process`]:
+//! depth and the varyings are computed with the deferred path's arithmetic, and without an alpha
+//! test the stencil and depth tests run before shading (their results do not depend on the
+//! colour), so only fragments that reach the blend are shaded.
+
+use super::*;
+use crate::fragment::{Blend, BlendEquation, BlendFactor, FragmentOps, mul8, to_unorm8};
+
+/// Most varyings a vertex may carry on the forward path (colours of both sides, the fog
+/// coordinate, four texture units of four coordinates).
+pub const MAX_FORWARD_VARYINGS: usize = 48;
+
+/// Pixels of a row run processed together.
+const BLOCK: usize = 64;
+
+/// A fragment as the forward path hands it to a [`FragmentShader`].
+#[derive(Clone, Copy, Debug)]
+pub struct Fragment<'a> {
+    /// Window x of the pixel.
+    pub x: i32,
+    /// Window y of the pixel (up).
+    pub y: i32,
+    /// Window depth.
+    pub z: f32,
+    /// Whether the primitive is front-facing (polygons; lines and points are).
+    pub front: bool,
+    /// The primitive's index: the triangle's in the batch, or the line's or point's as the
+    /// caller of [`process_fragment`] numbers it.
+    pub prim: u32,
+    /// The varyings at the pixel centre, perspective-correct.
+    pub varyings: &'a [f32],
+    planes: Option<Planes<'a>>,
+}
+
+/// A triangle's interpolation, for [`Fragment::varyings_at`].
+#[derive(Clone, Copy, Debug)]
+struct Planes<'a> {
+    interp: &'a Interp,
+    verts: &'a [[f32; MAX_FORWARD_VARYINGS]; 3],
+}
+
+impl Planes<'_> {
+    /// The barycentric weights at pixel (x, y), with the deferred path's arithmetic.
+    #[inline(always)]
+    fn weights(&self, x: i32, y: i32) -> [f32; 3] {
+        let s = self.interp;
+        let dx = (x - i32::from(s.x0)) as f32;
+        let dy = (y - i32::from(s.y0)) as f32;
+        let l1 = s.l1[0] * dx + s.l1[1] * dy + s.l1[2];
+        let l2 = s.l2[0] * dx + s.l2[1] * dy + s.l2[2];
+        let wl = [(1.0 - l1 - l2) * s.inv_w[0], l1 * s.inv_w[1], l2 * s.inv_w[2]];
+        let inv = 1.0 / (wl[0] + wl[1] + wl[2]);
+        [wl[0] * inv, wl[1] * inv, wl[2] * inv]
+    }
+}
+
+impl Fragment<'_> {
+    /// A fragment of a line or point, whose varyings are constant for [`Fragment::varyings_at`].
+    #[must_use]
+    pub fn new(x: i32, y: i32, z: f32, front: bool, prim: u32, varyings: &[f32]) -> Fragment<'_> {
+        Fragment { x, y, z, front, prim, varyings, planes: None }
+    }
+
+    /// Varyings `first..first + out.len()` at pixel (x, y) of the same primitive, with the
+    /// arithmetic of [`Fragment::varyings`] (a triangle's planes extend past its edges, so that
+    /// the pixels of a 2×2 quad that the triangle does not cover have values, as a GPU's helper
+    /// pixels do). For lines and points: the fragment's own values.
+    pub fn varyings_at(&self, x: i32, y: i32, first: usize, out: &mut [f32]) {
+        match &self.planes {
+            Some(p) => {
+                let b = p.weights(x, y);
+                for (k, o) in out.iter_mut().enumerate() {
+                    let k = first + k;
+                    *o = b[0] * p.verts[0][k] + b[1] * p.verts[1][k] + b[2] * p.verts[2][k];
+                }
+            }
+            None => out.copy_from_slice(&self.varyings[first..first + out.len()]),
+        }
+    }
+}
+
+/// Computes the colour of a fragment on the forward path.
+pub trait FragmentShader: Sync {
+    /// The fragment's RGBA, each in [0, 1] (values outside are clamped when stored).
+    fn shade(&self, frag: &Fragment<'_>) -> [f32; 4];
+}
+
+/// Draws `batch` into `fb` with `shader` through every per-fragment operation of `state`.
+pub fn draw_triangles_forward<F: FragmentShader>(
+    fb: &mut Rgba8Framebuffer,
+    state: &DrawState,
+    batch: &Batch<'_>,
+    shader: &F,
+) {
+    let (width, height) = (fb.width, fb.height);
+    let band_px = BAND_ROWS as usize * width as usize;
+    let alpha = fb.alpha;
+    // GL 1.5 §4.1.5: without a stencil buffer the stencil test always passes and nothing is
+    // written.
+    let mut ops = state.ops;
+    if fb.stencil.is_empty() {
+        ops.stencil = None;
+    }
+    let Rgba8Framebuffer { color, depth, stencil, .. } = fb;
+    for_each_pass(width, height, state, batch, MAX_FORWARD_VARYINGS, |chunks| {
+        let ctx = ForwardBand { chunks, batch, state, ops: &ops, shader, width: width as usize, alpha };
+        let rows = color.par_chunks_mut(band_px).zip(depth.par_chunks_mut(band_px)).enumerate();
+        if stencil.is_empty() {
+            rows.for_each(|(band, (color, depth))| ctx.band(band, color, depth, &mut []));
+        } else {
+            rows.zip(stencil.par_chunks_mut(band_px))
+                .for_each(|((band, (color, depth)), stencil)| ctx.band(band, color, depth, stencil));
+        }
+    });
+}
+
+/// What a band of the forward path reads.
+struct ForwardBand<'a, F> {
+    chunks: &'a [SetupChunk],
+    batch: &'a Batch<'a>,
+    state: &'a DrawState,
+    ops: &'a FragmentOps,
+    shader: &'a F,
+    width: usize,
+    alpha: bool,
+}
+
+impl<F: FragmentShader> ForwardBand<'_, F> {
+    fn band(&self, band: usize, color: &mut [[u8; 4]], depth: &mut [f32], stencil: &mut [u8]) {
+        let y_base = (band as u32 * BAND_ROWS) as i32;
+        let rows = color.len() / self.width;
+        let y_top = y_base + rows as i32 - 1;
+        let stride = self.batch.stride;
+        let mut verts = [[0f32; MAX_FORWARD_VARYINGS]; 3];
+        for chunk in self.chunks {
+            for &t in &chunk.bins[band] {
+                let cov = &chunk.coverage[t as usize];
+                let interp = &chunk.interp[t as usize];
+                for (dst, &r) in verts.iter_mut().zip(&interp.verts) {
+                    dst[..stride].copy_from_slice(vertex_varyings(self.batch, chunk, r));
+                }
+                let planes = Planes { interp, verts: &verts };
+                let (ya, yb) = (i32::from(cov.y0).max(y_base), i32::from(cov.y1).min(y_top));
+                for_each_covered_row(cov, ya, yb, |y, xa, xb| {
+                    let base = (y - y_base) as usize * self.width;
+                    let mut x = xa;
+                    while x <= xb {
+                        let end = (x + BLOCK as i32 - 1).min(xb);
+                        let r = base + x as usize..=base + end as usize;
+                        let st = if stencil.is_empty() { &mut [][..] } else { &mut stencil[r.clone()] };
+                        self.run(cov, &planes, y, x, &mut color[r.clone()], &mut depth[r], st);
+                        x = end + 1;
+                    }
+                });
+            }
+        }
+    }
+
+    /// Pixels x0.. of row y (at most [`BLOCK`]) of one triangle: their colour, depth and
+    /// stencil slices.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn run(
+        &self,
+        cov: &Coverage,
+        planes: &Planes<'_>,
+        y: i32,
+        x0: i32,
+        color: &mut [[u8; 4]],
+        depth: &mut [f32],
+        stencil: &mut [u8],
+    ) {
+        let n = color.len();
+        let ops = self.ops;
+        // Window depth, with the deferred path's arithmetic (see `cover`).
+        let zy = cov.z[1] * (y - i32::from(cov.y0)) as f32;
+        let dx0 = x0 - i32::from(cov.x0);
+        let mut z = [0f32; BLOCK];
+        for (k, z) in z.iter_mut().enumerate().take(n) {
+            *z = (cov.z[0] * (dx0 + k as i32) as f32 + zy + cov.z[2]).clamp(0.0, 1.0);
+        }
+        let mut alive = [true; BLOCK];
+        let mut src = [[0u8; 4]; BLOCK];
+        let mut shaded = false;
+        if let Some((func, reference)) = ops.alpha_test {
+            // The alpha test comes before the stencil and depth tests, which write.
+            self.shade(planes, y, x0, &z[..n], &alive[..n], &mut src[..n]);
+            shaded = true;
+            for (a, s) in alive.iter_mut().zip(&src).take(n) {
+                *a = func.compare(s[3], reference);
+            }
+        }
+        if let Some(s) = &ops.stencil {
+            for k in 0..n {
+                if !alive[k] {
+                    continue;
+                }
+                let stored = stencil[k];
+                if !s.passes(stored) {
+                    stencil[k] = s.update(s.fail, stored);
+                    alive[k] = false;
+                    continue;
+                }
+                let pass = self.state.depth_test.is_none_or(|f| f.passes(z[k], depth[k]));
+                if pass {
+                    if self.state.depth_test.is_some() && self.state.depth_write {
+                        depth[k] = z[k];
+                    }
+                    stencil[k] = s.update(s.depth_pass, stored);
+                } else {
+                    stencil[k] = s.update(s.depth_fail, stored);
+                    alive[k] = false;
+                }
+            }
+        } else if let Some(func) = self.state.depth_test {
+            let write = self.state.depth_write;
+            match func {
+                DepthFunc::Less => depth_lanes(&z[..n], depth, &mut alive[..n], write, |a, b| a < b),
+                DepthFunc::LessEqual => depth_lanes(&z[..n], depth, &mut alive[..n], write, |a, b| a <= b),
+                f => depth_lanes(&z[..n], depth, &mut alive[..n], write, |a, b| f.passes(a, b)),
+            }
+        }
+        if !shaded {
+            self.shade(planes, y, x0, &z[..n], &alive[..n], &mut src[..n]);
+        }
+        combine_run(ops, &src[..n], &alive[..n], color, self.alpha);
+    }
+
+    /// The 8-bit colours of the pixels of a run that are `alive`.
+    #[inline(always)]
+    fn shade(&self, planes: &Planes<'_>, y: i32, x0: i32, z: &[f32], alive: &[bool], out: &mut [[u8; 4]]) {
+        let stride = self.batch.stride;
+        let mut vary = [0f32; MAX_FORWARD_VARYINGS];
+        let s = planes.interp;
+        for (k, out) in out.iter_mut().enumerate() {
+            if !alive[k] {
+                continue;
+            }
+            let x = x0 + k as i32;
+            let b = planes.weights(x, y);
+            for (j, v) in vary.iter_mut().enumerate().take(stride) {
+                *v = b[0] * planes.verts[0][j] + b[1] * planes.verts[1][j] + b[2] * planes.verts[2][j];
+            }
+            let frag = Fragment {
+                x,
+                y,
+                z: z[k],
+                front: s.front,
+                prim: s.tri_idx,
+                varyings: &vary[..stride],
+                planes: Some(*planes),
+            };
+            *out = self.shader.shade(&frag).map(to_unorm8);
+        }
+    }
+}
+
+/// The depth test of a run in lanes (as the deferred path's `cover`): `alive` keeps the pixels
+/// that pass, whose depth is written where `write` holds.
+#[inline(always)]
+fn depth_lanes(z: &[f32], depth: &mut [f32], alive: &mut [bool], write: bool, passes: impl Fn(f32, f32) -> bool) {
+    for ((z, d), a) in z.iter().zip(depth.iter_mut()).zip(alive.iter_mut()) {
+        let pass = passes(*z, *d);
+        if write && pass {
+            *d = *z;
+        }
+        *a = pass;
+    }
+}
+
+/// Blending (or the logic op) and the colour mask of a run's `alive` pixels into `color`.
+#[inline(always)]
+fn combine_run(ops: &FragmentOps, src: &[[u8; 4]], alive: &[bool], color: &mut [[u8; 4]], alpha: bool) {
+    if ops.logic_op.is_none()
+        && let Some(b) = &ops.blend
+    {
+        let mut out = [[0u8; 4]; BLOCK];
+        let n = src.len();
+        blend_run(b, src, color, &mut out[..n]);
+        for k in 0..n {
+            if alive[k] {
+                color[k] = mask(ops.color_mask, out[k], color[k], alpha);
+            }
+        }
+        return;
+    }
+    for k in 0..src.len() {
+        if alive[k] {
+            color[k] = ops.combine(src[k], color[k], alpha);
+        }
+    }
+}
+
+/// The colour mask: channels that are off keep the stored value; alpha is 255 without an alpha
+/// buffer.
+#[inline(always)]
+fn mask(m: [bool; 4], c: [u8; 4], d: [u8; 4], alpha: bool) -> [u8; 4] {
+    let mut out: [u8; 4] = std::array::from_fn(|ch| if m[ch] { c[ch] } else { d[ch] });
+    if !alpha {
+        out[3] = 255;
+    }
+    out
+}
+
+/// [`Blend::apply`] of every pixel of a run: the factors chosen once per run, then each
+/// channel computed over the run's pixels (which vectorises), with the same 8-bit operations.
+#[inline(always)]
+fn blend_run(b: &Blend, src: &[[u8; 4]], dst: &[[u8; 4]], out: &mut [[u8; 4]]) {
+    let n = src.len();
+    let mut fs = [0u8; BLOCK];
+    let mut fd = [0u8; BLOCK];
+    for ch in 0..4 {
+        let (sf, df, eq) =
+            if ch < 3 { (b.src_rgb, b.dst_rgb, b.eq_rgb) } else { (b.src_alpha, b.dst_alpha, b.eq_alpha) };
+        if !matches!(eq, BlendEquation::Min | BlendEquation::Max) {
+            factor_run(sf, ch, src, dst, b.color, &mut fs[..n]);
+            factor_run(df, ch, src, dst, b.color, &mut fd[..n]);
+        }
+        match eq {
+            BlendEquation::Add => {
+                for k in 0..n {
+                    out[k][ch] = mul8(src[k][ch], fs[k]).saturating_add(mul8(dst[k][ch], fd[k]));
+                }
+            }
+            BlendEquation::Subtract => {
+                for k in 0..n {
+                    out[k][ch] = mul8(src[k][ch], fs[k]).saturating_sub(mul8(dst[k][ch], fd[k]));
+                }
+            }
+            BlendEquation::ReverseSubtract => {
+                for k in 0..n {
+                    out[k][ch] = mul8(dst[k][ch], fd[k]).saturating_sub(mul8(src[k][ch], fs[k]));
+                }
+            }
+            BlendEquation::Min => {
+                for k in 0..n {
+                    out[k][ch] = src[k][ch].min(dst[k][ch]);
+                }
+            }
+            BlendEquation::Max => {
+                for k in 0..n {
+                    out[k][ch] = src[k][ch].max(dst[k][ch]);
+                }
+            }
+        }
+    }
+}
+
+/// [`BlendFactor::value`] of channel `ch` for every pixel of a run.
+#[inline(always)]
+fn factor_run(f: BlendFactor, ch: usize, s: &[[u8; 4]], d: &[[u8; 4]], c: [u8; 4], out: &mut [u8]) {
+    let n = out.len();
+    match f {
+        BlendFactor::Zero => out.fill(0),
+        BlendFactor::One => out.fill(255),
+        BlendFactor::SrcColor => (0..n).for_each(|k| out[k] = s[k][ch]),
+        BlendFactor::OneMinusSrcColor => (0..n).for_each(|k| out[k] = 255 - s[k][ch]),
+        BlendFactor::DstColor => (0..n).for_each(|k| out[k] = d[k][ch]),
+        BlendFactor::OneMinusDstColor => (0..n).for_each(|k| out[k] = 255 - d[k][ch]),
+        BlendFactor::SrcAlpha => (0..n).for_each(|k| out[k] = s[k][3]),
+        BlendFactor::OneMinusSrcAlpha => (0..n).for_each(|k| out[k] = 255 - s[k][3]),
+        BlendFactor::DstAlpha => (0..n).for_each(|k| out[k] = d[k][3]),
+        BlendFactor::OneMinusDstAlpha => (0..n).for_each(|k| out[k] = 255 - d[k][3]),
+        BlendFactor::ConstantColor => out.fill(c[ch]),
+        BlendFactor::OneMinusConstantColor => out.fill(255 - c[ch]),
+        BlendFactor::ConstantAlpha => out.fill(c[3]),
+        BlendFactor::OneMinusConstantAlpha => out.fill(255 - c[3]),
+        BlendFactor::SrcAlphaSaturate => {
+            if ch == 3 {
+                out.fill(255);
+            } else {
+                (0..n).for_each(|k| out[k] = s[k][3].min(255 - d[k][3]));
+            }
+        }
+    }
+}
+
+/// One fragment of a line or point through the per-fragment operations: `shader` gives its
+/// colour (after the alpha test's place in the order, so that a fragment the scissor rejects is
+/// not shaded). `bounds` are the state's ([`DrawState::bounds`]).
+pub fn process_fragment<F: FragmentShader>(
+    fb: &mut Rgba8Framebuffer,
+    state: &DrawState,
+    bounds: (i32, i32, i32, i32),
+    frag: &Fragment<'_>,
+    shader: &F,
+) -> crate::fragment::Outcome {
+    let (x0, y0, x1, y1) = bounds;
+    if frag.x < x0 || frag.x > x1 || frag.y < y0 || frag.y > y1 {
+        return crate::fragment::Outcome::Owned;
+    }
+    let st = crate::fragment::FragmentState {
+        bounds,
+        depth_test: state.depth_test,
+        depth_write: state.depth_write,
+        ops: &state.ops,
+    };
+    crate::fragment::process(fb, &st, frag.x, frag.y, frag.z, shader.shade(frag))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fragment::{FragmentState, LogicOp, Stencil, StencilOp, process};
+    use crate::framebuffer::Buffers;
+
+    /// A deterministic generator (SplitMix64).
+    fn next(seed: &mut u64) -> u64 {
+        *seed = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = *seed;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    fn unit(seed: &mut u64) -> f32 {
+        (next(seed) >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    /// RGBA varyings as the colour.
+    struct Rgba;
+
+    impl FragmentShader for Rgba {
+        fn shade(&self, f: &Fragment<'_>) -> [f32; 4] {
+            [f.varyings[0], f.varyings[1], f.varyings[2], f.varyings[3]]
+        }
+    }
+
+    impl Shader<[u8; 4]> for Rgba {
+        fn shade(&self, _: u32, _: bool, v: &[f32]) -> [u8; 4] {
+            [to_unorm8(v[0]), to_unorm8(v[1]), to_unorm8(v[2]), 255]
+        }
+    }
+
+    /// Random triangles (some clipped, some behind others) with random RGBA corners.
+    fn scene(seed: &mut u64, n: usize) -> (Vec<Vec4>, Vec<f32>, Vec<[u32; 3]>) {
+        let mut clip = Vec::new();
+        let mut vary = Vec::new();
+        let mut tris = Vec::new();
+        for t in 0..n {
+            for _ in 0..3 {
+                let w = 0.5 + unit(seed) * 2.0;
+                let (x, y, z) = (unit(seed) * 2.6 - 1.3, unit(seed) * 2.6 - 1.3, unit(seed) * 2.2 - 1.1);
+                clip.push(Vec4::new(x * w, y * w, z * w, w));
+                for _ in 0..4 {
+                    vary.push(unit(seed));
+                }
+            }
+            tris.push([3 * t as u32, 3 * t as u32 + 1, 3 * t as u32 + 2]);
+        }
+        (clip, vary, tris)
+    }
+
+    /// The reference: each set-up triangle in order, each covered pixel through
+    /// `fragment::process`, with the colour from the varyings at the pixel.
+    fn reference(fb: &mut Rgba8Framebuffer, state: &DrawState, batch: &Batch<'_>) {
+        let bounds = state.bounds(fb.width, fb.height).expect("on screen");
+        let mut ops = state.ops;
+        if fb.stencil.is_empty() {
+            ops.stencil = None;
+        }
+        let st = FragmentState { bounds, depth_test: state.depth_test, depth_write: state.depth_write, ops: &ops };
+        for_each_pass(fb.width, fb.height, state, batch, MAX_FORWARD_VARYINGS, |chunks| {
+            for chunk in chunks {
+                for (cov, interp) in chunk.coverage.iter().zip(&chunk.interp) {
+                    let mut verts = [[0f32; MAX_FORWARD_VARYINGS]; 3];
+                    for (dst, &r) in verts.iter_mut().zip(&interp.verts) {
+                        dst[..batch.stride].copy_from_slice(vertex_varyings(batch, chunk, r));
+                    }
+                    let planes = Planes { interp, verts: &verts };
+                    for_each_covered(cov, cov.y0.into(), cov.y1.into(), |x, y| {
+                        let z = (cov.z[0] * (x - i32::from(cov.x0)) as f32
+                            + cov.z[1] * (y - i32::from(cov.y0)) as f32
+                            + cov.z[2])
+                            .clamp(0.0, 1.0);
+                        let mut v = [0f32; 4];
+                        let frag = Fragment { x, y, z, front: true, prim: 0, varyings: &[], planes: Some(planes) };
+                        frag.varyings_at(x, y, 0, &mut v);
+                        process(fb, &st, x, y, z, v);
+                    });
+                }
+            }
+        });
+    }
+
+    fn states(seed: &mut u64, w: u32, h: u32) -> Vec<DrawState> {
+        let base = DrawState::new(w, h);
+        let blend = |sf, df, eq| Blend {
+            src_rgb: sf,
+            dst_rgb: df,
+            src_alpha: BlendFactor::One,
+            dst_alpha: BlendFactor::OneMinusSrcAlpha,
+            eq_rgb: eq,
+            eq_alpha: BlendEquation::Add,
+            color: [60, 120, 180, 90],
+        };
+        let stencil = Stencil {
+            func: DepthFunc::NotEqual,
+            reference: 3,
+            value_mask: 0x7,
+            fail: StencilOp::Incr,
+            depth_fail: StencilOp::Invert,
+            depth_pass: StencilOp::DecrWrap,
+            write_mask: 0xfd,
+        };
+        let _ = seed;
+        vec![
+            DrawState {
+                ops: FragmentOps {
+                    blend: Some(blend(BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha, BlendEquation::Add)),
+                    ..FragmentOps::default()
+                },
+                ..base
+            },
+            DrawState {
+                depth_test: None,
+                ops: FragmentOps {
+                    blend: Some(blend(
+                        BlendFactor::DstColor,
+                        BlendFactor::ConstantAlpha,
+                        BlendEquation::ReverseSubtract,
+                    )),
+                    color_mask: [true, false, true, true],
+                    ..FragmentOps::default()
+                },
+                ..base
+            },
+            DrawState {
+                depth_test: Some(DepthFunc::GreaterEqual),
+                depth_write: false,
+                scissor: Some(Scissor { x: 5, y: -3, width: 30, height: 25 }),
+                ops: FragmentOps {
+                    alpha_test: Some((DepthFunc::Greater, 100)),
+                    stencil: Some(stencil),
+                    blend: Some(blend(BlendFactor::SrcAlphaSaturate, BlendFactor::One, BlendEquation::Max)),
+                    ..FragmentOps::default()
+                },
+                ..base
+            },
+            DrawState {
+                ops: FragmentOps {
+                    stencil: Some(Stencil { func: DepthFunc::Always, ..stencil }),
+                    logic_op: Some(LogicOp::Xor),
+                    blend: Some(blend(BlendFactor::One, BlendFactor::One, BlendEquation::Add)),
+                    ..FragmentOps::default()
+                },
+                ..base
+            },
+            DrawState {
+                depth_test: None,
+                ops: FragmentOps { stencil: Some(stencil), ..FragmentOps::default() },
+                ..base
+            },
+        ]
+    }
+
+    #[test]
+    fn the_forward_path_equals_the_reference_fragment_by_fragment_at_any_thread_count() {
+        let (w, h) = (45u32, 38u32);
+        let mut seed = 5;
+        let (clip, vary, tris) = scene(&mut seed, 60);
+        let batch = Batch { clip: &clip, varyings: &vary, stride: 4, triangles: &tris };
+        for (i, state) in states(&mut seed, w, h).iter().enumerate() {
+            for buffers in [Buffers { alpha: true, stencil: true }, Buffers::default()] {
+                let start = |fb: &mut Rgba8Framebuffer| {
+                    for (k, c) in fb.color.iter_mut().enumerate() {
+                        *c =
+                            [(k * 7) as u8, (k * 13) as u8, (k * 29) as u8, if fb.alpha { (k * 3) as u8 } else { 255 }];
+                    }
+                    for (k, s) in fb.stencil.iter_mut().enumerate() {
+                        *s = (k % 11) as u8;
+                    }
+                };
+                let mut expect = Rgba8Framebuffer::new(w, h, buffers);
+                start(&mut expect);
+                reference(&mut expect, state, &batch);
+                for threads in [1, 2, 7] {
+                    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a pool");
+                    let mut fb = Rgba8Framebuffer::new(w, h, buffers);
+                    start(&mut fb);
+                    pool.install(|| draw_triangles_forward(&mut fb, state, &batch, &Rgba));
+                    assert!(fb.color == expect.color, "state {i}, {buffers:?}, {threads} threads: colour");
+                    assert!(fb.depth == expect.depth, "state {i}: depth");
+                    assert!(fb.stencil == expect.stencil, "state {i}: stencil");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn plain_operations_on_the_forward_path_give_the_deferred_paths_pixels() {
+        let (w, h) = (50u32, 40u32);
+        let mut seed = 9;
+        let (clip, mut vary, tris) = scene(&mut seed, 80);
+        for v in vary.chunks_mut(4) {
+            v[3] = 1.0;
+        }
+        let batch = Batch { clip: &clip, varyings: &vary, stride: 4, triangles: &tris };
+        for state in [
+            DrawState::new(w, h),
+            DrawState { depth_test: Some(DepthFunc::Always), depth_write: false, ..DrawState::new(w, h) },
+        ] {
+            let mut forward = Rgba8Framebuffer::new(w, h, Buffers::default());
+            draw_triangles_forward(&mut forward, &state, &batch, &Rgba);
+            let mut deferred = Rgba8Framebuffer::new(w, h, Buffers::default());
+            draw_triangles_rgba8(&mut deferred, &state, &batch, &Rgba);
+            assert!(forward.color == deferred.color && forward.depth == deferred.depth);
+            let drawn = forward.color.iter().filter(|c| **c != [0, 0, 0, 255]).count();
+            assert!(drawn > 500, "{drawn} pixels drawn");
+        }
+    }
+
+    #[test]
+    fn helper_pixels_extend_the_triangles_planes() {
+        // A triangle's varyings at a pixel it does not cover continue its linear planes (here
+        // w = 1, so the varying is affine in the window position).
+        let clip = [Vec4::new(-1.0, -1.0, 0.0, 1.0), Vec4::new(1.0, -1.0, 0.0, 1.0), Vec4::new(-1.0, 1.0, 0.0, 1.0)];
+        let vary = [0.0, 0.0, 0.0, 1.0, 8.0, 0.0, 0.0, 1.0, 0.0, 8.0, 0.0, 1.0];
+        struct Probe(std::sync::Mutex<Vec<(i32, i32, [f32; 2])>>);
+        impl FragmentShader for Probe {
+            fn shade(&self, f: &Fragment<'_>) -> [f32; 4] {
+                let mut v = [0.0; 2];
+                f.varyings_at(7, 7, 0, &mut v);
+                self.0.lock().expect("not poisoned").push((f.x, f.y, v));
+                [0.0; 4]
+            }
+        }
+        let probe = Probe(std::sync::Mutex::new(Vec::new()));
+        let batch = Batch { clip: &clip, varyings: &vary, stride: 4, triangles: &[[0, 1, 2]] };
+        let mut fb = Rgba8Framebuffer::new(8, 8, Buffers::default());
+        draw_triangles_forward(&mut fb, &DrawState::new(8, 8), &batch, &probe);
+        let seen = probe.0.into_inner().expect("not poisoned");
+        assert!(!seen.is_empty());
+        for (_, _, v) in seen {
+            // Pixel (7, 7)'s centre is (7.5, 7.5): 7.5/8 · 8 = 7.5 in each, outside the triangle.
+            assert!((v[0] - 7.5).abs() < 1e-4 && (v[1] - 7.5).abs() < 1e-4, "{v:?}");
+        }
+    }
+}
