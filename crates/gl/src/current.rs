@@ -486,7 +486,7 @@ impl SurfaceAccess<'_> {
     }
 
     /// Calls `f` with the front buffer.
-    pub fn with_front<R>(&mut self, f: impl FnOnce(&illum_raster::Framebuffer) -> R) -> R {
+    pub fn with_front<R>(&mut self, f: impl FnOnce(&illum_raster::Rgba8Framebuffer) -> R) -> R {
         match self {
             SurfaceAccess::Context(c) => c.with_front(f),
             SurfaceAccess::Buffers(b) => f(b.shown()),
@@ -524,7 +524,7 @@ mod tests {
         // Drawn here, released, and current on another thread with its drawable's contents.
         with_current(|c| {
             c.clear_color(0.0, 1.0, 0.0, 1.0);
-            c.clear(ClearBuffers { color: true, depth: true });
+            c.clear(ClearBuffers { color: true, depth: true, stencil: false });
         });
         make_context_current(None, None, None).expect("released");
         assert_eq!(with_current(|c| c.width()), 0, "nothing current");

@@ -30,7 +30,7 @@ use std::path::PathBuf;
 use illum_core::Image;
 use illum_imageio::Transfer;
 
-use crate::Context;
+use crate::{Context, Visual};
 
 /// A GLUT callback without arguments (display, idle).
 pub type VoidCallback = extern "C" fn();
@@ -41,6 +41,10 @@ pub type TimerCallback = extern "C" fn(c_int);
 
 /// GLUT_DOUBLE.
 pub const GLUT_DOUBLE: u32 = 0x0002;
+/// glutInitDisplayMode's GLUT_ALPHA: an alpha buffer.
+pub const GLUT_ALPHA: u32 = 0x0008;
+/// glutInitDisplayMode's GLUT_STENCIL: a stencil buffer.
+pub const GLUT_STENCIL: u32 = 0x0020;
 /// GLUT_WINDOW_WIDTH.
 pub const GLUT_WINDOW_WIDTH: u32 = 0x0066;
 /// GLUT_WINDOW_HEIGHT.
@@ -346,8 +350,12 @@ pub fn init_window_position(x: i32, y: i32) {
 /// only, said on stderr). A size over the limits ([`check_window_size`], or a bad ILLUM_SIZE)
 /// ends the program with status 1 and a message, as freeglut ends it for a fatal error.
 pub fn create_window(title: &str) -> i32 {
-    let (init, double, existing) =
-        with_glut(|g| (g.init_size, g.display_mode & GLUT_DOUBLE != 0, g.window.as_ref().map(|w| w.n_windows)));
+    let (init, visual, existing) = with_glut(|g| {
+        let m = g.display_mode;
+        let visual =
+            Visual { double: m & GLUT_DOUBLE != 0, alpha: m & GLUT_ALPHA != 0, stencil: m & GLUT_STENCIL != 0 };
+        (g.init_size, visual, g.window.as_ref().map(|w| w.n_windows))
+    });
     if let Some(n) = existing {
         if with_glut(|g| g.on_screen) {
             eprintln!("illum-gl: glutCreateWindow: illum's GLUT shows one window; window {} shares it", n + 1);
@@ -378,9 +386,7 @@ pub fn create_window(title: &str) -> i32 {
         g.on_screen = screen.is_some();
         g.start.get_or_insert_with(std::time::Instant::now);
     });
-    let mut ctx = Context::new(size.0 as u32, size.1 as u32);
-    ctx.set_double_buffered(double);
-    make_current(Some(ctx));
+    make_current(Some(Context::with_visual(size.0 as u32, size.1 as u32, visual)));
     with_glut(|g| {
         g.window = Some(Window {
             title: title.to_owned(),

@@ -16,7 +16,6 @@ use std::ffi::{c_char, c_int, c_uchar, c_uint, c_void};
 use std::ptr;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
-use illum_core::Color;
 use illum_core::color::to_unorm8;
 
 use super::glx::{MAX_PBUFFER_PIXELS, own_function};
@@ -117,19 +116,17 @@ fn layout(format: c_uint) -> [Option<usize>; 4] {
     }
 }
 
-/// One pixel of the caller's buffer from a colour, as the colour buffer stores it (8 bits a
-/// channel, alpha 1).
-fn encode(format: c_uint, ty: c_uint, c: Color, out: &mut [u8]) {
-    let q = [c.r, c.g, c.b].map(to_unorm8);
+/// One pixel of the caller's buffer from a colour as the colour buffer stores it (8 bits a
+/// channel).
+fn encode(format: c_uint, ty: c_uint, q: [u8; 4], out: &mut [u8]) {
     if format == OSMESA_RGB_565 {
         let v = (u16::from(q[0]) >> 3) << 11 | (u16::from(q[1]) >> 2) << 5 | u16::from(q[2]) >> 3;
         out.copy_from_slice(&v.to_ne_bytes());
         return;
     }
-    let values = [q[0], q[1], q[2], 255];
     for (channel, slot) in layout(format).into_iter().enumerate() {
         let Some(i) = slot else { continue };
-        let v = values[channel];
+        let v = q[channel];
         match ty {
             GL_UNSIGNED_BYTE => out[i] = v,
             GL_UNSIGNED_SHORT => out[2 * i..2 * i + 2].copy_from_slice(&(u16::from(v) * 257).to_ne_bytes()),
@@ -138,23 +135,24 @@ fn encode(format: c_uint, ty: c_uint, c: Color, out: &mut [u8]) {
     }
 }
 
-/// A colour from one pixel of the caller's buffer.
-fn decode(format: c_uint, ty: c_uint, p: &[u8]) -> Color {
+/// A colour (8 bits a channel; alpha 1 for formats without alpha) from one pixel of the
+/// caller's buffer.
+fn decode(format: c_uint, ty: c_uint, p: &[u8]) -> [u8; 4] {
     if format == OSMESA_RGB_565 {
         let v = u16::from_ne_bytes([p[0], p[1]]);
         let (r, g, b) = (v >> 11, (v >> 5) & 63, v & 31);
-        return Color::new(f32::from(r) / 31.0, f32::from(g) / 63.0, f32::from(b) / 31.0);
+        return [f32::from(r) / 31.0, f32::from(g) / 63.0, f32::from(b) / 31.0, 1.0].map(to_unorm8);
     }
     let l = layout(format);
     let at = |i: Option<usize>| {
-        let i = i.unwrap_or(0);
+        let Some(i) = i else { return 255 };
         match ty {
-            GL_UNSIGNED_BYTE => f32::from(p[i]) / 255.0,
-            GL_UNSIGNED_SHORT => f32::from(u16::from_ne_bytes([p[2 * i], p[2 * i + 1]])) / 65535.0,
-            _ => f32::from_ne_bytes([p[4 * i], p[4 * i + 1], p[4 * i + 2], p[4 * i + 3]]).clamp(0.0, 1.0),
+            GL_UNSIGNED_BYTE => p[i],
+            GL_UNSIGNED_SHORT => to_unorm8(f32::from(u16::from_ne_bytes([p[2 * i], p[2 * i + 1]])) / 65535.0),
+            _ => to_unorm8(f32::from_ne_bytes([p[4 * i], p[4 * i + 1], p[4 * i + 2], p[4 * i + 3]])),
         }
     };
-    Color::new(at(l[0]), at(l[1]), at(l[2]))
+    [at(l[0]), at(l[1]), at(l[2]), at(l[3])]
 }
 
 /// The byte offset of pixel (x, y) (y from the bottom of the image) in the caller's buffer.
@@ -441,7 +439,7 @@ osmesa! {
         }
         let depth: Option<(u32, u32, Vec<u32>)> = with_current(|g| {
             let (w, h) = (g.width(), g.height());
-            let (_, d) = g.read_planes();
+            let (_, d, _) = g.read_planes();
             Some((w, h, d.iter().map(|&z| (f64::from(z.clamp(0.0, 1.0)) * 4_294_967_295.0).round() as u32).collect()))
         });
         let Some((w, h, values)) = depth else { return 0 };
@@ -485,7 +483,7 @@ mod tests {
 
     #[test]
     fn pixels_round_trip_through_every_format() {
-        let c = Color::new(1.0, 128.0 / 255.0, 0.0);
+        let c = [255, 128, 0, 255];
         for (format, ty) in [
             (OSMESA_RGBA, GL_UNSIGNED_BYTE),
             (OSMESA_BGRA, GL_UNSIGNED_BYTE),
@@ -504,7 +502,7 @@ mod tests {
         encode(OSMESA_ARGB, GL_UNSIGNED_BYTE, c, &mut px);
         assert_eq!(px, [255, 255, 128, 0]);
         let mut px = [0u8; 2];
-        encode(OSMESA_RGB_565, GL_UNSIGNED_SHORT_5_6_5, Color::new(1.0, 0.0, 1.0), &mut px);
+        encode(OSMESA_RGB_565, GL_UNSIGNED_SHORT_5_6_5, [255, 0, 255, 255], &mut px);
         assert_eq!(u16::from_ne_bytes(px), 0xF81F);
         assert_eq!(pixel_size(OSMESA_RGB_565, GL_UNSIGNED_BYTE), None);
         assert_eq!(pixel_size(0x1234, GL_UNSIGNED_BYTE), None);

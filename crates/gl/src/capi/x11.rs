@@ -12,8 +12,7 @@ use std::ptr;
 use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::{Mutex, OnceLock};
 
-use illum_core::color::to_unorm8;
-use illum_raster::Framebuffer;
+use illum_raster::Rgba8Framebuffer as Framebuffer;
 use x11_dl::xlib::{self, Display, Xlib};
 use x11_dl::xshm::Xext;
 
@@ -370,13 +369,12 @@ impl Presenter {
     }
 }
 
-/// The framebuffer as 0x00RRGGBB pixels, top row first (X's order), quantised as the colour
-/// buffer stores them.
+/// The framebuffer as 0x00RRGGBB pixels, top row first (X's order).
 pub(crate) fn convert(fb: &Framebuffer, out: &mut [u32]) {
     let w = fb.width as usize;
     for (row_out, row_in) in out.chunks_exact_mut(w).zip(fb.color.chunks_exact(w).rev()) {
         for (o, c) in row_out.iter_mut().zip(row_in) {
-            *o = u32::from(to_unorm8(c.r)) << 16 | u32::from(to_unorm8(c.g)) << 8 | u32::from(to_unorm8(c.b));
+            *o = u32::from(c[0]) << 16 | u32::from(c[1]) << 8 | u32::from(c[2]);
         }
     }
 }

@@ -11,18 +11,22 @@
 //! Drawing into both buffers at once (GL_FRONT_AND_BACK, GL_LEFT of a double-buffered drawable)
 //! is not implemented: it draws into the back buffer only and says so on stderr once.
 
-use illum_raster::Framebuffer;
+use illum_raster::{Buffers as FbBuffers, Rgba8Framebuffer as Framebuffer};
 
 use super::*;
 
 /// Bits of red, green and blue that the colour buffers store (what visuals and configs report).
 pub const COLOR_BITS: u32 = 8;
-/// Bits of alpha the colour buffers store: none yet (fragment: raise when alpha exists).
-pub const ALPHA_BITS: u32 = 0;
+/// Bits of alpha the colour buffers of a drawable with alpha store.
+pub const ALPHA_BITS: u32 = 8;
 /// Bits of depth.
 pub const DEPTH_BITS: u32 = 24;
-/// Bits of stencil: none yet (fragment: raise when stencil exists).
-pub const STENCIL_BITS: u32 = 0;
+/// Bits of stencil of a drawable with a stencil buffer.
+pub const STENCIL_BITS: u32 = 8;
+
+/// The buffers of a window-system drawable: every config has alpha and stencil (as Mesa's
+/// 32-bit configs with 24 bits of depth and 8 of stencil do).
+pub const SURFACE_BUFFERS: FbBuffers = FbBuffers { alpha: true, stencil: true };
 
 /// Swaps the colour planes of `a` and `b` (both of one size).
 pub(crate) fn swap_colour_planes(a: &mut Framebuffer, b: &mut Framebuffer) {
@@ -45,8 +49,8 @@ impl SurfaceBuffers {
     pub fn new(width: u32, height: u32, double: bool) -> SurfaceBuffers {
         let (w, h) = (width.clamp(1, MAX_VIEWPORT_DIM), height.clamp(1, MAX_VIEWPORT_DIM));
         SurfaceBuffers {
-            main: Framebuffer::new(w, h, Color::BLACK),
-            front: double.then(|| Framebuffer::new(w, h, Color::BLACK)),
+            main: Framebuffer::new(w, h, SURFACE_BUFFERS),
+            front: double.then(|| Framebuffer::new(w, h, FbBuffers { alpha: true, stencil: false })),
         }
     }
 
@@ -189,7 +193,7 @@ impl Context {
         }
         self.pending.flush(&mut self.fb);
         let (w, h) = (self.fb.width, self.fb.height);
-        let mut incoming = self.colour.parked(p).take().unwrap_or_else(|| Framebuffer::new(w, h, Color::BLACK));
+        let mut incoming = self.colour.parked(p).take().unwrap_or_else(|| Framebuffer::new(w, h, self.fb.buffers()));
         swap_colour_planes(&mut self.fb, &mut incoming);
         *self.colour.parked(held) = Some(incoming);
         self.colour.in_fb = p;
@@ -236,16 +240,16 @@ impl Context {
     }
 
     /// The read buffer's colours and the depth buffer (row-major from the bottom left, as
-    /// `fb.color`), after drawing everything pending.
-    pub(crate) fn read_planes(&mut self) -> (&[Color], &[f32]) {
+    /// `fb.color`) and the stencil buffer, after drawing everything pending.
+    pub(crate) fn read_planes(&mut self) -> (&[[u8; 4]], &[f32], &[u8]) {
         self.pending.flush(&mut self.fb);
         let want = self.read_plane(self.colour.read).unwrap_or(Plane::Front);
         if want == self.colour.in_fb {
-            return (&self.fb.color, &self.fb.depth);
+            return (&self.fb.color, &self.fb.depth, &self.fb.stencil);
         }
         let (w, h) = (self.fb.width, self.fb.height);
-        let parked = self.colour.parked(want).get_or_insert_with(|| Framebuffer::new(w, h, Color::BLACK));
-        (&parked.color, &self.fb.depth)
+        let parked = self.colour.parked(want).get_or_insert_with(|| Framebuffer::new(w, h, self.fb.buffers()));
+        (&parked.color, &self.fb.depth, &self.fb.stencil)
     }
 
     /// glXSwapBuffers (and eglSwapBuffers, glutSwapBuffers) for this context's drawable: draws
@@ -262,7 +266,7 @@ impl Context {
             Plane::Front => self.fb.color = colours,
             _ => {
                 let (w, h) = (self.fb.width, self.fb.height);
-                self.colour.front.get_or_insert_with(|| Framebuffer::new(w, h, Color::BLACK)).color = colours;
+                self.colour.front.get_or_insert_with(|| Framebuffer::new(w, h, self.fb.buffers())).color = colours;
             }
         }
     }
@@ -275,7 +279,7 @@ impl Context {
         }
         match self.colour.front.as_ref() {
             Some(f) => f.to_image(),
-            None => Framebuffer::new(self.fb.width, self.fb.height, Color::BLACK).to_image(),
+            None => Framebuffer::new(self.fb.width, self.fb.height, self.fb.buffers()).to_image(),
         }
     }
 
@@ -287,7 +291,7 @@ impl Context {
             return f(&self.fb);
         }
         let (w, h) = (self.fb.width, self.fb.height);
-        f(self.colour.front.get_or_insert_with(|| Framebuffer::new(w, h, Color::BLACK)))
+        f(self.colour.front.get_or_insert_with(|| Framebuffer::new(w, h, self.fb.buffers())))
     }
 
     /// Makes the context draw into `surface` (a drawable made current) and gives back the buffers
@@ -301,7 +305,7 @@ impl Context {
         self.select_plane(base);
         let (w, h) = (self.fb.width, self.fb.height);
         let old_front = if self.double_buffered {
-            Some(self.colour.front.take().unwrap_or_else(|| Framebuffer::new(w, h, Color::BLACK)))
+            Some(self.colour.front.take().unwrap_or_else(|| Framebuffer::new(w, h, self.fb.buffers())))
         } else {
             None
         };
@@ -352,7 +356,7 @@ mod tests {
         assert_eq!(old.size(), (4, 4));
         assert_eq!(gl.get(GL_DOUBLEBUFFER).expect("valid").values, [1.0]);
         gl.clear_color(1.0, 0.0, 0.0, 1.0);
-        gl.clear(ClearBuffers { color: true, depth: true });
+        gl.clear(ClearBuffers { color: true, depth: true, stencil: false });
         assert_eq!(red_at(&mut gl), 255, "the back buffer is read by default");
         gl.read_buffer(GL_FRONT);
         assert_eq!(red_at(&mut gl), 0, "the front is still black");
@@ -361,16 +365,16 @@ mod tests {
         // Drawing into the front leaves the back alone.
         gl.draw_buffer(GL_FRONT);
         gl.clear_color(0.0, 0.0, 0.0, 1.0);
-        gl.clear(ClearBuffers { color: true, depth: false });
+        gl.clear(ClearBuffers { color: true, depth: false, stencil: false });
         assert_eq!(red_at(&mut gl), 0);
         gl.read_buffer(GL_BACK);
         assert_eq!(red_at(&mut gl), 255);
         let image = gl.front_image();
-        assert_eq!(image.get(0, 0), Color::BLACK);
+        assert_eq!(image.get(0, 0), illum_core::Color::BLACK);
         // The buffers travel with the drawable: bound elsewhere and back, they are the same.
         let taken = gl.bind_surface(SurfaceBuffers::new(2, 2, true));
-        assert_eq!(taken.shown().color[0], Color::BLACK);
-        assert_eq!(to_unorm8(taken.main.color[0].r), 255);
+        assert_eq!(taken.shown().color[0], [0, 0, 0, 0]);
+        assert_eq!(taken.main.color[0][0], 255);
         gl.bind_surface(taken);
         assert_eq!(gl.get(0x0C01).expect("valid").values, [f64::from(GL_FRONT)]);
         assert_eq!(red_at(&mut gl), 255);
@@ -387,7 +391,7 @@ mod tests {
         assert_eq!(gl.get_error(), Some(GlError::InvalidEnum));
         gl.draw_buffer(0);
         gl.clear_color(1.0, 1.0, 1.0, 1.0);
-        gl.clear(ClearBuffers { color: true, depth: false });
+        gl.clear(ClearBuffers { color: true, depth: false, stencil: false });
         assert_eq!(red_at(&mut gl), 0, "GL_NONE discards colours");
         assert_eq!(gl.get_error(), None);
     }
