@@ -1,6 +1,6 @@
 //! Warnings for what illum-gl accepts but does not implement yet (docs/conformance.md, "What is
-//! not implemented"): texturing, blending, fog, the alpha, stencil and scissor tests, polygon
-//! offset, stipple, smooth primitives, bitmaps and pixel drawing, accumulation. A program that
+//! not implemented"): texturing, polygon offset, stipple, bitmaps and pixel drawing,
+//! accumulation. A program that
 //! uses one links and runs, and its calls set GL's state, but the image is drawn without the
 //! feature; so the first use of each feature in a process says so on stderr, naming it, rather
 //! than drawing something else in silence. `ILLUM_GL_QUIET=1` silences these warnings.
@@ -27,22 +27,14 @@ pub fn warn(feature: &'static str, call: &str) {
     }
 }
 
-/// The feature a capability belongs to, for those glEnable records without drawing them.
+/// The feature a capability belongs to, for those glEnable records without drawing them
+/// (capabilities of features that are not built at all are refused instead: see
+/// `Context::enable`).
 #[must_use]
 pub fn feature_of(cap: crate::Capability) -> Option<&'static str> {
     use crate::Capability as C;
     Some(match cap {
-        C::Blend => "blending",
-        C::Fog => "fog",
         C::Texture1D | C::Texture2D => "texturing",
-        C::LineSmooth | C::PointSmooth | C::PolygonSmooth => "antialiased points, lines and polygons",
-        C::PolygonOffsetFill | C::PolygonOffsetLine | C::PolygonOffsetPoint => "polygon offset",
-        C::ScissorTest => "the scissor test",
-        C::StencilTest => "the stencil test",
-        C::AlphaTest => "the alpha test",
-        C::LineStipple | C::PolygonStipple => "line and polygon stipple",
-        C::AutoNormal => "evaluators (GL_AUTO_NORMAL)",
-        C::ColorLogicOp => "logic operations",
         _ => return None,
     })
 }
@@ -61,5 +53,6 @@ mod tests {
         assert_eq!(feature_of(crate::Capability::Texture2D), Some("texturing"));
         assert_eq!(feature_of(crate::Capability::Lighting), None);
         assert_eq!(feature_of(crate::Capability::Dither), None, "no dithering is right for 8 bits");
+        assert_eq!(feature_of(crate::Capability::Blend), None, "blending is drawn");
     }
 }

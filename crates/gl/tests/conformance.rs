@@ -76,6 +76,13 @@ const PROGRAMS: &[Program] = &[
     lines("polygon_modes"),
     program("depth_and_clear"),
     program("matrices"),
+    program("f01_blend_factors"),
+    program("f02_blend_equations"),
+    program("f03_alpha_test"),
+    program("f04_stencil_shadows"),
+    program("f05_depth_funcs"),
+    program("f06_fog"),
+    program("f07_scissor_mask_logic"),
 ];
 
 /// The gate.

@@ -200,6 +200,22 @@ impl DrawState {
     }
 }
 
+/// Where triangle set-up may put pixels ([`DrawState::bounds`]) and the lowest corner its
+/// planes may start from (the viewport's: see `Coverage::ox`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Bounds {
+    pub(crate) pixels: (i32, i32, i32, i32),
+    pub(crate) origin: (i32, i32),
+}
+
+impl Bounds {
+    pub(crate) fn of(state: &DrawState, width: u32, height: u32) -> Option<Bounds> {
+        let pixels = state.bounds(width, height)?;
+        let (vx, vy, _, _) = state.viewport.pixel_bounds(width, height)?;
+        Some(Bounds { pixels, origin: (vx, vy) })
+    }
+}
+
 /// Triangles to draw: clip-space positions, `stride` varyings per vertex, and index triples.
 #[derive(Clone, Copy, Debug)]
 pub struct Batch<'a> {
@@ -299,7 +315,12 @@ struct Coverage {
     y0: u16,
     x1: u16,
     y1: u16,
-    /// Window depth as a plane z = z_x (x − x0) + z_y (y − y0) + z_0 over pixel centres.
+    /// The lower-left pixel the planes are over: the bounding box's corner within the viewport,
+    /// never moved by the scissor box, so that a scissored draw gets the same depths and
+    /// varyings as an unscissored one (GL 1.5 Appendix A, rule 2).
+    ox: u16,
+    oy: u16,
+    /// Window depth as a plane z = z_x (x − ox) + z_y (y − oy) + z_0 over pixel centres.
     z: [f32; 3],
 }
 
@@ -382,7 +403,7 @@ fn setup(
     verts: [u32; 3],
     tri_idx: u32,
     state: &DrawState,
-    bounds: (i32, i32, i32, i32),
+    bounds: Bounds,
 ) -> Option<(Coverage, Interp)> {
     let area2 = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y);
     if area2 == 0 {
@@ -406,8 +427,9 @@ fn setup(
     // Pixels whose centres (i·256 + 128) can lie inside [min, max].
     let first = |m: i64| (m - HALF + ONE - 1).div_euclid(ONE) as i32;
     let last = |m: i64| (m - HALF).div_euclid(ONE) as i32;
-    let (x0, y0) = (first(min_x).max(bounds.0), first(min_y).max(bounds.1));
-    let (x1, y1) = (last(max_x).min(bounds.2), last(max_y).min(bounds.3));
+    let (ox, oy) = (first(min_x).max(bounds.origin.0), first(min_y).max(bounds.origin.1));
+    let (x0, y0) = (ox.max(bounds.pixels.0), oy.max(bounds.pixels.1));
+    let (x1, y1) = (last(max_x).min(bounds.pixels.2), last(max_y).min(bounds.pixels.3));
     if x0 > x1 || y0 > y1 {
         return None;
     }
@@ -422,6 +444,8 @@ fn setup(
         y0: y0 as u16,
         x1: x1 as u16,
         y1: y1 as u16,
+        ox: ox as u16,
+        oy: oy as u16,
         z: [0.0; 3],
     };
     let mut unbiased = [0i64; 3];
@@ -436,9 +460,9 @@ fn setup(
         let owns = dy < 0 || (dy == 0 && dx > 0);
         cov.c[i] = *u - i64::from(!owns);
     }
-    // Barycentrics λ_i = e_i / (e₀ + e₁ + e₂) as planes over pixel offsets from (x0, y0); the
+    // Barycentrics λ_i = e_i / (e₀ + e₁ + e₂) as planes over pixel offsets from (ox, oy); the
     // constant term is exact (integer edge functions at that pixel's centre).
-    let (xc, yc) = (i64::from(x0) * ONE + HALF, i64::from(y0) * ONE + HALF);
+    let (xc, yc) = (i64::from(ox) * ONE + HALF, i64::from(oy) * ONE + HALF);
     let inv_area = 1.0 / area2.abs() as f32;
     let plane = |i: usize| {
         let e0 = i64::from(cov.a[i]) * xc + i64::from(cov.b[i]) * yc + unbiased[i];
@@ -451,8 +475,8 @@ fn setup(
     let interp = Interp {
         l1,
         l2,
-        x0: x0 as u16,
-        y0: y0 as u16,
+        x0: ox as u16,
+        y0: oy as u16,
         inv_w: q.map(|v| v.inv_w),
         verts: order.map(|i| verts[i]),
         tri_idx,
@@ -472,7 +496,7 @@ fn setup_chunk(
     first_tri: usize,
     last_tri: usize,
     state: &DrawState,
-    bounds: (i32, i32, i32, i32),
+    bounds: Bounds,
     n_bands: usize,
 ) -> SetupChunk {
     let end = (first_tri + SETUP_CHUNK).min(last_tri);
@@ -613,7 +637,7 @@ fn for_each_pass(
 ) {
     assert!(batch.stride <= max_stride, "at most {max_stride} varyings per vertex");
     let vp = &state.viewport;
-    let Some(bounds) = state.bounds(width, height) else { return };
+    let Some(bounds) = Bounds::of(state, width, height) else { return };
     let n_bands = height.div_ceil(BAND_ROWS) as usize;
     let mut projected = vec![Projected::default(); batch.clip.len()];
     projected.par_chunks_mut(VERTEX_CHUNK).enumerate().for_each(|(k, out)| {
@@ -739,8 +763,8 @@ impl<S> BandContext<'_, S> {
                 for_each_covered_row(cov, ya, yb, |y, xa, xb| {
                     let base = (y - y_base) as usize * self.width;
                     let (xa, xb) = (xa as usize, xb as usize);
-                    let zy = cov.z[1] * (y - i32::from(cov.y0)) as f32;
-                    let dx0 = (xa - usize::from(cov.x0)) as i32;
+                    let zy = cov.z[1] * (y - i32::from(cov.oy)) as f32;
+                    let dx0 = (xa - usize::from(cov.ox)) as i32;
                     let depth_row = &mut depth[base + xa..=base + xb];
                     let visible_row = &mut visible[base + xa..=base + xb];
                     // Branch-free, in blocks of eight, so that the loop vectorises; same
@@ -979,7 +1003,7 @@ mod tests {
     /// Per-pixel fragment counts for triangles given in window coordinates (pixels, y up).
     fn coverage_counts(w: u32, h: u32, tris: &[[(f64, f64); 3]]) -> Vec<u32> {
         let state = DrawState::new(w, h);
-        let bounds = (0, 0, w as i32 - 1, h as i32 - 1);
+        let bounds = Bounds { pixels: (0, 0, w as i32 - 1, h as i32 - 1), origin: (0, 0) };
         let mut counts = vec![0u32; (w * h) as usize];
         for t in tris {
             let p = t.map(|(x, y)| Projected {
@@ -1013,7 +1037,7 @@ mod tests {
         // random, thin, large and pixel-centre-aligned triangles, both windings.
         let (w, h) = (48u32, 40u32);
         let state = DrawState::new(w, h);
-        let bounds = (0, 0, w as i32 - 1, h as i32 - 1);
+        let bounds = Bounds { pixels: (0, 0, w as i32 - 1, h as i32 - 1), origin: (0, 0) };
         let mut seed = 11;
         let mut checked = 0;
         for n in 0..3000 {
@@ -1188,7 +1212,7 @@ mod tests {
             inv_w: 1.0,
             outcode: 0,
         });
-        let b = (0, 0, 7, 7);
+        let b = Bounds { pixels: (0, 0, 7, 7), origin: (0, 0) };
         let ccw = [&p[0], &p[1], &p[2]];
         let cw = [&p[0], &p[2], &p[1]];
         let back = DrawState { cull: Cull::Back, ..DrawState::new(8, 8) };

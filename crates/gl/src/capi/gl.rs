@@ -842,10 +842,6 @@ entry! {
     fn glPushAttrib(mask: u32) { with_current(|c| c.push_attrib(mask)) }
     /// glPopAttrib.
     fn glPopAttrib() { with_current(|c| c.pop_attrib()) }
-    /// glPushClientAttrib.
-    fn glPushClientAttrib(mask: u32) { with_current(|c| c.push_client_attrib(mask)) }
-    /// glPopClientAttrib.
-    fn glPopClientAttrib() { with_current(|c| c.pop_client_attrib()) }
     /// glIndexi (accepted; RGBA mode only).
     fn glIndexi(_c: i32) {}
     /// glIsTexture.

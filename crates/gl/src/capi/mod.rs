@@ -42,8 +42,8 @@ macro_rules! entry_ptr {
     };
 }
 
-mod fragment;
 mod egl;
+mod fragment;
 mod gl;
 mod glu;
 mod glut;

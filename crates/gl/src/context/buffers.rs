@@ -373,7 +373,7 @@ mod tests {
         assert_eq!(image.get(0, 0), illum_core::Color::BLACK);
         // The buffers travel with the drawable: bound elsewhere and back, they are the same.
         let taken = gl.bind_surface(SurfaceBuffers::new(2, 2, true));
-        assert_eq!(taken.shown().color[0], [0, 0, 0, 0]);
+        assert_eq!(taken.shown().color[0], [0, 0, 0, 255], "cleared to opaque black");
         assert_eq!(taken.main.color[0][0], 255);
         gl.bind_surface(taken);
         assert_eq!(gl.get(0x0C01).expect("valid").values, [f64::from(GL_FRONT)]);

@@ -1,6 +1,7 @@
 /*
  * common.h: what illum-gl's conformance programs share. Each program is an ordinary GLUT
- * program (double-buffered RGB window with depth, NAME as its title, WIDTH x HEIGHT pixels);
+ * program (double-buffered RGB window with depth unless DISPLAY_MODE says otherwise, NAME as its
+ * title, WIDTH x HEIGHT pixels);
  * it defines setup() (once, after the window exists) and draw() (each frame, after the clear);
  * the display callback clears, draws and swaps. The same source is compiled against Mesa and
  * against illum-gl and the frames are compared pixel by pixel (crates/gl/tests/conformance.rs).
@@ -15,6 +16,10 @@
 #endif
 #ifndef HEIGHT
 #define HEIGHT 128
+#endif
+/* The window's buffers; programs that need an alpha or a stencil buffer add them. */
+#ifndef DISPLAY_MODE
+#define DISPLAY_MODE (GLUT_DOUBLE | GLUT_RGB | GLUT_DEPTH)
 #endif
 
 static void setup(void);
@@ -126,7 +131,7 @@ static void light4(GLenum light, GLenum pname, float x, float y, float z, float 
 int main(int argc, char **argv)
 {
     glutInit(&argc, argv);
-    glutInitDisplayMode(GLUT_DOUBLE | GLUT_RGB | GLUT_DEPTH);
+    glutInitDisplayMode(DISPLAY_MODE);
     glutInitWindowSize(WIDTH, HEIGHT);
     glutCreateWindow(NAME);
     setup();

@@ -182,8 +182,8 @@ impl<F: FragmentShader> ForwardBand<'_, F> {
         let n = color.len();
         let ops = self.ops;
         // Window depth, with the deferred path's arithmetic (see `cover`).
-        let zy = cov.z[1] * (y - i32::from(cov.y0)) as f32;
-        let dx0 = x0 - i32::from(cov.x0);
+        let zy = cov.z[1] * (y - i32::from(cov.oy)) as f32;
+        let dx0 = x0 - i32::from(cov.ox);
         let mut z = [0f32; BLOCK];
         for (k, z) in z.iter_mut().enumerate().take(n) {
             *z = (cov.z[0] * (dx0 + k as i32) as f32 + zy + cov.z[2]).clamp(0.0, 1.0);
@@ -478,8 +478,8 @@ mod tests {
                     }
                     let planes = Planes { interp, verts: &verts };
                     for_each_covered(cov, cov.y0.into(), cov.y1.into(), |x, y| {
-                        let z = (cov.z[0] * (x - i32::from(cov.x0)) as f32
-                            + cov.z[1] * (y - i32::from(cov.y0)) as f32
+                        let z = (cov.z[0] * (x - i32::from(cov.ox)) as f32
+                            + cov.z[1] * (y - i32::from(cov.oy)) as f32
                             + cov.z[2])
                             .clamp(0.0, 1.0);
                         let mut v = [0f32; 4];
@@ -616,6 +616,44 @@ mod tests {
             assert!(forward.color == deferred.color && forward.depth == deferred.depth);
             let drawn = forward.color.iter().filter(|c| **c != [0, 0, 0, 255]).count();
             assert!(drawn > 500, "{drawn} pixels drawn");
+        }
+    }
+
+    #[test]
+    fn a_scissored_draw_gives_the_unscissored_pixels_inside_the_box() {
+        // GL 1.5 Appendix A, rule 2: the scissor test does not change the fragments a primitive
+        // makes. Depths are compared bit for bit, so that a second pass with GL_EQUAL or
+        // GL_NOTEQUAL (as in shadow volumes) sees its first pass's depths.
+        let (w, h) = (48u32, 40u32);
+        let mut seed = 17;
+        let (clip, vary, tris) = scene(&mut seed, 40);
+        let batch = Batch { clip: &clip, varyings: &vary, stride: 4, triangles: &tris };
+        let plain = DrawState::new(w, h);
+        let scissor = Scissor { x: 13, y: 9, width: 20, height: 17 };
+        let cut = DrawState { scissor: Some(scissor), ..plain };
+        let mut whole = Rgba8Framebuffer::new(w, h, Buffers::default());
+        draw_triangles_forward(&mut whole, &plain, &batch, &Rgba);
+        let draws: [fn(&mut Rgba8Framebuffer, &DrawState, &Batch<'_>, &Rgba); 2] =
+            [draw_triangles_forward::<Rgba>, draw_triangles_rgba8::<Rgba>];
+        for draw in draws {
+            let mut part = Rgba8Framebuffer::new(w, h, Buffers::default());
+            draw(&mut part, &cut, &batch, &Rgba);
+            let mut inside = 0;
+            for y in 0..h as i32 {
+                for x in 0..w as i32 {
+                    let k = (y as u32 * w + x as u32) as usize;
+                    if (scissor.x..scissor.x + scissor.width as i32).contains(&x)
+                        && (scissor.y..scissor.y + scissor.height as i32).contains(&y)
+                    {
+                        assert_eq!(part.depth[k].to_bits(), whole.depth[k].to_bits(), "depth at ({x}, {y})");
+                        assert_eq!(part.color[k], whole.color[k], "colour at ({x}, {y})");
+                        inside += usize::from(whole.depth[k] < 1.0);
+                    } else {
+                        assert_eq!(part.depth[k], 1.0, "nothing outside the box at ({x}, {y})");
+                    }
+                }
+            }
+            assert!(inside > 200, "{inside} pixels drawn inside the box");
         }
     }
 
