@@ -36,8 +36,10 @@
 #define MAX_LEVEL 10
 #define FILL_QUADS 16
 
-enum path { PATH_ARRAYS, PATH_VBO, PATH_LIST, PATH_IMMEDIATE, PATH_FILL };
-static const char *const path_names[] = {"arrays", "vbo", "list", "immediate", "fill"};
+enum path { PATH_ARRAYS, PATH_VBO, PATH_LIST, PATH_IMMEDIATE, PATH_FILL, PATH_BLEND, PATH_BILINEAR, PATH_TRILINEAR };
+static const char *const path_names[] = {"arrays", "vbo", "list", "immediate", "fill", "blend", "bilinear", "trilinear"};
+#define LAST_PATH PATH_TRILINEAR
+#define FILL_PATH(p) ((p) >= PATH_FILL)
 
 struct options {
     enum path path;
@@ -196,19 +198,84 @@ static void setup_fill_scene(void)
     glShadeModel(GL_SMOOTH);
 }
 
-static void draw_fill(void)
+/* The fill variants: "blend" blends each quad over the last (alpha 0.5, SRC_ALPHA,
+ * ONE_MINUS_SRC_ALPHA); "bilinear" and "trilinear" modulate each quad by a 256x256 RGBA texture
+ * repeated (GL_LINEAR magnified 4 x 3 times, or GL_LINEAR_MIPMAP_LINEAR over its box-filtered
+ * mipmaps minified 16 x 9 times). */
+static void setup_fill_variant(enum path path)
 {
+    if (path == PATH_BLEND) {
+        glEnable(GL_BLEND);
+        glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        return;
+    }
+    if (path != PATH_BILINEAR && path != PATH_TRILINEAR)
+        return;
+    enum { N = 256 };
+    static unsigned char texels[N * N * 4];
+    for (int y = 0; y < N; y++)
+        for (int x = 0; x < N; x++) {
+            unsigned char *t = texels + 4 * (y * N + x);
+            int check = ((x >> 5) ^ (y >> 5)) & 1;
+            t[0] = (unsigned char)(check ? 255 : x);
+            t[1] = (unsigned char)(check ? y : 255 - y);
+            t[2] = (unsigned char)((x * y) >> 8);
+            t[3] = 255;
+        }
+    GLuint tex;
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    if (path == PATH_TRILINEAR) {
+        /* Every level down to 1x1, each the 2x2 box average of the one above. */
+        static unsigned char next[N / 2 * N / 2 * 4];
+        unsigned char *src = texels;
+        for (int level = 0, n = N; n >= 1; level++, n /= 2) {
+            glTexImage2D(GL_TEXTURE_2D, level, GL_RGBA, n, n, 0, GL_RGBA, GL_UNSIGNED_BYTE, src);
+            int m = n / 2;
+            for (int y = 0; y < m; y++)
+                for (int x = 0; x < m; x++)
+                    for (int c = 0; c < 4; c++) {
+                        int sum = src[4 * (2 * y * n + 2 * x) + c] + src[4 * (2 * y * n + 2 * x + 1) + c] +
+                                  src[4 * ((2 * y + 1) * n + 2 * x) + c] + src[4 * ((2 * y + 1) * n + 2 * x + 1) + c];
+                        next[4 * (y * m + x) + c] = (unsigned char)((sum + 2) / 4);
+                    }
+            memcpy(texels, next, (size_t)m * m * 4);
+            src = texels;
+        }
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    } else {
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, N, N, 0, GL_RGBA, GL_UNSIGNED_BYTE, texels);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    }
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    glEnable(GL_TEXTURE_2D);
+}
+
+static void draw_fill(enum path path)
+{
+    /* Texture repeats: 16 x 9 for trilinear (each texel smaller than a pixel at 1920x1080),
+     * 4 x 3 for bilinear (magnified). */
+    float rs = path == PATH_TRILINEAR ? 16.0f : 4.0f, rt = path == PATH_TRILINEAR ? 9.0f : 3.0f;
+    float a = path == PATH_BLEND ? 0.5f : 1.0f;
     glBegin(GL_QUADS);
     for (int k = 0; k < FILL_QUADS; k++) {
         float z = 0.9f - 0.1f * (float)k;
         float t = (float)k / (float)(FILL_QUADS - 1);
-        glColor3f(t, 0.2f, 1.0f - t);
+        float o = 0.01f * (float)k;
+        glColor4f(t, 0.2f, 1.0f - t, a);
+        glTexCoord2f(o, o);
         glVertex3f(-1.0f, -1.0f, z);
-        glColor3f(1.0f - t, t, 0.2f);
+        glColor4f(1.0f - t, t, 0.2f, a);
+        glTexCoord2f(rs + o, o);
         glVertex3f(1.0f, -1.0f, z);
-        glColor3f(0.2f, 1.0f - t, t);
+        glColor4f(0.2f, 1.0f - t, t, a);
+        glTexCoord2f(rs + o, rt + o);
         glVertex3f(1.0f, 1.0f, z);
-        glColor3f(t, t, t);
+        glColor4f(t, t, t, a);
+        glTexCoord2f(o, rt + o);
         glVertex3f(-1.0f, 1.0f, z);
     }
     glEnd();
@@ -309,8 +376,9 @@ static int run(const struct options *o, const char *backend)
 
     struct mesh m = {0};
     GLuint list = 0, vbo[2] = {0, 0};
-    if (o->path == PATH_FILL) {
+    if (FILL_PATH(o->path)) {
         setup_fill_scene();
+        setup_fill_variant(o->path);
     } else {
         if (build_sphere(&m, o->level) != 0) {
             fprintf(stderr, "sphere_bench: out of memory building the level-%d sphere\n", o->level);
@@ -344,8 +412,7 @@ static int run(const struct options *o, const char *backend)
             draw_immediate(&m);
             glEndList();
             break;
-        case PATH_IMMEDIATE:
-        case PATH_FILL:
+        default:
             break;
         }
     }
@@ -369,8 +436,8 @@ static int run(const struct options *o, const char *backend)
         case PATH_IMMEDIATE:
             draw_immediate(&m);
             break;
-        case PATH_FILL:
-            draw_fill();
+        default:
+            draw_fill(o->path);
             break;
         }
         glFinish();
@@ -393,7 +460,7 @@ static int run(const struct options *o, const char *backend)
     double cpu_seconds = o->frames > 0 ? c1 - c0 : 0.0;
     double fps = seconds > 0.0 ? o->frames / seconds : 0.0;
     printf("mesa backend=%s renderer=%s path=%s", backend, short_renderer, path_names[o->path]);
-    if (o->path == PATH_FILL) {
+    if (FILL_PATH(o->path)) {
         double fragments = (double)FILL_QUADS * o->width * o->height;
         printf(" quads=%d width=%d height=%d frames=%d seconds=%.3f cpu_seconds=%.3f fps=%.2f "
                "fragments_per_s=%.3e\n",
@@ -422,7 +489,9 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: sphere_bench [options]\n"
-            "  --path arrays|vbo|list|immediate|fill   drawing path (default arrays); fill = %d full-screen quads\n"
+            "  --path arrays|vbo|list|immediate|fill|blend|bilinear|trilinear\n"
+            "                        drawing path (default arrays); fill = %d full-screen quads,\n"
+            "                        blend = the quads blended, bilinear/trilinear = the quads textured\n"
             "  --lights 1|8          number of lights (default 1)\n"
             "  --shade smooth|flat   GL_SMOOTH or GL_FLAT (default smooth)\n"
             "  --positional          lights at w=1 (default distant, w=0)\n"
@@ -466,7 +535,7 @@ static int parse(int argc, char **argv, struct options *o)
             ok = 0;
         } else if (!strcmp(a, "--path")) {
             ok = 0;
-            for (int p = 0; p <= PATH_FILL; p++)
+            for (int p = 0; p <= LAST_PATH; p++)
                 if (!strcmp(v, path_names[p])) {
                     o->path = (enum path)p;
                     ok = 1;

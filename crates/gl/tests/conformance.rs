@@ -387,6 +387,45 @@ fn illum_follows_the_specification_where_mesa_deviates() {
     assert_eq!(mesa, MESA_VALUES, "Mesa's behaviour changed: update docs/conformance.md");
 }
 
+/// The state-query programs: each prints what glGet returns after setting state (and the
+/// errors of bad calls); illum must print what Mesa llvmpipe prints, line for line.
+const QUERY_PROGRAMS: &[&str] = &["q01_fragment_state"];
+
+#[test]
+fn state_queries_match_mesa() {
+    check_prerequisites();
+    let dir = scratch_dir().join("queries");
+    std::fs::create_dir_all(&dir).expect("the target folder is writable");
+    let libs = tools::lib_dir().expect("illum-gl's shared library is built with the tests");
+    let (lib_arg, rpath) = (format!("-L{}", libs.display()), format!("-Wl,-rpath,{}", libs.display()));
+    let include = format!("-I{}", programs_dir().display());
+    let xvfb = Xvfb::start();
+    for name in QUERY_PROGRAMS {
+        let source = programs_dir().join(format!("{name}.c"));
+        let (illum_bin, mesa_bin) = (dir.join(format!("{name}.illum")), dir.join(format!("{name}.mesa")));
+        compile(&source, &illum_bin, &[&include], &[&lib_arg, &rpath, "-lglut", "-lGLU", "-lGL", "-lm"]);
+        compile(&source, &mesa_bin, &[&include], &["-lglut", "-lGLU", "-lGL", "-lm"]);
+        let illum = output(Command::new(&illum_bin), &dir.join(format!("{name}.illum.txt")), &format!("{name} on illum"));
+        let mut cmd = Command::new(&mesa_bin);
+        cmd.env("DISPLAY", &xvfb.display).env("LIBGL_ALWAYS_SOFTWARE", "1").env("GALLIUM_DRIVER", "llvmpipe");
+        let mesa = output(cmd, &dir.join(format!("{name}.mesa.txt")), &format!("{name} on Mesa"));
+        assert!(mesa.lines().count() > 50, "{name} printed too little on Mesa:\n{mesa}");
+        let differ: Vec<String> = mesa
+            .lines()
+            .zip(illum.lines())
+            .filter(|(m, i)| m != i)
+            .map(|(m, i)| format!("  Mesa: {m}\n  illum: {i}"))
+            .collect();
+        assert!(
+            differ.is_empty() && mesa.lines().count() == illum.lines().count(),
+            "{name}: illum's answers differ from Mesa's ({} lines on Mesa, {} on illum):\n{}",
+            mesa.lines().count(),
+            illum.lines().count(),
+            differ.join("\n")
+        );
+    }
+}
+
 fn row(s: &DiffStats) -> String {
     format!(
         "{:.3} | {} | {:.4} % | {:.4} %",

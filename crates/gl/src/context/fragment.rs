@@ -67,11 +67,13 @@ impl FragmentState {
             alpha_ref: 0.0,
             stencil_func: DepthFunc::Always,
             stencil_ref: 0,
-            stencil_value_mask: u32::MAX,
+            // "All 1s" of the 8-bit stencil buffer: what Mesa reports (a mask a program sets is
+            // kept whole, as Mesa keeps it).
+            stencil_value_mask: 0xFF,
             stencil_fail: StencilOp::Keep,
             stencil_depth_fail: StencilOp::Keep,
             stencil_depth_pass: StencilOp::Keep,
-            stencil_write_mask: u32::MAX,
+            stencil_write_mask: 0xFF,
             clear_stencil: 0,
             blend_src_rgb: BlendFactor::One,
             blend_dst_rgb: BlendFactor::Zero,
