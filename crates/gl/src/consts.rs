@@ -221,3 +221,6 @@ pub const GL_VERTEX_ARRAY_SIZE: u32 = 0x807A;
 pub const GL_VERTEX_ARRAY_STRIDE: u32 = 0x807C;
 pub const GL_VERTEX_ARRAY_TYPE: u32 = 0x807B;
 pub const GL_VIEWPORT: u32 = 0xBA2;
+
+// The texturing enumerants, kept in their own file (texturing is developed beside the rest).
+pub use crate::consts_texture::*;

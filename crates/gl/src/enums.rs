@@ -70,7 +70,7 @@ gl_enum! {
         Modelview = GL_MODELVIEW,
         /// GL_PROJECTION: eye to clip coordinates.
         Projection = GL_PROJECTION,
-        /// GL_TEXTURE: kept and queryable; nothing is textured.
+        /// GL_TEXTURE: the active texture unit's texture matrix.
         Texture = GL_TEXTURE,
     }
 }
@@ -78,9 +78,9 @@ gl_enum! {
 gl_enum! {
     /// A capability switched by glEnable/glDisable and read by glIsEnabled.
     ///
-    /// The capabilities from `Blend` on are accepted and remembered so that programs which set
-    /// them run, but they change nothing in the image (blending, fog, textures, stipple, smoothing,
-    /// polygon offset, scissor, stencil and alpha tests are not implemented; docs/conformance.md).
+    /// The capabilities marked "remembered only" are accepted and remembered so that programs
+    /// which set them run, but they change nothing in the image (docs/conformance.md). The
+    /// texture targets and GL_TEXTURE_GEN_x are per texture unit: they act on the active unit.
     pub enum Capability {
         /// GL_LIGHTING.
         Lighting = GL_LIGHTING,
@@ -116,10 +116,22 @@ gl_enum! {
         Dither = GL_DITHER,
         /// GL_FOG (remembered only).
         Fog = GL_FOG,
-        /// GL_TEXTURE_1D (remembered only).
+        /// GL_TEXTURE_1D: 1D texturing on the active unit.
         Texture1D = GL_TEXTURE_1D,
-        /// GL_TEXTURE_2D (remembered only).
+        /// GL_TEXTURE_2D: 2D texturing on the active unit.
         Texture2D = GL_TEXTURE_2D,
+        /// GL_TEXTURE_3D (GL 1.2): 3D texturing on the active unit.
+        Texture3D = GL_TEXTURE_3D,
+        /// GL_TEXTURE_CUBE_MAP (GL 1.3): cube map texturing on the active unit.
+        TextureCubeMap = GL_TEXTURE_CUBE_MAP,
+        /// GL_TEXTURE_GEN_S: generation of s on the active unit.
+        TextureGenS = GL_TEXTURE_GEN_S,
+        /// GL_TEXTURE_GEN_T.
+        TextureGenT = GL_TEXTURE_GEN_T,
+        /// GL_TEXTURE_GEN_R.
+        TextureGenR = GL_TEXTURE_GEN_R,
+        /// GL_TEXTURE_GEN_Q.
+        TextureGenQ = GL_TEXTURE_GEN_Q,
         /// GL_LINE_SMOOTH (remembered only).
         LineSmooth = GL_LINE_SMOOTH,
         /// GL_POINT_SMOOTH (remembered only).
@@ -172,7 +184,7 @@ gl_enum! {
         Normal = GL_NORMAL_ARRAY,
         /// GL_COLOR_ARRAY.
         Color = GL_COLOR_ARRAY,
-        /// GL_TEXTURE_COORD_ARRAY (remembered only).
+        /// GL_TEXTURE_COORD_ARRAY of the client-active texture unit.
         TextureCoord = GL_TEXTURE_COORD_ARRAY,
         /// GL_INDEX_ARRAY (remembered only).
         Index = GL_INDEX_ARRAY,

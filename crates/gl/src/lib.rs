@@ -57,6 +57,7 @@ mod assembly;
 #[cfg(feature = "capi")]
 mod capi;
 pub mod consts;
+mod consts_texture;
 mod context;
 pub mod enums;
 mod error;
@@ -66,12 +67,13 @@ mod lists;
 pub mod matrix;
 mod render;
 pub mod shapes;
+pub mod texturing;
 pub mod tools;
 
 pub use arrays::{ClientMemory, NoClientMemory};
 pub use context::{
     ClearBuffers, Context, MAX_ATTRIB_STACK_DEPTH, MAX_LIST_NESTING, MAX_MATRIX_STACK_DEPTH, MAX_TEXTURE_STACK_DEPTH,
-    MAX_VIEWPORT_DIM, StateValue, ValueKind, attrib,
+    MAX_VIEWPORT_DIM, StateValue, ValueKind, attrib, int_params,
 };
 pub use enums::{
     BufferTarget, Capability, ClientArray, ColorMaterialMode, DataType, Face, FrontFace, LightModelParam, LightParam,

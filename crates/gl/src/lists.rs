@@ -64,6 +64,8 @@ pub(crate) enum Command {
     PopAttrib,
     /// A glBegin … glEnd holding only vertices, normals and colours, replayed in one piece.
     Run(VertexRun),
+    /// A texturing command (crate::context::texture).
+    Texture(crate::context::TexCommand),
 }
 
 /// A primitive's vertices as a display list keeps them: each vertex with the normal and colour
@@ -211,6 +213,7 @@ impl Command {
             Command::PushAttrib(m) => ctx.push_attrib(m),
             Command::PopAttrib => ctx.pop_attrib(),
             Command::Run(ref run) => ctx.replay_run(run),
+            Command::Texture(ref t) => t.execute(ctx),
         }
     }
 }

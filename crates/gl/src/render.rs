@@ -21,6 +21,9 @@ use illum_raster::line::draw_line;
 use illum_raster::pipeline::{Batch, DrawState, Shader, draw_triangles};
 use rayon::prelude::*;
 
+use crate::texturing::stage::{TextureStage, textured_extra};
+use crate::texturing::stage_deferred::TexturedShader;
+
 /// Vertices processed per parallel task.
 const VERTEX_CHUNK: usize = 4096;
 
@@ -474,6 +477,17 @@ struct BatchKey {
     state: DrawState,
     layout: Layout,
     flat: bool,
+    /// Varyings after the colours (texture coordinates and what texturing needs besides).
+    extra: usize,
+    /// The epoch of the texturing state of a textured batch.
+    texture_epoch: Option<u64>,
+}
+
+impl BatchKey {
+    /// Floats per vertex.
+    fn stride(&self) -> usize {
+        self.layout.floats() + self.extra
+    }
 }
 
 /// Triangles waiting to be drawn.
@@ -485,6 +499,8 @@ pub(crate) struct Pending {
     triangles: Vec<[u32; 3]>,
     /// Flat shading: the colour varyings of each triangle's provoking vertex.
     flat_colors: Vec<f32>,
+    /// A textured batch's texturing.
+    texture: Option<TextureStage>,
 }
 
 struct SmoothShader {
@@ -527,10 +543,30 @@ impl Pending {
     /// Makes room for a primitive drawn under `state`; draws what is pending first if it was
     /// collected under other state.
     pub(crate) fn prepare(&mut self, fb: &mut Framebuffer, state: DrawState, layout: Layout, flat: bool) {
-        let key = BatchKey { state, layout, flat };
+        self.prepare_textured(fb, state, layout, flat, None);
+    }
+
+    /// [`Pending::prepare`] for primitives textured by `texture`, whose vertices carry its
+    /// varyings after the colours ([`textured_extra`]).
+    pub(crate) fn prepare_textured(
+        &mut self,
+        fb: &mut Framebuffer,
+        state: DrawState,
+        layout: Layout,
+        flat: bool,
+        texture: Option<&TextureStage>,
+    ) {
+        let key = BatchKey {
+            state,
+            layout,
+            flat,
+            extra: texture.map_or(0, textured_extra),
+            texture_epoch: texture.map(TextureStage::epoch),
+        };
         if self.key != Some(key) {
             self.flush(fb);
             self.key = Some(key);
+            self.texture = texture.cloned();
         }
     }
 
@@ -555,15 +591,32 @@ impl Pending {
     pub(crate) fn add_triangle_provoked(&mut self, tri: [u32; 3], provoking: u32) {
         self.triangles.push(tri);
         if let Some(key) = self.key.filter(|k| k.flat) {
-            let k = key.layout.floats();
-            let o = provoking as usize * k;
-            self.flat_colors.extend_from_slice(&self.colors[o..o + k]);
+            let o = provoking as usize * key.stride();
+            self.flat_colors.extend_from_slice(&self.colors[o..o + key.layout.floats()]);
         }
     }
 
     /// Draws everything pending.
     pub(crate) fn flush(&mut self, fb: &mut Framebuffer) {
         if let Some(key) = self.key
+            && !self.triangles.is_empty()
+            && let Some(texture) = &self.texture
+        {
+            let batch =
+                Batch { clip: &self.clip, varyings: &self.colors, stride: key.stride(), triangles: &self.triangles };
+            let flat = key.flat.then_some(&self.flat_colors[..]);
+            let shader = TexturedShader::new(
+                key.layout,
+                flat,
+                texture,
+                &key.state,
+                &self.clip,
+                &self.colors,
+                &self.triangles,
+                fb.height,
+            );
+            draw_triangles(fb, &key.state, &batch, &shader);
+        } else if let Some(key) = self.key
             && !self.triangles.is_empty()
         {
             let stride = if key.flat { 0 } else { key.layout.floats() };

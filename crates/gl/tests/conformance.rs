@@ -10,7 +10,8 @@
 //!
 //! The test needs a C compiler, GL/GLU/GLUT headers, Mesa's software drivers and Xvfb, and fails
 //! with the list of Debian packages if any is missing. `ILLUM_GL_CONFORMANCE_REPORT=FILE` also
-//! runs softpipe and writes the markdown table of docs/conformance.md to FILE.
+//! runs softpipe and writes the markdown table of docs/conformance.md to FILE;
+//! `ILLUM_GL_CONFORMANCE_ONLY=PREFIX` runs only the programs whose names start with PREFIX.
 
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
@@ -75,6 +76,9 @@ const PROGRAMS: &[Program] = &[
     lines("polygon_modes"),
     program("depth_and_clear"),
     program("matrices"),
+    program("t01_env_modes"),
+    program("t02_wrap_magnify"),
+    program("t03_minify_mipmaps"),
 ];
 
 /// The gate.
@@ -393,6 +397,7 @@ fn row(s: &DiffStats) -> String {
 fn programs_match_mesa_llvmpipe() {
     check_prerequisites();
     let report = std::env::var_os("ILLUM_GL_CONFORMANCE_REPORT");
+    let only = std::env::var("ILLUM_GL_CONFORMANCE_ONLY").ok();
     let dir = scratch_dir();
     let shim = dir.join("libmesa_capture.so");
     let shim_src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mesa_capture.c");
@@ -416,6 +421,9 @@ fn programs_match_mesa_llvmpipe() {
                         i
                     };
                     let Some(p) = PROGRAMS.get(i) else { return };
+                    if only.as_deref().is_some_and(|o| !p.name.starts_with(o)) {
+                        continue;
+                    }
                     let frames = render(p, &dir, &shim, &libs, &xvfb.display, report.is_some());
                     results.lock().expect("not poisoned").push((i, frames));
                 }

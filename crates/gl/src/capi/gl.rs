@@ -371,7 +371,7 @@ entry! {
     fn glDeleteLists(list: u32, range: i32) { with_current(|c| c.delete_lists(list, range)) }
     /// glIsList.
     fn glIsList(list: u32) -> u8 { u8::from(with_current(|c| c.is_list(list))) }
-    /// glPixelStorei (pack and unpack alignment; other names are accepted and ignored).
+    /// glPixelStorei: every pack and unpack parameter.
     fn glPixelStorei(pname: u32, param: i32) { pixel_store(pname, param) }
     /// glPixelStoref.
     fn glPixelStoref(pname: u32, param: f32) { pixel_store(pname, param as i32) }
@@ -405,13 +405,7 @@ fn rect(x1: f32, y1: f32, x2: f32, y2: f32) {
 }
 
 fn pixel_store(pname: u32, param: i32) {
-    match pname {
-        GL_PACK_ALIGNMENT | GL_UNPACK_ALIGNMENT => with_current(|c| c.pixel_store(pname, param)),
-        // Row length, skip pixels/rows, swap bytes, LSB first (0x0CF0..0x0D04, 0x806B..0x806E):
-        // accepted; only the alignment matters for the read-back implemented here.
-        0x0CF0..=0x0CF4 | 0x0D00..=0x0D04 | 0x806B..=0x806E => {}
-        _ => invalid_enum(),
-    }
+    with_current(|c| c.pixel_store(pname, param))
 }
 
 /// The values of a light or material parameter of integer type: colours normalised, the rest
@@ -702,8 +696,6 @@ entry_ptr! {
             with_current(|c| c.color_pointer(size, t, stride, pointer as usize));
         }
     }
-    /// glTexCoordPointer (accepted; there is no texturing).
-    fn glTexCoordPointer(_size: i32, _ty: u32, _stride: i32, _pointer: *const c_void) {}
     /// glDrawArrays from client memory or buffer objects.
     fn glDrawArrays(mode: u32, first: i32, count: i32) {
         if let Some(m) = typed(mode, Primitive::from_gl) {
@@ -755,32 +747,6 @@ entry_ptr! {
         let bytes = unsafe { std::slice::from_raw_parts(data.cast::<u8>(), size as usize) };
         with_current(|c| c.buffer_sub_data(t, offset, bytes));
     }
-    /// glGenTextures: names, though nothing is textured.
-    fn glGenTextures(n: i32, textures: *mut u32) {
-        let names: Vec<u32> = (1..=n.max(0) as u32).collect();
-        // SAFETY: the caller passes NULL or room for `n` names.
-        unsafe { write(textures, &names) };
-    }
-    /// glDeleteTextures (no-op).
-    fn glDeleteTextures(_n: i32, _textures: *const u32) {}
-    /// glTexImage2D (no-op: no texturing).
-    fn glTexImage2D(_t: u32, _l: i32, _i: i32, _w: i32, _h: i32, _b: i32, _f: u32, _ty: u32, _p: *const c_void) {}
-    /// glTexImage1D (no-op).
-    fn glTexImage1D(_t: u32, _l: i32, _i: i32, _w: i32, _b: i32, _f: u32, _ty: u32, _p: *const c_void) {}
-    /// glTexSubImage2D (no-op).
-    fn glTexSubImage2D(_t: u32, _l: i32, _x: i32, _y: i32, _w: i32, _h: i32, _f: u32, _ty: u32, _p: *const c_void) {}
-    /// glTexParameterfv (no-op).
-    fn glTexParameterfv(_t: u32, _p: u32, _v: *const f32) {}
-    /// glTexParameteriv (no-op).
-    fn glTexParameteriv(_t: u32, _p: u32, _v: *const i32) {}
-    /// glTexEnvfv (no-op).
-    fn glTexEnvfv(_t: u32, _p: u32, _v: *const f32) {}
-    /// glTexEnviv (no-op).
-    fn glTexEnviv(_t: u32, _p: u32, _v: *const i32) {}
-    /// glTexCoord2fv (no-op).
-    fn glTexCoord2fv(_v: *const f32) {}
-    /// glTexCoord2dv (no-op).
-    fn glTexCoord2dv(_v: *const f64) {}
     /// glFogfv (no-op: no fog).
     fn glFogfv(_p: u32, _v: *const f32) {}
     /// glFogiv (no-op).
@@ -802,8 +768,6 @@ entry_ptr! {
 }
 
 entry! {
-    /// glHint (accepted; one quality only).
-    fn glHint(_target: u32, _mode: u32) {}
     /// glColorMask (accepted; every channel is written).
     fn glColorMask(_r: u8, _g: u8, _b: u8, _a: u8) {}
     /// glBlendFunc (accepted; no blending).
@@ -836,28 +800,6 @@ entry! {
     fn glFogf(_p: u32, _v: f32) {}
     /// glFogi (accepted).
     fn glFogi(_p: u32, _v: i32) {}
-    /// glTexParameteri (accepted).
-    fn glTexParameteri(_t: u32, _p: u32, _v: i32) {}
-    /// glTexParameterf (accepted).
-    fn glTexParameterf(_t: u32, _p: u32, _v: f32) {}
-    /// glTexEnvi (accepted).
-    fn glTexEnvi(_t: u32, _p: u32, _v: i32) {}
-    /// glTexEnvf (accepted).
-    fn glTexEnvf(_t: u32, _p: u32, _v: f32) {}
-    /// glBindTexture (accepted).
-    fn glBindTexture(_t: u32, _texture: u32) {}
-    /// glTexCoord1f (accepted).
-    fn glTexCoord1f(_s: f32) {}
-    /// glTexCoord2f (accepted).
-    fn glTexCoord2f(_s: f32, _t: f32) {}
-    /// glTexCoord2d (accepted).
-    fn glTexCoord2d(_s: f64, _t: f64) {}
-    /// glTexCoord2i (accepted).
-    fn glTexCoord2i(_s: i32, _t: i32) {}
-    /// glTexCoord3f (accepted).
-    fn glTexCoord3f(_s: f32, _t: f32, _r: f32) {}
-    /// glTexCoord4f (accepted).
-    fn glTexCoord4f(_s: f32, _t: f32, _r: f32, _q: f32) {}
     /// glEdgeFlag (accepted; every edge is drawn).
     fn glEdgeFlag(_flag: u8) {}
     /// glRasterPos2f (accepted; bitmaps and pixel drawing are not implemented).
@@ -878,8 +820,6 @@ entry! {
     fn glPopClientAttrib() {}
     /// glIndexi (accepted; RGBA mode only).
     fn glIndexi(_c: i32) {}
-    /// glIsTexture.
-    fn glIsTexture(_texture: u32) -> u8 { 0 }
     /// glPassThrough.
     fn glPassThrough(token: f32) { with_current(|c| c.pass_through(token)) }
     /// glRenderMode: leaving feedback mode copies the values into the feedback buffer.

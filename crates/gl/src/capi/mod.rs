@@ -7,14 +7,15 @@
 //! checked for NULL and read unaligned; what they point to is trusted to be as large as the GL
 //! command's contract says, which is all a C library can know. Bad enumerants are recorded as
 //! GL_INVALID_ENUM on the current context. Functions of features that are not implemented
-//! (textures, fog, blending, stencil, bitmaps, menus, input devices) are exported as documented
-//! no-ops so that programs using them link and run.
+//! (fog, blending, stencil, bitmaps, menus, input devices) are exported as documented no-ops so
+//! that programs using them link and run. Texturing is in texture.rs.
 
 #![allow(unsafe_code)]
 
 mod gl;
 mod glu;
 mod glut;
+mod texture;
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 

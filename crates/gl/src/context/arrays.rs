@@ -13,7 +13,7 @@ impl Context {
             ClientArray::Vertex => self.arrays.vertex.enabled = enabled,
             ClientArray::Normal => self.arrays.normal.enabled = enabled,
             ClientArray::Color => self.arrays.color.enabled = enabled,
-            ClientArray::TextureCoord => self.arrays.texcoord = enabled,
+            ClientArray::TextureCoord => self.tex.units[self.tex.client_active].array.enabled = enabled,
             ClientArray::Index => self.arrays.index = enabled,
             ClientArray::EdgeFlag => self.arrays.edge_flag = enabled,
         }
@@ -116,6 +116,16 @@ impl Context {
             })()
         };
         let Some((p, n, c)) = self.check(gathered) else { return };
+        for unit in 0..MAX_TEXTURE_UNITS {
+            let spec = self.tex.units[unit].array;
+            if !spec.enabled {
+                continue;
+            }
+            let read = spec.gather(i as usize, 1, false, &self.buffers, mem);
+            let Some(t) = self.check(read) else { return };
+            let t = complete_texcoord(t[0], spec.size);
+            self.multi_tex_coord(GL_TEXTURE0 + unit as u32, t[0], t[1], t[2], t[3]);
+        }
         if let Some(c) = c {
             let c = c[0];
             let a = if self.arrays.color.size == 4 { c[3] } else { 1.0 };
@@ -203,6 +213,9 @@ impl Context {
                 if a.color.enabled {
                     a.color.view(first, span, true, &self.buffers, mem)?;
                 }
+                for u in self.tex.units.iter().filter(|u| u.array.enabled) {
+                    u.array.view(first, span, false, &self.buffers, mem)?;
+                }
                 Ok(())
             })();
             if self.check(readable).is_none() {
@@ -241,7 +254,14 @@ impl Context {
                 color: self.current_color,
             };
             let snapshots = [self.materials];
-            self.draw_source(mode, &source, &snapshots);
+            let table = self.texcoord_table(first, span, relative.as_deref(), &buffers, mem);
+            match table {
+                Ok(table) => {
+                    let coords = table.as_deref().map_or(TexCoords::Current, TexCoords::PerVertex);
+                    self.draw_source(mode, &source, &snapshots, coords);
+                }
+                Err(e) => self.record_error(e),
+            }
         }
         self.buffers = buffers;
     }
@@ -335,5 +355,52 @@ impl Context {
     #[must_use]
     pub fn is_buffer(&self, name: u32) -> bool {
         name != 0 && self.buffers.exists(name)
+    }
+}
+
+/// An array's texture coordinates of `size` components as (s, t, r, q): r 0 and q 1 unless
+/// given.
+fn complete_texcoord(v: [f32; 4], size: usize) -> [f32; 4] {
+    [v[0], if size >= 2 { v[1] } else { 0.0 }, if size >= 3 { v[2] } else { 0.0 }, if size >= 4 { v[3] } else { 1.0 }]
+}
+
+impl Context {
+    /// The texture coordinates of a draw's vertices from the enabled texture coordinate arrays
+    /// (the current coordinates for units without one), [`MAX_TEXTURE_UNITS`] per vertex in
+    /// the draw's order; `None` when no unit textures or no array is enabled.
+    fn texcoord_table(
+        &self,
+        first: usize,
+        span: usize,
+        indices: Option<&[u32]>,
+        buffers: &crate::arrays::Buffers,
+        mem: &dyn ClientMemory,
+    ) -> GlResult<Option<Vec<[f32; 4]>>> {
+        if !self.tex.any_enabled() || self.tex.units.iter().all(|u| !u.array.enabled) {
+            return Ok(None);
+        }
+        let n = indices.map_or(span, <[u32]>::len);
+        let mut table = Vec::with_capacity(n * MAX_TEXTURE_UNITS);
+        let views: Vec<Option<(crate::arrays::View<'_>, usize)>> = self
+            .tex
+            .units
+            .iter()
+            .map(|u| {
+                u.array
+                    .enabled
+                    .then(|| u.array.view(first, span, false, buffers, mem).map(|v| (v, u.array.size)))
+                    .transpose()
+            })
+            .collect::<GlResult<_>>()?;
+        for k in 0..n {
+            let e = indices.map_or(k, |ix| ix[k] as usize);
+            for (u, view) in views.iter().enumerate() {
+                table.push(match view {
+                    Some((v, size)) => complete_texcoord(v.get(e), *size),
+                    None => self.tex.units[u].current,
+                });
+            }
+        }
+        Ok(Some(table))
     }
 }

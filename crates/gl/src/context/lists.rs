@@ -117,7 +117,7 @@ impl Context {
             }
         }
         let snapshots = [self.materials];
-        self.draw_indexed(run.mode, &source, Some(&run.indices), &snapshots);
+        self.draw_indexed(run.mode, &source, Some(&run.indices), &snapshots, TexCoords::Current);
     }
 
     /// glCallLists with the names already read: each offset by glListBase.

@@ -9,6 +9,7 @@
 //! The commands are grouped as the GL 1.5 specification orders them, one file a chapter or
 //! section, each adding its part of `impl Context`: [`vertex`] (vertices, matrices, the draw),
 //! [`lighting`], [`rasterization`], [`fragment`] (per-fragment operations and the framebuffer),
+//! [`texture`] (texture objects, images, environments, coordinate generation, multitexture),
 //! [`pixels`], [`lists`] (display lists, feedback, flush), [`arrays`] (vertex arrays and buffer
 //! objects) and [`queries`] (enables, the attribute stack, glGet). This file holds the state
 //! itself and what every command shares (errors, list capture).
@@ -20,7 +21,11 @@ mod lists;
 mod pixels;
 mod queries;
 mod rasterization;
+mod texture;
 mod vertex;
+
+pub(crate) use texture::TexCommand;
+pub use texture::int_params;
 
 use std::collections::{BTreeMap, HashSet};
 use std::sync::Arc;
@@ -40,11 +45,12 @@ use crate::lighting::{LightId, LightState, MAX_LIGHTS, MaterialState};
 use crate::lists::{Command, VertexRun};
 use crate::matrix::{self, MatrixStack};
 use crate::render::{self, Layout, Lighting, Pending, VertexIn, VertexSource, VertexStage};
+use crate::texturing::unpack::PixelStore;
+use crate::texturing::{MAX_TEXTURE_UNITS, TexCoords, TextureState};
 
 /// GL_MAX_MODELVIEW_STACK_DEPTH and GL_MAX_PROJECTION_STACK_DEPTH (Mesa's values).
 pub const MAX_MATRIX_STACK_DEPTH: usize = 32;
-/// GL_MAX_TEXTURE_STACK_DEPTH.
-pub const MAX_TEXTURE_STACK_DEPTH: usize = 10;
+pub use crate::texturing::MAX_TEXTURE_STACK_DEPTH;
 /// GL_MAX_LIST_NESTING: deeper glCallList calls are ignored.
 pub const MAX_LIST_NESTING: usize = 64;
 /// GL_MAX_VIEWPORT_DIMS, also the largest window.
@@ -134,7 +140,6 @@ struct ClientArrays {
     normal: ArraySpec,
     color: ArraySpec,
     /// Enable flags of the arrays that are remembered only.
-    texcoord: bool,
     index: bool,
     edge_flag: bool,
 }
@@ -168,7 +173,6 @@ pub struct Context {
     matrix_mode: MatrixMode,
     modelview: MatrixStack,
     projection: MatrixStack,
-    texture: MatrixStack,
     viewport: Viewport,
     depth_range: (f64, f64),
 
@@ -214,8 +218,16 @@ pub struct Context {
     buffers: Buffers,
     array_buffer: u32,
     element_buffer: u32,
-    pack_alignment: usize,
-    unpack_alignment: usize,
+    /// glPixelStore's pack and unpack state.
+    pack: PixelStore,
+    unpack: PixelStore,
+    /// Texture objects, units, environments, coordinate generation (crate::texturing).
+    tex: TextureState,
+    /// Between glBegin and glEnd with texturing on: each vertex's texture coordinates of every
+    /// unit ([`MAX_TEXTURE_UNITS`] per vertex), beside `vertices`.
+    vertex_tex: Vec<[f32; 4]>,
+    /// Whether the open glBegin records `vertex_tex` (some unit has a texture target enabled).
+    textured_begin: bool,
 
     pending: Pending,
     render_mode: RenderMode,
@@ -252,6 +264,9 @@ pub mod attrib {
     pub const COLOR_BUFFER: u32 = 0x0000_4000;
     /// GL_LIST_BIT: list base.
     pub const LIST: u32 = 0x0002_0000;
+    /// GL_TEXTURE_BIT: every unit's environment, coordinate generation, enables and bindings,
+    /// the bound textures' parameters, and the active unit.
+    pub const TEXTURE: u32 = 0x0004_0000;
 }
 
 /// What glPushAttrib saved.
@@ -283,6 +298,7 @@ struct Attribs {
     matrix_mode: MatrixMode,
     clear_color: [f32; 4],
     list_base: u32,
+    texture: crate::texturing::SavedTexture,
 }
 
 /// The capabilities each attribute group saves besides GL_ENABLE_BIT.
@@ -356,7 +372,6 @@ impl Context {
             matrix_mode: MatrixMode::Modelview,
             modelview: MatrixStack::new(MAX_MATRIX_STACK_DEPTH),
             projection: MatrixStack::new(MAX_MATRIX_STACK_DEPTH),
-            texture: MatrixStack::new(MAX_TEXTURE_STACK_DEPTH),
             viewport: Viewport { x: 0, y: 0, width, height },
             depth_range: (0.0, 1.0),
             enabled,
@@ -392,15 +407,17 @@ impl Context {
                 vertex: ArraySpec::new(4),
                 normal: ArraySpec::new(3),
                 color: ArraySpec::new(4),
-                texcoord: false,
                 index: false,
                 edge_flag: false,
             },
             buffers: Buffers::default(),
             array_buffer: 0,
             element_buffer: 0,
-            pack_alignment: 4,
-            unpack_alignment: 4,
+            pack: PixelStore::default(),
+            unpack: PixelStore::default(),
+            tex: TextureState::default(),
+            vertex_tex: Vec::new(),
+            textured_begin: false,
             pending: Pending::default(),
             render_mode: RenderMode::Render,
             feedback: None,
@@ -779,7 +796,7 @@ mod tests {
         gl.clear_color(1.0, 0.5, 0.0, 1.0);
         gl.clear(ClearBuffers { color: true, depth: false });
         let rgb = gl.read_pixels(0, 0, 3, 2, PixelFormat::Rgb, DataType::UnsignedByte);
-        assert_eq!(rgb.len(), 2 * 12, "9 bytes a row padded to 12");
+        assert_eq!(rgb.len(), 12 + 9, "9 bytes a row padded to 12; nothing after the last row's pixels");
         assert_eq!(rgb[..3], [255, 128, 0]);
         gl.pixel_store(GL_PACK_ALIGNMENT, 1);
         let rgba = gl.read_pixels(2, 1, 2, 1, PixelFormat::Rgba, DataType::UnsignedByte);

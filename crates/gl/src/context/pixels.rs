@@ -10,37 +10,22 @@ impl Context {
         self.fb.to_image()
     }
 
-    /// glPixelStorei for GL_PACK_ALIGNMENT and GL_UNPACK_ALIGNMENT (1, 2, 4 or 8; other values
-    /// GL_INVALID_VALUE, other names GL_INVALID_ENUM).
-    pub fn pixel_store(&mut self, pname: u32, value: i32) {
-        if self.inside_begin() {
-            return;
-        }
-        if ![1, 2, 4, 8].contains(&value) {
-            return self.record_error(GlError::InvalidValue);
-        }
-        match pname {
-            GL_PACK_ALIGNMENT => self.pack_alignment = value as usize,
-            GL_UNPACK_ALIGNMENT => self.unpack_alignment = value as usize,
-            _ => self.record_error(GlError::InvalidEnum),
-        }
-    }
-
-    /// The bytes glReadPixels writes for a `width × height` rectangle, rows padded to
-    /// GL_PACK_ALIGNMENT; `None` for a negative size or a type that does not go with the format.
+    /// The bytes glReadPixels writes for a `width × height` rectangle, laid out by the pack
+    /// state (GL 1.5 §4.3.2, Table 3.1); `None` for a negative size or a type that does not go
+    /// with the format.
     #[must_use]
     pub fn read_pixels_len(&self, width: i32, height: i32, format: PixelFormat, ty: DataType) -> Option<usize> {
-        if width < 0 || height < 0 || ty == DataType::Double {
+        if width < 0 || height < 0 {
             return None;
         }
-        let row = width as usize * components(format) * ty.size();
-        let a = self.pack_alignment;
-        Some(row.div_ceil(a) * a * height as usize)
+        let f = crate::texturing::unpack::pixel_format(format.to_gl(), ty.to_gl()).ok()?;
+        crate::texturing::unpack::layout(&self.pack, &f, width as usize, height as usize, 1).map(|l| l.extent)
     }
 
     /// glReadPixels: the framebuffer's values (as an 8-bit-per-channel buffer stores them) in
-    /// the rectangle with lower-left corner (x, y), bottom row first. Pixels outside the window
-    /// read as 0. There is no alpha buffer, so alpha reads as 1.
+    /// the rectangle with lower-left corner (x, y), bottom row first, packed by the pack state.
+    /// Pixels outside the window read as 0. There is no alpha buffer, so alpha reads as 1;
+    /// luminance is R + G + B, clamped (§4.3.2).
     pub fn read_pixels(
         &mut self,
         x: i32,
@@ -58,63 +43,33 @@ impl Context {
             return Vec::new();
         };
         self.pending.flush(&mut self.fb);
-        let mut out = vec![0u8; len];
-        let n_comp = components(format);
-        let row_bytes = if height > 0 { len / height as usize } else { 0 };
-        for j in 0..height.max(0) {
-            for i in 0..width.max(0) {
+        let (w, h) = (width as usize, height as usize);
+        let mut texels = Vec::with_capacity(w * h);
+        let luminance = matches!(format, PixelFormat::Luminance | PixelFormat::LuminanceAlpha);
+        for j in 0..height {
+            for i in 0..width {
                 let (px, py) = (x + i, y + j);
                 if px < 0 || py < 0 || px >= self.fb.width as i32 || py >= self.fb.height as i32 {
+                    texels.push([0.0; 4]);
                     continue;
                 }
                 let idx = py as usize * self.fb.width as usize + px as usize;
                 let c = self.fb.color[idx];
                 let q = |v: f32| f32::from(to_unorm8(v)) / 255.0;
                 let (r, g, b) = (q(c.r), q(c.g), q(c.b));
-                let values: [f32; 4] = match format {
-                    PixelFormat::Red => [r, 0.0, 0.0, 0.0],
-                    PixelFormat::Green => [g, 0.0, 0.0, 0.0],
-                    PixelFormat::Blue => [b, 0.0, 0.0, 0.0],
-                    PixelFormat::Alpha => [1.0, 0.0, 0.0, 0.0],
-                    PixelFormat::Rgb => [r, g, b, 0.0],
-                    PixelFormat::Rgba => [r, g, b, 1.0],
-                    PixelFormat::Bgr => [b, g, r, 0.0],
-                    PixelFormat::Bgra => [b, g, r, 1.0],
-                    PixelFormat::Luminance => [(r + g + b).min(1.0), 0.0, 0.0, 0.0],
-                    PixelFormat::LuminanceAlpha => [(r + g + b).min(1.0), 1.0, 0.0, 0.0],
-                    PixelFormat::DepthComponent => [self.fb.depth[idx], 0.0, 0.0, 0.0],
-                };
-                let at = j as usize * row_bytes + i as usize * n_comp * ty.size();
-                for (c, v) in values.iter().take(n_comp).enumerate() {
-                    encode(ty, *v, &mut out[at + c * ty.size()..at + (c + 1) * ty.size()]);
-                }
+                texels.push(if format == PixelFormat::DepthComponent {
+                    [self.fb.depth[idx], 0.0, 0.0, 1.0]
+                } else if luminance {
+                    [(r + g + b).min(1.0), 0.0, 0.0, 1.0]
+                } else {
+                    [r, g, b, 1.0]
+                });
             }
         }
+        let f = crate::texturing::unpack::pixel_format(format.to_gl(), ty.to_gl())
+            .unwrap_or_else(|_| unreachable!("read_pixels_len accepted the format and type"));
+        let mut out = vec![0u8; len];
+        crate::texturing::unpack::pack(&self.pack, &f, (w, h, 1), &texels, &mut out);
         out
-    }
-}
-
-/// Components per pixel of a format.
-fn components(format: PixelFormat) -> usize {
-    match format {
-        PixelFormat::Rgb | PixelFormat::Bgr => 3,
-        PixelFormat::Rgba | PixelFormat::Bgra => 4,
-        PixelFormat::LuminanceAlpha => 2,
-        _ => 1,
-    }
-}
-
-/// Writes `v` in [0, 1] as one component of type `ty` (GL 2.1 §4.3.2 conversions).
-fn encode(ty: DataType, v: f32, out: &mut [u8]) {
-    let v = f64::from(v.clamp(0.0, 1.0));
-    match ty {
-        DataType::UnsignedByte => out[0] = (v * 255.0).round() as u8,
-        DataType::Byte => out[0] = ((v * 255.0 - 1.0) / 2.0).round() as i8 as u8,
-        DataType::UnsignedShort => out.copy_from_slice(&((v * 65535.0).round() as u16).to_ne_bytes()),
-        DataType::Short => out.copy_from_slice(&(((v * 65535.0 - 1.0) / 2.0).round() as i16).to_ne_bytes()),
-        DataType::UnsignedInt => out.copy_from_slice(&((v * 4_294_967_295.0).round() as u32).to_ne_bytes()),
-        DataType::Int => out.copy_from_slice(&(((v * 4_294_967_295.0 - 1.0) / 2.0).round() as i32).to_ne_bytes()),
-        DataType::Float => out.copy_from_slice(&(v as f32).to_ne_bytes()),
-        DataType::Double => out.copy_from_slice(&v.to_ne_bytes()),
     }
 }

@@ -8,6 +8,9 @@ impl Context {
     /// current colour at once (GL 2.1 §2.14.3: they "always track the current color").
     pub fn enable(&mut self, cap: Capability) {
         if self.state_command(|| Command::Enable(cap)) {
+            if self.set_texture_enable(cap, true) {
+                return;
+            }
             let newly = self.enabled.insert(cap);
             if newly && cap == Capability::ColorMaterial {
                 self.track_color();
@@ -18,6 +21,9 @@ impl Context {
     /// glDisable.
     pub fn disable(&mut self, cap: Capability) {
         if self.state_command(|| Command::Disable(cap)) {
+            if self.set_texture_enable(cap, false) {
+                return;
+            }
             self.enabled.remove(&cap);
         }
     }
@@ -27,7 +33,7 @@ impl Context {
         if self.inside_begin() {
             return false;
         }
-        self.enabled.contains(&cap)
+        self.texture_enable(cap).unwrap_or_else(|| self.enabled.contains(&cap))
     }
 
     /// glPushAttrib: saves the attribute groups of `mask` ([`attrib`]); GL_STACK_OVERFLOW beyond
@@ -66,6 +72,7 @@ impl Context {
             matrix_mode: self.matrix_mode,
             clear_color: self.clear_color,
             list_base: self.list_base,
+            texture: self.tex.save(),
         });
     }
 
@@ -126,6 +133,10 @@ impl Context {
         if has(attrib::ENABLE) {
             self.enabled = a.enabled.clone();
         }
+        if has(attrib::TEXTURE) || has(attrib::ENABLE) || has(attrib::CURRENT) {
+            self.pending.flush(&mut self.fb);
+            self.tex.restore(&a.texture, has(attrib::TEXTURE), has(attrib::ENABLE), has(attrib::CURRENT));
+        }
         let groups = [
             attrib::POLYGON,
             attrib::LIGHTING,
@@ -152,7 +163,16 @@ impl Context {
             StringName::Renderer => "illum-gl (software, fixed function)",
             StringName::Version => concat!("1.5 illum-gl ", env!("CARGO_PKG_VERSION")),
             StringName::Extensions => {
-                "GL_EXT_separate_specular_color GL_EXT_rescale_normal GL_ARB_vertex_buffer_object"
+                concat!(
+                    "GL_EXT_separate_specular_color GL_EXT_rescale_normal GL_ARB_vertex_buffer_object ",
+                    "GL_ARB_multitexture GL_EXT_texture3D GL_ARB_texture_cube_map GL_EXT_texture_cube_map ",
+                    "GL_ARB_texture_env_add GL_EXT_texture_env_add GL_ARB_texture_env_combine ",
+                    "GL_EXT_texture_env_combine GL_ARB_texture_env_dot3 GL_ARB_texture_env_crossbar ",
+                    "GL_ARB_texture_border_clamp GL_ARB_texture_mirrored_repeat GL_SGIS_texture_edge_clamp ",
+                    "GL_SGIS_generate_mipmap GL_SGIS_texture_lod GL_EXT_texture_lod_bias GL_EXT_bgra ",
+                    "GL_EXT_packed_pixels GL_ARB_depth_texture GL_ARB_shadow GL_EXT_shadow_funcs ",
+                    "GL_ARB_texture_non_power_of_two GL_EXT_texture_object"
+                )
             }
         }
     }
@@ -171,7 +191,11 @@ impl Context {
             return Err(GlError::InvalidOperation);
         }
         if let Some(cap) = Capability::from_gl(pname) {
-            return Ok(StateValue::new(K::Boolean, [f64::from(u8::from(self.enabled.contains(&cap)))]));
+            let on = self.texture_enable(cap).unwrap_or_else(|| self.enabled.contains(&cap));
+            return Ok(StateValue::new(K::Boolean, [f64::from(u8::from(on))]));
+        }
+        if let Some(v) = self.get_texture_state(pname) {
+            return Ok(v);
         }
         let b = |v: bool| f64::from(u8::from(v));
         let ints = |v: &[i64]| StateValue::new(K::Integer, v.iter().map(|&x| x as f64));
@@ -187,14 +211,11 @@ impl Context {
             GL_DEPTH_RANGE => StateValue::new(K::Normalized, [self.depth_range.0, self.depth_range.1]),
             GL_MODELVIEW_MATRIX => floats(&self.modelview.top().to_cols_array()),
             GL_PROJECTION_MATRIX => floats(&self.projection.top().to_cols_array()),
-            GL_TEXTURE_MATRIX => floats(&self.texture.top().to_cols_array()),
             GL_MATRIX_MODE => enums(&[self.matrix_mode.to_gl()]),
             GL_MODELVIEW_STACK_DEPTH => ints(&[self.modelview.depth() as i64]),
             GL_PROJECTION_STACK_DEPTH => ints(&[self.projection.depth() as i64]),
-            GL_TEXTURE_STACK_DEPTH => ints(&[self.texture.depth() as i64]),
             GL_MAX_MODELVIEW_STACK_DEPTH => ints(&[self.modelview.max_depth() as i64]),
             GL_MAX_PROJECTION_STACK_DEPTH => ints(&[self.projection.max_depth() as i64]),
-            GL_MAX_TEXTURE_STACK_DEPTH => ints(&[self.texture.max_depth() as i64]),
             GL_MAX_LIGHTS => ints(&[MAX_LIGHTS as i64]),
             GL_MAX_LIST_NESTING => ints(&[MAX_LIST_NESTING as i64]),
             GL_MAX_VIEWPORT_DIMS => ints(&[MAX_VIEWPORT_DIM.into(), MAX_VIEWPORT_DIM.into()]),
@@ -229,14 +250,11 @@ impl Context {
             GL_ALPHA_BITS | GL_STENCIL_BITS => ints(&[0]),
             GL_DEPTH_BITS => ints(&[24]),
             GL_DOUBLEBUFFER => StateValue::new(K::Boolean, [b(self.double_buffered)]),
-            GL_PACK_ALIGNMENT => ints(&[self.pack_alignment as i64]),
-            GL_UNPACK_ALIGNMENT => ints(&[self.unpack_alignment as i64]),
             GL_ARRAY_BUFFER_BINDING => ints(&[self.array_buffer.into()]),
             GL_ELEMENT_ARRAY_BUFFER_BINDING => ints(&[self.element_buffer.into()]),
             GL_VERTEX_ARRAY => StateValue::new(K::Boolean, [b(a.vertex.enabled)]),
             GL_NORMAL_ARRAY => StateValue::new(K::Boolean, [b(a.normal.enabled)]),
             GL_COLOR_ARRAY => StateValue::new(K::Boolean, [b(a.color.enabled)]),
-            GL_TEXTURE_COORD_ARRAY => StateValue::new(K::Boolean, [b(a.texcoord)]),
             GL_INDEX_ARRAY => StateValue::new(K::Boolean, [b(a.index)]),
             GL_EDGE_FLAG_ARRAY => StateValue::new(K::Boolean, [b(a.edge_flag)]),
             GL_VERTEX_ARRAY_SIZE => ints(&[a.vertex.size as i64]),

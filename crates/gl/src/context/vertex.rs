@@ -9,7 +9,10 @@ impl Context {
         match self.matrix_mode {
             MatrixMode::Modelview => &mut self.modelview,
             MatrixMode::Projection => &mut self.projection,
-            MatrixMode::Texture => &mut self.texture,
+            MatrixMode::Texture => {
+                self.tex.epoch += 1;
+                &mut self.tex.units[self.tex.active].matrix
+            }
         }
     }
 
@@ -161,6 +164,8 @@ impl Context {
         self.vertices.clear();
         self.snapshots.clear();
         self.snapshots.push(self.materials);
+        self.vertex_tex.clear();
+        self.textured_begin = self.tex.any_enabled();
     }
 
     /// glEnd: draws the primitive; GL_INVALID_OPERATION without glBegin.
@@ -173,10 +178,13 @@ impl Context {
         };
         let vertices = std::mem::take(&mut self.vertices);
         let snapshots = std::mem::take(&mut self.snapshots);
-        self.draw_source(mode, &vertices[..], &snapshots);
+        let tex = std::mem::take(&mut self.vertex_tex);
+        let coords = if self.textured_begin { TexCoords::PerVertex(&tex) } else { TexCoords::Current };
+        self.draw_indexed(mode, &vertices[..], None, &snapshots, coords);
         // Keep the allocations for the next primitive.
         self.vertices = vertices;
         self.snapshots = snapshots;
+        self.vertex_tex = tex;
     }
 
     /// glVertex4f: a vertex with the current normal, colour and material. Outside glBegin/glEnd
@@ -189,6 +197,9 @@ impl Context {
         }
         let material = (self.snapshots.len() - 1) as u32;
         self.vertices.push(VertexIn { obj, normal: self.current_normal, color: self.current_color, material });
+        if self.textured_begin {
+            self.vertex_tex.extend(self.tex.units.iter().map(|u| u.current));
+        }
     }
 
     /// glNormal3f: the current normal.
@@ -220,8 +231,9 @@ impl Context {
         mode: Primitive,
         source: &S,
         snapshots: &[[MaterialState; 2]],
+        coords: TexCoords<'_>,
     ) {
-        self.draw_indexed(mode, source, None, snapshots);
+        self.draw_indexed(mode, source, None, snapshots, coords);
     }
 
     /// [`Context::draw_source`] of the primitive whose vertex `i` is `source`'s vertex
@@ -232,11 +244,13 @@ impl Context {
         source: &S,
         indices: Option<&[u32]>,
         snapshots: &[[MaterialState; 2]],
+        coords: TexCoords<'_>,
     ) {
         let n = indices.map_or(source.len(), <[u32]>::len);
         if n == 0 {
             return;
         }
+        let texturing = self.texture_stages();
         let lit = self.enabled.contains(&Capability::Lighting);
         let layout = Layout { separate: lit && self.separate_specular, two_sided: lit && self.two_side };
         let model = LightingModel {
@@ -277,6 +291,18 @@ impl Context {
         };
         let k = layout.floats();
         let fill = assembly::kind(mode) == Kind::Polygons && self.polygon_mode == [PolygonMode::Fill; 2];
+        if let Some((tstage, cstage)) = &texturing {
+            if self.render_mode == RenderMode::Render && fill {
+                return self.draw_textured(mode, &stage, source, indices, coords, tstage, cstage);
+            }
+            if self.render_mode == RenderMode::Render {
+                // Textured points, lines and polygons drawn as lines or points are not built.
+                crate::context::texture::not_built_once(
+                    "texturing of points, lines and GL_POINT/GL_LINE polygon modes",
+                );
+                return self.record_error(GlError::InvalidOperation);
+            }
+        }
         if self.render_mode == RenderMode::Render && fill {
             // The common case: lit vertices go straight into the pending batch.
             let flat = self.shade_model == ShadeModel::Flat;
@@ -298,7 +324,7 @@ impl Context {
             let mut scratch = Vec::new();
             let distinct = source.chunk(0..source.len(), &mut scratch);
             let vertices: Vec<VertexIn> = indices.iter().map(|&i| distinct[i as usize]).collect();
-            return self.draw_indexed(mode, &vertices[..], None, snapshots);
+            return self.draw_indexed(mode, &vertices[..], None, snapshots, coords);
         }
         let mut clip = vec![Vec4::ZERO; n];
         let mut colors = vec![0.0f32; n * k];
@@ -312,5 +338,62 @@ impl Context {
             }
             RenderMode::Select => {}
         }
+    }
+}
+
+impl Context {
+    /// The draw of filled polygons with texturing: each vertex's colours as for untextured
+    /// draws, then its texture coordinates (generated and transformed per unit), into a
+    /// textured batch.
+    #[allow(clippy::too_many_arguments)]
+    fn draw_textured<S: VertexSource + ?Sized>(
+        &mut self,
+        mode: Primitive,
+        stage: &VertexStage<'_>,
+        source: &S,
+        indices: Option<&[u32]>,
+        coords: TexCoords<'_>,
+        texture: &crate::texturing::stage::TextureStage,
+        coord_stage: &crate::texturing::texgen::CoordStage,
+    ) {
+        let n = indices.map_or(source.len(), <[u32]>::len);
+        let layout = stage.layout;
+        let k = layout.floats();
+        let flat = self.shade_model == ShadeModel::Flat;
+        let state = self.draw_state();
+        // Every source vertex is processed: vertices equal in position, normal and colour may
+        // differ in texture coordinates.
+        let unique = stage.run_each(source);
+        let mut scratch = Vec::new();
+        let verts = source.chunk(0..source.len(), &mut scratch);
+        let extra = crate::texturing::stage::textured_extra(texture);
+        let t = texture.coord_floats();
+        let stride = k + extra;
+        if stride > illum_raster::pipeline::MAX_VARYINGS {
+            crate::context::texture::not_built_once(
+                "texturing with more varyings than the deferred rasterizer carries (two-sided or separate-specular \
+                 lighting with several units, or more than two units)",
+            );
+            return self.record_error(GlError::InvalidOperation);
+        }
+        let mut varyings = vec![0.0f32; verts.len() * stride];
+        let mut given = [[0.0f32; 4]; MAX_TEXTURE_UNITS];
+        for (i, (v, out)) in verts.iter().zip(varyings.chunks_exact_mut(stride)).enumerate() {
+            out[..k].copy_from_slice(&unique.colors[i * k..(i + 1) * k]);
+            for (g, u) in given.iter_mut().zip(&coord_stage.units) {
+                *g = coords.get(i, u.unit).unwrap_or(self.tex.units[u.unit].current);
+            }
+            coord_stage.coords(v.obj, v.normal, &given[..coord_stage.units.len()], &mut out[k..k + t]);
+            out[k + t..k + t + 3].copy_from_slice(&crate::texturing::stage_deferred::clip_varyings(unique.clip[i]));
+        }
+        self.pending.prepare_textured(&mut self.fb, state, layout, flat, Some(texture));
+        let base = self.pending.add_vertices(&unique.clip, &varyings);
+        let remap = |i: usize| base + indices.map_or(i as u32, |idx| idx[i]);
+        let pending = &mut self.pending;
+        assembly::for_each_polygon(mode, n, |polygon, provoking| {
+            assembly::for_each_triangle_of(polygon, |tri| {
+                pending.add_triangle_provoked(tri.map(remap), remap(provoking))
+            });
+        });
     }
 }
