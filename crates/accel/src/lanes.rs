@@ -216,7 +216,12 @@ fn finish<const ISA: u8>(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16
         let nz = e1x * e2y - e2x * e1y;
         let rcp = 1.0 / (nx * nx + ny * ny + nz * nz).sqrt();
         let ok = rcp.is_finite() && rcp > 0.0;
-        let n = [if ok { nx * rcp } else { 0.0 }, if ok { ny * rcp } else { 0.0 }, if ok { nz * rcp } else { 0.0 }];
+        let mut n = [if ok { nx * rcp } else { 0.0 }, if ok { ny * rcp } else { 0.0 }, if ok { nz * rcp } else { 0.0 }];
+        if !ok {
+            // Overflowed or underflowed squares (a triangle of edges over about 4e9): as
+            // `Bvh::hit` finishes it.
+            n = illum_core::normals::unit_or_zero(Vec3::new(nx, ny, nz)).to_array();
+        }
         let (u, v) = (st.u[i], st.v[i]);
         let w = 1.0 - u - v;
         // Lanes outside `found` keep what they held.
@@ -823,6 +828,7 @@ fn triangle<const PERMUTED: bool, const ISA: u8>(
         e = redo_zeros::<PERMUTED>(l, tri, zeros, e);
     }
     let mut ok = [false; LANES];
+    let mut wide = [false; LANES];
     let mut ts = [0.0f32; LANES];
     let mut dets = [0.0f32; LANES];
     for i in 0..LANES {
@@ -837,12 +843,15 @@ fn triangle<const PERMUTED: bool, const ISA: u8>(
         let in_up = t_scaled >= lo && t_scaled < hi;
         let in_down = t_scaled <= lo && t_scaled > hi;
         let in_range = if det_positive { in_up } else { in_down };
-        ok[i] = !(negative && positive) && det != 0.0 && in_range;
+        // Overflowed (coordinates beyond about 1e12): ends in double precision, below.
+        wide[i] = !t_scaled.is_finite();
+        ok[i] = !(negative && positive) && det != 0.0 && in_range && !wide[i];
         ts[i] = t_scaled;
         dets[i] = det;
     }
     let candidates = bits(|i| ok[i]) & active;
-    if candidates == 0 {
+    let wide = bits(|i| wide[i]) & active;
+    if candidates == 0 && wide == 0 {
         return (0, [0.0; LANES], [0.0; LANES], [0.0; LANES]);
     }
     let (mut t, mut u, mut v) = ([0.0f32; LANES], [0.0f32; LANES], [0.0f32; LANES]);
@@ -855,7 +864,26 @@ fn triangle<const PERMUTED: bool, const ISA: u8>(
         // The division may round t just outside the range.
         exact[i] = t[i] >= l.t_min[i] && t[i] < t_far[i];
     }
-    (candidates & bits(|i| exact[i]), t, u, v)
+    let mut hits = (candidates & bits(|i| exact[i]), t, u, v);
+    if wide != 0 {
+        finish_wide(l, &e, t_far, wide, &mut hits);
+    }
+    hits
+}
+
+/// The lanes of [`triangle`] whose scaled distance overflowed, in double precision
+/// ([`crate::triangle::finish_wide`], as the one-ray tests do), merged into `hits`.
+#[cold]
+#[inline(never)]
+fn finish_wide(l: &LaneRays, e: &[[f32; LANES]; 6], t_far: &F, wide: u16, hits: &mut (u16, F, F, F)) {
+    for i in (0..LANES).filter(|&i| wide & (1 << i) != 0) {
+        let z = [e[3][i], e[4][i], e[5][i]];
+        if let Some(h) = crate::triangle::finish_wide(e[0][i], e[1][i], e[2][i], l.shear[2][i], z, l.t_min[i], t_far[i])
+        {
+            hits.0 |= 1 << i;
+            (hits.1[i], hits.2[i], hits.3[i]) = (h.t, h.u, h.v);
+        }
+    }
 }
 
 /// [`triangle`]'s instruction sets: the baseline, AVX2 and AVX-512 (F).
@@ -1760,16 +1788,17 @@ mod tests {
         check_scene(&cornell(), "cornell", 400, 2);
     }
 
-    #[test]
-    fn lanes_match_single_rays_on_a_fine_sphere_mesh() {
-        // Deeper trees: the subtrees handed to the single-ray traversal.
+    /// Packets of random rays at a tetrahedron sphere of `level` scaled by `scale`: every lane's
+    /// hit and occlusion are the single ray's, and more than `min_hits` rays hit.
+    fn check_sphere_mesh(level: u32, scale: f32, seed: u64, packets: usize, min_hits: usize) {
         let mut s = Scene::new();
-        let m = tetra_sphere(6);
-        s.mesh(&m.positions, &m.triangles, Mat4::IDENTITY);
+        let m = tetra_sphere(level);
+        s.mesh(&m.positions, &m.triangles, Mat4::from_scale(Vec3::splat(scale)));
         let bvh = s.builder.build(&BuildOptions::default());
-        let mut rng = Rng(5);
+        assert_eq!(bvh.stats().n_excluded(), 0, "no triangle is taken for degenerate");
+        let mut rng = Rng(seed);
         let mut n_hits = 0;
-        for _ in 0..300 {
+        for _ in 0..packets {
             let rays: Vec<Ray> = (0..LANES).map(|_| random_ray(&mut rng, &s)).collect();
             let lanes = RayLanes::from_rays(&rays);
             let mut out = [None; LANES];
@@ -1782,7 +1811,20 @@ mod tests {
                 assert_eq!(occluded & (1 << i) != 0, bvh.occluded(ray), "{ray:?}");
             }
         }
-        assert!(n_hits > 1000, "{n_hits}");
+        assert!(n_hits > min_hits, "{n_hits}");
+    }
+
+    #[test]
+    fn lanes_match_single_rays_on_a_fine_sphere_mesh() {
+        // Deeper trees: the subtrees handed to the single-ray traversal.
+        check_sphere_mesh(6, 1.0, 5, 300, 1000);
+    }
+
+    /// Scenes of 1e13 units, where the triangle test's scaled distance overflows f32 and ends
+    /// in double precision (issue 28): the lanes still give the single rays' bits.
+    #[test]
+    fn lanes_match_single_rays_on_a_sphere_mesh_of_1e13_units() {
+        check_sphere_mesh(3, 1e13, 9, 100, 300);
     }
 
     #[test]

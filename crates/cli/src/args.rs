@@ -40,8 +40,9 @@ pub enum Command {
     /// Compile an OpenGL 1.x / GLUT program (or take a built one), run it against illum's
     /// libGL, libGLU and libglut, and write the frame it draws.
     GlRun(GlRunArgs),
-    /// Print the folder holding illum's libGL.so.1, libGLU.so.1 and libglut.so.3, for
-    /// LD_LIBRARY_PATH (a program run so writes its frame to $ILLUM_OUTPUT and exits).
+    /// Print the folder holding illum's GL library under its names (libGL.so.1, libEGL.so.1,
+    /// libOSMesa.so.8, libGLU.so.1, libglut.so.3; glvnd/ has libglvnd's vendor names), for
+    /// LD_LIBRARY_PATH: GLUT programs then open windows on $DISPLAY, or write a frame to $ILLUM_OUTPUT.
     GlLibdir,
     /// Solve a scene's diffuse interreflection by radiosity once and save the view-independent
     /// solution, for `illum render --radiosity-solution`.
@@ -54,8 +55,8 @@ pub enum Command {
     /// Reassemble the parts of a path-traced render (tiles, regions, sample ranges) into the
     /// image one run gives, bit for bit.
     Merge(crate::merge::MergeArgs),
-    /// Serve the shading lab (the browser page, built by scripts/build-lab.sh) on 127.0.0.1 and
-    /// print its address.
+    /// Serve the shading lab (the browser page, built into illum) on 127.0.0.1 and print its
+    /// address.
     Lab(LabArgs),
 }
 
@@ -68,10 +69,13 @@ pub struct LabArgs {
     /// The address to listen on. Anything but loopback exposes the lab to the network.
     #[arg(long, value_name = "ADDR", default_value = "127.0.0.1")]
     pub bind: std::net::IpAddr,
-    /// The folder of built lab files [default: `lab` beside the executable's folder, i.e.
-    /// target/lab, where scripts/build-lab.sh writes].
+    /// Serve a folder of built lab files (as `--save` writes them) instead of the lab built into
+    /// illum.
     #[arg(long, value_name = "DIR")]
     pub root: Option<PathBuf>,
+    /// Write the lab's files (page, wasm, scenes) into DIR for any static web server, and exit.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["root", "port", "bind"])]
+    pub save: Option<PathBuf>,
 }
 
 /// `illum radiosity`.
@@ -329,11 +333,15 @@ pub fn parse_size(s: &str) -> Result<Size, String> {
     let bad = || format!("`{s}` is not a size; expected WIDTHxHEIGHT, e.g. 512x512");
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
     let side = |t: &str| {
-        // u64 first, so that a huge number reports the limit rather than "not a number".
         if t.is_empty() || !t.bytes().all(|b| b.is_ascii_digit()) {
             return Err(bad());
         }
-        Ok(t.parse::<u64>().unwrap_or(u64::MAX).min(u64::from(u32::MAX)) as u32)
+        // A number too large for any type is still a number: it is over the limit, said in the
+        // user's own digits.
+        match t.parse::<u32>() {
+            Ok(v) if v <= MAX_IMAGE_SIDE => Ok(v),
+            _ => Err(format!("{s}: a side is over the limit of {MAX_IMAGE_SIDE} pixels")),
+        }
     };
     Size { width: side(w)?, height: side(h)? }.check()
 }
@@ -374,7 +382,10 @@ mod tests {
         }
         assert!(parse_size("0x5").unwrap_err().contains("at least 1"));
         assert!(parse_size("16385x1").unwrap_err().contains("limit of 16384 pixels"));
-        assert!(parse_size("99999999999999999999x1").unwrap_err().contains("limit of 16384"));
+        // The user's digits, not a saturated u32 (issue 28: 99999999999x1 read as 4294967295x1).
+        assert_eq!(parse_size("99999999999x1").unwrap_err(), "99999999999x1: a side is over the limit of 16384 pixels");
+        assert!(parse_size("99999999999999999999x1").unwrap_err().starts_with("99999999999999999999x1: a side"));
+        assert!(parse_size("1x4294967296").unwrap_err().starts_with("1x4294967296: a side"));
         assert!(parse_size("16384x16384").unwrap_err().contains("over the limit of 67108864"));
         assert_eq!(parse_size("16384x4096"), Ok(Size { width: 16384, height: 4096 }));
     }

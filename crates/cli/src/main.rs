@@ -4,8 +4,9 @@
 //! `run` follows the data flow of STYLE.md: check the arguments that need no file (size,
 //! output format, thread count) so that a typo fails at once, load and validate the scene
 //! (`illum_scene::load`), apply the command-line overrides, render in a rayon pool of the
-//! requested size, encode and write the image atomically (`illum_imageio::save`, which an
-//! interrupt lets finish: `signals`), and print a one-line summary on stderr. `main` prints any
+//! requested size, encode the image in memory and write it atomically (`signals::save_image`,
+//! whose write an interrupt lets finish), and print a one-line summary on stderr. Every command
+//! checks that its outputs can be written before it does any work. `main` prints any
 //! error as `error: ` and its chain of causes and exits with status 2; clap's own usage errors
 //! exit with 2 as well.
 
@@ -13,6 +14,7 @@ mod args;
 mod farm;
 mod info;
 mod lab;
+mod lab_site;
 mod merge;
 mod progress;
 mod radiosity;
@@ -66,13 +68,23 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Radiosity(args) => solve_radiosity(&args, cli.quiet),
         Command::Lab(args) => {
-            let root = match args.root {
-                Some(r) => r,
-                None => lab::default_root()?,
+            if let Some(dir) = &args.save {
+                let (n, bytes) = lab_site::save(dir)?;
+                println!(
+                    "illum lab: wrote {n} files ({:.1} MB) to {}; any static web server can serve them \
+                     (.wasm as application/wasm)",
+                    bytes as f64 / 1e6,
+                    dir.display()
+                );
+                return Ok(());
+            }
+            let (root, what) = match args.root {
+                Some(dir) => (lab::Root::Dir(dir.clone()), dir.display().to_string()),
+                None => (lab::Root::Memory(lab_site::built_in()?), "the lab built into illum".to_owned()),
             };
-            lab::serve(&root, args.bind, args.port, |addr| {
+            lab::serve(root, args.bind, args.port, |addr| {
                 use std::io::Write;
-                println!("illum lab: serving {} at http://{addr}/ (Ctrl-C stops it)", root.display());
+                println!("illum lab: serving {what} at http://{addr}/ (Ctrl-C stops it)");
                 let _ = std::io::stdout().flush();
             })
         }
@@ -94,10 +106,9 @@ fn gl_run(args: &GlRunArgs, quiet: bool) -> Result<()> {
         frame: args.frame,
         cc_args: args.cc_args.clone(),
         program_args: Vec::new(),
-        inherit_stdio: false,
+        // Streamed, not captured: a program may print hundreds of megabytes (issue 28).
+        inherit_stdio: true,
     })?;
-    print!("{}", outcome.stdout);
-    eprint!("{}", outcome.stderr);
     if !quiet {
         eprintln!(
             "ran {}{} in {:.2} s -> {}",
@@ -110,20 +121,18 @@ fn gl_run(args: &GlRunArgs, quiet: bool) -> Result<()> {
     Ok(())
 }
 
-/// Checks that `output` can be written as far as it can be known before rendering: a known
-/// extension and an existing directory.
+/// Checks that the image `output` can be written, as far as it can be known before rendering: a
+/// known extension and [`check_writable`].
 fn check_output(output: &Path) -> Result<Format> {
     let format = Format::from_path(output)?;
-    check_dir(output)?;
+    check_writable(output)?;
     Ok(format)
 }
 
-/// Checks that the directory `output` would be written in exists.
-fn check_dir(output: &Path) -> Result<()> {
-    let dir = output.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    if !dir.is_dir() {
-        bail!("{}: the directory {} does not exist", output.display(), dir.display());
-    }
+/// Checks that a file can be written at `output`: its directory exists and takes a new file,
+/// and `output` is not a directory (`illum_imageio::check_writable`).
+fn check_writable(output: &Path) -> Result<()> {
+    illum_imageio::check_writable(output)?;
     Ok(())
 }
 
@@ -146,9 +155,9 @@ fn load(path: &Path) -> Result<Scene> {
     Ok(scene)
 }
 
-/// Is `path` an OBJ model (whose camera the loader framed for the default image size)?
+/// Is `path` an OBJ or PLY model (whose camera the loader framed for the default image size)?
 fn is_model(path: &Path) -> bool {
-    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj"))
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj") || e.eq_ignore_ascii_case("ply"))
 }
 
 /// Applies the options shared by `render` and `sheet`, and the image size, to `scene`.
@@ -257,7 +266,7 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let seconds = start.elapsed().as_secs_f64();
     bar.finish();
     let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
-    signals::while_writing(|| illum_imageio::save(&image, output, transfer))?;
+    signals::save_image(&image, output, transfer)?;
     if !quiet {
         report((image.width, image.height), method, &scene, seconds, &pool, Some(output));
     }
@@ -373,6 +382,7 @@ fn path_tracer(args: &RenderArgs) -> Result<PathTracer> {
 
 /// `illum radiosity`.
 fn solve_radiosity(args: &RadiosityArgs, quiet: bool) -> Result<()> {
+    check_writable(&args.output)?;
     let pool = thread_pool(args.threads)?;
     let scene = load(&args.scene)?;
     radiosity::install_stop()?;
@@ -381,7 +391,9 @@ fn solve_radiosity(args: &RadiosityArgs, quiet: bool) -> Result<()> {
     let (solution, interrupted) =
         pool.install(|| radiosity::solve_interruptible(&scene, args.elements.map(|n| n as usize), args.solver, &bar))?;
     bar.finish();
-    solution.save(&args.output)?;
+    // The interrupt handler only raises the stop flag, so a second interrupt cannot cut this
+    // write short.
+    illum_imageio::write_file(&args.output, &solution.to_bytes())?;
     if interrupted {
         eprintln!(
             "illum: interrupted; wrote the solution so far: {} -> {}",
@@ -435,7 +447,7 @@ fn render_sheet(args: &SheetArgs, quiet: bool) -> Result<()> {
     let title = format!("{name}: {}", plural(scene.n_triangles(), "triangle"));
     let image = layout.compose(&title, &panels);
     let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
-    signals::while_writing(|| illum_imageio::save(&image, &args.output, transfer))?;
+    signals::save_image(&image, &args.output, transfer)?;
     if !quiet {
         eprintln!(
             "rendered sheet {}x{} of {} panels {width}x{height}, {}, {} in {seconds:.2} s ({}) -> {}",

@@ -261,6 +261,58 @@ fn gl_run_reports_a_program_that_does_not_compile_with_the_compilers_message() {
     assert!(!dir.join("frame.png").exists());
 }
 
+/// gl-run passes the program's output on as it comes (issue 28: it held all of it in memory until
+/// the program ended, 394 MB for 200 MB printed). The program prints a line, then waits for the
+/// test to have read that line through illum before it draws.
+#[test]
+fn gl_run_streams_the_programs_output_as_it_runs() {
+    use std::io::{BufRead, BufReader};
+    let dir = scratch("gl-run-stream");
+    let src = dir.join("chatty.c");
+    let flag = dir.join("flag");
+    fs::write(
+        &src,
+        r#"#include <GL/glut.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
+static void display(void) { glClear(GL_COLOR_BUFFER_BIT); glutSwapBuffers(); }
+int main(int argc, char **argv) {
+    printf("waiting for the flag\n");
+    fflush(stdout);
+    for (int i = 0; i < 600 && access(getenv("CHATTY_FLAG"), F_OK) != 0; i++) usleep(50000);
+    printf(access(getenv("CHATTY_FLAG"), F_OK) == 0 ? "flag seen\n" : "no flag\n");
+    glutInit(&argc, argv);
+    glutInitDisplayMode(GLUT_RGB | GLUT_DOUBLE);
+    glutCreateWindow("chatty");
+    glutDisplayFunc(display);
+    glutMainLoop();
+    return 0;
+}
+"#,
+    )
+    .expect("scratch is writable");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_illum"))
+        .args(["gl-run", s(&src), "-o", s(&dir.join("frame.png"))])
+        .env("CHATTY_FLAG", &flag)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("illum runs");
+    let mut lines = BufReader::new(child.stdout.take().expect("piped"));
+    let mut first = String::new();
+    lines.read_line(&mut first).expect("a line");
+    assert_eq!(first, "waiting for the flag\n");
+    // Read while the program still runs: only now does it go on.
+    fs::write(&flag, "").expect("scratch is writable");
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut lines, &mut rest).expect("the rest");
+    let status = child.wait().expect("illum ends");
+    assert!(status.success(), "illum gl-run failed");
+    assert_eq!(rest, "flag seen\n");
+    assert!(dir.join("frame.png").exists());
+}
+
 #[test]
 fn ray_and_path_tracing_render_the_sphere_and_check_their_options() {
     let dir = scratch("global");
@@ -294,7 +346,7 @@ fn radiosity_solves_once_and_renders_the_saved_solution() {
     )
     .expect("scratch is writable");
     let solution = dir.join("lamp.rad");
-    let o = illum(&["radiosity", s(&scene), "-o", s(&solution), "--elements", "64"]);
+    let o = illum(&["radiosity", s(&scene), "-o", s(&solution), "--elements", "200"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = dir.join("lamp.png");
     let o = illum(&["render", s(&scene), "--radiosity-solution", s(&solution), "-o", s(&out), "--size", "32x32"]);
@@ -332,7 +384,7 @@ fn radiosity_solves_once_and_renders_the_saved_solution() {
     // --solver reaches both the saved solution and the render (the lab's worker shoots, as
     // `--solver progressive` does).
     let shot = dir.join("shot.rad");
-    let o = illum(&["radiosity", s(&scene), "-o", s(&shot), "--elements", "64", "--solver", "progressive"]);
+    let o = illum(&["radiosity", s(&scene), "-o", s(&shot), "--elements", "200", "--solver", "progressive"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let render = |args: &[&str], png: &Path| {
         let mut all = vec!["render", s(&scene), "-o", s(png), "--size", "32x32"];
@@ -342,9 +394,10 @@ fn radiosity_solves_once_and_renders_the_saved_solution() {
         fs::read(png).expect("the PNG")
     };
     let saved = render(&["--radiosity-solution", s(&shot)], &dir.join("saved.png"));
-    let direct = render(&["--shading", "radiosity", "--elements", "64", "--solver", "progressive"], &dir.join("d.png"));
+    let direct =
+        render(&["--shading", "radiosity", "--elements", "200", "--solver", "progressive"], &dir.join("d.png"));
     assert_eq!(saved, direct, "the same solver gives the same image");
-    let gauss_seidel = render(&["--shading", "radiosity", "--elements", "64"], &dir.join("gs.png"));
+    let gauss_seidel = render(&["--shading", "radiosity", "--elements", "200"], &dir.join("gs.png"));
     assert_ne!(direct, gauss_seidel, "progressive refinement stops at another 1 % residual than Gauss-Seidel");
     assert_fails(
         &illum(&["render", s(&scene), "--shading", "phong", "--solver", "jacobi", "-o", s(&out)]),

@@ -59,6 +59,7 @@ mod capi;
 pub mod consts;
 mod consts_texture;
 mod context;
+pub mod current;
 pub mod enums;
 mod error;
 pub mod glut;
@@ -69,8 +70,11 @@ mod render;
 pub mod shapes;
 pub mod texturing;
 pub mod tools;
+pub mod unimplemented;
 
 pub use arrays::{ClientMemory, NoClientMemory};
+pub use context::buffers::{ALPHA_BITS, COLOR_BITS, DEPTH_BITS, STENCIL_BITS, SurfaceBuffers};
+pub use context::shared::SharedObjects;
 pub use context::{
     ClearBuffers, Context, MAX_ATTRIB_STACK_DEPTH, MAX_LIST_NESTING, MAX_MATRIX_STACK_DEPTH, MAX_TEXTURE_STACK_DEPTH,
     MAX_VIEWPORT_DIM, StateValue, ValueKind, attrib, int_params,

@@ -12,11 +12,17 @@ use std::{fs, io};
 pub const LIBRARY_FILE: &str = "libillum_gl.so";
 
 /// The names the library is installed under: Mesa's and freeglut's (Debian 12's freeglut is
-/// `libglut.so.3.12`), GLVND's `libOpenGL.so.0`, and the unversioned names a linker looks for.
-pub const LIBRARY_NAMES: [&str; 8] = [
+/// `libglut.so.3.12`), GLVND's `libOpenGL.so.0`, EGL's and OSMesa's, and the unversioned names
+/// a linker looks for. (The glvnd vendor names, `libGLX_illum.so.0` and `libEGL_illum.so.0`,
+/// live in a folder of their own: see scripts/install-illum-gl.sh.)
+pub const LIBRARY_NAMES: [&str; 12] = [
     "libGL.so.1",
     "libGL.so",
     "libOpenGL.so.0",
+    "libEGL.so.1",
+    "libEGL.so",
+    "libOSMesa.so.8",
+    "libOSMesa.so",
     "libGLU.so.1",
     "libGLU.so",
     "libglut.so.3",
@@ -26,6 +32,13 @@ pub const LIBRARY_NAMES: [&str; 8] = [
 
 /// The folder beside the library that holds its names.
 const LINK_DIR: &str = "illum-gl-lib";
+
+/// The subfolder of the library folder for libglvnd: the vendor names `libGLX_illum.so.0` and
+/// `libEGL_illum.so.0`, and the EGL vendor file `illum.json` (kept apart, so that putting it on
+/// LD_LIBRARY_PATH does not replace the system's libGL.so.1 and libEGL.so.1).
+pub const GLVND_DIR: &str = "glvnd";
+/// libglvnd's vendor names of the library.
+pub const GLVND_NAMES: [&str; 2] = ["libGLX_illum.so.0", "libEGL_illum.so.0"];
 
 /// What can go wrong in `gl-libdir` and `gl-run`.
 #[derive(Debug, thiserror::Error)]
@@ -127,7 +140,9 @@ pub struct GlRun {
     pub cc_args: Vec<String>,
     /// Arguments for the program itself.
     pub program_args: Vec<String>,
-    /// Let the program print to this process's stdout and stderr instead of capturing them.
+    /// Let the program print to this process's stdout and stderr as it runs instead of capturing
+    /// them (what `illum gl-run` does: a program may print without end, and nothing of it is
+    /// held in memory).
     pub inherit_stdio: bool,
 }
 
@@ -216,19 +231,42 @@ fn link_names(dir: &Path, target: &Path) -> Result<PathBuf, ToolError> {
     let err = |source| ToolError::LinkDir { path: dir.to_path_buf(), source };
     fs::create_dir_all(dir).map_err(err)?;
     for name in LIBRARY_NAMES {
-        let link = dir.join(name);
-        if fs::read_link(&link).is_ok_and(|t| t == target) {
-            continue;
-        }
-        let temp = dir.join(format!(".{name}.{}.{}", std::process::id(), next_serial()));
-        std::os::unix::fs::symlink(target, &temp).map_err(err)?;
-        fs::rename(&temp, &link).map_err(|e| {
-            // Best effort: the temporary link is useless once the rename failed.
-            let _ = fs::remove_file(&temp);
-            err(e)
-        })?;
+        link_atomically(dir, name, target).map_err(err)?;
+    }
+    // The glvnd folder: the same file under the vendor names, one level further down.
+    let glvnd = dir.join(GLVND_DIR);
+    let up = Path::new("..").join(target);
+    let target_up = if target.is_absolute() { target.to_path_buf() } else { up };
+    fs::create_dir_all(&glvnd).map_err(err)?;
+    for name in GLVND_NAMES {
+        link_atomically(&glvnd, name, &target_up).map_err(err)?;
+    }
+    let absolute = glvnd.canonicalize().unwrap_or_else(|_| glvnd.clone()).join(GLVND_NAMES[1]);
+    let json = format!(
+        "{{\n    \"file_format_version\": \"1.0.0\",\n    \"ICD\": {{ \"library_path\": \"{}\" }}\n}}\n",
+        absolute.display()
+    );
+    let path = glvnd.join("illum.json");
+    if fs::read_to_string(&path).ok().as_deref() != Some(json.as_str()) {
+        let temp = glvnd.join(format!(".illum.json.{}.{}", std::process::id(), next_serial()));
+        fs::write(&temp, json).and_then(|()| fs::rename(&temp, &path)).map_err(err)?;
     }
     Ok(dir.to_path_buf())
+}
+
+/// Makes `dir/name` a symbolic link to `target`, replacing another atomically (concurrent
+/// callers agree); a link already right is kept.
+fn link_atomically(dir: &Path, name: &str, target: &Path) -> io::Result<()> {
+    let link = dir.join(name);
+    if fs::read_link(&link).is_ok_and(|t| t == target) {
+        return Ok(());
+    }
+    let temp = dir.join(format!(".{name}.{}.{}", std::process::id(), next_serial()));
+    std::os::unix::fs::symlink(target, &temp)?;
+    fs::rename(&temp, &link).inspect_err(|_| {
+        // Best effort: the temporary link is useless once the rename failed.
+        let _ = fs::remove_file(&temp);
+    })
 }
 
 fn next_serial() -> u64 {
@@ -321,7 +359,8 @@ fn run_in(opts: &GlRun, libs: &Path, scratch: &Path) -> Result<GlRunOutcome, Too
         None => cmd.env_remove("ILLUM_FRAME"),
     };
     let (status, stdout, stderr) = if opts.inherit_stdio {
-        let status = cmd.status().map_err(|source| ToolError::Run { path: binary.clone(), source })?;
+        let status =
+            cmd.stdin(Stdio::null()).status().map_err(|source| ToolError::Run { path: binary.clone(), source })?;
         (status, String::new(), String::new())
     } else {
         let out =
@@ -361,7 +400,12 @@ mod tests {
         for name in LIBRARY_NAMES {
             assert_eq!(fs::read(links.join(name)).expect("resolves"), b"not really a library");
         }
-        assert_eq!(fs::read_dir(&links).expect("listable").count(), LIBRARY_NAMES.len());
+        for name in GLVND_NAMES {
+            assert_eq!(fs::read(links.join(GLVND_DIR).join(name)).expect("resolves"), b"not really a library");
+        }
+        let json = fs::read_to_string(links.join(GLVND_DIR).join("illum.json")).expect("written");
+        assert!(json.contains("\"library_path\"") && json.contains("/glvnd/libEGL_illum.so.0"), "{json}");
+        assert_eq!(fs::read_dir(&links).expect("listable").count(), LIBRARY_NAMES.len() + 1, "the names and glvnd/");
         let _ = fs::remove_dir_all(&dir);
     }
 

@@ -12,6 +12,8 @@ use illum_core::normals::polygon_normal;
 use illum_core::{Color, Mesh, Vec3};
 use illum_lighting::Material;
 
+pub use crate::triangulate::triangulate;
+
 use crate::error::{Location, SceneError, Warning};
 use crate::load::{FileSource, MAX_COORDINATE, MAX_TRIANGLES, decode_text, read_referenced};
 use crate::{NamedMaterial, mtl};
@@ -128,10 +130,12 @@ struct Parsed {
     corners: Vec<Corner>,
     faces: Vec<Face>,
     parts: Vec<PartKey>,
-    /// (material name, line of its first `usemtl`)
-    usemtl: Vec<(String, u32)>,
-    /// (file name, line)
+    /// Material name → line of its first `usemtl` (a map: a file may name 40,000 materials).
+    usemtl: HashMap<String, u32>,
+    /// (file name, line of its first `mtllib`), each file once: exporters repeat `mtllib` lines,
+    /// and a library named ten times is read once.
     mtllibs: Vec<(String, u32)>,
+    mtllib_names: std::collections::HashSet<String>,
 }
 
 struct Parser<'a> {
@@ -353,8 +357,8 @@ impl<'a> Parser<'a> {
                 };
             }
             "usemtl" => {
-                if !self.out.usemtl.iter().any(|(n, _)| n == rest) {
-                    self.out.usemtl.push((rest.to_owned(), line));
+                if !self.out.usemtl.contains_key(rest) {
+                    self.out.usemtl.insert(rest.to_owned(), line);
                 }
                 self.material = Some(rest.to_owned());
                 self.current_part = None;
@@ -364,7 +368,11 @@ impl<'a> Parser<'a> {
                 if names.is_empty() {
                     return Err(self.syntax(line, "`mtllib` names no file"));
                 }
-                self.out.mtllibs.extend(names.into_iter().map(|n| (n, line)));
+                for name in names {
+                    if self.out.mtllib_names.insert(name.clone()) {
+                        self.out.mtllibs.push((name, line));
+                    }
+                }
             }
             k => self.ignore(k, line),
         }
@@ -481,6 +489,35 @@ fn split_escaped(rest: &str) -> Vec<String> {
     names
 }
 
+/// Warnings of one kind that a file can give thousands of times (200,000 materials defined
+/// again, 40,000 undefined ones): the first [`Repeated::SHOWN`] in full, then one that counts
+/// the rest.
+#[derive(Default)]
+struct Repeated {
+    shown: usize,
+    more: usize,
+}
+
+impl Repeated {
+    const SHOWN: usize = 5;
+
+    fn note(&mut self, warnings: &mut Vec<Warning>, warning: Warning) {
+        if self.shown < Self::SHOWN {
+            self.shown += 1;
+            warnings.push(warning);
+        } else {
+            self.more += 1;
+        }
+    }
+
+    /// The count of the rest, `N more WHAT`, at `at`.
+    fn finish(self, warnings: &mut Vec<Warning>, at: Location, what: &str) {
+        if self.more > 0 {
+            warnings.push(Warning { at, message: format!("{} more {what}", self.more) });
+        }
+    }
+}
+
 /// Materials by name from the `mtllib` files; the first definition of a name wins.
 fn load_libraries(
     parsed: &Parsed,
@@ -490,6 +527,7 @@ fn load_libraries(
     warnings: &mut Vec<Warning>,
 ) -> Result<HashMap<String, (Material, Vec<Warning>)>, SceneError> {
     let mut library: HashMap<String, (Material, Location, Vec<Warning>)> = HashMap::new();
+    let mut read_paths = std::collections::HashSet::new();
     for (name, line) in &parsed.mtllibs {
         let at = Location::line(file, *line);
         let Some(base) = base_dir else {
@@ -518,101 +556,37 @@ fn load_libraries(
                 continue;
             }
         };
+        if !read_paths.insert(path.clone()) {
+            continue; // the same file under another name
+        }
         let mtl_name = path.display().to_string();
         let text = decode_text(&bytes, &mtl_name, true, warnings)?;
+        let mut again = Repeated::default();
         for m in mtl::parse_mtl(&text, &mtl_name, warnings)? {
             let here = Location::line(&mtl_name, m.line);
             match library.get(&m.name) {
-                Some((_, first, _)) => warnings.push(Warning {
-                    at: here,
-                    message: format!("material `{}` is already defined at {first}; this definition is ignored", m.name),
-                }),
+                Some((_, first, _)) => again.note(
+                    warnings,
+                    Warning {
+                        at: here,
+                        message: format!(
+                            "material `{}` is already defined at {first}; this definition is ignored",
+                            m.name
+                        ),
+                    },
+                ),
                 None => {
                     library.insert(m.name, (m.material, here, m.notes));
                 }
             }
         }
+        again.finish(
+            warnings,
+            Location::line(&mtl_name, 1),
+            "materials of this file are already defined; those definitions are ignored",
+        );
     }
     Ok(library.into_iter().map(|(k, (m, _, notes))| (k, (m, notes))).collect())
-}
-
-/// Indices into `polygon` of the n − 2 triangles of a simple polygon (convex or concave,
-/// possibly with a hole joined to the outside by a bridge of repeated vertices), by ear clipping
-/// in the polygon's plane; counter-clockwise polygons give counter-clockwise triangles.
-///
-/// Fans (0, i, i+1) are only right for convex polygons. Here each step cuts off an "ear": three
-/// consecutive corners turning the polygon's way with no other corner inside them (Meisters
-/// 1975: every simple polygon with more than three corners has two). Collinear corners give
-/// zero-area ears, which callers drop. The plane is the one of the Newell normal, and the
-/// projection drops its largest component.
-#[must_use]
-pub fn triangulate(polygon: &[Vec3]) -> Vec<[usize; 3]> {
-    let n = polygon.len();
-    if n < 3 {
-        return Vec::new();
-    }
-    if n == 3 {
-        return vec![[0, 1, 2]];
-    }
-    let normal = polygon_normal(polygon);
-    let axis = normal.abs().max_position();
-    let (u_axis, v_axis) = match axis {
-        0 => (1, 2),
-        1 => (2, 0),
-        _ => (0, 1),
-    };
-    // Projected so that the polygon winds counter-clockwise in (u, v).
-    let flip = normal[axis] < 0.0;
-    let pts: Vec<[f64; 2]> = polygon
-        .iter()
-        .map(|p| {
-            let (u, v) = (f64::from(p[u_axis]), f64::from(p[v_axis]));
-            if flip { [v, u] } else { [u, v] }
-        })
-        .collect();
-    let scale = pts.iter().fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs())).max(f64::MIN_POSITIVE);
-    let eps = 1e-12 * scale * scale;
-    let orient = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-    let mut ring: Vec<usize> = (0..n).collect();
-    let mut triangles = Vec::with_capacity(n - 2);
-    let mut start = 0;
-    while ring.len() > 3 {
-        let m = ring.len();
-        let corner = |k: usize| (ring[(k + m - 1) % m], ring[k % m], ring[(k + 1) % m]);
-        let is_ear = |k: usize| {
-            let (a, b, c) = corner(k);
-            let (pa, pb, pc) = (pts[a], pts[b], pts[c]);
-            if orient(pa, pb, pc) <= eps {
-                return false;
-            }
-            ring.iter().all(|&q| {
-                let pq = pts[q];
-                // Repeated corners (a bridge to a hole) coincide with the ear's own corners.
-                if q == a || q == b || q == c || pq == pa || pq == pb || pq == pc {
-                    return true;
-                }
-                !(orient(pa, pb, pq) >= 0.0 && orient(pb, pc, pq) >= 0.0 && orient(pc, pa, pq) >= 0.0)
-            })
-        };
-        let found = (0..m).map(|i| (start + i) % m).find(|&k| is_ear(k));
-        // Without a proper ear (collinear corners, or a polygon that is not simple) cut off a
-        // flat corner, or failing that the most convex one, so that the loop always ends.
-        let k = found.unwrap_or_else(|| {
-            let turn = |k: usize| {
-                let (a, b, c) = corner(k);
-                orient(pts[a], pts[b], pts[c])
-            };
-            (0..m)
-                .find(|&k| turn(k).abs() <= eps)
-                .unwrap_or_else(|| (0..m).max_by(|&x, &y| turn(x).total_cmp(&turn(y))).unwrap_or(0))
-        });
-        let (a, b, c) = corner(k);
-        triangles.push([a, b, c]);
-        ring.remove(k % m);
-        start = k % ring.len();
-    }
-    triangles.push([ring[0], ring[1], ring[2]]);
-    triangles
 }
 
 /// True for a triangle of (almost) no area: twice its area is below 10⁻⁶ of its longest edge
@@ -720,15 +694,57 @@ impl Group {
             around.dedup();
         }
         let cos_crease = crease.map(f32::cos);
+        // The sum at a corner is that of the faces around its position whose normal is within
+        // the crease angle of its own face's: a sum over all the faces around, for each corner
+        // around. Where every pair of those faces is within the angle (nearly always), it is the
+        // same sum, in the same order, for every corner, computed once: 100,000 triangles fanned
+        // around one vertex took 58 s (issue 28, item 8). Otherwise the sums are memoised by the
+        // corner's own normal.
+        let uniform: Vec<Option<Vec3>> = faces_at
+            .iter()
+            .map(|around| {
+                let normals = around.iter().map(|&f| self.face_normal[f as usize]);
+                let total: Vec3 = normals.clone().sum();
+                let Some(c) = cos_crease else { return Some(total) };
+                let mean = total.try_normalize()?;
+                let mut cos_max_angle = 1.0f32;
+                for n in normals {
+                    if n == Vec3::ZERO {
+                        return None;
+                    }
+                    cos_max_angle = cos_max_angle.min(n.dot(mean));
+                }
+                // Any two normals are within twice the largest angle to the mean; cos 2θ with
+                // a margin far above the dot products' rounding.
+                let cos_pair = 2.0 * cos_max_angle * cos_max_angle - 1.0;
+                (cos_max_angle > 0.0 && cos_pair >= c + 1e-4).then_some(total)
+            })
+            .collect();
+        let mut memo: HashMap<(u32, [u32; 3]), Vec3> = HashMap::new();
+        let mut trees: HashMap<u32, NormalTree> = HashMap::new();
         let mut out: Builder<(u32, [u32; 3])> = Builder::new(colors);
         let index: Vec<u32> = (0..self.corner_v.len())
             .map(|i| {
                 let (id, own) = (canon[i], self.face_normal[self.corner_face[i] as usize]);
-                let sum: Vec3 = faces_at[id as usize]
-                    .iter()
-                    .map(|&f| self.face_normal[f as usize])
-                    .filter(|nf| cos_crease.is_none_or(|c| own == Vec3::ZERO || nf.dot(own) >= c))
-                    .sum();
+                let sum_around = || -> Vec3 {
+                    faces_at[id as usize]
+                        .iter()
+                        .map(|&f| self.face_normal[f as usize])
+                        .filter(|nf| cos_crease.is_none_or(|c| own == Vec3::ZERO || nf.dot(own) >= c))
+                        .sum()
+                };
+                let sum = match (uniform[id as usize], cos_crease) {
+                    (Some(total), _) => total,
+                    (None, Some(c)) if own != Vec3::ZERO && faces_at[id as usize].len() > NormalTree::LEAF * 8 => {
+                        let tree = trees.entry(id).or_insert_with(|| {
+                            NormalTree::new(
+                                faces_at[id as usize].iter().map(|&f| self.face_normal[f as usize]).collect(),
+                            )
+                        });
+                        *memo.entry((id, own.to_array().map(f32::to_bits))).or_insert_with(|| tree.sum_within(own, c))
+                    }
+                    (None, _) => *memo.entry((id, own.to_array().map(f32::to_bits))).or_insert_with(sum_around),
+                };
                 let n = sum.try_normalize().or(own.try_normalize()).unwrap_or(Vec3::Z);
                 // Without a crease every corner at a position shares one vertex.
                 let key = if crease.is_some() { n.to_array().map(f32::to_bits) } else { [0; 3] };
@@ -738,6 +754,86 @@ impl Group {
             .collect();
         out.mesh.triangles = self.triangles.iter().map(|t| t.map(|c| index[c as usize])).collect();
         out.mesh
+    }
+}
+
+/// The face normals around one position, in a k-d tree whose nodes know their sum, for the sum
+/// of those within the crease angle of a corner's own normal (`n · own ≥ cos θ`) without looking
+/// at each: a node wholly inside that half-space adds its sum, one wholly outside nothing, by
+/// the bounds of `n · own` over its box (with a margin far above rounding; the normals in
+/// between are tested one by one, as the plain sum tests them). Used where many faces meet at a
+/// position and spread beyond the angle: 100,000 faces of a steep fan around one vertex. The
+/// sum is the plain one's up to the order of addition (a few ulps), and the same on every run.
+struct NormalTree {
+    normals: Vec<Vec3>,
+    /// Depth first: an inner node's left child follows it, `right` names the other.
+    nodes: Vec<NormalNode>,
+}
+
+#[derive(Clone, Copy)]
+struct NormalNode {
+    lo: Vec3,
+    hi: Vec3,
+    sum: Vec3,
+    range: (u32, u32),
+    leaf: bool,
+    right: u32,
+}
+
+impl NormalTree {
+    const LEAF: usize = 8;
+    /// The margin on `n · own` within which a node is opened rather than decided whole.
+    const MARGIN: f32 = 1e-4;
+
+    fn new(mut normals: Vec<Vec3>) -> NormalTree {
+        let mut nodes = Vec::new();
+        let n = normals.len();
+        Self::build(&mut normals, 0, n, &mut nodes);
+        NormalTree { normals, nodes }
+    }
+
+    /// Builds the node of `normals[start..end]`, depth first; its index.
+    fn build(normals: &mut [Vec3], start: usize, end: usize, nodes: &mut Vec<NormalNode>) -> usize {
+        let part = &normals[start..end];
+        let (lo, hi) = part.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(l, h), &p| (l.min(p), h.max(p)));
+        let sum: Vec3 = part.iter().copied().sum();
+        let k = nodes.len();
+        nodes.push(NormalNode { lo, hi, sum, range: (start as u32, end as u32), leaf: true, right: 0 });
+        if end - start > Self::LEAF {
+            let axis = (hi - lo).max_position();
+            // Stable, so that equal coordinates keep the file's order: the same tree every run.
+            normals[start..end].sort_by(|a, b| a[axis].total_cmp(&b[axis]));
+            let mid = start + (end - start) / 2;
+            nodes[k].leaf = false;
+            Self::build(normals, start, mid, nodes);
+            let right = Self::build(normals, mid, end, nodes);
+            nodes[k].right = right as u32;
+        }
+        k
+    }
+
+    /// Σ n over the normals with `n · own ≥ c`.
+    fn sum_within(&self, own: Vec3, c: f32) -> Vec3 {
+        let mut sum = Vec3::ZERO;
+        let mut stack = vec![0usize];
+        while let Some(k) = stack.pop() {
+            let node = self.nodes[k];
+            let (a, b) = (own * node.lo, own * node.hi);
+            let (low, high) = (a.min(b).element_sum(), a.max(b).element_sum());
+            if high < c - Self::MARGIN {
+                continue;
+            }
+            if low >= c + Self::MARGIN {
+                sum += node.sum;
+            } else if node.leaf {
+                let (s, e) = node.range;
+                sum += self.normals[s as usize..e as usize].iter().copied().filter(|n| n.dot(own) >= c).sum::<Vec3>();
+            } else {
+                stack.push(node.right as usize);
+                stack.push(k + 1);
+            }
+        }
+        sum
     }
 }
 
@@ -775,6 +871,7 @@ fn build(
         }
         v
     };
+    let mut undefined = Repeated::default();
     for (key, _) in parsed.parts.iter().zip(&has_faces).filter(|(_, h)| **h) {
         let name = key.material.as_deref();
         let idx = match material_of.get(&name) {
@@ -788,12 +885,15 @@ fn build(
                     }
                     None => {
                         if let Some(n) = name {
-                            let line = parsed.usemtl.iter().find(|(u, _)| u == n).map_or(1, |(_, l)| *l);
+                            let line = parsed.usemtl.get(n).copied().unwrap_or(1);
                             let why = if parsed.mtllibs.is_empty() { " (the file has no mtllib)" } else { "" };
-                            warnings.push(Warning {
-                                at: Location::line(file, line),
-                                message: format!("material `{n}` is not defined{why}; using the default material"),
-                            });
+                            undefined.note(
+                                warnings,
+                                Warning {
+                                    at: Location::line(file, line),
+                                    message: format!("material `{n}` is not defined{why}; using the default material"),
+                                },
+                            );
                         }
                         default_material(&mut materials)
                     }
@@ -804,6 +904,11 @@ fn build(
         };
         part_material.push(idx);
     }
+    undefined.finish(
+        warnings,
+        Location::line(file, 1),
+        "materials are not defined either; they use the default material",
+    );
 
     let colors = parsed.has_colors;
     let mut part_faces: Vec<Vec<&Face>> = vec![Vec::new(); parsed.parts.len()];
@@ -1064,6 +1169,50 @@ mod tests {
         }
     }
 
+    /// Issue 28: `mtllib` repeated 2,000 times re-read and re-parsed the library each time, with
+    /// a warning per material per read; 40,000 `usemtl` names took seconds in a linear scan.
+    #[test]
+    fn a_library_named_again_is_read_once_and_repeated_warnings_are_counted() {
+        struct Counting(MemoryFiles, std::cell::Cell<usize>);
+        impl FileSource for Counting {
+            fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+                self.1.set(self.1.get() + 1);
+                self.0.read(path)
+            }
+        }
+        let mut mtl = String::new();
+        for i in 0..20 {
+            mtl.push_str(&format!("newmtl m{}\nKd 0.5 0.5 0.5\n", i % 10));
+        }
+        let mut files = MemoryFiles::new();
+        files.insert("d/m.mtl", mtl);
+        let files = Counting(files, std::cell::Cell::new(0));
+        let mut obj = "mtllib m.mtl\n".repeat(2000);
+        obj.push_str("v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+        for i in 0..12 {
+            obj.push_str(&format!("usemtl u{i}\nf 1 2 3\n"));
+        }
+        let mut warnings = Vec::new();
+        let model =
+            read_obj(&obj, "t.obj", Some(Path::new("d")), &files, &ObjOptions::default(), 1000, &mut warnings).unwrap();
+        assert_eq!(files.1.get(), 1, "the library was read {} times", files.1.get());
+        let messages: Vec<String> = warnings.iter().map(|w| format!("{}: {}", w.at, w.message)).collect();
+        // m0..m9 defined twice: 5 in full, then the count of the other 5.
+        let again: Vec<&String> = messages.iter().filter(|m| m.contains("already defined")).collect();
+        assert_eq!(again.len(), 6, "{messages:#?}");
+        assert!(again[0].starts_with("d/m.mtl:21: material `m0` is already defined at d/m.mtl:1"), "{}", again[0]);
+        assert_eq!(
+            again[5],
+            "d/m.mtl:1: 5 more materials of this file are already defined; those definitions are ignored"
+        );
+        // u0..u11 undefined: 5 named with their line, then the count.
+        let undefined: Vec<&String> = messages.iter().filter(|m| m.contains("not defined")).collect();
+        assert_eq!(undefined.len(), 6, "{messages:#?}");
+        assert_eq!(undefined[0], "t.obj:2004: material `u0` is not defined; using the default material");
+        assert_eq!(undefined[5], "t.obj:1: 7 more materials are not defined either; they use the default material");
+        assert_eq!(model.parts.len(), 12);
+    }
+
     #[test]
     fn triangle_limit_is_an_error_at_the_face() {
         let mut text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n".to_owned();
@@ -1072,6 +1221,47 @@ mod tests {
         }
         let err = read(&text).unwrap_err().to_string();
         assert_eq!(err, "t.obj:1004: more than 1000 triangles: over the limit of 50000000 a scene may hold");
+    }
+
+    /// The hub of a fan: its normal at each corner as the corner-by-corner sum gives it, whether
+    /// every pair of faces is within the crease angle (one sum for all) or not (the normal tree's
+    /// sums); issue 28: 100,000 faces around one vertex took 58 s.
+    #[test]
+    fn a_fan_around_one_vertex_gets_the_per_corner_sums() {
+        for wave in [0.05f32, 2.0] {
+            let n = 900;
+            let mut text = "v 0 0 0\n".to_owned();
+            for i in 0..=n {
+                let a = std::f32::consts::TAU * i as f32 / (n + 1) as f32;
+                text.push_str(&format!("v {} {} {}\n", a.cos(), a.sin(), wave * (5.0 * a).sin()));
+            }
+            for i in 0..n {
+                text.push_str(&format!("f 1 {} {}\n", i + 2, i + 3));
+            }
+            let (m, _) = read(&text).unwrap();
+            let mesh = &m.parts[0].mesh;
+            let faces: Vec<Vec3> = (0..mesh.n_triangles()).map(|t| unit_normal(mesh.face_normal(t)).unwrap()).collect();
+            let cos = 60f32.to_radians().cos();
+            let mut hub_vertices = std::collections::BTreeSet::new();
+            for (t, tri) in mesh.triangles.iter().enumerate() {
+                for &v in tri {
+                    if mesh.positions[v as usize] != Vec3::ZERO {
+                        continue;
+                    }
+                    hub_vertices.insert(v);
+                    let own = faces[t];
+                    let sum: Vec3 = faces.iter().copied().filter(|nf| nf.dot(own) >= cos).sum();
+                    let want = sum.try_normalize().unwrap();
+                    assert!(mesh.normals[v as usize].abs_diff_eq(want, 1e-5), "wave {wave}, face {t}");
+                }
+            }
+            // The gentle fan shares one hub vertex; the steep one splits where faces part.
+            if wave < 1.0 {
+                assert_eq!(hub_vertices.len(), 1);
+            } else {
+                assert!(hub_vertices.len() > 1, "{}", hub_vertices.len());
+            }
+        }
     }
 
     #[test]

@@ -9,7 +9,7 @@ use super::{RawMemory, invalid_enum, read, read_n, typed, write};
 use crate::arrays::{norm_signed, norm_unsigned};
 use crate::consts::*;
 use crate::enums::*;
-use crate::glut::{notice_flush, with_current};
+use crate::glut::with_current;
 use crate::{ClearBuffers, GlError, LightId};
 
 /// Declares safe entry points (no pointer arguments).
@@ -247,8 +247,12 @@ entry! {
     fn glOrtho(l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) { with_current(|c| c.ortho(l, r, b, t, n, f)) }
     /// glFrustum.
     fn glFrustum(l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) { with_current(|c| c.frustum(l, r, b, t, n, f)) }
-    /// glViewport.
-    fn glViewport(x: i32, y: i32, w: i32, h: i32) { with_current(|c| c.viewport(x, y, w, h)) }
+    /// glViewport: also makes the window system check the window's size first (as Mesa's
+    /// drivers do), since programs call it when their window was resized.
+    fn glViewport(x: i32, y: i32, w: i32, h: i32) {
+        crate::current::mark_stale();
+        with_current(|c| c.viewport(x, y, w, h))
+    }
     /// glDepthRange.
     fn glDepthRange(n: f64, f: f64) { with_current(|c| c.depth_range(n, f)) }
     /// glShadeModel.
@@ -344,12 +348,12 @@ entry! {
     /// glFlush: also completes a single-buffered GLUT frame.
     fn glFlush() {
         with_current(|c| c.flush());
-        notice_flush();
+        super::flushed();
     }
     /// glFinish: also completes a single-buffered GLUT frame.
     fn glFinish() {
         with_current(|c| c.finish());
-        notice_flush();
+        super::flushed();
     }
     /// glGetError.
     fn glGetError() -> u32 { with_current(|c| c.get_error().map_or(GL_NO_ERROR, GlError::code)) }
@@ -724,13 +728,24 @@ entry_ptr! {
     }
     /// glDeleteBuffers.
     fn glDeleteBuffers(n: i32, buffers: *const u32) {
+        if n < 0 {
+            return with_current(|c| c.record_error(GlError::InvalidValue));
+        }
         // SAFETY: the caller passes NULL or `n` names.
-        let names = unsafe { read_n(buffers, n.max(0) as usize) };
+        let names = unsafe { read_n(buffers, n as usize) };
         with_current(|c| c.delete_buffers(&names));
     }
     /// glBufferData.
-    fn glBufferData(target: u32, size: isize, data: *const c_void, _usage: u32) {
+    /// `usage` is a hint illum has no use for, but it must be one of GL's nine
+    /// (GL_{STREAM,STATIC,DYNAMIC}_{DRAW,READ,COPY}): another is GL_INVALID_ENUM.
+    fn glBufferData(target: u32, size: isize, data: *const c_void, usage: u32) {
         let Some(t) = typed(target, BufferTarget::from_gl) else { return };
+        if size < 0 {
+            return with_current(|c| c.record_error(GlError::InvalidValue));
+        }
+        if !matches!(usage, 0x88E0..=0x88E2 | 0x88E4..=0x88E6 | 0x88E8..=0x88EA) {
+            return invalid_enum();
+        }
         let bytes = (!data.is_null() && size > 0).then(|| {
             // SAFETY: the caller passes NULL or `size` readable bytes.
             unsafe { std::slice::from_raw_parts(data.cast::<u8>(), size as usize) }
@@ -748,15 +763,15 @@ entry_ptr! {
         with_current(|c| c.buffer_sub_data(t, offset, bytes));
     }
     /// glFogfv (no-op: no fog).
-    fn glFogfv(_p: u32, _v: *const f32) {}
+    fn glFogfv(_p: u32, _v: *const f32) { crate::unimplemented::warn("fog", "glFogfv") }
     /// glFogiv (no-op).
-    fn glFogiv(_p: u32, _v: *const i32) {}
+    fn glFogiv(_p: u32, _v: *const i32) { crate::unimplemented::warn("fog", "glFogiv") }
     /// glPolygonStipple (no-op).
-    fn glPolygonStipple(_mask: *const u8) {}
+    fn glPolygonStipple(_mask: *const u8) { crate::unimplemented::warn("line and polygon stipple", "glPolygonStipple") }
     /// glBitmap (no-op: no raster position drawing).
-    fn glBitmap(_w: i32, _h: i32, _xo: f32, _yo: f32, _xm: f32, _ym: f32, _b: *const u8) {}
+    fn glBitmap(_w: i32, _h: i32, _xo: f32, _yo: f32, _xm: f32, _ym: f32, _b: *const u8) { crate::unimplemented::warn("bitmaps and pixel drawing", "glBitmap") }
     /// glDrawPixels (no-op).
-    fn glDrawPixels(_w: i32, _h: i32, _f: u32, _ty: u32, _p: *const c_void) {}
+    fn glDrawPixels(_w: i32, _h: i32, _f: u32, _ty: u32, _p: *const c_void) { crate::unimplemented::warn("bitmaps and pixel drawing", "glDrawPixels") }
     /// glEdgeFlagv (no-op: every edge is drawn).
     fn glEdgeFlagv(_flag: *const u8) {}
     /// glFeedbackBuffer: the values are copied to `buffer` when feedback mode ends.
@@ -768,56 +783,69 @@ entry_ptr! {
 }
 
 entry! {
-    /// glColorMask (accepted; every channel is written).
-    fn glColorMask(_r: u8, _g: u8, _b: u8, _a: u8) {}
+    /// glColorMask (accepted; every channel is written: a mask that is not all true warns).
+    fn glColorMask(r: u8, g: u8, b: u8, a: u8) {
+        if r == 0 || g == 0 || b == 0 || a == 0 {
+            crate::unimplemented::warn("colour masks", "glColorMask")
+        }
+    }
     /// glBlendFunc (accepted; no blending).
-    fn glBlendFunc(_s: u32, _d: u32) {}
+    fn glBlendFunc(_s: u32, _d: u32) { crate::unimplemented::warn("blending", "glBlendFunc") }
     /// glPolygonOffset (accepted; no offset is applied).
-    fn glPolygonOffset(_factor: f32, _units: f32) {}
-    /// glScissor (accepted; no scissor test).
-    fn glScissor(_x: i32, _y: i32, _w: i32, _h: i32) {}
+    fn glPolygonOffset(_factor: f32, _units: f32) { crate::unimplemented::warn("polygon offset", "glPolygonOffset") }
+    /// glScissor: GL_INVALID_VALUE for a negative width or height (the scissor test itself is
+    /// not applied: docs/conformance.md).
+    fn glScissor(_x: i32, _y: i32, w: i32, h: i32) {
+        if w < 0 || h < 0 {
+            with_current(|c| c.record_error(GlError::InvalidValue));
+        }
+    }
     /// glLineStipple (accepted; lines are solid).
-    fn glLineStipple(_factor: i32, _pattern: u16) {}
+    fn glLineStipple(_factor: i32, _pattern: u16) { crate::unimplemented::warn("line and polygon stipple", "glLineStipple") }
     /// glAlphaFunc (accepted; no alpha test).
-    fn glAlphaFunc(_func: u32, _reference: f32) {}
+    fn glAlphaFunc(_func: u32, _reference: f32) { crate::unimplemented::warn("the alpha test", "glAlphaFunc") }
     /// glStencilFunc (accepted; no stencil buffer).
-    fn glStencilFunc(_func: u32, _reference: i32, _mask: u32) {}
+    fn glStencilFunc(_func: u32, _reference: i32, _mask: u32) { crate::unimplemented::warn("the stencil test", "glStencilFunc") }
     /// glStencilOp (accepted).
-    fn glStencilOp(_fail: u32, _zfail: u32, _zpass: u32) {}
+    fn glStencilOp(_fail: u32, _zfail: u32, _zpass: u32) { crate::unimplemented::warn("the stencil test", "glStencilOp") }
     /// glStencilMask (accepted).
-    fn glStencilMask(_mask: u32) {}
+    fn glStencilMask(_mask: u32) { crate::unimplemented::warn("the stencil test", "glStencilMask") }
     /// glClearStencil (accepted).
-    fn glClearStencil(_s: i32) {}
+    fn glClearStencil(_s: i32) { crate::unimplemented::warn("the stencil test", "glClearStencil") }
     /// glClearAccum (accepted).
-    fn glClearAccum(_r: f32, _g: f32, _b: f32, _a: f32) {}
+    fn glClearAccum(_r: f32, _g: f32, _b: f32, _a: f32) { crate::unimplemented::warn("the accumulation buffer", "glClearAccum") }
     /// glClearIndex (accepted).
     fn glClearIndex(_c: f32) {}
-    /// glDrawBuffer (accepted; one colour buffer).
-    fn glDrawBuffer(_mode: u32) {}
-    /// glReadBuffer (accepted).
-    fn glReadBuffer(_mode: u32) {}
+    /// glDrawBuffer.
+    fn glDrawBuffer(mode: u32) { with_current(|c| c.draw_buffer(mode)) }
+    /// glReadBuffer.
+    fn glReadBuffer(mode: u32) { with_current(|c| c.read_buffer(mode)) }
     /// glFogf (accepted).
-    fn glFogf(_p: u32, _v: f32) {}
+    fn glFogf(_p: u32, _v: f32) { crate::unimplemented::warn("fog", "glFogf") }
     /// glFogi (accepted).
-    fn glFogi(_p: u32, _v: i32) {}
+    fn glFogi(_p: u32, _v: i32) { crate::unimplemented::warn("fog", "glFogi") }
     /// glEdgeFlag (accepted; every edge is drawn).
-    fn glEdgeFlag(_flag: u8) {}
+    fn glEdgeFlag(flag: u8) {
+        if flag == 0 {
+            crate::unimplemented::warn("edge flags", "glEdgeFlag(GL_FALSE)")
+        }
+    }
     /// glRasterPos2f (accepted; bitmaps and pixel drawing are not implemented).
-    fn glRasterPos2f(_x: f32, _y: f32) {}
+    fn glRasterPos2f(_x: f32, _y: f32) { crate::unimplemented::warn("bitmaps and pixel drawing", "glRasterPos2f") }
     /// glRasterPos2i (accepted).
-    fn glRasterPos2i(_x: i32, _y: i32) {}
+    fn glRasterPos2i(_x: i32, _y: i32) { crate::unimplemented::warn("bitmaps and pixel drawing", "glRasterPos2i") }
     /// glRasterPos3f (accepted).
-    fn glRasterPos3f(_x: f32, _y: f32, _z: f32) {}
+    fn glRasterPos3f(_x: f32, _y: f32, _z: f32) { crate::unimplemented::warn("bitmaps and pixel drawing", "glRasterPos3f") }
     /// glPixelZoom (accepted).
-    fn glPixelZoom(_x: f32, _y: f32) {}
+    fn glPixelZoom(_x: f32, _y: f32) { crate::unimplemented::warn("bitmaps and pixel drawing", "glPixelZoom") }
     /// glPushAttrib.
     fn glPushAttrib(mask: u32) { with_current(|c| c.push_attrib(mask)) }
     /// glPopAttrib.
     fn glPopAttrib() { with_current(|c| c.pop_attrib()) }
-    /// glPushClientAttrib (accepted).
-    fn glPushClientAttrib(_mask: u32) {}
-    /// glPopClientAttrib (accepted).
-    fn glPopClientAttrib() {}
+    /// glPushClientAttrib.
+    fn glPushClientAttrib(mask: u32) { with_current(|c| c.push_client_attrib(mask)) }
+    /// glPopClientAttrib.
+    fn glPopClientAttrib() { with_current(|c| c.pop_client_attrib()) }
     /// glIndexi (accepted; RGBA mode only).
     fn glIndexi(_c: i32) {}
     /// glPassThrough.

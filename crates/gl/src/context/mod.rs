@@ -15,19 +15,21 @@
 //! itself and what every command shares (errors, list capture).
 
 mod arrays;
+pub(crate) mod buffers;
 mod fragment;
 mod lighting;
 mod lists;
 mod pixels;
 mod queries;
 mod rasterization;
+pub(crate) mod shared;
 mod texture;
 mod vertex;
 
 pub(crate) use texture::TexCommand;
 pub use texture::int_params;
 
-use std::collections::{BTreeMap, HashSet};
+use std::collections::HashSet;
 use std::sync::Arc;
 
 use illum_core::color::to_unorm8;
@@ -169,6 +171,8 @@ pub struct Context {
     fb: Framebuffer,
     error: Option<GlError>,
     double_buffered: bool,
+    /// The drawable's other colour buffers and glDrawBuffer/glReadBuffer.
+    colour: buffers::ColourBuffers,
 
     matrix_mode: MatrixMode,
     modelview: MatrixStack,
@@ -205,11 +209,8 @@ pub struct Context {
     vertices: Vec<VertexIn>,
     snapshots: Vec<[MaterialState; 2]>,
 
-    lists: BTreeMap<u32, Arc<[Command]>>,
-    /// Names glGenLists reserved, as disjoint inclusive ranges `first -> last`: each name is an
-    /// empty list until glNewList defines it (then it is in `lists` too). Ranges, not one entry
-    /// per name, so that glGenLists(INT_MAX) costs nothing (a fuzz finding).
-    reserved: BTreeMap<u32, u32>,
+    /// Display lists and reserved list names, shared with the contexts made to share them.
+    shared: shared::SharedObjects,
     compiling: Option<Compiling>,
     list_base: u32,
     list_depth: usize,
@@ -233,10 +234,34 @@ pub struct Context {
     render_mode: RenderMode,
     feedback: Option<Feedback>,
     attrib_stack: Vec<Attribs>,
+    client_attrib_stack: Vec<ClientAttribs>,
 }
 
 /// GL_MAX_ATTRIB_STACK_DEPTH.
 pub const MAX_ATTRIB_STACK_DEPTH: usize = 16;
+/// GL_MAX_CLIENT_ATTRIB_STACK_DEPTH.
+pub const MAX_CLIENT_ATTRIB_STACK_DEPTH: usize = 16;
+
+/// What glPushClientAttrib saved: the client state groups of its mask (GL 1.5 §6.1.14, Table 6.7
+/// and the vertex array tables).
+#[derive(Clone, Debug)]
+struct ClientAttribs {
+    /// GL_CLIENT_VERTEX_ARRAY_BIT: the arrays, their enables and the buffer bindings.
+    arrays: Option<SavedArrays>,
+    /// GL_CLIENT_PIXEL_STORE_BIT: the pack and unpack state.
+    pixel_store: Option<(PixelStore, PixelStore)>,
+}
+
+/// What GL_CLIENT_VERTEX_ARRAY_BIT saves.
+#[derive(Clone, Debug)]
+struct SavedArrays {
+    arrays: ClientArrays,
+    array_buffer: u32,
+    element_buffer: u32,
+    /// Every unit's texture coordinate array, and glClientActiveTexture's unit.
+    texcoord: [crate::arrays::ArraySpec; MAX_TEXTURE_UNITS],
+    client_active: usize,
+}
 
 /// The attribute groups of glPushAttrib (GL 2.1 Table 6.3 and following) that this context
 /// keeps. Other bits of a mask are accepted and have nothing to save.
@@ -369,6 +394,7 @@ impl Context {
             fb: Framebuffer::new(width, height, Color::BLACK),
             error: None,
             double_buffered: false,
+            colour: buffers::ColourBuffers::new(false),
             matrix_mode: MatrixMode::Modelview,
             modelview: MatrixStack::new(MAX_MATRIX_STACK_DEPTH),
             projection: MatrixStack::new(MAX_MATRIX_STACK_DEPTH),
@@ -398,8 +424,7 @@ impl Context {
             begin: None,
             vertices: Vec::new(),
             snapshots: Vec::new(),
-            lists: BTreeMap::new(),
-            reserved: BTreeMap::new(),
+            shared: shared::SharedObjects::default(),
             compiling: None,
             list_base: 0,
             list_depth: 0,
@@ -422,6 +447,7 @@ impl Context {
             render_mode: RenderMode::Render,
             feedback: None,
             attrib_stack: Vec::new(),
+            client_attrib_stack: Vec::new(),
         }
     }
 
@@ -443,11 +469,15 @@ impl Context {
         self.pending.flush(&mut self.fb);
         let (width, height) = (width.clamp(1, MAX_VIEWPORT_DIM), height.clamp(1, MAX_VIEWPORT_DIM));
         self.fb = Framebuffer::new(width, height, Color::BLACK);
+        self.colour.resized();
     }
 
-    /// Marks the framebuffer as double-buffered (what GL_DOUBLEBUFFER reports).
+    /// Makes the context's drawables double-buffered or not (what GL_DOUBLEBUFFER reports; the
+    /// draw and read buffers start as GL_BACK or GL_FRONT accordingly).
     pub fn set_double_buffered(&mut self, double: bool) {
+        self.pending.flush(&mut self.fb);
         self.double_buffered = double;
+        self.colour = buffers::ColourBuffers::new(double);
     }
 
     /// glGetError: the first error recorded since the last call, and clears it.

@@ -42,23 +42,24 @@ impl Context {
             self.record_error(if width < 0 || height < 0 { GlError::InvalidValue } else { GlError::InvalidEnum });
             return Vec::new();
         };
-        self.pending.flush(&mut self.fb);
         let (w, h) = (width as usize, height as usize);
         let mut texels = Vec::with_capacity(w * h);
         let luminance = matches!(format, PixelFormat::Luminance | PixelFormat::LuminanceAlpha);
+        let (fb_width, fb_height) = (self.fb.width, self.fb.height);
+        let (colour, depth) = self.read_planes();
         for j in 0..height {
             for i in 0..width {
                 let (px, py) = (x + i, y + j);
-                if px < 0 || py < 0 || px >= self.fb.width as i32 || py >= self.fb.height as i32 {
+                if px < 0 || py < 0 || px >= fb_width as i32 || py >= fb_height as i32 {
                     texels.push([0.0; 4]);
                     continue;
                 }
-                let idx = py as usize * self.fb.width as usize + px as usize;
-                let c = self.fb.color[idx];
+                let idx = py as usize * fb_width as usize + px as usize;
+                let c = colour[idx];
                 let q = |v: f32| f32::from(to_unorm8(v)) / 255.0;
                 let (r, g, b) = (q(c.r), q(c.g), q(c.b));
                 texels.push(if format == PixelFormat::DepthComponent {
-                    [self.fb.depth[idx], 0.0, 0.0, 1.0]
+                    [depth[idx], 0.0, 0.0, 1.0]
                 } else if luminance {
                     [(r + g + b).min(1.0), 0.0, 0.0, 1.0]
                 } else {

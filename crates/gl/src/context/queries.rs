@@ -7,6 +7,9 @@ impl Context {
     /// glEnable. Enabling GL_COLOR_MATERIAL makes the tracked material parameters take the
     /// current colour at once (GL 2.1 §2.14.3: they "always track the current color").
     pub fn enable(&mut self, cap: Capability) {
+        if let Some(feature) = crate::unimplemented::feature_of(cap) {
+            crate::unimplemented::warn(feature, &format!("glEnable({cap:?})"));
+        }
         if self.state_command(|| Command::Enable(cap)) {
             if self.set_texture_enable(cap, true) {
                 return;
@@ -74,6 +77,58 @@ impl Context {
             list_base: self.list_base,
             texture: self.tex.save(),
         });
+    }
+
+    /// glPushClientAttrib: saves the client state groups of `mask` (GL_CLIENT_VERTEX_ARRAY_BIT,
+    /// GL_CLIENT_PIXEL_STORE_BIT; other bits have nothing to save); GL_STACK_OVERFLOW beyond
+    /// GL_MAX_CLIENT_ATTRIB_STACK_DEPTH. Client state: executed at once, never compiled into a
+    /// display list (GL 1.5 §5.4).
+    pub fn push_client_attrib(&mut self, mask: u32) {
+        if self.inside_begin() {
+            return;
+        }
+        if self.client_attrib_stack.len() >= MAX_CLIENT_ATTRIB_STACK_DEPTH {
+            return self.record_error(GlError::StackOverflow);
+        }
+        let arrays = (mask & GL_CLIENT_VERTEX_ARRAY_BIT != 0).then(|| SavedArrays {
+            arrays: self.arrays,
+            array_buffer: self.array_buffer,
+            element_buffer: self.element_buffer,
+            texcoord: std::array::from_fn(|u| self.tex.units[u].array),
+            client_active: self.tex.client_active,
+        });
+        let pixel_store = (mask & GL_CLIENT_PIXEL_STORE_BIT != 0).then_some((self.pack, self.unpack));
+        self.client_attrib_stack.push(ClientAttribs { arrays, pixel_store });
+    }
+
+    /// glPopClientAttrib: restores what the matching glPushClientAttrib saved;
+    /// GL_STACK_UNDERFLOW on an empty stack. A buffer deleted meanwhile is not bound again (as
+    /// glDeleteBuffers unbinds it, GL 1.5 §2.9).
+    pub fn pop_client_attrib(&mut self) {
+        if self.inside_begin() {
+            return;
+        }
+        let Some(saved) = self.client_attrib_stack.pop() else {
+            return self.record_error(GlError::StackUnderflow);
+        };
+        if let Some(mut saved) = saved.arrays {
+            let live = |b: u32| if b != 0 && !self.buffers.exists(b) { 0 } else { b };
+            let a = &mut saved.arrays;
+            for spec in [&mut a.vertex, &mut a.normal, &mut a.color].into_iter().chain(&mut saved.texcoord) {
+                spec.buffer = live(spec.buffer);
+            }
+            self.array_buffer = live(saved.array_buffer);
+            self.element_buffer = live(saved.element_buffer);
+            self.arrays = saved.arrays;
+            for (unit, spec) in self.tex.units.iter_mut().zip(saved.texcoord) {
+                unit.array = spec;
+            }
+            self.tex.client_active = saved.client_active;
+        }
+        if let Some((pack, unpack)) = saved.pixel_store {
+            self.pack = pack;
+            self.unpack = unpack;
+        }
     }
 
     /// glPopAttrib: restores the groups saved by the matching glPushAttrib; GL_STACK_UNDERFLOW
@@ -244,12 +299,17 @@ impl Context {
             GL_LIST_BASE => ints(&[self.list_base.into()]),
             GL_ATTRIB_STACK_DEPTH => ints(&[self.attrib_stack.len() as i64]),
             GL_MAX_ATTRIB_STACK_DEPTH => ints(&[MAX_ATTRIB_STACK_DEPTH as i64]),
+            GL_CLIENT_ATTRIB_STACK_DEPTH => ints(&[self.client_attrib_stack.len() as i64]),
+            GL_MAX_CLIENT_ATTRIB_STACK_DEPTH => ints(&[MAX_CLIENT_ATTRIB_STACK_DEPTH as i64]),
             GL_RENDER_MODE => enums(&[self.render_mode.to_gl()]),
             GL_FEEDBACK_BUFFER_SIZE => ints(&[self.feedback.as_ref().map_or(0, |f| f.capacity as i64)]),
-            GL_RED_BITS | GL_GREEN_BITS | GL_BLUE_BITS => ints(&[8]),
-            GL_ALPHA_BITS | GL_STENCIL_BITS => ints(&[0]),
+            GL_RED_BITS | GL_GREEN_BITS | GL_BLUE_BITS => ints(&[i64::from(buffers::COLOR_BITS)]),
+            GL_ALPHA_BITS => ints(&[i64::from(buffers::ALPHA_BITS)]),
+            GL_STENCIL_BITS => ints(&[i64::from(buffers::STENCIL_BITS)]),
             GL_DEPTH_BITS => ints(&[24]),
             GL_DOUBLEBUFFER => StateValue::new(K::Boolean, [b(self.double_buffered)]),
+            0x0C01 => enums(&[self.colour.draw]), // GL_DRAW_BUFFER
+            0x0C02 => enums(&[self.colour.read]), // GL_READ_BUFFER
             GL_ARRAY_BUFFER_BINDING => ints(&[self.array_buffer.into()]),
             GL_ELEMENT_ARRAY_BUFFER_BINDING => ints(&[self.element_buffer.into()]),
             GL_VERTEX_ARRAY => StateValue::new(K::Boolean, [b(a.vertex.enabled)]),
