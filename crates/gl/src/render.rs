@@ -21,8 +21,8 @@ use illum_raster::line::draw_line;
 use illum_raster::pipeline::{Batch, DrawState, Shader, draw_triangles};
 use rayon::prelude::*;
 
-use crate::texturing::stage::{TextureStage, textured_extra};
-use crate::texturing::stage_deferred::TexturedShader;
+use crate::texturing::stage::TextureStage;
+use crate::texturing::stage_deferred::{CLIP_VARYINGS, TexturedShader};
 
 /// Vertices processed per parallel task.
 const VERTEX_CHUNK: usize = 4096;
@@ -477,7 +477,7 @@ struct BatchKey {
     state: DrawState,
     layout: Layout,
     flat: bool,
-    /// Varyings after the colours (texture coordinates and what texturing needs besides).
+    /// Varyings after the colours (a textured vertex's clip position).
     extra: usize,
     /// The epoch of the texturing state of a textured batch.
     texture_epoch: Option<u64>,
@@ -501,6 +501,9 @@ pub(crate) struct Pending {
     flat_colors: Vec<f32>,
     /// A textured batch's texturing.
     texture: Option<TextureStage>,
+    /// A textured batch's texture coordinates, [`TextureStage::coord_floats`] per vertex (not
+    /// varyings: the shader evaluates them from its triangle's vertices).
+    tex_coords: Vec<f32>,
 }
 
 struct SmoothShader {
@@ -546,8 +549,9 @@ impl Pending {
         self.prepare_textured(fb, state, layout, flat, None);
     }
 
-    /// [`Pending::prepare`] for primitives textured by `texture`, whose vertices carry its
-    /// varyings after the colours ([`textured_extra`]).
+    /// [`Pending::prepare`] for primitives textured by `texture`, whose vertices carry their
+    /// clip position after the colours ([`CLIP_VARYINGS`]) and their texture coordinates beside
+    /// ([`Pending::add_tex_coords`]).
     pub(crate) fn prepare_textured(
         &mut self,
         fb: &mut Framebuffer,
@@ -560,7 +564,7 @@ impl Pending {
             state,
             layout,
             flat,
-            extra: texture.map_or(0, textured_extra),
+            extra: if texture.is_some() { CLIP_VARYINGS } else { 0 },
             texture_epoch: texture.map(TextureStage::epoch),
         };
         if self.key != Some(key) {
@@ -576,6 +580,12 @@ impl Pending {
         self.clip.extend_from_slice(clip);
         self.colors.extend_from_slice(colors);
         base
+    }
+
+    /// Appends the texture coordinates of the vertices a textured batch's
+    /// [`Pending::add_vertices`] appended.
+    pub(crate) fn add_tex_coords(&mut self, coords: &[f32]) {
+        self.tex_coords.extend_from_slice(coords);
     }
 
     /// Appends a triangle of vertices returned by [`Pending::add_vertices`]; in flat shading
@@ -611,7 +621,7 @@ impl Pending {
                 texture,
                 &key.state,
                 &self.clip,
-                &self.colors,
+                &self.tex_coords,
                 &self.triangles,
                 fb.height,
             );
@@ -640,6 +650,7 @@ impl Pending {
         self.colors.clear();
         self.triangles.clear();
         self.flat_colors.clear();
+        self.tex_coords.clear();
     }
 }
 

@@ -368,28 +368,25 @@ impl Context {
         let unique = stage.run_each(source);
         let mut scratch = Vec::new();
         let verts = source.chunk(0..source.len(), &mut scratch);
-        let extra = crate::texturing::stage::textured_extra(texture);
+        let clip_floats = crate::texturing::stage_deferred::CLIP_VARYINGS;
         let t = texture.coord_floats();
-        let stride = k + extra;
-        if stride > illum_raster::pipeline::MAX_VARYINGS {
-            crate::context::texture::not_built_once(
-                "texturing with more varyings than the deferred rasterizer carries (two-sided or separate-specular \
-                 lighting with several units, or more than two units)",
-            );
-            return self.record_error(GlError::InvalidOperation);
-        }
+        let stride = k + clip_floats;
         let mut varyings = vec![0.0f32; verts.len() * stride];
+        let mut tex_coords = vec![0.0f32; verts.len() * t];
         let mut given = [[0.0f32; 4]; MAX_TEXTURE_UNITS];
-        for (i, (v, out)) in verts.iter().zip(varyings.chunks_exact_mut(stride)).enumerate() {
+        for (i, ((v, out), tc)) in
+            verts.iter().zip(varyings.chunks_exact_mut(stride)).zip(tex_coords.chunks_exact_mut(t)).enumerate()
+        {
             out[..k].copy_from_slice(&unique.colors[i * k..(i + 1) * k]);
+            out[k..].copy_from_slice(&crate::texturing::stage_deferred::clip_varyings(unique.clip[i]));
             for (g, u) in given.iter_mut().zip(&coord_stage.units) {
                 *g = coords.get(i, u.unit).unwrap_or(self.tex.units[u.unit].current);
             }
-            coord_stage.coords(v.obj, v.normal, &given[..coord_stage.units.len()], &mut out[k..k + t]);
-            out[k + t..k + t + 3].copy_from_slice(&crate::texturing::stage_deferred::clip_varyings(unique.clip[i]));
+            coord_stage.coords(v.obj, v.normal, &given[..coord_stage.units.len()], tc);
         }
         self.pending.prepare_textured(&mut self.fb, state, layout, flat, Some(texture));
         let base = self.pending.add_vertices(&unique.clip, &varyings);
+        self.pending.add_tex_coords(&tex_coords);
         let remap = |i: usize| base + indices.map_or(i as u32, |idx| idx[i]);
         let pending = &mut self.pending;
         assembly::for_each_polygon(mode, n, |polygon, provoking| {

@@ -30,7 +30,7 @@ pub(crate) struct StageUnit {
 #[derive(Clone, Debug)]
 pub struct TextureStage {
     units: Vec<StageUnit>,
-    needs_quad: bool,
+    pub(crate) needs_quad: bool,
     /// The texturing state's epoch it was built at: equal epochs, equal stages.
     epoch: u64,
 }
@@ -163,12 +163,6 @@ impl LpPlanes {
     }
 }
 
-/// Varyings a textured vertex carries after its colours on the deferred path: the texture
-/// coordinates, then the clip position x, y, w (to find the pixel and its triangle's planes).
-pub(crate) fn textured_extra(stage: &TextureStage) -> usize {
-    stage.coord_floats() + 3
-}
-
 /// The four pixels of the 2×2 quad holding pixel (x, y) (window coordinates, y up, in a
 /// framebuffer `height` rows high) in llvmpipe's order, TL, TR, BL, BR: llvmpipe aligns quads
 /// to even columns and even rows counted from the top of the framebuffer, its first row. Also
@@ -218,7 +212,7 @@ mod tests {
         };
         let stage = TextureStage::new(vec![unit(0, &t0), unit(1, &t1)], 0);
         assert_eq!(stage.coord_floats(), 8);
-        assert!(!stage.needs_quad());
+        assert!(!stage.needs_quad);
         let coords = [0.5, 0.5, 0.0, 1.0, 0.5, 0.5, 0.0, 1.0];
         let out = stage.apply([1.0; 4], [&coords; 4], 0);
         let half = illum_texture::image::unorm8_to_f32(128);

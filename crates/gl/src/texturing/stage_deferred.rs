@@ -1,16 +1,23 @@
 //! Textured triangles on the deferred path of `illum_raster::pipeline`, whose shader sees a
-//! fragment's varyings but not its pixel: the vertex stage appends the clip position (x, y, w)
-//! to the texture coordinates, from which the shader finds the pixel, and it evaluates the
-//! texture coordinates at the other pixels of the fragment's 2×2 quad from the triangle's
-//! vertices by homogeneous barycentrics (Olano and Greer 1997), valid for vertices behind the
-//! eye too. This serves until the forward fragment path (which hands the quad over directly)
-//! is in place; the texturing itself is [`TextureStage::apply`].
+//! fragment's varyings but not its pixel. A textured vertex carries only its colours and its
+//! clip position (x, y, w) as varyings, from which the shader finds the fragment's pixel; its
+//! texture coordinates stay beside the batch, and the shader evaluates them at the pixels of
+//! the fragment's 2×2 quad from its triangle's plane equations ([`LpPlanes`], set up once per
+//! triangle before the batch is drawn), as llvmpipe interpolates them. So the number of units
+//! is not bounded by the pipeline's varyings. The texturing itself is [`TextureStage::apply`].
 
 use illum_core::{Color, Vec4};
 use illum_raster::pipeline::{DrawState, Shader, Viewport};
+use rayon::prelude::*;
 
 use super::stage::{LpPlanes, TextureStage};
 use crate::render::{Layout, unorm8};
+
+/// Varyings a textured vertex carries after its colours: the clip position x, y, w.
+pub(crate) const CLIP_VARYINGS: usize = 3;
+
+/// Triangles per parallel task of the plane set-up.
+const PLANE_CHUNK: usize = 1024;
 
 /// The shader of a textured batch.
 pub(crate) struct TexturedShader<'a> {
@@ -18,59 +25,46 @@ pub(crate) struct TexturedShader<'a> {
     /// Flat shading: each triangle's colour varyings.
     flat: Option<&'a [f32]>,
     stage: &'a TextureStage,
-    /// Where the texture coordinates start in a vertex's varyings.
-    first: usize,
-    quad: Option<QuadSource<'a>>,
-}
-
-/// What the shader needs to evaluate a triangle's texture coordinates at any pixel.
-struct QuadSource<'a> {
-    clip: &'a [Vec4],
-    varyings: &'a [f32],
-    stride: usize,
-    /// Where the texture coordinates start in a vertex's varyings.
-    first: usize,
+    /// Each triangle's texture coordinate planes (`None`: no area in llvmpipe's arithmetic).
+    planes: Vec<Option<LpPlanes>>,
+    /// The batch's texture coordinates and triangles, for a triangle without planes: it takes
+    /// its first vertex's coordinates.
+    coords: &'a [f32],
     triangles: &'a [[u32; 3]],
     viewport: Viewport,
     fb_height: u32,
 }
 
 impl<'a> TexturedShader<'a> {
+    /// The shader of the batch of `triangles` whose vertices have clip positions `clip` and
+    /// texture coordinates `coords` ([`TextureStage::coord_floats`] each).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         layout: Layout,
         flat: Option<&'a [f32]>,
         stage: &'a TextureStage,
         state: &DrawState,
-        clip: &'a [Vec4],
-        varyings: &'a [f32],
+        clip: &[Vec4],
+        coords: &'a [f32],
         triangles: &'a [[u32; 3]],
         fb_height: u32,
     ) -> TexturedShader<'a> {
-        let first = layout.floats();
-        let stride = first + super::stage::textured_extra(stage);
-        let quad = Some(QuadSource { clip, varyings, stride, first, triangles, viewport: state.viewport, fb_height });
-        TexturedShader { layout, flat, stage, first, quad }
+        let n = stage.coord_floats();
+        let viewport = state.viewport;
+        let of = |i: u32| &coords[i as usize * n..(i as usize + 1) * n];
+        let planes = triangles
+            .par_iter()
+            .with_min_len(PLANE_CHUNK)
+            .map(|t| LpPlanes::new(t.map(|i| clip[i as usize]), t.map(of), n, &viewport, fb_height))
+            .collect();
+        TexturedShader { layout, flat, stage, planes, coords, triangles, viewport, fb_height }
     }
-}
 
-impl QuadSource<'_> {
-    /// The quad's texture varyings (TL, TR, BL, BR) and which of them the fragment is, for a
-    /// fragment of triangle `tri` at clip position `pos` (x, y, w), interpolated as llvmpipe
-    /// does; `None` for a triangle without area.
-    fn quad(&self, tri: u32, pos: [f32; 3], n: usize, out: &mut [[f32; 16]; 4]) -> Option<usize> {
+    /// The window pixel of a fragment at interpolated clip position `pos` (x, y, w).
+    fn pixel(&self, pos: &[f32]) -> (i32, i32) {
         let vp = self.viewport;
         let to_window = |c: f32, w: f32, origin: i32, size: u32| (c / w + 1.0) * 0.5 * size as f32 + origin as f32;
-        let px = to_window(pos[0], pos[2], vp.x, vp.width).floor() as i32;
-        let py = to_window(pos[1], pos[2], vp.y, vp.height).floor() as i32;
-        let (pixels, me) = super::stage::quad_pixels(px, py, self.fb_height);
-        let t = self.triangles[tri as usize].map(|i| i as usize);
-        let attrs = t.map(|i| &self.varyings[i * self.stride + self.first..i * self.stride + self.first + n]);
-        let planes = LpPlanes::new(t.map(|i| self.clip[i]), attrs, n, &vp, self.fb_height)?;
-        for (o, (x, y)) in out.iter_mut().zip(pixels) {
-            planes.eval(x, y, &mut o[..n]);
-        }
-        Some(me)
+        (to_window(pos[0], pos[2], vp.x, vp.width).floor() as i32, to_window(pos[1], pos[2], vp.y, vp.height).floor() as i32)
     }
 }
 
@@ -84,20 +78,26 @@ impl Shader for TexturedShader<'_> {
         let o = if self.layout.two_sided && !front_facing { self.layout.side_floats() } else { 0 };
         let primary = [colors[o], colors[o + 1], colors[o + 2], 1.0];
         let n = self.stage.coord_floats();
-        let coords = &v[self.first..self.first + n];
-        let c = match &self.quad {
-            Some(q) => {
+        let c = match &self.planes[tri_idx as usize] {
+            Some(planes) => {
+                let (x, y) = self.pixel(&v[k..k + CLIP_VARYINGS]);
+                let (pixels, me) = super::stage::quad_pixels(x, y, self.fb_height);
                 let mut quad = [[0f32; 16]; 4];
-                let p = self.first + n;
-                match q.quad(tri_idx, [v[p], v[p + 1], v[p + 2]], n, &mut quad) {
-                    Some(me) => {
-                        let [a, b, c, d] = &quad;
-                        self.stage.apply(primary, [&a[..n], &b[..n], &c[..n], &d[..n]], me)
+                if self.stage.needs_quad {
+                    for (out, (px, py)) in quad.iter_mut().zip(pixels) {
+                        planes.eval(px, py, &mut out[..n]);
                     }
-                    None => self.stage.apply(primary, [coords; 4], 0),
+                } else {
+                    planes.eval(x, y, &mut quad[me][..n]);
                 }
+                let [a, b, c, d] = &quad;
+                self.stage.apply(primary, [&a[..n], &b[..n], &c[..n], &d[..n]], me)
             }
-            None => self.stage.apply(primary, [coords; 4], 0),
+            None => {
+                let first = self.triangles[tri_idx as usize][0] as usize;
+                let coords = &self.coords[first * n..(first + 1) * n];
+                self.stage.apply(primary, [coords; 4], 0)
+            }
         };
         // The colour sum (GL 1.5 §3.9): the secondary colour added after texturing.
         let mut rgb = [c[0], c[1], c[2]];
@@ -110,8 +110,7 @@ impl Shader for TexturedShader<'_> {
     }
 }
 
-/// The clip position a textured vertex carries after its texture coordinates (when the stage
-/// needs quads).
-pub(crate) fn clip_varyings(clip: Vec4) -> [f32; 3] {
+/// The clip position a textured vertex carries after its colours.
+pub(crate) fn clip_varyings(clip: Vec4) -> [f32; CLIP_VARYINGS] {
     [clip.x, clip.y, clip.w]
 }
