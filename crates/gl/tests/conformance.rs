@@ -80,6 +80,9 @@ const PROGRAMS: &[Program] = &[
     program("t01_env_modes"),
     program("t02_wrap_magnify"),
     program("t03_minify_mipmaps"),
+    program("t04_cube_map"),
+    program("t05_texgen_sphere"),
+    program("t06_multitexture"),
 ];
 
 /// The gate.
