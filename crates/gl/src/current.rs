@@ -536,7 +536,7 @@ mod tests {
         })
         .join()
         .expect("joined");
-        assert_eq!(green, [0, 255, 0, 0], "row padded to 4");
+        assert_eq!(green, [0, 255, 0], "one row: no padding after the last row's pixels");
         make_context_current(Some(ctx), Some(s), None).expect("released by the thread's end");
         make_context_current(None, None, None).expect("released");
     }

@@ -677,10 +677,16 @@ entry_ptr! {
     /// glReadPixels.
     fn glReadPixels(x: i32, y: i32, w: i32, h: i32, format: u32, ty: u32, pixels: *mut c_void) {
         let (Some(f), Some(t)) = (typed(format, PixelFormat::from_gl), typed(ty, DataType::from_gl)) else { return };
-        let bytes = with_current(|c| c.read_pixels(x, y, w, h, f, t));
-        // SAFETY: the caller passes NULL or room for a w × h rectangle of `format`/`ty` with the
-        // pack alignment, which is exactly `bytes.len()`.
-        unsafe { write(pixels.cast::<u8>(), &bytes) };
+        if pixels.is_null() {
+            return;
+        }
+        with_current(|c| {
+            let len = c.read_pixels_len(w, h, f, t).unwrap_or(0);
+            // SAFETY: `pixels` is non-null and by GL's contract has room for a w × h rectangle
+            // of `format`/`ty` as the pack state lays it out, which is `len` bytes.
+            let out = unsafe { std::slice::from_raw_parts_mut(pixels.cast::<u8>(), len) };
+            c.read_pixels_into(x, y, w, h, f, t, out);
+        });
     }
     /// glVertexPointer.
     fn glVertexPointer(size: i32, ty: u32, stride: i32, pointer: *const c_void) {

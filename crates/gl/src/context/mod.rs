@@ -836,6 +836,24 @@ mod tests {
     }
 
     #[test]
+    fn read_pixels_into_writes_only_the_pixels_of_the_pack_layout() {
+        let mut gl = Context::new(2, 2);
+        gl.clear_color(1.0, 0.0, 0.0, 1.0);
+        gl.clear(ClearBuffers { color: true, depth: false });
+        gl.pixel_store(GL_PACK_ALIGNMENT, 1);
+        gl.pixel_store(GL_PACK_ROW_LENGTH, 3);
+        gl.pixel_store(GL_PACK_SKIP_PIXELS, 1);
+        let len = gl.read_pixels_len(2, 2, PixelFormat::Rgb, DataType::UnsignedByte).expect("valid");
+        assert_eq!(len, 9 + 9, "a row of 3 pixels, then the last row's 1 skipped and 2 read");
+        let mut out = vec![7u8; len];
+        assert!(gl.read_pixels_into(0, 0, 2, 2, PixelFormat::Rgb, DataType::UnsignedByte, &mut out));
+        assert_eq!(out[..9], [7, 7, 7, 255, 0, 0, 255, 0, 0], "the skipped pixel is left alone");
+        assert_eq!(out[9..12], [7, 7, 7]);
+        assert!(!gl.read_pixels_into(0, 0, 2, 2, PixelFormat::Rgb, DataType::UnsignedByte, &mut out[..4]));
+        assert_eq!(gl.get_error(), Some(GlError::InvalidOperation), "too small a buffer");
+    }
+
+    #[test]
     fn get_converts_colours_to_integers_by_scaling() {
         let mut gl = Context::new(4, 4);
         gl.clear_color(1.0, 0.0, 0.5, 1.0);

@@ -23,9 +23,10 @@ impl Context {
     }
 
     /// glReadPixels: the framebuffer's values (as an 8-bit-per-channel buffer stores them) in
-    /// the rectangle with lower-left corner (x, y), bottom row first, packed by the pack state.
-    /// Pixels outside the window read as 0. There is no alpha buffer, so alpha reads as 1;
-    /// luminance is R + G + B, clamped (§4.3.2).
+    /// the rectangle with lower-left corner (x, y), bottom row first, packed by the pack state
+    /// into a buffer of [`Context::read_pixels_len`] bytes, zero where no pixel goes. Pixels
+    /// outside the window read as 0. There is no alpha buffer, so alpha reads as 1; luminance
+    /// is R + G + B, clamped (§4.3.2).
     pub fn read_pixels(
         &mut self,
         x: i32,
@@ -35,13 +36,39 @@ impl Context {
         format: PixelFormat,
         ty: DataType,
     ) -> Vec<u8> {
+        let mut out = vec![0u8; self.read_pixels_len(width, height, format, ty).unwrap_or(0)];
+        if !self.read_pixels_into(x, y, width, height, format, ty, &mut out) {
+            out.clear();
+        }
+        out
+    }
+
+    /// [`Context::read_pixels`] into `out`, which holds at least
+    /// [`Context::read_pixels_len`] bytes: only the bytes of the pixels are written, so what
+    /// lies between rows or before the skipped rows and pixels stays (as GL's client memory).
+    /// Whether it read (false: an error was recorded, or inside glBegin/glEnd).
+    #[allow(clippy::too_many_arguments)]
+    pub fn read_pixels_into(
+        &mut self,
+        x: i32,
+        y: i32,
+        width: i32,
+        height: i32,
+        format: PixelFormat,
+        ty: DataType,
+        out: &mut [u8],
+    ) -> bool {
         if self.inside_begin() {
-            return Vec::new();
+            return false;
         }
         let Some(len) = self.read_pixels_len(width, height, format, ty) else {
             self.record_error(if width < 0 || height < 0 { GlError::InvalidValue } else { GlError::InvalidEnum });
-            return Vec::new();
+            return false;
         };
+        if out.len() < len {
+            self.record_error(GlError::InvalidOperation);
+            return false;
+        }
         let (w, h) = (width as usize, height as usize);
         let mut texels = Vec::with_capacity(w * h);
         let luminance = matches!(format, PixelFormat::Luminance | PixelFormat::LuminanceAlpha);
@@ -69,8 +96,7 @@ impl Context {
         }
         let f = crate::texturing::unpack::pixel_format(format.to_gl(), ty.to_gl())
             .unwrap_or_else(|_| unreachable!("read_pixels_len accepted the format and type"));
-        let mut out = vec![0u8; len];
-        crate::texturing::unpack::pack(&self.pack, &f, (w, h, 1), &texels, &mut out);
-        out
+        crate::texturing::unpack::pack(&self.pack, &f, (w, h, 1), &texels, out);
+        true
     }
 }
