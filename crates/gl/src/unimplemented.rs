@@ -22,9 +22,31 @@ pub fn message(feature: &str, call: &str) -> String {
 /// Says once per process, on stderr, that `feature` (first used by `call`) is not implemented.
 pub fn warn(feature: &'static str, call: &str) {
     let first = WARNED.lock().map(|mut w| w.insert(feature)).unwrap_or(false);
-    if first && std::env::var_os("ILLUM_GL_QUIET").is_none_or(|v| v.is_empty() || v == "0") {
+    if first && quiet_unset() {
         eprintln!("{}", message(feature, call));
     }
+}
+
+/// The warning for `feature`, which `call` refuses by recording `error`.
+#[must_use]
+pub fn refusal_message(feature: &str, call: &str, error: &str) -> String {
+    format!(
+        "illum-gl: {feature} is not implemented yet: {call} records {error} and does nothing (docs/conformance.md, \
+         \"What is not implemented\"; ILLUM_GL_QUIET=1 silences this)"
+    )
+}
+
+/// Says once per process, on stderr, that `feature` is not implemented and that `call`
+/// records `error` for it instead (the caller records it).
+pub fn refuse(feature: &'static str, call: &str, error: &str) {
+    let first = WARNED.lock().map(|mut w| w.insert(feature)).unwrap_or(false);
+    if first && quiet_unset() {
+        eprintln!("{}", refusal_message(feature, call, error));
+    }
+}
+
+fn quiet_unset() -> bool {
+    std::env::var_os("ILLUM_GL_QUIET").is_none_or(|v| v.is_empty() || v == "0")
 }
 
 /// The feature a capability belongs to, for those glEnable records without drawing them.
@@ -56,6 +78,11 @@ mod tests {
             message("fog", "glFogf"),
             "illum-gl: fog is not implemented yet: glFogf changes nothing in the image \
              (docs/conformance.md, \"What is not implemented\"; ILLUM_GL_QUIET=1 silences this)"
+        );
+        assert_eq!(
+            refusal_message("GL_BITMAP texture image data", "glTexImage2D", "GL_INVALID_ENUM"),
+            "illum-gl: GL_BITMAP texture image data is not implemented yet: glTexImage2D records GL_INVALID_ENUM and \
+             does nothing (docs/conformance.md, \"What is not implemented\"; ILLUM_GL_QUIET=1 silences this)"
         );
         assert_eq!(feature_of(crate::Capability::Fog), Some("fog"));
         assert_eq!(feature_of(crate::Capability::Texture2D), None, "texturing is implemented");

@@ -99,17 +99,6 @@ impl TexCommand {
     }
 }
 
-/// Prints a feature that is not built, once per process, on stderr.
-pub(crate) fn not_built_once(what: &'static str) {
-    use std::sync::Mutex;
-    static SAID: Mutex<Vec<&'static str>> = Mutex::new(Vec::new());
-    let mut said = SAID.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-    if !said.contains(&what) {
-        said.push(what);
-        eprintln!("illum-gl: {what} is not implemented (GL_INVALID_ENUM recorded)");
-    }
-}
-
 /// The four components of a texture parameter or environment value given as integers:
 /// colours mapped linearly from [−2^31, 2^31 − 1] to [−1, 1] (GL 1.5 §6.1.2), others as is.
 #[must_use]
@@ -372,7 +361,7 @@ impl Context {
                 None
             }
             Err(Err(unpack::Refused(what))) => {
-                not_built_once(what);
+                crate::unimplemented::refuse(what, "a texture image call", "GL_INVALID_ENUM");
                 self.record_error(GlError::InvalidEnum);
                 None
             }

@@ -299,8 +299,10 @@ impl Context {
             }
             if self.render_mode == RenderMode::Render {
                 // Textured points, lines and polygons drawn as lines or points are not built.
-                crate::context::texture::not_built_once(
+                crate::unimplemented::refuse(
                     "texturing of points, lines and GL_POINT/GL_LINE polygon modes",
+                    "the draw",
+                    "GL_INVALID_OPERATION",
                 );
                 return self.record_error(GlError::InvalidOperation);
             }
