@@ -64,7 +64,10 @@ impl<'a> TexturedShader<'a> {
     fn pixel(&self, pos: &[f32]) -> (i32, i32) {
         let vp = self.viewport;
         let to_window = |c: f32, w: f32, origin: i32, size: u32| (c / w + 1.0) * 0.5 * size as f32 + origin as f32;
-        (to_window(pos[0], pos[2], vp.x, vp.width).floor() as i32, to_window(pos[1], pos[2], vp.y, vp.height).floor() as i32)
+        (
+            to_window(pos[0], pos[2], vp.x, vp.width).floor() as i32,
+            to_window(pos[1], pos[2], vp.y, vp.height).floor() as i32,
+        )
     }
 }
 
