@@ -53,9 +53,16 @@ entry! {
             _ => std::ptr::null(),
         }
     }
-    /// gluBuild2DMipmaps (accepted; no texturing): returns 0, success.
-    fn gluBuild2DMipmaps(_t: u32, _i: i32, _w: i32, _h: i32, _f: u32, _ty: u32, _data: *const c_void) -> i32 { 0 }
+    /// gluBuild2DMipmaps: not implemented; says so and returns GLU_INVALID_OPERATION, so that
+    /// a program that checks sees the failure (glTexImage2D and GL_GENERATE_MIPMAP work).
+    fn gluBuild2DMipmaps(_t: u32, _i: i32, _w: i32, _h: i32, _f: u32, _ty: u32, _data: *const c_void) -> i32 {
+        crate::unimplemented::refuse("gluBuild2DMipmaps", "gluBuild2DMipmaps", "GLU_INVALID_OPERATION");
+        GLU_INVALID_OPERATION
+    }
 }
+
+/// GLU's error for a call it cannot carry out.
+const GLU_INVALID_OPERATION: i32 = 100_904;
 
 #[cfg(test)]
 mod tests {
