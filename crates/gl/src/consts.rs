@@ -359,3 +359,6 @@ pub const GL_VERTEX_ARRAY_TYPE: u32 = 0x807B;
 pub const GL_VIEWPORT: u32 = 0xBA2;
 pub const GL_XOR: u32 = 0x1506;
 pub const GL_ZERO: u32 = 0x0;
+
+// The texturing enumerants, kept in their own file (texturing is developed beside the rest).
+pub use crate::consts_texture::*;

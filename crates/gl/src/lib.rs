@@ -57,6 +57,7 @@ mod assembly;
 #[cfg(feature = "capi")]
 mod capi;
 pub mod consts;
+mod consts_texture;
 mod context;
 pub mod current;
 pub mod enums;
@@ -67,6 +68,7 @@ mod lists;
 pub mod matrix;
 mod render;
 pub mod shapes;
+pub mod texturing;
 pub mod tools;
 pub mod unimplemented;
 
@@ -75,7 +77,7 @@ pub use context::buffers::{ALPHA_BITS, COLOR_BITS, DEPTH_BITS, STENCIL_BITS, Sur
 pub use context::shared::SharedObjects;
 pub use context::{
     ClearBuffers, Context, FogParam, MAX_ATTRIB_STACK_DEPTH, MAX_CLIENT_ATTRIB_STACK_DEPTH, MAX_LIST_NESTING,
-    MAX_MATRIX_STACK_DEPTH, MAX_TEXTURE_STACK_DEPTH, MAX_VIEWPORT_DIM, StateValue, ValueKind, Visual, attrib,
+    MAX_MATRIX_STACK_DEPTH, MAX_TEXTURE_STACK_DEPTH, MAX_VIEWPORT_DIM, StateValue, ValueKind, Visual, attrib, int_params,
 };
 pub use enums::{
     BufferTarget, Capability, ClientArray, ColorMaterialMode, DataType, Face, FogCoordSource, FrontFace, HintMode,

@@ -87,6 +87,8 @@ pub(crate) enum Command {
     Hint(HintTarget, HintMode),
     /// A glBegin … glEnd holding only vertices, normals and colours, replayed in one piece.
     Run(VertexRun),
+    /// A texturing command (crate::context::texture).
+    Texture(crate::context::TexCommand),
 }
 
 /// A primitive's vertices as a display list keeps them: each vertex with the normal and colour
@@ -258,6 +260,7 @@ impl Command {
             Command::SecondaryColor([r, g, b]) => ctx.secondary_color(r, g, b),
             Command::Hint(t, m) => ctx.hint(t, m),
             Command::Run(ref run) => ctx.replay_run(run),
+            Command::Texture(ref t) => t.execute(ctx),
         }
     }
 }

@@ -24,6 +24,9 @@ use illum_raster::pipeline::{
 };
 use rayon::prelude::*;
 
+use crate::texturing::stage::TextureStage;
+use crate::texturing::stage_forward::TexturedFragments;
+
 /// Vertices processed per parallel task.
 const VERTEX_CHUNK: usize = 4096;
 
@@ -591,14 +594,6 @@ pub(crate) struct FragmentStage {
     pub(crate) fog: Option<Fog>,
 }
 
-/// The texturing stage the fragment shader calls between the interpolated colour and the
-/// colour sum (GL 1.5 §3.8.13): the texture environments of the units in use, in order. The
-/// texture coordinates of unit `u` are `frag.varyings[layout.tex_offset(u)..][..4]`.
-pub(crate) trait TextureStage: Sync + std::fmt::Debug {
-    /// The textured colour of a fragment whose primary colour (RGBA) is `color`.
-    fn apply(&self, frag: &Fragment<'_>, layout: Layout, color: [f32; 4]) -> [f32; 4];
-}
-
 /// What must be equal for two primitives to share a batch.
 #[derive(Clone, Debug, PartialEq)]
 struct BatchKey {
@@ -609,6 +604,9 @@ struct BatchKey {
     /// The forward path (every fragment shaded and taken through the per-fragment
     /// operations), not the deferred one.
     forward: bool,
+    /// The epoch of the texturing state of a textured batch (textured batches take the forward
+    /// path).
+    texture_epoch: Option<u64>,
 }
 
 /// Triangles waiting to be drawn.
@@ -620,6 +618,11 @@ pub(crate) struct Pending {
     triangles: Vec<[u32; 3]>,
     /// Flat shading: the varyings of each triangle's provoking vertex.
     flat_colors: Vec<f32>,
+    /// A textured batch's texturing.
+    texture: Option<TextureStage>,
+    /// A textured batch's texture coordinates, [`TextureStage::coord_floats`] per vertex (not
+    /// varyings: the shader evaluates them from its triangle's vertices).
+    tex_coords: Vec<f32>,
 }
 
 struct SmoothShader {
@@ -665,7 +668,7 @@ pub(crate) struct ForwardShader<'a> {
     /// Flat shading: per primitive, the provoking vertex's varyings (whose colours are used).
     pub(crate) flat: Option<&'a [f32]>,
     pub(crate) stage: &'a FragmentStage,
-    pub(crate) texture: Option<&'a dyn TextureStage>,
+    pub(crate) texture: Option<&'a TexturedFragments<'a>>,
 }
 
 impl FragmentShader for ForwardShader<'_> {
@@ -681,7 +684,7 @@ impl FragmentShader for ForwardShader<'_> {
         };
         let (mut c, secondary) = layout.sides(frag.front, colors);
         if let Some(texture) = self.texture {
-            c = texture.apply(frag, layout, c);
+            c = texture.apply(frag.prim, frag.x, frag.y, c);
         }
         if layout.separate {
             // The colour sum (§3.9): the secondary colour's RGB added, clamped.
@@ -699,7 +702,10 @@ impl FragmentShader for ForwardShader<'_> {
 
 impl Pending {
     /// Makes room for a primitive drawn under `state`; draws what is pending first if it was
-    /// collected under other state. `forward`: the draw takes the forward path.
+    /// collected under other state. `forward`: the draw takes the forward path; `texture`: the
+    /// primitives are textured by it (their texture coordinates come beside the vertices:
+    /// [`Pending::add_tex_coords`]), which needs the forward path.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn prepare(
         &mut self,
         fb: &mut Rgba8Framebuffer,
@@ -708,13 +714,22 @@ impl Pending {
         flat: bool,
         stage: &FragmentStage,
         forward: bool,
+        texture: Option<&TextureStage>,
     ) {
+        debug_assert!(forward || texture.is_none(), "textures are drawn on the forward path");
+        let texture_epoch = texture.map(TextureStage::epoch);
         let same = self.key.as_ref().is_some_and(|k| {
-            k.state == state && k.layout == layout && k.flat == flat && k.forward == forward && k.stage == *stage
+            k.state == state
+                && k.layout == layout
+                && k.flat == flat
+                && k.forward == forward
+                && k.texture_epoch == texture_epoch
+                && k.stage == *stage
         });
         if !same {
             self.flush(fb);
-            self.key = Some(BatchKey { state, layout, flat, stage: stage.clone(), forward });
+            self.key = Some(BatchKey { state, layout, flat, stage: stage.clone(), forward, texture_epoch });
+            self.texture = texture.cloned();
         }
     }
 
@@ -724,6 +739,12 @@ impl Pending {
         self.clip.extend_from_slice(clip);
         self.colors.extend_from_slice(colors);
         base
+    }
+
+    /// Appends the texture coordinates of the vertices a textured batch's
+    /// [`Pending::add_vertices`] appended.
+    pub(crate) fn add_tex_coords(&mut self, coords: &[f32]) {
+        self.tex_coords.extend_from_slice(coords);
     }
 
     /// Appends a triangle of vertices returned by [`Pending::add_vertices`]; in flat shading
@@ -759,11 +780,14 @@ impl Pending {
                     stride: key.layout.floats(),
                     triangles: &self.triangles,
                 };
+                let texture = self.texture.as_ref().map(|t| {
+                    TexturedFragments::new(t, &key.state, &self.clip, &self.tex_coords, &self.triangles, fb.height)
+                });
                 let shader = ForwardShader {
                     layout: key.layout,
                     flat: key.flat.then_some(&self.flat_colors[..]),
                     stage: &key.stage,
-                    texture: None,
+                    texture: texture.as_ref(),
                 };
                 draw_triangles_forward(fb, &key.state, &batch, &shader);
             } else {
@@ -788,6 +812,7 @@ impl Pending {
         self.colors.clear();
         self.triangles.clear();
         self.flat_colors.clear();
+        self.tex_coords.clear();
     }
 }
 

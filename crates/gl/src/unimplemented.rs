@@ -1,9 +1,9 @@
-//! Warnings for what illum-gl accepts but does not implement yet (docs/conformance.md, "What is
-//! not implemented"): texturing, polygon offset, stipple, bitmaps and pixel drawing,
-//! accumulation. A program that
-//! uses one links and runs, and its calls set GL's state, but the image is drawn without the
-//! feature; so the first use of each feature in a process says so on stderr, naming it, rather
-//! than drawing something else in silence. `ILLUM_GL_QUIET=1` silences these warnings.
+//! Warnings for what illum-gl does not implement yet (docs/conformance.md, "What is not
+//! implemented"): polygon offset, stipple, smooth primitives, bitmaps and pixel drawing,
+//! accumulation, textured points and lines. A call that only sets state such a feature uses is
+//! accepted and [`warn`]s; a call or capability that would draw with it records GL's error and
+//! [`refuse`]s. Either way the first use of each feature in a process says so on stderr, naming
+//! it, rather than drawing something else in silence. `ILLUM_GL_QUIET=1` silences these lines.
 
 use std::collections::BTreeSet;
 use std::sync::Mutex;
@@ -22,21 +22,31 @@ pub fn message(feature: &str, call: &str) -> String {
 /// Says once per process, on stderr, that `feature` (first used by `call`) is not implemented.
 pub fn warn(feature: &'static str, call: &str) {
     let first = WARNED.lock().map(|mut w| w.insert(feature)).unwrap_or(false);
-    if first && std::env::var_os("ILLUM_GL_QUIET").is_none_or(|v| v.is_empty() || v == "0") {
+    if first && quiet_unset() {
         eprintln!("{}", message(feature, call));
     }
 }
 
-/// The feature a capability belongs to, for those glEnable records without drawing them
-/// (capabilities of features that are not built at all are refused instead: see
-/// `Context::enable`).
+/// The warning for `feature`, which `call` refuses by recording `error`.
 #[must_use]
-pub fn feature_of(cap: crate::Capability) -> Option<&'static str> {
-    use crate::Capability as C;
-    Some(match cap {
-        C::Texture1D | C::Texture2D => "texturing",
-        _ => return None,
-    })
+pub fn refusal_message(feature: &str, call: &str, error: &str) -> String {
+    format!(
+        "illum-gl: {feature} is not implemented yet: {call} records {error} and does nothing (docs/conformance.md, \
+         \"What is not implemented\"; ILLUM_GL_QUIET=1 silences this)"
+    )
+}
+
+/// Says once per process, on stderr, that `feature` is not implemented and that `call`
+/// records `error` for it instead (the caller records it).
+pub fn refuse(feature: &'static str, call: &str, error: &str) {
+    let first = WARNED.lock().map(|mut w| w.insert(feature)).unwrap_or(false);
+    if first && quiet_unset() {
+        eprintln!("{}", refusal_message(feature, call, error));
+    }
+}
+
+fn quiet_unset() -> bool {
+    std::env::var_os("ILLUM_GL_QUIET").is_none_or(|v| v.is_empty() || v == "0")
 }
 
 #[cfg(test)]
@@ -46,13 +56,14 @@ mod tests {
     #[test]
     fn the_warning_names_the_feature_the_call_and_where_to_read_more() {
         assert_eq!(
-            message("texturing", "glTexImage2D"),
-            "illum-gl: texturing is not implemented yet: glTexImage2D changes nothing in the image \
+            message("fog", "glFogf"),
+            "illum-gl: fog is not implemented yet: glFogf changes nothing in the image \
              (docs/conformance.md, \"What is not implemented\"; ILLUM_GL_QUIET=1 silences this)"
         );
-        assert_eq!(feature_of(crate::Capability::Texture2D), Some("texturing"));
-        assert_eq!(feature_of(crate::Capability::Lighting), None);
-        assert_eq!(feature_of(crate::Capability::Dither), None, "no dithering is right for 8 bits");
-        assert_eq!(feature_of(crate::Capability::Blend), None, "blending is drawn");
+        assert_eq!(
+            refusal_message("GL_BITMAP texture image data", "glTexImage2D", "GL_INVALID_ENUM"),
+            "illum-gl: GL_BITMAP texture image data is not implemented yet: glTexImage2D records GL_INVALID_ENUM and \
+             does nothing (docs/conformance.md, \"What is not implemented\"; ILLUM_GL_QUIET=1 silences this)"
+        );
     }
 }

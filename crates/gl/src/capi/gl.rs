@@ -345,7 +345,7 @@ entry! {
     fn glDeleteLists(list: u32, range: i32) { with_current(|c| c.delete_lists(list, range)) }
     /// glIsList.
     fn glIsList(list: u32) -> u8 { u8::from(with_current(|c| c.is_list(list))) }
-    /// glPixelStorei (pack and unpack alignment; other names are accepted and ignored).
+    /// glPixelStorei: every pack and unpack parameter.
     fn glPixelStorei(pname: u32, param: i32) { pixel_store(pname, param) }
     /// glPixelStoref.
     fn glPixelStoref(pname: u32, param: f32) { pixel_store(pname, param as i32) }
@@ -368,8 +368,8 @@ entry! {
 }
 
 /// A command whose feature is not built: GL_INVALID_OPERATION, and a line on stderr (once).
-fn not_built(what: &'static str) {
-    crate::error::not_built(what);
+fn not_built(feature: &'static str, call: &str) {
+    crate::unimplemented::refuse(feature, call, "GL_INVALID_OPERATION");
     with_current(|c| c.record_error(GlError::InvalidOperation));
 }
 
@@ -385,13 +385,7 @@ fn rect(x1: f32, y1: f32, x2: f32, y2: f32) {
 }
 
 fn pixel_store(pname: u32, param: i32) {
-    match pname {
-        GL_PACK_ALIGNMENT | GL_UNPACK_ALIGNMENT => with_current(|c| c.pixel_store(pname, param)),
-        // Row length, skip pixels/rows, swap bytes, LSB first (0x0CF0..0x0D04, 0x806B..0x806E):
-        // accepted; only the alignment matters for the read-back implemented here.
-        0x0CF0..=0x0CF4 | 0x0D00..=0x0D04 | 0x806B..=0x806E => {}
-        _ => invalid_enum(),
-    }
+    with_current(|c| c.pixel_store(pname, param))
 }
 
 /// The values of a light or material parameter of integer type: colours normalised, the rest
@@ -659,10 +653,16 @@ entry_ptr! {
     /// glReadPixels.
     fn glReadPixels(x: i32, y: i32, w: i32, h: i32, format: u32, ty: u32, pixels: *mut c_void) {
         let (Some(f), Some(t)) = (typed(format, PixelFormat::from_gl), typed(ty, DataType::from_gl)) else { return };
-        let bytes = with_current(|c| c.read_pixels(x, y, w, h, f, t));
-        // SAFETY: the caller passes NULL or room for a w × h rectangle of `format`/`ty` with the
-        // pack alignment, which is exactly `bytes.len()`.
-        unsafe { write(pixels.cast::<u8>(), &bytes) };
+        if pixels.is_null() {
+            return;
+        }
+        with_current(|c| {
+            let len = c.read_pixels_len(w, h, f, t).unwrap_or(0);
+            // SAFETY: `pixels` is non-null and by GL's contract has room for a w × h rectangle
+            // of `format`/`ty` as the pack state lays it out, which is `len` bytes.
+            let out = unsafe { std::slice::from_raw_parts_mut(pixels.cast::<u8>(), len) };
+            c.read_pixels_into(x, y, w, h, f, t, out);
+        });
     }
     /// glVertexPointer.
     fn glVertexPointer(size: i32, ty: u32, stride: i32, pointer: *const c_void) {
@@ -682,8 +682,6 @@ entry_ptr! {
             with_current(|c| c.color_pointer(size, t, stride, pointer as usize));
         }
     }
-    /// glTexCoordPointer (accepted; there is no texturing).
-    fn glTexCoordPointer(_size: i32, _ty: u32, _stride: i32, _pointer: *const c_void) { crate::unimplemented::warn("texturing", "glTexCoordPointer") }
     /// glDrawArrays from client memory or buffer objects.
     fn glDrawArrays(mode: u32, first: i32, count: i32) {
         if let Some(m) = typed(mode, Primitive::from_gl) {
@@ -746,42 +744,15 @@ entry_ptr! {
         let bytes = unsafe { std::slice::from_raw_parts(data.cast::<u8>(), size as usize) };
         with_current(|c| c.buffer_sub_data(t, offset, bytes));
     }
-    /// glGenTextures: names, though nothing is textured.
-    fn glGenTextures(n: i32, textures: *mut u32) {
-        crate::unimplemented::warn("texturing", "glGenTextures");
-        let names: Vec<u32> = (1..=n.max(0) as u32).collect();
-        // SAFETY: the caller passes NULL or room for `n` names.
-        unsafe { write(textures, &names) };
-    }
-    /// glDeleteTextures (no-op).
-    fn glDeleteTextures(_n: i32, _textures: *const u32) {}
-    /// glTexImage2D (no-op: no texturing).
-    fn glTexImage2D(_t: u32, _l: i32, _i: i32, _w: i32, _h: i32, _b: i32, _f: u32, _ty: u32, _p: *const c_void) { crate::unimplemented::warn("texturing", "glTexImage2D") }
-    /// glTexImage1D (no-op).
-    fn glTexImage1D(_t: u32, _l: i32, _i: i32, _w: i32, _b: i32, _f: u32, _ty: u32, _p: *const c_void) { crate::unimplemented::warn("texturing", "glTexImage1D") }
-    /// glTexSubImage2D (no-op).
-    fn glTexSubImage2D(_t: u32, _l: i32, _x: i32, _y: i32, _w: i32, _h: i32, _f: u32, _ty: u32, _p: *const c_void) { crate::unimplemented::warn("texturing", "glTexSubImage2D") }
-    /// glTexParameterfv (no-op).
-    fn glTexParameterfv(_t: u32, _p: u32, _v: *const f32) { crate::unimplemented::warn("texturing", "glTexParameterfv") }
-    /// glTexParameteriv (no-op).
-    fn glTexParameteriv(_t: u32, _p: u32, _v: *const i32) { crate::unimplemented::warn("texturing", "glTexParameteriv") }
-    /// glTexEnvfv (no-op).
-    fn glTexEnvfv(_t: u32, _p: u32, _v: *const f32) { crate::unimplemented::warn("texturing", "glTexEnvfv") }
-    /// glTexEnviv (no-op).
-    fn glTexEnviv(_t: u32, _p: u32, _v: *const i32) { crate::unimplemented::warn("texturing", "glTexEnviv") }
-    /// glTexCoord2fv (no-op).
-    fn glTexCoord2fv(_v: *const f32) { crate::unimplemented::warn("texturing", "glTexCoord2fv") }
-    /// glTexCoord2dv (no-op).
-    fn glTexCoord2dv(_v: *const f64) { crate::unimplemented::warn("texturing", "glTexCoord2dv") }
     /// glPolygonStipple (no-op).
     fn glPolygonStipple(_mask: *const u8) { crate::unimplemented::warn("line and polygon stipple", "glPolygonStipple") }
     /// glBitmap: not implemented; records GL_INVALID_OPERATION and says so once on stderr.
     fn glBitmap(_w: i32, _h: i32, _xo: f32, _yo: f32, _xm: f32, _ym: f32, _b: *const u8) {
-        not_built("glBitmap (bitmaps at the raster position)")
+        not_built("bitmaps and pixel drawing", "glBitmap")
     }
     /// glDrawPixels: not implemented; records GL_INVALID_OPERATION and says so once on stderr.
     fn glDrawPixels(_w: i32, _h: i32, _f: u32, _ty: u32, _p: *const c_void) {
-        not_built("glDrawPixels (the pixel path)")
+        not_built("bitmaps and pixel drawing", "glDrawPixels")
     }
     /// glEdgeFlagv (no-op: every edge is drawn).
     fn glEdgeFlagv(_flag: *const u8) {}
@@ -802,28 +773,6 @@ entry! {
     fn glDrawBuffer(mode: u32) { with_current(|c| c.draw_buffer(mode)) }
     /// glReadBuffer.
     fn glReadBuffer(mode: u32) { with_current(|c| c.read_buffer(mode)) }
-    /// glTexParameteri (accepted).
-    fn glTexParameteri(_t: u32, _p: u32, _v: i32) { crate::unimplemented::warn("texturing", "glTexParameteri") }
-    /// glTexParameterf (accepted).
-    fn glTexParameterf(_t: u32, _p: u32, _v: f32) { crate::unimplemented::warn("texturing", "glTexParameterf") }
-    /// glTexEnvi (accepted).
-    fn glTexEnvi(_t: u32, _p: u32, _v: i32) { crate::unimplemented::warn("texturing", "glTexEnvi") }
-    /// glTexEnvf (accepted).
-    fn glTexEnvf(_t: u32, _p: u32, _v: f32) { crate::unimplemented::warn("texturing", "glTexEnvf") }
-    /// glBindTexture (accepted).
-    fn glBindTexture(_t: u32, _texture: u32) { crate::unimplemented::warn("texturing", "glBindTexture") }
-    /// glTexCoord1f (accepted).
-    fn glTexCoord1f(_s: f32) { crate::unimplemented::warn("texturing", "glTexCoord1f") }
-    /// glTexCoord2f (accepted).
-    fn glTexCoord2f(_s: f32, _t: f32) { crate::unimplemented::warn("texturing", "glTexCoord2f") }
-    /// glTexCoord2d (accepted).
-    fn glTexCoord2d(_s: f64, _t: f64) { crate::unimplemented::warn("texturing", "glTexCoord2d") }
-    /// glTexCoord2i (accepted).
-    fn glTexCoord2i(_s: i32, _t: i32) { crate::unimplemented::warn("texturing", "glTexCoord2i") }
-    /// glTexCoord3f (accepted).
-    fn glTexCoord3f(_s: f32, _t: f32, _r: f32) { crate::unimplemented::warn("texturing", "glTexCoord3f") }
-    /// glTexCoord4f (accepted).
-    fn glTexCoord4f(_s: f32, _t: f32, _r: f32, _q: f32) { crate::unimplemented::warn("texturing", "glTexCoord4f") }
     /// glEdgeFlag (accepted; every edge is drawn).
     fn glEdgeFlag(flag: u8) {
         if flag == 0 {
@@ -844,8 +793,6 @@ entry! {
     fn glPopAttrib() { with_current(|c| c.pop_attrib()) }
     /// glIndexi (accepted; RGBA mode only).
     fn glIndexi(_c: i32) {}
-    /// glIsTexture.
-    fn glIsTexture(_texture: u32) -> u8 { 0 }
     /// glPassThrough.
     fn glPassThrough(token: f32) { with_current(|c| c.pass_through(token)) }
     /// glRenderMode: leaving feedback mode copies the values into the feedback buffer.

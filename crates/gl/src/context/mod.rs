@@ -9,6 +9,7 @@
 //! The commands are grouped as the GL 1.5 specification orders them, one file a chapter or
 //! section, each adding its part of `impl Context`: [`vertex`] (vertices, matrices, the draw),
 //! [`lighting`], [`rasterization`], [`fragment`] (per-fragment operations and the framebuffer),
+//! [`texture`] (texture objects, images, environments, coordinate generation, multitexture),
 //! [`pixels`], [`lists`] (display lists, feedback, flush), [`arrays`] (vertex arrays and buffer
 //! objects) and [`queries`] (enables, the attribute stack, glGet). This file holds the state
 //! itself and what every command shares (errors, list capture).
@@ -22,7 +23,11 @@ mod pixels;
 mod queries;
 mod rasterization;
 pub(crate) mod shared;
+mod texture;
 mod vertex;
+
+pub(crate) use texture::TexCommand;
+pub use texture::int_params;
 
 use std::collections::HashSet;
 use std::sync::Arc;
@@ -45,11 +50,12 @@ use crate::render::{self, FragmentStage, Layout, Lighting, Pending, VertexIn, Ve
 
 pub use fragment::FogParam;
 use fragment::FragmentState;
+use crate::texturing::unpack::PixelStore;
+use crate::texturing::{MAX_TEXTURE_UNITS, TexCoords, TextureState};
 
 /// GL_MAX_MODELVIEW_STACK_DEPTH and GL_MAX_PROJECTION_STACK_DEPTH (Mesa's values).
 pub const MAX_MATRIX_STACK_DEPTH: usize = 32;
-/// GL_MAX_TEXTURE_STACK_DEPTH.
-pub const MAX_TEXTURE_STACK_DEPTH: usize = 10;
+pub use crate::texturing::MAX_TEXTURE_STACK_DEPTH;
 /// GL_MAX_LIST_NESTING: deeper glCallList calls are ignored.
 pub const MAX_LIST_NESTING: usize = 64;
 /// GL_MAX_VIEWPORT_DIMS, also the largest window.
@@ -158,7 +164,6 @@ struct ClientArrays {
     secondary: ArraySpec,
     fog: ArraySpec,
     /// Enable flags of the arrays that are remembered only.
-    texcoord: bool,
     index: bool,
     edge_flag: bool,
 }
@@ -194,7 +199,6 @@ pub struct Context {
     matrix_mode: MatrixMode,
     modelview: MatrixStack,
     projection: MatrixStack,
-    texture: MatrixStack,
     viewport: Viewport,
     depth_range: (f64, f64),
 
@@ -241,8 +245,16 @@ pub struct Context {
     buffers: Buffers,
     array_buffer: u32,
     element_buffer: u32,
-    pack_alignment: usize,
-    unpack_alignment: usize,
+    /// glPixelStore's pack and unpack state.
+    pack: PixelStore,
+    unpack: PixelStore,
+    /// Texture objects, units, environments, coordinate generation (crate::texturing).
+    tex: TextureState,
+    /// Between glBegin and glEnd with texturing on: each vertex's texture coordinates of every
+    /// unit ([`MAX_TEXTURE_UNITS`] per vertex), beside `vertices`.
+    vertex_tex: Vec<[f32; 4]>,
+    /// Whether the open glBegin records `vertex_tex` (some unit has a texture target enabled).
+    textured_begin: bool,
 
     pending: Pending,
     render_mode: RenderMode,
@@ -261,9 +273,20 @@ pub const MAX_CLIENT_ATTRIB_STACK_DEPTH: usize = 16;
 #[derive(Clone, Debug)]
 struct ClientAttribs {
     /// GL_CLIENT_VERTEX_ARRAY_BIT: the arrays, their enables and the buffer bindings.
-    arrays: Option<(ClientArrays, u32, u32)>,
-    /// GL_CLIENT_PIXEL_STORE_BIT: the pack and unpack alignments.
-    pixel_store: Option<(usize, usize)>,
+    arrays: Option<SavedArrays>,
+    /// GL_CLIENT_PIXEL_STORE_BIT: the pack and unpack state.
+    pixel_store: Option<(PixelStore, PixelStore)>,
+}
+
+/// What GL_CLIENT_VERTEX_ARRAY_BIT saves.
+#[derive(Clone, Debug)]
+struct SavedArrays {
+    arrays: ClientArrays,
+    array_buffer: u32,
+    element_buffer: u32,
+    /// Every unit's texture coordinate array, and glClientActiveTexture's unit.
+    texcoord: [crate::arrays::ArraySpec; MAX_TEXTURE_UNITS],
+    client_active: usize,
 }
 
 /// The attribute groups of glPushAttrib (GL 2.1 Table 6.3 and following) that this context
@@ -305,6 +328,9 @@ pub mod attrib {
     pub const SCISSOR: u32 = 0x0008_0000;
     /// GL_MULTISAMPLE_BIT: the sample coverage value and invert (and the multisample enables).
     pub const MULTISAMPLE: u32 = 0x2000_0000;
+    /// GL_TEXTURE_BIT: every unit's environment, coordinate generation, enables and bindings,
+    /// the bound textures' parameters, and the active unit.
+    pub const TEXTURE: u32 = 0x0004_0000;
 }
 
 /// What glPushAttrib saved.
@@ -339,6 +365,7 @@ struct Attribs {
     current_secondary: [f32; 3],
     current_fog_coord: f32,
     frag: FragmentState,
+    texture: crate::texturing::SavedTexture,
 }
 
 /// The capabilities each attribute group saves besides GL_ENABLE_BIT.
@@ -423,7 +450,6 @@ impl Context {
             matrix_mode: MatrixMode::Modelview,
             modelview: MatrixStack::new(MAX_MATRIX_STACK_DEPTH),
             projection: MatrixStack::new(MAX_MATRIX_STACK_DEPTH),
-            texture: MatrixStack::new(MAX_TEXTURE_STACK_DEPTH),
             viewport: Viewport { x: 0, y: 0, width, height },
             depth_range: (0.0, 1.0),
             enabled,
@@ -463,15 +489,17 @@ impl Context {
                 color: ArraySpec::new(4),
                 secondary: ArraySpec::new(3),
                 fog: ArraySpec::new(1),
-                texcoord: false,
                 index: false,
                 edge_flag: false,
             },
             buffers: Buffers::default(),
             array_buffer: 0,
             element_buffer: 0,
-            pack_alignment: 4,
-            unpack_alignment: 4,
+            pack: PixelStore::default(),
+            unpack: PixelStore::default(),
+            tex: TextureState::default(),
+            vertex_tex: Vec::new(),
+            textured_begin: false,
             pending: Pending::default(),
             render_mode: RenderMode::Render,
             feedback: None,
@@ -868,13 +896,31 @@ mod tests {
         gl.clear_color(1.0, 0.5, 0.0, 1.0);
         gl.clear(ClearBuffers { color: true, ..ClearBuffers::default() });
         let rgb = gl.read_pixels(0, 0, 3, 2, PixelFormat::Rgb, DataType::UnsignedByte);
-        assert_eq!(rgb.len(), 2 * 12, "9 bytes a row padded to 12");
+        assert_eq!(rgb.len(), 12 + 9, "9 bytes a row padded to 12; nothing after the last row's pixels");
         assert_eq!(rgb[..3], [255, 128, 0]);
         gl.pixel_store(GL_PACK_ALIGNMENT, 1);
         let rgba = gl.read_pixels(2, 1, 2, 1, PixelFormat::Rgba, DataType::UnsignedByte);
         assert_eq!(rgba, [255, 128, 0, 255, 0, 0, 0, 0], "outside the window reads as 0");
         gl.pixel_store(GL_PACK_ALIGNMENT, 3);
         assert_eq!(gl.get_error(), Some(GlError::InvalidValue));
+    }
+
+    #[test]
+    fn read_pixels_into_writes_only_the_pixels_of_the_pack_layout() {
+        let mut gl = Context::new(2, 2);
+        gl.clear_color(1.0, 0.0, 0.0, 1.0);
+        gl.clear(ClearBuffers { color: true, depth: false, stencil: false });
+        gl.pixel_store(GL_PACK_ALIGNMENT, 1);
+        gl.pixel_store(GL_PACK_ROW_LENGTH, 3);
+        gl.pixel_store(GL_PACK_SKIP_PIXELS, 1);
+        let len = gl.read_pixels_len(2, 2, PixelFormat::Rgb, DataType::UnsignedByte).expect("valid");
+        assert_eq!(len, 9 + 9, "a row of 3 pixels, then the last row's 1 skipped and 2 read");
+        let mut out = vec![7u8; len];
+        assert!(gl.read_pixels_into(0, 0, 2, 2, PixelFormat::Rgb, DataType::UnsignedByte, &mut out));
+        assert_eq!(out[..9], [7, 7, 7, 255, 0, 0, 255, 0, 0], "the skipped pixel is left alone");
+        assert_eq!(out[9..12], [7, 7, 7]);
+        assert!(!gl.read_pixels_into(0, 0, 2, 2, PixelFormat::Rgb, DataType::UnsignedByte, &mut out[..4]));
+        assert_eq!(gl.get_error(), Some(GlError::InvalidOperation), "too small a buffer");
     }
 
     #[test]

@@ -11,12 +11,12 @@ impl Context {
     /// GL_INVALID_ENUM, as an enumerant the implementation does not know, and a line on stderr
     /// (once per capability and process) says so: nothing is drawn as if it were on.
     pub fn enable(&mut self, cap: Capability) {
-        if let Some(feature) = crate::unimplemented::feature_of(cap) {
-            crate::unimplemented::warn(feature, &format!("glEnable({cap:?})"));
-        }
         if self.state_command(|| Command::Enable(cap)) {
+            if self.set_texture_enable(cap, true) {
+                return;
+            }
             if let Some(what) = not_built(cap) {
-                crate::error::not_built(what);
+                crate::unimplemented::refuse(what, &format!("glEnable({cap:?})"), "GL_INVALID_ENUM");
                 return self.record_error(GlError::InvalidEnum);
             }
             let newly = self.enabled.insert(cap);
@@ -29,6 +29,9 @@ impl Context {
     /// glDisable.
     pub fn disable(&mut self, cap: Capability) {
         if self.state_command(|| Command::Disable(cap)) {
+            if self.set_texture_enable(cap, false) {
+                return;
+            }
             if not_built(cap).is_some() {
                 // Never on: nothing to do, and not an error (disabling what is off).
                 return;
@@ -42,7 +45,7 @@ impl Context {
         if self.inside_begin() {
             return false;
         }
-        self.enabled.contains(&cap)
+        self.texture_enable(cap).unwrap_or_else(|| self.enabled.contains(&cap))
     }
 
     /// glPushAttrib: saves the attribute groups of `mask` ([`attrib`]); GL_STACK_OVERFLOW beyond
@@ -84,6 +87,7 @@ impl Context {
             current_secondary: self.current_secondary,
             current_fog_coord: self.current_fog_coord,
             frag: self.frag,
+            texture: self.tex.save(),
         });
     }
 
@@ -98,10 +102,14 @@ impl Context {
         if self.client_attrib_stack.len() >= MAX_CLIENT_ATTRIB_STACK_DEPTH {
             return self.record_error(GlError::StackOverflow);
         }
-        let arrays =
-            (mask & GL_CLIENT_VERTEX_ARRAY_BIT != 0).then_some((self.arrays, self.array_buffer, self.element_buffer));
-        let pixel_store =
-            (mask & GL_CLIENT_PIXEL_STORE_BIT != 0).then_some((self.pack_alignment, self.unpack_alignment));
+        let arrays = (mask & GL_CLIENT_VERTEX_ARRAY_BIT != 0).then(|| SavedArrays {
+            arrays: self.arrays,
+            array_buffer: self.array_buffer,
+            element_buffer: self.element_buffer,
+            texcoord: std::array::from_fn(|u| self.tex.units[u].array),
+            client_active: self.tex.client_active,
+        });
+        let pixel_store = (mask & GL_CLIENT_PIXEL_STORE_BIT != 0).then_some((self.pack, self.unpack));
         self.client_attrib_stack.push(ClientAttribs { arrays, pixel_store });
     }
 
@@ -115,18 +123,23 @@ impl Context {
         let Some(saved) = self.client_attrib_stack.pop() else {
             return self.record_error(GlError::StackUnderflow);
         };
-        if let Some((mut arrays, array_buffer, element_buffer)) = saved.arrays {
+        if let Some(mut saved) = saved.arrays {
             let live = |b: u32| if b != 0 && !self.buffers.exists(b) { 0 } else { b };
-            for spec in [&mut arrays.vertex, &mut arrays.normal, &mut arrays.color] {
+            let a = &mut saved.arrays;
+            for spec in [&mut a.vertex, &mut a.normal, &mut a.color].into_iter().chain(&mut saved.texcoord) {
                 spec.buffer = live(spec.buffer);
             }
-            self.array_buffer = live(array_buffer);
-            self.element_buffer = live(element_buffer);
-            self.arrays = arrays;
+            self.array_buffer = live(saved.array_buffer);
+            self.element_buffer = live(saved.element_buffer);
+            self.arrays = saved.arrays;
+            for (unit, spec) in self.tex.units.iter_mut().zip(saved.texcoord) {
+                unit.array = spec;
+            }
+            self.tex.client_active = saved.client_active;
         }
         if let Some((pack, unpack)) = saved.pixel_store {
-            self.pack_alignment = pack;
-            self.unpack_alignment = unpack;
+            self.pack = pack;
+            self.unpack = unpack;
         }
     }
 
@@ -224,6 +237,10 @@ impl Context {
         if has(attrib::ENABLE) {
             self.enabled = a.enabled.clone();
         }
+        if has(attrib::TEXTURE) || has(attrib::ENABLE) || has(attrib::CURRENT) {
+            self.pending.flush(&mut self.fb);
+            self.tex.restore(&a.texture, has(attrib::TEXTURE), has(attrib::ENABLE), has(attrib::CURRENT));
+        }
         let groups = [
             attrib::POLYGON,
             attrib::LIGHTING,
@@ -272,7 +289,11 @@ impl Context {
             return Err(GlError::InvalidOperation);
         }
         if let Some(cap) = Capability::from_gl(pname) {
-            return Ok(StateValue::new(K::Boolean, [f64::from(u8::from(self.enabled.contains(&cap)))]));
+            let on = self.texture_enable(cap).unwrap_or_else(|| self.enabled.contains(&cap));
+            return Ok(StateValue::new(K::Boolean, [f64::from(u8::from(on))]));
+        }
+        if let Some(v) = self.get_texture_state(pname) {
+            return Ok(v);
         }
         let b = |v: bool| f64::from(u8::from(v));
         let ints = |v: &[i64]| StateValue::new(K::Integer, v.iter().map(|&x| x as f64));
@@ -289,14 +310,11 @@ impl Context {
             GL_DEPTH_RANGE => StateValue::new(K::Normalized, [self.depth_range.0, self.depth_range.1]),
             GL_MODELVIEW_MATRIX => floats(&self.modelview.top().to_cols_array()),
             GL_PROJECTION_MATRIX => floats(&self.projection.top().to_cols_array()),
-            GL_TEXTURE_MATRIX => floats(&self.texture.top().to_cols_array()),
             GL_MATRIX_MODE => enums(&[self.matrix_mode.to_gl()]),
             GL_MODELVIEW_STACK_DEPTH => ints(&[self.modelview.depth() as i64]),
             GL_PROJECTION_STACK_DEPTH => ints(&[self.projection.depth() as i64]),
-            GL_TEXTURE_STACK_DEPTH => ints(&[self.texture.depth() as i64]),
             GL_MAX_MODELVIEW_STACK_DEPTH => ints(&[self.modelview.max_depth() as i64]),
             GL_MAX_PROJECTION_STACK_DEPTH => ints(&[self.projection.max_depth() as i64]),
-            GL_MAX_TEXTURE_STACK_DEPTH => ints(&[self.texture.max_depth() as i64]),
             GL_MAX_LIGHTS => ints(&[MAX_LIGHTS as i64]),
             GL_MAX_LIST_NESTING => ints(&[MAX_LIST_NESTING as i64]),
             GL_MAX_VIEWPORT_DIMS => ints(&[MAX_VIEWPORT_DIM.into(), MAX_VIEWPORT_DIM.into()]),
@@ -386,14 +404,11 @@ impl Context {
             GL_DOUBLEBUFFER => StateValue::new(K::Boolean, [b(self.double_buffered)]),
             0x0C01 => enums(&[self.colour.draw]), // GL_DRAW_BUFFER
             0x0C02 => enums(&[self.colour.read]), // GL_READ_BUFFER
-            GL_PACK_ALIGNMENT => ints(&[self.pack_alignment as i64]),
-            GL_UNPACK_ALIGNMENT => ints(&[self.unpack_alignment as i64]),
             GL_ARRAY_BUFFER_BINDING => ints(&[self.array_buffer.into()]),
             GL_ELEMENT_ARRAY_BUFFER_BINDING => ints(&[self.element_buffer.into()]),
             GL_VERTEX_ARRAY => StateValue::new(K::Boolean, [b(a.vertex.enabled)]),
             GL_NORMAL_ARRAY => StateValue::new(K::Boolean, [b(a.normal.enabled)]),
             GL_COLOR_ARRAY => StateValue::new(K::Boolean, [b(a.color.enabled)]),
-            GL_TEXTURE_COORD_ARRAY => StateValue::new(K::Boolean, [b(a.texcoord)]),
             GL_INDEX_ARRAY => StateValue::new(K::Boolean, [b(a.index)]),
             GL_EDGE_FLAG_ARRAY => StateValue::new(K::Boolean, [b(a.edge_flag)]),
             GL_VERTEX_ARRAY_SIZE => ints(&[a.vertex.size as i64]),
@@ -417,7 +432,12 @@ impl Context {
 pub const EXTENSIONS: &str = "GL_EXT_separate_specular_color GL_EXT_rescale_normal GL_ARB_vertex_buffer_object \
 GL_EXT_blend_color GL_EXT_blend_minmax GL_EXT_blend_subtract GL_EXT_blend_func_separate \
 GL_EXT_blend_equation_separate GL_EXT_blend_logic_op GL_NV_blend_square GL_EXT_stencil_wrap \
-GL_EXT_fog_coord GL_EXT_secondary_color";
+GL_EXT_fog_coord GL_EXT_secondary_color GL_ARB_multitexture GL_EXT_texture3D GL_ARB_texture_cube_map \
+GL_EXT_texture_cube_map GL_ARB_texture_env_add GL_EXT_texture_env_add GL_ARB_texture_env_combine \
+GL_EXT_texture_env_combine GL_ARB_texture_env_dot3 GL_ARB_texture_env_crossbar GL_ARB_texture_border_clamp \
+GL_ARB_texture_mirrored_repeat GL_SGIS_texture_edge_clamp GL_SGIS_generate_mipmap GL_SGIS_texture_lod \
+GL_EXT_texture_lod_bias GL_EXT_bgra GL_EXT_packed_pixels GL_ARB_depth_texture GL_ARB_shadow GL_EXT_shadow_funcs \
+GL_ARB_texture_non_power_of_two GL_EXT_texture_object";
 
 /// The capabilities of features that are not built, each with what it would do; glEnable
 /// refuses them (GL_INVALID_ENUM and a line on stderr).

@@ -178,7 +178,7 @@ impl Context {
             };
             match self.polygon_mode[usize::from(!front)] {
                 PolygonMode::Fill => {
-                    self.pending.prepare(&mut self.fb, state, layout, flat, stage, forward);
+                    self.pending.prepare(&mut self.fb, state, layout, flat, stage, forward, None);
                     let b = *base.get_or_insert_with(|| self.pending.add_vertices(clip, colors));
                     assembly::for_each_triangle_of(&polygon, |t| {
                         self.pending.add_triangle(t.map(|i| b + i as u32), of(provoking));

@@ -9,7 +9,10 @@ impl Context {
         match self.matrix_mode {
             MatrixMode::Modelview => &mut self.modelview,
             MatrixMode::Projection => &mut self.projection,
-            MatrixMode::Texture => &mut self.texture,
+            MatrixMode::Texture => {
+                self.tex.epoch += 1;
+                &mut self.tex.units[self.tex.active].matrix
+            }
         }
     }
 
@@ -163,6 +166,8 @@ impl Context {
         self.vertices.clear();
         self.snapshots.clear();
         self.snapshots.push(self.materials);
+        self.vertex_tex.clear();
+        self.textured_begin = self.tex.any_enabled();
     }
 
     /// glEnd: draws the primitive; GL_INVALID_OPERATION without glBegin.
@@ -175,10 +180,13 @@ impl Context {
         };
         let vertices = std::mem::take(&mut self.vertices);
         let snapshots = std::mem::take(&mut self.snapshots);
-        self.draw_source(mode, &vertices[..], &snapshots);
+        let tex = std::mem::take(&mut self.vertex_tex);
+        let coords = if self.textured_begin { TexCoords::PerVertex(&tex) } else { TexCoords::Current };
+        self.draw_indexed(mode, &vertices[..], None, &snapshots, coords);
         // Keep the allocations for the next primitive.
         self.vertices = vertices;
         self.snapshots = snapshots;
+        self.vertex_tex = tex;
     }
 
     /// glVertex4f: a vertex with the current normal, colour and material. Outside glBegin/glEnd
@@ -198,6 +206,9 @@ impl Context {
             secondary: self.current_secondary,
             fog: self.current_fog_coord,
         });
+        if self.textured_begin {
+            self.vertex_tex.extend(self.tex.units.iter().map(|u| u.current));
+        }
     }
 
     /// glNormal3f: the current normal.
@@ -229,8 +240,9 @@ impl Context {
         mode: Primitive,
         source: &S,
         snapshots: &[[MaterialState; 2]],
+        coords: TexCoords<'_>,
     ) {
-        self.draw_indexed(mode, source, None, snapshots);
+        self.draw_indexed(mode, source, None, snapshots, coords);
     }
 
     /// [`Context::draw_source`] of the primitive whose vertex `i` is `source`'s vertex
@@ -241,16 +253,20 @@ impl Context {
         source: &S,
         indices: Option<&[u32]>,
         snapshots: &[[MaterialState; 2]],
+        coords: TexCoords<'_>,
     ) {
         let n = indices.map_or(source.len(), <[u32]>::len);
         if n == 0 {
             return;
         }
+        let texturing = self.texture_stages();
         let lit = self.enabled.contains(&Capability::Lighting);
         // GL 1.5 §3.9: with lighting on the colour sum is always applied (the secondary colour
         // is the separate specular sum, or none); off, it is GL_COLOR_SUM's choice.
         let color_sum = if lit { self.separate_specular } else { self.enabled.contains(&Capability::ColorSum) };
-        let forward = self.forward_path();
+        // Textured fragments take the forward path: their alpha and colour come out of the
+        // texture environments, after the vertex stage.
+        let forward = texturing.is_some() || self.forward_path();
         let fog = forward && self.enabled.contains(&Capability::Fog);
         let layout = Layout { separate: color_sum, two_sided: lit && self.two_side, alpha: forward, fog, tex_units: 0 };
         let frag_stage = FragmentStage { fog: self.fog_stage() };
@@ -293,11 +309,25 @@ impl Context {
         };
         let k = layout.floats();
         let fill = assembly::kind(mode) == Kind::Polygons && self.polygon_mode == [PolygonMode::Fill; 2];
+        if let Some((tstage, cstage)) = &texturing {
+            if self.render_mode == RenderMode::Render && fill {
+                return self.draw_textured(mode, &stage, &frag_stage, source, indices, coords, tstage, cstage);
+            }
+            if self.render_mode == RenderMode::Render {
+                // Textured points, lines and polygons drawn as lines or points are not built.
+                crate::unimplemented::refuse(
+                    "texturing of points, lines and GL_POINT/GL_LINE polygon modes",
+                    "the draw",
+                    "GL_INVALID_OPERATION",
+                );
+                return self.record_error(GlError::InvalidOperation);
+            }
+        }
         if self.render_mode == RenderMode::Render && fill {
             // The common case: lit vertices go straight into the pending batch.
             let flat = self.shade_model == ShadeModel::Flat;
             let state = self.draw_state();
-            self.pending.prepare(&mut self.fb, state, layout, flat, &frag_stage, forward);
+            self.pending.prepare(&mut self.fb, state, layout, flat, &frag_stage, forward, None);
             let unique = if indices.is_some() { stage.run_each(source) } else { stage.run_unique(source) };
             let base = self.pending.add_vertices(&unique.clip, &unique.colors);
             let remap = |i: usize| base + indices.map_or_else(|| unique.remap[i], |idx| idx[i]);
@@ -314,7 +344,7 @@ impl Context {
             let mut scratch = Vec::new();
             let distinct = source.chunk(0..source.len(), &mut scratch);
             let vertices: Vec<VertexIn> = indices.iter().map(|&i| distinct[i as usize]).collect();
-            return self.draw_indexed(mode, &vertices[..], None, snapshots);
+            return self.draw_indexed(mode, &vertices[..], None, snapshots, coords);
         }
         let mut clip = vec![Vec4::ZERO; n];
         let mut colors = vec![0.0f32; n * k];
@@ -328,5 +358,54 @@ impl Context {
             }
             RenderMode::Select => {}
         }
+    }
+}
+
+impl Context {
+    /// The draw of filled polygons with texturing: each vertex's colours as for untextured
+    /// draws, then its texture coordinates (generated and transformed per unit), into a
+    /// textured batch.
+    #[allow(clippy::too_many_arguments)]
+    fn draw_textured<S: VertexSource + ?Sized>(
+        &mut self,
+        mode: Primitive,
+        stage: &VertexStage<'_>,
+        frag_stage: &FragmentStage,
+        source: &S,
+        indices: Option<&[u32]>,
+        coords: TexCoords<'_>,
+        texture: &crate::texturing::stage::TextureStage,
+        coord_stage: &crate::texturing::texgen::CoordStage,
+    ) {
+        let n = indices.map_or(source.len(), <[u32]>::len);
+        let layout = stage.layout;
+        let k = layout.floats();
+        let flat = self.shade_model == ShadeModel::Flat;
+        let state = self.draw_state();
+        // Every source vertex is processed: vertices equal in position, normal and colour may
+        // differ in texture coordinates.
+        let unique = stage.run_each(source);
+        let mut scratch = Vec::new();
+        let verts = source.chunk(0..source.len(), &mut scratch);
+        let t = texture.coord_floats();
+        let mut tex_coords = vec![0.0f32; verts.len() * t];
+        let mut given = [[0.0f32; 4]; MAX_TEXTURE_UNITS];
+        for (i, (v, tc)) in verts.iter().zip(tex_coords.chunks_exact_mut(t)).enumerate() {
+            for (g, u) in given.iter_mut().zip(&coord_stage.units) {
+                *g = coords.get(i, u.unit).unwrap_or(self.tex.units[u.unit].current);
+            }
+            coord_stage.coords(v.obj, v.normal, &given[..coord_stage.units.len()], tc);
+        }
+        debug_assert_eq!(unique.colors.len(), verts.len() * k);
+        self.pending.prepare(&mut self.fb, state, layout, flat, frag_stage, true, Some(texture));
+        let base = self.pending.add_vertices(&unique.clip, &unique.colors);
+        self.pending.add_tex_coords(&tex_coords);
+        let remap = |i: usize| base + indices.map_or(i as u32, |idx| idx[i]);
+        let pending = &mut self.pending;
+        assembly::for_each_polygon(mode, n, |polygon, provoking| {
+            assembly::for_each_triangle_of(polygon, |tri| {
+                pending.add_triangle_provoked(tri.map(remap), remap(provoking))
+            });
+        });
     }
 }
