@@ -77,7 +77,8 @@ pub use context::buffers::{ALPHA_BITS, COLOR_BITS, DEPTH_BITS, STENCIL_BITS, Sur
 pub use context::shared::SharedObjects;
 pub use context::{
     ClearBuffers, Context, FogParam, MAX_ATTRIB_STACK_DEPTH, MAX_CLIENT_ATTRIB_STACK_DEPTH, MAX_LIST_NESTING,
-    MAX_MATRIX_STACK_DEPTH, MAX_TEXTURE_STACK_DEPTH, MAX_VIEWPORT_DIM, StateValue, ValueKind, Visual, attrib, int_params,
+    MAX_MATRIX_STACK_DEPTH, MAX_TEXTURE_STACK_DEPTH, MAX_VIEWPORT_DIM, StateValue, ValueKind, Visual, attrib,
+    int_params,
 };
 pub use enums::{
     BufferTarget, Capability, ClientArray, ColorMaterialMode, DataType, Face, FogCoordSource, FrontFace, HintMode,

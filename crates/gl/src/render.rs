@@ -20,7 +20,8 @@ use illum_raster::Rgba8Framebuffer;
 use illum_raster::fragment::{Fog, to_unorm8};
 use illum_raster::line::for_each_line_fragment;
 use illum_raster::pipeline::{
-    Batch, DrawState, Fragment, FragmentShader, Shader, draw_triangles_forward, draw_triangles_rgba8, process_fragment,
+    BLOCK, Batch, DrawState, Fragment, FragmentRun, FragmentShader, Shader, draw_triangles_forward,
+    draw_triangles_rgba8, process_fragment,
 };
 use rayon::prelude::*;
 
@@ -698,6 +699,62 @@ impl FragmentShader for ForwardShader<'_> {
         }
         c
     }
+
+    const RUNS: bool = true;
+
+    /// [`ForwardShader::shade`] of a run in lanes: the same steps in the same order, each over
+    /// the run's pixels, so that the colours are the same bits (a test holds it to `shade`).
+    #[inline]
+    fn shade_run(&self, run: &FragmentRun<'_>, out: &mut [[f32; 4]]) {
+        let layout = self.layout;
+        let v = run.varyings;
+        let mut secondary = [[0f32; 3]; BLOCK];
+        let secondary = &mut secondary[..out.len()];
+        match self.flat {
+            // Flat shading: the provoking vertex's colours, the same for the whole run.
+            Some(table) => {
+                let k = layout.floats();
+                let (c, s) = layout.sides(run.front, &table[run.prim as usize * k..(run.prim as usize + 1) * k]);
+                out.fill(c);
+                secondary.fill(s);
+            }
+            None => {
+                let o = if layout.two_sided && !run.front { layout.side_floats() } else { 0 };
+                for (j, c) in out.iter_mut().enumerate() {
+                    let a = if layout.alpha { v[o + 3][j] } else { 1.0 };
+                    *c = [v[o][j], v[o + 1][j], v[o + 2][j], a];
+                }
+                if layout.separate {
+                    let s = o + layout.primary_floats();
+                    for (j, sec) in secondary.iter_mut().enumerate() {
+                        *sec = [v[s][j], v[s + 1][j], v[s + 2][j]];
+                    }
+                }
+            }
+        }
+        if let Some(texture) = self.texture {
+            for (j, c) in out.iter_mut().enumerate() {
+                if run.alive[j] {
+                    *c = texture.apply(run.prim, run.x0 + j as i32, run.y, *c);
+                }
+            }
+        }
+        if layout.separate {
+            // The colour sum (§3.9): the secondary colour's RGB added, clamped.
+            for (c, sec) in out.iter_mut().zip(secondary.iter()) {
+                for ch in 0..3 {
+                    c[ch] = (c[ch] + sec[ch]).clamp(0.0, 1.0);
+                }
+            }
+        }
+        if let Some(fog) = &self.stage.fog {
+            let f = layout.fog_offset();
+            for (j, c) in out.iter_mut().enumerate() {
+                let [r, g, b] = fog.apply([c[0], c[1], c[2]], v[f][j]);
+                *c = [r, g, b, c[3]];
+            }
+        }
+    }
 }
 
 impl Pending {
@@ -902,6 +959,83 @@ mod tests {
 
     fn vertex(color: [f32; 4]) -> VertexIn {
         VertexIn::new(Vec4::new(0.0, 0.0, 0.0, 1.0), Vec3::Z, color, 0)
+    }
+
+    #[test]
+    fn the_forward_shaders_runs_give_its_fragments_colours() {
+        // ForwardShader::shade_run (lanes) against ForwardShader::shade one fragment at a time
+        // (draw_triangles_reference), bit for bit, over every layout and fog mode, flat and
+        // smooth, front and back faces.
+        use illum_raster::fragment::{Blend, BlendEquation, BlendFactor, FogMode, FragmentOps};
+        use illum_raster::pipeline::draw_triangles_reference;
+        let (w, h) = (40u32, 33u32);
+        let mut seed = 0x2545_f491_u64;
+        let mut unit = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let blend = Blend {
+            src_rgb: BlendFactor::SrcAlpha,
+            dst_rgb: BlendFactor::OneMinusSrcAlpha,
+            src_alpha: BlendFactor::One,
+            dst_alpha: BlendFactor::Zero,
+            eq_rgb: BlendEquation::Add,
+            eq_alpha: BlendEquation::Add,
+            color: [0; 4],
+        };
+        let state =
+            DrawState { ops: FragmentOps { blend: Some(blend), ..FragmentOps::default() }, ..DrawState::new(w, h) };
+        let mut cases = 0;
+        for bits in 0..16u32 {
+            let layout = Layout {
+                separate: bits & 1 != 0,
+                two_sided: bits & 2 != 0,
+                alpha: bits & 4 != 0,
+                fog: bits & 8 != 0,
+                tex_units: 0,
+            };
+            let k = layout.floats();
+            let mut clip = Vec::new();
+            let mut vary = Vec::new();
+            let mut tris = Vec::new();
+            for t in 0..24u32 {
+                for _ in 0..3 {
+                    let wc = 0.5 + 2.0 * unit();
+                    clip.push(Vec4::new((unit() * 2.4 - 1.2) * wc, (unit() * 2.4 - 1.2) * wc, (unit() - 0.5) * wc, wc));
+                    for f in 0..k {
+                        vary.push(if layout.fog && f == layout.fog_offset() { 8.0 * unit() } else { unit() });
+                    }
+                }
+                tris.push([3 * t, 3 * t + 1, 3 * t + 2]);
+            }
+            let batch = Batch { clip: &clip, varyings: &vary, stride: k, triangles: &tris };
+            let flat_table: Vec<f32> =
+                tris.iter().flat_map(|t| vary[t[2] as usize * k..(t[2] as usize + 1) * k].to_vec()).collect();
+            for mode in [None, Some(FogMode::Linear), Some(FogMode::Exp), Some(FogMode::Exp2)] {
+                let fog = mode.filter(|_| layout.fog).map(|mode| Fog {
+                    mode,
+                    density: 0.3,
+                    start: 1.0,
+                    end: 7.0,
+                    color: [0.6, 0.5, 0.4],
+                });
+                let stage = FragmentStage { fog };
+                for flat in [false, true] {
+                    let shader =
+                        ForwardShader { layout, flat: flat.then_some(&flat_table[..]), stage: &stage, texture: None };
+                    let mut expect = illum_raster::Rgba8Framebuffer::new(w, h, Buffers { alpha: true, stencil: false });
+                    draw_triangles_reference(&mut expect, &state, &batch, &shader);
+                    let mut got = illum_raster::Rgba8Framebuffer::new(w, h, Buffers { alpha: true, stencil: false });
+                    draw_triangles_forward(&mut got, &state, &batch, &shader);
+                    assert!(got.color == expect.color, "layout {layout:?}, fog {mode:?}, flat {flat}");
+                    assert!(expect.color.iter().filter(|c| **c != [0, 0, 0, 0]).count() > 400);
+                    cases += 1;
+                }
+            }
+        }
+        assert_eq!(cases, 16 * 4 * 2);
     }
 
     #[test]

@@ -413,7 +413,8 @@ fn state_queries_match_mesa() {
         let (illum_bin, mesa_bin) = (dir.join(format!("{name}.illum")), dir.join(format!("{name}.mesa")));
         compile(&source, &illum_bin, &[&include], &[&lib_arg, &rpath, "-lglut", "-lGLU", "-lGL", "-lm"]);
         compile(&source, &mesa_bin, &[&include], &["-lglut", "-lGLU", "-lGL", "-lm"]);
-        let illum = output(Command::new(&illum_bin), &dir.join(format!("{name}.illum.txt")), &format!("{name} on illum"));
+        let illum =
+            output(Command::new(&illum_bin), &dir.join(format!("{name}.illum.txt")), &format!("{name} on illum"));
         let mut cmd = Command::new(&mesa_bin);
         cmd.env("DISPLAY", &xvfb.display).env("LIBGL_ALWAYS_SOFTWARE", "1").env("GALLIUM_DRIVER", "llvmpipe");
         let mesa = output(cmd, &dir.join(format!("{name}.mesa.txt")), &format!("{name} on Mesa"));
@@ -543,4 +544,88 @@ fn programs_match_mesa_llvmpipe() {
         std::fs::write(&path, &table).expect("the report file is writable");
     }
     assert!(failures.is_empty(), "illum-gl differs from Mesa llvmpipe beyond the gate:\n{}", failures.join("\n"));
+}
+
+/// The entry points of GL 1.5 §3.8-4.1 (and the buffer commands of §4.2-4.3 beside them), by
+/// name: those the library exports whose names say they belong to these chapters.
+fn fragment_chapter(name: &str) -> bool {
+    const FAMILIES: &[&str] = &[
+        "Tex",
+        "MultiTex",
+        "ActiveTexture",
+        "ClientActiveTexture",
+        "SecondaryColor",
+        "Fog",
+        "Hint",
+        "Scissor",
+        "SampleCoverage",
+        "AlphaFunc",
+        "Stencil",
+        "Depth",
+        "Blend",
+        "LogicOp",
+        "ColorMask",
+        "IndexMask",
+        "Clear",
+        "DrawBuffer",
+        "ReadBuffer",
+        "ReadPixels",
+        "PixelStore",
+        "Bitmap",
+        "DrawPixels",
+        "PixelZoom",
+        "RasterPos",
+        "BindTexture",
+        "GenTextures",
+        "DeleteTextures",
+        "IsTexture",
+        "AreTexturesResident",
+        "PrioritizeTextures",
+        "CopyTex",
+        "CompressedTex",
+        "GetCompressedTex",
+        "GetTex",
+    ];
+    let Some(rest) = name.strip_prefix("gl") else { return false };
+    let base = rest.strip_suffix("ARB").or_else(|| rest.strip_suffix("EXT")).unwrap_or(rest);
+    FAMILIES.iter().any(|f| base.starts_with(f)) && !base.starts_with("DepthBounds")
+}
+
+/// `glA{1,2}{f,d}[v]` → glA1f, glA1fv, glA1d, ... (the table's shorthand).
+fn expand(pattern: &str) -> Vec<String> {
+    if let Some(open) = pattern.find(['{', '[']) {
+        let close_char = if pattern.as_bytes()[open] == b'{' { '}' } else { ']' };
+        let close = open + pattern[open..].find(close_char).expect("balanced");
+        let (head, tail) = (&pattern[..open], &pattern[close + 1..]);
+        let inner = &pattern[open + 1..close];
+        let options: Vec<&str> = if close_char == '}' { inner.split(',').collect() } else { vec!["", inner] };
+        return options.iter().flat_map(|o| expand(&format!("{head}{o}{tail}"))).collect();
+    }
+    vec![pattern.to_string()]
+}
+
+#[test]
+fn entry_points_of_the_fragment_chapters_are_listed() {
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/conformance.md"))
+        .expect("docs/conformance.md");
+    let start = doc.find("## GL 1.5 §3.8-4.1").expect("the section of docs/conformance.md");
+    let section = &doc[start..start + doc[start..].find("\n## What is not implemented").expect("its end")];
+    let mut listed = std::collections::BTreeSet::new();
+    for cell in section.split('`').skip(1).step_by(2) {
+        listed.extend(expand(cell));
+    }
+    let library = tools::lib_dir().expect("illum-gl's shared library is built with the tests").join("libGL.so.1");
+    let nm = Command::new("nm").args(["-D", "--defined-only"]).arg(&library).output().expect("nm (binutils) runs");
+    assert!(nm.status.success(), "nm {}", library.display());
+    let exported: Vec<String> = String::from_utf8_lossy(&nm.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().nth(2))
+        .filter(|n| fragment_chapter(n))
+        .map(|n| n.strip_suffix("ARB").or_else(|| n.strip_suffix("EXT")).unwrap_or(n).to_string())
+        .collect();
+    assert!(exported.len() > 150, "{} entry points found in {}", exported.len(), library.display());
+    let missing: Vec<&String> = exported.iter().filter(|n| !listed.contains(*n)).collect();
+    assert!(missing.is_empty(), "exported but not in docs/conformance.md's table: {missing:?}");
+    let absent: Vec<&String> = listed.iter().filter(|n| n.starts_with("gl") && !exported.contains(n)).collect();
+    assert!(absent.is_empty(), "in docs/conformance.md's table but not exported: {absent:?}");
 }

@@ -18,7 +18,10 @@ use rayon::prelude::*;
 
 mod forward;
 
-pub use forward::{Fragment, FragmentShader, MAX_FORWARD_VARYINGS, draw_triangles_forward, process_fragment};
+pub use forward::{
+    BLOCK, Fragment, FragmentRun, FragmentShader, MAX_FORWARD_VARYINGS, draw_triangles_forward,
+    draw_triangles_reference, process_fragment,
+};
 
 use crate::clip::{ClipVertex, GUARD, clip_polygon, outcode};
 use crate::fragment::FragmentOps;
@@ -602,7 +605,6 @@ fn for_each_covered_row(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32,
 }
 
 /// Calls `f(x, y)` for every pixel of rows `ya..=yb` covered by `cov`, left to right.
-#[cfg(test)]
 fn for_each_covered(cov: &Coverage, ya: i32, yb: i32, mut f: impl FnMut(i32, i32)) {
     for_each_covered_row(cov, ya, yb, |y, xa, xb| (xa..=xb).for_each(|x| f(x, y)));
 }

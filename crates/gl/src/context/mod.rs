@@ -48,10 +48,10 @@ use crate::lists::{Command, VertexRun};
 use crate::matrix::{self, MatrixStack};
 use crate::render::{self, FragmentStage, Layout, Lighting, Pending, VertexIn, VertexSource, VertexStage};
 
-pub use fragment::FogParam;
-use fragment::FragmentState;
 use crate::texturing::unpack::PixelStore;
 use crate::texturing::{MAX_TEXTURE_UNITS, TexCoords, TextureState};
+pub use fragment::FogParam;
+use fragment::FragmentState;
 
 /// GL_MAX_MODELVIEW_STACK_DEPTH and GL_MAX_PROJECTION_STACK_DEPTH (Mesa's values).
 pub const MAX_MATRIX_STACK_DEPTH: usize = 32;

@@ -379,7 +379,13 @@ pub(crate) fn index_format(ty: u32) -> Result<PixelFormat, Result<GlError, Refus
 
 /// Writes indices as groups of `f` (from [`index_format`]) laid out by `store` into `out`; each
 /// is stored as the integer it is (or that number as a float), in the type's low bits.
-pub(crate) fn pack_indices(store: &PixelStore, f: &PixelFormat, (w, h): (usize, usize), values: &[u32], out: &mut [u8]) {
+pub(crate) fn pack_indices(
+    store: &PixelStore,
+    f: &PixelFormat,
+    (w, h): (usize, usize),
+    values: &[u32],
+    out: &mut [u8],
+) {
     let Some(lay) = layout(store, f, w, h, 1) else { return };
     if out.len() < lay.extent {
         return;

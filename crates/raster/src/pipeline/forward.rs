@@ -13,14 +13,14 @@
 //! colour), so only fragments that reach the blend are shaded.
 
 use super::*;
-use crate::fragment::{Blend, BlendEquation, BlendFactor, FragmentOps, mul8, to_unorm8};
+use crate::fragment::{Blend, BlendEquation, BlendFactor, FragmentOps, to_unorm8};
 
 /// Most varyings a vertex may carry on the forward path (colours of both sides, the fog
 /// coordinate, four texture units of four coordinates).
 pub const MAX_FORWARD_VARYINGS: usize = 48;
 
 /// Pixels of a row run processed together.
-const BLOCK: usize = 64;
+pub const BLOCK: usize = 64;
 
 /// A fragment as the forward path hands it to a [`FragmentShader`].
 #[derive(Clone, Copy, Debug)]
@@ -92,6 +92,75 @@ impl Fragment<'_> {
 pub trait FragmentShader: Sync {
     /// The fragment's RGBA, each in [0, 1] (values outside are clamped when stored).
     fn shade(&self, frag: &Fragment<'_>) -> [f32; 4];
+
+    /// Whether the forward path should hand whole runs to [`FragmentShader::shade_run`] (worth
+    /// it where shading a run in lanes costs much less than shading its fragments one by one).
+    const RUNS: bool = false;
+
+    /// The colours of a run of one triangle's fragments (at most [`BLOCK`] pixels of a row),
+    /// in lanes: fragment `j` is at pixel (`run.x0 + j`, `run.y`) and has varying `k`
+    /// `run.varyings[k][j]`. Only the colours of the pixels `run.alive` keeps are used (the
+    /// others may be shaded or not). The default calls [`FragmentShader::shade`] for each; an
+    /// override must give the same colours bit for bit.
+    fn shade_run(&self, run: &FragmentRun<'_>, out: &mut [[f32; 4]]) {
+        let mut vary = [0f32; MAX_FORWARD_VARYINGS];
+        for (j, out) in out.iter_mut().enumerate() {
+            if run.alive[j] {
+                *out = self.shade(&run.fragment(j, &mut vary));
+            }
+        }
+    }
+}
+
+/// A run of fragments of one triangle on one row, in lanes ([`FragmentShader::shade_run`]).
+#[derive(Clone, Copy, Debug)]
+pub struct FragmentRun<'a> {
+    /// Window x of the first pixel.
+    pub x0: i32,
+    /// Window y of the row (up).
+    pub y: i32,
+    /// Each pixel's window depth.
+    pub z: &'a [f32],
+    /// Whether each pixel passed the tests before shading (and is to be shaded).
+    pub alive: &'a [bool],
+    /// Whether the triangle is front-facing.
+    pub front: bool,
+    /// The triangle's index in the batch.
+    pub prim: u32,
+    /// Varying `k` of pixel `j` is `varyings[k][j]`.
+    pub varyings: &'a [[f32; BLOCK]],
+    planes: Planes<'a>,
+}
+
+impl FragmentRun<'_> {
+    /// Pixels in the run.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.z.len()
+    }
+
+    /// Whether the run has no pixels.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.z.is_empty()
+    }
+
+    /// Fragment `j` of the run, its varyings gathered into `vary`.
+    pub fn fragment<'v>(&'v self, j: usize, vary: &'v mut [f32; MAX_FORWARD_VARYINGS]) -> Fragment<'v> {
+        let stride = self.varyings.len();
+        for (dst, lane) in vary.iter_mut().zip(self.varyings) {
+            *dst = lane[j];
+        }
+        Fragment {
+            x: self.x0 + j as i32,
+            y: self.y,
+            z: self.z[j],
+            front: self.front,
+            prim: self.prim,
+            varyings: &vary[..stride],
+            planes: Some(self.planes),
+        }
+    }
 }
 
 /// Draws `batch` into `fb` with `shader` through every per-fragment operation of `state`.
@@ -123,6 +192,23 @@ pub fn draw_triangles_forward<F: FragmentShader>(
     });
 }
 
+/// The lanes of a run, kept for all the runs of a band (so that they are not cleared for
+/// each run).
+struct RunScratch {
+    /// Barycentric weights of each pixel.
+    b: [[f32; BLOCK]; 3],
+    /// Varying `k` of pixel `j` is `vary[k][j]`.
+    vary: [[f32; BLOCK]; MAX_FORWARD_VARYINGS],
+    /// The shader's colours.
+    rgba: [[f32; 4]; BLOCK],
+}
+
+impl RunScratch {
+    fn new() -> RunScratch {
+        RunScratch { b: [[0.0; BLOCK]; 3], vary: [[0.0; BLOCK]; MAX_FORWARD_VARYINGS], rgba: [[0.0; 4]; BLOCK] }
+    }
+}
+
 /// What a band of the forward path reads.
 struct ForwardBand<'a, F> {
     chunks: &'a [SetupChunk],
@@ -136,6 +222,12 @@ struct ForwardBand<'a, F> {
 
 impl<F: FragmentShader> ForwardBand<'_, F> {
     fn band(&self, band: usize, color: &mut [[u8; 4]], depth: &mut [f32], stencil: &mut [u8]) {
+        self.band_any(band, color, depth, stencil);
+    }
+
+    #[inline(always)]
+    fn band_any(&self, band: usize, color: &mut [[u8; 4]], depth: &mut [f32], stencil: &mut [u8]) {
+        let mut scratch = RunScratch::new();
         let y_base = (band as u32 * BAND_ROWS) as i32;
         let rows = color.len() / self.width;
         let y_top = y_base + rows as i32 - 1;
@@ -157,7 +249,7 @@ impl<F: FragmentShader> ForwardBand<'_, F> {
                         let end = (x + BLOCK as i32 - 1).min(xb);
                         let r = base + x as usize..=base + end as usize;
                         let st = if stencil.is_empty() { &mut [][..] } else { &mut stencil[r.clone()] };
-                        self.run(cov, &planes, y, x, &mut color[r.clone()], &mut depth[r], st);
+                        self.run(cov, &planes, y, x, &mut color[r.clone()], &mut depth[r], st, &mut scratch);
                         x = end + 1;
                     }
                 });
@@ -178,6 +270,7 @@ impl<F: FragmentShader> ForwardBand<'_, F> {
         color: &mut [[u8; 4]],
         depth: &mut [f32],
         stencil: &mut [u8],
+        scratch: &mut RunScratch,
     ) {
         let n = color.len();
         let ops = self.ops;
@@ -193,7 +286,7 @@ impl<F: FragmentShader> ForwardBand<'_, F> {
         let mut shaded = false;
         if let Some((func, reference)) = ops.alpha_test {
             // The alpha test comes before the stencil and depth tests, which write.
-            self.shade(planes, y, x0, &z[..n], &alive[..n], &mut src[..n]);
+            self.shade(planes, y, x0, &z[..n], &alive[..n], &mut src[..n], scratch);
             shaded = true;
             for (a, s) in alive.iter_mut().zip(&src).take(n) {
                 *a = func.compare(s[3], reference);
@@ -230,14 +323,27 @@ impl<F: FragmentShader> ForwardBand<'_, F> {
             }
         }
         if !shaded {
-            self.shade(planes, y, x0, &z[..n], &alive[..n], &mut src[..n]);
+            self.shade(planes, y, x0, &z[..n], &alive[..n], &mut src[..n], scratch);
         }
         combine_run(ops, &src[..n], &alive[..n], color, self.alpha);
     }
 
     /// The 8-bit colours of the pixels of a run that are `alive`.
     #[inline(always)]
-    fn shade(&self, planes: &Planes<'_>, y: i32, x0: i32, z: &[f32], alive: &[bool], out: &mut [[u8; 4]]) {
+    #[allow(clippy::too_many_arguments)]
+    fn shade(
+        &self,
+        planes: &Planes<'_>,
+        y: i32,
+        x0: i32,
+        z: &[f32],
+        alive: &[bool],
+        out: &mut [[u8; 4]],
+        scratch: &mut RunScratch,
+    ) {
+        if F::RUNS {
+            return self.shade_run(planes, y, x0, z, alive, out, scratch);
+        }
         let stride = self.batch.stride;
         let mut vary = [0f32; MAX_FORWARD_VARYINGS];
         let s = planes.interp;
@@ -260,6 +366,60 @@ impl<F: FragmentShader> ForwardBand<'_, F> {
                 planes: Some(*planes),
             };
             *out = self.shader.shade(&frag).map(to_unorm8);
+        }
+    }
+
+    /// [`ForwardBand::shade`] through [`FragmentShader::shade_run`]: the run's weights and
+    /// varyings in lanes, with [`Planes::weights`]'s arithmetic, then the shader on all of it.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn shade_run(
+        &self,
+        planes: &Planes<'_>,
+        y: i32,
+        x0: i32,
+        z: &[f32],
+        alive: &[bool],
+        out: &mut [[u8; 4]],
+        scratch: &mut RunScratch,
+    ) {
+        let n = out.len();
+        let stride = self.batch.stride;
+        let s = planes.interp;
+        let RunScratch { b, vary, rgba } = scratch;
+        let dy = (y - i32::from(s.y0)) as f32;
+        let dx0 = x0 - i32::from(s.x0);
+        for k in 0..n {
+            let dx = (dx0 + k as i32) as f32;
+            let l1 = s.l1[0] * dx + s.l1[1] * dy + s.l1[2];
+            let l2 = s.l2[0] * dx + s.l2[1] * dy + s.l2[2];
+            let wl = [(1.0 - l1 - l2) * s.inv_w[0], l1 * s.inv_w[1], l2 * s.inv_w[2]];
+            let inv = 1.0 / (wl[0] + wl[1] + wl[2]);
+            b[0][k] = wl[0] * inv;
+            b[1][k] = wl[1] * inv;
+            b[2][k] = wl[2] * inv;
+        }
+        for (j, lane) in vary.iter_mut().enumerate().take(stride) {
+            let (v0, v1, v2) = (planes.verts[0][j], planes.verts[1][j], planes.verts[2][j]);
+            for k in 0..n {
+                lane[k] = b[0][k] * v0 + b[1][k] * v1 + b[2][k] * v2;
+            }
+        }
+        let run = FragmentRun {
+            x0,
+            y,
+            z,
+            alive,
+            front: s.front,
+            prim: s.tri_idx,
+            varyings: &vary[..stride],
+            planes: *planes,
+        };
+        self.shader.shade_run(&run, &mut rgba[..n]);
+        for k in 0..n {
+            if alive[k] {
+                out[k] = rgba[k].map(to_unorm8);
+            }
         }
     }
 }
@@ -311,65 +471,93 @@ fn mask(m: [bool; 4], c: [u8; 4], d: [u8; 4], alpha: bool) -> [u8; 4] {
     out
 }
 
-/// [`Blend::apply`] of every pixel of a run: the factors chosen once per run, then each
-/// channel computed over the run's pixels (which vectorises), with the same 8-bit operations.
+/// [`Blend::apply`] of every pixel of a run: the channels split into planes of 16-bit values,
+/// the factors chosen once per run, then each channel computed over the run's pixels with the
+/// same 8-bit operations (a·b/255 as [`mul8`] rounds it, which never exceeds 16 bits, and
+/// saturation at 0 and 255), so that it vectorises; a test holds it to [`Blend::apply`].
 #[inline(always)]
 fn blend_run(b: &Blend, src: &[[u8; 4]], dst: &[[u8; 4]], out: &mut [[u8; 4]]) {
     let n = src.len();
-    let mut fs = [0u8; BLOCK];
-    let mut fd = [0u8; BLOCK];
+    let mut s = [[0u16; BLOCK]; 4];
+    let mut d = [[0u16; BLOCK]; 4];
+    for k in 0..n {
+        for ch in 0..4 {
+            s[ch][k] = u16::from(src[k][ch]);
+            d[ch][k] = u16::from(dst[k][ch]);
+        }
+    }
+    let mut res = [[0u16; BLOCK]; 4];
+    let mut fs = [0u16; BLOCK];
+    let mut fd = [0u16; BLOCK];
     for ch in 0..4 {
         let (sf, df, eq) =
             if ch < 3 { (b.src_rgb, b.dst_rgb, b.eq_rgb) } else { (b.src_alpha, b.dst_alpha, b.eq_alpha) };
+        let (sc, dc, o) = (&s[ch][..n], &d[ch][..n], &mut res[ch][..n]);
         if !matches!(eq, BlendEquation::Min | BlendEquation::Max) {
-            factor_run(sf, ch, src, dst, b.color, &mut fs[..n]);
-            factor_run(df, ch, src, dst, b.color, &mut fd[..n]);
+            factor_run(sf, ch, &s, &d, b.color, &mut fs[..n]);
+            factor_run(df, ch, &s, &d, b.color, &mut fd[..n]);
         }
+        let (fs, fd) = (&fs[..n], &fd[..n]);
         match eq {
             BlendEquation::Add => {
                 for k in 0..n {
-                    out[k][ch] = mul8(src[k][ch], fs[k]).saturating_add(mul8(dst[k][ch], fd[k]));
+                    o[k] = (mul16(sc[k], fs[k]) + mul16(dc[k], fd[k])).min(255);
                 }
             }
             BlendEquation::Subtract => {
                 for k in 0..n {
-                    out[k][ch] = mul8(src[k][ch], fs[k]).saturating_sub(mul8(dst[k][ch], fd[k]));
+                    o[k] = mul16(sc[k], fs[k]).saturating_sub(mul16(dc[k], fd[k]));
                 }
             }
             BlendEquation::ReverseSubtract => {
                 for k in 0..n {
-                    out[k][ch] = mul8(dst[k][ch], fd[k]).saturating_sub(mul8(src[k][ch], fs[k]));
+                    o[k] = mul16(dc[k], fd[k]).saturating_sub(mul16(sc[k], fs[k]));
                 }
             }
             BlendEquation::Min => {
                 for k in 0..n {
-                    out[k][ch] = src[k][ch].min(dst[k][ch]);
+                    o[k] = sc[k].min(dc[k]);
                 }
             }
             BlendEquation::Max => {
                 for k in 0..n {
-                    out[k][ch] = src[k][ch].max(dst[k][ch]);
+                    o[k] = sc[k].max(dc[k]);
                 }
             }
         }
     }
+    for (k, out) in out.iter_mut().enumerate() {
+        *out = [res[0][k] as u8, res[1][k] as u8, res[2][k] as u8, res[3][k] as u8];
+    }
 }
 
-/// [`BlendFactor::value`] of channel `ch` for every pixel of a run.
+/// [`mul8`] of two values in 0..=255 held in 16 bits: a·b ≤ 65,025, and the rounding's sums stay
+/// below 2^16.
 #[inline(always)]
-fn factor_run(f: BlendFactor, ch: usize, s: &[[u8; 4]], d: &[[u8; 4]], c: [u8; 4], out: &mut [u8]) {
+fn mul16(a: u16, b: u16) -> u16 {
+    let t = a * b;
+    let t = t + (t >> 8);
+    (t + 128) >> 8
+}
+
+/// The factor `f` of channel `ch` for each pixel of a run whose source and destination channels
+/// are the planes `s` and `d`.
+#[inline(always)]
+fn factor_run(f: BlendFactor, ch: usize, s: &[[u16; BLOCK]; 4], d: &[[u16; BLOCK]; 4], c: [u8; 4], out: &mut [u16]) {
     let n = out.len();
+    let c = c.map(u16::from);
+    let (sc, sa, dc, da) = (&s[ch][..n], &s[3][..n], &d[ch][..n], &d[3][..n]);
     match f {
         BlendFactor::Zero => out.fill(0),
         BlendFactor::One => out.fill(255),
-        BlendFactor::SrcColor => (0..n).for_each(|k| out[k] = s[k][ch]),
-        BlendFactor::OneMinusSrcColor => (0..n).for_each(|k| out[k] = 255 - s[k][ch]),
-        BlendFactor::DstColor => (0..n).for_each(|k| out[k] = d[k][ch]),
-        BlendFactor::OneMinusDstColor => (0..n).for_each(|k| out[k] = 255 - d[k][ch]),
-        BlendFactor::SrcAlpha => (0..n).for_each(|k| out[k] = s[k][3]),
-        BlendFactor::OneMinusSrcAlpha => (0..n).for_each(|k| out[k] = 255 - s[k][3]),
-        BlendFactor::DstAlpha => (0..n).for_each(|k| out[k] = d[k][3]),
-        BlendFactor::OneMinusDstAlpha => (0..n).for_each(|k| out[k] = 255 - d[k][3]),
+        BlendFactor::SrcColor => out.copy_from_slice(sc),
+        BlendFactor::OneMinusSrcColor => (0..n).for_each(|k| out[k] = 255 - sc[k]),
+        BlendFactor::DstColor => out.copy_from_slice(dc),
+        BlendFactor::OneMinusDstColor => (0..n).for_each(|k| out[k] = 255 - dc[k]),
+        BlendFactor::SrcAlpha => out.copy_from_slice(sa),
+        BlendFactor::OneMinusSrcAlpha => (0..n).for_each(|k| out[k] = 255 - sa[k]),
+        BlendFactor::DstAlpha => out.copy_from_slice(da),
+        BlendFactor::OneMinusDstAlpha => (0..n).for_each(|k| out[k] = 255 - da[k]),
         BlendFactor::ConstantColor => out.fill(c[ch]),
         BlendFactor::OneMinusConstantColor => out.fill(255 - c[ch]),
         BlendFactor::ConstantAlpha => out.fill(c[3]),
@@ -378,7 +566,7 @@ fn factor_run(f: BlendFactor, ch: usize, s: &[[u8; 4]], d: &[[u8; 4]], c: [u8; 4
             if ch == 3 {
                 out.fill(255);
             } else {
-                (0..n).for_each(|k| out[k] = s[k][3].min(255 - d[k][3]));
+                (0..n).for_each(|k| out[k] = sa[k].min(255 - da[k]));
             }
         }
     }
@@ -407,10 +595,65 @@ pub fn process_fragment<F: FragmentShader>(
     crate::fragment::process(fb, &st, frag.x, frag.y, frag.z, shader.shade(frag))
 }
 
+/// The readable reference of [`draw_triangles_forward`]: each set-up triangle in submission
+/// order, each pixel it covers in turn, its varyings from the triangle's planes, its colour from
+/// [`FragmentShader::shade`] (never [`FragmentShader::shade_run`]), then `fragment::process`
+/// (the per-fragment operations in the specification's order, one fragment at a time). The
+/// forward path and every shader's runs are tested bit for bit against it.
+pub fn draw_triangles_reference<F: FragmentShader>(
+    fb: &mut Rgba8Framebuffer,
+    state: &DrawState,
+    batch: &Batch<'_>,
+    shader: &F,
+) {
+    let Some(bounds) = state.bounds(fb.width, fb.height) else { return };
+    let mut ops = state.ops;
+    if fb.stencil.is_empty() {
+        ops.stencil = None;
+    }
+    let st = crate::fragment::FragmentState {
+        bounds,
+        depth_test: state.depth_test,
+        depth_write: state.depth_write,
+        ops: &ops,
+    };
+    let stride = batch.stride;
+    for_each_pass(fb.width, fb.height, state, batch, MAX_FORWARD_VARYINGS, |chunks| {
+        for chunk in chunks {
+            for (cov, interp) in chunk.coverage.iter().zip(&chunk.interp) {
+                let mut verts = [[0f32; MAX_FORWARD_VARYINGS]; 3];
+                for (dst, &r) in verts.iter_mut().zip(&interp.verts) {
+                    dst[..stride].copy_from_slice(vertex_varyings(batch, chunk, r));
+                }
+                let planes = Planes { interp, verts: &verts };
+                for_each_covered(cov, cov.y0.into(), cov.y1.into(), |x, y| {
+                    let z = (cov.z[0] * (x - i32::from(cov.ox)) as f32
+                        + cov.z[1] * (y - i32::from(cov.oy)) as f32
+                        + cov.z[2])
+                        .clamp(0.0, 1.0);
+                    let mut v = [0f32; MAX_FORWARD_VARYINGS];
+                    let probe = Fragment {
+                        x,
+                        y,
+                        z,
+                        front: interp.front,
+                        prim: interp.tri_idx,
+                        varyings: &[],
+                        planes: Some(planes),
+                    };
+                    probe.varyings_at(x, y, 0, &mut v[..stride]);
+                    let frag = Fragment { varyings: &v[..stride], ..probe };
+                    crate::fragment::process(fb, &st, x, y, z, shader.shade(&frag));
+                });
+            }
+        }
+    });
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fragment::{FragmentState, LogicOp, Stencil, StencilOp, process};
+    use crate::fragment::{LogicOp, Stencil, StencilOp};
     use crate::framebuffer::Buffers;
 
     /// A deterministic generator (SplitMix64).
@@ -433,6 +676,18 @@ mod tests {
         fn shade(&self, f: &Fragment<'_>) -> [f32; 4] {
             [f.varyings[0], f.varyings[1], f.varyings[2], f.varyings[3]]
         }
+    }
+
+    /// [`Rgba`] handed runs: the forward path's lanes of weights and varyings, then the
+    /// default [`FragmentShader::shade_run`].
+    struct RgbaRuns;
+
+    impl FragmentShader for RgbaRuns {
+        fn shade(&self, f: &Fragment<'_>) -> [f32; 4] {
+            FragmentShader::shade(&Rgba, f)
+        }
+
+        const RUNS: bool = true;
     }
 
     impl Shader<[u8; 4]> for Rgba {
@@ -463,33 +718,7 @@ mod tests {
     /// The reference: each set-up triangle in order, each covered pixel through
     /// `fragment::process`, with the colour from the varyings at the pixel.
     fn reference(fb: &mut Rgba8Framebuffer, state: &DrawState, batch: &Batch<'_>) {
-        let bounds = state.bounds(fb.width, fb.height).expect("on screen");
-        let mut ops = state.ops;
-        if fb.stencil.is_empty() {
-            ops.stencil = None;
-        }
-        let st = FragmentState { bounds, depth_test: state.depth_test, depth_write: state.depth_write, ops: &ops };
-        for_each_pass(fb.width, fb.height, state, batch, MAX_FORWARD_VARYINGS, |chunks| {
-            for chunk in chunks {
-                for (cov, interp) in chunk.coverage.iter().zip(&chunk.interp) {
-                    let mut verts = [[0f32; MAX_FORWARD_VARYINGS]; 3];
-                    for (dst, &r) in verts.iter_mut().zip(&interp.verts) {
-                        dst[..batch.stride].copy_from_slice(vertex_varyings(batch, chunk, r));
-                    }
-                    let planes = Planes { interp, verts: &verts };
-                    for_each_covered(cov, cov.y0.into(), cov.y1.into(), |x, y| {
-                        let z = (cov.z[0] * (x - i32::from(cov.ox)) as f32
-                            + cov.z[1] * (y - i32::from(cov.oy)) as f32
-                            + cov.z[2])
-                            .clamp(0.0, 1.0);
-                        let mut v = [0f32; 4];
-                        let frag = Fragment { x, y, z, front: true, prim: 0, varyings: &[], planes: Some(planes) };
-                        frag.varyings_at(x, y, 0, &mut v);
-                        process(fb, &st, x, y, z, v);
-                    });
-                }
-            }
-        });
+        draw_triangles_reference(fb, state, batch, &Rgba);
     }
 
     fn states(seed: &mut u64, w: u32, h: u32) -> Vec<DrawState> {
@@ -591,6 +820,10 @@ mod tests {
                     assert!(fb.color == expect.color, "state {i}, {buffers:?}, {threads} threads: colour");
                     assert!(fb.depth == expect.depth, "state {i}: depth");
                     assert!(fb.stencil == expect.stencil, "state {i}: stencil");
+                    let mut runs = Rgba8Framebuffer::new(w, h, buffers);
+                    start(&mut runs);
+                    pool.install(|| draw_triangles_forward(&mut runs, state, &batch, &RgbaRuns));
+                    assert!(runs.color == expect.color && runs.depth == expect.depth, "state {i}: runs");
                 }
             }
         }
@@ -654,6 +887,62 @@ mod tests {
                 }
             }
             assert!(inside > 200, "{inside} pixels drawn inside the box");
+        }
+    }
+
+    #[test]
+    fn blending_a_run_gives_each_pixels_blend() {
+        use crate::fragment::{Blend, BlendEquation, BlendFactor};
+        const FACTORS: [BlendFactor; 15] = [
+            BlendFactor::Zero,
+            BlendFactor::One,
+            BlendFactor::SrcColor,
+            BlendFactor::OneMinusSrcColor,
+            BlendFactor::DstColor,
+            BlendFactor::OneMinusDstColor,
+            BlendFactor::SrcAlpha,
+            BlendFactor::OneMinusSrcAlpha,
+            BlendFactor::DstAlpha,
+            BlendFactor::OneMinusDstAlpha,
+            BlendFactor::ConstantColor,
+            BlendFactor::OneMinusConstantColor,
+            BlendFactor::ConstantAlpha,
+            BlendFactor::OneMinusConstantAlpha,
+            BlendFactor::SrcAlphaSaturate,
+        ];
+        const EQUATIONS: [BlendEquation; 5] = [
+            BlendEquation::Add,
+            BlendEquation::Subtract,
+            BlendEquation::ReverseSubtract,
+            BlendEquation::Min,
+            BlendEquation::Max,
+        ];
+        let mut seed = 77;
+        let pixel = |seed: &mut u64| std::array::from_fn::<u8, 4, _>(|_| (next(seed) >> 56) as u8);
+        let src: Vec<[u8; 4]> = (0..BLOCK).map(|_| pixel(&mut seed)).collect();
+        let mut dst: Vec<[u8; 4]> = (0..BLOCK).map(|_| pixel(&mut seed)).collect();
+        // The extremes too.
+        dst[0] = [0, 255, 0, 255];
+        dst[1] = [255, 0, 255, 0];
+        for (i, sf) in FACTORS.iter().enumerate() {
+            for (j, df) in FACTORS.iter().enumerate() {
+                let eq = EQUATIONS[(i + j) % 5];
+                let b = Blend {
+                    src_rgb: *sf,
+                    dst_rgb: *df,
+                    src_alpha: FACTORS[(i + 3) % 15],
+                    dst_alpha: FACTORS[(j + 7) % 15],
+                    eq_rgb: eq,
+                    eq_alpha: EQUATIONS[(i + 2 * j + 1) % 5],
+                    color: pixel(&mut seed),
+                };
+                let n = 1 + (i * 15 + j) % BLOCK;
+                let mut out = vec![[0u8; 4]; n];
+                blend_run(&b, &src[..n], &dst[..n], &mut out);
+                for k in 0..n {
+                    assert_eq!(out[k], b.apply(src[k], dst[k]), "{b:?}, pixel {k}");
+                }
+            }
         }
     }
 
