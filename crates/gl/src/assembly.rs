@@ -5,7 +5,8 @@
 //! last one of each primitive except for GL_POLYGON (the first) and the closing segment of
 //! GL_LINE_LOOP (vertex 0). Incomplete primitives at the end of a sequence are dropped.
 //! Polygons are split into triangles as llvmpipe splits them: a quad (v0, v1, v2, v3) into
-//! (v0, v1, v2) and (v0, v2, v3); a polygon into the fan (v0, v_i, v_i+1).
+//! (v0, v1, v2) and (v0, v2, v3), or (v0, v1, v3) and (v1, v2, v3) in a draw that Mesa clips;
+//! a polygon into the fan (v0, v_i, v_i+1).
 
 use crate::enums::Primitive;
 
@@ -88,10 +89,26 @@ pub(crate) fn for_each_polygon(mode: Primitive, n: usize, mut f: impl FnMut(&[us
 }
 
 /// Splits a polygon (as [`for_each_polygon`] gives it) into triangles the way llvmpipe does.
-pub(crate) fn for_each_triangle_of(polygon: &[usize], mut f: impl FnMut([usize; 3])) {
+/// `clipped` says whether some vertex of the draw lies outside the view volume: Mesa then
+/// sends the whole draw through its draw module's pipeline (draw_pt_fetch_shade_pipeline.c,
+/// for the clip stage), whose decomposition (draw_decompose_tmp.h) splits a GL_QUADS quad
+/// along the other diagonal, into (v0, v1, v3) and (v1, v2, v3). The diagonal shows wherever
+/// the colours or texture coordinates of the corners are not affine over the quad.
+pub(crate) fn for_each_triangle_of(mode: Primitive, polygon: &[usize], clipped: bool, mut f: impl FnMut([usize; 3])) {
+    if mode == Primitive::Quads && clipped && polygon.len() == 4 {
+        f([polygon[0], polygon[1], polygon[3]]);
+        f([polygon[1], polygon[2], polygon[3]]);
+        return;
+    }
     for k in 1..polygon.len().saturating_sub(1) {
         f([polygon[0], polygon[k], polygon[k + 1]]);
     }
+}
+
+/// Whether a clip-space position lies outside the view volume, as Mesa's draw module tests
+/// it (draw_cliptest_tmp.h: −w ≤ x, y, z ≤ w).
+pub(crate) fn outside_view_volume(c: &illum_core::Vec4) -> bool {
+    c.x > c.w || -c.x > c.w || c.y > c.w || -c.y > c.w || c.z > c.w || -c.z > c.w
 }
 
 #[cfg(test)]
@@ -127,7 +144,14 @@ mod tests {
         assert_eq!(polygons(Primitive::TriangleStrip, 4)[1].0, [2, 1, 3]);
         assert_eq!(polygons(Primitive::QuadStrip, 4)[0].0, [0, 1, 3, 2]);
         let mut tris = Vec::new();
-        for_each_triangle_of(&[4, 5, 6, 7], |t| tris.push(t));
+        for_each_triangle_of(Primitive::Quads, &[4, 5, 6, 7], false, |t| tris.push(t));
+        assert_eq!(tris, [[4, 5, 6], [4, 6, 7]]);
+        // In a draw Mesa clips, quads split along the other diagonal; polygons do not.
+        tris.clear();
+        for_each_triangle_of(Primitive::Quads, &[4, 5, 6, 7], true, |t| tris.push(t));
+        assert_eq!(tris, [[4, 5, 7], [5, 6, 7]]);
+        tris.clear();
+        for_each_triangle_of(Primitive::Polygon, &[4, 5, 6, 7], true, |t| tris.push(t));
         assert_eq!(tris, [[4, 5, 6], [4, 6, 7]]);
         assert!(polygons(Primitive::Polygon, 2).is_empty());
         assert!(polygons(Primitive::TriangleFan, 2).is_empty());

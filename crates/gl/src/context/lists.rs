@@ -246,7 +246,7 @@ impl Context {
             }
             Kind::Polygons => {
                 assembly::for_each_polygon(mode, clip.len(), |polygon, _| {
-                    assembly::for_each_triangle_of(polygon, |t| {
+                    assembly::for_each_triangle_of(mode, polygon, false, |t| {
                         if !t.iter().all(|&i| inside(&clip[i])) {
                             return;
                         }

@@ -147,6 +147,7 @@ impl Context {
         let of = |i: usize| &colors[i * k..(i + 1) * k];
         let mut polygons: Vec<(Vec<usize>, usize)> = Vec::new();
         assembly::for_each_polygon(mode, clip.len(), |p, v| polygons.push((p.to_vec(), v)));
+        let clipped = clip.iter().any(assembly::outside_view_volume);
         let line_state = DrawState { cull: Cull::None, ..state };
         // The front side's layout, for lines and points of either face: a back face's colours
         // are moved to the front slot.
@@ -180,7 +181,7 @@ impl Context {
                 PolygonMode::Fill => {
                     self.pending.prepare(&mut self.fb, state, layout, flat, stage, forward, None);
                     let b = *base.get_or_insert_with(|| self.pending.add_vertices(clip, colors));
-                    assembly::for_each_triangle_of(&polygon, |t| {
+                    assembly::for_each_triangle_of(mode, &polygon, clipped, |t| {
                         self.pending.add_triangle(t.map(|i| b + i as u32), of(provoking));
                     });
                 }

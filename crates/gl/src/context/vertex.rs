@@ -331,9 +331,10 @@ impl Context {
             let unique = if indices.is_some() { stage.run_each(source) } else { stage.run_unique(source) };
             let base = self.pending.add_vertices(&unique.clip, &unique.colors);
             let remap = |i: usize| base + indices.map_or_else(|| unique.remap[i], |idx| idx[i]);
+            let clipped = unique.clip.iter().any(assembly::outside_view_volume);
             let pending = &mut self.pending;
             assembly::for_each_polygon(mode, n, |polygon, provoking| {
-                assembly::for_each_triangle_of(polygon, |t| {
+                assembly::for_each_triangle_of(mode, polygon, clipped, |t| {
                     pending.add_triangle_provoked(t.map(remap), remap(provoking))
                 });
             });
@@ -401,9 +402,10 @@ impl Context {
         let base = self.pending.add_vertices(&unique.clip, &unique.colors);
         self.pending.add_tex_coords(&tex_coords);
         let remap = |i: usize| base + indices.map_or(i as u32, |idx| idx[i]);
+        let clipped = unique.clip.iter().any(assembly::outside_view_volume);
         let pending = &mut self.pending;
         assembly::for_each_polygon(mode, n, |polygon, provoking| {
-            assembly::for_each_triangle_of(polygon, |tri| {
+            assembly::for_each_triangle_of(mode, polygon, clipped, |tri| {
                 pending.add_triangle_provoked(tri.map(remap), remap(provoking))
             });
         });
