@@ -198,8 +198,9 @@ impl Operand {
     }
 }
 
-/// The GL_COMBINE state (its defaults: REPLACE, sources TEXTURE, PREVIOUS, CONSTANT,
-/// operands SRC_COLOR, SRC_COLOR, SRC_ALPHA and SRC_ALPHA for alpha, scales 1).
+/// The GL_COMBINE state (its defaults, GL 1.5 Table 6.20: MODULATE, sources TEXTURE,
+/// PREVIOUS, CONSTANT, operands SRC_COLOR, SRC_COLOR, SRC_ALPHA and SRC_ALPHA for alpha,
+/// scales 1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Combine {
     /// GL_COMBINE_RGB.
@@ -223,8 +224,8 @@ pub struct Combine {
 impl Default for Combine {
     fn default() -> Combine {
         Combine {
-            rgb: CombineFn::Replace,
-            alpha: CombineFn::Replace,
+            rgb: CombineFn::Modulate,
+            alpha: CombineFn::Modulate,
             source_rgb: [Source::Texture, Source::Previous, Source::Constant],
             source_alpha: [Source::Texture, Source::Previous, Source::Constant],
             operand_rgb: [Operand::SrcColor, Operand::SrcColor, Operand::SrcAlpha],
