@@ -91,6 +91,9 @@ const PROGRAMS: &[Program] = &[
     program("t04_cube_map"),
     program("t05_texgen_sphere"),
     program("t06_multitexture"),
+    program("t07_combine"),
+    program("t08_texture3d"),
+    program("t09_lod"),
 ];
 
 /// The gate.
@@ -413,7 +416,8 @@ fn state_queries_match_mesa() {
         let (illum_bin, mesa_bin) = (dir.join(format!("{name}.illum")), dir.join(format!("{name}.mesa")));
         compile(&source, &illum_bin, &[&include], &[&lib_arg, &rpath, "-lglut", "-lGLU", "-lGL", "-lm"]);
         compile(&source, &mesa_bin, &[&include], &["-lglut", "-lGLU", "-lGL", "-lm"]);
-        let illum = output(Command::new(&illum_bin), &dir.join(format!("{name}.illum.txt")), &format!("{name} on illum"));
+        let illum =
+            output(Command::new(&illum_bin), &dir.join(format!("{name}.illum.txt")), &format!("{name} on illum"));
         let mut cmd = Command::new(&mesa_bin);
         cmd.env("DISPLAY", &xvfb.display).env("LIBGL_ALWAYS_SOFTWARE", "1").env("GALLIUM_DRIVER", "llvmpipe");
         let mesa = output(cmd, &dir.join(format!("{name}.mesa.txt")), &format!("{name} on Mesa"));
