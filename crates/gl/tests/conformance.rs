@@ -94,6 +94,7 @@ const PROGRAMS: &[Program] = &[
     program("t07_combine"),
     program("t08_texture3d"),
     program("t09_lod"),
+    program("t10_copy_and_formats"),
 ];
 
 /// The gate.
