@@ -95,6 +95,7 @@ const PROGRAMS: &[Program] = &[
     program("t08_texture3d"),
     program("t09_lod"),
     program("t10_copy_and_formats"),
+    program("t11_depth_shadow"),
 ];
 
 /// The gate.
