@@ -411,6 +411,18 @@ impl Context {
 
     /// Stores the image of a glTexImage (or its proxy state).
     fn define_image(&mut self, spec: &ImageSpec) -> GlResult {
+        if let ImageTarget::Proxy(t) = spec.target {
+            // A proxy image of a size beyond the limits (or negative) is no error: the proxy
+            // level's state becomes zero (§3.8.11; Mesa's texture_error_check does the same).
+            let level_ok = spec.level >= 0 && (spec.level as usize) < t.max_levels();
+            let max = t.max_size() as i32;
+            let b = spec.border;
+            let bad_size = (0..t.dims()).any(|a| spec.size[a] < 2 * b || spec.size[a] > max + 2 * b);
+            if level_ok && (0..=1).contains(&b) && bad_size {
+                self.tex.proxies[t.index()].set(spec.level as usize, None);
+                return Ok(());
+            }
+        }
         let (format, inner) =
             self.check_image(spec.target, spec.level, spec.internal_format, spec.size, spec.border, spec.depth_data)?;
         let tt = spec.target.tex_target();
