@@ -402,7 +402,7 @@ fn illum_follows_the_specification_where_mesa_deviates() {
 
 /// The state-query programs: each prints what glGet returns after setting state (and the
 /// errors of bad calls); illum must print what Mesa llvmpipe prints, line for line.
-const QUERY_PROGRAMS: &[&str] = &["q01_fragment_state"];
+const QUERY_PROGRAMS: &[&str] = &["q01_fragment_state", "q02_texture_state"];
 
 #[test]
 fn state_queries_match_mesa() {
