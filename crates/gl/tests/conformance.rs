@@ -355,6 +355,7 @@ cutoff_0_on_axis: 8 0.8600 0.8600 0.8600
 cutoff_90_behind: 8 0.0600 0.0600 0.0600
 color_material_enable_diffuse: 0.1000 0.2000 0.3000
 color_material_enable_lit: 8 0.1243 0.2486 0.3728
+texture_border: 10 6 1
 errors: 0x0
 ";
 
@@ -364,6 +365,7 @@ cutoff_0_on_axis: 8 0.0400 0.0400 0.0400
 cutoff_90_behind: 8 0.0400 0.0400 0.0400
 color_material_enable_diffuse: 0.9000 0.9000 0.9000
 color_material_enable_lit: 8 0.8785 0.9085 0.9385
+texture_border: 8 4 0
 errors: 0x0
 ";
 

@@ -53,6 +53,19 @@ static void setup(void)
     printf("color_material_enable_diffuse: %.4f %.4f %.4f\n", v[0], v[1], v[2]);
     lit_point("color_material_enable_lit", 0.5f, 0.5f, 0.0f);
     glDisable(GL_COLOR_MATERIAL);
+
+    /* 4. Texture borders (GL 1.5 §3.8.1): a 10x6 image with border 1 is an 8x4 image inside a
+     *    one-texel border, and glGetTexLevelParameter reports width 10, height 6, border 1.
+     *    Mesa's gallium drivers strip the border at glTexImage (StripTextureBorder): they keep
+     *    the 8x4 inside, report border 0 and sample the border colour where GL samples the
+     *    border texels. */
+    static unsigned char img[10 * 6 * 4];
+    GLint w, h, b;
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 10, 6, 1, GL_RGBA, GL_UNSIGNED_BYTE, img);
+    glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_WIDTH, &w);
+    glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_HEIGHT, &h);
+    glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_BORDER, &b);
+    printf("texture_border: %d %d %d\n", w, h, b);
     printf("errors: 0x%x\n", glGetError());
 }
 

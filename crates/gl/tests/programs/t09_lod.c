@@ -6,8 +6,10 @@
  *    GL_TEXTURE_MAX_LOD, GL_TEXTURE_BASE_LEVEL and GL_TEXTURE_MAX_LEVEL limiting the levels.
  *  - row 2: the same texture with GL_TEXTURE_LOD_BIAS of the texture object, of the unit's
  *    environment (GL_TEXTURE_FILTER_CONTROL) and of both.
- *  - row 3: texture borders: border = 1 images (the border texels equal to
- *    GL_TEXTURE_BORDER_COLOR; see below) under GL_CLAMP with GL_LINEAR, magnified. */
+ *  - row 3: texture borders: border = 1 images under GL_CLAMP, GL_CLAMP_TO_BORDER and
+ *    GL_CLAMP_TO_EDGE, magnified. Mesa strips borders (mesa_deviations.c, check 4) and samples
+ *    the border colour instead, so the border texels here equal GL_TEXTURE_BORDER_COLOR: the
+ *    frames agree while illum takes its border path. */
 #define NAME "t09_lod"
 #define WIDTH 240
 #define HEIGHT 192
@@ -56,8 +58,8 @@ static void setup(void)
         level_image(img, n, colors[l]);
         glTexImage2D(GL_TEXTURE_2D, l, GL_RGBA, n, n, 0, GL_RGBA, GL_UNSIGNED_BYTE, img);
     }
-    /* A 6x6 image with a border (4x4 inside) and a 1D-like 10x4 one, both with borders whose
-     * texels are the border colour. */
+    /* A 6x6 image with a border (4x4 inside) and a 10x4 one (8x2 inside), both with border
+     * texels of the border colour. */
     const float border[4] = {1.0f, 0.5f, 0.0f, 1.0f};
     const unsigned char bc[4] = {255, 128, 0, 255};
     for (int t = 0; t < 2; t++) {
