@@ -91,6 +91,11 @@ const PROGRAMS: &[Program] = &[
     program("t04_cube_map"),
     program("t05_texgen_sphere"),
     program("t06_multitexture"),
+    program("t07_combine"),
+    program("t08_texture3d"),
+    program("t09_lod"),
+    program("t10_copy_and_formats"),
+    program("t11_depth_shadow"),
 ];
 
 /// The gate.
@@ -350,6 +355,7 @@ cutoff_0_on_axis: 8 0.8600 0.8600 0.8600
 cutoff_90_behind: 8 0.0600 0.0600 0.0600
 color_material_enable_diffuse: 0.1000 0.2000 0.3000
 color_material_enable_lit: 8 0.1243 0.2486 0.3728
+texture_border: 10 6 1
 errors: 0x0
 ";
 
@@ -359,6 +365,7 @@ cutoff_0_on_axis: 8 0.0400 0.0400 0.0400
 cutoff_90_behind: 8 0.0400 0.0400 0.0400
 color_material_enable_diffuse: 0.9000 0.9000 0.9000
 color_material_enable_lit: 8 0.8785 0.9085 0.9385
+texture_border: 8 4 0
 errors: 0x0
 ";
 
@@ -397,7 +404,7 @@ fn illum_follows_the_specification_where_mesa_deviates() {
 
 /// The state-query programs: each prints what glGet returns after setting state (and the
 /// errors of bad calls); illum must print what Mesa llvmpipe prints, line for line.
-const QUERY_PROGRAMS: &[&str] = &["q01_fragment_state"];
+const QUERY_PROGRAMS: &[&str] = &["q01_fragment_state", "q02_texture_state"];
 
 #[test]
 fn state_queries_match_mesa() {
