@@ -202,6 +202,20 @@ fn release_slot(slot: &mut Slot) {
     });
 }
 
+/// Makes surface `id` single- or double-buffered, keeping what its front buffer shows, if no
+/// context draws into it (one that does keeps it as it is: making another context current on it
+/// is then BadAccess or BadMatch as usual).
+pub fn rebuffer_surface(id: SurfaceId, double: bool) {
+    with_registry(|reg| {
+        if let Some(se) = reg.surfaces.get_mut(&id).filter(|e| !e.destroyed && e.user.is_none() && e.double != double)
+            && let Some(b) = se.buffers.take()
+        {
+            se.buffers = Some(b.with_double(double));
+            se.double = double;
+        }
+    });
+}
+
 /// A new context of the registry, single- or double-buffered, sharing display lists with
 /// `share` if given.
 ///
@@ -508,7 +522,7 @@ impl SurfaceAccess<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{ClearBuffers, PixelFormat};
+    use crate::{ClearBuffers, DataType, PixelFormat};
 
     #[test]
     fn a_context_is_current_on_one_thread_at_a_time() {
@@ -559,5 +573,28 @@ mod tests {
         assert_eq!(destroy_surface(double), Err(WinsysError::BadDrawable));
         let c2 = create_context(true, None).expect("created");
         assert_eq!(make_context_current(Some(c2), Some(double), None), Err(WinsysError::BadDrawable));
+    }
+
+    #[test]
+    fn a_window_takes_the_buffering_of_the_context_made_current_on_it() {
+        // A GLX window first drawn by a double-buffered context, then by a single-buffered one
+        // (piglit's programs do this): rebuffer_surface keeps what the window shows.
+        let window = create_surface(2, 2, true);
+        let double = create_context(true, None).expect("created");
+        make_context_current(Some(double), Some(window), None).expect("current");
+        with_current(|c| {
+            c.clear_color(0.0, 1.0, 0.0, 1.0);
+            c.clear(ClearBuffers { color: true, depth: false, stencil: false });
+            c.swap_buffers();
+        });
+        rebuffer_surface(window, false);
+        make_context_current(None, None, None).expect("released");
+        let single = create_context(false, None).expect("created");
+        assert_eq!(make_context_current(Some(single), Some(window), None), Err(WinsysError::BadMatch));
+        rebuffer_surface(window, false);
+        make_context_current(Some(single), Some(window), None).expect("single-buffered now");
+        let green = with_current(|c| c.read_pixels(0, 0, 1, 1, PixelFormat::Rgb, DataType::UnsignedByte));
+        assert_eq!(green, [0, 255, 0], "the front buffer's colours");
+        make_context_current(None, None, None).expect("released");
     }
 }

@@ -506,6 +506,11 @@ fn revalidate(ctx: &mut Context, surface: SurfaceId) {
 /// context that is double-buffered or not.
 unsafe fn find_drawable(x: &X, dpy: *mut Display, xid: Xid, double: bool) -> Result<SurfaceId, Failure> {
     if let Some(d) = state().drawables.get(&(dpy as usize, xid)) {
+        if matches!(d.kind, Kind::Window(_)) {
+            // Every visual has a single- and a double-buffered config, so a window takes the
+            // buffering of the context made current on it (as on Mesa); its colours stay.
+            current::rebuffer_surface(d.surface, double);
+        }
         return Ok(d.surface);
     }
     if xid & PRIVATE_XID_BIT != 0 {

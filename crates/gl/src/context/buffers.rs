@@ -54,6 +54,26 @@ impl SurfaceBuffers {
         }
     }
 
+    /// The same buffers single- or double-buffered: the front colour buffer stays what it
+    /// shows; a new back buffer starts as a copy of it.
+    #[must_use]
+    pub fn with_double(self, double: bool) -> SurfaceBuffers {
+        match (self.front, double) {
+            (Some(front), false) => {
+                let mut main = self.main;
+                main.color = front.color;
+                SurfaceBuffers { main, front: None }
+            }
+            (None, true) => {
+                let mut front =
+                    Framebuffer::new(self.main.width, self.main.height, FbBuffers { alpha: true, stencil: false });
+                front.color.clone_from(&self.main.color);
+                SurfaceBuffers { main: self.main, front: Some(front) }
+            }
+            (front, _) => SurfaceBuffers { main: self.main, front },
+        }
+    }
+
     /// Width and height.
     #[must_use]
     pub fn size(&self) -> (u32, u32) {
