@@ -96,6 +96,7 @@ const PROGRAMS: &[Program] = &[
     program("t09_lod"),
     program("t10_copy_and_formats"),
     program("t11_depth_shadow"),
+    program("t12_color_sum"),
 ];
 
 /// The gate.
@@ -356,6 +357,7 @@ cutoff_90_behind: 8 0.0600 0.0600 0.0600
 color_material_enable_diffuse: 0.1000 0.2000 0.3000
 color_material_enable_lit: 8 0.1243 0.2486 0.3728
 texture_border: 10 6 1
+color_sum_then_fog: 128 102 102
 errors: 0x0
 ";
 
@@ -366,6 +368,7 @@ cutoff_90_behind: 8 0.0400 0.0400 0.0400
 color_material_enable_diffuse: 0.9000 0.9000 0.9000
 color_material_enable_lit: 8 0.8785 0.9085 0.9385
 texture_border: 8 4 0
+color_sum_then_fog: 179 102 102
 errors: 0x0
 ";
 

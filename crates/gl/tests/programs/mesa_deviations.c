@@ -3,6 +3,7 @@
  * conformance test holds illum-gl's lines to the values GL 2.1 gives (docs/conformance.md,
  * "Mesa's deviations") and reports Mesa's. Light 0 is a spotlight at (0, 0, 2) pointing down -z
  * with ambient 0.1; the material is GL's default (ambient 0.2, diffuse 0.8); global ambient 0.2. */
+#define GL_GLEXT_PROTOTYPES
 #define NAME "mesa_deviations"
 #define WIDTH 8
 #define HEIGHT 8
@@ -66,6 +67,33 @@ static void setup(void)
     glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_HEIGHT, &h);
     glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_BORDER, &b);
     printf("texture_border: %d %d %d\n", w, h, b);
+
+    /* 5. The colour sum saturates before fog (GL 1.5 §3.9: "the components of c are then
+     *    clamped to [0, 1]"; fog, §3.10, follows). Primary 0.8 plus secondary 0.6 is 1.4,
+     *    clamped to 1; fog with factor f = 0.5 towards black gives 0.5 (128). llvmpipe fogs the
+     *    unclamped 1.4 and gives 0.7 (179). */
+    glDisable(GL_LIGHTING);
+    glEnable(GL_COLOR_SUM);
+    glEnable(GL_FOG);
+    GLfloat black[4] = {0, 0, 0, 1};
+    glFogfv(GL_FOG_COLOR, black);
+    glFogi(GL_FOG_MODE, GL_LINEAR);
+    glFogf(GL_FOG_START, 0.0f);
+    glFogf(GL_FOG_END, 2.0f);
+    glFogi(GL_FOG_COORD_SRC, GL_FOG_COORD);
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glColor3f(0.8f, 0.8f, 0.8f);
+    glSecondaryColor3f(0.6f, 0.0f, 0.0f);
+    glFogCoordf(1.0f);
+    glRectf(-1.0f, -1.0f, 1.0f, 1.0f);
+    GLubyte px[4];
+    glReadPixels(4, 4, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, px);
+    printf("color_sum_then_fog: %d %d %d\n", px[0], px[1], px[2]);
+    glDisable(GL_FOG);
+    glDisable(GL_COLOR_SUM);
     printf("errors: 0x%x\n", glGetError());
 }
 
