@@ -389,6 +389,8 @@ impl<F: FragmentShader> ForwardBand<'_, F> {
         let RunScratch { b, vary, rgba } = scratch;
         let dy = (y - i32::from(s.y0)) as f32;
         let dx0 = x0 - i32::from(s.x0);
+        // Three planes written per pixel: indexed rather than zipped three ways.
+        #[allow(clippy::needless_range_loop)]
         for k in 0..n {
             let dx = (dx0 + k as i32) as f32;
             let l1 = s.l1[0] * dx + s.l1[1] * dy + s.l1[2];
