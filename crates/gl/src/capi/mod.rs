@@ -33,7 +33,8 @@ macro_rules! entry_ptr {
             ///
             /// # Safety
             /// Each pointer argument is NULL or points to the values the GL command reads or
-            /// writes (their number is fixed by the command and its arguments).
+            /// writes (their number is fixed by the command, its arguments and the pixel-store
+            /// state).
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn $name($($a: $t),*) $(-> $r)? {
                 super::guard(move || $body)

@@ -13,35 +13,6 @@ use super::{read, read_n, with_current, write};
 use crate::consts::*;
 use crate::enums::DataType;
 
-macro_rules! entry {
-    ($($(#[$m:meta])* fn $name:ident($($a:ident: $t:ty),* $(,)?) $(-> $r:ty)? $body:block)*) => {
-        $(
-            $(#[$m])*
-            #[unsafe(no_mangle)]
-            pub extern "C" fn $name($($a: $t),*) $(-> $r)? {
-                super::guard(move || $body)
-            }
-        )*
-    };
-}
-
-macro_rules! entry_ptr {
-    ($($(#[$m:meta])* fn $name:ident($($a:ident: $t:ty),* $(,)?) $(-> $r:ty)? $body:block)*) => {
-        $(
-            $(#[$m])*
-            ///
-            /// # Safety
-            /// Each pointer argument is NULL or points to the values the GL command reads or
-            /// writes (their number is fixed by the command, its arguments and the pixel-store
-            /// state).
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn $name($($a: $t),*) $(-> $r)? {
-                super::guard(move || $body)
-            }
-        )*
-    };
-}
-
 /// The bytes of an image at `data` as the unpack state lays it out: `None` for NULL, an empty
 /// slice where the format or type is invalid (the command then records their error first).
 ///
