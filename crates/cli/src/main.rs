@@ -12,6 +12,7 @@
 
 mod args;
 mod farm;
+mod gl_tools;
 mod info;
 mod lab;
 mod lab_site;
@@ -63,7 +64,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::GlRun(args) => gl_run(&args, cli.quiet),
         Command::GlLibdir => {
-            println!("{}", illum_gl::tools::lib_dir()?.display());
+            println!("{}", gl_tools::lib_dir()?.display());
             Ok(())
         }
         Command::Radiosity(args) => solve_radiosity(&args, cli.quiet),
@@ -99,7 +100,7 @@ fn gl_run(args: &GlRunArgs, quiet: bool) -> Result<()> {
         bail!("{}: gl-run writes PNG frames only", args.output.display());
     }
     let start = Instant::now();
-    let outcome = illum_gl::tools::gl_run(&illum_gl::tools::GlRun {
+    let outcome = gl_tools::gl_run(&gl_tools::GlRun {
         program: args.program.clone(),
         output: args.output.clone(),
         size: args.size.map(|s| (s.width, s.height)),

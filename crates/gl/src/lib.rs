@@ -17,10 +17,10 @@
 //!
 //! **Shared libraries.** With the `capi` feature (on by default) the crate's cdylib,
 //! `libillum_gl.so`, exports the C entry points of GL 1.x (plus the buffer objects of 1.5),
-//! GLU and GLUT with their C names. It has the SONAME `libGL.so.1`, and [`tools::lib_dir`]
-//! makes a folder of symbolic links to that one file named `libGL.so.1`, `libGLU.so.1`,
-//! `libglut.so.3`, `libglut.so.3.12` (Debian's freeglut), `libOpenGL.so.0` and the unversioned
-//! `libGL.so`, `libGLU.so`, `libglut.so`. One file rather than three libraries: the dynamic
+//! GLU and GLUT with their C names. It has the SONAME `libGL.so.1`, and `illum gl-libdir`
+//! (crates/cli/src/gl_tools.rs) makes a folder of symbolic links to that one file named
+//! `libGL.so.1`, `libGLU.so.1`, `libglut.so.3`, `libglut.so.3.12` (Debian's freeglut),
+//! `libOpenGL.so.0` and the unversioned `libGL.so`, `libGLU.so`, `libglut.so`. One file rather than three libraries: the dynamic
 //! loader maps a file once whatever name it is opened by, so GL, GLU and GLUT share one state.
 //! A program built against the system headers links with
 //! `cc prog.c -L DIR -Wl,-rpath,DIR -lglut -lGLU -lGL -lm`; a binary already linked against
@@ -69,7 +69,6 @@ pub mod matrix;
 mod render;
 pub mod shapes;
 pub mod texturing;
-pub mod tools;
 pub mod unimplemented;
 
 pub use arrays::{ClientMemory, NoClientMemory};

@@ -20,8 +20,13 @@ use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 use illum_core::{Color, Image};
-use illum_gl::tools;
 use illum_testkit::DiffStats;
+
+/// `illum gl-libdir`'s and `illum gl-run`'s logic, the CLI's own file (illum-gl's library does
+/// not carry it).
+#[allow(dead_code)]
+#[path = "../../cli/src/gl_tools.rs"]
+mod tools;
 
 /// One conformance program: its source in tests/programs, compiler arguments, the frame to
 /// take, and whether it draws lines or points (compared allowing a one-pixel shift).

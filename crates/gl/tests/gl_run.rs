@@ -1,11 +1,17 @@
-//! `illum gl-run`'s logic, `illum_gl::tools::gl_run`: compiling a GLUT program against
-//! illum-gl, running it, and getting the frame asked for; also a prebuilt binary. Needs a C
-//! compiler and the GL/GLU/GLUT headers (gcc libgl1-mesa-dev libglu1-mesa-dev freeglut3-dev);
-//! not Mesa itself.
+//! `illum gl-run`'s logic, `gl_tools::gl_run` (crates/cli/src/gl_tools.rs): compiling a GLUT
+//! program against illum-gl, running it, and getting the frame asked for; also a prebuilt
+//! binary. Needs a C compiler and the GL/GLU/GLUT headers (gcc libgl1-mesa-dev
+//! libglu1-mesa-dev freeglut3-dev); not Mesa itself.
 
 use std::path::{Path, PathBuf};
 
-use illum_gl::tools::{GlRun, ToolError, gl_run, lib_dir};
+/// `illum gl-libdir`'s and `illum gl-run`'s logic, the CLI's own file (illum-gl's library does
+/// not carry it).
+#[allow(dead_code)]
+#[path = "../../cli/src/gl_tools.rs"]
+mod tools;
+
+use tools::{GlRun, ToolError, gl_run, lib_dir};
 
 fn programs() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/programs")
@@ -54,8 +60,7 @@ fn a_prebuilt_binary_runs_against_illum_through_its_library_folder() {
         assert!(libs.join(name).exists(), "{name} in {}", libs.display());
     }
     let binary = dir.join("sphere_flat");
-    illum_gl::tools::compile(&programs().join("sphere.c"), &binary, &libs, &["-DSHADE=GL_FLAT".to_owned()])
-        .expect("compiles");
+    tools::compile(&programs().join("sphere.c"), &binary, &libs, &["-DSHADE=GL_FLAT".to_owned()]).expect("compiles");
     let out = dir.join("sphere.png");
     let opts = GlRun { program: binary, output: out.clone(), size: Some((64, 64)), ..GlRun::default() };
     let outcome = gl_run(&opts).expect("runs");
@@ -109,7 +114,7 @@ fn issue_28_window_sizes_over_the_limits_are_errors_that_name_them() {
     assert!(err.to_string().contains("ILLUM_SIZE=16384x8192") && err.to_string().contains("67108864"), "{err}");
     let libs = lib_dir().expect("built");
     let binary = dir.join("c01");
-    illum_gl::tools::compile(&c01, &binary, &libs, &[format!("-I{}", programs().display())]).expect("compiles");
+    tools::compile(&c01, &binary, &libs, &[format!("-I{}", programs().display())]).expect("compiles");
     let o = std::process::Command::new(&binary)
         .env("ILLUM_SIZE", "640by480")
         .env("ILLUM_OUTPUT", dir.join("c01.png"))

@@ -16,8 +16,13 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use illum_core::{Color, Image};
-use illum_gl::tools;
 use illum_testkit::DiffStats;
+
+/// `illum gl-libdir`'s and `illum gl-run`'s logic, the CLI's own file (illum-gl's library does
+/// not carry it).
+#[allow(dead_code)]
+#[path = "../../cli/src/gl_tools.rs"]
+mod tools;
 
 /// Seconds a program may run.
 const TIMEOUT: Duration = Duration::from_secs(60);

@@ -1,5 +1,10 @@
-//! The logic of `illum gl-libdir` and `illum gl-run`: find the shared library, lay out its GL,
-//! GLU and GLUT names in a folder, compile a C program against it and run it to get its frame.
+//! The logic of `illum gl-libdir` and `illum gl-run`: find illum-gl's shared library, lay out
+//! its GL, GLU and GLUT names in a folder, compile a C program against it and run it to get its
+//! frame.
+//!
+//! It lives in the CLI, not in illum-gl, so that libGL carries no compiler driver. illum-gl's
+//! own tests (`crates/gl/tests`), which compile and run C programs against the library, include
+//! this file as a module of theirs (`#[path]`): one copy of the logic for both.
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
@@ -207,7 +212,8 @@ fn find_library() -> Result<PathBuf, ToolError> {
         }
         dirs.push(exe_dir);
     }
-    // OUT_DIR is <target>/<profile>/build/illum-gl-<hash>/out: three levels up is the profile.
+    // OUT_DIR is <target>/<profile>/build/<package>-<hash>/out (the CLI's, or illum-gl's in its
+    // tests): three levels up is the profile.
     if let Some(profile) = Path::new(env!("OUT_DIR")).ancestors().nth(3) {
         dirs.push(profile.join("deps"));
         dirs.push(profile.to_path_buf());
