@@ -315,7 +315,7 @@ const TEAPOT_WIRE_SUBDIV: usize = 10;
 /// fix").
 ///
 /// freeglut keeps 10 of Newell's patches and rotates or mirrors them into the other 22; this uses
-/// Newell's 32 patches directly (illum-scene's data), which describe the same surface with the
+/// Newell's 32 patches directly (illum-core's data), which describe the same surface with the
 /// same parameter directions, so the vertices come out the same.
 fn teapot_geometry(size: f32, n: usize) -> Geometry {
     let bern: Vec<([f32; 4], [f32; 4])> = (0..n)
@@ -330,7 +330,7 @@ fn teapot_geometry(size: f32, n: usize) -> Geometry {
         .collect();
     let half = size / 2.0;
     let mut g = Geometry { vertices: Vec::new(), normals: Vec::new() };
-    for patch in illum_scene::patches::teapot_patches() {
+    for patch in illum_core::teapot::teapot_patches() {
         let cp: [[f32; 3]; 16] = patch.map(|v| [v.x * half, (v.y - 1.575) * half, v.z * half]);
         for r in 0..n {
             for c in 0..n {

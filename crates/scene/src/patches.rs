@@ -1,105 +1,23 @@
-//! Newell's teapot (1975) as bicubic Bézier patches: the indexed patch format it is published in,
-//! and the built-in `teapot` shape, embedded so that it needs no file at run time.
+//! Newell's teapot (1975): patch files in the indexed format it is published in, read by
+//! illum-core's parser with errors naming `file:line`, and the built-in `teapot` shape,
+//! tessellated from the patches embedded in illum-core (`illum_core::teapot`).
 
+use illum_core::Mesh;
 use illum_core::shapes::{BezierPatch, bezier_patches};
-use illum_core::{Mesh, Vec3};
+pub use illum_core::teapot::{MAX_PATCHES, TEAPOT_NEWELL, TEAPOT_PATCHES, teapot_patches};
 
 use crate::error::{Location, SceneError};
 use crate::obj::is_degenerate;
 
-/// The teapot's patch file (assets/teapot/teapot-newell.txt, see assets/teapot/PROVENANCE.md):
-/// 32 patches over 306 control points, z up.
-pub const TEAPOT_NEWELL: &str = include_str!("../../../assets/teapot/teapot-newell.txt");
-
-/// The number of patches in [`TEAPOT_NEWELL`]: rim 4, body 8, handle 4, spout 4, lid 8, bottom 4.
-pub const TEAPOT_PATCHES: usize = 32;
-
-/// The most patches a patch file may declare, and 16 times that many control points: counts are
-/// checked against these before memory is taken for them. Newell's teapot has 32.
-pub const MAX_PATCHES: usize = 1 << 16;
-
-/// Parses the indexed Utah patch format: a line with the patch count, one line per patch of 16
-/// comma-separated 1-based control-point indices (row-major), a line with the point count, then
-/// one `x,y,z` line per point. Blank lines are skipped. Points are returned as written.
+/// Parses the indexed Utah patch format ([`illum_core::teapot::parse_newell`]) of the file named
+/// `file`.
 ///
 /// # Errors
 /// A [`SceneError::Syntax`] naming `file` and the line of a bad count, number or index, or of a
 /// count over [`MAX_PATCHES`] (16 × that for points).
 pub fn parse_newell(text: &str, file: &str) -> Result<Vec<BezierPatch>, SceneError> {
-    let mut lines = text.lines().enumerate().map(|(i, l)| (i as u32 + 1, l.trim())).filter(|(_, l)| !l.is_empty());
-    let mut last_line = 0;
-    let syntax = |line: u32, message: String| SceneError::Syntax { at: Location::line(file, line), message };
-    let mut next = |what: &str| {
-        let got = lines.next();
-        if let Some((n, _)) = got {
-            last_line = n;
-        }
-        got.ok_or_else(|| syntax(last_line + 1, format!("file ends before {what}")))
-    };
-    let count = |(line, l): (u32, &str), what: &str, max: usize| {
-        let n = l.parse::<usize>().map_err(|_| syntax(line, format!("expected the number of {what}, got `{l}`")))?;
-        if n > max {
-            return Err(syntax(
-                line,
-                format!("{n} {what} is over the limit of {max} (illum_scene::patches::MAX_PATCHES)"),
-            ));
-        }
-        Ok(n)
-    };
-    let n_patches = count(next("the patch count")?, "patches", MAX_PATCHES)?;
-    let mut indices = Vec::with_capacity(n_patches);
-    for _ in 0..n_patches {
-        let (line, l) = next("all patches")?;
-        let idx: Vec<usize> = l
-            .split(',')
-            .map(|t| {
-                t.trim().parse::<usize>().map_err(|_| syntax(line, format!("bad control-point index `{}`", t.trim())))
-            })
-            .collect::<Result<_, _>>()?;
-        if idx.len() != 16 {
-            return Err(syntax(line, format!("a patch needs 16 control-point indices, found {}", idx.len())));
-        }
-        indices.push((line, idx));
-    }
-    let n_points = count(next("the point count")?, "control points", 16 * MAX_PATCHES)?;
-    let mut points = Vec::with_capacity(n_points);
-    for _ in 0..n_points {
-        let (line, l) = next("all control points")?;
-        let xyz: Vec<f32> = l
-            .split(',')
-            .map(|t| match t.trim().parse::<f32>() {
-                Ok(x) if x.is_finite() => Ok(x),
-                _ => Err(syntax(line, format!("bad coordinate `{}`", t.trim()))),
-            })
-            .collect::<Result<_, _>>()?;
-        if xyz.len() != 3 {
-            return Err(syntax(line, format!("a control point needs x,y,z, found {} numbers", xyz.len())));
-        }
-        points.push(Vec3::new(xyz[0], xyz[1], xyz[2]));
-    }
-    indices
-        .into_iter()
-        .map(|(line, idx)| {
-            let mut patch = [Vec3::ZERO; 16];
-            for (slot, &i) in patch.iter_mut().zip(&idx) {
-                if i == 0 || i > points.len() {
-                    return Err(syntax(line, format!("control-point index {i} is out of range 1..={}", points.len())));
-                }
-                *slot = points[i - 1];
-            }
-            Ok(patch)
-        })
-        .collect()
-}
-
-/// Newell's 32 patches turned to illum's y-up convention: (x, y, z) ↦ (x, z, −y), a rotation of
-/// −90° about x, so the teapot stands on the plane y = 0 (its bottom), its lid knob at y = 3.15
-/// and its spout towards +x.
-#[must_use]
-pub fn teapot_patches() -> Vec<BezierPatch> {
-    let patches = parse_newell(TEAPOT_NEWELL, "teapot-newell.txt")
-        .expect("the embedded teapot data parses (checked by the tests)");
-    patches.into_iter().map(|p| p.map(|v| Vec3::new(v.x, v.z, -v.y))).collect()
+    illum_core::teapot::parse_newell(text)
+        .map_err(|e| SceneError::Syntax { at: Location::line(file, e.line), message: e.message })
 }
 
 /// The teapot tessellated into `resolution × resolution` quads per patch (at least 1), front faces
@@ -119,16 +37,9 @@ pub fn teapot(resolution: u32) -> Mesh {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use illum_core::Vec3;
 
-    #[test]
-    fn the_embedded_file_has_32_patches_and_the_lid_and_bottom_poles() {
-        let p = parse_newell(TEAPOT_NEWELL, "t").unwrap();
-        assert_eq!(p.len(), TEAPOT_PATCHES);
-        // Rows collapsed to one point: the lid top and the bottom centre, four patches each.
-        let collapsed = p.iter().filter(|q| q[0] == q[1] && q[1] == q[2] && q[2] == q[3]).count();
-        assert_eq!(collapsed, 8);
-    }
+    use super::*;
 
     #[test]
     fn teapot_counts_match_the_patch_arithmetic() {
@@ -177,7 +88,7 @@ mod tests {
             ("1\n1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,2\n1\n0,0,0\n", "p.txt:2: control-point index 2 is out of range 1..=1"),
             ("1\n1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1\n1\n0,nan,0\n", "p.txt:4: bad coordinate `nan`"),
             ("1\n", "p.txt:2: file ends before all patches"),
-            ("65537\n", "p.txt:1: 65537 patches is over the limit of 65536 (illum_scene::patches::MAX_PATCHES)"),
+            ("65537\n", "p.txt:1: 65537 patches is over the limit of 65536 (illum_core::teapot::MAX_PATCHES)"),
         ] {
             let err = parse_newell(text, "p.txt").unwrap_err().to_string();
             assert_eq!(err, want);

@@ -74,10 +74,7 @@ fn issue_7_a_huge_patch_count_is_refused_before_allocating() {
     // Found by the newell fuzz target (fuzz/corpus/newell/issue-7-huge-patch-count): the count
     // went straight to Vec::with_capacity, asking for 10¹⁶ bytes.
     let err = illum_scene::patches::parse_newell("32888888888888881\n1,1,1\n", "p.txt").unwrap_err().to_string();
-    assert_eq!(
-        err,
-        "p.txt:1: 32888888888888881 patches is over the limit of 65536 (illum_scene::patches::MAX_PATCHES)"
-    );
+    assert_eq!(err, "p.txt:1: 32888888888888881 patches is over the limit of 65536 (illum_core::teapot::MAX_PATCHES)");
     let text = "1\n1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1\n1048577\n0,0,0\n";
     let err = illum_scene::patches::parse_newell(text, "p.txt").unwrap_err().to_string();
     assert!(err.starts_with("p.txt:3: 1048577 control points is over the limit of 1048576"), "{err}");
