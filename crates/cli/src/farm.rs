@@ -30,7 +30,7 @@ pub const PART_EXTENSION: &str = "illumpart";
 pub const DEFAULT_PASS_SPP: u32 = 16;
 
 /// `illum render`'s options for farms, progressive rendering and statistics.
-#[derive(Debug, Args)]
+#[derive(Clone, Debug, Args)]
 pub struct FarmArgs {
     /// Path tracing: render only the pixels x0 ≤ x < x1, y0 ≤ y < y1 (row 0 at the top), into a
     /// part file (`-o NAME.illumpart`) for `illum merge`.
@@ -62,20 +62,6 @@ pub struct FarmArgs {
 }
 
 impl FarmArgs {
-    /// The first option given that only the path tracer takes, if any.
-    pub fn path_only(&self) -> Option<&'static str> {
-        [
-            (self.region.is_some(), "--region"),
-            (self.tile.is_some(), "--tile"),
-            (self.spp_range.is_some(), "--spp-range"),
-            (self.checkpoint.is_some(), "--checkpoint"),
-            (self.preview.is_some(), "--preview"),
-            (self.pass_spp.is_some(), "--pass-spp"),
-        ]
-        .into_iter()
-        .find_map(|(given, flag)| given.then_some(flag))
-    }
-
     /// The option given that makes the output a part, if any.
     fn part_only(&self) -> Option<&'static str> {
         [
@@ -169,13 +155,13 @@ pub fn check_outputs(args: &FarmArgs, output: &Path) -> Result<()> {
     Ok(())
 }
 
-/// What one traced render made, for the summary line and `--stats`.
-pub struct Traced {
+/// What one render made, for the summary line.
+pub struct Rendered {
     /// Width of the image.
     pub width: u32,
     /// Height of the image.
     pub height: u32,
-    /// Wall time from the start of the BVH build to the end of the last pass.
+    /// Wall time: for the tracers from the start of the BVH build to the end of the last pass.
     pub seconds: f64,
 }
 
@@ -189,7 +175,7 @@ pub fn render_path(
     srgb: bool,
     pool: &rayon::ThreadPool,
     bar: &Bar,
-) -> Result<Traced> {
+) -> Result<Rendered> {
     let (w, h) = (scene.render.width, scene.render.height);
     let (region, tile) = match (args.region, args.tile) {
         (Some(r), _) => {
@@ -275,19 +261,19 @@ pub fn render_path(
         let report = Report::new(&geometry, trace, region.n_pixels(), samples.end - samples.start, tracing);
         print!("{}", report.describe(pool.current_num_threads()));
     }
-    Ok(Traced { width: w, height: h, seconds })
+    Ok(Rendered { width: w, height: h, seconds })
 }
 
 /// Renders `scene` with the Whitted tracer, writing the image (nothing for `None`).
 pub fn render_whitted(
     whitted: &Whitted,
     scene: &Scene,
-    args: &FarmArgs,
+    stats: bool,
     output: Option<&Path>,
     srgb: bool,
     pool: &rayon::ThreadPool,
     bar: &Bar,
-) -> Result<Traced> {
+) -> Result<Rendered> {
     let start = Instant::now();
     let geometry = pool.install(|| Geometry::new(scene));
     let t = Instant::now();
@@ -299,12 +285,12 @@ pub fn render_whitted(
     if let Some(output) = output {
         signals::save_image(&image, output, transfer)?;
     }
-    if args.stats {
+    if stats {
         let spp = whitted.clamped().samples_per_side.pow(2);
         let n_pixels = u64::from(image.width) * u64::from(image.height);
         print!("{}", Report::new(&geometry, trace, n_pixels, spp, tracing).describe(pool.current_num_threads()));
     }
-    Ok(Traced { width: image.width, height: image.height, seconds })
+    Ok(Rendered { width: image.width, height: image.height, seconds })
 }
 
 /// The image of `region`'s accumulator `acc` in the whole picture: the background elsewhere.

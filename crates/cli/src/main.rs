@@ -2,7 +2,8 @@
 //! `sheet`, print a scene's `info`, serve the shading `lab`.
 //!
 //! `run` follows the data flow of STYLE.md: check the arguments that need no file (size,
-//! output format, thread count) so that a typo fails at once, load and validate the scene
+//! output format, thread count; for `render`, the one validated `backend::Backend` with its
+//! options) so that a typo fails at once, load and validate the scene
 //! (`illum_scene::load`), apply the command-line overrides, render in a rayon pool of the
 //! requested size, encode the image in memory and write it atomically (`signals::save_image`,
 //! whose write an interrupt lets finish), and print a one-line summary on stderr. Every command
@@ -11,6 +12,7 @@
 //! exit with 2 as well.
 
 mod args;
+mod backend;
 mod farm;
 mod gl_tools;
 mod info;
@@ -30,12 +32,12 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 use illum_imageio::{Format, Transfer};
-use illum_pathtrace::PathTracer;
 use illum_raster::Rasterizer;
-use illum_raytrace::Whitted;
 use illum_scene::{DEFAULT_VIEW_FROM, Renderer, Scene};
 
 use crate::args::{Cli, Command, CommonArgs, GlRunArgs, Method, RadiosityArgs, RenderArgs, SheetArgs, Size};
+use crate::backend::{Backend, Misapplied};
+use crate::farm::Rendered;
 use crate::info::plural;
 use crate::progress::Bar;
 use crate::sheet::{Layout, PANELS};
@@ -195,190 +197,98 @@ fn stats(mut args: RenderArgs, quiet: bool) -> Result<()> {
 /// `illum render` (and `illum stats`, which may leave `output` out: then nothing is written).
 fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let output = args.output.as_deref();
-    // The farm's options apply to a method the command line names, so they are checked before
-    // the scene is loaded.
-    if args.shading == Some(Method::Path) {
-        if let Some(output) = output {
-            farm::check_outputs(&args.farm, output)?;
-        }
-    } else {
-        let named = args.shading.map_or("the scene's shading", Method::name);
-        if let Some(flag) = args.farm.path_only() {
-            bail!("{flag} applies to --shading path, not {named}");
-        }
-        if args.farm.stats && args.shading != Some(Method::Raytrace) {
-            bail!("--stats applies to --shading raytrace or path, not {named}");
-        }
-        if let Some(output) = output {
-            check_output(output)?;
-        }
-    }
+    // Arguments first, then files to write, before the scene is loaded.
+    let backend = Backend::from_args(args).or_else(|e| match e.downcast_ref::<Misapplied>() {
+        // Said of the scene's own shading, which only its file names.
+        Some(m) if m.method.is_none() => Err(m.in_scene(&load(&args.scene)?).into()),
+        _ => Err(e),
+    })?;
+    backend.check_outputs(output)?;
     signals::install()?;
     let pool = thread_pool(args.common.threads)?;
     let mut scene = load(&args.scene)?;
     apply(&mut scene, &args.common, args.size, is_model(&args.scene));
-    let method = match (args.shading, &args.radiosity_solution) {
-        (None | Some(Method::Radiosity), Some(_)) => Method::Radiosity,
-        (Some(Method::Hybrid), Some(_)) => Method::Hybrid,
-        (Some(m), Some(_)) => bail!("--radiosity-solution renders radiosity, not --shading {}", m.name()),
-        (m, None) => m.unwrap_or(Method::Raster(scene.render.shading)),
-    };
-    if let (Method::Raster(mode), Some(_)) = (method, args.shading) {
+    if let Backend::Raster(Some(mode)) = backend {
         scene.render.shading = mode;
         for o in &mut scene.objects {
             o.shading = None;
         }
     }
-    if matches!(method, Method::Raytrace | Method::Path) {
-        return render_traced(method, args, &scene, &pool, quiet);
-    }
-    let Some(output) = output else { bail!("render needs an output: -o FILE") };
-    let renderer = renderer(method, args)?;
-    if method == Method::Hybrid {
-        // The hybrid's ray-tracing pass has the ray tracer's limits: check them before solving.
-        whitted(args)?;
-    }
     let bar = Bar::new(quiet);
+    let srgb = args.common.srgb;
     let start = Instant::now();
-    let image = if matches!(method, Method::Radiosity | Method::Hybrid) {
-        let solution = match &args.radiosity_solution {
-            Some(path) => radiosity::load(path)?,
-            None => pool.install(|| radiosity::solve(&scene, args.elements.map(|n| n as usize), args.solver, &bar))?,
-        };
-        if !quiet {
-            eprintln!("radiosity: {}", radiosity::describe(&solution));
+    // The tracers build their BVH in farm.rs, so that `--stats` can report it; the others
+    // render through `Renderer` (`draw`).
+    let rendered = match &backend {
+        Backend::Raster(_) => draw(&Rasterizer, &scene, output, srgb, &pool, &bar, start)?,
+        Backend::Whitted(w) => farm::render_whitted(&w.tracer, &scene, w.stats, output, srgb, &pool, &bar)?,
+        Backend::Path(p) => farm::render_path(p.tracer, &scene, &p.farm, output, srgb, &pool, &bar)?,
+        Backend::Radiosity(source) => {
+            let solution = radiosity_solution(source, &scene, &pool, &bar, quiet)?;
+            draw(&illum_radiosity::SolutionRenderer::new(&solution), &scene, output, srgb, &pool, &bar, start)?
         }
-        if method == Method::Hybrid {
-            let mut hybrid = illum_radiosity::HybridRenderer::new(&solution);
-            if let Some(d) = args.depth {
-                hybrid.max_depth = d;
-            }
-            if let Some(n) = args.spp {
-                hybrid.samples_per_side = n.isqrt().max(1);
-            }
-            hybrid.check()?;
-            pool.install(|| hybrid.render(&scene, &bar))
-        } else {
-            pool.install(|| illum_radiosity::SolutionRenderer::new(&solution).render(&scene, &bar))
+        Backend::Hybrid(h) => {
+            let solution = radiosity_solution(&h.radiosity, &scene, &pool, &bar, quiet)?;
+            draw(&h.renderer(&solution)?, &scene, output, srgb, &pool, &bar, start)?
         }
-    } else {
-        pool.install(|| renderer.render(&scene, &bar))
     };
-    let seconds = start.elapsed().as_secs_f64();
-    bar.finish();
-    let transfer = if args.common.srgb { Transfer::Srgb } else { Transfer::Identity };
-    signals::save_image(&image, output, transfer)?;
     if !quiet {
-        report((image.width, image.height), method, &scene, seconds, &pool, Some(output));
+        report(&rendered, backend.name(&scene), &scene, &pool, output);
     }
     Ok(())
+}
+
+/// Renders `scene` with `renderer` in `pool` and writes the image to `output` (nothing for
+/// `None`); the time is counted from `start`.
+fn draw(
+    renderer: &(dyn Renderer + Sync),
+    scene: &Scene,
+    output: Option<&Path>,
+    srgb: bool,
+    pool: &rayon::ThreadPool,
+    bar: &Bar,
+    start: Instant,
+) -> Result<Rendered> {
+    let image = pool.install(|| renderer.render(scene, bar));
+    let seconds = start.elapsed().as_secs_f64();
+    bar.finish();
+    if let Some(output) = output {
+        let transfer = if srgb { Transfer::Srgb } else { Transfer::Identity };
+        signals::save_image(&image, output, transfer)?;
+    }
+    Ok(Rendered { width: image.width, height: image.height, seconds })
+}
+
+/// The solution `source` names: solved in `pool`, or read from its file.
+fn radiosity_solution(
+    source: &radiosity::Source,
+    scene: &Scene,
+    pool: &rayon::ThreadPool,
+    bar: &Bar,
+    quiet: bool,
+) -> Result<illum_radiosity::Solution> {
+    let solution = match source {
+        radiosity::Source::Saved(path) => radiosity::load(path)?,
+        radiosity::Source::Solve(solve) => pool.install(|| radiosity::solve(scene, solve, bar))?,
+    };
+    if !quiet {
+        eprintln!("radiosity: {}", radiosity::describe(&solution));
+    }
+    Ok(solution)
 }
 
 /// The one-line summary of a render on stderr.
-fn report(
-    size: (u32, u32),
-    method: Method,
-    scene: &Scene,
-    seconds: f64,
-    pool: &rayon::ThreadPool,
-    output: Option<&Path>,
-) {
+fn report(rendered: &Rendered, method: &str, scene: &Scene, pool: &rayon::ThreadPool, output: Option<&Path>) {
     eprintln!(
-        "rendered {}x{} {}, {}, {} in {seconds:.2} s ({}) -> {}",
-        size.0,
-        size.1,
-        method.name(),
+        "rendered {}x{} {method}, {}, {} in {:.2} s ({}) -> {}",
+        rendered.width,
+        rendered.height,
         plural(scene.objects.len(), "object"),
         plural(scene.n_triangles(), "triangle"),
+        rendered.seconds,
         plural(pool.current_num_threads(), "thread"),
         output.map_or_else(|| "(not written)".into(), |o| o.display().to_string())
     );
-}
-
-/// `illum render --shading raytrace|path`: the tracers, with their BVH built here so that
-/// `--stats` can report it, and the path tracer's farm and progressive options (farm.rs).
-fn render_traced(
-    method: Method,
-    args: &RenderArgs,
-    scene: &Scene,
-    pool: &rayon::ThreadPool,
-    quiet: bool,
-) -> Result<()> {
-    check_options(method, args)?;
-    let bar = Bar::new(quiet);
-    let srgb = args.common.srgb;
-    let traced = if method == Method::Path {
-        farm::render_path(path_tracer(args)?, scene, &args.farm, args.output.as_deref(), srgb, pool, &bar)?
-    } else {
-        farm::render_whitted(&whitted(args)?, scene, &args.farm, args.output.as_deref(), srgb, pool, &bar)?
-    };
-    if !quiet {
-        report((traced.width, traced.height), method, scene, traced.seconds, pool, args.output.as_deref());
-    }
-    Ok(())
-}
-
-/// Checks that every option given applies to `method`.
-fn check_options(method: Method, args: &RenderArgs) -> Result<()> {
-    let only = |flag: &str, methods: &str, ok: bool| {
-        if ok { Ok(()) } else { Err(anyhow::anyhow!("{flag} applies to --shading {methods}, not {}", method.name())) }
-    };
-    let global = matches!(method, Method::Raytrace | Method::Path | Method::Hybrid);
-    only("--depth", "raytrace, path or hybrid", args.depth.is_none() || global)?;
-    only("--spp", "raytrace, path or hybrid", args.spp.is_none() || global)?;
-    only("--seed", "path", args.seed.is_none() || method == Method::Path)?;
-    only("--no-shadows", "raytrace", !args.no_shadows || method == Method::Raytrace)?;
-    only(
-        "--elements",
-        "radiosity or hybrid",
-        args.elements.is_none() || matches!(method, Method::Radiosity | Method::Hybrid),
-    )?;
-    only(
-        "--solver",
-        "radiosity or hybrid",
-        args.solver.is_none() || matches!(method, Method::Radiosity | Method::Hybrid),
-    )
-}
-
-/// The backend for `method` (a rasterizer-based one), with the command line's options checked.
-fn renderer(method: Method, args: &RenderArgs) -> Result<Box<dyn Renderer + Sync>> {
-    check_options(method, args)?;
-    Ok(match method {
-        // Radiosity renders its solution with a renderer that borrows it (see `render`).
-        Method::Raster(_) | Method::Radiosity | Method::Hybrid => Box::new(Rasterizer),
-        Method::Raytrace => Box::new(whitted(args)?),
-        Method::Path => Box::new(path_tracer(args)?),
-    })
-}
-
-/// The Whitted tracer of the command line's options, checked against their ranges.
-fn whitted(args: &RenderArgs) -> Result<Whitted> {
-    let mut w = Whitted::default();
-    if let Some(d) = args.depth {
-        w.max_depth = d;
-    }
-    if let Some(n) = args.spp {
-        w.samples_per_side = n.isqrt().max(1);
-    }
-    w.shadows = !args.no_shadows;
-    w.check().map_err(|e| anyhow::anyhow!("{e}"))?;
-    Ok(w)
-}
-
-/// The path tracer of the command line's options, checked against their ranges.
-fn path_tracer(args: &RenderArgs) -> Result<PathTracer> {
-    let mut p = PathTracer::default();
-    if let Some(d) = args.depth {
-        p.max_depth = d;
-    }
-    if let Some(n) = args.spp {
-        p.spp = n;
-    }
-    if let Some(s) = args.seed {
-        p.seed = s;
-    }
-    p.check().map_err(|e| anyhow::anyhow!("{e}"))?;
-    Ok(p)
 }
 
 /// `illum radiosity`.
@@ -389,8 +299,8 @@ fn solve_radiosity(args: &RadiosityArgs, quiet: bool) -> Result<()> {
     radiosity::install_stop()?;
     let bar = Bar::new(quiet);
     let start = Instant::now();
-    let (solution, interrupted) =
-        pool.install(|| radiosity::solve_interruptible(&scene, args.elements.map(|n| n as usize), args.solver, &bar))?;
+    let solve = radiosity::Solve::of_radiosity(args);
+    let (solution, interrupted) = pool.install(|| radiosity::solve_interruptible(&scene, &solve, &bar))?;
     bar.finish();
     // The interrupt handler only raises the stop flag, so a second interrupt cannot cut this
     // write short.

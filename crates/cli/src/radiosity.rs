@@ -1,7 +1,8 @@
 //! `illum radiosity` and `illum render --shading radiosity`: solve a scene's diffuse
 //! interreflection once (illum-radiosity), save the view-independent solution, or render it.
+//! [`Solve`] holds the options of a solve, whichever command gives them.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result, bail};
@@ -20,12 +21,44 @@ pub const REFLECTANCE_FOR_ONE: f32 = 0.99;
 /// Up to this many triangles, a refusal for too many elements counts them exactly.
 const EXACT_COUNT_TRIANGLES: usize = 1 << 20;
 
-/// The options for `scene` with about `elements` elements before refinement and `solver`,
-/// checked against the number of elements that will actually be solved: a scene whose
+/// Where `render --shading radiosity|hybrid` gets its solution.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Source {
+    /// Solved here.
+    Solve(Solve),
+    /// `--radiosity-solution`: written by `illum radiosity`.
+    Saved(PathBuf),
+}
+
+/// The options of a solve, from `illum radiosity` or `illum render` (where clap refuses them
+/// beside `--radiosity-solution`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Solve {
+    /// `--elements`: about how many elements before refinement [default: [`DEFAULT_ELEMENTS`]].
+    pub elements: Option<usize>,
+    /// `--solver` [default: illum-radiosity's].
+    pub solver: Option<Solver>,
+}
+
+impl Solve {
+    /// `illum radiosity`'s options.
+    pub fn of_radiosity(args: &crate::args::RadiosityArgs) -> Solve {
+        Solve { elements: args.elements.map(|n| n as usize), solver: args.solver }
+    }
+
+    /// `illum render`'s options.
+    pub fn of_render(args: &crate::args::RenderArgs) -> Solve {
+        Solve { elements: args.elements.map(|n| n as usize), solver: args.solver }
+    }
+}
+
+/// The options for `scene` with about `solve.elements` elements before refinement and
+/// `solve.solver`, checked against the number of elements that will actually be solved: a scene whose
 /// triangles alone make more elements than asked for (or than [`MAX_ELEMENTS`]) is refused
 /// before any meshing or form factor (they cost about elements × patches), with what to do.
 /// Reflectances of 1 become [`REFLECTANCE_FOR_ONE`], with a warning naming the material.
-fn options(scene: &Scene, elements: Option<usize>, solver: Option<Solver>) -> Result<RadiosityOptions> {
+fn options(scene: &Scene, solve: &Solve) -> Result<RadiosityOptions> {
+    let Solve { elements, solver } = *solve;
     let asked = elements.unwrap_or(DEFAULT_ELEMENTS);
     let what = match elements {
         Some(n) => format!("--elements {n}"),
@@ -85,14 +118,9 @@ fn warn_reflectance_one(scene: &Scene) {
     }
 }
 
-/// Solves `scene` with about `elements` elements before refinement.
-pub fn solve(
-    scene: &Scene,
-    elements: Option<usize>,
-    solver: Option<Solver>,
-    progress: &dyn Progress,
-) -> Result<Solution> {
-    Ok(illum_radiosity::solve(scene, &options(scene, elements, solver)?, progress)?)
+/// Solves `scene` with the options of `solve`.
+pub fn solve(scene: &Scene, solve: &Solve, progress: &dyn Progress) -> Result<Solution> {
+    Ok(illum_radiosity::solve(scene, &options(scene, solve)?, progress)?)
 }
 
 /// Raised by Ctrl-C (SIGINT), SIGTERM or SIGHUP during `illum radiosity`: the solver stops
@@ -106,13 +134,8 @@ pub fn install_stop() -> Result<()> {
 }
 
 /// Solves like [`solve`], stopping early when interrupted; the flag tells whether it was.
-pub fn solve_interruptible(
-    scene: &Scene,
-    elements: Option<usize>,
-    solver: Option<Solver>,
-    progress: &dyn Progress,
-) -> Result<(Solution, bool)> {
-    let options = options(scene, elements, solver)?;
+pub fn solve_interruptible(scene: &Scene, solve: &Solve, progress: &dyn Progress) -> Result<(Solution, bool)> {
+    let options = options(scene, solve)?;
     match illum_radiosity::solve_until(scene, &options, progress, &STOP) {
         Ok(solution) => Ok((solution, STOP.load(Ordering::SeqCst))),
         // Stopped before there was anything to write: an interrupt all the same (status 130).
