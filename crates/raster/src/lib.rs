@@ -7,7 +7,8 @@
 //! layer drives it directly. [`Rasterizer`] renders a [`Scene`]: it lights vertices, faces or
 //! pixels with `illum_lighting::illuminate` according to the shading mode and draws each object.
 //! Work is split over rayon's pool in bands of rows; the image does not depend on the number of
-//! threads.
+//! threads. The second layer, and with it illum-scene, is the `scene` feature (on by default);
+//! illum-gl takes the pipeline alone.
 //!
 //! ```
 //! use illum_raster::Rasterizer;
@@ -26,18 +27,24 @@ pub mod fragment;
 mod framebuffer;
 pub mod line;
 pub mod pipeline;
+#[cfg(feature = "scene")]
 mod render;
 
 pub use framebuffer::{Buffers, Framebuffer, Rgba8Framebuffer};
+#[cfg(feature = "scene")]
 pub use render::render_into;
 
+#[cfg(feature = "scene")]
 use illum_core::Image;
+#[cfg(feature = "scene")]
 use illum_scene::{Progress, Renderer, Scene};
 
 /// The rasterizer backend.
+#[cfg(feature = "scene")]
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Rasterizer;
 
+#[cfg(feature = "scene")]
 impl Renderer for Rasterizer {
     fn render(&self, scene: &Scene, progress: &dyn Progress) -> Image {
         let mut fb = Framebuffer::new(scene.render.width, scene.render.height, scene.render.background);
