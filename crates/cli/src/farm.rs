@@ -16,8 +16,9 @@ use clap::Args;
 use illum_core::Image;
 use illum_imageio::Transfer;
 use illum_pathtrace::{Accumulator, MAX_SPP, Part, PartHeader, PathTracer, Region};
-use illum_raytrace::{Geometry, TraceStats, Whitted};
+use illum_raytrace::Whitted;
 use illum_scene::{Progress, Scene};
+use illum_trace::{Geometry, TraceStats};
 
 use crate::progress::Bar;
 use crate::signals;

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::time::Duration;
 
 use illum_accel::{BuildStats, MemoryUsage};
-use illum_raytrace::{Geometry, TraceStats};
+use illum_trace::{Geometry, TraceStats};
 
 /// The numbers of one traced render.
 pub struct Report {

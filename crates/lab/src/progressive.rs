@@ -21,8 +21,9 @@ use illum_core::Image;
 use illum_core::color::{linear_to_srgb, to_unorm8};
 use illum_pathtrace::{Accumulator, PathTracer, Region};
 use illum_radiosity::{HybridRenderer, RadiosityOptions, SolutionRenderer, SolveSteps, Solver};
-use illum_raytrace::{Geometry, Whitted};
+use illum_raytrace::Whitted;
 use illum_scene::{NoProgress, Renderer, Scene};
+use illum_trace::Geometry;
 
 use crate::{LabError, LabFiles, MAX_TRIANGLES};
 

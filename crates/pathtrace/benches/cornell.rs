@@ -10,8 +10,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use illum_pathtrace::{PathTracer, Region};
-use illum_raytrace::Geometry;
 use illum_scene::NoProgress;
+use illum_trace::Geometry;
 
 fn main() {
     let (mut size, mut spp, mut threads, mut repeat) = (256u32, 64u32, vec![1usize, 2], 3usize);

@@ -10,8 +10,8 @@ use std::f32::consts::{FRAC_1_PI, TAU};
 use illum_core::vectors::reflection;
 use illum_core::{Color, Vec3};
 use illum_lighting::Material;
-use illum_raytrace::optics::{SpecularSplit, split};
-use illum_raytrace::{LANES, SurfaceHit, SurfaceLanes};
+use illum_trace::optics::{SpecularSplit, split};
+use illum_trace::{LANES, SurfaceHit, SurfaceLanes};
 
 use crate::lanes::{Lf, V3, dot, lanes_of, mask_of, max0, on, select};
 use crate::sampling::{cosine_hemisphere, phong_lobe, phong_lobe_pdf};
@@ -24,7 +24,7 @@ use crate::sampling::{cosine_hemisphere, phong_lobe, phong_lobe_pdf};
 /// Lambertian lobe and the normalised Phong lobe of Lafortune and Willems (1994), which
 /// reflects at most k_s of the incident power (Lewis 1994, "Making Shaders More Physically
 /// Plausible"). On top come two Dirac lobes, the mirror direction with weight k_r and the
-/// refracted one with k_t, with the weights of [`illum_raytrace::optics::split`] (fixed, or
+/// refracted one with k_t, with the weights of [`illum_trace::optics::split`] (fixed, or
 /// Schlick's Fresnel), so that the path tracer and the Whitted tracer agree on every material.
 ///
 /// Sampling picks one of the four lobes with probability proportional to the mean of its
@@ -235,7 +235,7 @@ impl Bsdfs {
     /// `wo[i]` (= −ray direction), written into `self`, every field (built and returned, the
     /// 2.8 kB were zeroed and then copied once more on every bounce); `fresnel(material)`
     /// chooses Schlick's weights for the Dirac lobes, of the lanes whose materials reflect or
-    /// transmit, which `material(index)` finds ([`illum_raytrace::Geometry::lane_material`]).
+    /// transmit, which `material(index)` finds ([`illum_trace::Geometry::lane_material`]).
     #[inline(always)]
     pub(crate) fn fill(
         &mut self,
@@ -411,7 +411,7 @@ impl Bsdfs {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use illum_raytrace::rng::SampleRng;
+    use illum_trace::rng::SampleRng;
 
     /// The BSDF of `material` hit on the front of the plane z = 0, seen from `wo`.
     fn plane(material: Material, wo: Vec3, fresnel: bool) -> Bsdf {

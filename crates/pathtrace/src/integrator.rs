@@ -9,11 +9,11 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use illum_accel::{Isa, Ray, lookup16, lookup32};
 use illum_core::{Image, Vec3};
-use illum_raytrace::rng::{GAMMA, SampleRng, mix64, pixel_scramble, sobol_2d};
-use illum_raytrace::{
+use illum_scene::{Progress, Renderer, Scene};
+use illum_trace::rng::{GAMMA, SampleRng, mix64, pixel_scramble, sobol_2d};
+use illum_trace::{
     CameraRays, EmitterLanes, Fresnel, Geometry, LANES, RayLanes, SurfaceLanes, SurfacePoint, TraceStats,
 };
-use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
 
 use crate::accumulator::{Accumulator, Region};

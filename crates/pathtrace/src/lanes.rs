@@ -11,7 +11,7 @@
 #![allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
 
 use illum_core::{Color, Vec3};
-use illum_raytrace::LANES;
+use illum_trace::LANES;
 
 /// One `f32` per lane.
 pub(crate) type Lf = [f32; LANES];
@@ -131,7 +131,7 @@ pub(crate) fn positive(v: &V3, i: usize) -> bool {
     v.x[i] > 0.0 || v.y[i] > 0.0 || v.z[i] > 0.0
 }
 
-/// `illum_raytrace::offset_origin(p, n)` in every lane, written without branches so that it
+/// `illum_trace::offset_origin(p, n)` in every lane, written without branches so that it
 /// vectorises: each coordinate stepped 256·n_i ulps away from its surface (a fixed n_i/65536
 /// within 1/32 of zero), plus n · 2⁻¹⁶ max_i |p_i|. The same operations, so the same bits.
 #[inline(always)]

@@ -1,7 +1,7 @@
 //! illum-pathtrace: a Monte Carlo path tracer for Kajiya's rendering equation (1986), the ground
 //! truth against which illum's other methods are compared.
 //!
-//! **Design.** The scene is ray traced through `illum_raytrace::Geometry` (one BVH, the same
+//! **Design.** The scene is ray traced through `illum_trace::Geometry` (one BVH, the same
 //! hits, normals and materials as the Whitted tracer). `bsdf::Bsdf` reads illum's `Material` as a
 //! Lambertian lobe (k_d), a normalised Phong lobe (k_s, shininess), a mirror (k_r) and a
 //! dielectric (k_t, ior), with the Whitted tracer's weights for the last two; emission makes a

@@ -8,9 +8,9 @@ use std::ops::Range;
 
 use illum_accel::Ray;
 use illum_core::Color;
-use illum_raytrace::rng::{SampleRng, pixel_scramble, sobol_2d};
-use illum_raytrace::{CameraRays, Geometry, SurfaceHit, offset_origin};
 use illum_scene::Scene;
+use illum_trace::rng::{SampleRng, pixel_scramble, sobol_2d};
+use illum_trace::{CameraRays, Geometry, SurfaceHit, offset_origin};
 
 use crate::PathTracer;
 use crate::accumulator::{Accumulator, Region};

@@ -106,7 +106,7 @@ pub fn power_heuristic(p_a: f32, p_b: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use illum_raytrace::rng::SampleRng;
+    use illum_trace::rng::SampleRng;
 
     #[test]
     fn frames_are_orthonormal_for_every_axis() {

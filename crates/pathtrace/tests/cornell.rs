@@ -18,8 +18,8 @@ use std::path::{Path, PathBuf};
 
 use illum_core::{Color, Image, Vec3};
 use illum_pathtrace::PathTracer;
-use illum_raytrace::{CameraRays, Geometry};
 use illum_scene::{NoProgress, Renderer};
+use illum_trace::{CameraRays, Geometry};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/cornell").join(name)

@@ -6,8 +6,9 @@ use std::path::Path;
 use illum_core::{Color, Mat4, Mesh, Vec3, shapes};
 use illum_lighting::{Light, Material};
 use illum_pathtrace::{Accumulator, OptionsError, PathTracer, Region};
-use illum_raytrace::{Geometry, Whitted};
+use illum_raytrace::Whitted;
 use illum_scene::{NamedMaterial, NoProgress, Object, Renderer, Scene};
+use illum_trace::Geometry;
 
 fn scene_file(name: &str, width: u32, height: u32) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes").join(name);

@@ -17,9 +17,10 @@
 use illum_accel::{Bvh, Ray};
 use illum_core::{Color, Image};
 use illum_lighting::{Light, Material, Viewer, illuminate};
-use illum_raytrace::optics::split;
-use illum_raytrace::{CameraRays, Geometry, MAX_DEPTH, MAX_SAMPLES_PER_SIDE, OptionsError, SurfaceHit};
+use illum_raytrace::{MAX_DEPTH, MAX_SAMPLES_PER_SIDE, OptionsError};
 use illum_scene::{Progress, Renderer, Scene};
+use illum_trace::optics::split;
+use illum_trace::{CameraRays, Geometry, SurfaceHit};
 use rayon::prelude::*;
 
 use crate::solution::Solution;

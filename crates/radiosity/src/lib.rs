@@ -162,7 +162,7 @@ fn view_independent(mesh: &RadiosityMesh, solution: &ElementSolution) -> Solutio
 /// Web Worker). With the progressive solver each [`SolveSteps::step`] shoots for about the time
 /// it is given, and [`SolveSteps::solution`] is the partial solution with its ambient term;
 /// the step after convergence refines (as one step). The full solvers take one step. Stepped
-/// to the end the solution is [`solve`]'s bit for bit: the same shots in the same order, however
+/// to the end the solution is [`solve`](fn@solve)'s bit for bit: the same shots in the same order, however
 /// they are grouped into steps.
 #[derive(Debug)]
 pub struct SolveSteps {

@@ -23,7 +23,7 @@ use std::f32::consts::PI;
 
 use illum_accel::{Bvh, Ray};
 use illum_core::Vec3;
-use illum_raytrace::offset_origin;
+use illum_trace::offset_origin;
 
 use crate::error::RadiosityError;
 use crate::mesh::Polygon;

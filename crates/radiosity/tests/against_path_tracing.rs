@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 use illum_core::{Color, Image};
 use illum_pathtrace::PathTracer;
 use illum_radiosity::{RadiosityOptions, SolutionRenderer, solve};
-use illum_raytrace::{CameraRays, Geometry};
 use illum_scene::{NoProgress, Renderer, Scene};
+use illum_trace::{CameraRays, Geometry};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../pathtrace/tests/data/cornell").join(name)

@@ -10,8 +10,9 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use illum_raytrace::{Geometry, Whitted};
+use illum_raytrace::Whitted;
 use illum_scene::NoProgress;
+use illum_trace::Geometry;
 
 struct Args {
     scene: PathBuf,

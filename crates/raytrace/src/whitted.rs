@@ -11,10 +11,9 @@ use illum_lighting::{Attenuation, Light, Viewer, illuminate};
 use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
 
-use crate::camera::CameraRays;
-use crate::geometry::{Geometry, SurfaceHit, offset_origin};
-use crate::optics::{Fresnel, split};
-use crate::rng::SampleRng;
+use illum_trace::optics::{Fresnel, split};
+use illum_trace::rng::SampleRng;
+use illum_trace::{CameraRays, Geometry, SurfaceHit, TraceStats, offset_origin};
 
 /// The deepest ray tree [`Whitted::max_depth`] may ask for.
 pub const MAX_DEPTH: u32 = 64;
@@ -70,7 +69,7 @@ pub enum OptionsError {
 /// ambient is not shadowed. Then, while the tree is shallower than `max_depth` and a child's
 /// weight (the product of the k's along its path) is at least `min_contribution`, the reflected
 /// ray adds k_r times what it sees and the transmitted ray k_t times what it sees (see
-/// [`crate::optics::split`] for the weights and directions). Rays that leave the scene see the
+/// [`illum_trace::optics::split`] for the weights and directions). Rays that leave the scene see the
 /// background colour.
 ///
 /// Shadow rays are stopped by opaque surfaces and, with `transparent_shadows`, dimmed by the
@@ -116,25 +115,6 @@ impl Default for Whitted {
             fresnel: Fresnel::PerMaterial,
             area_light_samples: 16,
         }
-    }
-}
-
-/// Ray counts of one render.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct TraceStats {
-    /// Eye rays.
-    pub primary_rays: u64,
-    /// Reflected and transmitted rays.
-    pub secondary_rays: u64,
-    /// Shadow rays, to point lights and to area-light samples.
-    pub shadow_rays: u64,
-}
-
-impl TraceStats {
-    /// All rays cast.
-    #[must_use]
-    pub fn total(&self) -> u64 {
-        self.primary_rays + self.secondary_rays + self.shadow_rays
     }
 }
 

@@ -9,8 +9,9 @@ mod common;
 use common::{add, clear, emitter, ortho_scene, quad};
 use illum_core::{Color, Mat4, Vec3, shapes};
 use illum_lighting::{Light, Material};
-use illum_raytrace::{CameraRays, Fresnel, Whitted};
+use illum_raytrace::Whitted;
 use illum_scene::{Analytic, NoProgress, Renderer};
+use illum_trace::{CameraRays, Fresnel};
 
 fn tracer(max_depth: u32) -> Whitted {
     Whitted { max_depth, fresnel: Fresnel::Never, ..Whitted::default() }

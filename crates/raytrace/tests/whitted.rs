@@ -8,8 +8,9 @@ use common::{add, clear, emitter, ortho_scene, quad};
 use illum_core::{Color, Image, Mat4, Mesh, Vec3, shapes};
 use illum_lighting::{Light, Material};
 use illum_raster::Rasterizer;
-use illum_raytrace::{Fresnel, Geometry, OptionsError, Whitted};
+use illum_raytrace::{OptionsError, Whitted};
 use illum_scene::{NoProgress, Renderer, Scene};
+use illum_trace::{Fresnel, Geometry};
 
 fn scene_file(name: &str) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes").join(name);
