@@ -78,3 +78,38 @@ fn a_mirror_shows_the_radiosity_it_reflects_and_lights_add_highlights() {
     let lit = centre(&hybrid.render(&scene, &NoProgress));
     assert!(lit.r > c.r + 0.1, "{lit:?} against {c:?}");
 }
+
+#[test]
+fn without_diffuse_light_the_hybrid_is_the_whitted_tracer_bit_for_bit() {
+    // Specular-only materials, and the one emitter (which radiosity needs) under the floor,
+    // facing down, where no ray reaches it: the solution is black wherever a ray meets the
+    // scene, so the hybrid's local term is the local model's highlight alone, and its ray tree (reflection,
+    // refraction, Fresnel, shadows, strata) must be Whitted's own, to the bit.
+    let shiny = |mirror: f32| Material {
+        k_a: Color::BLACK,
+        k_d: Color::BLACK,
+        k_s: Color::splat(0.6),
+        shininess: 30.0,
+        mirror: Color::splat(mirror),
+        ..Material::default()
+    };
+    let glass = Material { transmittance: Color::splat(0.7), ior: 1.5, fresnel: true, ..shiny(0.1) };
+    let floor = rect(v(0., -1., 0.), v(3., 0., 0.), v(0., 0., -3.));
+    let tilted = rect(v(0.5, 0., -1.), v(0.5, 0., 0.3), v(0., 0.8, 0.));
+    let pane = rect(v(-0.5, 0., 0.), v(0.4, 0., 0.), v(0., 0.6, 0.2));
+    let hidden_lamp = rect(v(0., -2., 0.), v(0.5, 0., 0.), v(0., 0., 0.5));
+    let objects = vec![(floor, shiny(0.5)), (tilted, shiny(0.9)), (pane, glass), (hidden_lamp, diffuse(0.0, 1.0))];
+    let mut scene = scene_of(objects, v(0.3, 1.2, 3.0));
+    scene.lights = vec![Light::point(v(1., 2., 1.), Color::WHITE), Light::point(v(-2., 1., 2.), Color::splat(0.5))];
+    scene.render.width = 32;
+    scene.render.height = 24;
+    let solution = solve(&scene, &options(&scene), &NoProgress).unwrap();
+    let mut hybrid = HybridRenderer::new(&solution);
+    hybrid.samples_per_side = 2;
+    hybrid.max_depth = 4;
+    let ours = hybrid.render(&scene, &NoProgress);
+    let whitted = hybrid.whitted();
+    let theirs = whitted.render_with(&scene, &illum_trace::Geometry::meshes_only(&scene), &NoProgress).0;
+    assert!(ours.pixels.iter().any(|c| c.r > 0.05), "the scene shows highlights");
+    assert_eq!(ours.pixels, theirs.pixels);
+}

@@ -25,5 +25,6 @@
 mod whitted;
 
 pub use whitted::{
-    MAX_AREA_LIGHT_SAMPLES, MAX_DEPTH, MAX_SAMPLES_PER_SIDE, MAX_SHADOW_SURFACES, OptionsError, Whitted,
+    LocalModel, LocalTerm, MAX_AREA_LIGHT_SAMPLES, MAX_DEPTH, MAX_SAMPLES_PER_SIDE, MAX_SHADOW_SURFACES, OptionsError,
+    Whitted,
 };

@@ -1,13 +1,18 @@
 //! The Whitted ray tracer (Whitted 1980, "An Improved Illumination Model for Shaded Display";
 //! lecture 6.10): backward rays from the eye, the local model with shadow rays at each hit, and
 //! the binary tree of reflected and transmitted rays.
+//!
+//! The recursion is written once, here. What a hit shows by itself before its children are
+//! added is a hook, [`LocalTerm`]: Whitted's own is the local illumination model
+//! ([`LocalModel`]); the hybrid of radiosity and ray tracing (illum-radiosity) is this same tracer
+//! with the radiosity solution plus the highlights as its local term.
 
 use std::f32::consts::PI;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use illum_accel::Ray;
 use illum_core::{Color, Image};
-use illum_lighting::{Attenuation, Light, Viewer, illuminate};
+use illum_lighting::{Attenuation, Light, LightingModel, Viewer, illuminate};
 use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
 
@@ -57,6 +62,40 @@ pub enum OptionsError {
         /// The value asked for.
         value: f32,
     },
+}
+
+/// The local term of the ray tree: what a hit sends towards the viewer by itself, before the
+/// tree adds k_r times its reflected ray and k_t times its transmitted one.
+pub trait LocalTerm: Sync {
+    /// Whether [`LocalTerm::local`] reads its lights at `hit`: when false the tracer casts no
+    /// shadow rays there and passes no lights.
+    fn needs_lights(&self, hit: &SurfaceHit) -> bool {
+        let _ = hit;
+        true
+    }
+
+    /// The colour `hit`, met by `ray`, sends towards `viewer`, lit by `lights`: the scene's
+    /// lights, each dimmed by what its shadow ray crossed (a blocked one keeps its ambient
+    /// term), then one point light per area-light sample (see [`Whitted::render_with`]).
+    fn local(&self, hit: &SurfaceHit, ray: &Ray, viewer: &Viewer, lights: &[Light], lighting: &LightingModel) -> Color;
+}
+
+/// Whitted's local term: the local illumination model, [`illuminate`] (the function the
+/// rasterizer calls), with the hit's own material.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LocalModel;
+
+impl LocalTerm for LocalModel {
+    fn local(
+        &self,
+        hit: &SurfaceHit,
+        _ray: &Ray,
+        viewer: &Viewer,
+        lights: &[Light],
+        lighting: &LightingModel,
+    ) -> Color {
+        illuminate(hit.point, hit.lit_normal, &hit.material, lights, lighting, viewer)
+    }
 }
 
 /// The Whitted ray tracer and its options.
@@ -168,10 +207,7 @@ impl Whitted {
     /// dA, the radiance a Lambertian surface of reflectance k_d reflects (the rendering
     /// equation's direct term), and the same intensity lights the specular term.
     pub fn render_with(&self, scene: &Scene, geometry: &Geometry, progress: &dyn Progress) -> (Image, TraceStats) {
-        let (w, h) = (scene.render.width, scene.render.height);
-        progress.start(u64::from(h), "rows");
-        let (pixels, stats) = self.render_rows(scene, geometry, 0..h, progress);
-        (Image { width: w, height: h, pixels }, stats)
+        self.render_local(scene, geometry, &LocalModel, progress)
     }
 
     /// The pixels of rows `rows` (top row 0) of [`Whitted::render_with`]'s image, row after
@@ -184,12 +220,40 @@ impl Whitted {
         rows: std::ops::Range<u32>,
         progress: &dyn Progress,
     ) -> (Vec<Color>, TraceStats) {
+        self.render_rows_local(scene, geometry, &LocalModel, rows, progress)
+    }
+
+    /// [`Whitted::render_with`] with `local` as the ray tree's local term instead of
+    /// [`LocalModel`].
+    pub fn render_local<L: LocalTerm>(
+        &self,
+        scene: &Scene,
+        geometry: &Geometry,
+        local: &L,
+        progress: &dyn Progress,
+    ) -> (Image, TraceStats) {
+        let (w, h) = (scene.render.width, scene.render.height);
+        progress.start(u64::from(h), "rows");
+        let (pixels, stats) = self.render_rows_local(scene, geometry, local, 0..h, progress);
+        (Image { width: w, height: h, pixels }, stats)
+    }
+
+    /// [`Whitted::render_rows`] with `local` as the ray tree's local term.
+    pub fn render_rows_local<L: LocalTerm>(
+        &self,
+        scene: &Scene,
+        geometry: &Geometry,
+        local: &L,
+        rows: std::ops::Range<u32>,
+        progress: &dyn Progress,
+    ) -> (Vec<Color>, TraceStats) {
         let opts = self.clamped();
         let (w, h) = (scene.render.width, scene.render.height);
         let rows = rows.start.min(h)..rows.end.min(h);
         let tracer = Tracer {
             scene,
             geometry,
+            local,
             opts,
             rays: CameraRays::new(&scene.camera, w, h),
             eye: Viewer { position: scene.camera.eye, direction: scene.camera.towards_eye() },
@@ -229,9 +293,10 @@ struct Work {
 }
 
 /// Everything a ray needs, shared by all rows.
-struct Tracer<'a> {
+struct Tracer<'a, L> {
     scene: &'a Scene,
     geometry: &'a Geometry,
+    local: &'a L,
     opts: Whitted,
     rays: CameraRays,
     eye: Viewer,
@@ -239,7 +304,7 @@ struct Tracer<'a> {
     transparent_shadows: bool,
 }
 
-impl Tracer<'_> {
+impl<L: LocalTerm> Tracer<'_, L> {
     fn pixel(&self, x: u32, y: u32, work: &mut Work) -> Color {
         let n = self.opts.samples_per_side;
         let pixel = u64::from(y) * u64::from(self.scene.render.width) + u64::from(x);
@@ -276,7 +341,7 @@ impl Tracer<'_> {
             return self.scene.render.background;
         };
         let viewer = viewer.unwrap_or(self.eye);
-        let mut color = self.local(&hit, &viewer, rng, work);
+        let mut color = self.local(&hit, ray, &viewer, rng, work);
         let m = &hit.material;
         if depth >= self.opts.max_depth || (m.mirror.max_component() <= 0.0 && m.transmittance.max_component() <= 0.0) {
             return color;
@@ -299,11 +364,14 @@ impl Tracer<'_> {
         color
     }
 
-    /// The local model at `hit` with the lights the shadow rays reach.
-    fn local(&self, hit: &SurfaceHit, viewer: &Viewer, rng: &mut SampleRng, work: &mut Work) -> Color {
+    /// The local term at `hit` with the lights the shadow rays reach.
+    fn local(&self, hit: &SurfaceHit, ray: &Ray, viewer: &Viewer, rng: &mut SampleRng, work: &mut Work) -> Color {
         let scene = self.scene;
+        if !self.local.needs_lights(hit) {
+            return self.local.local(hit, ray, viewer, &[], &scene.lighting);
+        }
         if !self.opts.shadows && !self.area_lights {
-            return illuminate(hit.point, hit.lit_normal, &hit.material, &scene.lights, &scene.lighting, viewer);
+            return self.local.local(hit, ray, viewer, &scene.lights, &scene.lighting);
         }
         work.lights.clear();
         for light in &scene.lights {
@@ -321,7 +389,7 @@ impl Tracer<'_> {
         if self.area_lights {
             self.sample_area_lights(hit, rng, work);
         }
-        illuminate(hit.point, hit.lit_normal, &hit.material, &work.lights, &scene.lighting, viewer)
+        self.local.local(hit, ray, viewer, &work.lights, &scene.lighting)
     }
 
     /// Whether `light` can add diffuse or specular light at `hit` at all: outside a spot cone,
