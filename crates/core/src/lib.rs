@@ -4,7 +4,8 @@
 //! mistaken for a direction. [`vectors`] holds the lecture's reflection, halfway and refraction
 //! vectors (6.4), [`normals`] the three ways to get a normal (polygon, implicit, parametric) and
 //! vertex-normal averaging (6.5), [`mesh`] the indexed triangle mesh all backends consume, and
-//! [`shapes`] the lecture's tetrahedron-subdivision sphere (6.6) and other primitives.
+//! [`shapes`] the lecture's tetrahedron-subdivision sphere (6.6) and other primitives, and
+//! [`lanes`] the lane vector type of every backend's SIMD code.
 //!
 //! ```
 //! use illum_core::{vectors::reflection, Vec3};
@@ -17,6 +18,7 @@
 pub mod clock;
 pub mod color;
 pub mod image;
+pub mod lanes;
 pub mod mesh;
 pub mod normals;
 pub mod shapes;

@@ -19,61 +19,9 @@ use crate::{Incidence, Light, LightingModel, Material, Viewer};
 
 type Lanes = [f32; LANES];
 
-/// [`LANES`] vectors, one lane per component: positions or normals of the points lit together.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Vec3Lanes {
-    /// The x components.
-    pub x: [f32; LANES],
-    /// The y components.
-    pub y: [f32; LANES],
-    /// The z components.
-    pub z: [f32; LANES],
-}
-
-impl Vec3Lanes {
-    /// `v` in every lane.
-    #[must_use]
-    pub fn splat(v: Vec3) -> Vec3Lanes {
-        Vec3Lanes { x: [v.x; LANES], y: [v.y; LANES], z: [v.z; LANES] }
-    }
-
-    /// Lane `j` as a vector.
-    #[must_use]
-    pub fn lane(&self, j: usize) -> Vec3 {
-        Vec3::new(self.x[j], self.y[j], self.z[j])
-    }
-
-    /// Each lane's `Vec3::normalize_or_zero`, bit for bit: v / |v|, or zero where 1/|v| is not
-    /// a positive finite number.
-    #[must_use]
-    pub fn normalize_or_zero(&self) -> Vec3Lanes {
-        self.normalize_or(&Vec3Lanes::default())
-    }
-
-    /// Each lane's `Vec3::normalize_or(fallback)` (glam: the reciprocal length, then a product).
-    #[inline(always)]
-    fn normalize_or(&self, fallback: &Vec3Lanes) -> Vec3Lanes {
-        let rcp: Lanes = std::array::from_fn(|j| 1.0 / dot(self, self)[j].sqrt());
-        let ok: [bool; LANES] = std::array::from_fn(|j| rcp[j].is_finite() && rcp[j] > 0.0);
-        Vec3Lanes {
-            x: std::array::from_fn(|j| if ok[j] { self.x[j] * rcp[j] } else { fallback.x[j] }),
-            y: std::array::from_fn(|j| if ok[j] { self.y[j] * rcp[j] } else { fallback.y[j] }),
-            z: std::array::from_fn(|j| if ok[j] { self.z[j] * rcp[j] } else { fallback.z[j] }),
-        }
-    }
-
-    /// Minus every lane (exact).
-    #[must_use]
-    pub fn neg(&self) -> Vec3Lanes {
-        Vec3Lanes { x: self.x.map(|c| -c), y: self.y.map(|c| -c), z: self.z.map(|c| -c) }
-    }
-}
-
-/// `Vec3::dot` in every lane: (a.x b.x + a.y b.y) + a.z b.z.
-#[inline(always)]
-fn dot(a: &Vec3Lanes, b: &Vec3Lanes) -> Lanes {
-    std::array::from_fn(|j| (a.x[j] * b.x[j] + a.y[j] * b.y[j]) + a.z[j] * b.z[j])
-}
+/// [`LANES`] vectors, one lane per component: positions or normals of the points lit together
+/// (the one lane vector type, `illum_core::lanes`).
+pub type Vec3Lanes = illum_core::lanes::Vec3Lanes<LANES>;
 
 /// Where a light is, with what of it is the same at every point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -191,7 +139,7 @@ impl LaneLighting {
                         y: std::array::from_fn(|j| position.y - p.y[j]),
                         z: std::array::from_fn(|j| position.z - p.z[j]),
                     };
-                    let d: Lanes = dot(&to_light, &to_light).map(f32::sqrt);
+                    let d: Lanes = to_light.dot(&to_light).map(f32::sqrt);
                     let dm: Lanes = d.map(|d| d.max(f32::MIN_POSITIVE));
                     let l = Vec3Lanes {
                         x: std::array::from_fn(|j| to_light.x[j] / dm[j]),
@@ -201,13 +149,13 @@ impl LaneLighting {
                     let attenuation: Lanes = d.map(|d| t.light.attenuation.factor(d));
                     let scale: Lanes = match t.light.spot {
                         None => std::array::from_fn(|j| attenuation[j] * 1.0),
-                        Some(s) => std::array::from_fn(|j| attenuation[j] * s.factor(-l.lane(j))),
+                        Some(s) => std::array::from_fn(|j| attenuation[j] * s.factor(-l.get(j))),
                     };
                     (l, scale, None)
                 }
             };
             let ambient_scale: Lanes = if model.attenuate_ambient { scale } else { [1.0; LANES] };
-            let ldn = dot(&l, n);
+            let ldn = l.dot(n);
             // All ones where the light reaches lane j, zero where its diffuse and specular
             // terms are exactly zero: `keep` then selects the term or +0 bit for bit.
             let lit: [u32; LANES] = std::array::from_fn(|j| {
@@ -233,9 +181,9 @@ impl LaneLighting {
                         y: std::array::from_fn(|j| twice[j] * n.y[j] - l.y[j]),
                         z: std::array::from_fn(|j| twice[j] * n.z[j] - l.z[j]),
                     };
-                    dot(&r, &v)
+                    r.dot(&v)
                 }
-                (Specular::BlinnPhong, Some(h)) => dot(n, &Vec3Lanes::splat(h)),
+                (Specular::BlinnPhong, Some(h)) => n.dot(&Vec3Lanes::splat(h)),
                 (Specular::BlinnPhong, None) => {
                     // h = (l + v) / |l + v|, or n where that fails (halfway()).
                     let sum = Vec3Lanes {
@@ -243,7 +191,7 @@ impl LaneLighting {
                         y: std::array::from_fn(|j| l.y[j] + v.y[j]),
                         z: std::array::from_fn(|j| l.z[j] + v.z[j]),
                     };
-                    dot(n, &sum.normalize_or(n))
+                    n.dot(&sum.normalize_or(n))
                 }
             };
             let c = c.map(|x| x.max(0.0));
@@ -375,7 +323,7 @@ mod tests {
             let (b8, s8) = fast.parts(&p, &n);
             let c8 = fast.illuminate(&p, &n);
             for j in 0..LANES {
-                let (pj, nj) = (p.lane(j), n.lane(j));
+                let (pj, nj) = (p.get(j), n.get(j));
                 let (b, s) = illuminate_parts_prepared(pj, nj, &m, &prepared, &model, &viewer);
                 assert_eq!(bits(b8[j]), bits(b), "case {case} lane {j}: primary sum");
                 assert_eq!(bits(s8[j]), bits(s), "case {case} lane {j}: specular sum");
@@ -426,7 +374,7 @@ mod tests {
             let lanes = Vec3Lanes { x: v.map(|v| v.x), y: v.map(|v| v.y), z: v.map(|v| v.z) };
             let n = lanes.normalize_or_zero();
             for (j, v) in v.iter().enumerate() {
-                assert_eq!(n.lane(j).to_array().map(f32::to_bits), v.normalize_or_zero().to_array().map(f32::to_bits));
+                assert_eq!(n.get(j).to_array().map(f32::to_bits), v.normalize_or_zero().to_array().map(f32::to_bits));
             }
         }
     }
@@ -442,7 +390,7 @@ mod tests {
         let p = Vec3Lanes { x: std::array::from_fn(|j| j as f32 * 0.25), ..Vec3Lanes::default() };
         let c = LaneLighting::new(&m, &prepared, &model, &viewer).illuminate(&p, &Vec3Lanes::splat(Vec3::Z));
         for (j, c) in c.iter().enumerate() {
-            assert_eq!(*c, illuminate(p.lane(j), Vec3::Z, &m, &[light], &model, &viewer));
+            assert_eq!(*c, illuminate(p.get(j), Vec3::Z, &m, &[light], &model, &viewer));
         }
         // At the origin l = n: 0.2·0.2 global + 0.8 diffuse.
         assert!((c[0].r - 0.84).abs() < 1e-6);

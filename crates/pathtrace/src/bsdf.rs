@@ -13,7 +13,7 @@ use illum_lighting::Material;
 use illum_trace::optics::{SpecularSplit, split};
 use illum_trace::{LANES, SurfaceHit, SurfaceLanes};
 
-use crate::lanes::{Lf, V3, dot, lanes_of, mask_of, max0, on, select};
+use crate::lanes::{Lf, V3, lanes_of, mask_of, max0, on, select};
 use crate::sampling::{cosine_hemisphere, phong_lobe, phong_lobe_pdf};
 
 /// The scattering at one hit, seen from its outgoing direction `wo` (unit, away from the
@@ -248,7 +248,7 @@ impl Bsdfs {
         let b = self;
         let ns = V3 { x: hits.shading_normal[0], y: hits.shading_normal[1], z: hits.shading_normal[2] };
         let ng = V3 { x: hits.geometric_normal[0], y: hits.geometric_normal[1], z: hits.geometric_normal[2] };
-        let facing = dot(&ns, wo);
+        let facing = ns.dot(wo);
         let mut weights = [[0.0f32; LANES]; 4];
         for i in 0..LANES {
             // A shading normal facing away from wo would flip the lobes: use the face instead.
@@ -312,13 +312,13 @@ impl Bsdfs {
     /// max(0, cos θ) of `wi` against the shading normal, the cosine of the rendering equation.
     #[inline(always)]
     pub(crate) fn cos_theta(&self, wi: &V3) -> Lf {
-        dot(wi, &self.n).map(max0)
+        wi.dot(&self.n).map(max0)
     }
 
     /// The smooth part f(wo, wi) (the Dirac lobes are zero almost everywhere), in every lane.
     #[inline(always)]
     pub(crate) fn eval(&self, wi: &V3) -> V3 {
-        let (cn, cg) = (dot(wi, &self.n), dot(wi, &self.ng));
+        let (cn, cg) = (wi.dot(&self.n), wi.dot(&self.ng));
         let mut f = V3::ZERO;
         for i in 0..LANES {
             let above = (cn[i] > 0.0) & (cg[i] > 0.0);
@@ -327,7 +327,7 @@ impl Bsdfs {
             f.z[i] = if above { self.k_d.z[i] * FRAC_1_PI } else { 0.0 };
         }
         if self.glossy != 0 {
-            let c = dot(&self.r, wi);
+            let c = self.r.dot(wi);
             for i in lanes_of(self.glossy).filter(|&i| cn[i] > 0.0 && cg[i] > 0.0 && c[i] > 0.0) {
                 let e = self.exponent[i];
                 let g = (e + 2.0) / TAU * c[i].powf(e);
@@ -341,7 +341,7 @@ impl Bsdfs {
     /// lane.
     #[inline(always)]
     pub(crate) fn pdf(&self, wi: &V3) -> Lf {
-        let (cn, cg) = (dot(wi, &self.n), dot(wi, &self.ng));
+        let (cn, cg) = (wi.dot(&self.n), wi.dot(&self.ng));
         let mut pdf = [0.0; LANES];
         for i in 0..LANES {
             let above = (cn[i] > 0.0) & (cg[i] > 0.0);
@@ -349,7 +349,7 @@ impl Bsdfs {
             pdf[i] = if above { self.p[0][i] * (cn[i] * FRAC_1_PI) } else { 0.0 };
         }
         if self.glossy != 0 {
-            let c = dot(&self.r, wi);
+            let c = self.r.dot(wi);
             for i in lanes_of(self.glossy).filter(|&i| cn[i] > 0.0 && cg[i] > 0.0) {
                 pdf[i] += self.p[1][i] * phong_lobe_pdf(c[i], self.exponent[i]);
             }
@@ -378,7 +378,7 @@ impl Bsdfs {
         let transmitted = mask & !smooth & !mirror;
         let pdf = self.pdf(&s.wi);
         let f = self.eval(&s.wi);
-        let cn = dot(&s.wi, &self.n);
+        let cn = s.wi.dot(&self.n);
         // In two plain loops (one loop with the three divisions and if/else-if chains stayed
         // scalar): the smooth weight f·cos θ/pdf and the Dirac weights k/p, then the choice by
         // bit selects.

@@ -18,7 +18,7 @@ use rayon::prelude::*;
 
 use crate::accumulator::{Accumulator, Region};
 use crate::bsdf::Bsdfs;
-use crate::lanes::{Lf, V3, dot, lanes_of, mask_of, offset_origins, on, positive, select};
+use crate::lanes::{Lf, V3, lanes_of, mask_of, offset_origins, on, positive, select};
 use crate::sampling::power_heuristic;
 
 /// The most samples per pixel [`PathTracer::spp`] may ask for in one run.
@@ -800,7 +800,7 @@ impl Walker<'_> {
                 );
             }
             let target = offset_origins(&on_light, &side);
-            let d2 = dot(&to_light, &to_light);
+            let d2 = to_light.dot(&to_light);
             let mut wi = V3::ZERO;
             for i in 0..LANES {
                 let r = d2[i].sqrt();
@@ -808,7 +808,7 @@ impl Walker<'_> {
                 wi.y[i] = to_light.y[i] / r;
                 wi.z[i] = to_light.z[i] / r;
             }
-            let cos_e = dot(&wi, &normal).map(f32::abs);
+            let cos_e = wi.dot(&normal).map(f32::abs);
             let f = bsdf.eval(&wi);
             let pdf = bsdf.pdf(&wi);
             let cos = bsdf.cos_theta(&wi);
@@ -858,7 +858,7 @@ impl Walker<'_> {
 /// [`offset_origin`] towards the side each goes into (`SurfaceHit::spawn`), in every lane.
 #[inline(always)]
 fn spawn_origins(p: &V3, n: &V3, wi: &V3) -> V3 {
-    let side = dot(n, wi);
+    let side = n.dot(wi);
     let mut toward = V3::ZERO;
     for i in 0..LANES {
         let k = if side[i] < 0.0 { -1.0 } else { 1.0 };

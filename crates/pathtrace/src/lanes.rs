@@ -10,60 +10,14 @@
 
 #![allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
 
-use illum_core::{Color, Vec3};
 use illum_trace::LANES;
 
 /// One `f32` per lane.
 pub(crate) type Lf = [f32; LANES];
 
-/// A 3-vector (or a colour, r g b) per lane, by component.
-#[derive(Clone, Copy, Debug, PartialEq)]
-// 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
-#[repr(align(64))]
-pub(crate) struct V3 {
-    pub(crate) x: Lf,
-    pub(crate) y: Lf,
-    pub(crate) z: Lf,
-}
-
-impl Default for V3 {
-    fn default() -> V3 {
-        V3::ZERO
-    }
-}
-
-impl V3 {
-    /// Zero in every lane.
-    pub(crate) const ZERO: V3 = V3 { x: [0.0; LANES], y: [0.0; LANES], z: [0.0; LANES] };
-
-    /// Lane `i` as a vector.
-    #[inline(always)]
-    pub(crate) fn get(&self, i: usize) -> Vec3 {
-        Vec3::new(self.x[i], self.y[i], self.z[i])
-    }
-
-    /// Sets lane `i`.
-    #[inline(always)]
-    pub(crate) fn set(&mut self, i: usize, v: Vec3) {
-        self.x[i] = v.x;
-        self.y[i] = v.y;
-        self.z[i] = v.z;
-    }
-
-    /// Lane `i` as a colour.
-    #[inline(always)]
-    pub(crate) fn color(&self, i: usize) -> Color {
-        Color::new(self.x[i], self.y[i], self.z[i])
-    }
-
-    /// Sets lane `i` to a colour.
-    #[inline(always)]
-    pub(crate) fn set_color(&mut self, i: usize, c: Color) {
-        self.x[i] = c.r;
-        self.y[i] = c.g;
-        self.z[i] = c.b;
-    }
-}
+/// A 3-vector (or a colour, r g b) per lane, by component: the one lane vector type,
+/// `illum_core::lanes`, at sixteen lanes.
+pub(crate) type V3 = illum_core::lanes::Vec3Lanes<LANES>;
 
 /// Whether lane `i` of `mask` is set.
 #[inline(always)]
@@ -103,16 +57,6 @@ pub(crate) fn mask_of(f: impl Fn(usize) -> bool) -> u16 {
         b[i] = f(i);
     }
     illum_accel::pack_lanes(&b)
-}
-
-/// Per lane, `a · b` (x·x + y·y + z·z, in that order, as glam's `dot`).
-#[inline(always)]
-pub(crate) fn dot(a: &V3, b: &V3) -> Lf {
-    let mut r = [0.0; LANES];
-    for i in 0..LANES {
-        r[i] = a.x[i] * b.x[i] + a.y[i] * b.y[i] + a.z[i] * b.z[i];
-    }
-    r
 }
 
 /// `x.max(0.0)` as a select: NaN gives 0, as for `f32::max`, and −0 stays −0 (where
@@ -162,6 +106,7 @@ pub(crate) fn offset_origins(p: &V3, n: &V3) -> V3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use illum_core::Color;
 
     #[test]
     fn the_select_forms_are_the_library_maxima() {
