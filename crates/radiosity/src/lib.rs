@@ -103,7 +103,8 @@ pub struct RadiosityOptions {
 impl RadiosityOptions {
     /// Defaults for `scene` at about `n_elements` elements before refinement
     /// ([`MeshOptions::for_scene`]): ray-cast form factors with the exact polygon estimator,
-    /// Gauss–Seidel to a residual of 1 %, refinement of two levels at threshold 0.5.
+    /// Gauss–Seidel to a relative error of at most 0.1 % ([`solve::DEFAULT_TOLERANCE`]),
+    /// refinement of two levels at threshold 0.5.
     #[must_use]
     pub fn for_scene(scene: &Scene, n_elements: usize) -> RadiosityOptions {
         RadiosityOptions::with_mesh(MeshOptions::for_scene(scene, n_elements))
@@ -219,7 +220,7 @@ impl SolveSteps {
         }
         let mut solution = match &self.shooting {
             Some(shooting) => {
-                let solution = shooting.solution(&self.mesh);
+                let solution = shooting.finish(&self.mesh, &self.ff, &AtomicBool::new(false));
                 if let Some(e) = solution.element_radiosity.iter().position(|c| !c.is_finite()) {
                     return Err(RadiosityError::NotFinite { solver: Solver::Progressive.name(), element: e });
                 }
@@ -234,8 +235,14 @@ impl SolveSteps {
             )?,
         };
         if let Some(r) = &self.options.refine {
-            let near = self.options.solve.near_field && solution.solver != Solver::Progressive;
-            refine::refine(&mut self.mesh, &self.ff, &mut solution, r, near, &illum_scene::NoProgress);
+            refine::refine(
+                &mut self.mesh,
+                &self.ff,
+                &mut solution,
+                r,
+                self.options.solve.near_field,
+                &illum_scene::NoProgress,
+            );
         }
         self.done = Some(solution);
         Ok(true)
@@ -268,7 +275,7 @@ impl SolveSteps {
                     ambient: Color::BLACK,
                     solver: self.options.solve.solver,
                     iterations: 0,
-                    residual: 1.0,
+                    residual: f32::INFINITY,
                     converged: false,
                     form_factors: 0,
                     form_factor_seconds: 0.0,
@@ -306,8 +313,7 @@ pub fn solve_elements(
     if let Some(r) = &options.refine
         && !stop.load(std::sync::atomic::Ordering::Relaxed)
     {
-        let near = options.solve.near_field && solution.solver != Solver::Progressive;
-        n_split = refine::refine_until(&mut mesh, &ff, &mut solution, r, near, progress, stop);
+        n_split = refine::refine_until(&mut mesh, &ff, &mut solution, r, options.solve.near_field, progress, stop);
     }
     Ok(Solved { mesh, solution, n_split })
 }

@@ -14,7 +14,7 @@
 //! | 16 | u32 | patches |
 //! | 20 | u32 | elements |
 //! | 24 | u32 | iterations |
-//! | 28 | f32 | residual reached |
+//! | 28 | f32 | bound on the relative error reached (+∞ before there was one) |
 //! | 32 | u32 | converged: 0 or 1 |
 //! | 36 | u32 | V, vertices (≤ 2²⁸) |
 //! | 40 | u32 | T, triangles (≤ 2²⁸) |
@@ -60,9 +60,9 @@ pub struct SolutionInfo {
     pub n_elements: u32,
     /// Sweeps or shots made.
     pub iterations: u32,
-    /// The residual reached.
+    /// The bound on the relative error reached ([`crate::solve`]; +∞ before there was one).
     pub residual: f32,
-    /// Whether the residual reached the tolerance (false for an interrupted solve).
+    /// Whether the bound reached the tolerance (false for an interrupted solve).
     pub converged: bool,
 }
 
@@ -151,8 +151,8 @@ impl Solution {
             s => return Err(bad(12, format!("unknown solver code {s} (0, 1 or 2)"))),
         };
         let residual = f32_at(28);
-        if !(residual.is_finite() && residual >= 0.0) {
-            return Err(bad(28, format!("residual {residual} is not a finite number ≥ 0")));
+        if residual.is_nan() || residual < 0.0 {
+            return Err(bad(28, format!("error bound {residual} is not a number ≥ 0")));
         }
         let converged = match u32_at(32) {
             0 => false,

@@ -8,17 +8,25 @@
 //!
 //! - **Jacobi** and **Gauss–Seidel** on the full system: every element's row F_ep is computed
 //!   and kept (sparse), the patch system (F_pq the average of its elements' rows,
-//!   [`crate::formfactor::patch_rows`]) is iterated from B = E until its residual
-//!   ‖E + ρFB − B‖ / ‖B‖ (area-weighted 1-norms over patches and channels) is at most the
-//!   tolerance, then each element gathers B_e = E_e + ρ_e Σ_p F_ep B_p. Memory grows with
-//!   elements × patches.
+//!   [`crate::formfactor::patch_rows`]) is iterated from B = E until the bound on its error
+//!   (the a-posteriori bound of a contraction, [`error_bound`]: ‖B* − B_k‖∞ ≤ q / (1 − q) ·
+//!   ‖B_k − B_(k−1)‖∞ with q the largest row sum of ρF, at most ρ_max), over the largest
+//!   reflected radiosity B − E, is at most the tolerance in every channel; then each element
+//!   gathers B_e = E_e + ρ_e Σ_p F_ep B_p (whose error is at most the patches'). Memory grows
+//!   with elements × patches. (A residual ‖E + ρFB − B‖ is not an error: it leaves one of
+//!   about ρ/(1 − ρ) times itself, 4× in a furnace of ρ = 0.8, issue 21.)
 //! - **Progressive refinement** (Cohen, Chen, Wallace and Greenberg 1988, "A Progressive
 //!   Refinement Approach to Fast Radiosity Image Generation"): the patch with the most unshot
 //!   power A_p ΔB_p shoots it to every element (one column of form factors, never stored), each
-//!   element's gain adds to its patch's unshot radiosity, until the unshot power is at most the
-//!   tolerance times the emitted power. Partial solutions are displayed with the paper's
-//!   ambient term: ambient = R Σ_p A_p ΔB_p / Σ_p A_p with R = 1 / (1 − ρ_avg) and ρ_avg the
-//!   area-weighted mean reflectance, each element showing B_e + ρ_e · ambient.
+//!   element's gain adds to its patch's unshot radiosity, until the bound on the power still
+//!   missing, U ρ_max / (1 − ρ_max) with U the unshot power Σ_p A_p ΔB_p, is at most the
+//!   tolerance times the reflected power Σ_p A_p (B_p − E_p) in every channel (the same bound,
+//!   in area-weighted 1-norms: shooting power Φ reflects at most ρ_max Φ). Partial solutions
+//!   are displayed with the paper's ambient term: ambient = R Σ_p A_p ΔB_p / Σ_p A_p with
+//!   R = 1 / (1 − ρ_avg) and ρ_avg the area-weighted mean reflectance, each element showing
+//!   B_e + ρ_e · ambient. It spreads the missing light evenly, so it over-brightens what sees
+//!   little of it (the Cornell box's short block's front face by 18 % at a 1 % unshot power,
+//!   issue 21): a converged solution has no ambient term, its error being the bound's.
 //!
 //! **Near field.** Gathering from a patch's average radiosity is what makes substructuring
 //! cheap, and it is accurate where the patch is far; next to it (a floor under the face of a
@@ -27,12 +35,15 @@
 //! to a patch whose centre lies within two of its radii by links to that patch's elements,
 //! with their gathered radiosities (one Jacobi step at element level; a two-level version of
 //! the hierarchy of Hanrahan, Salzman and Aupperle 1991), for patches of at most
-//! [`MAX_NEAR_ELEMENTS`] elements.
+//! [`MAX_NEAR_ELEMENTS`] elements. Shooting makes the same mistake (a patch shoots its
+//! average), and once it ends gets the same step as a correction ([`Shooting::finish`]):
+//! without it the Cornell box's short block's side and front faces came out 10 % below and
+//! 7 % above the full solution at any tolerance (issue 21).
 //!
 //! Both report through [`illum_scene::Progress`]: the full solvers count element rows, the
-//! progressive one the way to the tolerance on a log scale (1000 units: ln r / ln tolerance),
-//! since the unshot power falls about geometrically. All three stop early, with the current
-//! solution, when the stop flag is raised between iterations.
+//! progressive one the way to the tolerance on a log scale (1000 units: ln r / ln tolerance,
+//! r its error bound), since the unshot power falls about geometrically. All three stop early,
+//! with the current solution, when the stop flag is raised between iterations.
 
 use illum_core::clock::Instant;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -77,19 +88,25 @@ impl Solver {
     }
 }
 
+/// The default tolerance: a relative error of at most 0.1 % (of the largest reflected
+/// radiosity, full solvers; of the reflected power, progressive refinement).
+pub const DEFAULT_TOLERANCE: f32 = 1e-3;
+
 /// How to solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolveOptions {
     /// The solver.
     pub solver: Solver,
-    /// Stop at this residual (see the module documentation for each solver's), in (0, 1).
+    /// Stop once the bound on the relative error is at most this (see the module documentation
+    /// for each solver's), in (0, 1).
     pub tolerance: f32,
     /// Stop after this many iterations (sweeps, or shots) at most, converged or not.
     pub max_iterations: u32,
-    /// Progressive refinement: add Cohen et al.'s ambient term to the displayed radiosities.
+    /// Progressive refinement: add Cohen et al.'s ambient term to the displayed radiosities of
+    /// a partial solution.
     pub ambient: bool,
-    /// Full solvers with ray casting: gather from the elements of nearby patches instead of
-    /// their averages (see the module documentation).
+    /// With ray casting: gather from the elements of nearby patches instead of their averages,
+    /// or correct the shots of progressive refinement alike (see the module documentation).
     pub near_field: bool,
 }
 
@@ -97,7 +114,7 @@ impl Default for SolveOptions {
     fn default() -> SolveOptions {
         SolveOptions {
             solver: Solver::GaussSeidel,
-            tolerance: 0.01,
+            tolerance: DEFAULT_TOLERANCE,
             max_iterations: 100_000,
             ambient: true,
             near_field: true,
@@ -111,7 +128,7 @@ impl SolveOptions {
             return Err(RadiosityError::BadOption {
                 name: "tolerance",
                 value: self.tolerance.to_string(),
-                expected: "a residual in (0, 1)",
+                expected: "a relative error in (0, 1)",
             });
         }
         Ok(())
@@ -131,7 +148,7 @@ pub struct ElementSolution {
     pub solver: Solver,
     /// Sweeps (Jacobi, Gauss–Seidel) or shots (progressive) made.
     pub iterations: u32,
-    /// The residual reached.
+    /// The bound on the relative error reached (see the module documentation).
     pub residual: f32,
     /// Whether it reached the tolerance.
     pub converged: bool,
@@ -222,6 +239,46 @@ pub(crate) fn near_field(
         .collect()
 }
 
+/// Progressive refinement's near-field pass (see the module documentation). Every shot from a
+/// near patch q reached element `e` as if q were uniform at its average B_q; with the links
+/// g_et to q's elements t, the full solvers' near-field gather ρ_e Σ_t g_et B_t in place of
+/// ρ_e F_eq B_q is, with F_eq ≈ Σ_t g_et, the correction B_e += ρ_e Σ_t g_et (B_t − B_q),
+/// which needs no stored row (and is zero where q is uniform, whatever the links' sum). Returns
+/// the new element values `values`; once `stop` is raised the rest keep theirs. Without
+/// element links (the hemicube) the values unchanged.
+pub(crate) fn near_field_shot(
+    mesh: &RadiosityMesh,
+    ff: &FormFactors,
+    values: &[Color],
+    patch_radiosity: &[Color],
+    stop: &AtomicBool,
+) -> Vec<Color> {
+    let mut elements_of = vec![Vec::new(); mesh.patches.len()];
+    for (e, el) in mesh.elements.iter().enumerate() {
+        elements_of[el.patch as usize].push(e);
+    }
+    (0..mesh.elements.len())
+        .into_par_iter()
+        .map(|e| {
+            if stop.load(Ordering::Relaxed) {
+                return values[e];
+            }
+            let mut sum = Color::BLACK;
+            for (q, targets) in elements_of.iter().enumerate() {
+                let n = targets.len();
+                if !(n > 1 && n <= MAX_NEAR_ELEMENTS && is_near(mesh, e, q)) {
+                    continue;
+                }
+                let Some(links) = ff.element_links(mesh, e, q, targets) else { continue };
+                for (&t, &g) in targets.iter().zip(&links) {
+                    sum += (values[t] + patch_radiosity[q] * -1.0) * g;
+                }
+            }
+            values[e] + mesh.element_surface(e).rho * sum
+        })
+        .collect()
+}
+
 /// Solves `mesh` with `ff`, stopping early (with what it has) when `stop` is raised.
 ///
 /// # Errors
@@ -243,12 +300,55 @@ pub fn solve_mesh(
     }
     let solution = match options.solver {
         Solver::Jacobi | Solver::GaussSeidel => solve_full(mesh, ff, options, progress, stop)?,
-        Solver::Progressive => solve_progressive(mesh, ff, options, emitted, progress, stop),
+        Solver::Progressive => solve_progressive(mesh, ff, options, progress, stop),
     };
     if let Some(e) = solution.element_radiosity.iter().position(|c| !c.is_finite()) {
         return Err(RadiosityError::NotFinite { solver: options.solver.name(), element: e });
     }
     Ok(solution)
+}
+
+/// The a-posteriori error bound of a contraction: if one step of the iteration x ↦ T x
+/// contracts the ∞-norm by q < 1 (‖T x − T y‖ ≤ q ‖x − y‖), the fixed point x* satisfies
+/// ‖x* − x_k‖ ≤ q / (1 − q) · ‖x_k − x_(k−1)‖ (Banach's fixed-point theorem, the a-posteriori
+/// estimate; Kreyszig 1978, *Introductory Functional Analysis with Applications*, Theorem
+/// 5.1-3 and (5.1-7)), per channel, `step` being ‖x_k − x_(k−1)‖∞; infinite where q ≥ 1.
+///
+/// For B = E + M B with M = ρF ≥ 0 and every row sum of M at most q: a **Jacobi** sweep
+/// contracts by q at once (|(M e)_i| ≤ Σ_j m_ij ‖e‖). A **Gauss–Seidel** sweep does too, by
+/// induction over the rows in the order they are updated: the new error of row i is
+/// Σ_(j<i) m_ij e'_j + Σ_(j≥i) m_ij e_j, at most q max(‖e'‖ over the rows before i, ‖e‖) ≤ q ‖e‖.
+/// Since Σ_q F_pq ≤ 1 (the patch sees at most its whole hemisphere), q ≤ ρ_max.
+#[must_use]
+pub fn error_bound(q: f32, step: f32) -> f32 {
+    if q < 1.0 { q / (1.0 - q) * step } else { f32::INFINITY }
+}
+
+/// ‖a − b‖∞ per channel.
+fn max_abs_difference(a: &[Color], b: &[Color]) -> Color {
+    a.iter().zip(b).fold(Color::BLACK, |m, (&x, &y)| {
+        let d = x + y * -1.0;
+        Color::new(m.r.max(d.r.abs()), m.g.max(d.g.abs()), m.b.max(d.b.abs()))
+    })
+}
+
+/// The full solvers' stopping measure: per channel, [`error_bound`] of the last sweep over the
+/// largest reflected radiosity B − E of the patches (the part the solve computes: the
+/// emission is exact), the worst channel. A channel that reflects nothing (q = 0, or all of
+/// B − E zero after a sweep that changed nothing) has no error.
+fn relative_error_bound(q: Color, step: Color, b: &[Color], emission: &[Color]) -> f32 {
+    let reflected = max_abs_difference(b, emission);
+    let channel = |q: f32, step: f32, size: f32| {
+        let bound = if step == 0.0 { 0.0 } else { error_bound(q, step) };
+        if bound == 0.0 {
+            0.0
+        } else if size > 0.0 {
+            bound / size
+        } else {
+            f32::INFINITY
+        }
+    };
+    channel(q.r, step.r, reflected.r).max(channel(q.g, step.g, reflected.g)).max(channel(q.b, step.b, reflected.b))
 }
 
 fn solve_full(
@@ -270,36 +370,39 @@ fn solve_full(
     let start = Instant::now();
     let emission: Vec<Color> = (0..n_p).map(|p| mesh.patch_surface(p).emission).collect();
     let rho: Vec<Color> = (0..n_p).map(|p| mesh.patch_surface(p).rho).collect();
-    let area: Vec<f64> = mesh.patches.iter().map(|p| f64::from(p.area)).collect();
     let gathered = |p: usize, b: &[Color]| -> Color {
         let sum: Color = patch_rows[p].iter().map(|&(q, f)| b[q as usize] * f).sum();
         emission[p] + rho[p] * sum
     };
-    let residual_of = |b: &[Color]| -> f32 {
-        let (num, den) = (0..n_p)
-            .into_par_iter()
-            .map(|p| {
-                let r = gathered(p, b) + b[p] * -1.0;
-                (area[p] * l1(r), area[p] * l1(b[p]))
-            })
-            .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
-        if den > 0.0 { (num / den) as f32 } else { 0.0 }
-    };
+    // The iteration's contraction factor per channel: the largest row sum of ρF (see
+    // [`error_bound`]).
+    let q = (0..n_p)
+        .map(|p| rho[p] * patch_rows[p].iter().map(|&(_, f)| f).sum::<f32>())
+        .fold(Color::BLACK, |a, c| Color::new(a.r.max(c.r), a.g.max(c.g), a.b.max(c.b)));
     let mut b = emission.clone();
-    let mut residual = residual_of(&b);
+    let mut residual = f32::INFINITY;
     let mut iterations = 0;
     while residual > options.tolerance && iterations < options.max_iterations && !stop.load(Ordering::Relaxed) {
-        match options.solver {
-            Solver::Jacobi => b = (0..n_p).into_par_iter().map(|p| gathered(p, &b)).collect(),
+        let step = match options.solver {
+            Solver::Jacobi => {
+                let next: Vec<Color> = (0..n_p).into_par_iter().map(|p| gathered(p, &b)).collect();
+                let step = max_abs_difference(&next, &b);
+                b = next;
+                step
+            }
             _ => {
+                let mut step = Color::BLACK;
                 for p in 0..n_p {
                     let v = gathered(p, &b);
+                    let d = v + b[p] * -1.0;
+                    step = Color::new(step.r.max(d.r.abs()), step.g.max(d.g.abs()), step.b.max(d.b.abs()));
                     b[p] = v;
                 }
+                step
             }
-        }
+        };
         iterations += 1;
-        residual = residual_of(&b);
+        residual = relative_error_bound(q, step, &b, &emission);
     }
     let mut element_radiosity: Vec<Color> = (0..n_e).into_par_iter().map(|e| gather(mesh, e, &rows[e], &b)).collect();
     if options.near_field {
@@ -325,12 +428,11 @@ fn solve_progressive(
     mesh: &RadiosityMesh,
     ff: &FormFactors,
     options: &SolveOptions,
-    emitted: f64,
     progress: &dyn Progress,
     stop: &AtomicBool,
 ) -> ElementSolution {
     const STEPS: u64 = 1000;
-    let mut shooting = Shooting::start(mesh, options, emitted);
+    let mut shooting = Shooting::start(mesh, options);
     progress.start(STEPS, "‰ of the way to the residual (log scale)");
     let mut reported = 0;
     while !shooting.converged_or_spent() && !stop.load(Ordering::Relaxed) {
@@ -344,7 +446,7 @@ fn solve_progressive(
             reported = done;
         }
     }
-    shooting.solution(mesh)
+    shooting.finish(mesh, ff, stop)
 }
 
 /// Progressive refinement one shot at a time (see the module documentation), for a front end
@@ -354,11 +456,12 @@ fn solve_progressive(
 #[derive(Clone, Debug)]
 pub struct Shooting {
     options: SolveOptions,
-    emitted: f64,
     element: Vec<Color>,
     patch: Vec<Color>,
     unshot: Vec<Color>,
     rho_e: Vec<Color>,
+    /// The largest patch reflectance per channel: the contraction factor of shooting.
+    rho_max: Color,
     iterations: u32,
     residual: f32,
     form_factor_seconds: f64,
@@ -378,22 +481,25 @@ impl Shooting {
         if emitted <= 0.0 {
             return Err(RadiosityError::NoEmitter);
         }
-        Ok(Shooting::start(mesh, options, emitted))
+        Ok(Shooting::start(mesh, options))
     }
 
-    fn start(mesh: &RadiosityMesh, options: &SolveOptions, emitted: f64) -> Shooting {
+    fn start(mesh: &RadiosityMesh, options: &SolveOptions) -> Shooting {
         let (n_e, n_p) = (mesh.elements.len(), mesh.patches.len());
         let element: Vec<Color> = (0..n_e).map(|e| mesh.element_surface(e).emission).collect();
         let patch: Vec<Color> = (0..n_p).map(|p| mesh.patch_surface(p).emission).collect();
         let unshot = patch.clone();
         let rho_e: Vec<Color> = (0..n_e).map(|e| mesh.element_surface(e).rho).collect();
+        let rho_max = (0..n_p)
+            .map(|p| mesh.patch_surface(p).rho)
+            .fold(Color::BLACK, |a, c| Color::new(a.r.max(c.r), a.g.max(c.g), a.b.max(c.b)));
         let mut shooting = Shooting {
             options: SolveOptions { solver: Solver::Progressive, ..*options },
-            emitted,
             element,
             patch,
             unshot,
             rho_e,
+            rho_max,
             iterations: 0,
             residual: 0.0,
             form_factor_seconds: 0.0,
@@ -403,9 +509,35 @@ impl Shooting {
         shooting
     }
 
+    /// The stopping measure: per channel, the bound on the power still missing, U q / (1 − q)
+    /// with U the unshot power Σ_p A_p ΔB_p and q = ρ_max (each shot of power Φ is reflected
+    /// as at most ρ_max Φ, the form factors from a patch summing to at most 1, so the shots to
+    /// come add at most U (q + q² + …)), over the reflected power Σ_p A_p (B_p − E_p) found so
+    /// far (which only grows, so the ratio bounds the relative error of the final reflected
+    /// power); the worst channel. Infinite before anything was reflected.
     fn residual_now(&self, mesh: &RadiosityMesh) -> f32 {
-        let power: f64 = mesh.patches.iter().zip(&self.unshot).map(|(p, &u)| f64::from(p.area) * l1(u)).sum();
-        (power / self.emitted) as f32
+        let (mut unshot, mut reflected) = ([0f64; 3], [0f64; 3]);
+        for (p, (u, b)) in mesh.patches.iter().zip(self.unshot.iter().zip(&self.patch)) {
+            let (a, e) = (f64::from(p.area), mesh.surfaces[p.surface as usize].emission.to_array());
+            let (u, b) = (u.to_array(), b.to_array());
+            for k in 0..3 {
+                unshot[k] += a * f64::from(u[k]);
+                reflected[k] += a * f64::from(b[k] - e[k]);
+            }
+        }
+        let q = self.rho_max.to_array();
+        (0..3)
+            .map(|k| {
+                let bound = if unshot[k] > 0.0 { f64::from(error_bound(q[k], 1.0)) * unshot[k] } else { 0.0 };
+                if bound == 0.0 {
+                    0.0
+                } else if reflected[k] > 0.0 {
+                    (bound / reflected[k]) as f32
+                } else {
+                    f32::INFINITY
+                }
+            })
+            .fold(0.0, f32::max)
     }
 
     /// Whether the unshot power is down to the tolerance or the iteration limit is reached.
@@ -420,7 +552,7 @@ impl Shooting {
         self.iterations
     }
 
-    /// The unshot power over the emitted power.
+    /// The bound on the relative error of the reflected power (see the module documentation).
     #[must_use]
     pub fn residual(&self) -> f32 {
         self.residual
@@ -463,11 +595,26 @@ impl Shooting {
         true
     }
 
-    /// The solution so far, with the ambient term if the options ask for it.
+    /// The solution once shooting ends: [`Shooting::solution`] with the near-field pass if the
+    /// options ask for it (see the module documentation), given up for the elements not yet
+    /// done once `stop` is raised.
+    #[must_use]
+    pub fn finish(&self, mesh: &RadiosityMesh, ff: &FormFactors, stop: &AtomicBool) -> ElementSolution {
+        let mut solution = self.solution(mesh);
+        if self.options.near_field {
+            solution.element_radiosity =
+                near_field_shot(mesh, ff, &solution.element_radiosity, &solution.patch_radiosity, stop);
+        }
+        solution
+    }
+
+    /// The solution so far, with the ambient term if the options ask for it and it has not
+    /// converged (see the module documentation).
     #[must_use]
     pub fn solution(&self, mesh: &RadiosityMesh) -> ElementSolution {
         let n_p = mesh.patches.len();
-        let ambient = if self.options.ambient {
+        let converged = self.residual <= self.options.tolerance;
+        let ambient = if self.options.ambient && !converged {
             let total_area: f64 = mesh.patches.iter().map(|p| f64::from(p.area)).sum();
             let mean = |f: &dyn Fn(usize) -> Color| {
                 let s = (0..n_p).fold([0f64; 3], |acc, p| {
@@ -495,7 +642,7 @@ impl Shooting {
             solver: Solver::Progressive,
             iterations: self.iterations,
             residual: self.residual,
-            converged: self.residual <= self.options.tolerance,
+            converged,
             form_factors: u64::from(self.iterations) * mesh.elements.len() as u64,
             form_factor_seconds: self.form_factor_seconds,
             solve_seconds,

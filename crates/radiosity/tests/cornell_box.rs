@@ -107,3 +107,52 @@ fn radiosity_lights_the_box_from_its_lamp() {
     assert!(ceiling.b < ceiling.g && ceiling.b < ceiling.r, "{ceiling:?}");
     assert!(m.elements.iter().enumerate().all(|(e, _)| solved.solution.element_radiosity[e].is_finite()));
 }
+
+/// Area-weighted mean of each object's displayed element radiosities (mean of the channels).
+fn object_means(scene: &Scene, solved: &illum_radiosity::Solved, names: &[&str]) -> Vec<f32> {
+    let m = &solved.mesh;
+    names
+        .iter()
+        .map(|name| {
+            let objects: Vec<u32> =
+                (0..scene.objects.len() as u32).filter(|&o| scene.objects[o as usize].name.contains(name)).collect();
+            assert!(!objects.is_empty(), "{name}");
+            let (mut sum, mut area) = (0f64, 0f64);
+            for e in 0..m.elements.len() {
+                if objects.contains(&m.element_surface(e).object) {
+                    sum += f64::from(solved.solution.display_radiosity(m, e).mean() * m.elements[e].area);
+                    area += f64::from(m.elements[e].area);
+                }
+            }
+            (sum / area) as f32
+        })
+        .collect()
+}
+
+#[test]
+fn progressive_refinement_agrees_with_the_full_solution_on_the_dark_block_faces() {
+    // The short block's faces see little of the lamp's light but by the floor next to them:
+    // Cohen et al.'s ambient term, which spreads the missing light evenly, made its front face
+    // (short_block_2, the darkest) 22 % too bright at a 1 % unshot power, and shooting each
+    // patch's average to its neighbours without the near-field step left the side facing the
+    // tall block (short_block_1) 10 % too dark (issue 21). Against Gauss–Seidel converged to
+    // 10⁻⁶ at the same elements, measured: the block −1.2 %, its front −1.0 %, its side
+    // −4.2 %, the floor and back wall −0.8 %.
+    let scene = scene();
+    let names = ["short_block", "short_block_1", "short_block_2", "short_block_3", "floor", "back_wall"];
+    let solve = |solver, tolerance| {
+        let mut o = RadiosityOptions::for_scene(&scene, 2000);
+        o.solve.solver = solver;
+        o.solve.tolerance = tolerance;
+        let solved = solve_elements(&scene, &o, &NoProgress, &AtomicBool::new(false)).unwrap();
+        assert!(solved.solution.converged);
+        object_means(&scene, &solved, &names)
+    };
+    let reference = solve(Solver::GaussSeidel, 1e-6);
+    let progressive = solve(Solver::Progressive, illum_radiosity::solve::DEFAULT_TOLERANCE);
+    for ((name, r), p) in names.iter().zip(&reference).zip(&progressive) {
+        let error = p / r - 1.0;
+        let allowed = if *name == "short_block_1" { 0.06 } else { 0.03 };
+        assert!(error.abs() < allowed, "{name}: progressive {p} against Gauss–Seidel {r} ({:+.1} %)", 100.0 * error);
+    }
+}

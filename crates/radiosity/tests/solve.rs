@@ -67,6 +67,42 @@ fn a_closed_box_converges_to_e_over_one_minus_rho() {
 }
 
 #[test]
+fn a_furnace_box_is_solved_within_the_error_bound_the_tolerance_promises() {
+    // Every wall emits 1 and reflects 0.8: B = 1 / (1 − 0.8) = 5 everywhere, of which 4 is
+    // reflected. A solve stops once its error bound over the largest reflected radiosity (full
+    // solvers: ∞-norm) or over the reflected power (progressive: area-weighted) is at most the
+    // tolerance τ, so every element (full) or the mean (progressive) is within 4τ of 5; the
+    // exact polygon form factors of this unoccluded box sum to 1 within 1e-4 (measured
+    // 4.9991 Gauss–Seidel, 4.9969 Jacobi at τ = 10⁻³; a residual of 1 % stopped at 4.839 and
+    // 4.829, issue 21).
+    let (rho, e) = (0.8, 1.0);
+    let exact = e / (1.0 - rho);
+    let scene = closed_box(rho, e);
+    for tolerance in [illum_radiosity::solve::DEFAULT_TOLERANCE, 1e-5] {
+        let allowed = tolerance * (exact - e) + 1e-4 * exact;
+        for solver in Solver::ALL {
+            let mut o = options(solver, FormFactorMethod::RayCast(RayCast::POLYGON), tolerance);
+            o.solve.ambient = false;
+            let solved = solve_elements(&scene, &o, &NoProgress, &AtomicBool::new(false)).unwrap();
+            assert!(solved.solution.converged && solved.solution.residual <= tolerance, "{solver:?}");
+            let m = &solved.mesh;
+            let (mut worst, mut sum, mut area) = (0f32, 0f64, 0f64);
+            for el in 0..m.elements.len() {
+                let b = solved.solution.display_radiosity(m, el).g;
+                worst = worst.max((b - exact).abs());
+                sum += f64::from(b * m.elements[el].area);
+                area += f64::from(m.elements[el].area);
+            }
+            let mean = (sum / area) as f32;
+            assert!((mean - exact).abs() <= allowed, "{solver:?} at {tolerance}: mean {mean}, not {exact} ± {allowed}");
+            if solver != Solver::Progressive {
+                assert!(worst <= allowed, "{solver:?} at {tolerance}: an element is {worst} off {exact}");
+            }
+        }
+    }
+}
+
+#[test]
 fn progressive_refinement_shows_the_answer_at_once_through_its_ambient_term() {
     // Stopped before its first shot, a uniform closed box displays E + ρ·ambient, and Cohen et
     // al.'s ambient term R·ΔB with R = 1/(1 − ρ) is then exactly the missing ρE/(1 − ρ).
