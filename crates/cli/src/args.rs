@@ -93,6 +93,12 @@ pub struct RadiosityArgs {
     /// worker does).
     #[arg(long, value_name = "NAME", value_parser = solver_parser())]
     pub solver: Option<illum_radiosity::Solver>,
+    /// The bound on the relative error to solve to, in (0, 1) [default: the scene's
+    /// `[radiosity] tolerance`, else 0.001]: Jacobi and Gauss–Seidel stop once their a-posteriori
+    /// error bound over the largest reflected radiosity is at most this, progressive refinement
+    /// once its bound on the light still unshot over the reflected power is.
+    #[arg(long, value_name = "T", value_parser = parse_tolerance)]
+    pub tolerance: Option<f32>,
     /// Worker threads [default: all cores].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=i64::from(MAX_THREADS)))]
     pub threads: Option<u16>,
@@ -161,6 +167,13 @@ pub struct RenderArgs {
     /// as the lab's worker does). Not with --radiosity-solution, which is solved already.
     #[arg(long, value_name = "NAME", value_parser = solver_parser(), conflicts_with = "radiosity_solution")]
     pub solver: Option<illum_radiosity::Solver>,
+    /// The bound on the relative error to solve to, in (0, 1) [default: the scene's
+    /// `[radiosity] tolerance`, else 0.001]: Jacobi and Gauss–Seidel stop once their a-posteriori
+    /// error bound over the largest reflected radiosity is at most this, progressive refinement
+    /// once its bound on the light still unshot over the reflected power is. Not with
+    /// --radiosity-solution.
+    #[arg(long, value_name = "T", value_parser = parse_tolerance, conflicts_with = "radiosity_solution")]
+    pub tolerance: Option<f32>,
     /// Render this solution of `illum radiosity` instead of solving (with --shading radiosity,
     /// the default, or hybrid).
     #[arg(long, value_name = "FILE")]
@@ -344,6 +357,18 @@ pub fn parse_size(s: &str) -> Result<Size, String> {
         }
     };
     Size { width: side(w)?, height: side(h)? }.check()
+}
+
+/// Parses `--tolerance`: a relative error in (0, 1).
+///
+/// # Errors
+/// A message naming the value.
+pub fn parse_tolerance(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f32>() {
+        Ok(t) if t > 0.0 && t < 1.0 => Ok(t),
+        Ok(t) => Err(format!("the tolerance must be a relative error in (0, 1), got {t}")),
+        Err(_) => Err(format!("`{s}` is not a number; the tolerance is a relative error in (0, 1), e.g. 1e-3")),
+    }
 }
 
 /// The `--shading` parser: the names of [`ShadingMode::ALL`], `raytrace` and `path`.

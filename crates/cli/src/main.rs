@@ -242,7 +242,9 @@ fn render(args: &RenderArgs, quiet: bool) -> Result<()> {
     let image = if matches!(method, Method::Radiosity | Method::Hybrid) {
         let solution = match &args.radiosity_solution {
             Some(path) => radiosity::load(path)?,
-            None => pool.install(|| radiosity::solve(&scene, args.elements.map(|n| n as usize), args.solver, &bar))?,
+            None => pool.install(|| {
+                radiosity::solve(&scene, args.elements.map(|n| n as usize), args.solver, args.tolerance, &bar)
+            })?,
         };
         if !quiet {
             eprintln!("radiosity: {}", radiosity::describe(&solution));
@@ -336,6 +338,11 @@ fn check_options(method: Method, args: &RenderArgs) -> Result<()> {
         "--solver",
         "radiosity or hybrid",
         args.solver.is_none() || matches!(method, Method::Radiosity | Method::Hybrid),
+    )?;
+    only(
+        "--tolerance",
+        "radiosity or hybrid",
+        args.tolerance.is_none() || matches!(method, Method::Radiosity | Method::Hybrid),
     )
 }
 
@@ -388,8 +395,9 @@ fn solve_radiosity(args: &RadiosityArgs, quiet: bool) -> Result<()> {
     radiosity::install_stop()?;
     let bar = Bar::new(quiet);
     let start = Instant::now();
-    let (solution, interrupted) =
-        pool.install(|| radiosity::solve_interruptible(&scene, args.elements.map(|n| n as usize), args.solver, &bar))?;
+    let (solution, interrupted) = pool.install(|| {
+        radiosity::solve_interruptible(&scene, args.elements.map(|n| n as usize), args.solver, args.tolerance, &bar)
+    })?;
     bar.finish();
     // The interrupt handler only raises the stop flag, so a second interrupt cannot cut this
     // write short.

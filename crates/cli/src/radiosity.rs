@@ -20,12 +20,18 @@ pub const REFLECTANCE_FOR_ONE: f32 = 0.99;
 /// Up to this many triangles, a refusal for too many elements counts them exactly.
 const EXACT_COUNT_TRIANGLES: usize = 1 << 20;
 
-/// The options for `scene` with about `elements` elements before refinement and `solver`,
+/// The options for `scene` with about `elements` elements before refinement, `solver` and
+/// `tolerance` (else the scene's `[radiosity] tolerance`, else illum-radiosity's default),
 /// checked against the number of elements that will actually be solved: a scene whose
 /// triangles alone make more elements than asked for (or than [`MAX_ELEMENTS`]) is refused
 /// before any meshing or form factor (they cost about elements × patches), with what to do.
 /// Reflectances of 1 become [`REFLECTANCE_FOR_ONE`], with a warning naming the material.
-fn options(scene: &Scene, elements: Option<usize>, solver: Option<Solver>) -> Result<RadiosityOptions> {
+fn options(
+    scene: &Scene,
+    elements: Option<usize>,
+    solver: Option<Solver>,
+    tolerance: Option<f32>,
+) -> Result<RadiosityOptions> {
     let asked = elements.unwrap_or(DEFAULT_ELEMENTS);
     let what = match elements {
         Some(n) => format!("--elements {n}"),
@@ -60,6 +66,9 @@ fn options(scene: &Scene, elements: Option<usize>, solver: Option<Solver>) -> Re
     if let Some(solver) = solver {
         options.solve.solver = solver;
     }
+    if let Some(t) = tolerance.or(scene.render.radiosity_tolerance) {
+        options.solve.tolerance = t;
+    }
     Ok(options)
 }
 
@@ -90,9 +99,10 @@ pub fn solve(
     scene: &Scene,
     elements: Option<usize>,
     solver: Option<Solver>,
+    tolerance: Option<f32>,
     progress: &dyn Progress,
 ) -> Result<Solution> {
-    Ok(illum_radiosity::solve(scene, &options(scene, elements, solver)?, progress)?)
+    Ok(illum_radiosity::solve(scene, &options(scene, elements, solver, tolerance)?, progress)?)
 }
 
 /// Raised by Ctrl-C (SIGINT), SIGTERM or SIGHUP during `illum radiosity`: the solver stops
@@ -110,9 +120,10 @@ pub fn solve_interruptible(
     scene: &Scene,
     elements: Option<usize>,
     solver: Option<Solver>,
+    tolerance: Option<f32>,
     progress: &dyn Progress,
 ) -> Result<(Solution, bool)> {
-    let options = options(scene, elements, solver)?;
+    let options = options(scene, elements, solver, tolerance)?;
     match illum_radiosity::solve_until(scene, &options, progress, &STOP) {
         Ok(solution) => Ok((solution, STOP.load(Ordering::SeqCst))),
         // Stopped before there was anything to write: an interrupt all the same (status 130).
@@ -133,7 +144,7 @@ pub fn load(path: &Path) -> Result<Solution> {
 pub fn describe(solution: &Solution) -> String {
     let i = &solution.info;
     format!(
-        "{} patches, {} elements, {} iterations, residual {:.2e}{}",
+        "{} patches, {} elements, {} iterations, error bound {:.2e}{}",
         i.n_patches,
         i.n_elements,
         i.iterations,

@@ -397,11 +397,41 @@ fn radiosity_solves_once_and_renders_the_saved_solution() {
     let direct =
         render(&["--shading", "radiosity", "--elements", "200", "--solver", "progressive"], &dir.join("d.png"));
     assert_eq!(saved, direct, "the same solver gives the same image");
-    let gauss_seidel = render(&["--shading", "radiosity", "--elements", "200"], &dir.join("gs.png"));
-    assert_ne!(direct, gauss_seidel, "progressive refinement stops at another 1 % residual than Gauss-Seidel");
+    // Converged to 0.1 %, both solvers may give the same 8-bit image: the summary tells them
+    // apart (a shot per patch and more, against a few sweeps).
+    let iterations = |extra: &[&str]| {
+        let png = dir.join("it.png");
+        let o = illum(
+            &[&["render", s(&scene), "-o", s(&png), "--size", "8x8", "--shading", "radiosity"][..], extra].concat(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = stderr(&o);
+        let n = text.split(" iterations").next().and_then(|t| t.rsplit(' ').next()).and_then(|n| n.parse::<u32>().ok());
+        n.unwrap_or_else(|| panic!("no iteration count in {text}"))
+    };
+    let shots = iterations(&["--elements", "200", "--solver", "progressive"]);
+    let sweeps = iterations(&["--elements", "200"]);
+    assert!(shots > sweeps, "{shots} shots, {sweeps} Gauss-Seidel sweeps");
+    // --tolerance reaches the solve too: a looser bound takes fewer sweeps.
+    assert!(
+        iterations(&["--elements", "200", "--tolerance", "0.5"])
+            < iterations(&["--elements", "200", "--tolerance", "1e-6"])
+    );
     assert_fails(
         &illum(&["render", s(&scene), "--shading", "phong", "--solver", "jacobi", "-o", s(&out)]),
         &["--solver applies to --shading radiosity or hybrid, not phong"],
     );
     assert_fails(&illum(&["radiosity", s(&scene), "-o", s(&shot), "--solver", "newton"]), &["newton", "progressive"]);
+    // A bad --tolerance names itself; it is refused where nothing is solved.
+    for (bad, says) in [("0", "got 0"), ("1", "got 1"), ("-0.1", "got -0.1"), ("NaN", "got NaN"), ("tight", "`tight`")]
+    {
+        assert_fails(
+            &illum(&["radiosity", s(&scene), "-o", s(&shot), &format!("--tolerance={bad}")]),
+            &["tolerance", "(0, 1)", says],
+        );
+    }
+    assert_fails(
+        &illum(&["render", s(&scene), "--shading", "phong", "--tolerance", "0.01", "-o", s(&out)]),
+        &["--tolerance applies to --shading radiosity or hybrid, not phong"],
+    );
 }

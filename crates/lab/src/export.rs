@@ -233,6 +233,9 @@ pub(crate) fn scene_toml(scene: &Scene, objects: &[toml::Table], source: &Source
         let _ = writeln!(out, "wire_color = {}", color(w));
     }
     out.push('\n');
+    if let Some(t) = r.radiosity_tolerance {
+        let _ = writeln!(out, "[radiosity]\ntolerance = {t:?}\n");
+    }
 
     // With a mode chosen for all (every object's own cleared), the objects' own go too.
     let strip = scene.objects.iter().all(|o| o.shading.is_none());

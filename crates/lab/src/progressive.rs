@@ -199,11 +199,15 @@ impl Progressive {
     }
 }
 
-/// The radiosity options of the lab's worker: the CLI's defaults with the progressive solver.
+/// The radiosity options of the lab's worker: the CLI's defaults with the progressive solver,
+/// to the scene's `[radiosity] tolerance` if it has one.
 #[must_use]
 pub fn radiosity_options(scene: &Scene) -> RadiosityOptions {
     let mut options = RadiosityOptions::for_scene(scene, RADIOSITY_ELEMENTS);
     options.solve.solver = Solver::Progressive;
+    if let Some(t) = scene.render.radiosity_tolerance {
+        options.solve.tolerance = t;
+    }
     options
 }
 

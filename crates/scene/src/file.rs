@@ -25,6 +25,7 @@ pub(crate) struct SceneFile {
     #[serde(default)]
     pub object: Vec<S<ObjectFile>>,
     pub render: Option<RenderFile>,
+    pub radiosity: Option<RadiosityFile>,
 }
 
 /// `[camera]`.
@@ -250,6 +251,13 @@ pub(crate) struct RenderFile {
     pub cull: Option<bool>,
     pub background: Option<S<ColorFile>>,
     pub wire_color: Option<S<ColorFile>>,
+}
+
+/// `[radiosity]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RadiosityFile {
+    pub tolerance: Option<S<f32>>,
 }
 
 /// `flat_normal = ...`.

@@ -18,7 +18,8 @@ use illum_lighting::{Attenuation, ColorMaterial, Light, LightingModel, Material,
 use crate::error::{LineIndex, Location, SceneError, Warning};
 use crate::file::{
     CameraFile, ColorFile, ColorMaterialName, FlatNormalName, LightFile, LightType, LightingFile, MaterialFile,
-    ModelName, ObjectFile, RenderFile, RotateFile, S, ScaleFile, SceneFile, ShadingName, ShapeName, SpecularName,
+    ModelName, ObjectFile, RadiosityFile, RenderFile, RotateFile, S, ScaleFile, SceneFile, ShadingName, ShapeName,
+    SpecularName,
 };
 use crate::obj::{self, NormalSource, ObjOptions};
 use crate::ply;
@@ -518,7 +519,8 @@ impl Validator<'_> {
     }
 
     fn scene(&mut self, file: SceneFile) -> Result<Scene> {
-        let render = self.render(file.render)?;
+        let mut render = self.render(file.render)?;
+        render.radiosity_tolerance = self.radiosity_tolerance(file.radiosity)?;
         let lighting = self.lighting(file.lighting)?;
         let mut materials = Vec::new();
         let mut by_name = HashMap::new();
@@ -1095,6 +1097,17 @@ impl Validator<'_> {
         Ok(Mat4::from_translation(translate) * rotate * Mat4::from_scale(scale))
     }
 
+    /// `[radiosity] tolerance`: a relative error bound, finite, in (0, 1).
+    fn radiosity_tolerance(&self, file: Option<RadiosityFile>) -> Result<Option<f32>> {
+        let Some(t) = file.and_then(|r| r.tolerance) else { return Ok(None) };
+        let x = self.finite(&t, "radiosity tolerance")?;
+        if x > 0.0 && x < 1.0 {
+            Ok(Some(x))
+        } else {
+            Err(self.invalid(&t, format!("radiosity tolerance must be a relative error in (0, 1), got {x}")))
+        }
+    }
+
     fn render(&self, file: Option<RenderFile>) -> Result<RenderSettings> {
         let d = RenderSettings::default();
         let Some(r) = file else { return Ok(d) };
@@ -1137,6 +1150,7 @@ impl Validator<'_> {
             cull_back_faces: r.cull.unwrap_or(d.cull_back_faces),
             background,
             wire_color,
+            radiosity_tolerance: None,
         })
     }
 }

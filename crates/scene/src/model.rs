@@ -131,6 +131,9 @@ pub struct RenderSettings {
     pub background: Color,
     /// Line colour for wireframe; `None` draws each object's edges, unlit, in its k_d.
     pub wire_color: Option<Color>,
+    /// Radiosity: the bound on the relative error to solve to, in (0, 1) (`[radiosity]
+    /// tolerance`); `None` leaves it to the front end (illum-radiosity's default).
+    pub radiosity_tolerance: Option<f32>,
 }
 
 impl Default for RenderSettings {
@@ -143,6 +146,7 @@ impl Default for RenderSettings {
             cull_back_faces: false,
             background: Color::BLACK,
             wire_color: None,
+            radiosity_tolerance: None,
         }
     }
 }

@@ -214,6 +214,15 @@ fn defaults_fill_an_almost_empty_file() {
 }
 
 #[test]
+fn a_radiosity_section_sets_the_tolerance() {
+    let (s, warnings) = scene("[radiosity]\ntolerance = 1e-4\n[[object]]\nshape = \"cube\"\n");
+    assert!(warnings.is_empty());
+    assert_eq!(s.render.radiosity_tolerance, Some(1e-4));
+    let (s, _) = scene("[radiosity]\n[[object]]\nshape = \"cube\"\n");
+    assert_eq!(s.render.radiosity_tolerance, None);
+}
+
+#[test]
 fn other_projections_and_light_forms() {
     let (s, _) = scene(
         "[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\nfrustum = [-1, 1, -0.5, 0.5]\nnear = 1\nfar = 9\n\
@@ -337,6 +346,13 @@ const BAD: &[(&str, &str)] = &[
     // The image.
     ("[render]\nwidth = 0\n", "2:9: width must be between 1 and 16384 pixels, got 0"),
     ("[render]\nheight = 20000\n", "2:10: height must be between 1 and 16384 pixels, got 20000"),
+    // Radiosity.
+    ("[radiosity]\ntolerance = 0\n", "2:13: radiosity tolerance must be a relative error in (0, 1), got 0"),
+    ("[radiosity]\ntolerance = 1\n", "2:13: radiosity tolerance must be a relative error in (0, 1), got 1"),
+    ("[radiosity]\ntolerance = -1e-3\n", "2:13: radiosity tolerance must be a relative error in (0, 1), got -0.001"),
+    ("[radiosity]\ntolerance = nan\n", "2:13: radiosity tolerance must be a finite number, not NaN"),
+    ("[radiosity]\ntolerance = inf\n", "2:13: radiosity tolerance must be a finite number, not inf"),
+    ("[radiosity]\ntolerances = 0.1\n", "2:1: unknown field `tolerances`, expected `tolerance`"),
     (
         "[render]\nwidth = 16384\nheight = 16384\n",
         "3:10: image of 16384 × 16384 = 268435456 pixels is over the limit of 67108864 pixels",
