@@ -12,9 +12,15 @@
 //! their averaged value; those of another surface meeting it at a crease (found in a grid of
 //! boundary vertices) join it at the position of the other's vertex with the value interpolated
 //! along this element's edge, which keeps the crease's shading as it was and closes the crack.
-//! An element without such points is drawn as one or two triangles; with them, it is fanned from
-//! a corner whose two edges carry none, or else from its centre, given the mean of its corners'
-//! values (the bilinear centre's).
+//! A triangular element without such points is drawn as itself; with them, it is fanned from a
+//! corner whose two edges carry none, or else from its centre. A quadrilateral element is always
+//! fanned from its centre, given the mean of its corners' values (the bilinear centre's): split
+//! along one diagonal, its shading would lean that way wherever the corners' values are not
+//! coplanar, a crease along the diagonal (the Cornell box's block faces, issue 21), and whether
+//! it had points on its edges would change which diagonal, a ripple along a row of elements
+//! that another surface's grid meets (the back wall under the ceiling's cells). With the centre
+//! fan, a point interpolated along an edge changes nothing, and both halves of either diagonal
+//! keep the bilinear means.
 
 use std::collections::HashMap;
 
@@ -290,11 +296,8 @@ fn triangulate(mesh: &RadiosityMesh, e: usize, outline: &[Outline], object: u32,
         out.triangles.push(t);
         out.triangle_object.push(object);
     };
-    if outline.len() == corners.len() {
+    if outline.len() == 3 {
         push([corners[0], corners[1], corners[2]], out);
-        if corners.len() == 4 {
-            push([corners[0], corners[2], corners[3]], out);
-        }
         return;
     }
     let ids: Vec<u32> = outline
@@ -313,7 +316,11 @@ fn triangulate(mesh: &RadiosityMesh, e: usize, outline: &[Outline], object: u32,
         .collect();
     let is_corner = |i: usize| matches!(outline[i], Outline::Vertex(v) if corners.contains(&v));
     let m = ids.len();
-    let apex = (0..m).find(|&i| is_corner(i) && is_corner((i + 1) % m) && is_corner((i + m - 1) % m));
+    // A quad is always fanned from its centre: split along a diagonal, its shading would lean
+    // one way wherever the four corners' values are not coplanar (issue 21).
+    let apex = (corners.len() == 3)
+        .then(|| (0..m).find(|&i| is_corner(i) && is_corner((i + 1) % m) && is_corner((i + m - 1) % m)))
+        .flatten();
     match apex {
         Some(i) => {
             for j in 1..m - 1 {
@@ -383,6 +390,106 @@ mod tests {
         let image = SolutionRenderer::new(&solution).render(&scene, &NoProgress);
         let holes = image.pixels.iter().filter(|c| c.r < 0.0).count();
         assert_eq!(holes, 0, "{holes} pixels show the background through cracks");
+    }
+
+    /// The display's interpolated radiosity (red) at the point of the plane y = 0 above (x, z).
+    fn shade_at(d: &DisplayMesh, x: f32, z: f32) -> Option<f32> {
+        d.triangles.iter().find_map(|t| {
+            let p = t.map(|i| d.positions[i as usize]);
+            let det = (p[1].x - p[0].x) * (p[2].z - p[0].z) - (p[2].x - p[0].x) * (p[1].z - p[0].z);
+            let b1 = ((x - p[0].x) * (p[2].z - p[0].z) - (p[2].x - p[0].x) * (z - p[0].z)) / det;
+            let b2 = ((p[1].x - p[0].x) * (z - p[0].z) - (x - p[0].x) * (p[1].z - p[0].z)) / det;
+            let b0 = 1.0 - b1 - b2;
+            (b0 >= -1e-6 && b1 >= -1e-6 && b2 >= -1e-6).then(|| {
+                let r = t.map(|i| d.radiosity[i as usize].r);
+                b0 * r[0] + b1 * r[1] + b2 * r[2]
+            })
+        })
+    }
+
+    /// 2 × 2 unit elements on [−1, 1]² (plane y = 0), valued so that the vertex averages are
+    /// (x + 1)(z + 1): 0 but 4 on the element at x, z > 0.
+    fn bilinear_plane() -> DisplayMesh {
+        let scene = scene_of(vec![(shapes::plane(1), Mat4::IDENTITY, Material::default())]);
+        let o = MeshOptions { patch_size: 2.0, element_size: 1.0, ..MeshOptions::default() };
+        let m = RadiosityMesh::from_scene(&scene, &o).unwrap();
+        assert_eq!(m.elements.len(), 4);
+        let values: Vec<Color> = m
+            .elements
+            .iter()
+            .map(|e| Color::splat(if e.center.x > 0.0 && e.center.z > 0.0 { 4.0 } else { 0.0 }))
+            .collect();
+        display_mesh(&m, &values)
+    }
+
+    #[test]
+    fn quads_are_shaded_without_a_crease_along_a_diagonal() {
+        // Every element's corner values are bilinear with a twist (corners 1, 2, 4, 2 on the
+        // bright one). Split along one diagonal, the half on one side of the other diagonal came
+        // out 1/12 below the bilinear mean (issue 21: the Cornell box's block faces, halves at
+        // −2.8 % and +5.1 %); fanned from the centre with the corners' mean, both halves of
+        // either diagonal have the bilinear means.
+        let d = bilinear_plane();
+        let f = |x: f32, z: f32| (x + 1.0) * (z + 1.0);
+        let n = 64;
+        for (x0, z0) in [(-1.0, -1.0), (0.0, -1.0), (-1.0, 0.0), (0.0, 0.0)] {
+            for diagonal in [0, 1] {
+                let (mut shown, mut exact, mut count) = ([0f64; 2], [0f64; 2], [0u32; 2]);
+                for i in 0..n {
+                    for j in 0..n {
+                        let (u, v) = ((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32);
+                        let side = usize::from(if diagonal == 0 { u > v } else { u + v > 1.0 });
+                        let (x, z) = (x0 + u, z0 + v);
+                        shown[side] += f64::from(shade_at(&d, x, z).expect("the plane is covered"));
+                        exact[side] += f64::from(f(x, z));
+                        count[side] += 1;
+                    }
+                }
+                for k in 0..2 {
+                    let (s, e) = (shown[k] / f64::from(count[k]), exact[k] / f64::from(count[k]));
+                    assert!(
+                        (s - e).abs() < 1e-3,
+                        "element at ({x0}, {z0}), diagonal {diagonal}, half {k}: {s} against {e}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_point_of_another_surface_on_an_edge_leaves_the_shading_as_it_was() {
+        // The bilinear plane, then with a second square beside its edge x = 1 whose corner
+        // (1, 0, 0.3) lies on that edge. The inserted point takes the value interpolated along
+        // the edge, and the element is fanned from its centre like every quad, so its shading
+        // does not change: elements with such points no longer differ in the diagonal they were
+        // split along from those without (issue 21: a ±6 % ripple one element wide under the
+        // Cornell box's back-wall/ceiling edge, where the ceiling's cells meet it).
+        let alone = bilinear_plane();
+        let v = Vec3::new;
+        let beside = quad([v(1., 0., 0.3), v(1., 0., 1.), v(2., 0., 1.), v(2., 0., 0.3)]);
+        let scene = scene_of(vec![
+            (shapes::plane(1), Mat4::IDENTITY, Material::default()),
+            (beside, Mat4::IDENTITY, Material::default()),
+        ]);
+        let o = MeshOptions { patch_size: 2.0, element_size: 1.0, ..MeshOptions::default() };
+        let m = RadiosityMesh::from_scene(&scene, &o).unwrap();
+        let values: Vec<Color> = (0..m.elements.len())
+            .map(|e| {
+                let c = m.elements[e].center;
+                let bright = m.element_surface(e).object == 0 && c.x > 0.0 && c.z > 0.0;
+                Color::splat(if bright { 4.0 } else { 0.0 })
+            })
+            .collect();
+        let d = display_mesh(&m, &values);
+        assert!(d.positions.iter().any(|p| p.abs_diff_eq(v(1., 0., 0.3), 1e-6)));
+        let n = 40;
+        for i in 0..n {
+            for j in 0..n {
+                let (x, z) = (-1.0 + 2.0 * (i as f32 + 0.5) / n as f32, -1.0 + 2.0 * (j as f32 + 0.5) / n as f32);
+                let (a, b) = (shade_at(&alone, x, z).unwrap(), shade_at(&d, x, z).unwrap());
+                assert!((a - b).abs() < 1e-5, "at ({x}, {z}): {b} with the point on the edge, {a} without");
+            }
+        }
     }
 
     #[test]
