@@ -184,6 +184,7 @@ impl Backend {
             (args.no_shadows, "--no-shadows", Takes::Raytrace),
             (args.elements.is_some(), "--elements", Takes::RadiosityAndHybrid),
             (args.solver.is_some(), "--solver", Takes::RadiosityAndHybrid),
+            (args.tolerance.is_some(), "--tolerance", Takes::RadiosityAndHybrid),
             // The path tracer's materials and radiosity's reflectances have no lighting model.
             (args.common.model.is_some(), "--model", Takes::RasterWhittedAndHybrid),
             // Only the rasterizer's flat shading has a choice of normal.
@@ -309,11 +310,12 @@ mod tests {
         };
         assert_eq!((p.tracer.spp, p.tracer.seed, p.farm.tile), (10, 7, Some((1, 4))));
         let Backend::Radiosity(radiosity::Source::Solve(s)) =
-            backend(&["--shading", "radiosity", "--elements", "300", "--solver", "jacobi"]).unwrap()
+            backend(&["--shading", "radiosity", "--elements", "300", "--solver", "jacobi", "--tolerance", "1e-4"])
+                .unwrap()
         else {
             panic!("a radiosity solve")
         };
-        assert_eq!((s.elements, s.solver), (Some(300), Some(illum_radiosity::Solver::Jacobi)));
+        assert_eq!((s.elements, s.solver, s.tolerance), (Some(300), Some(illum_radiosity::Solver::Jacobi), Some(1e-4)));
         // A saved solution renders radiosity without --shading, and the hybrid with it.
         let saved = |b: &radiosity::Source| matches!(b, radiosity::Source::Saved(p) if p == Path::new("s.rad"));
         assert!(matches!(backend(&["--radiosity-solution", "s.rad"]).unwrap(), Backend::Radiosity(s) if saved(&s)));
@@ -344,6 +346,10 @@ mod tests {
             (
                 &["--shading", "gouraud", "--solver", "jacobi"],
                 "--solver applies to --shading radiosity or hybrid, not gouraud",
+            ),
+            (
+                &["--shading", "path", "--tolerance", "1e-4"],
+                "--tolerance applies to --shading radiosity or hybrid, not path",
             ),
             (&["--shading", "radiosity", "--tile", "0/2"], "--tile applies to --shading path, not radiosity"),
             (

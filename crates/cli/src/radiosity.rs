@@ -38,27 +38,30 @@ pub struct Solve {
     pub elements: Option<usize>,
     /// `--solver` [default: illum-radiosity's].
     pub solver: Option<Solver>,
+    /// `--tolerance` [default: the scene's `[radiosity] tolerance`, else illum-radiosity's].
+    pub tolerance: Option<f32>,
 }
 
 impl Solve {
     /// `illum radiosity`'s options.
     pub fn of_radiosity(args: &crate::args::RadiosityArgs) -> Solve {
-        Solve { elements: args.elements.map(|n| n as usize), solver: args.solver }
+        Solve { elements: args.elements.map(|n| n as usize), solver: args.solver, tolerance: args.tolerance }
     }
 
     /// `illum render`'s options.
     pub fn of_render(args: &crate::args::RenderArgs) -> Solve {
-        Solve { elements: args.elements.map(|n| n as usize), solver: args.solver }
+        Solve { elements: args.elements.map(|n| n as usize), solver: args.solver, tolerance: args.tolerance }
     }
 }
 
-/// The options for `scene` with about `solve.elements` elements before refinement and
-/// `solve.solver`, checked against the number of elements that will actually be solved: a scene whose
+/// The options for `scene` with about `solve.elements` elements before refinement,
+/// `solve.solver` and `solve.tolerance` (else the scene's `[radiosity] tolerance`, else
+/// illum-radiosity's default), checked against the number of elements that will actually be solved: a scene whose
 /// triangles alone make more elements than asked for (or than [`MAX_ELEMENTS`]) is refused
 /// before any meshing or form factor (they cost about elements × patches), with what to do.
 /// Reflectances of 1 become [`REFLECTANCE_FOR_ONE`], with a warning naming the material.
 fn options(scene: &Scene, solve: &Solve) -> Result<RadiosityOptions> {
-    let Solve { elements, solver } = *solve;
+    let Solve { elements, solver, tolerance } = *solve;
     let asked = elements.unwrap_or(DEFAULT_ELEMENTS);
     let what = match elements {
         Some(n) => format!("--elements {n}"),
@@ -92,6 +95,9 @@ fn options(scene: &Scene, solve: &Solve) -> Result<RadiosityOptions> {
     let mut options = RadiosityOptions::with_mesh(mesh);
     if let Some(solver) = solver {
         options.solve.solver = solver;
+    }
+    if let Some(t) = tolerance.or(scene.render.radiosity_tolerance) {
+        options.solve.tolerance = t;
     }
     Ok(options)
 }
@@ -156,7 +162,7 @@ pub fn load(path: &Path) -> Result<Solution> {
 pub fn describe(solution: &Solution) -> String {
     let i = &solution.info;
     format!(
-        "{} patches, {} elements, {} iterations, residual {:.2e}{}",
+        "{} patches, {} elements, {} iterations, error bound {:.2e}{}",
         i.n_patches,
         i.n_elements,
         i.iterations,
