@@ -232,6 +232,9 @@ pub(crate) fn scene_toml(scene: &Scene, objects: &[toml::Table], source: &Source
     if let Some(w) = r.wire_color {
         let _ = writeln!(out, "wire_color = {}", color(w));
     }
+    if r.lights_stand_in_for_emitters {
+        let _ = writeln!(out, "lights_stand_in_for_emitters = true");
+    }
     out.push('\n');
 
     // With a mode chosen for all (every object's own cleared), the objects' own go too.

@@ -57,9 +57,12 @@ pub enum OptionsError {
 /// BSDF (`bsdf::Bsdf`). Area lights (emissive triangles, chosen by power and sampled
 /// uniformly by area) are sampled with multiple importance sampling against the BSDF, by the
 /// power heuristic (Veach and Guibas 1995); the scene's point, spot and distant lights, which
-/// no ray can hit, by light sampling alone. After `rr_depth` bounces Russian roulette ends a
-/// path with probability 1 − q, q = min(0.95, largest component of the throughput), and
-/// divides the survivors by q, which keeps the estimate unbiased; `max_depth` bounds the bounces
+/// no ray can hit, by light sampling alone, unless the scene says they stand in for its
+/// emitters (`lights_stand_in_for_emitters`, [`Scene::lights_beside_emitters`]) and it has
+/// some: then they are skipped, as the emitters light the scene here. After `rr_depth`
+/// bounces Russian roulette ends a path with probability 1 − q, q = min(0.95, largest
+/// component of the throughput), and divides the survivors by q, which keeps the estimate
+/// unbiased; `max_depth` bounds the bounces
 /// (0: only emitters seen directly; 1: direct light).
 ///
 /// Every random number of a sample comes from [`SampleRng`] keyed by (seed, pixel, sample), so
@@ -212,6 +215,14 @@ struct Walker<'a> {
     scene: &'a Scene,
     geometry: &'a Geometry,
     opts: PathTracer,
+}
+
+impl Walker<'_> {
+    /// The point, spot and distant lights sampled beside the emitters
+    /// ([`Scene::lights_beside_emitters`]), as the reference's.
+    fn lights(&self) -> &[illum_lighting::Light] {
+        self.scene.lights_beside_emitters(self.geometry.has_emitters())
+    }
 }
 
 /// The state of the paths in flight, one per lane.
@@ -457,7 +468,7 @@ impl Walker<'_> {
         let mut fresh = Paths::default();
         let mut waiting = 0u16;
         // One batch for the area-light sample, one per point, spot or distant light.
-        let mut shadows = vec![Shadows::default(); 1 + self.scene.lights.len()];
+        let mut shadows = vec![Shadows::default(); 1 + self.lights().len()];
         let mut hits = SurfaceLanes::default();
         let mut bsdf = Bsdfs::default();
         let mut next = 0usize;
@@ -828,7 +839,7 @@ impl Walker<'_> {
             }
             area.mask = lit;
         }
-        for (light, batch) in self.scene.lights.iter().zip(rest) {
+        for (light, batch) in self.lights().iter().zip(rest) {
             // Lane by lane, as the reference's `direct_light`.
             batch.mask = 0;
             let mut wi = V3::ZERO;

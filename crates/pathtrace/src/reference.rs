@@ -155,7 +155,8 @@ impl Reference<'_> {
                 direct += f * radiance * (cos * weight / p_light);
             }
         }
-        for light in &self.scene.lights {
+        // Not the lights that stand in for the emitters sampled above (the scene says which).
+        for light in self.scene.lights_beside_emitters(self.geometry.has_emitters()) {
             // A point or spot light of diffuse intensity L_d gives the irradiance
             // E = π L_d · attenuation · spot · cos θ, so that a Lambertian surface shows the
             // local model's diffuse term k_d L_d (l·n) · attenuation · spot (PathTracer's doc).

@@ -144,15 +144,15 @@ fn a_mirror_ball_and_a_glass_ball_in_the_box_match_mitsuba() {
 }
 
 /// Direct light from the lamp (radiance `le`, the rectangle 213 ≤ x ≤ 343, 227 ≤ z ≤ 332 in
-/// y = 548, facing down) reflected by a Lambertian point `p` (normal `n`, reflectance `k_d`):
-/// k_d/π ∫ L_e cos θ cos θ_e / d² dA by the midpoint rule on 200 × 200 cells.
-fn direct_light(p: Vec3, n: Vec3, k_d: Color, le: Color) -> Color {
+/// y = `lamp_y`, facing down) reflected by a Lambertian point `p` (normal `n`, reflectance
+/// `k_d`): k_d/π ∫ L_e cos θ cos θ_e / d² dA by the midpoint rule on 200 × 200 cells.
+fn direct_light(p: Vec3, n: Vec3, k_d: Color, le: Color, lamp_y: f32) -> Color {
     let (cells, mut e) = (200, 0.0f64);
     for i in 0..cells {
         for j in 0..cells {
             let q = Vec3::new(
                 213.0 + 130.0 * (i as f32 + 0.5) / cells as f32,
-                548.0,
+                lamp_y,
                 227.0 + 105.0 * (j as f32 + 0.5) / cells as f32,
             );
             let d = q - p;
@@ -176,12 +176,63 @@ fn direct_light_on_the_walls_matches_the_closed_form() {
     // Green wall (x = 0) at two heights, the back wall, the red wall.
     for (x, y) in [(29, 18), (27, 15), (16, 12), (10, 10), (2, 16)] {
         let hit = geometry.intersect(&rays.ray(x as f32 + 0.5, y as f32 + 0.5)).expect("a wall");
-        let expect = direct_light(hit.point, hit.shading_normal, hit.material.k_d, lamp);
+        let expect = direct_light(hit.point, hit.shading_normal, hit.material.k_d, lamp, 548.0);
         let got = image.get(x, y);
         assert!(
             (got.mean() - expect.mean()).abs() < 0.03 * expect.mean(),
             "pixel ({x}, {y}) at {}: {got:?}, closed form {expect:?}",
             hit.point
         );
+    }
+}
+
+/// The example scene scenes/15_cornell_box.toml, which README.md recommends with `--shading
+/// path`: its point light stands in for the lamp in the local model (rasterizer, Whitted), and
+/// `lights_stand_in_for_emitters = true` says so, so the path tracer lights the box with the
+/// lamp alone, as the scene's comment says. Regression (issue 21): the path tracer sampled the
+/// point light too, and the image came out 5-25 times too bright (floor mean (0.67, 0.57, 0.46)
+/// against (0.12, 0.07, 0.02) without it, at 256 spp).
+#[test]
+fn the_example_cornell_box_is_path_traced_by_its_lamp_alone() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/15_cornell_box.toml");
+    let (mut scene, warnings) = illum_scene::load_with_warnings(&path).expect("the scene loads");
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(scene.lights.len(), 1, "the rasterizer's stand-in for the lamp");
+    (scene.render.width, scene.render.height) = (32, 32);
+    // Exactly the image of the box without its point light.
+    let tracer = PathTracer { spp: 8, seed: 3, ..PathTracer::default() };
+    let mut lamp_only = scene.clone();
+    lamp_only.lights.clear();
+    let (image, expect) = (tracer.render(&scene, &NoProgress), tracer.render(&lamp_only, &NoProgress));
+    assert!(image == expect, "the point light changed the path-traced image");
+    // One bounce: the floor's direct light against the lamp's closed form at the pixels'
+    // centres, over the floor's pixels that see the whole lamp (its corners and centre
+    // unoccluded), within 2 % per channel in the mean (the point light added 4 to 20 times the
+    // lamp's light here).
+    let image = PathTracer { spp: 512, max_depth: 1, ..PathTracer::default() }.render(&scene, &NoProgress);
+    let geometry = Geometry::new(&scene);
+    let rays = CameraRays::new(&scene.camera, 32, 32);
+    let lamp = Color::new(17.0, 11.8, 4.0);
+    let lamp_points = [(213.0, 227.0), (343.0, 227.0), (213.0, 332.0), (343.0, 332.0), (278.0, 279.5)];
+    let (mut got, mut expect, mut n) = (Color::BLACK, Color::BLACK, 0);
+    for y in 20..32 {
+        for x in 0..32 {
+            let Some(hit) = geometry.intersect(&rays.ray(x as f32 + 0.5, y as f32 + 0.5)) else { continue };
+            let sees_lamp =
+                lamp_points.iter().all(|&(lx, lz)| !geometry.occluded(&hit.spawn_to(Vec3::new(lx, 548.7, lz))));
+            // On the floor, and far enough from the walls that the whole pixel is floor.
+            let inside = (60.0..500.0).contains(&hit.point.x) && hit.point.z > 30.0;
+            if hit.point.y.abs() > 1e-3 || !inside || !sees_lamp {
+                continue;
+            }
+            got += image.get(x, y);
+            expect += direct_light(hit.point, hit.shading_normal, hit.material.k_d, lamp, 548.8);
+            n += 1;
+        }
+    }
+    assert!(n >= 20, "{n} floor pixels");
+    let (got, expect) = (got * (1.0 / n as f32), expect * (1.0 / n as f32));
+    for (g, e) in got.to_array().into_iter().zip(expect.to_array()) {
+        assert!((g - e).abs() <= 0.02 * e, "floor mean over {n} pixels {got:?}, closed form {expect:?}");
     }
 }

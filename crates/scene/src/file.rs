@@ -250,6 +250,7 @@ pub(crate) struct RenderFile {
     pub cull: Option<bool>,
     pub background: Option<S<ColorFile>>,
     pub wire_color: Option<S<ColorFile>>,
+    pub lights_stand_in_for_emitters: Option<S<bool>>,
 }
 
 /// `flat_normal = ...`.

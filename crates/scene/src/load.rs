@@ -518,6 +518,7 @@ impl Validator<'_> {
     }
 
     fn scene(&mut self, file: SceneFile) -> Result<Scene> {
+        let stand_in = file.render.as_ref().and_then(|r| r.lights_stand_in_for_emitters.clone());
         let render = self.render(file.render)?;
         let lighting = self.lighting(file.lighting)?;
         let mut materials = Vec::new();
@@ -534,6 +535,14 @@ impl Validator<'_> {
             self.object(idx, object, &mut materials, &by_name, &mut objects)?;
         }
         let lights = file.light.iter().map(|l| self.light(l)).collect::<Result<Vec<_>>>()?;
+        if let Some(s) = stand_in.filter(|s| *s.get_ref())
+            && !materials.iter().any(|m| m.material.emission.max_component() > 0.0)
+        {
+            self.warn(
+                &s,
+                "lights_stand_in_for_emitters has no effect: no material emits, so every backend uses the lights",
+            );
+        }
         let bounds = objects.iter().fold(Bounds::EMPTY, |b, o: &Object| {
             o.mesh.positions.iter().fold(b, |b, &p| b.with_point(o.transform.transform_point3(p)))
         });
@@ -1137,6 +1146,10 @@ impl Validator<'_> {
             cull_back_faces: r.cull.unwrap_or(d.cull_back_faces),
             background,
             wire_color,
+            lights_stand_in_for_emitters: r
+                .lights_stand_in_for_emitters
+                .as_ref()
+                .map_or(d.lights_stand_in_for_emitters, |b| *b.get_ref()),
         })
     }
 }

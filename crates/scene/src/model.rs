@@ -131,6 +131,10 @@ pub struct RenderSettings {
     pub background: Color,
     /// Line colour for wireframe; `None` draws each object's edges, unlit, in its k_d.
     pub wire_color: Option<Color>,
+    /// The scene's lights stand in for its emissive surfaces (`lights_stand_in_for_emitters`):
+    /// backends that light with the emitters themselves skip them
+    /// ([`Scene::lights_beside_emitters`]).
+    pub lights_stand_in_for_emitters: bool,
 }
 
 impl Default for RenderSettings {
@@ -143,6 +147,7 @@ impl Default for RenderSettings {
             cull_back_faces: false,
             background: Color::BLACK,
             wire_color: None,
+            lights_stand_in_for_emitters: false,
         }
     }
 }
@@ -177,6 +182,17 @@ impl Scene {
         self.objects.iter().fold(Bounds::EMPTY, |b, o| {
             o.mesh.positions.iter().fold(b, |b, &p| b.with_point(o.transform.transform_point3(p)))
         })
+    }
+
+    /// The lights a backend uses that also lights the scene by its emissive surfaces, sampled
+    /// as area lights (the path tracer; `has_emitters`: the scene has some): none when the
+    /// scene says its lights stand in for the emitters
+    /// ([`RenderSettings::lights_stand_in_for_emitters`]) and there are emitters, else all of
+    /// them. Backends that see no emitter as a light (the rasterizer, GL, Whitted's local term,
+    /// radiosity, which ignores these lights anyway) use [`Scene::lights`].
+    #[must_use]
+    pub fn lights_beside_emitters(&self, has_emitters: bool) -> &[Light] {
+        if has_emitters && self.render.lights_stand_in_for_emitters { &[] } else { &self.lights }
     }
 
     /// The front material of object `object_idx`.
