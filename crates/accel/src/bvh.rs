@@ -11,7 +11,7 @@ use crate::build::{
     Aabb, Branching, BuildNode, BuildOptions, BuildPrim, MAX_BINS, MAX_LEAF_SIZE, bounds_of_par, build_node,
 };
 use crate::node::{LEAF_BIT, Link, NodeOct, NodePair, NodeQuad, flatten_binary, flatten_wide};
-use crate::ray::{Hit, Ray};
+use crate::ray::{Hit, Ray, hit_error, sphere_hit_error};
 use crate::sphere::{Sphere, sphere_surface};
 use crate::traverse::{Closest, Packet, SPHERE_BIT, traverse};
 
@@ -391,12 +391,15 @@ impl Bvh {
         if p.is_sphere() {
             let (center, radius) = p.sphere_data();
             let (normal, point, u, v) = sphere_surface(center, radius, ray.at(c.t));
-            Hit { t: c.t, prim_idx: p.idx[0] & !SPHERE_BIT, u, v, normal, point }
+            let error = sphere_hit_error(center, radius, normal);
+            Hit { t: c.t, prim_idx: p.idx[0] & !SPHERE_BIT, u, v, normal, point, error }
         } else {
             let (a, b, d) = (p.corner(0, lane), p.corner(1, lane), p.corner(2, lane));
             let normal = illum_core::normals::unit_or_zero((b - a).cross(d - a));
-            let point = (1.0 - c.u - c.v) * a + c.u * b + c.v * d;
-            Hit { t: c.t, prim_idx: p.idx[lane], u: c.u, v: c.v, normal, point }
+            let w = 1.0 - c.u - c.v;
+            let point = w * a + c.u * b + c.v * d;
+            let error = hit_error(a.to_array(), b.to_array(), d.to_array(), (w, c.u, c.v), normal.to_array());
+            Hit { t: c.t, prim_idx: p.idx[lane], u: c.u, v: c.v, normal, point, error }
         }
     }
 

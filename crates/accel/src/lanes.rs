@@ -59,7 +59,7 @@ use glam::Vec3;
 
 use crate::bvh::{Bvh, Nodes};
 use crate::node::{Link, NodeWide, ROBUST_EXIT_RCP, WideNode};
-use crate::ray::{Hit, Ray};
+use crate::ray::{Hit, Ray, hit_error};
 use crate::sphere::intersect_sphere;
 use crate::traverse::{Closest, NO_PRIM, Packet, RayData, SPHERE_BIT, cull_bound, traverse_from};
 use crate::triangle::{RANGE_SLACK, WatertightRay};
@@ -155,6 +155,8 @@ pub struct HitLanes {
     pub normal: [[f32; LANES]; 3],
     /// [`Hit::point`], `point[axis][lane]`.
     pub point: [[f32; LANES]; 3],
+    /// [`Hit::error`] by lane.
+    pub error: [f32; LANES],
 }
 
 impl HitLanes {
@@ -168,6 +170,7 @@ impl HitLanes {
             v: self.v[lane],
             normal: Vec3::new(self.normal[0][lane], self.normal[1][lane], self.normal[2][lane]),
             point: Vec3::new(self.point[0][lane], self.point[1][lane], self.point[2][lane]),
+            error: self.error[lane],
         })
     }
 
@@ -179,6 +182,7 @@ impl HitLanes {
         };
         self.hit |= 1 << lane;
         (self.t[lane], self.u[lane], self.v[lane], self.prim_idx[lane]) = (h.t, h.u, h.v, h.prim_idx);
+        self.error[lane] = h.error;
         for axis in 0..3 {
             self.normal[axis][lane] = h.normal[axis];
             self.point[axis][lane] = h.point[axis];
@@ -231,6 +235,9 @@ fn finish<const ISA: u8>(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16
             out.normal[axis][i] = if keep { out.normal[axis][i] } else { n[axis] };
             out.point[axis][i] = if keep { out.point[axis][i] } else { point };
         }
+        let corner = |c: &[[f32; LANES]; 3]| [c[0][i], c[1][i], c[2][i]];
+        let error = hit_error(corner(a), corner(b), corner(d), (w, u, v), n);
+        out.error[i] = if keep { out.error[i] } else { error };
         out.t[i] = if keep { out.t[i] } else { st.t_far[i] };
         out.u[i] = if keep { out.u[i] } else { u };
         out.v[i] = if keep { out.v[i] } else { v };
@@ -1657,7 +1664,7 @@ mod tests {
         ray
     }
 
-    fn bits_of(h: &Option<Hit>) -> Option<[u32; 10]> {
+    fn bits_of(h: &Option<Hit>) -> Option<[u32; 11]> {
         h.map(|h| {
             [
                 h.t.to_bits(),
@@ -1670,6 +1677,7 @@ mod tests {
                 h.point.x.to_bits(),
                 h.point.y.to_bits(),
                 h.point.z.to_bits(),
+                h.error.to_bits(),
             ]
         })
     }
@@ -1742,7 +1750,8 @@ mod tests {
                         1 => (rng.bits() as u16) & (rng.bits() as u16),
                         _ => rng.bits() as u16,
                     };
-                    let sentinel = Some(Hit { t: -1.0, prim_idx: 7, u: 0.0, v: 0.0, normal: Vec3::X, point: Vec3::Y });
+                    let sentinel =
+                        Some(Hit { t: -1.0, prim_idx: 7, u: 0.0, v: 0.0, normal: Vec3::X, point: Vec3::Y, error: 0.5 });
                     let mut out = [sentinel; LANES];
                     bvh.intersect_lanes(&lanes, active, &mut out);
                     let occluded = bvh.occluded_lanes(&lanes, active);

@@ -38,7 +38,10 @@
 //!
 //! Secondary rays start at [`offset_ray_origin`] (Wächter and Binder 2019), an offset along the
 //! geometric normal that scales with the position's floating-point error, so they neither
-//! re-hit their own surface nor leak through thin ones. Degenerate or non-finite primitives are
+//! re-hit their own surface nor leak through thin ones. Each [`Hit`] also carries its own error
+//! bound along the normal ([`Hit::error`]: the point's, as pbrt-v4 bounds it, and the
+//! watertight test's for a ray starting there), from which illum-trace offsets the rays that
+//! leave it, by the same amount wherever in the scene the primitive lies. Degenerate or non-finite primitives are
 //! left out at build time and counted in [`BuildStats`]; rays with NaN hit nothing. Meshes can be
 //! instanced with a transform each through [`BvhBuilder`], which keeps the map from a primitive
 //! index back to (object, triangle) ([`Bvh::origin`]). [`Bvh::memory`] reports the bytes held.
@@ -82,5 +85,5 @@ mod triangle;
 pub use build::{Branching, BuildOptions, MAX_BINS, MAX_LEAF_SIZE};
 pub use bvh::{BuildStats, Bvh, BvhBuilder, MemoryUsage, PrimKind, PrimOrigin};
 pub use lanes::{HitLanes, Isa, LANES, RayLanes, lookup16, lookup32, pack as pack_lanes};
-pub use ray::{Hit, Ray, offset_ray_origin};
+pub use ray::{Hit, Ray, TEST_ERROR, gamma, hit_error, offset_ray_origin, sphere_hit_error};
 pub use sphere::Sphere;

@@ -72,6 +72,72 @@ pub struct Hit {
     /// The hit position, from the barycentrics on a triangle (accurate to a few ulps of the
     /// vertices, better than `origin + t · direction`) and re-projected onto a sphere.
     pub point: Vec3,
+    /// How far along `normal` (either way) the surface may lie from `point` for a ray that
+    /// leaves it ([`hit_error`] and [`sphere_hit_error`]): where a secondary ray must start
+    /// beyond so that it cannot meet the surface it leaves. Relative to the primitive's own
+    /// coordinates, not the scene's extent, so that a translated scene gets the same offsets.
+    pub error: f32,
+}
+
+/// γ(n) = n·u / (1 − n·u) with u = 2⁻²⁴, the unit roundoff of f32: a bound on the relative
+/// error of n roundings (Higham; Pharr, Jakob and Humphreys, *Physically Based Rendering*, 4th
+/// ed., §6.8.1).
+#[must_use]
+pub const fn gamma(n: u32) -> f32 {
+    let nu = n as f32 * (f32::EPSILON * 0.5);
+    nu / (1.0 - nu)
+}
+
+/// The watertight test's own error for a ray that starts on the primitive, relative to the
+/// primitive's extent: the test works in coordinates relative to the ray's origin, so the
+/// error of the distance it finds grows with how far the corners lie from that origin (the
+/// Cornell box's 559 mm green wall re-hit itself from 2⁻¹⁶ away: the distance came out −0.0).
+/// pbrt-v4 rejects hits with t below a bound on the test's error instead (§6.8.6); this test
+/// keeps t ≥ t_min exact, and the offset covers that error once, 256 units of roundoff of the
+/// extent (Wächter and Binder 2019's 2⁻¹⁶).
+pub const TEST_ERROR: f32 = 1.0 / 65536.0;
+
+/// [`Hit::error`] of a hit with weights (w, u, v) on the triangle (a, b, d) (so at
+/// w·a + u·b + v·d), unit normal `n`: the bound on the point's error per axis,
+/// γ(7) Σ |b_i p_i| (the interpolation's roundings; pbrt-v4 §6.8.6), projected on the normal as
+/// Σ |n_axis| · bound_axis, plus [`TEST_ERROR`] × the triangle's largest extent along an axis.
+/// `Bvh::hit` and the lanes compute it with this function, so with the same bits.
+#[inline(always)]
+#[must_use]
+pub fn hit_error(a: [f32; 3], b: [f32; 3], d: [f32; 3], (w, u, v): (f32, f32, f32), n: [f32; 3]) -> f32 {
+    let mut along = 0.0;
+    let mut extent = 0.0;
+    for axis in 0..3 {
+        let bound = gamma(7) * ((w * a[axis]).abs() + (u * b[axis]).abs() + (v * d[axis]).abs());
+        along += n[axis].abs() * bound;
+        let hi = max(max(a[axis], b[axis]), d[axis]);
+        let lo = min(min(a[axis], b[axis]), d[axis]);
+        extent = max(extent, hi - lo);
+    }
+    along + extent * TEST_ERROR
+}
+
+/// [`Hit::error`] on the sphere (`center`, `radius`) at `center + radius · n`: per axis
+/// γ(5) (|c_i| + r) (the re-projection's roundings, as pbrt-v4 bounds its spheres' points),
+/// projected on the normal, plus [`TEST_ERROR`] × the radius.
+#[inline]
+#[must_use]
+pub fn sphere_hit_error(center: Vec3, radius: f32, n: Vec3) -> f32 {
+    let bound = gamma(5) * (center.abs() + Vec3::splat(radius.abs()));
+    n.abs().dot(bound) + radius.abs() * TEST_ERROR
+}
+
+/// The larger of two numbers, the second where they compare false (NaN): a compare and a
+/// select, which vectorises where `f32::max`'s NaN rule does not.
+#[inline(always)]
+fn max(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
+/// The smaller, likewise.
+#[inline(always)]
+fn min(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
 }
 
 /// Moves a surface point `p` off its surface along the geometric normal `normal`, by an amount
@@ -120,6 +186,21 @@ mod tests {
         assert_eq!(r.x, 1000.0 - 128.0 * 2f32.powi(-14));
         assert_eq!(r.y, -1000.0);
         assert_eq!(r.z, -1.0 / 65536.0);
+    }
+
+    #[test]
+    fn a_triangle_hits_error_is_its_points_bound_along_the_normal_plus_the_tests() {
+        // A triangle in z = 2 with extent 4 along x: at its centroid the point's bound along
+        // z is γ(7) · (|2/3| · 3), and the test's 2⁻¹⁶ · 4.
+        let (a, b, d) = ([0.0, 0.0, 2.0], [4.0, 0.0, 2.0], [0.0, 3.0, 2.0]);
+        let third = 1.0 / 3.0;
+        let e = hit_error(a, b, d, (third, third, third), [0.0, 0.0, 1.0]);
+        let along = gamma(7) * (3.0 * (third * 2.0f32).abs());
+        assert_eq!(e, along + 4.0 * TEST_ERROR);
+        // Moved by 1000 along x and y, the bound along z does not change.
+        let m = |p: [f32; 3]| [p[0] + 1000.0, p[1] + 1000.0, p[2]];
+        assert_eq!(hit_error(m(a), m(b), m(d), (third, third, third), [0.0, 0.0, 1.0]), e);
+        assert!((gamma(7) - 7.0 * 2f32.powi(-24)).abs() < 1e-12);
     }
 
     #[test]

@@ -418,6 +418,7 @@ mod tests {
         let hit = SurfaceHit {
             t: 1.0,
             point: Vec3::ZERO,
+            error: 0.0,
             geometric_normal: Vec3::Z,
             shading_normal: Vec3::Z,
             lit_normal: Vec3::Z,
@@ -530,6 +531,7 @@ mod tests {
                 let hit = SurfaceHit {
                     t: 1.0,
                     point: Vec3::ZERO,
+                    error: 0.0,
                     geometric_normal: ng,
                     shading_normal: ns,
                     lit_normal: ns,

@@ -18,7 +18,7 @@ use rayon::prelude::*;
 
 use crate::accumulator::{Accumulator, Region};
 use crate::bsdf::Bsdfs;
-use crate::lanes::{Lf, V3, dot, lanes_of, mask_of, offset_origins, on, positive, select};
+use crate::lanes::{Lf, V3, dot, lanes_of, mask_of, offset_by_errors, offset_origins, on, positive, select};
 use crate::sampling::power_heuristic;
 
 /// The most samples per pixel [`PathTracer::spp`] may ask for in one run.
@@ -647,6 +647,7 @@ impl Walker<'_> {
         let hit_mask = hits.hit & live;
         let point = V3 { x: hits.point[0], y: hits.point[1], z: hits.point[2] };
         let ng = V3 { x: hits.geometric_normal[0], y: hits.geometric_normal[1], z: hits.geometric_normal[2] };
+        let error = hits.error;
         let mut ends = live & !hit_mask;
         let background = self.scene.render.background;
         for i in lanes_of(ends) {
@@ -685,14 +686,14 @@ impl Walker<'_> {
         let smooth = bsdf.smooth() & going;
         let direct_beta = paths.beta;
         if smooth != 0 {
-            self.direct(isa, paths, &point, &ng, bsdf, smooth, shadows);
+            self.direct(isa, paths, (&point, &ng, &error), bsdf, smooth, shadows);
         }
         let u = paths.next_f32(going);
         let (u1, u2) = paths.next_2d(going);
         let s = bsdf.sample(going, &u, &u1, &u2);
         ends |= going & !s.valid;
         let going = going & s.valid;
-        let origin = spawn_origins(&point, &ng, &s.wi);
+        let origin = spawn_origins(&point, &ng, &error, &s.wi);
         // By selects in every lane (with a branch per lane, the stores were scalar, and the
         // next bounce's vector loads of these fields waited for them).
         for i in 0..LANES {
@@ -771,8 +772,7 @@ impl Walker<'_> {
         &self,
         isa: Isa,
         paths: &mut Paths,
-        point: &V3,
-        ng: &V3,
+        (point, ng, error): (&V3, &V3, &[f32; LANES]),
         bsdf: &Bsdfs,
         smooth: u16,
         shadows: &mut [Shadows],
@@ -824,7 +824,7 @@ impl Walker<'_> {
             let pdf = bsdf.pdf(&wi);
             let cos = bsdf.cos_theta(&wi);
             let lit = mask_of(|i| positive(&radiance, i) && cos_e[i] > 0.0 && positive(&f, i) && d2[i] > 0.0) & sampled;
-            let origins = shadow_origins(point, ng, &target);
+            let origins = shadow_origins(point, ng, error, &target);
             for i in 0..LANES {
                 let p_light = pdf_area[i] * d2[i] / cos_e[i];
                 let weight = power_heuristic(p_light, pdf[i]);
@@ -856,7 +856,7 @@ impl Walker<'_> {
                 if e_i.max_component() <= 0.0 || f_i.max_component() <= 0.0 || !w.is_finite() {
                     continue;
                 }
-                let from = SurfacePoint { point: point.get(i), normal: ng.get(i) };
+                let from = SurfacePoint { point: point.get(i), normal: ng.get(i), error: error[i] };
                 batch.rays.set(i, &from.shadow_ray(light));
                 batch.light.set_color(i, f_i * e_i * cos[i]);
                 batch.mask |= 1 << i;
@@ -865,10 +865,11 @@ impl Walker<'_> {
     }
 }
 
-/// Origins of rays leaving surface points `p` (geometric normals `n`, either side) along `wi`:
-/// [`offset_origin`] towards the side each goes into (`SurfaceHit::spawn`), in every lane.
+/// Origins of rays leaving surface points `p` (geometric normals `n`, either side, error
+/// bounds `error`) along `wi`: [`illum_trace::offset_by_error`] towards the side each goes into
+/// (`SurfaceHit::spawn`), in every lane.
 #[inline(always)]
-fn spawn_origins(p: &V3, n: &V3, wi: &V3) -> V3 {
+fn spawn_origins(p: &V3, n: &V3, error: &[f32; LANES], wi: &V3) -> V3 {
     let side = dot(n, wi);
     let mut toward = V3::ZERO;
     for i in 0..LANES {
@@ -877,18 +878,18 @@ fn spawn_origins(p: &V3, n: &V3, wi: &V3) -> V3 {
         toward.y[i] = n.y[i] * k;
         toward.z[i] = n.z[i] * k;
     }
-    offset_origins(p, &toward)
+    offset_by_errors(p, &toward, error)
 }
 
 /// Origins of shadow rays from surface points `p` (geometric normals `n`) to `target`
 /// (`SurfaceHit::spawn_to`), in every lane.
 #[inline(always)]
-fn shadow_origins(p: &V3, n: &V3, target: &V3) -> V3 {
+fn shadow_origins(p: &V3, n: &V3, error: &[f32; LANES], target: &V3) -> V3 {
     let mut d = V3::ZERO;
     for i in 0..LANES {
         d.set(i, target.get(i) - p.get(i));
     }
-    spawn_origins(p, n, &d)
+    spawn_origins(p, n, error, &d)
 }
 
 #[cfg(test)]

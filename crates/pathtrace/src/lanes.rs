@@ -131,6 +131,19 @@ pub(crate) fn positive(v: &V3, i: usize) -> bool {
     v.x[i] > 0.0 || v.y[i] > 0.0 || v.z[i] > 0.0
 }
 
+/// `illum_trace::offset_by_error(p, n, error)` in every lane, by the same
+/// `illum_trace::offset_coordinate`, so the same bits.
+#[inline(always)]
+pub(crate) fn offset_by_errors(p: &V3, n: &V3, error: &[f32; LANES]) -> V3 {
+    let mut o = V3::ZERO;
+    for i in 0..LANES {
+        o.x[i] = illum_trace::offset_coordinate(p.x[i], n.x[i], error[i]);
+        o.y[i] = illum_trace::offset_coordinate(p.y[i], n.y[i], error[i]);
+        o.z[i] = illum_trace::offset_coordinate(p.z[i], n.z[i], error[i]);
+    }
+    o
+}
+
 /// `illum_trace::offset_origin(p, n)` in every lane, written without branches so that it
 /// vectorises: each coordinate stepped 256·n_i ulps away from its surface (a fixed n_i/65536
 /// within 1/32 of zero), plus n · 2⁻¹⁶ max_i |p_i|. The same operations, so the same bits.

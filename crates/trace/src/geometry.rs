@@ -15,21 +15,50 @@ use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
 use illum_lighting::{ColorMaterial, Light, Material};
 use illum_scene::{Analytic, Scene, ShadingMode};
 
-/// Moves surface point `p` off its surface along the unit normal `n` (on the side the new ray
-/// goes into): `illum_accel::offset_ray_origin`, plus 2⁻¹⁶ · max_i |p_i| along `n`.
+/// Moves point `p` of a surface off it along the unit normal `n` (on the side the new ray goes
+/// into), for a point with no error bound of its own (a point sampled on an area light, a
+/// radiosity patch's): `illum_accel::offset_ray_origin`, plus 2⁻¹⁶ · max_i |p_i| along `n`.
 ///
 /// `offset_ray_origin` moves each coordinate by a few hundred ulps of itself, and a coordinate
-/// within 1/32 of zero by a fixed 2⁻¹⁶ (Wächter and Binder 2019). That assumes the error of a
-/// hit near a coordinate plane is small; but the error with which a ray meets a triangle grows
-/// with all its coordinates. A large triangle lying in a coordinate plane (the Cornell box's
-/// green wall is in x = 0, with y and z up to 559) is then re-hit by rays leaving it: its shadow
-/// rays found the wall itself and its direct light came out 19 % dark, against Mitsuba 3 and
-/// the closed form. The extra term, relative to the point's largest coordinate, covers that
-/// error and is too small to matter elsewhere (a relative 1.5 · 10⁻⁵).
+/// within 1/32 of zero by a fixed 2⁻¹⁶ (Wächter and Binder 2019); the extra term, relative to
+/// the point's largest coordinate, covers the error with which a ray meets a large surface it
+/// starts on. Rays leaving a hit start at [`offset_by_error`] instead, by the hit's own bound,
+/// which does not grow with the distance from the scene's origin.
 #[inline]
 #[must_use]
 pub fn offset_origin(p: Vec3, n: Vec3) -> Vec3 {
     offset_ray_origin(p, n) + n * (p.abs().max_element() * (1.0 / 65536.0))
+}
+
+/// Moves hit point `p` off its surface along the unit normal `n` (on the side the new ray goes
+/// into) by its error bound `error` ([`illum_accel::Hit::error`]), as pbrt-v4 spawns rays
+/// (Pharr, Jakob and Humphreys, 4th ed., §6.8.6): p + error · n, each coordinate then rounded
+/// one ulp further along n ([`offset_coordinate`]), so that the rounding of the sum cannot
+/// bring it back. The offset depends on the hit's triangle (or sphere) and its coordinates, not
+/// on the scene's extent: a scene moved by (1000, 0, 1000) keeps its contact shadows.
+#[inline]
+#[must_use]
+pub fn offset_by_error(p: Vec3, n: Vec3, error: f32) -> Vec3 {
+    Vec3::new(
+        offset_coordinate(p.x, n.x, error),
+        offset_coordinate(p.y, n.y, error),
+        offset_coordinate(p.z, n.z, error),
+    )
+}
+
+/// One coordinate of [`offset_by_error`]: `p + n · error`, then one ulp further in the direction
+/// of `n` (unchanged where n = 0 or the sum is not finite). Selects, no branches, so that the
+/// lane forms vectorise with the same bits.
+#[inline(always)]
+#[must_use]
+pub fn offset_coordinate(p: f32, n: f32, error: f32) -> f32 {
+    // + 0.0 turns −0 into +0, whose step up is the smallest subnormal.
+    let x = (p + n * error) + 0.0;
+    let larger = (x > 0.0) == (n > 0.0);
+    let stepped = f32::from_bits((x.to_bits() as i32).wrapping_add(if larger { 1 } else { -1 }) as u32);
+    let tiny = if n > 0.0 { f32::from_bits(1) } else { -f32::from_bits(1) };
+    let r = if x == 0.0 { tiny } else { stepped };
+    if n == 0.0 || !x.is_finite() { x } else { r }
 }
 
 /// The world-space sphere of analytic surface `a` placed by `transform`, or `None` when the
@@ -262,6 +291,8 @@ pub struct SurfaceLanes {
     pub t: [f32; LANES],
     /// Hit points, `point[axis][lane]`.
     pub point: [[f32; LANES]; 3],
+    /// Their error bounds along the normal ([`SurfaceHit::error`]).
+    pub error: [f32; LANES],
     /// Unit geometric normals on the side the ray came from.
     pub geometric_normal: [[f32; LANES]; 3],
     /// Unit shading normals on the side the ray came from.
@@ -310,6 +341,9 @@ pub struct SurfaceHit {
     pub t: f32,
     /// The hit point (from the barycentrics, accurate to a few ulps).
     pub point: Vec3,
+    /// How far along the normal the surface may lie from the point, for rays leaving it
+    /// ([`illum_accel::Hit::error`]).
+    pub error: f32,
     /// Unit geometric normal on the side the ray came from.
     pub geometric_normal: Vec3,
     /// Unit shading normal on the side the ray came from: the interpolated vertex normal (the
@@ -332,15 +366,19 @@ pub struct SurfaceHit {
     pub triangle: u32,
 }
 
-/// A point on a surface that rays leave from: the point and the surface's unit geometric
-/// normal there (either side). Each ray starts off the surface, at [`offset_origin`] on the side
-/// it goes into, so that it cannot meet the surface it leaves.
+/// A point on a surface that rays leave from: the point, the surface's unit geometric normal
+/// there (either side) and the bound on the point's distance from the surface. Each ray starts
+/// off the surface, at [`offset_by_error`] on the side it goes into, so that it cannot meet the
+/// surface it leaves.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfacePoint {
     /// The point on the surface.
     pub point: Vec3,
     /// The unit geometric normal, on either side.
     pub normal: Vec3,
+    /// How far along the normal the surface may lie from the point
+    /// ([`illum_accel::Hit::error`]).
+    pub error: f32,
 }
 
 impl SurfacePoint {
@@ -351,7 +389,7 @@ impl SurfacePoint {
     pub fn spawn(&self, direction: Vec3) -> Ray {
         let n = self.normal;
         let n = if n.dot(direction) < 0.0 { -n } else { n };
-        Ray::new(offset_origin(self.point, n), direction)
+        Ray::new(offset_by_error(self.point, n, self.error), direction)
     }
 
     /// A shadow ray from the point to `target`, `t ∈ [0, 1)` covering the segment. A target on
@@ -362,7 +400,7 @@ impl SurfacePoint {
     pub fn spawn_to(&self, target: Vec3) -> Ray {
         let n = self.normal;
         let n = if n.dot(target - self.point) < 0.0 { -n } else { n };
-        let origin = offset_origin(self.point, n);
+        let origin = offset_by_error(self.point, n, self.error);
         Ray { origin, direction: target - origin, t_min: 0.0, t_max: 1.0 }
     }
 
@@ -384,7 +422,7 @@ impl SurfaceHit {
     #[must_use]
     #[inline]
     pub fn surface_point(&self) -> SurfacePoint {
-        SurfacePoint { point: self.point, normal: self.geometric_normal }
+        SurfacePoint { point: self.point, normal: self.geometric_normal, error: self.error }
     }
 
     /// [`SurfacePoint::spawn`] from the hit.
@@ -721,6 +759,7 @@ impl Geometry {
                 out.shading_normal[axis][i] = k * n[axis][i];
             }
             out.t[i] = hits.t[i];
+            out.error[i] = hits.error[i];
         }
         // The vertex normals of the lanes whose shading normal interpolates them (smooth
         // meshes without vertex colours), `corner_normals[corner][axis][lane]`, interpolated
@@ -942,6 +981,7 @@ impl Geometry {
         Some(SurfaceHit {
             t: hit.t,
             point: hit.point,
+            error: hit.error,
             geometric_normal: facing * face,
             shading_normal: facing * interpolated,
             lit_normal: if back_side { -interpolated } else { interpolated },
@@ -1324,6 +1364,20 @@ mod tests {
         assert_eq!(geo.sample_emitter(Vec3::ZERO, 0.5, 0.5, 0.5), None);
         assert_eq!(geo.emitter_pdf_area(Vec3::ZERO, 0, 3, Vec3::ZERO), 0.0);
         assert_eq!(geo.build_stats().n_triangles, shapes::tetra_sphere(2).n_triangles());
+    }
+
+    #[test]
+    fn a_hit_offset_is_its_error_along_the_normal_then_one_ulp() {
+        // On the floor y = 0 the error bound is the offset; one ulp beyond it in y, nothing
+        // along x or z, whatever x and z are.
+        let q = offset_by_error(Vec3::new(1000.0, 0.0, -1000.0), Vec3::Y, 3.0e-5);
+        assert_eq!(q, Vec3::new(1000.0, f32::from_bits(3.0e-5f32.to_bits() + 1), -1000.0));
+        // Along −n the step goes down; from zero with no error, to the smallest subnormal.
+        assert_eq!(offset_coordinate(2.0, -1.0, 0.5), f32::from_bits(1.5f32.to_bits() - 1));
+        assert_eq!(offset_coordinate(-2.0, -1.0, 0.5), f32::from_bits((-2.5f32).to_bits() + 1));
+        assert_eq!(offset_coordinate(-0.0, 1.0, 0.0), f32::from_bits(1));
+        assert_eq!(offset_coordinate(0.0, -1.0, 0.0), -f32::from_bits(1));
+        assert_eq!(offset_coordinate(f32::INFINITY, 1.0, 0.0), f32::INFINITY);
     }
 
     #[test]

@@ -8,7 +8,9 @@
 //! material of the side hit (colour material applied), emission. It lists the emissive
 //! triangles and spheres as area lights and samples points on them ([`EmitterSample`]).
 //! [`SurfacePoint`] starts the rays that leave a hit (reflected, transmitted, shadow rays to a
-//! point or an area light) just off its surface. [`CameraRays`] inverts the camera's GL
+//! point or an area light) just off its surface, by the hit's own error bound
+//! ([`offset_by_error`], pbrt-v4's, so that a scene moved far from the origin keeps its
+//! shadows). [`CameraRays`] inverts the camera's GL
 //! projection, so that an eye ray meets what the rasterizer draws in the same pixel. [`optics`]
 //! holds the weights and directions of mirror reflection and refraction (Snell's law, total
 //! internal reflection, Schlick's Fresnel) that both tracers use, [`rng`] the counter-based
@@ -38,7 +40,7 @@ pub mod rng;
 pub use camera::CameraRays;
 pub use geometry::{
     Emitter, EmitterLanes, EmitterSample, Geometry, Isa, LANES, RayLanes, SurfaceHit, SurfaceLanes, SurfacePoint,
-    offset_origin,
+    offset_by_error, offset_coordinate, offset_origin,
 };
 pub use optics::Fresnel;
 
