@@ -6,7 +6,11 @@
 //! `illum_lighting::illuminate`, the same function the rasterizer calls, with the lights that
 //! the shadow rays reach (ambient terms are not shadowed), plus k_r times the reflected ray and
 //! k_t times the transmitted one (Snell's law, total internal reflection, Schlick's Fresnel), to
-//! a depth limit and a contribution cut-off. Rows run in parallel on rayon; random numbers
+//! a depth limit and a contribution cut-off. The local model is evaluated at the hit's
+//! `lit_point` with its `lit_normal` (illum-trace): the hit itself, or on a flat object the
+//! face's shading point, so that each flat face gets the rasterizer's one colour (shadow and
+//! secondary rays still leave the hit; docs/scene-format.md, "Shading modes in the ray-based
+//! backends"). Rows run in parallel on rayon; random numbers
 //! (stratified jitter, area-light samples) are counter-based, so the image is the same on any
 //! number of threads.
 //!

@@ -303,7 +303,7 @@ impl Tracer<'_> {
     fn local(&self, hit: &SurfaceHit, viewer: &Viewer, rng: &mut SampleRng, work: &mut Work) -> Color {
         let scene = self.scene;
         if !self.opts.shadows && !self.area_lights {
-            return illuminate(hit.point, hit.lit_normal, &hit.material, &scene.lights, &scene.lighting, viewer);
+            return illuminate(hit.lit_point, hit.lit_normal, &hit.material, &scene.lights, &scene.lighting, viewer);
         }
         work.lights.clear();
         for light in &scene.lights {
@@ -321,14 +321,14 @@ impl Tracer<'_> {
         if self.area_lights {
             self.sample_area_lights(hit, rng, work);
         }
-        illuminate(hit.point, hit.lit_normal, &hit.material, &work.lights, &scene.lighting, viewer)
+        illuminate(hit.lit_point, hit.lit_normal, &hit.material, &work.lights, &scene.lighting, viewer)
     }
 
     /// Whether `light` can add diffuse or specular light at `hit` at all: outside a spot cone,
     /// or behind the surface where the model allows no highlight, its terms are zero and no
     /// shadow ray is needed.
     fn matters(&self, hit: &SurfaceHit, light: &Light) -> bool {
-        let incidence = light.incidence(hit.point);
+        let incidence = light.incidence(hit.lit_point);
         incidence.spot > 0.0 && (incidence.l.dot(hit.lit_normal) > 0.0 || !self.scene.lighting.specular_needs_lit)
     }
 

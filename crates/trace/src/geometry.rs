@@ -13,7 +13,7 @@ use illum_accel::{
 pub use illum_accel::{Isa, LANES, RayLanes};
 use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
 use illum_lighting::{ColorMaterial, Light, Material};
-use illum_scene::{Analytic, Scene, ShadingMode};
+use illum_scene::{Analytic, FlatNormal, Scene, ShadingMode};
 
 /// Moves point `p` of a surface off it along the unit normal `n` (on the side the new ray goes
 /// into), for a point with no error bound of its own (a point sampled on an area light, a
@@ -104,6 +104,8 @@ struct Surface {
     color_material: Option<ColorMaterial>,
     /// Lit with the face normal (the object's shading mode is flat).
     flat: bool,
+    /// The object's placement, for a flat face's shading point ([`SurfaceHit::lit_point`]).
+    transform: Mat4,
     /// Index of this object's first triangle in [`Emitters::list`], if it emits.
     emitter_base: Option<u32>,
 }
@@ -350,8 +352,16 @@ pub struct SurfaceHit {
     /// face normal for flat objects or meshes without normals).
     pub shading_normal: Vec3,
     /// The normal the local illumination model takes, exactly as the rasterizer lights the
-    /// pixel: the interpolated normal, flipped on back faces only with two-sided lighting.
+    /// pixel: the interpolated normal, flipped on back faces only with two-sided lighting. On a
+    /// flat object, the normal the rasterizer lights the whole face with: the face normal, or
+    /// with `flat_normal = "provoking"` the last corner's vertex normal.
     pub lit_normal: Vec3,
+    /// The point the local illumination model is evaluated at: the hit point, except on a flat
+    /// object, where it is the face's shading point as the rasterizer's (the centroid, or with
+    /// `flat_normal = "provoking"` the last corner, GL's provoking vertex), so that local
+    /// lighting gives each face one colour, the rasterizer's. Shadow, reflected and
+    /// transmitted rays still leave from [`SurfaceHit::point`].
+    pub lit_point: Vec3,
     /// The ray hit the front (counter-clockwise) face.
     pub front: bool,
     /// The material of the side that was hit (the back material for back faces under
@@ -587,6 +597,8 @@ pub struct Geometry {
     surfaces: Vec<Surface>,
     emitters: Emitters,
     two_sided: bool,
+    /// Where flat faces are lit ([`SurfaceHit::lit_point`]).
+    flat_normal: FlatNormal,
     /// The object of each input primitive ([`Bvh::origin`]'s, without its search).
     object_of: Vec<u32>,
     /// Each object's first input primitive.
@@ -671,6 +683,7 @@ impl Geometry {
                 // Colour material follows vertex colours, which an exact sphere has none of.
                 color_material: if sphere.is_some() { None } else { object.color_material },
                 flat: scene.shading_of(object_idx) == ShadingMode::Flat,
+                transform: object.transform,
                 emitter_base,
             });
         }
@@ -696,7 +709,8 @@ impl Geometry {
             })
             .collect();
         let hit_tables = HitTables::of(&surfaces, &object_of, &first_prim, &lane_sides).map(Box::new);
-        Geometry { bvh, surfaces, emitters, two_sided, object_of, first_prim, lane_sides, hit_tables }
+        let flat_normal = scene.render.flat_normal;
+        Geometry { bvh, surfaces, emitters, two_sided, flat_normal, object_of, first_prim, lane_sides, hit_tables }
     }
 
     /// The BVH's build counts (excluded degenerate and non-finite triangles among them).
@@ -978,13 +992,15 @@ impl Geometry {
             material = cm.apply(&material, color);
         }
         let emission = if front || self.two_sided { material.emission } else { Color::BLACK };
+        let (lit_point, lit) = self.flat_shading_point(surface, origin).unwrap_or((hit.point, interpolated));
         Some(SurfaceHit {
             t: hit.t,
             point: hit.point,
             error: hit.error,
             geometric_normal: facing * face,
             shading_normal: facing * interpolated,
-            lit_normal: if back_side { -interpolated } else { interpolated },
+            lit_normal: if back_side { -lit } else { lit },
+            lit_point,
             front,
             material,
             emission,
@@ -993,9 +1009,26 @@ impl Geometry {
         })
     }
 
+    /// Where, and with which normal, the rasterizer lights a flat triangle (`illum_raster`'s
+    /// flat shading, by `flat_normal`): the centroid of its world-space corners with the face
+    /// normal, or its last corner with that vertex's normal; `None` for other surfaces.
+    fn flat_shading_point(&self, surface: &Surface, origin: PrimOrigin) -> Option<(Vec3, Vec3)> {
+        if !surface.flat || origin.kind == PrimKind::Sphere {
+            return None;
+        }
+        let tri = surface.mesh.triangles[origin.index as usize];
+        let [a, b, c] = tri.map(|i| surface.transform.transform_point3(surface.mesh.positions[i as usize]));
+        let face = (b - a).cross(c - a).normalize_or_zero();
+        Some(match self.flat_normal {
+            FlatNormal::Face => ((a + b + c) / 3.0, face),
+            FlatNormal::ProvokingVertex => (c, surface.normals.get(tri[2] as usize).copied().unwrap_or(face)),
+        })
+    }
+
     /// The interpolated unit normal of `hit` on `surface` (the face normal for flat objects,
     /// meshes without normals and exact spheres), and the interpolated vertex colour if the
-    /// mesh has colours.
+    /// mesh has colours (on a flat object the face's one colour, as the rasterizer's: the
+    /// corners' mean, or with `flat_normal = "provoking"` the last corner's).
     #[inline]
     fn interpolated(&self, surface: &Surface, origin: PrimOrigin, hit: &Hit) -> (Vec3, Option<Color>) {
         let face = hit.normal;
@@ -1015,7 +1048,13 @@ impl Geometry {
         };
         let colors = surface.mesh.colors.as_ref().map(|colors| {
             let [a, b, c] = tri.map(|i| colors[i as usize]);
-            a * w0 + b * w1 + c * w2
+            match (surface.flat, self.flat_normal) {
+                // One colour per flat face, as the rasterizer's: the corners' mean, or the
+                // provoking (last) vertex's.
+                (true, FlatNormal::Face) => (a + b + c) * (1.0 / 3.0),
+                (true, FlatNormal::ProvokingVertex) => c,
+                (false, _) => a * w0 + b * w1 + c * w2,
+            }
         });
         (interpolated, colors)
     }

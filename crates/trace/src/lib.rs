@@ -5,7 +5,9 @@
 //! **Design.** [`Geometry`] puts every object's triangles, placed by their transforms, into one
 //! `illum_accel` BVH (an object marked `Analytic::Sphere` as the exact sphere) and answers a ray
 //! with a [`SurfaceHit`]: point, geometric and interpolated normals on the ray's side, the
-//! material of the side hit (colour material applied), emission. It lists the emissive
+//! material of the side hit (colour material applied), emission, and where and with which
+//! normal a local model lights it (`lit_point`, `lit_normal`: on a flat object the face's
+//! shading point, as the rasterizer's flat shading, so one colour per face). It lists the emissive
 //! triangles and spheres as area lights and samples points on them ([`EmitterSample`]).
 //! [`SurfacePoint`] starts the rays that leave a hit (reflected, transmitted, shadow rays to a
 //! point or an area light) just off its surface, by the hit's own error bound
