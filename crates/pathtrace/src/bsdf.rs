@@ -418,9 +418,11 @@ mod tests {
         let hit = SurfaceHit {
             t: 1.0,
             point: Vec3::ZERO,
+            error: 0.0,
             geometric_normal: Vec3::Z,
             shading_normal: Vec3::Z,
             lit_normal: Vec3::Z,
+            lit_point: Vec3::ZERO,
             front: true,
             material,
             emission: Color::BLACK,
@@ -530,9 +532,11 @@ mod tests {
                 let hit = SurfaceHit {
                     t: 1.0,
                     point: Vec3::ZERO,
+                    error: 0.0,
                     geometric_normal: ng,
                     shading_normal: ns,
                     lit_normal: ns,
+                    lit_point: Vec3::ZERO,
                     front,
                     material,
                     emission: Color::BLACK,

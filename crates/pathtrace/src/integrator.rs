@@ -18,7 +18,7 @@ use rayon::prelude::*;
 
 use crate::accumulator::{Accumulator, Region};
 use crate::bsdf::Bsdfs;
-use crate::lanes::{Lf, V3, lanes_of, mask_of, offset_origins, on, positive, select};
+use crate::lanes::{Lf, V3, lanes_of, mask_of, offset_by_errors, offset_origins, on, positive, select};
 use crate::sampling::power_heuristic;
 
 /// The most samples per pixel [`PathTracer::spp`] may ask for in one run.
@@ -57,9 +57,12 @@ pub enum OptionsError {
 /// BSDF (`bsdf::Bsdf`). Area lights (emissive triangles, chosen by power and sampled
 /// uniformly by area) are sampled with multiple importance sampling against the BSDF, by the
 /// power heuristic (Veach and Guibas 1995); the scene's point, spot and distant lights, which
-/// no ray can hit, by light sampling alone. After `rr_depth` bounces Russian roulette ends a
-/// path with probability 1 − q, q = min(0.95, largest component of the throughput), and
-/// divides the survivors by q, which keeps the estimate unbiased; `max_depth` bounds the bounces
+/// no ray can hit, by light sampling alone, unless the scene says they stand in for its
+/// emitters (`lights_stand_in_for_emitters`, [`Scene::lights_beside_emitters`]) and it has
+/// some: then they are skipped, as the emitters light the scene here. After `rr_depth`
+/// bounces Russian roulette ends a path with probability 1 − q, q = min(0.95, largest
+/// component of the throughput), and divides the survivors by q, which keeps the estimate
+/// unbiased; `max_depth` bounds the bounces
 /// (0: only emitters seen directly; 1: direct light).
 ///
 /// Every random number of a sample comes from [`SampleRng`] keyed by (seed, pixel, sample), so
@@ -212,6 +215,14 @@ struct Walker<'a> {
     scene: &'a Scene,
     geometry: &'a Geometry,
     opts: PathTracer,
+}
+
+impl Walker<'_> {
+    /// The point, spot and distant lights sampled beside the emitters
+    /// ([`Scene::lights_beside_emitters`]), as the reference's.
+    fn lights(&self) -> &[illum_lighting::Light] {
+        self.scene.lights_beside_emitters(self.geometry.has_emitters())
+    }
 }
 
 /// The state of the paths in flight, one per lane.
@@ -457,7 +468,7 @@ impl Walker<'_> {
         let mut fresh = Paths::default();
         let mut waiting = 0u16;
         // One batch for the area-light sample, one per point, spot or distant light.
-        let mut shadows = vec![Shadows::default(); 1 + self.scene.lights.len()];
+        let mut shadows = vec![Shadows::default(); 1 + self.lights().len()];
         let mut hits = SurfaceLanes::default();
         let mut bsdf = Bsdfs::default();
         let mut next = 0usize;
@@ -636,6 +647,7 @@ impl Walker<'_> {
         let hit_mask = hits.hit & live;
         let point = V3 { x: hits.point[0], y: hits.point[1], z: hits.point[2] };
         let ng = V3 { x: hits.geometric_normal[0], y: hits.geometric_normal[1], z: hits.geometric_normal[2] };
+        let error = hits.error;
         let mut ends = live & !hit_mask;
         let background = self.scene.render.background;
         for i in lanes_of(ends) {
@@ -674,14 +686,14 @@ impl Walker<'_> {
         let smooth = bsdf.smooth() & going;
         let direct_beta = paths.beta;
         if smooth != 0 {
-            self.direct(isa, paths, &point, &ng, bsdf, smooth, shadows);
+            self.direct(isa, paths, (&point, &ng, &error), bsdf, smooth, shadows);
         }
         let u = paths.next_f32(going);
         let (u1, u2) = paths.next_2d(going);
         let s = bsdf.sample(going, &u, &u1, &u2);
         ends |= going & !s.valid;
         let going = going & s.valid;
-        let origin = spawn_origins(&point, &ng, &s.wi);
+        let origin = spawn_origins(&point, &ng, &error, &s.wi);
         // By selects in every lane (with a branch per lane, the stores were scalar, and the
         // next bounce's vector loads of these fields waited for them).
         for i in 0..LANES {
@@ -760,8 +772,7 @@ impl Walker<'_> {
         &self,
         isa: Isa,
         paths: &mut Paths,
-        point: &V3,
-        ng: &V3,
+        (point, ng, error): (&V3, &V3, &[f32; LANES]),
         bsdf: &Bsdfs,
         smooth: u16,
         shadows: &mut [Shadows],
@@ -813,7 +824,7 @@ impl Walker<'_> {
             let pdf = bsdf.pdf(&wi);
             let cos = bsdf.cos_theta(&wi);
             let lit = mask_of(|i| positive(&radiance, i) && cos_e[i] > 0.0 && positive(&f, i) && d2[i] > 0.0) & sampled;
-            let origins = shadow_origins(point, ng, &target);
+            let origins = shadow_origins(point, ng, error, &target);
             for i in 0..LANES {
                 let p_light = pdf_area[i] * d2[i] / cos_e[i];
                 let weight = power_heuristic(p_light, pdf[i]);
@@ -828,7 +839,7 @@ impl Walker<'_> {
             }
             area.mask = lit;
         }
-        for (light, batch) in self.scene.lights.iter().zip(rest) {
+        for (light, batch) in self.lights().iter().zip(rest) {
             // Lane by lane, as the reference's `direct_light`.
             batch.mask = 0;
             let mut wi = V3::ZERO;
@@ -845,7 +856,7 @@ impl Walker<'_> {
                 if e_i.max_component() <= 0.0 || f_i.max_component() <= 0.0 || !w.is_finite() {
                     continue;
                 }
-                let from = SurfacePoint { point: point.get(i), normal: ng.get(i) };
+                let from = SurfacePoint { point: point.get(i), normal: ng.get(i), error: error[i] };
                 batch.rays.set(i, &from.shadow_ray(light));
                 batch.light.set_color(i, f_i * e_i * cos[i]);
                 batch.mask |= 1 << i;
@@ -854,10 +865,11 @@ impl Walker<'_> {
     }
 }
 
-/// Origins of rays leaving surface points `p` (geometric normals `n`, either side) along `wi`:
-/// [`offset_origin`] towards the side each goes into (`SurfaceHit::spawn`), in every lane.
+/// Origins of rays leaving surface points `p` (geometric normals `n`, either side, error
+/// bounds `error`) along `wi`: [`illum_trace::offset_by_error`] towards the side each goes into
+/// (`SurfaceHit::spawn`), in every lane.
 #[inline(always)]
-fn spawn_origins(p: &V3, n: &V3, wi: &V3) -> V3 {
+fn spawn_origins(p: &V3, n: &V3, error: &[f32; LANES], wi: &V3) -> V3 {
     let side = n.dot(wi);
     let mut toward = V3::ZERO;
     for i in 0..LANES {
@@ -866,18 +878,18 @@ fn spawn_origins(p: &V3, n: &V3, wi: &V3) -> V3 {
         toward.y[i] = n.y[i] * k;
         toward.z[i] = n.z[i] * k;
     }
-    offset_origins(p, &toward)
+    offset_by_errors(p, &toward, error)
 }
 
 /// Origins of shadow rays from surface points `p` (geometric normals `n`) to `target`
 /// (`SurfaceHit::spawn_to`), in every lane.
 #[inline(always)]
-fn shadow_origins(p: &V3, n: &V3, target: &V3) -> V3 {
+fn shadow_origins(p: &V3, n: &V3, error: &[f32; LANES], target: &V3) -> V3 {
     let mut d = V3::ZERO;
     for i in 0..LANES {
         d.set(i, target.get(i) - p.get(i));
     }
-    spawn_origins(p, n, &d)
+    spawn_origins(p, n, error, &d)
 }
 
 #[cfg(test)]

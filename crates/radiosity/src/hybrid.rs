@@ -94,7 +94,7 @@ impl LocalTerm for RadiosityLocal<'_> {
             return diffuse;
         }
         let specular_only = Material { k_a: Color::BLACK, k_d: Color::BLACK, emission: Color::BLACK, ..hit.material };
-        diffuse + illuminate(hit.point, hit.lit_normal, &specular_only, lights, lighting, viewer)
+        diffuse + illuminate(hit.lit_point, hit.lit_normal, &specular_only, lights, lighting, viewer)
     }
 }
 

@@ -94,7 +94,7 @@ impl LocalTerm for LocalModel {
         lights: &[Light],
         lighting: &LightingModel,
     ) -> Color {
-        illuminate(hit.point, hit.lit_normal, &hit.material, lights, lighting, viewer)
+        illuminate(hit.lit_point, hit.lit_normal, &hit.material, lights, lighting, viewer)
     }
 }
 
@@ -250,6 +250,7 @@ impl Whitted {
         let opts = self.clamped();
         let (w, h) = (scene.render.width, scene.render.height);
         let rows = rows.start.min(h)..rows.end.min(h);
+        let area_lights = opts.area_light_samples > 0 && geometry.has_emitters();
         let tracer = Tracer {
             scene,
             geometry,
@@ -257,7 +258,10 @@ impl Whitted {
             opts,
             rays: CameraRays::new(&scene.camera, w, h),
             eye: Viewer { position: scene.camera.eye, direction: scene.camera.towards_eye() },
-            area_lights: opts.area_light_samples > 0 && geometry.has_emitters(),
+            // With area-light samples the emitters light the scene themselves, so lights that
+            // only stand in for them are left out, as the path tracer leaves them out.
+            lights: scene.lights_beside_emitters(area_lights),
+            area_lights,
             transparent_shadows: opts.transparent_shadows
                 && scene.materials.iter().any(|m| m.material.transmittance.max_component() > 0.0),
         };
@@ -265,7 +269,7 @@ impl Whitted {
         let rows: Vec<Vec<Color>> = rows
             .into_par_iter()
             .map(|y| {
-                let mut work = Work { lights: Vec::with_capacity(scene.lights.len()), stats: TraceStats::default() };
+                let mut work = Work { lights: Vec::with_capacity(tracer.lights.len()), stats: TraceStats::default() };
                 let row = (0..w).map(|x| tracer.pixel(x, y, &mut work)).collect();
                 counters[0].fetch_add(work.stats.primary_rays, Ordering::Relaxed);
                 counters[1].fetch_add(work.stats.secondary_rays, Ordering::Relaxed);
@@ -297,6 +301,8 @@ struct Tracer<'a, L> {
     scene: &'a Scene,
     geometry: &'a Geometry,
     local: &'a L,
+    /// The scene's lights this render uses ([`Scene::lights_beside_emitters`]).
+    lights: &'a [Light],
     opts: Whitted,
     rays: CameraRays,
     eye: Viewer,
@@ -371,10 +377,10 @@ impl<L: LocalTerm> Tracer<'_, L> {
             return self.local.local(hit, ray, viewer, &[], &scene.lighting);
         }
         if !self.opts.shadows && !self.area_lights {
-            return self.local.local(hit, ray, viewer, &scene.lights, &scene.lighting);
+            return self.local.local(hit, ray, viewer, self.lights, &scene.lighting);
         }
         work.lights.clear();
-        for light in &scene.lights {
+        for light in self.lights {
             let reach = if self.opts.shadows && self.matters(hit, light) {
                 self.transmission(hit.shadow_ray(light), work)
             } else {
@@ -396,7 +402,7 @@ impl<L: LocalTerm> Tracer<'_, L> {
     /// or behind the surface where the model allows no highlight, its terms are zero and no
     /// shadow ray is needed.
     fn matters(&self, hit: &SurfaceHit, light: &Light) -> bool {
-        let incidence = light.incidence(hit.point);
+        let incidence = light.incidence(hit.lit_point);
         incidence.spot > 0.0 && (incidence.l.dot(hit.lit_normal) > 0.0 || !self.scene.lighting.specular_needs_lit)
     }
 

@@ -221,3 +221,23 @@ fn options_out_of_range_are_errors_to_check_and_clamped_by_render() {
         Whitted { samples_per_side: 0, max_depth: 999, fresnel: Fresnel::Always, ..ok }.render(&scene, &NoProgress);
     assert!(image.is_finite());
 }
+
+/// scenes/15_cornell_box.toml's point light stands in for its lamp
+/// (`lights_stand_in_for_emitters`): Whitted, which samples the lamp as an area light by
+/// default, lights the box with the lamp alone, as the path tracer does; without area-light
+/// samples it uses the point light, as the rasterizer does.
+#[test]
+fn whitted_with_area_light_samples_skips_the_lamps_stand_in() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/15_cornell_box.toml");
+    let mut scene = illum_scene::load(&path).expect("the scene loads");
+    (scene.render.width, scene.render.height) = (24, 24);
+    assert_eq!(scene.lights.len(), 1);
+    let mut lamp_only = scene.clone();
+    lamp_only.lights.clear();
+    let sampled = Whitted::default();
+    assert!(sampled.area_light_samples > 0);
+    let render = |w: &Whitted, s: &illum_scene::Scene| w.render(s, &illum_scene::NoProgress);
+    assert!(render(&sampled, &scene) == render(&sampled, &lamp_only), "the stand-in lit the box twice");
+    let unsampled = Whitted { area_light_samples: 0, ..Whitted::default() };
+    assert!(render(&unsampled, &scene) != render(&unsampled, &lamp_only), "without samples the point light lights it");
+}

@@ -519,6 +519,7 @@ impl Validator<'_> {
     }
 
     fn scene(&mut self, file: SceneFile) -> Result<Scene> {
+        let stand_in = file.render.as_ref().and_then(|r| r.lights_stand_in_for_emitters.clone());
         let mut render = self.render(file.render)?;
         render.radiosity_tolerance = self.radiosity_tolerance(file.radiosity)?;
         let lighting = self.lighting(file.lighting)?;
@@ -536,6 +537,14 @@ impl Validator<'_> {
             self.object(idx, object, &mut materials, &by_name, &mut objects)?;
         }
         let lights = file.light.iter().map(|l| self.light(l)).collect::<Result<Vec<_>>>()?;
+        if let Some(s) = stand_in.filter(|s| *s.get_ref())
+            && !materials.iter().any(|m| m.material.emission.max_component() > 0.0)
+        {
+            self.warn(
+                &s,
+                "lights_stand_in_for_emitters has no effect: no material emits, so every backend uses the lights",
+            );
+        }
         let bounds = objects.iter().fold(Bounds::EMPTY, |b, o: &Object| {
             o.mesh.positions.iter().fold(b, |b, &p| b.with_point(o.transform.transform_point3(p)))
         });
@@ -1151,6 +1160,10 @@ impl Validator<'_> {
             background,
             wire_color,
             radiosity_tolerance: None,
+            lights_stand_in_for_emitters: r
+                .lights_stand_in_for_emitters
+                .as_ref()
+                .map_or(d.lights_stand_in_for_emitters, |b| *b.get_ref()),
         })
     }
 }

@@ -134,6 +134,10 @@ pub struct RenderSettings {
     /// Radiosity: the bound on the relative error to solve to, in (0, 1) (`[radiosity]
     /// tolerance`); `None` leaves it to the front end (illum-radiosity's default).
     pub radiosity_tolerance: Option<f32>,
+    /// The scene's lights stand in for its emissive surfaces (`lights_stand_in_for_emitters`):
+    /// backends that light with the emitters themselves skip them
+    /// ([`Scene::lights_beside_emitters`]).
+    pub lights_stand_in_for_emitters: bool,
 }
 
 impl Default for RenderSettings {
@@ -147,6 +151,7 @@ impl Default for RenderSettings {
             background: Color::BLACK,
             wire_color: None,
             radiosity_tolerance: None,
+            lights_stand_in_for_emitters: false,
         }
     }
 }
@@ -181,6 +186,18 @@ impl Scene {
         self.objects.iter().fold(Bounds::EMPTY, |b, o| {
             o.mesh.positions.iter().fold(b, |b, &p| b.with_point(o.transform.transform_point3(p)))
         })
+    }
+
+    /// The lights a backend uses that also lights the scene by its emissive surfaces, sampled
+    /// as area lights (the path tracer, and Whitted with area-light samples; `has_emitters`:
+    /// the scene has some and the backend samples them): none when the scene says its lights
+    /// stand in for the emitters ([`RenderSettings::lights_stand_in_for_emitters`]) and there
+    /// are emitters, else all of them. Backends that see no emitter as a light (the rasterizer,
+    /// GL, Whitted without area-light samples, the hybrid's highlights, radiosity, which ignores
+    /// these lights anyway) use [`Scene::lights`].
+    #[must_use]
+    pub fn lights_beside_emitters(&self, has_emitters: bool) -> &[Light] {
+        if has_emitters && self.render.lights_stand_in_for_emitters { &[] } else { &self.lights }
     }
 
     /// The front material of object `object_idx`.

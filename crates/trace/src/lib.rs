@@ -5,10 +5,14 @@
 //! **Design.** [`Geometry`] puts every object's triangles, placed by their transforms, into one
 //! `illum_accel` BVH (an object marked `Analytic::Sphere` as the exact sphere) and answers a ray
 //! with a [`SurfaceHit`]: point, geometric and interpolated normals on the ray's side, the
-//! material of the side hit (colour material applied), emission. It lists the emissive
+//! material of the side hit (colour material applied), emission, and where and with which
+//! normal a local model lights it (`lit_point`, `lit_normal`: on a flat object the face's
+//! shading point, as the rasterizer's flat shading, so one colour per face). It lists the emissive
 //! triangles and spheres as area lights and samples points on them ([`EmitterSample`]).
 //! [`SurfacePoint`] starts the rays that leave a hit (reflected, transmitted, shadow rays to a
-//! point or an area light) just off its surface. [`CameraRays`] inverts the camera's GL
+//! point or an area light) just off its surface, by the hit's own error bound
+//! ([`offset_by_error`], pbrt-v4's, so that a scene moved far from the origin keeps its
+//! shadows). [`CameraRays`] inverts the camera's GL
 //! projection, so that an eye ray meets what the rasterizer draws in the same pixel. [`optics`]
 //! holds the weights and directions of mirror reflection and refraction (Snell's law, total
 //! internal reflection, Schlick's Fresnel) that both tracers use, [`rng`] the counter-based
@@ -38,7 +42,7 @@ pub mod rng;
 pub use camera::CameraRays;
 pub use geometry::{
     Emitter, EmitterLanes, EmitterSample, Geometry, Isa, LANES, RayLanes, SurfaceHit, SurfaceLanes, SurfacePoint,
-    offset_origin,
+    offset_by_error, offset_coordinate, offset_origin,
 };
 pub use optics::Fresnel;
 
