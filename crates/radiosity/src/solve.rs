@@ -245,7 +245,9 @@ pub(crate) fn near_field(
 /// ρ_e F_eq B_q is, with F_eq ≈ Σ_t g_et, the correction B_e += ρ_e Σ_t g_et (B_t − B_q),
 /// which needs no stored row (and is zero where q is uniform, whatever the links' sum). Returns
 /// the new element values `values`; once `stop` is raised the rest keep theirs. Without
-/// element links (the hemicube) the values unchanged.
+/// element links (the hemicube) the values unchanged. A difference of sums can round below
+/// zero where an element receives almost nothing (−10⁻²² was seen next to a black quad); a
+/// radiosity is never negative, so each channel is clamped at zero.
 pub(crate) fn near_field_shot(
     mesh: &RadiosityMesh,
     ff: &FormFactors,
@@ -274,7 +276,10 @@ pub(crate) fn near_field_shot(
                     sum += (values[t] + patch_radiosity[q] * -1.0) * g;
                 }
             }
-            values[e] + mesh.element_surface(e).rho * sum
+            let b = values[e] + mesh.element_surface(e).rho * sum;
+            // `if` rather than `max`, which would turn a NaN into 0 and hide it from the checks.
+            let clamp = |c: f32| if c < 0.0 { 0.0 } else { c };
+            Color::new(clamp(b.r), clamp(b.g), clamp(b.b))
         })
         .collect()
 }

@@ -332,3 +332,34 @@ proptest! {
         }
     }
 }
+
+/// proptest's case of `random_scenes_never_panic_or_give_nan` that progressive refinement's
+/// near-field pass once failed: two crossing quads, one black, under the lamp.
+#[test]
+fn crossing_quads_under_a_lamp_stay_finite_and_non_negative() {
+    let lamp = quad([v(-0.3, 2., -0.3), v(0.3, 2., -0.3), v(0.3, 2., 0.3), v(-0.3, 2., 0.3)]);
+    let mut objects = vec![(lamp, diffuse(0.0, 3.0))];
+    for (c, d, rho) in [
+        (v(0.0, 0.0, 0.0), v(0.0, -0.897_969_5, 0.895_65), 0.0),
+        (v(0.570_237_5, 0.0, -0.596_688_5), v(0.0, 0.856_490_25, 0.320_610_58), 0.446_953_1),
+    ] {
+        let e = d.cross(Vec3::Y).normalize_or_zero() * d.length();
+        objects.push((quad([c - d - e, c + d - e, c + d + e, c - d + e]), diffuse(rho, 0.0)));
+    }
+    let scene = scene_of(objects, v(0., 1., 4.));
+    for solver in Solver::ALL {
+        let mut o = options(solver, FormFactorMethod::default(), 0.01);
+        o.mesh = MeshOptions { patch_size: 0.5, element_size: 0.25, ..MeshOptions::default() };
+        o.refine = Some(RefineOptions::default());
+        let s = solve(&scene, &o, &NoProgress).expect("a solution");
+        let bad: Vec<_> =
+            s.mesh.radiosity.iter().filter(|c| !(c.is_finite() && c.r.min(c.g).min(c.b) >= 0.0)).collect();
+        assert!(
+            bad.is_empty(),
+            "{solver:?}: {} of {} vertices: {:?}",
+            bad.len(),
+            s.mesh.radiosity.len(),
+            &bad[..bad.len().min(4)]
+        );
+    }
+}
