@@ -59,7 +59,7 @@ fn main() {
     );
     println!();
     println!(
-        "| elements asked | elements | patches | clear pairs | iterations | residual | form factors | form factors/s | form-factor s | total s (median of {rounds}) | total s (best) |"
+        "| elements asked | elements | patches | clear pairs | iterations | error bound | form factors | form factors/s | form-factor s | total s (median of {rounds}) | total s (best) |"
     );
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     let mut points = Vec::new();
