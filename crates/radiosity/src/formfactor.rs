@@ -66,10 +66,7 @@ pub type Row = Vec<(u32, f32)>;
 #[must_use]
 pub fn patch_rows(mesh: &RadiosityMesh, rows: &[Row]) -> Vec<Row> {
     let n_p = mesh.patches.len();
-    let mut elements_of = vec![Vec::new(); n_p];
-    for (e, el) in mesh.elements.iter().enumerate() {
-        elements_of[el.patch as usize].push(e);
-    }
+    let elements_of = mesh.elements_by_patch();
     (0..n_p)
         .into_par_iter()
         .map_init(

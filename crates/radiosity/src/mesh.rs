@@ -621,6 +621,16 @@ impl RadiosityMesh {
         &self.surfaces[self.patches[p].surface as usize]
     }
 
+    /// Each patch's elements, in element order.
+    #[must_use]
+    pub fn elements_by_patch(&self) -> Vec<Vec<usize>> {
+        let mut elements_of = vec![Vec::new(); self.patches.len()];
+        for (e, el) in self.elements.iter().enumerate() {
+            elements_of[el.patch as usize].push(e);
+        }
+        elements_of
+    }
+
     /// True if some surface emits.
     #[must_use]
     pub fn has_emitter(&self) -> bool {

@@ -206,10 +206,7 @@ pub(crate) fn near_field(
     patch_radiosity: &[Color],
     stop: &AtomicBool,
 ) -> Vec<Color> {
-    let mut elements_of = vec![Vec::new(); mesh.patches.len()];
-    for (e, el) in mesh.elements.iter().enumerate() {
-        elements_of[el.patch as usize].push(e);
-    }
+    let elements_of = mesh.elements_by_patch();
     elements
         .par_iter()
         .zip(rows.par_iter())
@@ -255,10 +252,7 @@ pub(crate) fn near_field_shot(
     patch_radiosity: &[Color],
     stop: &AtomicBool,
 ) -> Vec<Color> {
-    let mut elements_of = vec![Vec::new(); mesh.patches.len()];
-    for (e, el) in mesh.elements.iter().enumerate() {
-        elements_of[el.patch as usize].push(e);
-    }
+    let elements_of = mesh.elements_by_patch();
     (0..mesh.elements.len())
         .into_par_iter()
         .map(|e| {
