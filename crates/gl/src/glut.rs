@@ -121,10 +121,13 @@ pub struct Menu {
     pub items: Vec<MenuItem>,
 }
 
+/// Opens a window: title, position, size. An error names why it cannot.
+pub type CreateWindow = fn(&str, (i32, i32), (i32, i32)) -> Result<(), String>;
+
 /// What an on-screen window system does for GLUT (capi/glut_x11.rs registers it).
 pub struct Screen {
-    /// Opens the window: title, position, size. An error names why it cannot.
-    pub create: fn(&str, (i32, i32), (i32, i32)) -> Result<(), String>,
+    /// Opens the window ([`CreateWindow`]).
+    pub create: CreateWindow,
     /// Shows the current context's front buffer.
     pub present: fn(),
     /// Runs the event loop; returns after glutLeaveMainLoop.

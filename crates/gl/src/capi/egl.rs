@@ -842,7 +842,7 @@ egl! {
             Ok(d) => d,
             Err(e) => return fail(e, EGL_FALSE),
         };
-        if !state().surfaces.get(&(surface as usize)).is_some_and(|e| e.display == d) {
+        if state().surfaces.get(&(surface as usize)).is_none_or(|e| e.display != d) {
             return fail(EGL_BAD_SURFACE, EGL_FALSE);
         }
         match (attribute, value) {
@@ -866,7 +866,7 @@ egl! {
             Err(e) => return fail(e, EGL_FALSE),
         };
         let s = state();
-        if !s.contexts.get(&(ctx as usize)).is_some_and(|e| e.display == d) {
+        if s.contexts.get(&(ctx as usize)).is_none_or(|e| e.display != d) {
             return fail(EGL_BAD_CONTEXT, EGL_FALSE);
         }
         if draw.is_null() || read.is_null() {
@@ -876,7 +876,7 @@ egl! {
         let Some(surface) = s.surfaces.get(&(draw as usize)).filter(|e| e.display == d).map(|e| e.surface) else {
             return fail(EGL_BAD_SURFACE, EGL_FALSE);
         };
-        if !s.surfaces.get(&(read as usize)).is_some_and(|e| e.display == d) {
+        if s.surfaces.get(&(read as usize)).is_none_or(|e| e.display != d) {
             return fail(EGL_BAD_SURFACE, EGL_FALSE);
         }
         if read != draw {

@@ -534,7 +534,7 @@ fn hit(w: &Win, rx: c_int, ry: c_int) -> Option<(usize, usize)> {
 
 fn hover_menu(rx: c_int, ry: c_int) {
     let open_sub = with_win(|x, w| {
-        let Some((p, i)) = hit(w, rx, ry) else { return None };
+        let (p, i) = hit(w, rx, ry)?;
         if w.popups[p].highlighted == Some(i) {
             return None;
         }

@@ -43,6 +43,7 @@ const FALSE: Bool = 0;
 /// The GLX errors, as offsets from the extension's first error code (GLX 1.4 §3.1, and
 /// GLX_ARB_create_context_profile for GLXBadProfileARB).
 #[derive(Clone, Copy, Debug)]
+#[allow(clippy::enum_variant_names)] // GLX's own names: GLXBadContext, ...
 enum GlxErr {
     BadContext = 0,
     BadDrawable = 2,
