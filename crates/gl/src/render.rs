@@ -733,11 +733,7 @@ impl FragmentShader for ForwardShader<'_> {
             }
         }
         if let Some(texture) = self.texture {
-            for (j, c) in out.iter_mut().enumerate() {
-                if run.alive[j] {
-                    *c = texture.apply(run.prim, run.x0 + j as i32, run.y, *c);
-                }
-            }
+            texture.apply_run(run.prim, run.x0, run.y, run.alive, out);
         }
         if layout.separate {
             // The colour sum (§3.9): the secondary colour's RGB added, clamped.
@@ -1036,6 +1032,90 @@ mod tests {
             }
         }
         assert_eq!(cases, 16 * 4 * 2);
+    }
+
+    #[test]
+    fn textured_runs_give_each_fragment_its_colour() {
+        // ForwardShader::shade_run with textures (TexturedFragments::apply_run, whole runs
+        // sampled at once) against ForwardShader::shade (TexturedFragments::apply, one fragment
+        // at a time), bit for bit: a mipmapped RGBA8 unit that takes the sampler's fast case
+        // and needs quads, beside a unit outside it (luminance under CLAMP_TO_BORDER), under
+        // several environments, on random perspective triangles.
+        use crate::texturing::env::{EnvMode, TexEnv};
+        use crate::texturing::stage::{StageUnit, TextureStage};
+        use illum_raster::pipeline::draw_triangles_reference;
+        use illum_texture::{Filter, Format, Image, MipFilter, Sampler, Target, Texture, Wrap};
+        use std::sync::Arc;
+        let (w, h) = (45u32, 38u32);
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut unit = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut pyramid = |format: Format, size: u32| -> Vec<Arc<Image>> {
+            let mut levels = Vec::new();
+            let mut n = size;
+            loop {
+                let mut im = Image::new(format, 2, n, n, 1, 0).expect("valid size");
+                for j in 0..n as i32 {
+                    for i in 0..n as i32 {
+                        im.set(i, j, 0, [unit(), unit(), unit(), unit()]);
+                    }
+                }
+                levels.push(Arc::new(im));
+                if n == 1 {
+                    break;
+                }
+                n /= 2;
+            }
+            levels
+        };
+        let fast = Sampler::new(Filter::Linear, MipFilter::Linear, Filter::Linear, Wrap::Repeat);
+        let t0 = Arc::new(Texture::new(Target::D2, vec![pyramid(Format::Rgba8, 16)], fast).expect("complete"));
+        let slow = Sampler::new(Filter::Nearest, MipFilter::None, Filter::Nearest, Wrap::ClampToBorder);
+        let t1 = Arc::new(Texture::new(Target::D2, vec![pyramid(Format::Luminance8, 8)], slow).expect("complete"));
+        let layout = Layout { separate: false, two_sided: false, alpha: true, fog: false, tex_units: 0 };
+        let k = layout.floats();
+        let (mut clip, mut vary, mut coords, mut tris) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for t in 0..20u32 {
+            for _ in 0..3 {
+                let wc = 0.5 + 2.0 * unit();
+                clip.push(Vec4::new((unit() * 2.4 - 1.2) * wc, (unit() * 2.4 - 1.2) * wc, (unit() - 0.5) * wc, wc));
+                vary.extend((0..k).map(|_| unit()));
+                for _ in 0..2 {
+                    coords.extend([unit() * 6.0 - 3.0, unit() * 6.0 - 3.0, 0.0, 0.5 + unit()]);
+                }
+            }
+            tris.push([3 * t, 3 * t + 1, 3 * t + 2]);
+        }
+        let batch = Batch { clip: &clip, varyings: &vary, stride: k, triangles: &tris };
+        let state = DrawState::new(w, h);
+        let fragment_stage = FragmentStage { fog: None };
+        for (m0, m1) in
+            [(EnvMode::Modulate, EnvMode::Decal), (EnvMode::Replace, EnvMode::Blend), (EnvMode::Add, EnvMode::Modulate)]
+        {
+            let unit_of = |unit, texture: &Arc<Texture>, mode| {
+                let env = TexEnv { mode, color: [0.2, 0.4, 0.6, 0.8], ..TexEnv::default() };
+                StageUnit {
+                    unit,
+                    texture: Arc::clone(texture),
+                    combine: env.resolve(texture.base_format()),
+                    constant: env.color,
+                }
+            };
+            let stage = TextureStage::new(vec![unit_of(0, &t0, m0), unit_of(1, &t1, m1)], 0);
+            let textured = TexturedFragments::new(&stage, &state, &clip, &coords, &tris, h);
+            let shader = ForwardShader { layout, flat: None, stage: &fragment_stage, texture: Some(&textured) };
+            let mut expect = illum_raster::Rgba8Framebuffer::new(w, h, Buffers { alpha: true, stencil: false });
+            draw_triangles_reference(&mut expect, &state, &batch, &shader);
+            let mut got = illum_raster::Rgba8Framebuffer::new(w, h, Buffers { alpha: true, stencil: false });
+            draw_triangles_forward(&mut got, &state, &batch, &shader);
+            let differ = got.color.iter().zip(&expect.color).filter(|(a, b)| a != b).count();
+            assert_eq!(differ, 0, "{m0:?} and {m1:?}: {differ} pixels differ");
+            assert!(expect.color.iter().filter(|c| **c != [0, 0, 0, 0]).count() > 600);
+        }
     }
 
     #[test]

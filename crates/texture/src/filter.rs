@@ -74,7 +74,7 @@ fn border_clamp(s: f32, n: i32, border: i32) -> f32 {
 /// The texel index of GL_NEAREST along one axis (may be outside the image for modes that
 /// reach the border).
 #[inline]
-fn nearest_index(s: f32, n: i32, wrap: Wrap, border: i32) -> i32 {
+pub(crate) fn nearest_index(s: f32, n: i32, wrap: Wrap, border: i32) -> i32 {
     let nf = n as f32;
     match wrap {
         Wrap::Repeat if is_pot(n) => ((s * nf).floor() as i32) & (n - 1),
@@ -187,7 +187,7 @@ pub(crate) fn linear_float(image: &Image, axes: &Axes, st: [f32; 3], border: &[f
 /// The two texels and the 8-bit weight of GL_LINEAR along one axis in llvmpipe's 8.8 fixed
 /// point (`lp_build_sample_image_linear` and `lp_build_sample_wrap_linear_int`, AoS).
 #[inline]
-fn linear_fixed_axis(s: f32, n: i32, wrap: Wrap) -> (i32, i32, u32) {
+pub(crate) fn linear_fixed_axis(s: f32, n: i32, wrap: Wrap) -> (i32, i32, u32) {
     if wrap == Wrap::Repeat && !is_pot(n) {
         // lp_build_coord_repeat_npot_linear_int: the fraction first, then the scaling.
         let u = ((fract(s) * n as f32) * 256.0).round_ties_even() as i32 - 128;
@@ -222,7 +222,7 @@ pub fn lerp8(w: u32, a: u8, b: u8) -> u8 {
 }
 
 #[inline]
-fn lerp8x4(w: u32, a: [u8; 4], b: [u8; 4]) -> [u8; 4] {
+pub(crate) fn lerp8x4(w: u32, a: [u8; 4], b: [u8; 4]) -> [u8; 4] {
     std::array::from_fn(|c| lerp8(w, a[c], b[c]))
 }
 

@@ -45,4 +45,4 @@ pub use filter::lerp8;
 pub use format::{BaseFormat, Format, Storage};
 pub use image::{Image, ImageError, Texels};
 pub use sampler::{CompareFunc, DepthMode, Filter, MipFilter, Sampler, Wrap};
-pub use texture::{Incomplete, Target, Texture, level_count};
+pub use texture::{Incomplete, ROW_PIXELS, RowQuads, Target, Texture, level_count};

@@ -11,6 +11,9 @@ use crate::image::Image;
 use crate::lod::{self, Lod, Rho, TL};
 use crate::sampler::{DepthMode, Filter, MipFilter, Sampler, Wrap};
 
+mod run;
+pub use run::{ROW_PIXELS, RowQuads};
+
 /// What kind of texture (GL_TEXTURE_1D, _2D, _3D, _CUBE_MAP).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Target {
@@ -192,18 +195,26 @@ impl Texture {
         self.filter_levels(f.face, [f.s, f.t, 0.0], &lod)
     }
 
-    /// Filters face `face` at `st` on the levels `lod` chose.
-    fn filter_levels(&self, face: usize, st: [f32; 3], lod: &Lod) -> [f32; 4] {
+    /// The filter, the mipmap filter and the levels that `lod` chooses: the minification
+    /// filter with mipmapping when minified (or when both filters are the same), otherwise the
+    /// magnification filter on the base level.
+    fn choose(&self, lod: &Lod) -> Choice {
         let (filter, mip) = if lod.minified || self.sampler.min_filter == self.sampler.mag_filter {
             (self.sampler.min_filter, self.sampler.mip_filter)
         } else {
             (self.sampler.mag_filter, MipFilter::None)
         };
-        let levels = &self.levels[face];
-        let (l0, l1, w) = match mip {
+        let (level0, level1, weight) = match mip {
             MipFilter::None => (0, 0, 0.0),
             _ => (lod.level0, lod.level1, lod.weight),
         };
+        Choice { filter, mip, level0, level1, weight }
+    }
+
+    /// Filters face `face` at `st` on the levels `lod` chose.
+    fn filter_levels(&self, face: usize, st: [f32; 3], lod: &Lod) -> [f32; 4] {
+        let Choice { filter, mip, level0: l0, level1: l1, weight: w } = self.choose(lod);
+        let levels = &self.levels[face];
         let color = if self.fixed && self.base != BaseFormat::Depth {
             let one = |l: usize| self.filter_fixed(&levels[l], filter, st);
             let c0 = one(l0);
@@ -270,6 +281,17 @@ impl Texture {
     pub fn levels(&self) -> &[Vec<Arc<Image>>] {
         &self.levels
     }
+}
+
+/// What a fragment's λ chooses ([`Texture::choose`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Choice {
+    filter: Filter,
+    mip: MipFilter,
+    level0: usize,
+    level1: usize,
+    /// The weight of `level1` (LINEAR mipmapping).
+    weight: f32,
 }
 
 /// Filtering of depth values through a per-texel function (the comparison).

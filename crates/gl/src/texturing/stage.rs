@@ -7,8 +7,8 @@
 use std::sync::Arc;
 
 use illum_core::Vec4;
-use illum_raster::pipeline::Viewport;
-use illum_texture::Texture;
+use illum_raster::pipeline::{BLOCK, Viewport};
+use illum_texture::{RowQuads, Texture};
 
 use super::MAX_TEXTURE_UNITS;
 use super::env::{self, Combine, Inputs};
@@ -90,6 +90,88 @@ impl TextureStage {
     }
 }
 
+/// Columns of a row run's quads: a run of [`BLOCK`] pixels that starts on a quad's right
+/// column spans `BLOCK + 2`.
+pub(crate) const RUN_COLUMNS: usize = BLOCK + 2;
+
+const _: () = assert!(BLOCK <= illum_texture::ROW_PIXELS, "the sampler takes whole runs");
+
+/// The texture varyings of a row run's quads by column, `[varying][column]` (4 per unit):
+/// column `c` is the `c`-th pixel from the left of the run's first quad.
+pub(crate) type RunVaryings = [[f32; RUN_COLUMNS]; 16];
+
+/// A row run's texture varyings and those of the other row of its 2×2 quads, for
+/// [`TextureStage::apply_row`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RowCoords<'a> {
+    /// On the run's own row.
+    pub(crate) own: &'a RunVaryings,
+    /// On the quads' other row (unread without [`TextureStage::needs_quad`]: may be `own`).
+    pub(crate) other: &'a RunVaryings,
+    /// Columns in use (even).
+    pub(crate) columns: usize,
+    /// The run's first pixel's column (0 or 1).
+    pub(crate) first: usize,
+    /// Whether the run is the quads' bottom row.
+    pub(crate) bottom: bool,
+}
+
+/// Unit `i`'s s, t, r divided by q (as [`TextureStage::apply`] projects them) at the first
+/// `columns` columns.
+#[inline(always)]
+fn project(v: &RunVaryings, i: usize, columns: usize, out: &mut [[f32; RUN_COLUMNS]; 3]) {
+    let [s, t, r, q] = [&v[4 * i], &v[4 * i + 1], &v[4 * i + 2], &v[4 * i + 3]];
+    for c in 0..columns {
+        let inv_q = 1.0 / q[c];
+        out[0][c] = s[c] * inv_q;
+        out[1][c] = t[c] * inv_q;
+        out[2][c] = r[c] * inv_q;
+    }
+}
+
+impl TextureStage {
+    /// [`TextureStage::apply`] of a run of at most [`BLOCK`] pixels on one row: `colors[j]`,
+    /// the primary colour of the run's pixel `j` (column `first + j` of `coords`), becomes its
+    /// textured colour, bit for bit what `apply` gives, for the pixels `alive` keeps (the
+    /// others are left as they are). Each unit samples the whole run at once
+    /// ([`Texture::sample_row`]).
+    pub(crate) fn apply_row(&self, coords: &RowCoords<'_>, alive: &[bool], colors: &mut [[f32; 4]]) {
+        let len = colors.len();
+        let columns = coords.columns;
+        let mut sampled = [[[0f32; 4]; BLOCK]; MAX_TEXTURE_UNITS];
+        let mut own = [[0f32; RUN_COLUMNS]; 3];
+        let mut other = [[0f32; RUN_COLUMNS]; 3];
+        for (i, u) in self.units.iter().enumerate() {
+            project(coords.own, i, columns, &mut own);
+            if self.needs_quad {
+                project(coords.other, i, columns, &mut other);
+            }
+            let own_rows = [&own[0][..columns], &own[1][..columns], &own[2][..columns]];
+            let other_rows = if self.needs_quad {
+                [&other[0][..columns], &other[1][..columns], &other[2][..columns]]
+            } else {
+                own_rows
+            };
+            let (top, bottom) = if coords.bottom { (other_rows, own_rows) } else { (own_rows, other_rows) };
+            let row = RowQuads { top, bottom, first: coords.first, on_bottom: coords.bottom };
+            u.texture.sample_row(&row, &mut sampled[u.unit][..len]);
+        }
+        for (j, c) in colors.iter_mut().enumerate() {
+            if !alive[j] {
+                continue;
+            }
+            let textures: [[f32; 4]; MAX_TEXTURE_UNITS] = std::array::from_fn(|u| sampled[u][j]);
+            let primary = *c;
+            let mut previous = primary;
+            for u in &self.units {
+                let inputs = Inputs { textures: &textures, unit: u.unit, constant: u.constant, primary, previous };
+                previous = env::apply(&u.combine, &inputs);
+            }
+            *c = previous;
+        }
+    }
+}
+
 /// A triangle's texture coordinates as llvmpipe interpolates them (lp_state_setup.c and
 /// lp_bld_interp.c, Mesa 22.3): from the vertices' window positions in its top-down framebuffer
 /// (x_w = (x_c · (1/w_c)) · s_x + t_x, fused, with the viewport's scale and translation), plane
@@ -150,6 +232,23 @@ impl LpPlanes {
             *plane = coef(attrs[0][k] * v[0].2, attrs[1][k] * v[1].2, attrs[2][k] * v[2].2);
         }
         Some(LpPlanes { a, w: coef(v[0].2, v[1].2, v[2].2), n, height })
+    }
+
+    /// [`LpPlanes::eval`] at the first `columns` pixels of row `y` from column `x0`:
+    /// `out[k][c]` is varying `k` at pixel (`x0 + c`, `y`), with the same arithmetic.
+    #[inline(always)]
+    pub(crate) fn eval_row(&self, x0: i32, y: i32, columns: usize, out: &mut RunVaryings) {
+        let py = (self.height as i32 - 1 - y) as f32;
+        let at = |p: &[f32; 3], px: f32| p[2].mul_add(py, p[1].mul_add(px, p[0]));
+        let mut oow = [0f32; RUN_COLUMNS];
+        for (c, o) in oow.iter_mut().enumerate().take(columns) {
+            *o = 1.0 / at(&self.w, (x0 + c as i32) as f32);
+        }
+        for (lane, p) in out.iter_mut().zip(&self.a).take(self.n) {
+            for c in 0..columns {
+                lane[c] = at(p, (x0 + c as i32) as f32) * oow[c];
+            }
+        }
     }
 
     /// The varyings at pixel (x, y) (window coordinates, y up) into `out`.

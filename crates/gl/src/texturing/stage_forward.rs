@@ -10,7 +10,7 @@ use illum_core::Vec4;
 use illum_raster::pipeline::DrawState;
 use rayon::prelude::*;
 
-use super::stage::{LpPlanes, TextureStage};
+use super::stage::{LpPlanes, RUN_COLUMNS, RowCoords, TextureStage};
 
 /// Triangles per parallel task of the plane set-up.
 const PLANE_CHUNK: usize = 1024;
@@ -47,6 +47,36 @@ impl<'a> TexturedFragments<'a> {
             .map(|t| LpPlanes::new(t.map(|i| clip[i as usize]), t.map(of), n, &viewport, fb_height))
             .collect();
         TexturedFragments { stage, planes, coords, triangles, fb_height }
+    }
+
+    /// [`TexturedFragments::apply`] of a run of at most [`illum_raster::pipeline::BLOCK`] pixels of triangle `prim`
+    /// on row `y` from column `x0`: `colors[j]`, the interpolated primary colour of pixel
+    /// (`x0 + j`, `y`), becomes its textured colour where `alive[j]`, bit for bit. Each pixel's
+    /// varyings are evaluated once for the whole run (and once on the quads' other row when λ
+    /// needs them), and each unit samples the run at once ([`TextureStage::apply_row`]).
+    pub(crate) fn apply_run(&self, prim: u32, x0: i32, y: i32, alive: &[bool], colors: &mut [[f32; 4]]) {
+        let Some(planes) = &self.planes[prim as usize] else {
+            for (j, c) in colors.iter_mut().enumerate() {
+                if alive[j] {
+                    *c = self.apply(prim, x0 + j as i32, y, *c);
+                }
+            }
+            return;
+        };
+        let (pixels, me) = super::stage::quad_pixels(x0, y, self.fb_height);
+        let (first, bottom) = (me & 1, me >= 2);
+        let left = x0 - first as i32;
+        let columns = (first + colors.len() + 1) & !1;
+        let mut own = [[0f32; RUN_COLUMNS]; 16];
+        planes.eval_row(left, y, columns, &mut own);
+        let mut other = [[0f32; RUN_COLUMNS]; 16];
+        if self.stage.needs_quad {
+            let y_other = if bottom { pixels[0].1 } else { pixels[2].1 };
+            planes.eval_row(left, y_other, columns, &mut other);
+        }
+        let other = if self.stage.needs_quad { &other } else { &own };
+        let coords = RowCoords { own: &own, other, columns, first, bottom };
+        self.stage.apply_row(&coords, alive, colors);
     }
 
     /// The textured colour of triangle `prim`'s fragment at pixel (x, y) (y from the bottom)
