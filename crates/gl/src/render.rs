@@ -1110,10 +1110,12 @@ mod tests {
             let shader = ForwardShader { layout, flat: None, stage: &fragment_stage, texture: Some(&textured) };
             let mut expect = illum_raster::Rgba8Framebuffer::new(w, h, Buffers { alpha: true, stencil: false });
             draw_triangles_reference(&mut expect, &state, &batch, &shader);
-            let mut got = illum_raster::Rgba8Framebuffer::new(w, h, Buffers { alpha: true, stencil: false });
-            draw_triangles_forward(&mut got, &state, &batch, &shader);
-            let differ = got.color.iter().zip(&expect.color).filter(|(a, b)| a != b).count();
-            assert_eq!(differ, 0, "{m0:?} and {m1:?}: {differ} pixels differ");
+            for isa in illum_core::isa::Isa::available() {
+                let mut got = illum_raster::Rgba8Framebuffer::new(w, h, Buffers { alpha: true, stencil: false });
+                illum_raster::pipeline::draw_triangles_forward_with(isa, &mut got, &state, &batch, &shader);
+                let differ = got.color.iter().zip(&expect.color).filter(|(a, b)| a != b).count();
+                assert_eq!(differ, 0, "{m0:?} and {m1:?}, {isa:?}: {differ} pixels differ");
+            }
             assert!(expect.color.iter().filter(|c| **c != [0, 0, 0, 0]).count() > 600);
         }
     }

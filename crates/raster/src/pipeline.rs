@@ -20,7 +20,7 @@ mod forward;
 
 pub use forward::{
     BLOCK, Fragment, FragmentRun, FragmentShader, MAX_FORWARD_VARYINGS, draw_triangles_forward,
-    draw_triangles_reference, process_fragment,
+    draw_triangles_forward_with, draw_triangles_reference, process_fragment,
 };
 
 use crate::clip::{ClipVertex, GUARD, clip_polygon, outcode};

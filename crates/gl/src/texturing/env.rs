@@ -10,6 +10,7 @@
 //! RGB_SCALE and ALPHA_SCALE and the clamp to [0, 1], in single precision in Mesa's order of
 //! operations.
 
+use illum_raster::pipeline::BLOCK;
 use illum_texture::BaseFormat;
 
 use crate::consts::*;
@@ -351,6 +352,7 @@ fn argument(inputs: &Inputs<'_>, s: Source, op: Operand) -> [f32; 4] {
 }
 
 /// Table 3.24 on four components (the RGB combiner uses three, the alpha combiner one).
+#[inline(always)]
 fn combine(f: CombineFn, a: [[f32; 4]; 3]) -> [f32; 4] {
     let [a0, a1, a2] = a;
     match f {
@@ -399,6 +401,104 @@ pub(crate) fn apply(c: &Combine, inputs: &Inputs<'_>) -> [f32; 4] {
     out
 }
 
+/// What a combiner's sources read at each fragment of a run ([`apply_run`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RunInputs<'a> {
+    /// Every unit's texture colour at each pixel (0 for units that do not texture).
+    pub(crate) textures: &'a [[[f32; 4]; BLOCK]],
+    /// This unit.
+    pub(crate) unit: usize,
+    /// GL_TEXTURE_ENV_COLOR, clamped.
+    pub(crate) constant: [f32; 4],
+    /// The primary colour at each pixel.
+    pub(crate) primary: &'a [[f32; 4]],
+}
+
+/// [`argument`] at each pixel of a run: `out[j]` from the source at pixel `j`, the unit before
+/// giving `previous`.
+#[inline(always)]
+fn argument_run(inputs: &RunInputs<'_>, previous: &[[f32; 4]], s: Source, op: Operand, out: &mut [[f32; 4]]) {
+    let n = out.len();
+    match s {
+        Source::Texture => out.copy_from_slice(&inputs.textures[inputs.unit][..n]),
+        Source::TextureUnit(u) => match inputs.textures.get(u) {
+            Some(t) => out.copy_from_slice(&t[..n]),
+            None => out.fill([0.0; 4]),
+        },
+        Source::Constant => out.fill(inputs.constant),
+        Source::PrimaryColor => out.copy_from_slice(&inputs.primary[..n]),
+        Source::Previous => out.copy_from_slice(previous),
+    }
+    match op {
+        Operand::SrcColor => {}
+        Operand::OneMinusSrcColor => out.iter_mut().for_each(|c| *c = c.map(|x| 1.0 - x)),
+        Operand::SrcAlpha => out.iter_mut().for_each(|c| *c = [c[3]; 4]),
+        Operand::OneMinusSrcAlpha => out.iter_mut().for_each(|c| *c = [1.0 - c[3]; 4]),
+    }
+}
+
+/// [`combine`] at each pixel of a run of `f`'s arguments, with the choice of `f` made once.
+#[inline(always)]
+fn combine_run(
+    f: CombineFn,
+    sources: &[Source; 3],
+    operands: &[Operand; 3],
+    inputs: &RunInputs<'_>,
+    previous: &[[f32; 4]],
+    out: &mut [[f32; 4]],
+) {
+    let n = previous.len();
+    let mut args = [[[0f32; 4]; BLOCK]; 3];
+    let count = match f {
+        CombineFn::Replace => 1,
+        CombineFn::Interpolate => 3,
+        _ => 2,
+    };
+    for (k, a) in args.iter_mut().enumerate().take(count) {
+        argument_run(inputs, previous, sources[k], operands[k], &mut a[..n]);
+    }
+    let [a0, a1, a2] = &args;
+    let mut each = |f: CombineFn| {
+        for (j, o) in out.iter_mut().enumerate().take(n) {
+            *o = combine(f, [a0[j], a1[j], a2[j]]);
+        }
+    };
+    match f {
+        CombineFn::Replace => each(CombineFn::Replace),
+        CombineFn::Modulate => each(CombineFn::Modulate),
+        CombineFn::Add => each(CombineFn::Add),
+        CombineFn::AddSigned => each(CombineFn::AddSigned),
+        CombineFn::Interpolate => each(CombineFn::Interpolate),
+        CombineFn::Subtract => each(CombineFn::Subtract),
+        CombineFn::Dot3Rgb => each(CombineFn::Dot3Rgb),
+        CombineFn::Dot3Rgba => each(CombineFn::Dot3Rgba),
+    }
+}
+
+/// [`apply`] at each pixel of a run: `colors[j]`, the colour from the unit before at pixel
+/// `j`, becomes what the unit passes on, bit for bit, the sources, operands and functions
+/// chosen once for the run rather than per fragment.
+#[inline(always)]
+pub(crate) fn apply_run(c: &Combine, inputs: &RunInputs<'_>, colors: &mut [[f32; 4]]) {
+    let n = colors.len();
+    let mut rgb = [[0f32; 4]; BLOCK];
+    combine_run(c.rgb, &c.source_rgb, &c.operand_rgb, inputs, colors, &mut rgb[..n]);
+    if c.rgb != CombineFn::Dot3Rgba {
+        let mut alpha = [[0f32; 4]; BLOCK];
+        combine_run(c.alpha, &c.source_alpha, &c.operand_alpha, inputs, colors, &mut alpha[..n]);
+        for (o, a) in rgb.iter_mut().zip(&alpha).take(n) {
+            o[3] = a[3];
+        }
+    }
+    let scale = [c.rgb_scale, c.rgb_scale, c.rgb_scale, c.alpha_scale];
+    for (out, x) in colors.iter_mut().zip(&rgb) {
+        *out = std::array::from_fn(|ch| {
+            let s = scale[ch];
+            (if s != 1.0 { x[ch] * s } else { x[ch] }).clamp(0.0, 1.0)
+        });
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -415,6 +515,85 @@ mod tests {
 
     const T: [f32; 4] = [0.5, 0.25, 1.0, 0.5];
     const F: [f32; 4] = [0.8, 0.6, 0.4, 0.2];
+
+    #[test]
+    fn runs_combine_as_each_fragment_does_bit_for_bit() {
+        // apply_run against apply at every pixel, over every function, source and operand of
+        // each argument (in turn), and the scales, on random colours.
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut unit = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let n = 37;
+        let mut textures = [[[0f32; 4]; BLOCK]; 2];
+        for t in &mut textures {
+            for c in t.iter_mut().take(n) {
+                *c = [unit(), unit(), unit(), unit()];
+            }
+        }
+        let primary: Vec<[f32; 4]> = (0..n).map(|_| [unit(), unit(), unit(), unit()]).collect();
+        let previous: Vec<[f32; 4]> = (0..n).map(|_| [unit(), unit(), unit(), unit()]).collect();
+        let functions = [
+            CombineFn::Replace,
+            CombineFn::Modulate,
+            CombineFn::Add,
+            CombineFn::AddSigned,
+            CombineFn::Interpolate,
+            CombineFn::Subtract,
+            CombineFn::Dot3Rgb,
+            CombineFn::Dot3Rgba,
+        ];
+        let sources = [
+            Source::Texture,
+            Source::TextureUnit(0),
+            Source::TextureUnit(3),
+            Source::Constant,
+            Source::PrimaryColor,
+            Source::Previous,
+        ];
+        let operands = [Operand::SrcColor, Operand::OneMinusSrcColor, Operand::SrcAlpha, Operand::OneMinusSrcAlpha];
+        let mut cases = 0;
+        for (i, &f) in functions.iter().enumerate() {
+            for arg in 0..3 {
+                for &s in &sources {
+                    for &op in &operands {
+                        let mut c = Combine { rgb: f, alpha: functions[(i + 3) % 6], ..Combine::default() };
+                        c.source_rgb = [Source::Texture, Source::Previous, Source::Constant];
+                        c.source_rgb[arg] = s;
+                        c.operand_rgb[arg] = op;
+                        c.source_alpha[(arg + 1) % 3] = s;
+                        c.rgb_scale = [1.0, 2.0, 4.0][arg];
+                        c.alpha_scale = [4.0, 1.0, 2.0][arg];
+                        let inputs = RunInputs {
+                            textures: &textures,
+                            unit: 1,
+                            constant: [0.3, 0.6, 0.9, 0.45],
+                            primary: &primary,
+                        };
+                        let mut got = previous.clone();
+                        apply_run(&c, &inputs, &mut got);
+                        for (j, g) in got.iter().enumerate() {
+                            let tex: Vec<[f32; 4]> = textures.iter().map(|t| t[j]).collect();
+                            let one = Inputs {
+                                textures: &tex,
+                                unit: 1,
+                                constant: inputs.constant,
+                                primary: primary[j],
+                                previous: previous[j],
+                            };
+                            let want = apply(&c, &one);
+                            assert_eq!(g.map(f32::to_bits), want.map(f32::to_bits), "{c:?}, pixel {j}");
+                        }
+                        cases += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(cases, 8 * 3 * 6 * 4);
+    }
 
     #[test]
     fn table_3_22_replace_modulate_decal() {

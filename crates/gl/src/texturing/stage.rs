@@ -7,11 +7,12 @@
 use std::sync::Arc;
 
 use illum_core::Vec4;
+use illum_core::isa::Isa;
 use illum_raster::pipeline::{BLOCK, Viewport};
 use illum_texture::{RowQuads, Texture};
 
 use super::MAX_TEXTURE_UNITS;
-use super::env::{self, Combine, Inputs};
+use super::env::{self, Combine, Inputs, RunInputs};
 
 /// One unit that textures in a draw.
 #[derive(Clone, Debug)]
@@ -121,21 +122,24 @@ pub(crate) struct RowCoords<'a> {
 #[inline(always)]
 fn project(v: &RunVaryings, i: usize, columns: usize, out: &mut [[f32; RUN_COLUMNS]; 3]) {
     let [s, t, r, q] = [&v[4 * i], &v[4 * i + 1], &v[4 * i + 2], &v[4 * i + 3]];
-    for c in 0..columns {
+    let [os, ot, or] = out;
+    // (Bounded by the arrays' length, so that the loop runs without bounds checks, in lanes.)
+    for c in 0..columns.min(RUN_COLUMNS) {
         let inv_q = 1.0 / q[c];
-        out[0][c] = s[c] * inv_q;
-        out[1][c] = t[c] * inv_q;
-        out[2][c] = r[c] * inv_q;
+        os[c] = s[c] * inv_q;
+        ot[c] = t[c] * inv_q;
+        or[c] = r[c] * inv_q;
     }
 }
 
 impl TextureStage {
     /// [`TextureStage::apply`] of a run of at most [`BLOCK`] pixels on one row: `colors[j]`,
     /// the primary colour of the run's pixel `j` (column `first + j` of `coords`), becomes its
-    /// textured colour, bit for bit what `apply` gives, for the pixels `alive` keeps (the
-    /// others are left as they are). Each unit samples the whole run at once
-    /// ([`Texture::sample_row`]).
-    pub(crate) fn apply_row(&self, coords: &RowCoords<'_>, alive: &[bool], colors: &mut [[f32; 4]]) {
+    /// textured colour, bit for bit what `apply` gives. Each unit samples the whole run at once
+    /// ([`Texture::sample_row_with`] with the instructions of `isa`) and combines it
+    /// ([`env::apply_run`]).
+    #[inline(always)]
+    pub(crate) fn apply_row(&self, isa: Isa, coords: &RowCoords<'_>, colors: &mut [[f32; 4]]) {
         let len = colors.len();
         let columns = coords.columns;
         let mut sampled = [[[0f32; 4]; BLOCK]; MAX_TEXTURE_UNITS];
@@ -154,20 +158,13 @@ impl TextureStage {
             };
             let (top, bottom) = if coords.bottom { (other_rows, own_rows) } else { (own_rows, other_rows) };
             let row = RowQuads { top, bottom, first: coords.first, on_bottom: coords.bottom };
-            u.texture.sample_row(&row, &mut sampled[u.unit][..len]);
+            u.texture.sample_row_with(isa, &row, &mut sampled[u.unit][..len]);
         }
-        for (j, c) in colors.iter_mut().enumerate() {
-            if !alive[j] {
-                continue;
-            }
-            let textures: [[f32; 4]; MAX_TEXTURE_UNITS] = std::array::from_fn(|u| sampled[u][j]);
-            let primary = *c;
-            let mut previous = primary;
-            for u in &self.units {
-                let inputs = Inputs { textures: &textures, unit: u.unit, constant: u.constant, primary, previous };
-                previous = env::apply(&u.combine, &inputs);
-            }
-            *c = previous;
+        let mut primary = [[0f32; 4]; BLOCK];
+        primary[..len].copy_from_slice(colors);
+        for u in &self.units {
+            let inputs = RunInputs { textures: &sampled, unit: u.unit, constant: u.constant, primary: &primary[..len] };
+            env::apply_run(&u.combine, &inputs, colors);
         }
     }
 }
@@ -240,13 +237,17 @@ impl LpPlanes {
     pub(crate) fn eval_row(&self, x0: i32, y: i32, columns: usize, out: &mut RunVaryings) {
         let py = (self.height as i32 - 1 - y) as f32;
         let at = |p: &[f32; 3], px: f32| p[2].mul_add(py, p[1].mul_add(px, p[0]));
+        let mut px = [0f32; RUN_COLUMNS];
+        for (c, x) in px.iter_mut().enumerate() {
+            *x = (x0 + c as i32) as f32;
+        }
         let mut oow = [0f32; RUN_COLUMNS];
-        for (c, o) in oow.iter_mut().enumerate().take(columns) {
-            *o = 1.0 / at(&self.w, (x0 + c as i32) as f32);
+        for (o, &x) in oow.iter_mut().zip(&px) {
+            *o = 1.0 / at(&self.w, x);
         }
         for (lane, p) in out.iter_mut().zip(&self.a).take(self.n) {
-            for c in 0..columns {
-                lane[c] = at(p, (x0 + c as i32) as f32) * oow[c];
+            for ((v, &x), &o) in lane[..columns].iter_mut().zip(&px[..columns]).zip(&oow[..columns]) {
+                *v = at(p, x) * o;
             }
         }
     }

@@ -12,6 +12,8 @@
 //! test the stencil and depth tests run before shading (their results do not depend on the
 //! colour), so only fragments that reach the blend are shaded.
 
+use illum_core::isa::Isa;
+
 use super::*;
 use crate::fragment::{Blend, BlendEquation, BlendFactor, FragmentOps, to_unorm8};
 
@@ -170,6 +172,17 @@ pub fn draw_triangles_forward<F: FragmentShader>(
     batch: &Batch<'_>,
     shader: &F,
 ) {
+    draw_triangles_forward_with(Isa::detect(), fb, state, batch, shader);
+}
+
+/// [`draw_triangles_forward`] with the instructions of `isa`: the same pixels on each.
+pub fn draw_triangles_forward_with<F: FragmentShader>(
+    isa: Isa,
+    fb: &mut Rgba8Framebuffer,
+    state: &DrawState,
+    batch: &Batch<'_>,
+    shader: &F,
+) {
     let (width, height) = (fb.width, fb.height);
     let band_px = BAND_ROWS as usize * width as usize;
     let alpha = fb.alpha;
@@ -181,7 +194,7 @@ pub fn draw_triangles_forward<F: FragmentShader>(
     }
     let Rgba8Framebuffer { color, depth, stencil, .. } = fb;
     for_each_pass(width, height, state, batch, MAX_FORWARD_VARYINGS, |chunks| {
-        let ctx = ForwardBand { chunks, batch, state, ops: &ops, shader, width: width as usize, alpha };
+        let ctx = ForwardBand { chunks, batch, state, ops: &ops, shader, width: width as usize, alpha, isa };
         let rows = color.par_chunks_mut(band_px).zip(depth.par_chunks_mut(band_px)).enumerate();
         if stencil.is_empty() {
             rows.for_each(|(band, (color, depth))| ctx.band(band, color, depth, &mut []));
@@ -209,6 +222,21 @@ impl RunScratch {
     }
 }
 
+illum_core::multiversion! {
+    /// One band of the forward path ([`ForwardBand::band_any`], with the shader inlined)
+    /// compiled for `isa`: the same IEEE operations on every copy, so the same pixels.
+    fn forward_band<F: FragmentShader>(
+        isa: Isa,
+        ctx: &ForwardBand<'_, F>,
+        band: usize,
+        color: &mut [[u8; 4]],
+        depth: &mut [f32],
+        stencil: &mut [u8],
+    ) {
+        ctx.band_any(band, color, depth, stencil);
+    }
+}
+
 /// What a band of the forward path reads.
 struct ForwardBand<'a, F> {
     chunks: &'a [SetupChunk],
@@ -218,11 +246,13 @@ struct ForwardBand<'a, F> {
     shader: &'a F,
     width: usize,
     alpha: bool,
+    /// The instructions the band runs with.
+    isa: Isa,
 }
 
 impl<F: FragmentShader> ForwardBand<'_, F> {
     fn band(&self, band: usize, color: &mut [[u8; 4]], depth: &mut [f32], stencil: &mut [u8]) {
-        self.band_any(band, color, depth, stencil);
+        forward_band(self.isa, self, band, color, depth, stencil);
     }
 
     #[inline(always)]
@@ -242,7 +272,16 @@ impl<F: FragmentShader> ForwardBand<'_, F> {
                 }
                 let planes = Planes { interp, verts: &verts };
                 let (ya, yb) = (i32::from(cov.y0).max(y_base), i32::from(cov.y1).min(y_top));
+                // The band's covered rows first, then their runs outside the closure, so that
+                // the runs' code is compiled into the multiversioned copy (`forward_band`)
+                // rather than into a closure of the baseline target.
+                let mut spans = [(0i32, 0i32, 0i32); BAND_ROWS as usize];
+                let mut count = 0;
                 for_each_covered_row(cov, ya, yb, |y, xa, xb| {
+                    spans[count] = (y, xa, xb);
+                    count += 1;
+                });
+                for &(y, xa, xb) in &spans[..count] {
                     let base = (y - y_base) as usize * self.width;
                     let mut x = xa;
                     while x <= xb {
@@ -252,7 +291,7 @@ impl<F: FragmentShader> ForwardBand<'_, F> {
                         self.run(cov, &planes, y, x, &mut color[r.clone()], &mut depth[r], st, &mut scratch);
                         x = end + 1;
                     }
-                });
+                }
             }
         }
     }
@@ -451,6 +490,16 @@ fn combine_run(ops: &FragmentOps, src: &[[u8; 4]], alive: &[bool], color: &mut [
         for k in 0..n {
             if alive[k] {
                 color[k] = mask(ops.color_mask, out[k], color[k], alpha);
+            }
+        }
+        return;
+    }
+    if ops.logic_op.is_none() {
+        // Neither blending nor a logic op: the source through the colour mask
+        // (FragmentOps::combine's last step).
+        for k in 0..src.len() {
+            if alive[k] {
+                color[k] = mask(ops.color_mask, src[k], color[k], alpha);
             }
         }
         return;
@@ -814,18 +863,21 @@ mod tests {
                 let mut expect = Rgba8Framebuffer::new(w, h, buffers);
                 start(&mut expect);
                 reference(&mut expect, state, &batch);
-                for threads in [1, 2, 7] {
+                for (threads, isa) in
+                    [1, 2, 7].into_iter().flat_map(|t| Isa::available().into_iter().map(move |i| (t, i)))
+                {
                     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a pool");
                     let mut fb = Rgba8Framebuffer::new(w, h, buffers);
                     start(&mut fb);
-                    pool.install(|| draw_triangles_forward(&mut fb, state, &batch, &Rgba));
-                    assert!(fb.color == expect.color, "state {i}, {buffers:?}, {threads} threads: colour");
-                    assert!(fb.depth == expect.depth, "state {i}: depth");
-                    assert!(fb.stencil == expect.stencil, "state {i}: stencil");
+                    pool.install(|| draw_triangles_forward_with(isa, &mut fb, state, &batch, &Rgba));
+                    let at = format!("state {i}, {buffers:?}, {threads} threads, {isa:?}");
+                    assert!(fb.color == expect.color, "{at}: colour");
+                    assert!(fb.depth == expect.depth, "{at}: depth");
+                    assert!(fb.stencil == expect.stencil, "{at}: stencil");
                     let mut runs = Rgba8Framebuffer::new(w, h, buffers);
                     start(&mut runs);
-                    pool.install(|| draw_triangles_forward(&mut runs, state, &batch, &RgbaRuns));
-                    assert!(runs.color == expect.color && runs.depth == expect.depth, "state {i}: runs");
+                    pool.install(|| draw_triangles_forward_with(isa, &mut runs, state, &batch, &RgbaRuns));
+                    assert!(runs.color == expect.color && runs.depth == expect.depth, "{at}: runs");
                 }
             }
         }

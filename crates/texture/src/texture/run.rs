@@ -9,10 +9,13 @@
 //! 8-bit texels without a border under REPEAT or CLAMP_TO_EDGE (llvmpipe's fixed-point filter,
 //! [`crate::filter::linear_fixed`]): its pixels are filtered in lanes, the texel indices and
 //! weights with the filter's own per-axis functions, the lerps on planes of components, so that
-//! the arithmetic vectorises. Every other texture goes through [`Texture::sample`] fragment by
+//! the arithmetic vectorises (compiled per instruction set, [`illum_core::multiversion!`]).
+//! Every other texture goes through [`Texture::sample`] fragment by
 //! fragment.
 
 use std::ops::Range;
+
+use illum_core::isa::Isa;
 
 use super::{Choice, Texture};
 use crate::filter;
@@ -72,18 +75,27 @@ struct Level<'a> {
 }
 
 impl Level<'_> {
+    /// The level `image` (of the fast case: 8-bit texels, at least one; another image reads as
+    /// one black texel).
     fn of(image: &Image) -> Level<'_> {
         let texels = match image.texels() {
-            Texels::Unorm8(t) => &t[..],
-            _ => &[],
+            Texels::Unorm8(t) if !t.is_empty() => &t[..],
+            _ => &[[0; 4]],
         };
         Level { texels, width: image.width() as i32, height: image.height() as i32 }
     }
 
-    /// Texel (i, j), which the wraps of the fast case keep inside the level.
+    /// The storage index of the texel at row-major offset `k`, which the wraps of the fast case
+    /// keep inside the level (clamped all the same, so that no index is out of bounds).
+    #[inline(always)]
+    fn index(&self, k: i32) -> usize {
+        (k.max(0) as usize).min(self.texels.len() - 1)
+    }
+
+    /// Texel (i, j).
     #[inline(always)]
     fn at(&self, i: i32, j: i32) -> [u8; 4] {
-        self.texels.get((j * self.width + i) as usize).copied().unwrap_or([0; 4])
+        self.texels[self.index(j * self.width + i)]
     }
 
     /// GL_NEAREST or GL_LINEAR at the pixels `r` of `s` and `t` into those of the planes of
@@ -91,6 +103,9 @@ impl Level<'_> {
     /// [`filter::linear_fixed`] in lanes.
     #[inline(always)]
     fn filter(&self, filter: Filter, wrap: [Wrap; 2], s: &[f32], t: &[f32], r: Range<usize>, out: &mut Planes) {
+        // Bounds the compiler can see, so that the loops run in lanes without checks.
+        let end = r.end.min(ROW_PIXELS).min(s.len()).min(t.len());
+        let (r, s, t) = (r.start.min(end)..end, &s[..end], &t[..end]);
         match filter {
             Filter::Nearest => {
                 let mut i = [0i32; ROW_PIXELS];
@@ -107,34 +122,55 @@ impl Level<'_> {
                 }
             }
             Filter::Linear => {
-                let (mut i0, mut i1, mut ws) = ([0i32; ROW_PIXELS], [0i32; ROW_PIXELS], [0i32; ROW_PIXELS]);
-                let (mut j0, mut j1, mut wt) = ([0i32; ROW_PIXELS], [0i32; ROW_PIXELS], [0i32; ROW_PIXELS]);
+                // The four texels' storage indices, then the texels as packed words, then
+                // each component's two lerps in s and the one in t.
+                let mut at = [[0usize; ROW_PIXELS]; 4];
+                let [mut i0, mut i1, mut ws, mut j0, mut j1, mut wt] = [[0i32; ROW_PIXELS]; 6];
+                axis_run(s, self.width, wrap[0], r.clone(), [&mut i0, &mut i1, &mut ws]);
+                axis_run(t, self.height, wrap[1], r.clone(), [&mut j0, &mut j1, &mut wt]);
                 for k in r.clone() {
-                    let (a, b, w) = filter::linear_fixed_axis(s[k], self.width, wrap[0]);
-                    (i0[k], i1[k], ws[k]) = (a, b, w as i32);
-                    let (a, b, w) = filter::linear_fixed_axis(t[k], self.height, wrap[1]);
-                    (j0[k], j1[k], wt[k]) = (a, b, w as i32);
+                    let (row0, row1) = (j0[k] * self.width, j1[k] * self.width);
+                    at[0][k] = self.index(row0 + i0[k]);
+                    at[1][k] = self.index(row0 + i1[k]);
+                    at[2][k] = self.index(row1 + i0[k]);
+                    at[3][k] = self.index(row1 + i1[k]);
                 }
-                let mut texels = [[[0i32; ROW_PIXELS]; 4]; 4];
-                for k in r.clone() {
-                    let four =
-                        [self.at(i0[k], j0[k]), self.at(i1[k], j0[k]), self.at(i0[k], j1[k]), self.at(i1[k], j1[k])];
-                    for (plane, c) in texels.iter_mut().zip(four) {
-                        for ch in 0..4 {
-                            plane[ch][k] = i32::from(c[ch]);
-                        }
+                let mut words = [[0u32; ROW_PIXELS]; 4];
+                for (w, a) in words.iter_mut().zip(&at) {
+                    for k in r.clone() {
+                        w[k] = u32::from_le_bytes(self.texels[a[k]]);
                     }
                 }
-                let [c00, c10, c01, c11] = &texels;
-                for ch in 0..4 {
+                let [c00, c10, c01, c11] = &words;
+                for (ch, plane) in out.iter_mut().enumerate() {
+                    let part = |w: u32| ((w >> (8 * ch)) & 255) as i32;
                     for k in r.clone() {
-                        let lo = lerp_i(ws[k], c00[ch][k], c10[ch][k]);
-                        let hi = lerp_i(ws[k], c01[ch][k], c11[ch][k]);
-                        out[ch][k] = lerp_i(wt[k], lo, hi);
+                        let lo = lerp_i(ws[k], part(c00[k]), part(c10[k]));
+                        let hi = lerp_i(ws[k], part(c01[k]), part(c11[k]));
+                        plane[k] = lerp_i(wt[k], lo, hi);
                     }
                 }
             }
         }
+    }
+}
+
+/// [`filter::linear_fixed_axis`] at the pixels `r` of `s` along an axis of `n` texels: the
+/// first texel, the second and the weight, each in its own lanes. The wrap's case is chosen
+/// once, outside the loop.
+#[inline(always)]
+fn axis_run(s: &[f32], n: i32, wrap: Wrap, r: Range<usize>, out: [&mut [i32; ROW_PIXELS]; 3]) {
+    let [a, b, w] = out;
+    let mut each = |wrap: Wrap| {
+        for k in r.clone() {
+            let (x, y, z) = filter::linear_fixed_axis(s[k], n, wrap);
+            (a[k], b[k], w[k]) = (x, y, z as i32);
+        }
+    };
+    match wrap {
+        Wrap::Repeat => each(Wrap::Repeat),
+        Wrap::ClampToEdge => each(Wrap::ClampToEdge),
+        other => each(other),
     }
 }
 
@@ -152,6 +188,11 @@ impl Texture {
     /// The texture at each fragment of a row run: `out[j]` is [`Texture::sample`] at the run's
     /// pixel `j` ([`RowQuads::pixel`]), bit for bit. At most [`ROW_PIXELS`] pixels.
     pub fn sample_row(&self, row: &RowQuads<'_>, out: &mut [[f32; 4]]) {
+        self.sample_row_with(Isa::detect(), row, out);
+    }
+
+    /// [`Texture::sample_row`] with the instructions of `isa` (the same bits on each).
+    pub fn sample_row_with(&self, isa: Isa, row: &RowQuads<'_>, out: &mut [[f32; 4]]) {
         assert!(out.len() <= ROW_PIXELS, "a row run has at most {ROW_PIXELS} pixels");
         if !self.is_fast_2d() {
             for (j, o) in out.iter_mut().enumerate() {
@@ -160,6 +201,12 @@ impl Texture {
             }
             return;
         }
+        sample_fast(isa, self, row, out);
+    }
+
+    /// [`Texture::sample_row`]'s fast case.
+    #[inline(always)]
+    fn sample_fast(&self, row: &RowQuads<'_>, out: &mut [[f32; 4]]) {
         let n = out.len();
         let images = &self.levels[0];
         let last = images.len() - 1;
@@ -188,7 +235,7 @@ impl Texture {
             while end < n && same_levels(&choices[row.pixel(end).0], &c) {
                 end += 1;
             }
-            let r = j..end;
+            let r = j..end.min(ROW_PIXELS);
             Level::of(&images[c.level0]).filter(c.filter, wrap, s, t, r.clone(), &mut c0);
             if c.mip == MipFilter::Linear {
                 Level::of(&images[c.level1]).filter(c.filter, wrap, s, t, r.clone(), &mut c1);
@@ -219,6 +266,13 @@ impl Texture {
             && self.fixed
             && self.base != BaseFormat::Depth
             && self.levels[0].iter().all(|l| l.border() == 0 && matches!(l.texels(), Texels::Unorm8(_)))
+    }
+}
+
+illum_core::multiversion! {
+    /// [`Texture::sample_fast`] compiled for `isa`.
+    fn sample_fast(isa: Isa, texture: &Texture, row: &RowQuads<'_>, out: &mut [[f32; 4]]) {
+        texture.sample_fast(row, out);
     }
 }
 
@@ -278,12 +332,15 @@ mod tests {
             let slices = |y: usize| [&coords[y][0][..], &coords[y][1][..], &coords[y][2][..]];
             for (first, on_bottom, n) in [(0, false, 64), (1, false, 64), (0, true, 7), (1, true, 30)] {
                 let row = RowQuads { top: slices(0), bottom: slices(1), first, on_bottom };
-                let mut out = vec![[0.0; 4]; n];
-                t.sample_row(&row, &mut out);
-                for (j, got) in out.iter().enumerate() {
-                    let (q, me) = row.pixel(j);
-                    let want = t.sample(&row.quad(q), me);
-                    assert_eq!(got.map(f32::to_bits), want.map(f32::to_bits), "{what}: scale {scale}, pixel {j}");
+                for isa in Isa::available() {
+                    let mut out = vec![[0.0; 4]; n];
+                    t.sample_row_with(isa, &row, &mut out);
+                    for (j, got) in out.iter().enumerate() {
+                        let (q, me) = row.pixel(j);
+                        let want = t.sample(&row.quad(q), me);
+                        let at = format!("{what}: {isa:?}, scale {scale}, pixel {j}");
+                        assert_eq!(got.map(f32::to_bits), want.map(f32::to_bits), "{at}");
+                    }
                 }
             }
         }
