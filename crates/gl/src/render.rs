@@ -704,7 +704,8 @@ impl FragmentShader for ForwardShader<'_> {
 
     /// [`ForwardShader::shade`] of a run in lanes: the same steps in the same order, each over
     /// the run's pixels, so that the colours are the same bits (a test holds it to `shade`).
-    #[inline]
+    /// Always inlined, into the forward band's copy for the processor's instructions.
+    #[inline(always)]
     fn shade_run(&self, run: &FragmentRun<'_>, out: &mut [[f32; 4]]) {
         let layout = self.layout;
         let v = run.varyings;

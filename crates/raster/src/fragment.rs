@@ -19,14 +19,18 @@ use crate::pipeline::DepthFunc;
 
 /// A colour component in [0, 1] as an 8-bit UNORM buffer stores it: c·255 in single precision,
 /// rounded to the nearest integer with ties to even (llvmpipe's conversion; GL 2.1 §2.14.9 says
-/// only "nearest"). Values outside [0, 1] (and NaN) are clamped first.
+/// only "nearest"). Values outside [0, 1] are clamped first, and NaN gives 0.
 #[inline]
 #[must_use]
 pub fn to_unorm8(c: f32) -> u8 {
-    // Adding and subtracting 2^23 rounds a value in [0, 2^23) to an integer, ties to even, without
-    // a call to rintf on CPUs lacking SSE4.1's roundss. NaN stays NaN and converts to 0.
+    // Adding 2^23 rounds a value in [0, 2^23) to an integer, ties to even (without a call to
+    // rintf on CPUs lacking SSE4.1's roundss), and the sum has ulp 1, so its low mantissa bits
+    // are that integer: reading them, rather than converting a float to u8, vectorises. `max`
+    // and `min` take the number over a NaN, so NaN becomes 0 whatever its payload.
     const SHIFT: f32 = 8_388_608.0;
-    ((c.clamp(0.0, 1.0) * 255.0 + SHIFT) - SHIFT) as u8
+    #[allow(clippy::manual_clamp)] // clamp keeps NaN, which this must not
+    let c = c.max(0.0).min(1.0);
+    ((c * 255.0 + SHIFT).to_bits() & 0xff) as u8
 }
 
 /// a·b/255 as llvmpipe computes it for 8-bit UNORM blending: t = a·b, t + (t >> 8), then
@@ -523,6 +527,14 @@ mod tests {
         assert_eq!(to_unorm8(-1.0), 0);
         assert_eq!(to_unorm8(7.0), 255);
         assert_eq!(to_unorm8(f32::NAN), 0);
+        assert_eq!(to_unorm8(f32::from_bits(0x7fc0_00ff)), 0, "a NaN's payload is not read");
+        assert_eq!(to_unorm8(-f32::NAN), 0);
+        assert_eq!((to_unorm8(f32::INFINITY), to_unorm8(f32::NEG_INFINITY), to_unorm8(-0.0)), (255, 0, 0));
+        // Every float between two codes rounds as c·255 rounded to nearest, ties to even.
+        for k in 0..=255 * 64 {
+            let c = k as f32 / (255.0 * 64.0);
+            assert_eq!(f32::from(to_unorm8(c)), (c * 255.0).round_ties_even(), "{c}");
+        }
     }
 
     #[test]

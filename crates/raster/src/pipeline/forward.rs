@@ -457,10 +457,10 @@ impl<F: FragmentShader> ForwardBand<'_, F> {
             planes: *planes,
         };
         self.shader.shade_run(&run, &mut rgba[..n]);
-        for k in 0..n {
-            if alive[k] {
-                out[k] = rgba[k].map(to_unorm8);
-            }
+        // Every pixel converted, as one flat loop over the components (which vectorises); the
+        // colours of the pixels `alive` drops are not used.
+        for (o, &c) in out.as_flattened_mut().iter_mut().zip(rgba[..n].as_flattened()) {
+            *o = to_unorm8(c);
         }
     }
 }
