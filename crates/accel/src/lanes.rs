@@ -33,11 +33,12 @@
 //! single-ray queries.
 //!
 //! **SIMD.** The lane code is portable: functions over `[f32; 16]` arrays with per-lane loops and
-//! selects, never `mul_add` and never reassociated (Rust neither contracts nor reorders float
-//! operations, so every instruction set computes the same IEEE results). It is compiled three
-//! times, for AVX-512 (F, VL, BW, DQ), for AVX2 (without FMA) and for the baseline target, and
-//! the widest the processor has is chosen once per call (`is_x86_feature_detected!` caches its
-//! answer). All three give the same bits.
+//! selects, never reassociated (Rust neither contracts nor reorders float operations, so every
+//! instruction set computes the same IEEE results). It is compiled three times by
+//! [`illum_core::multiversion!`], for AVX-512 (F, VL, BW, DQ), for AVX2 with FMA and for the
+//! baseline target, and the widest the processor has is chosen once per process
+//! ([`Isa::detect`]). Each copy is handed its [`Isa`], a constant there, by which the few
+//! intrinsics (permutes, gathers, a masked minimum) are chosen. All three give the same bits.
 //!
 //! **Exactness.** Per lane, `occluded_lanes` answers exactly what [`Bvh::occluded`] answers: an
 //! any-hit query keeps its bound, so the leaves it can reach do not depend on the order they are
@@ -56,6 +57,7 @@
 use std::mem::MaybeUninit;
 
 use glam::Vec3;
+use illum_core::isa::{Isa, Level};
 
 use crate::bvh::{Bvh, Nodes};
 use crate::node::{Link, NodeWide, ROBUST_EXIT_RCP, WideNode};
@@ -195,13 +197,13 @@ impl HitLanes {
 /// barycentrics), the corners gathered ([`gather_corners`]) and the rest computed for all
 /// lanes at once; spheres lane by lane.
 #[inline(always)]
-fn finish<const ISA: u8>(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
+fn finish(isa: Isa, bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
     let found = st.hit & active;
     if found == 0 || bvh.packets.is_empty() {
         out.hit &= !active;
         return;
     }
-    let (corners, idx) = gather_corners::<ISA>(&bvh.packets, found, st);
+    let (corners, idx) = gather_corners(isa, &bvh.packets, found, st);
     let mut sphere = [false; LANES];
     for i in 0..LANES {
         let hit = found & (1 << i) != 0;
@@ -259,7 +261,8 @@ const _: () = assert!(std::mem::offset_of!(Packet, v) == 0 && std::mem::size_of:
 /// stalled the vector loads of the arithmetic that follows. Moves only: the same bits.
 #[inline(always)]
 #[allow(unsafe_code)]
-fn gather_corners<const ISA: u8>(packets: &[Packet], found: u16, st: &LaneState) -> ([[F; 3]; 3], U) {
+#[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables, reason = "the baseline alone needs no `isa`"))]
+fn gather_corners(isa: Isa, packets: &[Packet], found: u16, st: &LaneState) -> ([[F; 3]; 3], U) {
     let mut corners = [[[0.0f32; LANES]; 3]; 3];
     let mut idx = [0u32; LANES];
     #[cfg(target_arch = "x86_64")]
@@ -268,7 +271,7 @@ fn gather_corners<const ISA: u8>(packets: &[Packet], found: u16, st: &LaneState)
         // trees of up to 13 million packets; larger ones read lane by lane.
         let size = std::mem::size_of::<Packet>();
         let fits = packets.len() <= i32::MAX as usize / size;
-        if fits && (ISA == AVX512 || ISA == AVX2) {
+        if fits && (isa.level() == Level::Avx512 || isa.level() == Level::Avx2) {
             let mut offset = [0i32; LANES];
             for i in 0..LANES {
                 let hit = found & (1 << i) != 0;
@@ -278,12 +281,12 @@ fn gather_corners<const ISA: u8>(packets: &[Packet], found: u16, st: &LaneState)
             let base = packets.as_ptr().cast::<u8>();
             // Where the index words lie in a packet, past its nine coordinate vectors.
             let idx_at = std::mem::offset_of!(Packet, idx);
-            if ISA == AVX512 {
+            if isa.level() == Level::Avx512 {
                 use std::arch::x86_64::{
                     _mm512_loadu_si512, _mm512_mask_i32gather_ps, _mm512_setzero_ps, _mm512_storeu_ps,
                 };
-                // SAFETY: `AVX512` is instantiated only by the AVX-512 variants, which run only on
-                // processors that have AVX-512 F (`Isa::detect`). The gathers read only the lanes
+                // SAFETY: `isa` is AVX-512's, so the processor has AVX-512 F (an `Isa` is a
+                // proof of its instructions, `illum_core::isa`). The gathers read only the lanes
                 // of `found`, each at `offset` (the lane's packet, a valid index: the query found
                 // it there, and its triangle slot below 4) plus a field's offset inside that
                 // `Packet`, so every read lies inside `packets`; the stores cover the 16 lanes of
@@ -311,7 +314,7 @@ fn gather_corners<const ISA: u8>(packets: &[Packet], found: u16, st: &LaneState)
                 for i in 0..LANES {
                     mask[i] = if found & (1 << i) != 0 { u32::MAX } else { 0 };
                 }
-                // SAFETY: as above, for AVX2 (`Isa::detect`), eight lanes at a time (lanes 0 and
+                // SAFETY: as above, for AVX2 (`isa`), eight lanes at a time (lanes 0 and
                 // 8 of each array): only the lanes of `found` are read, inside `packets`.
                 unsafe {
                     for half in [0, 8] {
@@ -351,62 +354,6 @@ fn gather_corners<const ISA: u8>(packets: &[Packet], found: u16, st: &LaneState)
         idx[i] = if hit { p.idx[lane] } else { 0 };
     }
     (corners, idx)
-}
-
-/// The instruction sets the lane code (here and in the path tracer's bounce loop) is compiled
-/// for; every one computes the same bits.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Isa {
-    /// AVX-512 F, VL, BW and DQ.
-    #[cfg(target_arch = "x86_64")]
-    Avx512,
-    /// AVX2 (without FMA, which the code has no use for).
-    #[cfg(target_arch = "x86_64")]
-    Avx2,
-    /// The compilation target's baseline.
-    Base,
-}
-
-impl Isa {
-    /// The widest this processor runs, or a narrower one named by the environment variable
-    /// `ILLUM_SIMD` (`avx2` or `baseline`, for comparing them; any other value sets no cap).
-    /// Decided once per process.
-    #[inline]
-    #[must_use]
-    pub fn detect() -> Isa {
-        static CHOICE: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
-        *CHOICE.get_or_init(|| {
-            let cap = std::env::var("ILLUM_SIMD").unwrap_or_default();
-            let widest = Isa::available()[0];
-            match cap.as_str() {
-                "baseline" => Isa::Base,
-                #[cfg(target_arch = "x86_64")]
-                "avx2" if widest == Isa::Avx512 => Isa::Avx2,
-                _ => widest,
-            }
-        })
-    }
-
-    /// Every variant this processor runs, the widest first (the baseline last, always).
-    #[must_use]
-    pub fn available() -> Vec<Isa> {
-        let mut v = Vec::new();
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx512f")
-                && std::is_x86_feature_detected!("avx512vl")
-                && std::is_x86_feature_detected!("avx512bw")
-                && std::is_x86_feature_detected!("avx512dq")
-            {
-                v.push(Isa::Avx512);
-            }
-            if std::is_x86_feature_detected!("avx2") {
-                v.push(Isa::Avx2);
-            }
-        }
-        v.push(Isa::Base);
-        v
-    }
 }
 
 /// Per-lane constants of a query.
@@ -560,9 +507,9 @@ pub fn pack(b: &[bool; LANES]) -> u16 {
 
 /// `table[idx[i]]` in every lane `i`, for indices below 16 (higher ones are taken modulo 16):
 /// a lookup in a table small enough for registers. With AVX-512 one permute instruction, with
-/// AVX2 two and a blend, in the baseline lane by lane; the same values every way. `isa` must
-/// come from [`Isa::detect`] or [`Isa::available`]; in code inlined into a function compiled
-/// for that instruction set (as the path tracer's bounce loop), the permutes are inlined.
+/// AVX2 two and a blend, in the baseline lane by lane; the same values every way. In code
+/// inlined into a copy that [`illum_core::multiversion!`] compiles for `isa` (as the path
+/// tracer's bounce loop), the permutes are inlined.
 #[inline(always)]
 #[must_use]
 pub fn lookup16(isa: Isa, table: &[f32; LANES], idx: &[u32; LANES]) -> [f32; LANES] {
@@ -583,14 +530,14 @@ pub fn lookup32(isa: Isa, table: &[f32; 32], idx: &[u32; LANES]) -> [f32; LANES]
 fn lookup<const N: usize>(isa: Isa, table: &[f32; N], idx: &[u32; LANES]) -> [f32; LANES] {
     const { assert!(N == 16 || N == 32, "tables of 16 or 32 entries") };
     let mut out = [0.0f32; LANES];
-    match isa {
+    match isa.level() {
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => {
+        Level::Avx512 => {
             use std::arch::x86_64::{
                 _mm512_loadu_ps, _mm512_loadu_si512, _mm512_permutex2var_ps, _mm512_permutexvar_ps, _mm512_storeu_ps,
             };
-            // SAFETY: the processor has AVX-512 F (`isa` came from `Isa::detect` or
-            // `Isa::available`); the loads cover the 16 or 32 entries of `table` and the 16
+            // SAFETY: the processor has AVX-512 F (`isa` is AVX-512's, a proof of it:
+            // `illum_core::isa`); the loads cover the 16 or 32 entries of `table` and the 16
             // lanes of `idx`, the store the 16 of `out`.
             unsafe {
                 let (k, lo) = (_mm512_loadu_si512(idx.as_ptr().cast()), _mm512_loadu_ps(table.as_ptr()));
@@ -603,7 +550,7 @@ fn lookup<const N: usize>(isa: Isa, table: &[f32; N], idx: &[u32; LANES]) -> [f3
             }
         }
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => {
+        Level::Avx2 => {
             use std::arch::x86_64::{
                 _mm256_blendv_ps, _mm256_castsi256_ps, _mm256_loadu_ps, _mm256_loadu_si256, _mm256_permutevar8x32_ps,
                 _mm256_slli_epi32, _mm256_storeu_ps,
@@ -634,7 +581,7 @@ fn lookup<const N: usize>(isa: Isa, table: &[f32; N], idx: &[u32; LANES]) -> [f3
                 }
             }
         }
-        Isa::Base => {
+        Level::Base => {
             for i in 0..LANES {
                 out[i] = table[idx[i] as usize % N];
             }
@@ -796,7 +743,8 @@ fn enter(l: &LaneRays, t_cull: &F, b: &[f32; 6], active: u16, t: &mut F) -> u16 
 /// `t_min ≤ t < t_far`, and their `t` and weights of the second and third corner. Per lane the
 /// operations of `WatertightRay::intersect_one`, in its order.
 #[inline(always)]
-fn triangle<const PERMUTED: bool, const ISA: u8>(
+fn triangle<const PERMUTED: bool>(
+    isa: Isa,
     l: &LaneRays,
     tri: &[[f32; 3]; 3],
     t_far: &F,
@@ -804,7 +752,7 @@ fn triangle<const PERMUTED: bool, const ISA: u8>(
 ) -> (u16, F, F, F) {
     // The corners' coordinates in each lane's permuted order, `q[corner][j][lane]`; with
     // `PERMUTED`, `tri` is already in the order every lane shares.
-    let q = if PERMUTED { [[[0.0; LANES]; 3]; 3] } else { permute::<ISA>(l, tri) };
+    let q = if PERMUTED { [[[0.0; LANES]; 3]; 3] } else { permute(isa, l, tri) };
     // Corners relative to the origin in the lane's permuted frame, then sheared.
     let mut e = [[0.0f32; LANES]; 6];
     let mut zero = [false; LANES];
@@ -893,27 +841,19 @@ fn finish_wide(l: &LaneRays, e: &[[f32; LANES]; 6], t_far: &F, wide: u16, hits: 
     }
 }
 
-/// [`triangle`]'s instruction sets: the baseline, AVX2 and AVX-512 (F).
-const BASE: u8 = 0;
-// Read only by x86-64 code (the wasm32 build of the lab has the baseline alone).
-#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-const AVX2: u8 = 1;
-#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-const AVX512: u8 = 2;
-
 /// Coordinate `k[j][i]` of each corner of `tri` in lane `i`: `q[corner][j][i]`. With AVX-512
 /// one permute per coordinate (the corner's x, y, z as a table, each lane's index into it),
 /// with AVX2 two; in the baseline by bitwise selects (as `p[k]`, the compiler would gather).
 /// Moves, no arithmetic: the same bits every way.
 #[inline(always)]
 #[allow(unsafe_code)]
-fn permute<const ISA: u8>(l: &LaneRays, tri: &[[f32; 3]; 3]) -> [[F; 3]; 3] {
+#[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables, reason = "the baseline alone needs no `isa`"))]
+fn permute(isa: Isa, l: &LaneRays, tri: &[[f32; 3]; 3]) -> [[F; 3]; 3] {
     let mut q = [[[0.0f32; LANES]; 3]; 3];
     #[cfg(target_arch = "x86_64")]
-    if ISA == AVX512 {
+    if isa.level() == Level::Avx512 {
         use std::arch::x86_64::{_mm512_loadu_si512, _mm512_permutexvar_ps, _mm512_set_ps, _mm512_storeu_ps};
-        // SAFETY: `AVX512` is instantiated only by the AVX-512 kernels, which run only on
-        // processors that have AVX-512 F (`Isa::detect`); the loads and stores cover exactly
+        // SAFETY: `isa` is AVX-512's, so the processor has AVX-512 F (`illum_core::isa`); the loads and stores cover exactly
         // the 16 lanes of `l.k[j]` and `q[c][j]`.
         unsafe {
             let k = [0, 1, 2].map(|j| _mm512_loadu_si512(l.k[j].as_ptr().cast()));
@@ -928,9 +868,9 @@ fn permute<const ISA: u8>(l: &LaneRays, tri: &[[f32; 3]; 3]) -> [[F; 3]; 3] {
         return q;
     }
     #[cfg(target_arch = "x86_64")]
-    if ISA == AVX2 {
+    if isa.level() == Level::Avx2 {
         use std::arch::x86_64::{_mm256_loadu_si256, _mm256_permutevar8x32_ps, _mm256_set_ps, _mm256_storeu_ps};
-        // SAFETY: as above, for AVX2 (`Isa::detect`); each load and store covers 8 lanes of
+        // SAFETY: as above, for AVX2 (`isa`); each load and store covers 8 lanes of
         // `l.k[j]` or `q[c][j]`, at lanes 0 and 8.
         unsafe {
             for (c, p) in tri.iter().enumerate() {
@@ -987,7 +927,9 @@ fn redo_zeros<const PERMUTED: bool>(l: &LaneRays, tri: &[[f32; 3]; 3], zeros: u1
 /// Tests the packets of a leaf for the lanes in `lanes`; with `ANY`, lanes with a hit join
 /// `done`.
 #[inline(always)]
-fn leaf_lanes<const ANY: bool, const ISA: u8>(
+#[allow(clippy::too_many_arguments, reason = "the query's state, passed apart as the kernel keeps it")]
+fn leaf_lanes<const ANY: bool>(
+    isa: Isa,
     packets: &[Packet],
     range: std::ops::Range<usize>,
     l: &LaneRays,
@@ -1077,9 +1019,9 @@ fn leaf_lanes<const ANY: bool, const ISA: u8>(
                 // Every lane shares the permutation: the corners permuted once.
                 Some(k) => {
                     let perm = |c: &[f32; 3]| [c[k[0] % 3], c[k[1] % 3], c[k[2] % 3]];
-                    triangle::<true, ISA>(l, &[perm(&tri[0]), perm(&tri[1]), perm(&tri[2])], &st.t_far, lanes)
+                    triangle::<true>(isa, l, &[perm(&tri[0]), perm(&tri[1]), perm(&tri[2])], &st.t_far, lanes)
                 }
-                None => triangle::<false, ISA>(l, &tri, &st.t_far, lanes),
+                None => triangle::<false>(isa, l, &tri, &st.t_far, lanes),
             };
             if m == 0 {
                 continue;
@@ -1129,12 +1071,12 @@ const INLINE_STACK: usize = 48;
 /// (but for the sign of a zero, which only orders two children entered at 0).
 #[inline(always)]
 #[allow(unsafe_code)]
-fn entry_key<const ISA: u8>(t: &F, m: u16) -> f32 {
+#[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables, reason = "the baseline alone needs no `isa`"))]
+fn entry_key(isa: Isa, t: &F, m: u16) -> f32 {
     #[cfg(target_arch = "x86_64")]
-    if ISA == AVX512 {
+    if isa.level() == Level::Avx512 {
         use std::arch::x86_64::{_mm512_loadu_ps, _mm512_mask_reduce_min_ps};
-        // SAFETY: `AVX512` is instantiated only by the AVX-512 kernels, which run only on
-        // processors that have AVX-512 F (`Isa::detect`); the load covers the 16 lanes of `t`.
+        // SAFETY: `isa` is AVX-512's, so the processor has AVX-512 F (`illum_core::isa`); the load covers the 16 lanes of `t`.
         return unsafe { _mm512_mask_reduce_min_ps(m, _mm512_loadu_ps(t.as_ptr())) };
     }
     let mut k16 = [f32::INFINITY; LANES];
@@ -1201,7 +1143,8 @@ impl LaneStack {
 
 /// The packet query over a 4·H-wide tree: fills `st` for the valid lanes of `active`.
 #[inline(always)]
-fn kernel<const ANY: bool, const H: usize, const ISA: u8>(
+fn kernel<const ANY: bool, const H: usize>(
+    isa: Isa,
     nodes: &[NodeWide<H>],
     packets: &[Packet],
     rays: &RayLanes,
@@ -1265,7 +1208,7 @@ fn kernel<const ANY: bool, const H: usize, const ISA: u8>(
             }
             // The nearest entry among the lanes that entered; the key only orders the
             // children, never decides a hit.
-            let key = entry_key::<ISA>(&t[c % 8], m);
+            let key = entry_key(isa, &t[c % 8], m);
             keys[c % 8] = key;
             // Insertion by key, the lower child first on ties.
             let mut k = count;
@@ -1300,7 +1243,7 @@ fn kernel<const ANY: bool, const H: usize, const ISA: u8>(
                 continue;
             }
             if link.is_leaf() {
-                leaf_lanes::<ANY, ISA>(packets, link.packets(), l, rays, lanes, st, &mut done);
+                leaf_lanes::<ANY>(isa, packets, link.packets(), l, rays, lanes, st, &mut done);
                 if ANY && done == valid {
                     return;
                 }
@@ -1321,66 +1264,46 @@ fn kernel<const ANY: bool, const H: usize, const ISA: u8>(
     }
 }
 
-/// One instantiation of the kernel per instruction set and query kind.
-macro_rules! variants {
-    ($name:ident, $any:literal) => {
-        mod $name {
-            use super::*;
-
-            #[inline(always)]
-            fn run<const H: usize, const ISA: u8>(
-                nodes: &[NodeWide<H>],
-                packets: &[Packet],
-                rays: &RayLanes,
-                active: u16,
-                st: &mut LaneState,
-            ) {
-                kernel::<$any, H, ISA>(nodes, packets, rays, active, st)
-            }
-
-            #[cfg(target_arch = "x86_64")]
-            #[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq")]
-            pub(super) fn avx512<const H: usize>(
-                nodes: &[NodeWide<H>],
-                packets: &[Packet],
-                rays: &RayLanes,
-                active: u16,
-                st: &mut LaneState,
-            ) {
-                run::<H, AVX512>(nodes, packets, rays, active, st)
-            }
-
-            #[cfg(target_arch = "x86_64")]
-            #[target_feature(enable = "avx2")]
-            pub(super) fn avx2<const H: usize>(
-                nodes: &[NodeWide<H>],
-                packets: &[Packet],
-                rays: &RayLanes,
-                active: u16,
-                st: &mut LaneState,
-            ) {
-                run::<H, AVX2>(nodes, packets, rays, active, st)
-            }
-
-            #[inline(never)]
-            pub(super) fn base<const H: usize>(
-                nodes: &[NodeWide<H>],
-                packets: &[Packet],
-                rays: &RayLanes,
-                active: u16,
-                st: &mut LaneState,
-            ) {
-                run::<H, BASE>(nodes, packets, rays, active, st)
-            }
-        }
-    };
+illum_core::multiversion! {
+    #![inline(never)]
+    /// The closest-hit packet query, compiled for each instruction set (each copy out of line, as
+    /// big as it is: the baseline's is not inlined into the callers).
+    fn closest<const H: usize>(
+        isa: Isa,
+        nodes: &[NodeWide<H>],
+        packets: &[Packet],
+        rays: &RayLanes,
+        active: u16,
+        st: &mut LaneState,
+    ) {
+        kernel::<false, H>(isa, nodes, packets, rays, active, st)
+    }
 }
 
-variants!(closest, false);
-variants!(any, true);
+illum_core::multiversion! {
+    #![inline(never)]
+    /// The any-hit packet query, compiled for each instruction set (each copy out of line, as
+    /// big as it is: the baseline's is not inlined into the callers).
+    fn any<const H: usize>(
+        isa: Isa,
+        nodes: &[NodeWide<H>],
+        packets: &[Packet],
+        rays: &RayLanes,
+        active: u16,
+        st: &mut LaneState,
+    ) {
+        kernel::<true, H>(isa, nodes, packets, rays, active, st)
+    }
+}
+
+illum_core::multiversion! {
+    /// [`finish`], compiled for each instruction set.
+    fn finish_with(isa: Isa, bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
+        finish(isa, bvh, rays, st, active, out);
+    }
+}
 
 /// Runs the packet kernel compiled for `isa`.
-#[allow(unsafe_code)]
 #[inline(always)]
 fn dispatch<const ANY: bool, const H: usize>(
     isa: Isa,
@@ -1390,33 +1313,7 @@ fn dispatch<const ANY: bool, const H: usize>(
     active: u16,
     st: &mut LaneState,
 ) {
-    match (isa, ANY) {
-        // SAFETY: `Isa::Avx512` and `Isa::Avx2` reach here only from `Isa::detect` or
-        // `Isa::available` (the crate builds them nowhere else), which checked that the
-        // processor has the features these variants are compiled with.
-        #[cfg(target_arch = "x86_64")]
-        (Isa::Avx512, false) => unsafe { closest::avx512::<H>(nodes, packets, rays, active, st) },
-        #[cfg(target_arch = "x86_64")]
-        (Isa::Avx512, true) => unsafe { any::avx512::<H>(nodes, packets, rays, active, st) },
-        #[cfg(target_arch = "x86_64")]
-        (Isa::Avx2, false) => unsafe { closest::avx2::<H>(nodes, packets, rays, active, st) },
-        #[cfg(target_arch = "x86_64")]
-        (Isa::Avx2, true) => unsafe { any::avx2::<H>(nodes, packets, rays, active, st) },
-        (Isa::Base, false) => closest::base::<H>(nodes, packets, rays, active, st),
-        (Isa::Base, true) => any::base::<H>(nodes, packets, rays, active, st),
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq")]
-fn finish_avx512(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
-    finish::<AVX512>(bvh, rays, st, active, out);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn finish_avx2(bvh: &Bvh, rays: &RayLanes, st: &LaneState, active: u16, out: &mut HitLanes) {
-    finish::<AVX2>(bvh, rays, st, active, out);
+    if ANY { any(isa, nodes, packets, rays, active, st) } else { closest(isa, nodes, packets, rays, active, st) }
 }
 
 impl Bvh {
@@ -1454,7 +1351,6 @@ impl Bvh {
     }
 
     /// [`Bvh::intersect_lanes_soa`] with the kernel compiled for `isa`.
-    #[allow(unsafe_code)]
     pub(crate) fn intersect_lanes_soa_isa(&self, isa: Isa, rays: &RayLanes, active: u16, out: &mut HitLanes) {
         let mut st = LaneState::new();
         match &self.nodes {
@@ -1467,15 +1363,7 @@ impl Bvh {
             Nodes::Quad(n) => dispatch::<false, 1>(isa, n, &self.packets, rays, active, &mut st),
             Nodes::Oct(n) => dispatch::<false, 2>(isa, n, &self.packets, rays, active, &mut st),
         }
-        match isa {
-            // SAFETY: as in `dispatch`: the processor has the features of `isa`.
-            #[cfg(target_arch = "x86_64")]
-            Isa::Avx512 => unsafe { finish_avx512(self, rays, &st, active, out) },
-            // SAFETY: as above.
-            #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 => unsafe { finish_avx2(self, rays, &st, active, out) },
-            Isa::Base => finish::<BASE>(self, rays, &st, active, out),
-        }
+        finish_with(isa, self, rays, &st, active, out);
     }
 
     /// [`Bvh::occluded_lanes`] with the kernel compiled for `isa`.
@@ -1883,8 +1771,8 @@ mod tests {
                     let lanes = RayLanes::from_rays(&rays);
                     let active = if p % 2 == 0 { u16::MAX } else { rng.bits() as u16 };
                     let mut base = [None; LANES];
-                    bvh.intersect_lanes_isa(Isa::Base, &lanes, active, &mut base);
-                    let base_occluded = bvh.occluded_lanes_isa(Isa::Base, &lanes, active);
+                    bvh.intersect_lanes_isa(Isa::BASE, &lanes, active, &mut base);
+                    let base_occluded = bvh.occluded_lanes_isa(Isa::BASE, &lanes, active);
                     for &isa in &isas {
                         let mut out = [None; LANES];
                         bvh.intersect_lanes_isa(isa, &lanes, active, &mut out);

@@ -84,6 +84,9 @@ mod triangle;
 
 pub use build::{Branching, BuildOptions, MAX_BINS, MAX_LEAF_SIZE};
 pub use bvh::{BuildStats, Bvh, BvhBuilder, MemoryUsage, PrimKind, PrimOrigin};
-pub use lanes::{HitLanes, Isa, LANES, RayLanes, lookup16, lookup32, pack as pack_lanes};
+/// The instruction sets the lane code is compiled for (illum-core's, re-exported for the lane
+/// queries' callers).
+pub use illum_core::isa::Isa;
+pub use lanes::{HitLanes, LANES, RayLanes, lookup16, lookup32, pack as pack_lanes};
 pub use ray::{Hit, Ray, TEST_ERROR, gamma, hit_error, offset_ray_origin, sphere_hit_error};
 pub use sphere::Sphere;

@@ -5,7 +5,9 @@
 //! vectors (6.4), [`normals`] the three ways to get a normal (polygon, implicit, parametric) and
 //! vertex-normal averaging (6.5), [`mesh`] the indexed triangle mesh all backends consume, and
 //! [`shapes`] the lecture's tetrahedron-subdivision sphere (6.6) and other primitives, [`teapot`]
-//! Newell's teapot patches, and [`lanes`] the lane vector type of every backend's SIMD code.
+//! Newell's teapot patches, [`lanes`] the lane vector type of every backend's SIMD code, and
+//! [`isa`] the run-time choice of its instructions ([`multiversion!`], one function compiled per
+//! instruction set).
 //!
 //! ```
 //! use illum_core::{vectors::reflection, Vec3};
@@ -18,6 +20,7 @@
 pub mod clock;
 pub mod color;
 pub mod image;
+pub mod isa;
 pub mod lanes;
 pub mod mesh;
 pub mod normals;

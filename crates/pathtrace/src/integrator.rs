@@ -391,59 +391,10 @@ impl Walker<'_> {
         samples: Range<u32>,
         stats: &mut TraceStats,
     ) -> Vec<[u64; 3]> {
-        self.row_with(Isa::detect(), rays, y, xs, samples, stats)
+        row_with(Isa::detect(), self, rays, y, xs, samples, stats)
     }
 
-    /// [`Walker::row`] with the instructions of `isa`, which must come from [`Isa::detect`] or
-    /// [`Isa::available`] (the CPU has them).
-    #[allow(unsafe_code)]
-    fn row_with(
-        &self,
-        isa: Isa,
-        rays: &CameraRays,
-        y: u32,
-        xs: Range<u32>,
-        samples: Range<u32>,
-        stats: &mut TraceStats,
-    ) -> Vec<[u64; 3]> {
-        match isa {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: the CPU has the features (detected just now), all that calling a function
-            // compiled for them asks.
-            Isa::Avx512 => unsafe { self.row_avx512(rays, y, xs, samples, stats) },
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: as above.
-            Isa::Avx2 => unsafe { self.row_avx2(rays, y, xs, samples, stats) },
-            Isa::Base => self.row_lanes(Isa::Base, rays, y, xs, samples, stats),
-        }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq")]
-    fn row_avx512(
-        &self,
-        rays: &CameraRays,
-        y: u32,
-        xs: Range<u32>,
-        samples: Range<u32>,
-        stats: &mut TraceStats,
-    ) -> Vec<[u64; 3]> {
-        self.row_lanes(Isa::Avx512, rays, y, xs, samples, stats)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn row_avx2(
-        &self,
-        rays: &CameraRays,
-        y: u32,
-        xs: Range<u32>,
-        samples: Range<u32>,
-        stats: &mut TraceStats,
-    ) -> Vec<[u64; 3]> {
-        self.row_lanes(Isa::Avx2, rays, y, xs, samples, stats)
-    }
-
+    /// [`Walker::row`] with the instructions of `isa`, inlined into each copy of [`row_with`].
     #[inline(always)]
     fn row_lanes(
         &self,
@@ -534,7 +485,7 @@ impl Walker<'_> {
                         if fresh.live == 0 {
                             break;
                         }
-                        let ends = self.bounce_with(isa, &mut fresh, &mut hits, &mut bsdf, &mut shadows, stats);
+                        let ends = bounce_with(isa, self, &mut fresh, &mut hits, &mut bsdf, &mut shadows, stats);
                         add(&mut sums, &fresh, ends);
                         fresh.live &= !ends;
                     }
@@ -549,83 +500,18 @@ impl Walker<'_> {
             if paths.live == 0 {
                 break;
             }
-            let ends = self.bounce_with(isa, &mut paths, &mut hits, &mut bsdf, &mut shadows, stats);
+            let ends = bounce_with(isa, self, &mut paths, &mut hits, &mut bsdf, &mut shadows, stats);
             add(&mut sums, &paths, ends);
             paths.live &= !ends;
         }
         sums
     }
 
-    /// [`Walker::bounce`] compiled for `isa` (which the CPU must have), one copy per
-    /// instruction set: inlined into the row loop at both of its calls, the bounce made that
-    /// loop 61 kB of code (twice the first-level instruction cache), 7 kB and one 27 kB bounce
-    /// now; no change of speed measured on the Cornell box.
-    #[allow(unsafe_code)]
-    #[inline(always)]
-    fn bounce_with(
-        &self,
-        isa: Isa,
-        paths: &mut Paths,
-        hits: &mut SurfaceLanes,
-        bsdf: &mut Bsdfs,
-        shadows: &mut [Shadows],
-        stats: &mut TraceStats,
-    ) -> u16 {
-        match isa {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `isa` came from `Isa::detect` or `Isa::available`: the CPU has it.
-            Isa::Avx512 => unsafe { self.bounce_avx512(paths, hits, bsdf, shadows, stats) },
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: as above.
-            Isa::Avx2 => unsafe { self.bounce_avx2(paths, hits, bsdf, shadows, stats) },
-            Isa::Base => self.bounce_base(paths, hits, bsdf, shadows, stats),
-        }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f,avx512vl,avx512bw,avx512dq")]
-    #[inline(never)]
-    fn bounce_avx512(
-        &self,
-        paths: &mut Paths,
-        hits: &mut SurfaceLanes,
-        bsdf: &mut Bsdfs,
-        shadows: &mut [Shadows],
-        stats: &mut TraceStats,
-    ) -> u16 {
-        self.bounce(Isa::Avx512, paths, hits, bsdf, shadows, stats)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    #[inline(never)]
-    fn bounce_avx2(
-        &self,
-        paths: &mut Paths,
-        hits: &mut SurfaceLanes,
-        bsdf: &mut Bsdfs,
-        shadows: &mut [Shadows],
-        stats: &mut TraceStats,
-    ) -> u16 {
-        self.bounce(Isa::Avx2, paths, hits, bsdf, shadows, stats)
-    }
-
-    #[inline(never)]
-    fn bounce_base(
-        &self,
-        paths: &mut Paths,
-        hits: &mut SurfaceLanes,
-        bsdf: &mut Bsdfs,
-        shadows: &mut [Shadows],
-        stats: &mut TraceStats,
-    ) -> u16 {
-        self.bounce(Isa::Base, paths, hits, bsdf, shadows, stats)
-    }
-
     /// One bounce of every live path: the closest hits of their rays, the emission seen there,
     /// next-event estimation with its shadow rays, and the next rays. Returns the lanes whose
     /// walks ended (their radiance is complete). `isa` is the instruction set the caller is
-    /// compiled for, for the lookups that use its instructions ([`illum_accel::lookup16`]).
+    /// compiled for ([`bounce_with`]), for the lookups that use its instructions
+    /// ([`illum_accel::lookup16`]).
     #[inline(always)]
     fn bounce(
         &self,
@@ -865,6 +751,41 @@ impl Walker<'_> {
     }
 }
 
+illum_core::multiversion! {
+    /// [`Walker::row`] with the instructions of `isa` (the lanes' arithmetic, the packet
+    /// queries and the lookups all compiled for it).
+    fn row_with(
+        isa: Isa,
+        walker: &Walker<'_>,
+        rays: &CameraRays,
+        y: u32,
+        xs: Range<u32>,
+        samples: Range<u32>,
+        stats: &mut TraceStats,
+    ) -> Vec<[u64; 3]> {
+        walker.row_lanes(isa, rays, y, xs, samples, stats)
+    }
+}
+
+illum_core::multiversion! {
+    #![inline(never)]
+    /// [`Walker::bounce`] compiled for `isa`, one copy per instruction set, never inlined:
+    /// inlined into the row loop at both of its calls, the bounce made that loop 61 kB of code
+    /// (twice the first-level instruction cache), 7 kB and one 27 kB bounce now; no change of
+    /// speed measured on the Cornell box.
+    fn bounce_with(
+        isa: Isa,
+        walker: &Walker<'_>,
+        paths: &mut Paths,
+        hits: &mut SurfaceLanes,
+        bsdf: &mut Bsdfs,
+        shadows: &mut [Shadows],
+        stats: &mut TraceStats,
+    ) -> u16 {
+        walker.bounce(isa, paths, hits, bsdf, shadows, stats)
+    }
+}
+
 /// Origins of rays leaving surface points `p` (geometric normals `n`, either side, error
 /// bounds `error`) along `wi`: [`illum_trace::offset_by_error`] towards the side each goes into
 /// (`SurfaceHit::spawn`), in every lane.
@@ -904,7 +825,7 @@ mod tests {
         let (w, h) = (scene.render.width, scene.render.height);
         let rays = CameraRays::new(&scene.camera, w, h);
         let mut stats = TraceStats::default();
-        (0..h).map(|y| walker.row_with(isa, &rays, y, 0..w, 0..6, &mut stats)).collect()
+        (0..h).map(|y| row_with(isa, &walker, &rays, y, 0..w, 0..6, &mut stats)).collect()
     }
 
     /// Every path-traced example: the scenes of `scenes/` (the lecture's examples, the Cornell

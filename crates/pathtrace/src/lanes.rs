@@ -3,8 +3,8 @@
 //!
 //! Every function here is a loop over the lanes of plain `f32` arithmetic, inlined into the
 //! callers, so that the compiler turns the loops into SIMD instructions of whatever width the
-//! caller was compiled for (the path tracer compiles its bounce loop for AVX-512, AVX2 and the
-//! baseline, and picks one at run time). Rust neither contracts `a * b + c` into a fused
+//! caller was compiled for (the path tracer compiles its bounce loop for AVX-512, AVX2 with FMA
+//! and the baseline by `illum_core::multiversion!`, and picks one at run time). Rust neither contracts `a * b + c` into a fused
 //! multiply-add nor reorders float operations, so every width computes the same IEEE results,
 //! bit for bit: the image does not depend on the machine.
 
