@@ -10,7 +10,7 @@ use std::f32::consts::{FRAC_1_PI, TAU};
 use illum_core::vectors::reflection;
 use illum_core::{Color, Vec3};
 use illum_lighting::Material;
-use illum_trace::optics::{SpecularSplit, split};
+use illum_trace::optics::{SpecularSplit, reflects_or_transmits, split};
 use illum_trace::{LANES, SurfaceHit, SurfaceLanes};
 
 use crate::lanes::{Lf, V3, lanes_of, mask_of, max0, on, select};
@@ -77,8 +77,7 @@ impl Bsdf {
         // A shading normal facing away from wo would flip the lobes: use the face instead.
         let n = if hit.shading_normal.dot(wo) > 0.0 { hit.shading_normal } else { hit.geometric_normal };
         let ng = hit.geometric_normal;
-        let reflects = m.mirror.max_component() > 0.0 || m.transmittance.max_component() > 0.0;
-        let specular = reflects.then(|| split(m, wo, n, ng, hit.front, fresnel));
+        let specular = reflects_or_transmits(m).then(|| split(m, wo, n, ng, hit.front, fresnel));
         let weights = [
             lobe_weight(m.k_d),
             lobe_weight(m.k_s),

@@ -16,7 +16,7 @@ use illum_lighting::{Attenuation, Light, LightingModel, Viewer, illuminate};
 use illum_scene::{Progress, Renderer, Scene};
 use rayon::prelude::*;
 
-use illum_trace::optics::{Fresnel, split};
+use illum_trace::optics::{Fresnel, reflects_or_transmits, split};
 use illum_trace::rng::SampleRng;
 use illum_trace::{CameraRays, Geometry, SurfaceHit, TraceStats, offset_origin};
 
@@ -349,7 +349,7 @@ impl<L: LocalTerm> Tracer<'_, L> {
         let viewer = viewer.unwrap_or(self.eye);
         let mut color = self.local(&hit, ray, &viewer, rng, work);
         let m = &hit.material;
-        if depth >= self.opts.max_depth || (m.mirror.max_component() <= 0.0 && m.transmittance.max_component() <= 0.0) {
+        if depth >= self.opts.max_depth || !reflects_or_transmits(m) {
             return color;
         }
         let v = -ray.direction;

@@ -15,6 +15,8 @@ use illum_core::{Color, Mat3, Mat4, Mesh, Vec3};
 use illum_lighting::{ColorMaterial, Light, Material};
 use illum_scene::{Analytic, FlatNormal, Scene, ShadingMode};
 
+use crate::optics::reflects_or_transmits;
+
 /// Moves point `p` of a surface off it along the unit normal `n` (on the side the new ray goes
 /// into), for a point with no error bound of its own (a point sampled on an area light, a
 /// radiosity patch's): `illum_accel::offset_ray_origin`, plus 2⁻¹⁶ · max_i |p_i| along `n`.
@@ -99,6 +101,9 @@ struct Surface {
     mesh: Arc<Mesh>,
     /// World-space unit vertex normals; empty when the mesh has none for every vertex.
     normals: Vec<Vec3>,
+    /// The materials of the front and the back side, as the scene has them: the one form of a
+    /// material here, which the hits read (one ray: `surface_hit`; lanes: `intersect_lanes`,
+    /// and in a small scene the tables that [`HitTables::of`] lays out from them).
     front: Material,
     back: Material,
     color_material: Option<ColorMaterial>,
@@ -116,6 +121,24 @@ impl Surface {
     /// `Geometry::interpolated` returns without reading vertex data.
     fn flat_uncoloured(&self) -> bool {
         self.sphere || ((self.flat || self.normals.is_empty()) && self.mesh.colors.is_none())
+    }
+
+    /// How its packet hits get their shading normals and colours.
+    fn shading_of(&self) -> Shading {
+        if self.flat_uncoloured() {
+            Shading::Face
+        } else if self.mesh.colors.is_none() {
+            Shading::Smooth
+        } else {
+            Shading::General
+        }
+    }
+
+    /// The material of the side a hit meets: the back's for a back face under two-sided
+    /// lighting (`back_side`), the front's otherwise.
+    #[inline(always)]
+    fn side(&self, back_side: bool) -> &Material {
+        if back_side { &self.back } else { &self.front }
     }
 }
 
@@ -465,29 +488,6 @@ enum Shading {
     General,
 }
 
-/// What a packet hit on one side of an object reads, gathered once at build time.
-#[derive(Clone, Copy, Debug)]
-struct LaneSide {
-    k_d: Color,
-    k_s: Color,
-    emission: Color,
-    shininess: f32,
-    /// The material reflects (k_r) or transmits (k_t).
-    specular: bool,
-}
-
-impl LaneSide {
-    fn of(m: &Material) -> LaneSide {
-        LaneSide {
-            k_d: m.k_d,
-            k_s: m.k_s,
-            emission: m.emission,
-            shininess: m.shininess,
-            specular: m.mirror.max_component() > 0.0 || m.transmittance.max_component() > 0.0,
-        }
-    }
-}
-
 /// Lane `i` of the front table at `prim[i]`, or of the back table where `back[i]` (read only
 /// with two-sided lighting). A function, not a closure: closures called this often were left
 /// out of line, outside the caller's instruction set.
@@ -537,12 +537,9 @@ struct HitTables {
 }
 
 impl HitTables {
-    fn of(
-        surfaces: &[Surface],
-        object_of: &[u32],
-        first_prim: &[u32],
-        sides: &[(Shading, [LaneSide; 2])],
-    ) -> Option<HitTables> {
+    /// The tables of a scene of at most 32 primitives (`None` for a larger one), from its
+    /// surfaces' materials and meshes: the one function that lays them out.
+    fn of(surfaces: &[Surface], shading: &[Shading], object_of: &[u32], first_prim: &[u32]) -> Option<HitTables> {
         if object_of.len() > 32 {
             return None;
         }
@@ -559,16 +556,15 @@ impl HitTables {
         };
         for (p, &object) in object_of.iter().enumerate() {
             let index = p as u32 - first_prim[object as usize];
-            let (shading, lane_sides) = &sides[object as usize];
+            let surface = &surfaces[object as usize];
             t.object[p] = f32::from_bits(object);
             t.triangle[p] = f32::from_bits(index);
-            t.shading[p] = match shading {
+            t.shading[p] = match shading[object as usize] {
                 Shading::Face => 0.0,
                 Shading::Smooth => 1.0,
                 Shading::General => 2.0,
             };
-            if *shading == Shading::Smooth {
-                let surface = &surfaces[object as usize];
+            if shading[object as usize] == Shading::Smooth {
                 let tri = surface.mesh.triangles[index as usize];
                 for (corner, &v) in t.normals.iter_mut().zip(&tri) {
                     for (axis, table) in corner.iter_mut().enumerate() {
@@ -576,14 +572,14 @@ impl HitTables {
                     }
                 }
             }
-            for (side, ls) in lane_sides.iter().enumerate() {
+            for (side, m) in [&surface.front, &surface.back].into_iter().enumerate() {
                 for c in 0..3 {
-                    t.k_d[side][c][p] = ls.k_d.to_array()[c];
-                    t.k_s[side][c][p] = ls.k_s.to_array()[c];
-                    t.emission[side][c][p] = ls.emission.to_array()[c];
+                    t.k_d[side][c][p] = m.k_d.to_array()[c];
+                    t.k_s[side][c][p] = m.k_s.to_array()[c];
+                    t.emission[side][c][p] = m.emission.to_array()[c];
                 }
-                t.shininess[side][p] = ls.shininess;
-                t.specular[side][p] = if ls.specular { 1.0 } else { 0.0 };
+                t.shininess[side][p] = m.shininess;
+                t.specular[side][p] = if reflects_or_transmits(m) { 1.0 } else { 0.0 };
             }
         }
         Some(t)
@@ -603,8 +599,8 @@ pub struct Geometry {
     object_of: Vec<u32>,
     /// Each object's first input primitive.
     first_prim: Vec<u32>,
-    /// Per object: how its hits are shaded, and its front and back sides' data.
-    lane_sides: Vec<(Shading, [LaneSide; 2])>,
+    /// How each object's packet hits are shaded ([`Surface::shading_of`]).
+    shading: Vec<Shading>,
     /// For scenes of at most 32 primitives.
     hit_tables: Option<Box<HitTables>>,
 }
@@ -695,22 +691,10 @@ impl Geometry {
             let n = if surface.sphere { 1 } else { surface.mesh.n_triangles() };
             object_of.extend(std::iter::repeat_n(object as u32, n));
         }
-        let lane_sides: Vec<(Shading, [LaneSide; 2])> = surfaces
-            .iter()
-            .map(|s| {
-                let shading = if s.flat_uncoloured() {
-                    Shading::Face
-                } else if s.mesh.colors.is_none() {
-                    Shading::Smooth
-                } else {
-                    Shading::General
-                };
-                (shading, [LaneSide::of(&s.front), LaneSide::of(&s.back)])
-            })
-            .collect();
-        let hit_tables = HitTables::of(&surfaces, &object_of, &first_prim, &lane_sides).map(Box::new);
+        let shading: Vec<Shading> = surfaces.iter().map(Surface::shading_of).collect();
+        let hit_tables = HitTables::of(&surfaces, &shading, &object_of, &first_prim).map(Box::new);
         let flat_normal = scene.render.flat_normal;
-        Geometry { bvh, surfaces, emitters, two_sided, flat_normal, object_of, first_prim, lane_sides, hit_tables }
+        Geometry { bvh, surfaces, emitters, two_sided, flat_normal, object_of, first_prim, shading, hit_tables }
     }
 
     /// The BVH's build counts (excluded degenerate and non-finite triangles among them).
@@ -725,7 +709,7 @@ impl Geometry {
     pub fn memory(&self) -> MemoryUsage {
         let mut m = self.bvh.memory();
         m.other_bytes += (self.object_of.len() + self.first_prim.len()) * size_of::<u32>()
-            + self.lane_sides.len() * size_of::<(Shading, [LaneSide; 2])>()
+            + self.shading.len() * size_of::<Shading>()
             + self.hit_tables.as_ref().map_or(0, |_| size_of::<HitTables>());
         m
     }
@@ -791,15 +775,14 @@ impl Geometry {
             let prim = hits.prim_idx[i];
             let Some(&object) = self.object_of.get(prim as usize) else { continue };
             let index = prim - self.first_prim[object as usize];
-            let (shading, sides) = &self.lane_sides[object as usize];
+            let surface = &self.surfaces[object as usize];
             let back_side = self.two_sided && !front[i];
-            let side = &sides[usize::from(back_side)];
+            let side = surface.side(back_side);
             let (mut k_d, mut k_s, mut emission) = (side.k_d, side.k_s, side.emission);
-            match shading {
+            match self.shading[object as usize] {
                 Shading::Face => {}
                 Shading::Smooth => {
                     // Smooth with vertex normals (`interpolated`), interpolated below.
-                    let surface = &self.surfaces[object as usize];
                     let tri = surface.mesh.triangles[index as usize];
                     for (corner, &v) in corner_normals.iter_mut().zip(&tri) {
                         let n = surface.normals[v as usize];
@@ -834,7 +817,7 @@ impl Geometry {
             out.triangle[i] = index;
             hit_mask |= 1 << i;
             front_mask |= u16::from(front[i]) << i;
-            specular_mask |= u16::from(side.specular) << i;
+            specular_mask |= u16::from(reflects_or_transmits(side)) << i;
         }
         (out.hit, out.front, out.specular) = (hit_mask, front_mask, specular_mask);
         if interpolate != 0 {
@@ -951,7 +934,7 @@ impl Geometry {
     /// for a primitive the BVH does not know.
     fn coloured_hit(&self, object: u32, prim: u32, hit: &Hit, front: bool) -> Option<(Vec3, Option<Material>)> {
         let surface = &self.surfaces[object as usize];
-        let material = if self.two_sided && !front { &surface.back } else { &surface.front };
+        let material = surface.side(self.two_sided && !front);
         let origin = self.bvh.origin(prim)?;
         let (interpolated, colors) = self.interpolated(surface, origin, hit);
         let k = if front { 1.0 } else { -1.0 };
@@ -967,8 +950,7 @@ impl Geometry {
     /// η, Fresnel).
     #[must_use]
     pub fn lane_material(&self, index: u32) -> &Material {
-        let surface = &self.surfaces[(index / 2) as usize];
-        if index % 2 == 1 { &surface.back } else { &surface.front }
+        self.surfaces[(index / 2) as usize].side(index % 2 == 1)
     }
 
     /// [`Geometry::occluded`] for each ray of `rays` whose bit is set in `active`, by one
@@ -987,7 +969,7 @@ impl Geometry {
         let front = ray.direction.dot(face) < 0.0;
         let facing = if front { 1.0 } else { -1.0 };
         let back_side = self.two_sided && !front;
-        let mut material = if back_side { surface.back } else { surface.front };
+        let mut material = *surface.side(back_side);
         if let (Some(cm), Some(color)) = (surface.color_material, colors) {
             material = cm.apply(&material, color);
         }

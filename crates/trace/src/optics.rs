@@ -5,6 +5,15 @@ use illum_core::vectors::{Refraction, reflection, refraction};
 use illum_core::{Color, Vec3};
 use illum_lighting::Material;
 
+/// Whether `material` sends a mirror-reflected (k_r) or a transmitted (k_t) ray: the Dirac
+/// lobes of the ray tree and of the path tracer's BSDF, which [`split`] weighs. The one test of
+/// it (the Whitted tree, the path tracer's BSDF and the packet hits' `specular` lanes).
+#[must_use]
+#[inline]
+pub fn reflects_or_transmits(material: &Material) -> bool {
+    material.mirror.max_component() > 0.0 || material.transmittance.max_component() > 0.0
+}
+
 /// How the reflected and transmitted rays are weighted.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Fresnel {
