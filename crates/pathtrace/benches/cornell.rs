@@ -4,7 +4,9 @@
 //!
 //! `cargo bench -p illum-pathtrace --bench cornell -- --size 256 --spp 64 --threads 1,2
 //! --repeat 3 [--rr-depth 3]` prints one `key=value` line per round: load and BVH time, render
-//! time, samples (camera paths) per second and rays (all kinds) per sample.
+//! time, samples (camera paths) per second and rays (all kinds) per sample. `--scene FILE` renders
+//! another scene instead: `benches/data/open_room.toml` is the second small scene that the special
+//! paths of small scenes are measured on (docs/performance.md, "Cornell box").
 
 use std::path::PathBuf;
 use std::time::Instant;

@@ -211,6 +211,11 @@ struct Emitters {
 /// The data [`Geometry::sample_emitter_lanes`] reads of each of up to [`LANES`] emitters, one
 /// table per field, entry `k` for emitter `k` ([`lookup16`]): every lane's values at once,
 /// with no copy lane by lane (whose scalar stores the vector code after it reads back).
+///
+/// Kept because a second scene shows the gain as well as the Cornell box (docs/performance.md,
+/// "Cornell box"; machine B, 256x256, one thread, interleaved rounds, samples/s with / without
+/// these tables): the Cornell box 1.07 and 1.06, `crates/pathtrace/benches/data/open_room.toml`
+/// (30 triangles, 2 emitters, an open scene) 1.08 and 1.11.
 #[derive(Clone, Debug, Default)]
 // 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
 #[repr(align(64))]
@@ -516,6 +521,11 @@ fn side_lookup(
 /// What [`Geometry::intersect_lanes`] reads of each primitive of a scene of at most 32, one
 /// table of 32 entries per field (entry `p` for input primitive `p`), looked up for all lanes
 /// at once ([`lookup32`]) instead of lane by lane.
+///
+/// Kept because a second scene shows the gain as well as the Cornell box (docs/performance.md,
+/// "Cornell box"; machine B, 256x256, one thread, interleaved rounds, samples/s with / without
+/// these tables): the Cornell box 1.14 and 1.08, `crates/pathtrace/benches/data/open_room.toml`
+/// 1.07 and 1.12.
 #[derive(Clone, Debug)]
 // 64-byte aligned, as every lane array in it: one AVX-512 register, never split across cache lines.
 #[repr(align(64))]
