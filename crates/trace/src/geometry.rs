@@ -741,8 +741,8 @@ impl Geometry {
     /// lane what [`Geometry::intersect`] finds (the same hit, bit for bit), in the
     /// structure-of-arrays form of [`SurfaceLanes`], without copying materials. A scene of at
     /// most 32 primitives has its per-primitive data looked up for all lanes at once, with the
-    /// instructions of `isa` ([`lookup32`]; `isa` must come from [`Isa::detect`] or
-    /// [`Isa::available`]).
+    /// instructions of `isa` ([`lookup32`]; inlined into a copy of `illum_core::multiversion!`,
+    /// that copy's own).
     #[allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
     #[inline(always)]
     pub fn intersect_lanes(&self, isa: Isa, rays: &RayLanes, active: u16, out: &mut SurfaceLanes) {
@@ -1108,8 +1108,7 @@ impl Geometry {
     /// uniforms, into `out`: per lane the same sample, bit for bit. The emitter choice (on
     /// lists of up to 64 emitters) and the point on a triangle are computed for all lanes at
     /// once, and with up to [`LANES`] emitters what the lanes read of theirs too, by table
-    /// lookups with the instructions of `isa` ([`lookup16`]; `isa` must come from
-    /// [`Isa::detect`] or [`Isa::available`]); spheres lane by lane.
+    /// lookups with the instructions of `isa` ([`lookup16`]); spheres lane by lane.
     #[allow(clippy::needless_range_loop, reason = "lane loops index several arrays by lane, the form that vectorises")]
     #[allow(clippy::too_many_arguments, reason = "a packet's inputs, lane arrays each")]
     #[inline(always)]
