@@ -475,6 +475,52 @@ fn combine_run(
     }
 }
 
+/// The alpha combiner of a run into `out[j][3]`, for the functions that work component by
+/// component (all but the DOT3s): the result's alpha depends only on the arguments' alphas, and
+/// an argument's alpha is its source's alpha, or one minus it, under every operand, so the
+/// combiner runs on planes of alphas, with [`combine`]'s arithmetic.
+#[inline(always)]
+fn alpha_run(c: &Combine, inputs: &RunInputs<'_>, previous: &[[f32; 4]], out: &mut [[f32; 4]]) {
+    let n = out.len();
+    let count = match c.alpha {
+        CombineFn::Replace => 1,
+        CombineFn::Interpolate => 3,
+        _ => 2,
+    };
+    let mut args = [[0f32; BLOCK]; 3];
+    for (k, a) in args.iter_mut().enumerate().take(count) {
+        let a = &mut a[..n];
+        match c.source_alpha[k] {
+            Source::Texture => a.iter_mut().zip(&inputs.textures[inputs.unit]).for_each(|(x, t)| *x = t[3]),
+            Source::TextureUnit(u) => match inputs.textures.get(u) {
+                Some(t) => a.iter_mut().zip(t).for_each(|(x, t)| *x = t[3]),
+                None => a.fill(0.0),
+            },
+            Source::Constant => a.fill(inputs.constant[3]),
+            Source::PrimaryColor => a.iter_mut().zip(inputs.primary).for_each(|(x, p)| *x = p[3]),
+            Source::Previous => a.iter_mut().zip(previous).for_each(|(x, p)| *x = p[3]),
+        }
+        if matches!(c.operand_alpha[k], Operand::OneMinusSrcColor | Operand::OneMinusSrcAlpha) {
+            a.iter_mut().for_each(|x| *x = 1.0 - *x);
+        }
+    }
+    let [a0, a1, a2] = &args;
+    let mut each = |f: CombineFn| {
+        for (j, o) in out.iter_mut().enumerate() {
+            o[3] = combine(f, [[a0[j]; 4], [a1[j]; 4], [a2[j]; 4]])[3];
+        }
+    };
+    match c.alpha {
+        CombineFn::Replace => each(CombineFn::Replace),
+        CombineFn::Modulate => each(CombineFn::Modulate),
+        CombineFn::Add => each(CombineFn::Add),
+        CombineFn::AddSigned => each(CombineFn::AddSigned),
+        CombineFn::Interpolate => each(CombineFn::Interpolate),
+        CombineFn::Subtract => each(CombineFn::Subtract),
+        CombineFn::Dot3Rgb | CombineFn::Dot3Rgba => unreachable!("apply_run combines DOT3 alphas as colours"),
+    }
+}
+
 /// [`apply`] at each pixel of a run: `colors[j]`, the colour from the unit before at pixel
 /// `j`, becomes what the unit passes on, bit for bit, the sources, operands and functions
 /// chosen once for the run rather than per fragment.
@@ -484,10 +530,14 @@ pub(crate) fn apply_run(c: &Combine, inputs: &RunInputs<'_>, colors: &mut [[f32;
     let mut rgb = [[0f32; 4]; BLOCK];
     combine_run(c.rgb, &c.source_rgb, &c.operand_rgb, inputs, colors, &mut rgb[..n]);
     if c.rgb != CombineFn::Dot3Rgba {
-        let mut alpha = [[0f32; 4]; BLOCK];
-        combine_run(c.alpha, &c.source_alpha, &c.operand_alpha, inputs, colors, &mut alpha[..n]);
-        for (o, a) in rgb.iter_mut().zip(&alpha).take(n) {
-            o[3] = a[3];
+        if matches!(c.alpha, CombineFn::Dot3Rgb | CombineFn::Dot3Rgba) {
+            let mut alpha = [[0f32; 4]; BLOCK];
+            combine_run(c.alpha, &c.source_alpha, &c.operand_alpha, inputs, colors, &mut alpha[..n]);
+            for (o, a) in rgb.iter_mut().zip(&alpha).take(n) {
+                o[3] = a[3];
+            }
+        } else {
+            alpha_run(c, inputs, colors, &mut rgb[..n]);
         }
     }
     let scale = [c.rgb_scale, c.rgb_scale, c.rgb_scale, c.alpha_scale];
@@ -565,6 +615,7 @@ mod tests {
                         c.source_rgb[arg] = s;
                         c.operand_rgb[arg] = op;
                         c.source_alpha[(arg + 1) % 3] = s;
+                        c.operand_alpha[arg] = op;
                         c.rgb_scale = [1.0, 2.0, 4.0][arg];
                         c.alpha_scale = [4.0, 1.0, 2.0][arg];
                         let inputs = RunInputs {
