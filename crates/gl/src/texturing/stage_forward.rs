@@ -97,14 +97,15 @@ impl<'a> TexturedFragments<'a> {
         let columns = (first + colors.len() + 1) & !1;
         let mut own = [[0f32; RUN_COLUMNS]; 16];
         planes.eval_row(left, y, columns, &mut own);
-        let mut other = [[0f32; RUN_COLUMNS]; 16];
         if self.stage.needs_quad {
+            // (Only here: the other row's array is not even zeroed for runs that need none.)
+            let mut other = [[0f32; RUN_COLUMNS]; 16];
             let y_other = if bottom { pixels[0].1 } else { pixels[2].1 };
             planes.eval_row(left, y_other, columns, &mut other);
+            self.stage.apply_row(isa, &RowCoords { own: &own, other: &other, columns, first, bottom }, colors);
+        } else {
+            self.stage.apply_row(isa, &RowCoords { own: &own, other: &own, columns, first, bottom }, colors);
         }
-        let other = if self.stage.needs_quad { &other } else { &own };
-        let coords = RowCoords { own: &own, other, columns, first, bottom };
-        self.stage.apply_row(isa, &coords, colors);
     }
 
     /// The textured colour of triangle `prim`'s fragment at pixel (x, y) (y from the bottom)

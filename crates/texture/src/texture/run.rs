@@ -92,6 +92,12 @@ impl Level<'_> {
         (k.max(0) as usize).min(self.texels.len() - 1)
     }
 
+    /// [`Level::index`] as 32 bits (the offset is an i32), which halves the lanes' width.
+    #[inline(always)]
+    fn index32(&self, k: i32) -> u32 {
+        (k.max(0) as u32).min(u32::try_from(self.texels.len() - 1).unwrap_or(u32::MAX))
+    }
+
     /// Texel (i, j).
     #[inline(always)]
     fn at(&self, i: i32, j: i32) -> [u8; 4] {
@@ -124,21 +130,21 @@ impl Level<'_> {
             Filter::Linear => {
                 // The four texels' storage indices, then the texels as packed words, then
                 // each component's two lerps in s and the one in t.
-                let mut at = [[0usize; ROW_PIXELS]; 4];
+                let mut at = [[0u32; ROW_PIXELS]; 4];
                 let [mut i0, mut i1, mut ws, mut j0, mut j1, mut wt] = [[0i32; ROW_PIXELS]; 6];
                 axis_run(s, self.width, wrap[0], r.clone(), [&mut i0, &mut i1, &mut ws]);
                 axis_run(t, self.height, wrap[1], r.clone(), [&mut j0, &mut j1, &mut wt]);
                 for k in r.clone() {
                     let (row0, row1) = (j0[k] * self.width, j1[k] * self.width);
-                    at[0][k] = self.index(row0 + i0[k]);
-                    at[1][k] = self.index(row0 + i1[k]);
-                    at[2][k] = self.index(row1 + i0[k]);
-                    at[3][k] = self.index(row1 + i1[k]);
+                    at[0][k] = self.index32(row0 + i0[k]);
+                    at[1][k] = self.index32(row0 + i1[k]);
+                    at[2][k] = self.index32(row1 + i0[k]);
+                    at[3][k] = self.index32(row1 + i1[k]);
                 }
                 let mut words = [[0u32; ROW_PIXELS]; 4];
                 for (w, a) in words.iter_mut().zip(&at) {
                     for k in r.clone() {
-                        w[k] = u32::from_le_bytes(self.texels[a[k]]);
+                        w[k] = u32::from_le_bytes(self.texels[a[k] as usize]);
                     }
                 }
                 let [c00, c10, c01, c11] = &words;
